@@ -1,0 +1,2 @@
+# host/: the C++ library's upper layers and the command-line tool.
+add_subdirectory(cli)

@@ -1,0 +1,25 @@
+// isohull: isosurfaces in any dimension from canonical convex-hull tables.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "table_command.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "isohull: isosurfaces in any dimension from canonical convex-hull lookup tables\n"
+        "(Bhaniramka, Wenger, Crawfis: Isosurface Construction in Any Dimension Using Convex Hulls)."};
+    app.name("isohull");
+    app.require_subcommand(1);
+    isohull::cli::add_table_commands(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "isohull: error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,198 @@
+#include "isohull/tables/patch.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "exact.hpp"
+#include "placing_hull.hpp"
+
+namespace isohull::tables {
+
+namespace {
+
+// Per-thread hull scratch space for one number type.
+template <class T>
+HullWorkspace<T>& thread_workspace() {
+    thread_local std::unique_ptr<HullWorkspace<T>, void (*)(HullWorkspace<T>*)> ws(new_hull_workspace<T>(), delete_hull_workspace<T>);
+    return *ws;
+}
+
+bool bit(std::span<const uint64_t> labeling, uint32_t v) { return (labeling[v / 64] >> (v % 64)) & 1; }
+
+}  // namespace
+
+struct PatchGenerator::Impl {
+    Polytope polytope;
+    PatchOptions options;
+    int dim = 0;
+    uint32_t n = 0;
+    size_t words = 0;
+    // Candidate points of W+, coordinates doubled so that edge midpoints are integral, in
+    // lexicographic order comparing the last coordinate first. id < n: vertex id; otherwise
+    // the midpoint of edge id - n.
+    std::vector<int64_t> coords;
+    std::vector<uint32_t> ids;
+    size_t facet_words = 0;
+    std::vector<uint64_t> facet_mask;  // facets through each candidate
+    bool exact_int64 = true;
+
+    void prepare() {
+        dim = polytope.dim;
+        n = polytope.num_vertices();
+        words = (n + 63) / 64;
+        const uint32_t total = n + static_cast<uint32_t>(polytope.edges.size());
+        std::vector<int64_t> raw(static_cast<size_t>(total) * dim);
+        for (uint32_t v = 0; v < n; ++v)
+            for (int j = 0; j < dim; ++j) raw[static_cast<size_t>(v) * dim + j] = 2 * polytope.vertex(v)[j];
+        for (size_t e = 0; e < polytope.edges.size(); ++e) {
+            auto [a, b] = polytope.edges[e];
+            for (int j = 0; j < dim; ++j) raw[(n + e) * dim + j] = polytope.vertex(a)[j] + polytope.vertex(b)[j];
+        }
+        std::vector<uint32_t> order(total);
+        std::iota(order.begin(), order.end(), 0u);
+        std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+            for (int j = dim - 1; j >= 0; --j) {
+                int64_t x = raw[static_cast<size_t>(a) * dim + j], y = raw[static_cast<size_t>(b) * dim + j];
+                if (x != y) return x < y;
+            }
+            return false;
+        });
+        ids = order;
+        coords.resize(raw.size());
+        int64_t max_abs = 0;
+        for (uint32_t i = 0; i < total; ++i)
+            for (int j = 0; j < dim; ++j) {
+                int64_t c = raw[static_cast<size_t>(order[i]) * dim + j];
+                coords[static_cast<size_t>(i) * dim + j] = c;
+                max_abs = std::max(max_abs, c < 0 ? -c : c);
+            }
+        exact_int64 = exact::int64_is_exact(dim, max_abs);
+        const auto& facets = polytope.facets;
+        facet_words = (facets.size() + 63) / 64;
+        facet_mask.assign(static_cast<size_t>(total) * facet_words, 0);
+        for (uint32_t i = 0; i < total; ++i)
+            for (size_t f = 0; f < facets.size(); ++f) {
+                __int128 s = 0;
+                for (int j = 0; j < dim; ++j) s += static_cast<__int128>(facets[f].normal[j]) * coords[static_cast<size_t>(i) * dim + j];
+                if (s == 2 * static_cast<__int128>(facets[f].offset)) facet_mask[i * facet_words + f / 64] |= 1ull << (f % 64);
+            }
+    }
+
+    bool takes_complement(std::span<const uint64_t> labeling) const {
+        if (options.pure_hull || polytope.kind != PolytopeKind::cube) return false;
+        int count = 0;
+        uint32_t first = 0;
+        for (size_t w = 0; w < words; ++w) {
+            count += std::popcount(labeling[w]);
+            if (count > 2) return false;
+        }
+        if (count != 2) return false;
+        while (!bit(labeling, first)) ++first;
+        return bit(labeling, first ^ (n - 1));
+    }
+
+    template <class T>
+    Patch build(std::span<const uint64_t> labeling, bool complement) const {
+        auto positive = [&](uint32_t v) { return bit(labeling, v) != complement; };
+        thread_local std::vector<int64_t> pts;
+        thread_local std::vector<uint32_t> which;
+        thread_local std::vector<BoundaryFacet> boundary;
+        pts.clear();
+        which.clear();
+        for (size_t i = 0; i < ids.size(); ++i) {
+            uint32_t id = ids[i];
+            bool in = id < n ? positive(id) : positive(polytope.edges[id - n].first) != positive(polytope.edges[id - n].second);
+            if (!in) continue;
+            pts.insert(pts.end(), coords.begin() + i * dim, coords.begin() + (i + 1) * dim);
+            which.push_back(static_cast<uint32_t>(i));
+        }
+        Patch patch;
+        patch.dim = dim;
+        if (which.empty()) return patch;
+        if (!placing_hull_boundary<T>(dim, pts.data(), static_cast<uint32_t>(which.size()), thread_workspace<T>(), boundary))
+            throw std::logic_error("patch: W+ is not full-dimensional");  // excluded by Lemma 1
+
+        struct Out {
+            std::array<uint32_t, kMaxDim> e;
+            bool swap;
+        };
+        std::vector<Out> out;
+        std::vector<T> m(static_cast<size_t>(dim) * dim);
+        for (const auto& f : boundary) {
+            bool on_polytope_facet = false;
+            for (size_t w = 0; w < facet_words && !on_polytope_facet; ++w) {
+                uint64_t mask = ~0ull;
+                for (int j = 0; j < dim; ++j) mask &= facet_mask[which[f.v[j]] * facet_words + w];
+                on_polytope_facet = mask != 0;
+            }
+            if (on_polytope_facet) continue;
+            // Sort the vertices by edge index, then fix the orientation.
+            std::array<uint32_t, kMaxDim> local{};
+            std::array<std::pair<uint32_t, uint32_t>, kMaxDim> by_edge{};
+            for (int j = 0; j < dim; ++j) {
+                uint32_t id = ids[which[f.v[j]]];
+                if (id < n) throw std::logic_error("patch: a polytope vertex on the isosurface");  // Theorem 2
+                by_edge[j] = {id - n, f.v[j]};
+            }
+            std::sort(by_edge.begin(), by_edge.begin() + dim);
+            Out o{};
+            for (int j = 0; j < dim; ++j) {
+                o.e[j] = by_edge[j].first;
+                local[j] = by_edge[j].second;
+            }
+            const int64_t* p0 = pts.data() + static_cast<size_t>(local[0]) * dim;
+            for (int r = 0; r < dim; ++r) {
+                const int64_t* p = pts.data() + static_cast<size_t>(r + 1 < dim ? local[r + 1] : f.inner) * dim;
+                for (int j = 0; j < dim; ++j) m[r * dim + j] = T(p[j] - p0[j]);
+            }
+            // The inner point lies inside conv(W+): the outward normal gives a negative sign.
+            // A complemented patch is the hull of the negative side, so there it is positive.
+            int s = exact::orientation_sign(m.data(), dim);
+            o.swap = dim >= 2 && (complement ? s < 0 : s > 0);
+            out.push_back(o);
+        }
+        std::sort(out.begin(), out.end(), [&](const Out& a, const Out& b) {
+            return std::lexicographical_compare(a.e.begin(), a.e.begin() + dim, b.e.begin(), b.e.begin() + dim);
+        });
+        patch.edges.reserve(out.size() * dim);
+        for (auto& o : out) {
+            if (o.swap) std::swap(o.e[dim - 2], o.e[dim - 1]);
+            patch.edges.insert(patch.edges.end(), o.e.begin(), o.e.begin() + dim);
+        }
+        return patch;
+    }
+};
+
+PatchGenerator::PatchGenerator(Polytope polytope, PatchOptions options) : impl_(std::make_unique<Impl>()) {
+    impl_->polytope = std::move(polytope);
+    impl_->options = options;
+    impl_->prepare();
+}
+PatchGenerator::~PatchGenerator() = default;
+PatchGenerator::PatchGenerator(PatchGenerator&&) noexcept = default;
+PatchGenerator& PatchGenerator::operator=(PatchGenerator&&) noexcept = default;
+
+const Polytope& PatchGenerator::polytope() const { return impl_->polytope; }
+const PatchOptions& PatchGenerator::options() const { return impl_->options; }
+size_t PatchGenerator::labeling_words() const { return impl_->words; }
+
+bool PatchGenerator::takes_complement(std::span<const uint64_t> labeling) const { return impl_->takes_complement(labeling); }
+
+Patch PatchGenerator::patch(std::span<const uint64_t> labeling) const {
+    if (labeling.size() != impl_->words)
+        throw std::invalid_argument("labeling has " + std::to_string(labeling.size()) + " words, expected " + std::to_string(impl_->words));
+    const bool complement = impl_->takes_complement(labeling);
+    return impl_->exact_int64 ? impl_->build<int64_t>(labeling, complement) : impl_->build<mpz_class>(labeling, complement);
+}
+
+Patch PatchGenerator::patch(uint64_t labeling) const {
+    if (impl_->words != 1) throw std::invalid_argument("a 64-bit labeling needs a polytope with at most 64 vertices");
+    if (impl_->n < 64 && (labeling >> impl_->n) != 0)
+        throw std::invalid_argument("labeling " + std::to_string(labeling) + " has bits beyond vertex " + std::to_string(impl_->n - 1));
+    return patch(std::span<const uint64_t>(&labeling, 1));
+}
+
+}  // namespace isohull::tables

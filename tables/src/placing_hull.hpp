@@ -1,0 +1,43 @@
+// The boundary of the placing triangulation (Clarkson et al.'s incremental hull with a fixed
+// insertion order) of a point set, in exact integer arithmetic.
+//
+// Points are inserted in the caller's order. While they span a flat of dimension k < d, the
+// whole k-dimensional triangulation is kept: a point off the flat is coned over every cell, a
+// point in it is joined to the boundary faces it strictly sees. Once the points span R^d only
+// the boundary is kept, as facets with outward integer normals and neighbour links: a new point
+// removes the facets it strictly sees and is joined to the horizon. Facets coplanar with the
+// new point are not seen, which is what makes the triangulation canonical (the paper's §2.1)
+// with no perturbation.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "isohull/tables/polytope.hpp"
+
+namespace isohull::tables {
+
+struct BoundaryFacet {
+    std::array<uint32_t, kMaxDim> v{};  // dim point indices
+    uint32_t inner = 0;                 // a point strictly on the hull's side of the facet
+};
+
+template <class T>
+struct HullWorkspace;
+
+// Computes the boundary facets of the placing triangulation of points[0..count) (row-major,
+// dim coordinates each) into out. Returns false, leaving out empty, when the points do not
+// span R^dim. A point that is not strictly outside the current hull is skipped. The workspace
+// keeps allocations across calls; one per thread.
+template <class T>
+bool placing_hull_boundary(int dim, const int64_t* points, uint32_t count, HullWorkspace<T>& ws,
+                           std::vector<BoundaryFacet>& out);
+
+// Workspaces are opaque; these make one per number type.
+template <class T>
+HullWorkspace<T>* new_hull_workspace();
+template <class T>
+void delete_hull_workspace(HullWorkspace<T>*);
+
+}  // namespace isohull::tables
