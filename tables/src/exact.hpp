@@ -143,7 +143,12 @@ int orientation_sign(const T* a, int d) {
     if constexpr (std::is_same_v<T, int64_t>) {
         if (d <= 8) {
             int64_t c[8];
-            last_row_cofactors(a, d, c);
+            switch (d) {
+                case 2: last_row_cofactors_fixed<2>(a, c); break;
+                case 3: last_row_cofactors_fixed<3>(a, c); break;
+                case 4: last_row_cofactors_fixed<4>(a, c); break;
+                default: last_row_cofactors(a, d, c);
+            }
             int64_t s = 0;
             for (int j = 0; j < d; ++j) s += c[j] * a[(d - 1) * d + j];
             return sign_of(s);

@@ -203,17 +203,12 @@ std::vector<Hyperplane> facets_with(int dim, std::span<const int64_t> coords) {
     for (const auto& f : boundary) {
         const int64_t* o = coords.data() + static_cast<size_t>(f.v[0]) * dim;
         std::vector<mpz_class> normal(dim);
-        for (int col = 0; col < dim; ++col) {
-            const int k = dim - 1;
-            m.assign(static_cast<size_t>(k) * k, 0);
-            for (int r = 0; r < k; ++r) {
-                const int64_t* p = coords.data() + static_cast<size_t>(f.v[r + 1]) * dim;
-                int jj = 0;
-                for (int j = 0; j < dim; ++j)
-                    if (j != col) m[r * k + jj++] = mpz_class(static_cast<long>(p[j] - o[j]));
-            }
-            normal[col] = exact::determinant(m.data(), k);
+        m.assign(static_cast<size_t>(dim) * dim, 0);
+        for (int r = 0; r + 1 < dim; ++r) {
+            const int64_t* p = coords.data() + static_cast<size_t>(f.v[r + 1]) * dim;
+            for (int j = 0; j < dim; ++j) m[r * dim + j] = mpz_class(static_cast<long>(p[j] - o[j]));
         }
+        exact::last_row_cofactors(m.data(), dim, normal.data());
         mpz_class g = 0;
         for (auto& c : normal) g = gcd(g, c);
         mpz_class offset = 0, inner = 0;
