@@ -11,3 +11,7 @@ function(isohull_test name)
 endfunction()
 
 isohull_test(test_patches tables/test_patches.cpp)
+isohull_test(test_tables tables/test_tables.cpp)
+isohull_test(test_matching tables/test_matching.cpp)
+isohull_test(test_symmetry tables/test_symmetry.cpp)
+isohull_test(test_polytope tables/test_polytope.cpp)

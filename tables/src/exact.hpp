@@ -28,7 +28,11 @@ int sign_of(const T& x) {
 template <class T>
 inline T bareiss_update(const T& kk, const T& ij, const T& ik, const T& kj, const T& prev) {
     if constexpr (std::is_same_v<T, int64_t>) {
-        return static_cast<int64_t>((static_cast<__int128>(kk) * ij - static_cast<__int128>(ik) * kj) / prev);
+        const __int128 num = static_cast<__int128>(kk) * ij - static_cast<__int128>(ik) * kj;
+        // 128-bit division is a slow library call; most numerators fit in 64 bits.
+        const auto low = static_cast<int64_t>(num);
+        if (low == num) return low / prev;
+        return static_cast<int64_t>(num / prev);
     } else {
         T r = kk * ij - ik * kj;
         mpz_divexact(r.get_mpz_t(), r.get_mpz_t(), prev.get_mpz_t());
@@ -134,6 +138,48 @@ inline void last_row_cofactors_fixed(const int64_t* r, int64_t* out) {
         out[2] = -m2;
         out[3] = m3;
     }
+}
+
+// A nonzero integer vector orthogonal to the rows of the (d-1) x d row-major matrix `rows`
+// (of rank d - 1), by fraction-free Gauss-Jordan elimination: O(d^3) against the d
+// determinants of last_row_cofactors. Every pivot ends up equal to the last one, D, so
+// x_free = D and x_pivot(i) = -(row i's entry in the free column). Returns false when the
+// rank is below d - 1. `work` holds (d-1) * d entries.
+template <class T>
+bool kernel_vector(const T* rows, int d, T* out, T* work) {
+    const int m = d - 1;
+    std::copy(rows, rows + static_cast<size_t>(m) * d, work);
+    T prev(1);
+    int pivot_col[64];
+    int r = 0, free_col = -1;
+    for (int c = 0; c < d; ++c) {
+        if (r == m) {
+            if (free_col < 0) free_col = c;
+            continue;
+        }
+        int p = r;
+        while (p < m && work[p * d + c] == 0) ++p;
+        if (p == m) {
+            if (free_col >= 0) return false;
+            free_col = c;
+            continue;
+        }
+        if (p != r)
+            for (int j = 0; j < d; ++j) std::swap(work[r * d + j], work[p * d + j]);
+        for (int i = 0; i < m; ++i) {
+            if (i == r) continue;
+            for (int j = 0; j < d; ++j)
+                if (j != c) work[i * d + j] = bareiss_update(work[r * d + c], work[i * d + j], work[i * d + c], work[r * d + j], prev);
+            work[i * d + c] = 0;
+        }
+        prev = work[r * d + c];
+        pivot_col[r++] = c;
+    }
+    if (r < m || free_col < 0) return false;
+    for (int j = 0; j < d; ++j) out[j] = 0;
+    out[free_col] = prev;
+    for (int i = 0; i < m; ++i) out[pivot_col[i]] = -work[i * d + free_col];
+    return true;
 }
 
 // Sign of the determinant of the d x d row-major matrix a (read only).

@@ -12,15 +12,15 @@ namespace {
 using Ids = std::array<uint32_t, kMaxDim>;
 
 struct Facet {
-    Ids v{};                             // k vertices, k the current flat's dimension
+    Ids v{};                             // k vertices in increasing order, k the flat's dimension
     std::array<int32_t, kMaxDim> nbr{};  // neighbour across the ridge opposite v[i]
     uint32_t inner = 0;
 };
 
 // A ridge of a new facet, waiting for the other new facet that shares it.
 struct Link {
-    uint64_t packed = 0;  // the ridge's sorted vertices, packed exactly when they fit
-    Ids key{};
+    uint64_t hash = 0;
+    Ids key{};  // the ridge's sorted vertices
     int32_t facet = 0;
     int32_t slot = 0;
 };
@@ -46,9 +46,7 @@ struct HullWorkspace {
     std::vector<uint32_t> seen;
     uint32_t stamp = 0;
     std::vector<Link> links;
-    std::vector<uint64_t> table_keys;  // ridge table of place(), valid where table_stamp == stamp
-    std::vector<int32_t> table_facet;
-    std::vector<int32_t> table_slot;
+    std::vector<int32_t> table_link;  // ridge table: index into links where table_stamp == table_gen
     std::vector<uint32_t> table_stamp;
     uint32_t table_gen = 0;
     long open_links = 0;
@@ -80,12 +78,15 @@ void set_plane(HullWorkspace<T>& ws, int32_t f) {
         }
         exact::last_row_cofactors_fixed<K>(rows, plane);
     } else {
-        ws.scratch.resize(static_cast<size_t>(k) * k);
+        ws.scratch.resize(2 * static_cast<size_t>(k) * k);
         for (int r = 0; r + 1 < k; ++r) {
             const int64_t* p = ws.point(facet.v[r + 1]);
             for (int j = 0; j < k; ++j) ws.scratch[r * k + j] = T(p[j] - o[j]);
         }
-        exact::last_row_cofactors(ws.scratch.data(), k, plane);
+        // Any exact normal will do: the inner point orients it below.
+        if (k <= 6) exact::last_row_cofactors(ws.scratch.data(), k, plane);
+        else if (!exact::kernel_vector(ws.scratch.data(), k, plane, ws.scratch.data() + static_cast<size_t>(k) * k))
+            throw std::logic_error("placing hull: degenerate facet");
     }
     T offset(0), inner(0);
     const int64_t* w = ws.point(facet.inner);
@@ -111,45 +112,74 @@ int32_t add_facet(HullWorkspace<T>& ws, const Facet& facet) {
     return id;
 }
 
-// Records that facet's ridge opposite v[slot], minus the vertex at `skip` (or none if -1),
-// still needs its partner.
 template <class T>
-void add_link(HullWorkspace<T>& ws, const Facet& facet, int32_t id, int slot, int skip) {
-    Link link;
-    link.facet = id;
-    link.slot = slot;
-    int n = 0;
-    for (int t = 0; t < ws.k; ++t)
-        if (t != slot && t != skip) link.key[n++] = facet.v[t];
-    std::sort(link.key.begin(), link.key.begin() + n);
-    uint64_t packed = 0;
-    for (int t = 0; t < n; ++t) packed = (packed << 16) | link.key[t];
-    link.packed = packed;
-    ws.links.push_back(link);
+T plane_value(const T* plane, int k, const int64_t* x) {
+    T s(0);
+    for (int j = 0; j < k; ++j) s += plane[j] * T(x[j]);
+    return s - plane[k];
 }
 
-// Pairs up the links (each ridge is shared by exactly two facets).
+// out = A(x) B - B(x) A: the hyperplane of the pencil through A ∩ B that contains x, divided
+// by the gcd of its normal, which makes it the hyperplane's primitive equation and so bounded
+// like an explicitly computed one. False (out unspecified) when it does not fit in T.
 template <class T>
-void join_links(HullWorkspace<T>& ws, int key_size) {
-    // Keys of up to four vertices below 2^16 pack exactly into 64 bits.
-    const bool packed = key_size <= 4 && ws.count <= 65536;
-    auto& l = ws.links;
-    if (packed) {
-        std::sort(l.begin(), l.end(), [](const Link& a, const Link& b) { return a.packed < b.packed; });
+bool combine_planes(const T* a, const T* b, int k, const int64_t* x, T* out) {
+    const T ax = plane_value(a, k, x), bx = plane_value(b, k, x);
+    if constexpr (std::is_same_v<T, int64_t>) {
+        __int128 wide[kMaxDim + 1];
+        unsigned __int128 g = 0;
+        for (int j = 0; j <= k; ++j) {
+            wide[j] = static_cast<__int128>(ax) * b[j] - static_cast<__int128>(bx) * a[j];
+            if (j < k) {
+                unsigned __int128 r = wide[j] < 0 ? -wide[j] : wide[j];
+                while (r) {  // Euclid on 128 bits; the values are small in practice
+                    unsigned __int128 t = g % r;
+                    g = r;
+                    r = t;
+                }
+            }
+        }
+        if (g == 0) return false;
+        for (int j = 0; j <= k; ++j) {
+            const __int128 v = wide[j] / static_cast<__int128>(g);
+            if (v > (static_cast<__int128>(1) << 62) || v < -(static_cast<__int128>(1) << 62)) return false;
+            out[j] = static_cast<int64_t>(v);
+        }
     } else {
-        std::sort(l.begin(), l.end(), [key_size](const Link& a, const Link& b) {
-            return std::lexicographical_compare(a.key.begin(), a.key.begin() + key_size, b.key.begin(), b.key.begin() + key_size);
-        });
+        T g(0);
+        for (int j = 0; j <= k; ++j) {
+            out[j] = ax * b[j] - bx * a[j];
+            if (j < k) g = gcd(g, out[j]);
+        }
+        if (g == 0) return false;
+        for (int j = 0; j <= k; ++j) out[j] /= g;
     }
-    if (l.size() % 2 != 0) throw std::logic_error("placing hull: unpaired ridge");
-    for (size_t i = 0; i < l.size(); i += 2) {
-        const Link& a = l[i];
-        const Link& b = l[i + 1];
-        if (!std::equal(a.key.begin(), a.key.begin() + key_size, b.key.begin()) ||
-            (i + 2 < l.size() && std::equal(a.key.begin(), a.key.begin() + key_size, l[i + 2].key.begin())))
-            throw std::logic_error("placing hull: unpaired ridge");
-        ws.facets[a.facet].nbr[a.slot] = b.facet;
-        ws.facets[b.facet].nbr[b.slot] = a.facet;
+    return true;
+}
+
+// The new facet on the horizon ridge between visible facet f and hidden facet g, coned to p,
+// lies in the pencil of hyperplanes through the ridge: H = H_f(p) H_g - H_g(p) H_f vanishes
+// on the ridge and at p, and is negative at f's vertex off the ridge (H_f(p) > 0 and, since
+// f and g are not coplanar, H_g of that vertex is < 0), so it is already oriented.
+template <class T>
+bool pencil_plane(HullWorkspace<T>& ws, int32_t id, int32_t f, int32_t g, const int64_t* p) {
+    const int k = ws.k;
+    return combine_planes(ws.planes.data() + static_cast<size_t>(f) * (k + 1), ws.planes.data() + static_cast<size_t>(g) * (k + 1), k, p,
+                          ws.planes.data() + static_cast<size_t>(id) * (k + 1));
+}
+
+// A new facet whose plane comes from the pencil through its ridge when possible.
+template <class T, int K>
+int32_t add_horizon_facet(HullWorkspace<T>& ws, const Facet& facet, int32_t f, int32_t g, const int64_t* p) {
+    if constexpr (K >= 1 && K <= 4 && std::is_same_v<T, int64_t>) {
+        return add_facet<T, K>(ws, facet);  // written-out cofactors are cheaper here
+    } else {
+        auto id = static_cast<int32_t>(ws.facets.size());
+        ws.facets.push_back(facet);
+        ws.planes.resize(ws.planes.size() + ws.k + 1);
+        ws.seen.push_back(0);
+        if (!pencil_plane(ws, id, f, g, p)) set_plane<T, K>(ws, id);
+        return id;
     }
 }
 
@@ -193,6 +223,13 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
         f.inner = ws.facets[id].inner;
         grown.push_back(f);
     }
+    // Old boundary planes, for the pencil construction of the cone facets' planes below.
+    std::vector<T> old_planes;
+    old_planes.reserve(ws.live.size() * (k + 1));
+    for (int32_t id : ws.live)
+        old_planes.insert(old_planes.end(), ws.planes.begin() + static_cast<size_t>(id) * (k + 1),
+                          ws.planes.begin() + static_cast<size_t>(id + 1) * (k + 1));
+    const std::array<int, kMaxDim> old_axes = ws.axes;
     ws.k = k + 1;
     ws.basis.push_back(p);
     std::copy(pivots.begin(), pivots.begin() + ws.k, ws.axes.begin());
@@ -210,17 +247,57 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
     ws.local.resize(static_cast<size_t>(ws.count) * ws.k);
     for (uint32_t q = 0; q < ws.count; ++q)
         for (int j = 0; j < ws.k; ++j) ws.local[static_cast<size_t>(q) * ws.k + j] = ws.pts[static_cast<size_t>(q) * ws.d + ws.axes[j]];
+    // Every cell lies in the old flat, one hyperplane H0 of the new one (oriented with p
+    // below); a cone facet b + p lies in the pencil through b spanned by H0 and b's old plane,
+    // extended by zero along the new axis (the old axes are among the new pivots).
+    const int kn = ws.k;
+    std::vector<T> hints;
+    if (k >= 1) {
+        std::vector<T> rows(2 * static_cast<size_t>(kn) * kn, T(0));
+        const int64_t* b0 = ws.point(ws.basis[0]);
+        for (int r = 0; r < k; ++r)
+            for (int j = 0; j < kn; ++j) rows[r * kn + j] = T(ws.point(ws.basis[r + 1])[j] - b0[j]);
+        std::vector<T> h0(kn + 1);
+        bool ok = true;
+        if (kn <= 6) exact::last_row_cofactors(rows.data(), kn, h0.data());
+        else ok = exact::kernel_vector(rows.data(), kn, h0.data(), rows.data() + static_cast<size_t>(kn) * kn);
+        if (ok) {
+            h0[kn] = T(0);
+            h0[kn] = plane_value(h0.data(), kn, b0);  // n . b0, with the offset still 0
+            if (plane_value(h0.data(), kn, ws.point(p)) > 0)
+                for (auto& c : h0) c = -c;
+            std::array<int, kMaxDim> pos{};
+            for (int j = 0, t = 0; j < k; ++j) {
+                while (ws.axes[t] != old_axes[j]) ++t;
+                pos[j] = t;
+            }
+            const size_t cells = grown.size() - ws.live.size() - (k == 0 ? 1 : 0);
+            hints.reserve(grown.size() * (kn + 1));
+            for (size_t c = 0; c < cells; ++c) hints.insert(hints.end(), h0.begin(), h0.end());
+            std::vector<T> ext(kn + 1), out(kn + 1);
+            for (size_t b = 0; b < ws.live.size(); ++b) {
+                std::fill(ext.begin(), ext.end(), T(0));
+                for (int j = 0; j < k; ++j) ext[pos[j]] = old_planes[b * (k + 1) + j];
+                ext[kn] = old_planes[b * (k + 1) + k];
+                if (!combine_planes(ext.data(), h0.data(), kn, ws.point(p), out.data())) {
+                    hints.clear();
+                    break;
+                }
+                hints.insert(hints.end(), out.begin(), out.end());
+            }
+        }
+    }
     ws.facets.clear();
     ws.planes.clear();
     ws.seen.clear();
     ws.live.clear();
     ws.links.clear();
     switch (ws.k) {
-        case 1: return add_lifted<T, 1>(ws, grown);
-        case 2: return add_lifted<T, 2>(ws, grown);
-        case 3: return add_lifted<T, 3>(ws, grown);
-        case 4: return add_lifted<T, 4>(ws, grown);
-        default: return add_lifted<T, 0>(ws, grown);
+        case 1: return add_lifted<T, 1>(ws, grown, hints);
+        case 2: return add_lifted<T, 2>(ws, grown, hints);
+        case 3: return add_lifted<T, 3>(ws, grown, hints);
+        case 4: return add_lifted<T, 4>(ws, grown, hints);
+        default: return add_lifted<T, 0>(ws, grown, hints);
     }
 }
 
@@ -246,58 +323,56 @@ void reserve_ridge_table(HullWorkspace<T>& ws, size_t links) {
         std::fill(ws.table_stamp.begin(), ws.table_stamp.end(), 0u);
         ws.table_gen = 1;
     }
-    if (ws.table_keys.size() < 4 * links) {
+    if (ws.table_link.size() < 4 * links) {
         size_t size = 1024;
         while (size < 4 * links) size *= 2;
-        ws.table_keys.assign(size, 0);
-        ws.table_facet.assign(size, 0);
-        ws.table_slot.assign(size, 0);
+        ws.table_link.assign(size, 0);
         ws.table_stamp.assign(size, 0);
     }
+    ws.links.clear();
     ws.open_links = 0;
 }
 
-// Finds the partner of a new facet's ridge through a small open-addressing table keyed by the
-// ridge's packed vertices (exact, see join_links), or queues it for join_links.
+// Pairs the ridge of a new facet opposite v[slot] (less the vertex at `skip`, if any) with
+// the other new facet that has it, through an open-addressing table on its vertices (sorted,
+// as the facet's are).
 template <class T>
-void link_ridge(HullWorkspace<T>& ws, const Facet& facet, int32_t id, int slot, int skip, bool hashed) {
-    if (!hashed) {
-        add_link(ws, facet, id, slot, skip);
-        return;
-    }
-    uint32_t key[kMaxDim];
+void link_ridge(HullWorkspace<T>& ws, const Facet& facet, int32_t id, int slot, int skip) {
+    Link link;
+    link.facet = id;
+    link.slot = slot;
     int n = 0;
     for (int t = 0; t < ws.k; ++t)
-        if (t != slot && t != skip) key[n++] = facet.v[t];
-    for (int a = 1; a < n; ++a)
-        for (int b = a; b > 0 && key[b - 1] > key[b]; --b) std::swap(key[b - 1], key[b]);
-    uint64_t packed = 1;  // a leading 1 keeps the empty ridge distinct from an unused slot
-    for (int t = 0; t < n; ++t) packed = (packed << 15) | key[t];
-    const size_t mask = ws.table_keys.size() - 1;
-    for (size_t h = (packed * 0x9E3779B97F4A7C15ull) >> 40;; ++h) {
+        if (t != slot && t != skip) link.key[n++] = facet.v[t];
+    uint64_t hash = 0x9E3779B97F4A7C15ull;
+    for (int t = 0; t < n; ++t) hash = (hash + link.key[t]) * 0xff51afd7ed558ccdull;
+    hash ^= hash >> 33;  // murmur3's finalizer: the table uses the low bits
+    hash *= 0xc4ceb9fe1a85ec53ull;
+    link.hash = hash ^ (hash >> 33);
+    const size_t mask = ws.table_link.size() - 1;
+    for (size_t h = link.hash;; ++h) {
         h &= mask;
         if (ws.table_stamp[h] != ws.table_gen) {
             ws.table_stamp[h] = ws.table_gen;
-            ws.table_keys[h] = packed;
-            ws.table_facet[h] = id;
-            ws.table_slot[h] = slot;
+            ws.table_link[h] = static_cast<int32_t>(ws.links.size());
+            ws.links.push_back(link);
             ++ws.open_links;
             return;
         }
-        if (ws.table_keys[h] == packed) {
-            if (ws.table_facet[h] < 0) throw std::logic_error("placing hull: ridge shared by three facets");
-            ws.facets[id].nbr[slot] = ws.table_facet[h];
-            ws.facets[ws.table_facet[h]].nbr[ws.table_slot[h]] = id;
-            ws.table_facet[h] = -1;
-            --ws.open_links;
-            return;
-        }
+        Link& other = ws.links[ws.table_link[h]];
+        if (other.hash != link.hash || !std::equal(link.key.begin(), link.key.begin() + n, other.key.begin())) continue;
+        if (other.facet < 0) throw std::logic_error("placing hull: ridge shared by three facets");
+        ws.facets[id].nbr[slot] = other.facet;
+        ws.facets[other.facet].nbr[other.slot] = id;
+        other.facet = -1;
+        --ws.open_links;
+        return;
     }
 }
 
 // Planes and neighbour links for the boundary of a freshly lifted hull.
 template <class T, int K>
-void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown) {
+void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown, const std::vector<T>& hints) {
     const int k = K ? K : ws.k;
     if (k == 1) {  // a segment: its two end points see each other across the empty ridge
         for (const Facet& f : grown) ws.live.push_back(add_facet<T, K>(ws, f));
@@ -305,16 +380,28 @@ void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown) {
         ws.facets[1].nbr[0] = 0;
         return;
     }
-    const bool hashed = k - 1 <= 4 && ws.count < 32768;
-    if (hashed) reserve_ridge_table(ws, grown.size() * k);
-    ws.links.clear();
-    for (const Facet& f : grown) {
-        int32_t id = add_facet<T, K>(ws, f);
+    reserve_ridge_table(ws, grown.size() * k);
+    for (size_t i = 0; i < grown.size(); ++i) {
+        const Facet& f = grown[i];
+        int32_t id;
+        if (hints.empty()) {
+            id = add_facet<T, K>(ws, f);
+        } else {
+            // The hinted plane contains the facet; orient it by the inner point.
+            id = static_cast<int32_t>(ws.facets.size());
+            ws.facets.push_back(f);
+            ws.planes.insert(ws.planes.end(), hints.begin() + i * (k + 1), hints.begin() + (i + 1) * (k + 1));
+            ws.seen.push_back(0);
+            T* plane = ws.planes.data() + static_cast<size_t>(id) * (k + 1);
+            const T at_inner = plane_value(plane, k, ws.point(f.inner));
+            if (at_inner == 0) throw std::logic_error("placing hull: degenerate lifted facet");
+            if (at_inner > 0)
+                for (int j = 0; j <= k; ++j) plane[j] = -plane[j];
+        }
         ws.live.push_back(id);
-        for (int slot = 0; slot < k; ++slot) link_ridge(ws, f, id, slot, -1, hashed);
+        for (int slot = 0; slot < k; ++slot) link_ridge(ws, f, id, slot, -1);
     }
-    if (hashed && ws.open_links != 0) throw std::logic_error("placing hull: unpaired ridge");
-    if (!hashed) join_links(ws, k - 1);
+    if (ws.open_links != 0) throw std::logic_error("placing hull: unpaired ridge");
 }
 
 // p lies in the flat: join it to every facet it strictly sees.
@@ -334,10 +421,7 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
         }
     if (ws.visible.empty()) return;
 
-    // Ridges of up to four vertices below 2^15 pack exactly into 64 bits with a marker bit.
-    const bool hashed = k - 2 <= 4 && ws.count < 32768;
-    if (hashed) reserve_ridge_table(ws, ws.visible.size() * k * k);
-    ws.links.clear();
+    reserve_ridge_table(ws, ws.visible.size() * k * k);
     const auto first_new = static_cast<int32_t>(ws.facets.size());
     for (int32_t f : ws.visible) {
         if (k < ws.d) {
@@ -348,24 +432,24 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
             int32_t g = ws.facets[f].nbr[i];
             if (ws.seen[g] == ws.stamp) continue;
             // The ridge opposite v[i] is on the horizon: cone it to p.
+            // Vertices stay sorted (p is the newest point), so ridge keys need no sorting.
             Facet facet;
-            facet.v = ws.facets[f].v;
-            facet.v[i] = p;
+            for (int j = 0, t = 0; j < k; ++j)
+                if (j != i) facet.v[t++] = ws.facets[f].v[j];
+            facet.v[k - 1] = p;
             facet.inner = ws.facets[f].v[i];
-            facet.nbr[i] = g;
-            int32_t id = add_facet<T, K>(ws, facet);
+            facet.nbr[k - 1] = g;
+            int32_t id = add_horizon_facet<T, K>(ws, facet, f, g, pp);
             for (int s = 0; s < k; ++s)
                 if (ws.facets[g].nbr[s] == f) {
                     ws.facets[g].nbr[s] = id;
                     break;
                 }
             if (k >= 2)
-                for (int j = 0; j < k; ++j)
-                    if (j != i) link_ridge(ws, facet, id, j, i, hashed);
+                for (int j = 0; j + 1 < k; ++j) link_ridge(ws, facet, id, j, k - 1);
         }
     }
-    if (hashed && ws.open_links != 0) throw std::logic_error("placing hull: unpaired ridge");
-    if (!hashed && k >= 2) join_links(ws, k - 2);
+    if (ws.open_links != 0) throw std::logic_error("placing hull: unpaired ridge");
 
     ws.next_live.clear();
     for (int32_t f : ws.live)
