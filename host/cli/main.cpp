@@ -15,8 +15,14 @@ int main(int argc, char** argv) {
     isohull::cli::add_table_commands(app);
     try {
         app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
+    } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // One line, like every other error: CLI11's own report adds a second.
+        std::fprintf(stderr, "isohull: error: %s (see --help)\n", e.what());
+        return 2;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "isohull: error: %s\n", e.what());
         return 1;

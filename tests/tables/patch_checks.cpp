@@ -85,14 +85,38 @@ struct Context {
     }
 };
 
-// det(p_1 - p_0, ..., p_{d-1} - p_0, q - p_0) for points scaled by `scale` and q given exactly.
-int side_of(const Context& c, std::span<const uint32_t> simplex, int64_t scale, const int64_t* q) {
+// The hyperplane of each simplex as the cofactor vector n of (p_1 - p_0, ..., p_{d-1} - p_0),
+// so that n . (q - p_0) = det(p_1 - p_0, ..., p_{d-1} - p_0, q - p_0).
+struct Planes {
+    int d;
+    std::vector<mpz_class> normal;  // d per simplex
+    Planes(const Context& c, const Patch& patch) : d(c.d), normal(patch.size() * c.d) {
+        std::vector<mpz_class> rows(static_cast<size_t>(d) * d);
+        for (size_t s = 0; s < patch.size(); ++s) {
+            auto t = patch.simplex(s);
+            for (int r = 0; r + 1 < d; ++r)
+                for (int j = 0; j < d; ++j) rows[r * d + j] = static_cast<long>(c.mid(t[r + 1])[j] - c.mid(t[0])[j]);
+            exact::last_row_cofactors(rows.data(), d, normal.data() + s * d);
+        }
+        for (auto& x : normal) small.push_back(x.fits_slong_p() ? x.get_si() : 0), fits &= x.fits_slong_p() && abs(x) < (1l << 40);
+    }
+    std::vector<int64_t> small;
+    bool fits = true;
+};
+
+// Sign of det(p_1 - p_0, ..., p_{d-1} - p_0, q - p_0) for the simplex's points scaled by
+// `scale` and q given exactly.
+int side_of(const Context& c, const Planes& planes, size_t s, std::span<const uint32_t> simplex, int64_t scale, const int64_t* q) {
     const int d = c.d;
-    int64_t m[kMaxDim * kMaxDim];
     const int64_t* p0 = c.mid(simplex[0]);
-    for (int r = 0; r < d; ++r)
-        for (int j = 0; j < d; ++j) m[r * d + j] = (r + 1 < d ? c.mid(simplex[r + 1])[j] * scale : q[j]) - p0[j] * scale;
-    return det_sign(m, d);
+    if (planes.fits) {
+        __int128 sum = 0;
+        for (int j = 0; j < d; ++j) sum += static_cast<__int128>(planes.small[s * d + j]) * (q[j] - p0[j] * scale);
+        return (sum > 0) - (sum < 0);
+    }
+    mpz_class sum = 0;
+    for (int j = 0; j < d; ++j) sum += planes.normal[s * d + j] * static_cast<long>(q[j] - p0[j] * scale);
+    return sgn(sum);
 }
 
 }  // namespace
@@ -164,18 +188,19 @@ std::string check_patch(const Polytope& poly, std::span<const uint64_t> labeling
     // complemented entry) lies on the inner side of each simplex, and some hull-side vertex
     // strictly. The halfspace test of separation: every vertex of the other side lies strictly
     // outside some simplex.
+    const Planes planes(c, patch);
     const bool hull_side = !opt.complemented;
     const int inner_sign = opt.complemented ? 1 : -1;
     for (size_t s = 0; s < patch.size(); ++s) {
         bool strict = false;
         for (uint32_t v = 0; v < n; ++v) {
             if (positive(v) != hull_side) continue;
-            int side = side_of(c, patch.simplex(s), 1, c.vert(v));
+            int side = side_of(c, planes, s, patch.simplex(s), 1, c.vert(v));
             if (side == -inner_sign) return "simplex " + std::to_string(s) + " has hull-side vertex " + std::to_string(v) + " on its outer side";
             strict |= side == inner_sign;
         }
         for (uint32_t e = 0; e < poly.edges.size(); ++e)
-            if (bipolar(e) && side_of(c, patch.simplex(s), 1, c.mid(e)) == -inner_sign)
+            if (bipolar(e) && side_of(c, planes, s, patch.simplex(s), 1, c.mid(e)) == -inner_sign)
                 return "simplex " + std::to_string(s) + " has a patch vertex on its outer side (not convex)";
         if (!strict) return "simplex " + std::to_string(s) + " sees no hull-side vertex strictly";
     }
@@ -183,7 +208,7 @@ std::string check_patch(const Polytope& poly, std::span<const uint64_t> labeling
         for (uint32_t v = 0; v < n; ++v) {
             if (positive(v) == hull_side) continue;
             bool outside = false;
-            for (size_t s = 0; s < patch.size() && !outside; ++s) outside = side_of(c, patch.simplex(s), 1, c.vert(v)) == -inner_sign;
+            for (size_t s = 0; s < patch.size() && !outside; ++s) outside = side_of(c, planes, s, patch.simplex(s), 1, c.vert(v)) == -inner_sign;
             if (!outside) return "vertex " + std::to_string(v) + " of the other side is not cut off by the patch";
         }
     if (!opt.parity || n < 2) return "";
@@ -221,7 +246,7 @@ std::string check_patch(const Polytope& poly, std::span<const uint64_t> labeling
             crossings = 0;
             for (size_t s = 0; s < patch.size() && crossings >= 0; ++s) {
                 auto t = patch.simplex(s);
-                const int sa = side_of(c, t, scale, a.data()), sb = side_of(c, t, scale, b.data());
+                const int sa = side_of(c, planes, s, t, scale, a.data()), sb = side_of(c, planes, s, t, scale, b.data());
                 if (sa == 0 || sb == 0) {
                     crossings = -1;
                     break;

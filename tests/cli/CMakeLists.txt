@@ -1,0 +1,38 @@
+# Command-line behaviour: outputs, and a one-line error with a non-zero exit for bad input.
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect.sh)
+set(cli $<TARGET_FILE:isohull>)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${work})
+
+function(cli_test name rc pattern)
+  add_test(NAME cli.${name} COMMAND ${expect} ${rc} ${pattern} ${ARGN})
+endfunction()
+
+cli_test(help 0 "table-info" -- ${cli} --help)
+cli_test(table_help 0 "--pure-hull" -- ${cli} table --help)
+cli_test(cube4_stats 0 "\"simplices_total\":856864,\"max_simplices\":26" -- ${cli} table cube 4 --stats --quiet)
+cli_test(cube4_pure 0 "\"simplices_total\":856960" -- ${cli} table cube 4 --stats --pure-hull --threads 2 --quiet)
+cli_test(cube3_pure 0 "\"simplices_total\":836,\"max_simplices\":6" -- ${cli} table cube 3 --stats --pure-hull)
+cli_test(simplex10 0 "\"entries\":2048" -- ${cli} table simplex 10 --stats --threads 2 --quiet)
+cli_test(custom 0 "\"vertices\":5,\"edges\":5" -- ${cli} table custom 2 --vertices "0,0\;4,0\;4,2\;0,2\;2,3" --stats)
+cli_test(sample 0 "seconds_per_entry" -- ${cli} table cube 5 --stats --sample 20 --quiet)
+cli_test(save 0 "\"entries\":256" -- ${cli} table cube 3 --out ${work}/cube3.ihtb --stats)
+add_test(NAME cli.info COMMAND ${expect} 0 "\"simplices_total\":820" -- ${cli} table-info ${work}/cube3.ihtb)
+set_tests_properties(cli.info PROPERTIES DEPENDS cli.save)
+add_test(NAME cli.json COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_json.sh ${cli} ${work}/json)
+
+cli_test(unknown_polytope 1 "unknown polytope 'sphere'" --one-line -- ${cli} table sphere 3)
+cli_test(dim_zero 1 "dimension 0 out of range" --one-line -- ${cli} table cube 0)
+cli_test(dim_large 1 "out of range" --one-line -- ${cli} table simplex 40)
+cli_test(dim_not_number 2 "DIM" --one-line -- ${cli} table cube three)
+cli_test(no_subcommand 2 "subcommand" --one-line -- ${cli})
+cli_test(too_many 1 "too many to tabulate" --one-line -- ${cli} table cube 5 --stats)
+cli_test(bad_entry 1 "not a decimal labeling" --one-line -- ${cli} table cube 3 --entries 12x --stats)
+cli_test(entry_too_big 1 "needs more than" --one-line -- ${cli} table cube 3 --entries 256 --stats)
+cli_test(custom_degenerate 1 "do not span" --one-line -- ${cli} table custom 2 --vertices "0,0\;1,1\;2,2")
+cli_test(out_with_sample 1 "--out writes a full table" --one-line -- ${cli} table cube 5 --sample 3 --out ${work}/x.ihtb)
+cli_test(missing_table 1 "missing.ihtb: cannot open" --one-line -- ${cli} table-info ${work}/missing.ihtb)
+
+# Damaged copies of a good table.
+set(damage ${CMAKE_CURRENT_SOURCE_DIR}/damage_table.sh)
+add_test(NAME cli.damaged_tables COMMAND ${damage} ${cli} ${work}/damaged ${expect})
