@@ -119,8 +119,10 @@ struct PatchGenerator::Impl {
             std::array<uint32_t, kMaxDim> e;
             bool swap;
         };
-        std::vector<Out> out;
-        std::vector<T> m(static_cast<size_t>(dim) * dim);
+        thread_local std::vector<Out> out;
+        thread_local std::vector<T> m;
+        out.clear();
+        m.resize(static_cast<size_t>(dim) * dim);
         for (const auto& f : boundary) {
             bool on_polytope_facet = false;
             for (size_t w = 0; w < facet_words && !on_polytope_facet; ++w) {

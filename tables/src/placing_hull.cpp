@@ -11,18 +11,23 @@ namespace {
 
 using Ids = std::array<uint32_t, kMaxDim>;
 
+// Only the first k entries of the arrays are used; they are left uninitialized on purpose
+// (facets are made in the hot loop, and every used entry is written before it is read).
 struct Facet {
-    Ids v{};                             // k vertices in increasing order, k the flat's dimension
-    std::array<int32_t, kMaxDim> nbr{};  // neighbour across the ridge opposite v[i]
+    Facet() noexcept {}  // user-provided, so that emplace_back() does not zero the arrays
+    Ids v;                             // k vertices in increasing order, k the flat's dimension
+    std::array<int32_t, kMaxDim> nbr;  // neighbour across the ridge opposite v[i]
+    std::array<uint8_t, kMaxDim> back; // that ridge's slot in the neighbour
     uint32_t inner = 0;
 };
 
-// A ridge of a new facet, waiting for the other new facet that shares it.
+// A ridge of a new facet, waiting for the other new facet that shares it: the facet's vertices
+// less those at `slot` and `skip`.
 struct Link {
     uint64_t hash = 0;
-    Ids key{};  // the ridge's sorted vertices
     int32_t facet = 0;
-    int32_t slot = 0;
+    int8_t slot = 0;
+    int8_t skip = 0;
 };
 
 }  // namespace
@@ -41,9 +46,9 @@ struct HullWorkspace {
     std::vector<uint32_t> basis;
     std::vector<uint32_t> cells;  // k + 1 vertices each, while k < d
     std::vector<Facet> facets;
+    std::vector<uint32_t> seen;  // per facet: the stamp of the last insertion that saw it
     std::vector<T> planes;  // normal[k], offset per facet
     std::vector<int32_t> live, next_live, visible;
-    std::vector<uint32_t> seen;
     uint32_t stamp = 0;
     std::vector<Link> links;
     std::vector<int32_t> table_link;  // ridge table: index into links where table_stamp == table_gen
@@ -51,6 +56,11 @@ struct HullWorkspace {
     uint32_t table_gen = 0;
     long open_links = 0;
     std::vector<T> scratch;
+    // lift()'s buffers, kept to avoid allocations per hull.
+    std::vector<Facet> grown;
+    std::vector<T> old_planes, hints, lift_rows, h0, ext, combined;
+    std::vector<uint32_t> coned;
+    std::vector<std::pair<int32_t, int>> origin;  // place(): each new facet's visible facet and slot
 
     const int64_t* point(uint32_t p) const { return local.data() + static_cast<size_t>(p) * k; }
 };
@@ -106,8 +116,8 @@ template <class T, int K = 0>
 int32_t add_facet(HullWorkspace<T>& ws, const Facet& facet) {
     auto id = static_cast<int32_t>(ws.facets.size());
     ws.facets.push_back(facet);
-    ws.planes.resize(ws.planes.size() + ws.k + 1);
     ws.seen.push_back(0);
+    ws.planes.resize(ws.planes.size() + ws.k + 1);
     set_plane<T, K>(ws, id);
     return id;
 }
@@ -168,19 +178,19 @@ bool pencil_plane(HullWorkspace<T>& ws, int32_t id, int32_t f, int32_t g, const 
                           ws.planes.data() + static_cast<size_t>(id) * (k + 1));
 }
 
-// A new facet whose plane comes from the pencil through its ridge when possible.
+// Completes the facet just appended (the last one): its plane from the pencil through its
+// ridge when possible.
 template <class T, int K>
-int32_t add_horizon_facet(HullWorkspace<T>& ws, const Facet& facet, int32_t f, int32_t g, const int64_t* p) {
+int32_t add_horizon_facet(HullWorkspace<T>& ws, int32_t f, int32_t g, const int64_t* p) {
+    const auto id = static_cast<int32_t>(ws.facets.size() - 1);
+    ws.seen.push_back(0);
+    ws.planes.resize(ws.planes.size() + ws.k + 1);
     if constexpr (K >= 1 && K <= 4 && std::is_same_v<T, int64_t>) {
-        return add_facet<T, K>(ws, facet);  // written-out cofactors are cheaper here
+        set_plane<T, K>(ws, id);  // written-out cofactors are cheaper here
     } else {
-        auto id = static_cast<int32_t>(ws.facets.size());
-        ws.facets.push_back(facet);
-        ws.planes.resize(ws.planes.size() + ws.k + 1);
-        ws.seen.push_back(0);
         if (!pencil_plane(ws, id, f, g, p)) set_plane<T, K>(ws, id);
-        return id;
     }
+    return id;
 }
 
 // Whether p lies off the current flat; if so, the pivot columns of the grown flat.
@@ -202,8 +212,8 @@ bool leaves_flat(HullWorkspace<T>& ws, uint32_t p, std::array<int, kMaxDim>& piv
 template <class T>
 void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivots) {
     const int k = ws.k;
-    std::vector<Facet> grown;
-    grown.reserve(ws.cells.size() / (k + 1) + ws.live.size() + 1);
+    auto& grown = ws.grown;
+    grown.clear();
     for (size_t c = 0; c < ws.cells.size(); c += k + 1) {
         Facet f;
         std::copy(ws.cells.begin() + c, ws.cells.begin() + c + k + 1, f.v.begin());
@@ -224,8 +234,8 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
         grown.push_back(f);
     }
     // Old boundary planes, for the pencil construction of the cone facets' planes below.
-    std::vector<T> old_planes;
-    old_planes.reserve(ws.live.size() * (k + 1));
+    auto& old_planes = ws.old_planes;
+    old_planes.clear();
     for (int32_t id : ws.live)
         old_planes.insert(old_planes.end(), ws.planes.begin() + static_cast<size_t>(id) * (k + 1),
                           ws.planes.begin() + static_cast<size_t>(id + 1) * (k + 1));
@@ -234,8 +244,8 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
     ws.basis.push_back(p);
     std::copy(pivots.begin(), pivots.begin() + ws.k, ws.axes.begin());
     if (ws.k < ws.d) {
-        std::vector<uint32_t> coned;
-        coned.reserve(ws.cells.size() / (k + 1) * (k + 2));
+        auto& coned = ws.coned;
+        coned.clear();
         for (size_t c = 0; c < ws.cells.size(); c += k + 1) {
             coned.insert(coned.end(), ws.cells.begin() + c, ws.cells.begin() + c + k + 1);
             coned.push_back(p);
@@ -251,13 +261,16 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
     // below); a cone facet b + p lies in the pencil through b spanned by H0 and b's old plane,
     // extended by zero along the new axis (the old axes are among the new pivots).
     const int kn = ws.k;
-    std::vector<T> hints;
+    auto& hints = ws.hints;
+    hints.clear();
     if (k >= 1) {
-        std::vector<T> rows(2 * static_cast<size_t>(kn) * kn, T(0));
+        auto& rows = ws.lift_rows;
+        rows.assign(2 * static_cast<size_t>(kn) * kn, T(0));
         const int64_t* b0 = ws.point(ws.basis[0]);
         for (int r = 0; r < k; ++r)
             for (int j = 0; j < kn; ++j) rows[r * kn + j] = T(ws.point(ws.basis[r + 1])[j] - b0[j]);
-        std::vector<T> h0(kn + 1);
+        auto& h0 = ws.h0;
+        h0.assign(kn + 1, T(0));
         bool ok = true;
         if (kn <= 6) exact::last_row_cofactors(rows.data(), kn, h0.data());
         else ok = exact::kernel_vector(rows.data(), kn, h0.data(), rows.data() + static_cast<size_t>(kn) * kn);
@@ -272,9 +285,11 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
                 pos[j] = t;
             }
             const size_t cells = grown.size() - ws.live.size() - (k == 0 ? 1 : 0);
-            hints.reserve(grown.size() * (kn + 1));
             for (size_t c = 0; c < cells; ++c) hints.insert(hints.end(), h0.begin(), h0.end());
-            std::vector<T> ext(kn + 1), out(kn + 1);
+            auto& ext = ws.ext;
+            auto& out = ws.combined;
+            ext.resize(kn + 1);
+            out.resize(kn + 1);
             for (size_t b = 0; b < ws.live.size(); ++b) {
                 std::fill(ext.begin(), ext.end(), T(0));
                 for (int j = 0; j < k; ++j) ext[pos[j]] = old_planes[b * (k + 1) + j];
@@ -288,8 +303,8 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
         }
     }
     ws.facets.clear();
-    ws.planes.clear();
     ws.seen.clear();
+    ws.planes.clear();
     ws.live.clear();
     ws.links.clear();
     switch (ws.k) {
@@ -340,17 +355,23 @@ template <class T>
 void link_ridge(HullWorkspace<T>& ws, const Facet& facet, int32_t id, int slot, int skip) {
     Link link;
     link.facet = id;
-    link.slot = slot;
+    link.slot = static_cast<int8_t>(slot);
+    link.skip = static_cast<int8_t>(skip);
+    uint32_t key[kMaxDim];
     int n = 0;
     for (int t = 0; t < ws.k; ++t)
-        if (t != slot && t != skip) link.key[n++] = facet.v[t];
-    uint64_t hash = 0x9E3779B97F4A7C15ull;
-    for (int t = 0; t < n; ++t) hash = (hash + link.key[t]) * 0xff51afd7ed558ccdull;
+        if (t != slot && t != skip) key[n++] = facet.v[t];
+    // Up to three vertex ids below 2^16 pack exactly into the key (then equal keys mean equal
+    // ridges); longer ridges are hashed and compared vertex by vertex.
+    const bool exact = n <= 3 && ws.count <= 65536;
+    uint64_t hash = exact ? 1 : 0x9E3779B97F4A7C15ull;
+    for (int t = 0; t < n; ++t) hash = exact ? (hash << 16) | key[t] : (hash + key[t]) * 0xff51afd7ed558ccdull;
+    link.hash = hash;
     hash ^= hash >> 33;  // murmur3's finalizer: the table uses the low bits
     hash *= 0xc4ceb9fe1a85ec53ull;
-    link.hash = hash ^ (hash >> 33);
+    hash ^= hash >> 33;
     const size_t mask = ws.table_link.size() - 1;
-    for (size_t h = link.hash;; ++h) {
+    for (size_t h = hash;; ++h) {
         h &= mask;
         if (ws.table_stamp[h] != ws.table_gen) {
             ws.table_stamp[h] = ws.table_gen;
@@ -360,10 +381,19 @@ void link_ridge(HullWorkspace<T>& ws, const Facet& facet, int32_t id, int slot, 
             return;
         }
         Link& other = ws.links[ws.table_link[h]];
-        if (other.hash != link.hash || !std::equal(link.key.begin(), link.key.begin() + n, other.key.begin())) continue;
+        if (other.hash != link.hash) continue;
         if (other.facet < 0) throw std::logic_error("placing hull: ridge shared by three facets");
+        const Facet& of = ws.facets[other.facet];
+        bool same = true;
+        for (int t = 0, u = 0; !exact && t < n && same; ++t, ++u) {
+            while (u == other.slot || u == other.skip) ++u;
+            same = of.v[u] == key[t];
+        }
+        if (!same) continue;
         ws.facets[id].nbr[slot] = other.facet;
+        ws.facets[id].back[slot] = static_cast<uint8_t>(other.slot);
         ws.facets[other.facet].nbr[other.slot] = id;
+        ws.facets[other.facet].back[other.slot] = static_cast<uint8_t>(slot);
         other.facet = -1;
         --ws.open_links;
         return;
@@ -378,6 +408,7 @@ void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown, const std
         for (const Facet& f : grown) ws.live.push_back(add_facet<T, K>(ws, f));
         ws.facets[0].nbr[0] = 1;
         ws.facets[1].nbr[0] = 0;
+        ws.facets[0].back[0] = ws.facets[1].back[0] = 0;
         return;
     }
     reserve_ridge_table(ws, grown.size() * k);
@@ -390,9 +421,9 @@ void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown, const std
             // The hinted plane contains the facet; orient it by the inner point.
             id = static_cast<int32_t>(ws.facets.size());
             ws.facets.push_back(f);
-            ws.planes.insert(ws.planes.end(), hints.begin() + i * (k + 1), hints.begin() + (i + 1) * (k + 1));
             ws.seen.push_back(0);
-            T* plane = ws.planes.data() + static_cast<size_t>(id) * (k + 1);
+            ws.planes.insert(ws.planes.end(), hints.begin() + i * (k + 1), hints.begin() + (i + 1) * (k + 1));
+                    T* plane = ws.planes.data() + static_cast<size_t>(id) * (k + 1);
             const T at_inner = plane_value(plane, k, ws.point(f.inner));
             if (at_inner == 0) throw std::logic_error("placing hull: degenerate lifted facet");
             if (at_inner > 0)
@@ -404,6 +435,54 @@ void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown, const std
     if (ws.open_links != 0) throw std::logic_error("placing hull: unpaired ridge");
 }
 
+template <int K>
+int position_of(const Facet& f, int k, uint32_t vertex) {
+    for (int t = 0; t < (K ? K : k); ++t)
+        if (f.v[t] == vertex) return t;
+    throw std::logic_error("placing hull: vertex missing from facet");
+}
+
+// Links the new facets of one insertion to each other. The ridge of new facet N (on horizon
+// ridge r of visible facet F, which has vertex w off r) opposite u in r is s + p, s = r - u;
+// its partner is the new facet on the next horizon ridge around s. Walk there: from F cross
+// the ridge opposite u, and on through visible facets, each time across the ridge that
+// contains s but not the vertex just crossed to, until a hidden facet; the ridge crossed then
+// is on the horizon, and the hidden facet's link across it already names its new facet.
+template <class T, int K>
+void link_cone(HullWorkspace<T>& ws, int32_t first_new) {
+    const int k = K ? K : ws.k;
+    for (size_t n = 0; n < ws.origin.size(); ++n) {
+        const int32_t id = first_new + static_cast<int32_t>(n);
+        const auto [f, i] = ws.origin[n];
+        for (int j = 0; j + 1 < k; ++j) {
+            if (ws.facets[id].nbr[j] >= 0) continue;  // set from the partner's side
+            int32_t cur = f;
+            uint32_t a = ws.facets[id].v[j], b = ws.facets[f].v[i];
+            for (size_t steps = 0;; ++steps) {
+                if (steps > ws.facets.size()) throw std::logic_error("placing hull: open ridge cycle");
+                const Facet& c = ws.facets[cur];
+                const int pa = position_of<K>(c, k, a);
+                const int32_t next = c.nbr[pa];
+                const Facet& nf = ws.facets[next];
+                if (ws.seen[next] != ws.stamp) {
+                    const int32_t partner = nf.nbr[c.back[pa]];
+                    const int slot = position_of<K>(ws.facets[partner], k, b);
+                    if (ws.facets[partner].nbr[slot] >= 0) throw std::logic_error("placing hull: ridge linked twice");
+                    ws.facets[id].nbr[j] = partner;
+                    ws.facets[id].back[j] = static_cast<uint8_t>(slot);
+                    ws.facets[partner].nbr[slot] = id;
+                    ws.facets[partner].back[slot] = static_cast<uint8_t>(j);
+                    break;
+                }
+                const uint32_t c_next = nf.v[c.back[pa]];
+                cur = next;
+                a = b;
+                b = c_next;
+            }
+        }
+    }
+}
+
 // p lies in the flat: join it to every facet it strictly sees.
 template <class T, int K>
 void place(HullWorkspace<T>& ws, uint32_t p) {
@@ -413,16 +492,25 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
         std::fill(ws.seen.begin(), ws.seen.end(), 0u);
         ws.stamp = 1;
     }
-    ws.visible.clear();
-    for (int32_t f : ws.live)
-        if (strictly_sees<T, K>(ws, f, pp)) {
-            ws.seen[f] = ws.stamp;
-            ws.visible.push_back(f);
-        }
-    if (ws.visible.empty()) return;
+    // Branch-free: whether a facet sees p is a coin flip for the branch predictor.
+    ws.visible.resize(ws.live.size());
+    size_t nvisible = 0;
+    uint32_t* seen = ws.seen.data();
+    for (int32_t f : ws.live) {
+        const bool sees = strictly_sees<T, K>(ws, f, pp);
+        seen[f] = sees ? ws.stamp : seen[f];
+        ws.visible[nvisible] = f;
+        nvisible += sees;
+    }
+    ws.visible.resize(nvisible);
+    if (nvisible == 0) return;
 
-    reserve_ridge_table(ws, ws.visible.size() * k * k);
     const auto first_new = static_cast<int32_t>(ws.facets.size());
+    ws.origin.clear();
+    // At most k new facets per visible one: with the room reserved, references into facets
+    // stay valid while new ones are appended.
+    const size_t room = ws.facets.size() + ws.visible.size() * k;
+    if (ws.facets.capacity() < room) ws.facets.reserve(std::max(room, 2 * ws.facets.capacity()));
     for (int32_t f : ws.visible) {
         if (k < ws.d) {
             ws.cells.insert(ws.cells.end(), ws.facets[f].v.begin(), ws.facets[f].v.begin() + k);
@@ -433,28 +521,30 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
             if (ws.seen[g] == ws.stamp) continue;
             // The ridge opposite v[i] is on the horizon: cone it to p.
             // Vertices stay sorted (p is the newest point), so ridge keys need no sorting.
-            Facet facet;
+            const Facet& from = ws.facets[f];
+            Facet& facet = ws.facets.emplace_back();
             for (int j = 0, t = 0; j < k; ++j)
-                if (j != i) facet.v[t++] = ws.facets[f].v[j];
+                if (j != i) facet.v[t++] = from.v[j];
             facet.v[k - 1] = p;
-            facet.inner = ws.facets[f].v[i];
+            std::fill(facet.nbr.begin(), facet.nbr.begin() + k - 1, -1);
+            facet.inner = from.v[i];
             facet.nbr[k - 1] = g;
-            int32_t id = add_horizon_facet<T, K>(ws, facet, f, g, pp);
-            for (int s = 0; s < k; ++s)
-                if (ws.facets[g].nbr[s] == f) {
-                    ws.facets[g].nbr[s] = id;
-                    break;
-                }
-            if (k >= 2)
-                for (int j = 0; j + 1 < k; ++j) link_ridge(ws, facet, id, j, k - 1);
+            const int back = from.back[i];
+            facet.back[k - 1] = static_cast<uint8_t>(back);
+            const int32_t id = add_horizon_facet<T, K>(ws, f, g, pp);
+            ws.facets[g].nbr[back] = id;
+            ws.facets[g].back[back] = static_cast<uint8_t>(k - 1);
+            ws.origin.emplace_back(f, i);
         }
     }
-    if (ws.open_links != 0) throw std::logic_error("placing hull: unpaired ridge");
+    link_cone<T, K>(ws, first_new);
 
-    ws.next_live.clear();
+    ws.next_live.resize(ws.live.size() + ws.facets.size() - first_new);
+    size_t n = 0;
     for (int32_t f : ws.live)
-        if (ws.seen[f] != ws.stamp) ws.next_live.push_back(f);
-    for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f) ws.next_live.push_back(f);
+        if (ws.seen[f] != ws.stamp) ws.next_live[n++] = f;
+    for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f) ws.next_live[n++] = f;
+    ws.next_live.resize(n);
     std::swap(ws.live, ws.next_live);
 }
 
@@ -485,8 +575,8 @@ bool placing_hull_boundary(int dim, const int64_t* points, uint32_t count, HullW
     ws.cells.assign(1, 0);
     ws.basis.assign(1, 0);
     ws.facets.clear();
-    ws.planes.clear();
     ws.seen.clear();
+    ws.planes.clear();
     ws.live.clear();
     std::array<int, kMaxDim> pivots{};
     for (uint32_t p = 1; p < count; ++p) {
