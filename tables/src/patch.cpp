@@ -13,11 +13,22 @@ namespace isohull::tables {
 
 namespace {
 
-// Per-thread hull scratch space for one number type.
+// Per-thread scratch space for one number type: the hull, a snapshot of it, and buffers.
 template <class T>
-HullWorkspace<T>& thread_workspace() {
-    thread_local std::unique_ptr<HullWorkspace<T>, void (*)(HullWorkspace<T>*)> ws(new_hull_workspace<T>(), delete_hull_workspace<T>);
-    return *ws;
+struct Scratch {
+    using Hull = std::unique_ptr<HullWorkspace<T>, void (*)(HullWorkspace<T>*)>;
+    Hull hull{new_hull_workspace<T>(), delete_hull_workspace<T>};
+    Hull snapshot{new_hull_workspace<T>(), delete_hull_workspace<T>};
+    std::vector<int64_t> pts;
+    std::vector<uint32_t> which;
+    std::vector<BoundaryFacet> boundary;
+    std::vector<T> matrix;
+};
+
+template <class T>
+Scratch<T>& scratch() {
+    thread_local Scratch<T> s;
+    return s;
 }
 
 bool bit(std::span<const uint64_t> labeling, uint32_t v) { return (labeling[v / 64] >> (v % 64)) & 1; }
@@ -38,6 +49,8 @@ struct PatchGenerator::Impl {
     size_t facet_words = 0;
     std::vector<uint64_t> facet_mask;  // facets through each candidate
     bool exact_int64 = true;
+    size_t prefix_end = 0;          // candidates [0, prefix_end) lie on the lowest level
+    uint64_t prefix_vertices = 0;   // the vertices there (polytopes with at most 64 vertices)
 
     void prepare() {
         dim = polytope.dim;
@@ -70,6 +83,13 @@ struct PatchGenerator::Impl {
                 max_abs = std::max(max_abs, c < 0 ? -c : c);
             }
         exact_int64 = exact::int64_is_exact(dim, max_abs);
+        // The candidates on the lowest level of the last coordinate come first; they depend
+        // only on the vertices there (a midpoint there joins two vertices there).
+        prefix_end = 0;
+        while (prefix_end < total && coords[prefix_end * dim + dim - 1] == coords[dim - 1]) ++prefix_end;
+        prefix_vertices = 0;
+        for (uint32_t v = 0; v < n && v < 64; ++v)
+            if (2 * polytope.vertex(v)[dim - 1] == coords[dim - 1]) prefix_vertices |= uint64_t(1) << v;
         const auto& facets = polytope.facets;
         facet_words = (facets.size() + 63) / 64;
         facet_mask.assign(static_cast<size_t>(total) * facet_words, 0);
@@ -94,36 +114,94 @@ struct PatchGenerator::Impl {
         return bit(labeling, first ^ (n - 1));
     }
 
-    template <class T>
-    Patch build(std::span<const uint64_t> labeling, bool complement) const {
+    // Appends the W+ points among candidates [begin, end) to pts (and their candidate
+    // positions to which).
+    void collect(std::span<const uint64_t> labeling, bool complement, size_t begin, size_t end, std::vector<int64_t>& pts,
+                 std::vector<uint32_t>& which) const {
         auto positive = [&](uint32_t v) { return bit(labeling, v) != complement; };
-        thread_local std::vector<int64_t> pts;
-        thread_local std::vector<uint32_t> which;
-        thread_local std::vector<BoundaryFacet> boundary;
-        pts.clear();
-        which.clear();
-        for (size_t i = 0; i < ids.size(); ++i) {
+        for (size_t i = begin; i < end; ++i) {
             uint32_t id = ids[i];
             bool in = id < n ? positive(id) : positive(polytope.edges[id - n].first) != positive(polytope.edges[id - n].second);
             if (!in) continue;
             pts.insert(pts.end(), coords.begin() + i * dim, coords.begin() + (i + 1) * dim);
             which.push_back(static_cast<uint32_t>(i));
         }
-        Patch patch;
-        patch.dim = dim;
-        if (which.empty()) return patch;
-        if (!placing_hull_boundary<T>(dim, pts.data(), static_cast<uint32_t>(which.size()), thread_workspace<T>(), boundary))
-            throw std::logic_error("patch: W+ is not full-dimensional");  // excluded by Lemma 1
+    }
 
+    template <class T>
+    Patch build(std::span<const uint64_t> labeling, bool complement) const {
+        Scratch<T>& sc = scratch<T>();
+        sc.pts.clear();
+        sc.which.clear();
+        collect(labeling, complement, 0, ids.size(), sc.pts, sc.which);
+        if (sc.which.empty()) return Patch{dim, {}};
+        placing_hull_insert<T>(dim, sc.pts.data(), 0, static_cast<uint32_t>(sc.which.size()), *sc.hull);
+        return emit<T>(complement);
+    }
+
+    // Labelings that agree on the first facet's vertices (the vertices of lowest last
+    // coordinate, whose points come first in lexicographic order) share the hull of those
+    // points: it is built once and each labeling continues from a copy.
+    template <class T>
+    void build_sharing_prefix(std::span<const uint64_t> labelings, Patch* out) const {
+        Scratch<T>& sc = scratch<T>();
+        std::vector<size_t> order(labelings.size());
+        std::iota(order.begin(), order.end(), size_t(0));
+        std::stable_sort(order.begin(), order.end(),
+                         [&](size_t a, size_t b) { return (labelings[a] & prefix_vertices) < (labelings[b] & prefix_vertices); });
+        std::vector<int64_t> prefix_pts;
+        std::vector<uint32_t> prefix_which;
+        bool have_prefix = false;
+        uint64_t current = 0;
+        for (size_t o = 0; o < order.size(); ++o) {
+            const uint64_t l = labelings[order[o]];
+            const std::span<const uint64_t> lab(&l, 1);
+            if (takes_complement(lab)) {
+                out[order[o]] = build<T>(lab, true);
+                continue;
+            }
+            if (!have_prefix || (l & prefix_vertices) != current) {
+                current = l & prefix_vertices;
+                have_prefix = true;
+                prefix_pts.clear();
+                prefix_which.clear();
+                collect(lab, false, 0, prefix_end, prefix_pts, prefix_which);
+                placing_hull_insert<T>(dim, prefix_pts.data(), 0, static_cast<uint32_t>(prefix_which.size()), *sc.hull);
+                save_hull_state(*sc.hull, *sc.snapshot);
+            } else {
+                restore_hull_state(*sc.snapshot, *sc.hull);
+            }
+            sc.pts = prefix_pts;
+            sc.which = prefix_which;
+            collect(lab, false, prefix_end, ids.size(), sc.pts, sc.which);
+            if (sc.which.empty()) {
+                out[order[o]] = Patch{dim, {}};
+                continue;
+            }
+            placing_hull_insert<T>(dim, sc.pts.data(), static_cast<uint32_t>(prefix_which.size()), static_cast<uint32_t>(sc.which.size()),
+                                   *sc.hull);
+            out[order[o]] = emit<T>(false);
+        }
+    }
+
+    // The patch from the hull of the points in scratch: the boundary facets in no polytope
+    // facet, oriented and sorted.
+    template <class T>
+    Patch emit(bool complement) const {
+        Scratch<T>& sc = scratch<T>();
+        const auto& pts = sc.pts;
+        const auto& which = sc.which;
+        if (!placing_hull_result(*sc.hull, sc.boundary))
+            throw std::logic_error("patch: W+ is not full-dimensional");  // excluded by Lemma 1
         struct Out {
             std::array<uint32_t, kMaxDim> e;
             bool swap;
         };
         thread_local std::vector<Out> out;
-        thread_local std::vector<T> m;
+        auto& m = sc.matrix;
         out.clear();
         m.resize(static_cast<size_t>(dim) * dim);
-        for (const auto& f : boundary) {
+        for (const auto& f : sc.boundary) {
             bool on_polytope_facet = false;
             for (size_t w = 0; w < facet_words && !on_polytope_facet; ++w) {
                 uint64_t mask = ~0ull;
@@ -159,6 +237,8 @@ struct PatchGenerator::Impl {
         std::sort(out.begin(), out.end(), [&](const Out& a, const Out& b) {
             return std::lexicographical_compare(a.e.begin(), a.e.begin() + dim, b.e.begin(), b.e.begin() + dim);
         });
+        Patch patch;
+        patch.dim = dim;
         patch.edges.reserve(out.size() * dim);
         for (auto& o : out) {
             if (o.swap) std::swap(o.e[dim - 2], o.e[dim - 1]);
@@ -189,6 +269,19 @@ Patch PatchGenerator::patch(std::span<const uint64_t> labeling) const {
     const bool complement = impl_->takes_complement(labeling);
     return impl_->exact_int64 ? impl_->build<int64_t>(labeling, complement) : impl_->build<mpz_class>(labeling, complement);
 }
+
+std::vector<Patch> PatchGenerator::patches(std::span<const uint64_t> labelings) const {
+    if (impl_->words != 1) throw std::invalid_argument("patches(): polytopes with at most 64 vertices");
+    for (uint64_t l : labelings)
+        if (impl_->n < 64 && (l >> impl_->n) != 0)
+            throw std::invalid_argument("labeling " + std::to_string(l) + " has bits beyond vertex " + std::to_string(impl_->n - 1));
+    std::vector<Patch> out(labelings.size());
+    if (impl_->exact_int64) impl_->build_sharing_prefix<int64_t>(labelings, out.data());
+    else impl_->build_sharing_prefix<mpz_class>(labelings, out.data());
+    return out;
+}
+
+uint64_t PatchGenerator::prefix_vertices() const { return impl_->prefix_vertices; }
 
 Patch PatchGenerator::patch(uint64_t labeling) const {
     if (impl_->words != 1) throw std::invalid_argument("a 64-bit labeling needs a polytope with at most 64 vertices");

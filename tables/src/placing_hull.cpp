@@ -563,28 +563,39 @@ void place_any(HullWorkspace<T>& ws, uint32_t p) {
 }  // namespace
 
 template <class T>
-bool placing_hull_boundary(int dim, const int64_t* points, uint32_t count, HullWorkspace<T>& ws,
-                           std::vector<BoundaryFacet>& out) {
-    out.clear();
+void placing_hull_insert(int dim, const int64_t* points, uint32_t begin, uint32_t end, HullWorkspace<T>& ws) {
     if (dim < 1 || dim > kMaxDim) throw std::invalid_argument("placing hull: dimension out of range");
-    if (count == 0) return false;
-    ws.d = dim;
-    ws.k = 0;
+    if (begin == 0) {
+        ws.d = dim;
+        ws.k = 0;
+        ws.cells.assign(1, 0);
+        ws.basis.assign(1, 0);
+        ws.facets.clear();
+        ws.seen.clear();
+        ws.planes.clear();
+        ws.live.clear();
+        begin = end > 0 ? 1 : 0;
+    } else if (dim != ws.d) {
+        throw std::invalid_argument("placing hull: dimension changed while extending");
+    }
     ws.pts = points;
-    ws.count = count;
-    ws.cells.assign(1, 0);
-    ws.basis.assign(1, 0);
-    ws.facets.clear();
-    ws.seen.clear();
-    ws.planes.clear();
-    ws.live.clear();
+    ws.count = end;
+    // Projected coordinates for every point, the new ones included.
+    ws.local.resize(static_cast<size_t>(end) * ws.k);
+    for (uint32_t q = 0; q < end; ++q)
+        for (int j = 0; j < ws.k; ++j) ws.local[static_cast<size_t>(q) * ws.k + j] = points[static_cast<size_t>(q) * dim + ws.axes[j]];
     std::array<int, kMaxDim> pivots{};
-    for (uint32_t p = 1; p < count; ++p) {
+    for (uint32_t p = begin; p < end; ++p) {
         if (ws.k < dim && leaves_flat(ws, p, pivots)) lift(ws, p, pivots);
         else if (ws.k > 0) place_any(ws, p);
         // k == 0 and p in the flat: p repeats the first point.
     }
-    if (ws.k < dim) return false;
+}
+
+template <class T>
+bool placing_hull_result(const HullWorkspace<T>& ws, std::vector<BoundaryFacet>& out) {
+    out.clear();
+    if (ws.count == 0 || ws.k < ws.d) return false;
     out.reserve(ws.live.size());
     for (int32_t f : ws.live) {
         BoundaryFacet b;
@@ -594,6 +605,43 @@ bool placing_hull_boundary(int dim, const int64_t* points, uint32_t count, HullW
     }
     return true;
 }
+
+template <class T>
+bool placing_hull_boundary(int dim, const int64_t* points, uint32_t count, HullWorkspace<T>& ws,
+                           std::vector<BoundaryFacet>& out) {
+    placing_hull_insert(dim, points, 0, count, ws);
+    return placing_hull_result(ws, out);
+}
+
+// The hull's state, not its scratch space.
+template <class T>
+void copy_hull_state(const HullWorkspace<T>& from, HullWorkspace<T>& to) {
+    to.d = from.d;
+    to.k = from.k;
+    to.count = from.count;
+    to.axes = from.axes;
+    to.basis = from.basis;
+    to.cells = from.cells;
+    to.facets = from.facets;
+    to.seen = from.seen;
+    to.planes = from.planes;
+    to.live = from.live;
+    to.stamp = std::max(to.stamp, from.stamp);  // stamps only grow: old marks stay stale
+}
+
+template <class T>
+void save_hull_state(const HullWorkspace<T>& ws, HullWorkspace<T>& snapshot) { copy_hull_state(ws, snapshot); }
+template <class T>
+void restore_hull_state(const HullWorkspace<T>& snapshot, HullWorkspace<T>& ws) { copy_hull_state(snapshot, ws); }
+
+#define ISOHULL_INSTANTIATE(T)                                                                                   \
+    template void placing_hull_insert<T>(int, const int64_t*, uint32_t, uint32_t, HullWorkspace<T>&);           \
+    template bool placing_hull_result<T>(const HullWorkspace<T>&, std::vector<BoundaryFacet>&);                 \
+    template void save_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);                               \
+    template void restore_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);
+ISOHULL_INSTANTIATE(int64_t)
+ISOHULL_INSTANTIATE(mpz_class)
+#undef ISOHULL_INSTANTIATE
 
 template bool placing_hull_boundary<int64_t>(int, const int64_t*, uint32_t, HullWorkspace<int64_t>&, std::vector<BoundaryFacet>&);
 template bool placing_hull_boundary<mpz_class>(int, const int64_t*, uint32_t, HullWorkspace<mpz_class>&, std::vector<BoundaryFacet>&);

@@ -34,6 +34,20 @@ template <class T>
 bool placing_hull_boundary(int dim, const int64_t* points, uint32_t count, HullWorkspace<T>& ws,
                            std::vector<BoundaryFacet>& out);
 
+// The same in steps, to share the work on a common prefix of several point sets: insert
+// points[begin..end) (begin == 0 starts afresh; otherwise `points` may be a new array whose
+// first `begin` points are the ones inserted before), then read the boundary. A second
+// workspace serves as a snapshot: save_hull_state copies the hull (not the scratch space)
+// into it, restore_hull_state copies it back.
+template <class T>
+void placing_hull_insert(int dim, const int64_t* points, uint32_t begin, uint32_t end, HullWorkspace<T>& ws);
+template <class T>
+bool placing_hull_result(const HullWorkspace<T>& ws, std::vector<BoundaryFacet>& out);
+template <class T>
+void save_hull_state(const HullWorkspace<T>& ws, HullWorkspace<T>& snapshot);
+template <class T>
+void restore_hull_state(const HullWorkspace<T>& snapshot, HullWorkspace<T>& ws);
+
 // Workspaces are opaque; these make one per number type.
 template <class T>
 HullWorkspace<T>* new_hull_workspace();

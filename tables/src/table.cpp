@@ -169,23 +169,40 @@ Table build_table(const PatchGenerator& generator, int threads, const std::funct
     const uint64_t entries = uint64_t(1) << n;
     std::vector<Patch> patches(entries);
     threads = std::max(1, threads);
-    std::atomic<uint64_t> next{0}, done{0};
+    // Work units: labelings that agree on the generator's prefix vertices (they share the
+    // hull of the first points), at most kChunk of them a unit.
+    const uint64_t prefix = generator.prefix_vertices() & (entries - 1), rest = (entries - 1) & ~prefix;
+    const uint64_t group_size = uint64_t(1) << std::popcount(rest);
     constexpr uint64_t kChunk = 256;
+    const uint64_t chunks_per_group = (group_size + kChunk - 1) / kChunk;
+    const uint64_t units = (entries / group_size) * chunks_per_group;
+    auto deposit = [](uint64_t bits, uint64_t mask) {  // bits of `bits` into the set bits of mask
+        uint64_t out = 0;
+        for (uint64_t m = mask; m; m &= m - 1, bits >>= 1)
+            if (bits & 1) out |= m & -m;
+        return out;
+    };
+    std::atomic<uint64_t> next{0}, done{0};
     std::exception_ptr failure;
     std::mutex failure_mutex;
-    // Every thread takes chunks of entries in turn; the calling thread also reports progress.
+    // Every thread takes units in turn; the calling thread also reports progress.
     auto work = [&](bool report) {
         try {
-            for (uint64_t start; (start = next.fetch_add(kChunk)) < entries;) {
-                const uint64_t end = std::min(entries, start + kChunk);
-                for (uint64_t l = start; l < end; ++l) patches[l] = generator.patch(l);
-                const uint64_t now = done += end - start;
+            std::vector<uint64_t> labelings;
+            for (uint64_t unit; (unit = next.fetch_add(1)) < units;) {
+                const uint64_t base = deposit(unit / chunks_per_group, prefix);
+                const uint64_t first = (unit % chunks_per_group) * kChunk, last = std::min(group_size, first + kChunk);
+                labelings.clear();
+                for (uint64_t t = first; t < last; ++t) labelings.push_back(base | deposit(t, rest));
+                std::vector<Patch> ps = generator.patches(labelings);
+                for (size_t i = 0; i < labelings.size(); ++i) patches[labelings[i]] = std::move(ps[i]);
+                const uint64_t now = done += labelings.size();
                 if (report && progress) progress(now, entries);
             }
         } catch (...) {
             std::lock_guard lock(failure_mutex);
             if (!failure) failure = std::current_exception();
-            next = entries;
+            next = units;
         }
     };
     std::vector<std::thread> pool;

@@ -93,6 +93,24 @@ TEST(Tables, BuiltinTablesEqualFreshGeneration) {
     EXPECT_THROW(builtin_cube_table(5), std::invalid_argument);
 }
 
+// Tables are built with patches(), which shares the hull of the first facet's points between
+// labelings; every entry must equal patch() computed alone.
+TEST(Tables, SharedPrefixEntriesEqualSingleEntries) {
+    for (bool pure : {false, true}) {
+        const PatchGenerator gen(make_cube(4), PatchOptions{pure});
+        const Table& t = builtin_cube_table(4, pure);
+        for (uint64_t l = 0; l < t.num_entries(); ++l) ASSERT_EQ(t.entry(l), gen.patch(l)) << l;
+    }
+    for (const Polytope& p : {make_simplex(7), make_pyramid(4), make_prism(4), make_custom_polytope(2, {0, 0, 4, 0, 4, 2, 0, 2, 2, 3})}) {
+        const PatchGenerator gen(p);
+        const Table t = build_table(gen, 2);
+        for (uint64_t l = 0; l < t.num_entries(); ++l) ASSERT_EQ(t.entry(l), gen.patch(l)) << p.description() << " " << l;
+        std::vector<uint64_t> some = {5, 3, 5, 0, t.num_entries() - 1, 6};
+        const auto batch = gen.patches(some);
+        for (size_t i = 0; i < some.size(); ++i) EXPECT_EQ(batch[i], gen.patch(some[i]));
+    }
+}
+
 TEST(Tables, ThreadCountDoesNotChangeTheTable) {
     const PatchGenerator gen(make_prism(4));
     const Table one = build_table(gen, 1), three = build_table(gen, 3);

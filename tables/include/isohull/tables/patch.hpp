@@ -48,6 +48,12 @@ public:
     Patch patch(std::span<const uint64_t> labeling) const;
     Patch patch(uint64_t labeling) const;  // polytopes with at most 64 vertices
 
+    // Many labelings at once (polytopes with at most 64 vertices), the same patches as patch()
+    // one by one: labelings that agree on prefix_vertices() share the hull of the points
+    // there, which come first in the insertion order.
+    std::vector<Patch> patches(std::span<const uint64_t> labelings) const;
+    uint64_t prefix_vertices() const;
+
     // True for the labelings that take their complement's patch under the default options.
     bool takes_complement(std::span<const uint64_t> labeling) const;
 
