@@ -60,6 +60,7 @@ struct HullWorkspace {
     std::vector<Facet> grown;
     std::vector<T> old_planes, hints, lift_rows, h0, ext, combined;
     std::vector<uint32_t> coned;
+    std::vector<int32_t> cone_of;  // lift(): old boundary facet -> its cone's index
     std::vector<std::pair<int32_t, int>> origin;  // place(): each new facet's visible facet and slot
 
     const int64_t* point(uint32_t p) const { return local.data() + static_cast<size_t>(p) * k; }
@@ -226,11 +227,23 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
         f.inner = ws.basis[0];
         grown.push_back(f);
     }
+    // Cone facets b + p and b2 + p are neighbours across r + p exactly when b and b2 are
+    // across r: those links come from the old boundary (slot j < k); only the ridge b itself
+    // (slot k), shared with the cell that has face b, is left to link_ridge.
+    const auto first_cone = static_cast<int32_t>(grown.size());
+    auto& cone_of = ws.cone_of;
+    cone_of.assign(ws.facets.size(), -1);
+    for (size_t q = 0; q < ws.live.size(); ++q) cone_of[ws.live[q]] = first_cone + static_cast<int32_t>(q);
     for (int32_t id : ws.live) {
+        const Facet& old = ws.facets[id];
         Facet f;
-        f.v = ws.facets[id].v;
+        f.v = old.v;
         f.v[k] = p;
-        f.inner = ws.facets[id].inner;
+        f.inner = old.inner;
+        for (int j = 0; j < k; ++j) {
+            f.nbr[j] = cone_of[old.nbr[j]];
+            f.back[j] = old.back[j];
+        }
         grown.push_back(f);
     }
     // Old boundary planes, for the pencil construction of the cone facets' planes below.
@@ -308,11 +321,11 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
     ws.live.clear();
     ws.links.clear();
     switch (ws.k) {
-        case 1: return add_lifted<T, 1>(ws, grown, hints);
-        case 2: return add_lifted<T, 2>(ws, grown, hints);
-        case 3: return add_lifted<T, 3>(ws, grown, hints);
-        case 4: return add_lifted<T, 4>(ws, grown, hints);
-        default: return add_lifted<T, 0>(ws, grown, hints);
+        case 1: return add_lifted<T, 1>(ws, grown, hints, first_cone);
+        case 2: return add_lifted<T, 2>(ws, grown, hints, first_cone);
+        case 3: return add_lifted<T, 3>(ws, grown, hints, first_cone);
+        case 4: return add_lifted<T, 4>(ws, grown, hints, first_cone);
+        default: return add_lifted<T, 0>(ws, grown, hints, first_cone);
     }
 }
 
@@ -402,7 +415,7 @@ void link_ridge(HullWorkspace<T>& ws, const Facet& facet, int32_t id, int slot, 
 
 // Planes and neighbour links for the boundary of a freshly lifted hull.
 template <class T, int K>
-void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown, const std::vector<T>& hints) {
+void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown, const std::vector<T>& hints, int32_t first_cone) {
     const int k = K ? K : ws.k;
     if (k == 1) {  // a segment: its two end points see each other across the empty ridge
         for (const Facet& f : grown) ws.live.push_back(add_facet<T, K>(ws, f));
@@ -423,14 +436,17 @@ void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown, const std
             ws.facets.push_back(f);
             ws.seen.push_back(0);
             ws.planes.insert(ws.planes.end(), hints.begin() + i * (k + 1), hints.begin() + (i + 1) * (k + 1));
-                    T* plane = ws.planes.data() + static_cast<size_t>(id) * (k + 1);
+            T* plane = ws.planes.data() + static_cast<size_t>(id) * (k + 1);
             const T at_inner = plane_value(plane, k, ws.point(f.inner));
             if (at_inner == 0) throw std::logic_error("placing hull: degenerate lifted facet");
             if (at_inner > 0)
                 for (int j = 0; j <= k; ++j) plane[j] = -plane[j];
         }
         ws.live.push_back(id);
-        for (int slot = 0; slot < k; ++slot) link_ridge(ws, f, id, slot, -1);
+        if (id < first_cone)
+            for (int slot = 0; slot < k; ++slot) link_ridge(ws, f, id, slot, -1);
+        else
+            link_ridge(ws, f, id, k - 1, -1);
     }
     if (ws.open_links != 0) throw std::logic_error("placing hull: unpaired ridge");
 }
