@@ -80,6 +80,25 @@ TEST(Patches, CustomPolytopes) {
     check_all_entries(make_custom_polytope(3, {0, 0, 0, 4, 0, 0, 0, 4, 0, 1, 1, 3, 1, 1, -3}), false);
 }
 
+// Coordinates too large for int64 orientation tests take the GMP path; scaling a polytope
+// changes no patch.
+TEST(Patches, MultiprecisionPathMatchesScaledPolytope) {
+    const std::vector<int64_t> bipyramid = {0, 0, 0, 4, 0, 0, 0, 4, 0, 1, 1, 3, 1, 1, -3};
+    std::vector<int64_t> scaled = bipyramid;
+    for (auto& c : scaled) c *= int64_t(1) << 37;
+    const Polytope small = make_custom_polytope(3, bipyramid), big = make_custom_polytope(3, scaled);
+    EXPECT_EQ(small.edges, big.edges);
+    PatchGenerator a(small), b(big);
+    for (uint64_t l = 0; l < 32; ++l) {
+        ASSERT_EQ(a.patch(l), b.patch(l)) << l;
+        ASSERT_EQ(check_patch(big, {&l, 1}, b.patch(l)), "") << l;
+    }
+    std::vector<uint64_t> all(32);
+    for (uint64_t l = 0; l < 32; ++l) all[l] = l;
+    const auto batch = b.patches(all);
+    for (uint64_t l = 0; l < 32; ++l) EXPECT_EQ(batch[l], a.patch(l));
+}
+
 TEST(Patches, RandomCube5Entries) { check_random_entries(make_cube(5), 10000, 5); }
 
 TEST(Patches, RandomCube6Entries) { check_random_entries(make_cube(6), 10000, 20); }
