@@ -101,12 +101,12 @@ TEST(Matching, Cube4RandomPairs) {
 }
 
 // 5D: random labelings of small 5D grids, every pair of cubes sharing a facet (3,840 per
-// 5^5 grid, 26 grids: 99,840 pairs), each cube against all ten of its facets.
+// 5^5 grid, 27 grids: 103,680 pairs), each cube against all ten of its facets.
 TEST(Matching, Cube5RandomGridPairs) {
     const int d = 5, k = 4, side = k + 1;
     const Polytope cube = make_cube(d);
     const Table& facet_table = builtin_cube_table(4, true);
-    constexpr int kGrids = 26;
+    constexpr int kGrids = 27;
     std::vector<std::string> failures(2);
     std::vector<long> pairs(2, 0);
     auto work = [&](int part) {
@@ -161,7 +161,7 @@ TEST(Matching, Cube5RandomGridPairs) {
     other.join();
     EXPECT_EQ(failures[0], "");
     EXPECT_EQ(failures[1], "");
-    EXPECT_GE(pairs[0] + pairs[1], 99840);
+    EXPECT_GE(pairs[0] + pairs[1], 100000);
 }
 
 }  // namespace
