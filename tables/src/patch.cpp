@@ -263,18 +263,26 @@ size_t PatchGenerator::labeling_words() const { return impl_->words; }
 
 bool PatchGenerator::takes_complement(std::span<const uint64_t> labeling) const { return impl_->takes_complement(labeling); }
 
+namespace {
+
+void check_labeling(std::span<const uint64_t> labeling, size_t words, uint32_t n) {
+    if (labeling.size() != words)
+        throw std::invalid_argument("labeling has " + std::to_string(labeling.size()) + " words, expected " + std::to_string(words));
+    if (n % 64 != 0 && (labeling.back() >> (n % 64)) != 0)
+        throw std::invalid_argument("labeling has bits beyond vertex " + std::to_string(n - 1));
+}
+
+}  // namespace
+
 Patch PatchGenerator::patch(std::span<const uint64_t> labeling) const {
-    if (labeling.size() != impl_->words)
-        throw std::invalid_argument("labeling has " + std::to_string(labeling.size()) + " words, expected " + std::to_string(impl_->words));
+    check_labeling(labeling, impl_->words, impl_->n);
     const bool complement = impl_->takes_complement(labeling);
     return impl_->exact_int64 ? impl_->build<int64_t>(labeling, complement) : impl_->build<mpz_class>(labeling, complement);
 }
 
 std::vector<Patch> PatchGenerator::patches(std::span<const uint64_t> labelings) const {
     if (impl_->words != 1) throw std::invalid_argument("patches(): polytopes with at most 64 vertices");
-    for (uint64_t l : labelings)
-        if (impl_->n < 64 && (l >> impl_->n) != 0)
-            throw std::invalid_argument("labeling " + std::to_string(l) + " has bits beyond vertex " + std::to_string(impl_->n - 1));
+    for (const uint64_t& l : labelings) check_labeling({&l, 1}, 1, impl_->n);
     std::vector<Patch> out(labelings.size());
     if (impl_->exact_int64) impl_->build_sharing_prefix<int64_t>(labelings, out.data());
     else impl_->build_sharing_prefix<mpz_class>(labelings, out.data());
@@ -285,8 +293,6 @@ uint64_t PatchGenerator::prefix_vertices() const { return impl_->prefix_vertices
 
 Patch PatchGenerator::patch(uint64_t labeling) const {
     if (impl_->words != 1) throw std::invalid_argument("a 64-bit labeling needs a polytope with at most 64 vertices");
-    if (impl_->n < 64 && (labeling >> impl_->n) != 0)
-        throw std::invalid_argument("labeling " + std::to_string(labeling) + " has bits beyond vertex " + std::to_string(impl_->n - 1));
     return patch(std::span<const uint64_t>(&labeling, 1));
 }
 

@@ -234,6 +234,12 @@ TEST(LazyTables, Cube5And6EntriesAreValid) {
         EXPECT_EQ(lazy.cached_entries(), 20u);
     }
     EXPECT_THROW(LazyTable(PatchGenerator(make_cube(7))), std::invalid_argument);
+    // Labelings with bits beyond the last vertex are refused, not misread.
+    const PatchGenerator cube3(make_cube(3));
+    EXPECT_THROW(cube3.patch(256), std::invalid_argument);
+    const uint64_t words[2] = {1, 2};
+    EXPECT_THROW(PatchGenerator(make_cube(7)).patch(std::span<const uint64_t>(words, 1)), std::invalid_argument);
+    EXPECT_THROW(cube3.patches(std::vector<uint64_t>{1, 512}), std::invalid_argument);
 }
 
 }  // namespace
