@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "exact.hpp"
 
@@ -68,6 +69,21 @@ struct HullWorkspace {
 
 template <class T>
 HullWorkspace<T>* new_hull_workspace() { return new HullWorkspace<T>(); }
+
+namespace {
+
+// Facets made in one hull, dead ones included (about 5 GiB at the peak of the vector's
+// growth): a cube 9 entry takes fewer; hulls past it (cube 10 entries, say) fail with a clear
+// error instead of exhausting memory.
+constexpr size_t kMaxFacets = size_t(1) << 23;
+
+void check_size(size_t facets) {
+    if (facets > kMaxFacets)
+        throw std::length_error("placing hull: more than " + std::to_string(kMaxFacets) +
+                                " facets; the polytope is too large for an exact hull here");
+}
+
+}  // namespace
 template <class T>
 void delete_hull_workspace(HullWorkspace<T>* ws) { delete ws; }
 
@@ -230,6 +246,7 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
     // Cone facets b + p and b2 + p are neighbours across r + p exactly when b and b2 are
     // across r: those links come from the old boundary (slot j < k); only the ridge b itself
     // (slot k), shared with the cell that has face b, is left to link_ridge.
+    check_size(grown.size() + ws.live.size());
     const auto first_cone = static_cast<int32_t>(grown.size());
     auto& cone_of = ws.cone_of;
     cone_of.assign(ws.facets.size(), -1);
@@ -526,6 +543,7 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
     // At most k new facets per visible one: with the room reserved, references into facets
     // stay valid while new ones are appended.
     const size_t room = ws.facets.size() + ws.visible.size() * k;
+    check_size(room);
     if (ws.facets.capacity() < room) ws.facets.reserve(std::max(room, 2 * ws.facets.capacity()));
     for (int32_t f : ws.visible) {
         if (k < ws.d) {
