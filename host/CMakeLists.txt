@@ -1,2 +1,11 @@
-# host/: the C++ library's upper layers and the command-line tool.
+# host/: the library above the tables (core grid and mesh types, the CPU extractor, mesh
+# validation) and the command-line tool.
+add_library(isohull_host
+  core/grid.cpp
+  cpu/extract.cpp
+  validate/mesh_checks.cpp
+)
+target_include_directories(isohull_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(isohull_host PUBLIC isohull_builtin_tables Threads::Threads)
+
 add_subdirectory(cli)

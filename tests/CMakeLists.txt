@@ -23,3 +23,7 @@ if(ISOHULL_BUILD_BENCHMARKS)
   target_link_libraries(isohull-bench-tables PRIVATE isohull_tables benchmark::benchmark)
   set_target_properties(isohull-bench-tables PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+
+add_executable(test_cpu_extract cpu/test_extract.cpp)
+target_link_libraries(test_cpu_extract PRIVATE isohull_host GTest::gtest_main)
+gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,89 @@
+#include "grid.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+namespace isohull {
+
+std::string_view scalar_type_name(ScalarType t) {
+    switch (t) {
+        case ScalarType::u8: return "u8";
+        case ScalarType::i8: return "i8";
+        case ScalarType::u16: return "u16";
+        case ScalarType::i16: return "i16";
+        case ScalarType::u32: return "u32";
+        case ScalarType::i32: return "i32";
+        case ScalarType::f32: return "f32";
+        case ScalarType::f64: return "f64";
+    }
+    return "?";
+}
+
+size_t scalar_type_size(ScalarType t) {
+    switch (t) {
+        case ScalarType::u8:
+        case ScalarType::i8: return 1;
+        case ScalarType::u16:
+        case ScalarType::i16: return 2;
+        case ScalarType::u32:
+        case ScalarType::i32:
+        case ScalarType::f32: return 4;
+        case ScalarType::f64: return 8;
+    }
+    return 0;
+}
+
+int64_t GridShape::num_vertices() const {
+    int64_t n = 1;
+    for (int a = 0; a < dim; ++a) n *= size[a];
+    return n;
+}
+
+int64_t GridShape::num_cells() const {
+    int64_t n = 1;
+    for (int a = 0; a < dim; ++a) {
+        if (size[a] < 2) return 0;
+        n *= size[a] - 1;
+    }
+    return n;
+}
+
+ScalarField ScalarField::dense(const GridShape& shape, ScalarType type, const void* data) {
+    if (shape.dim < 1 || shape.dim > kMaxGridDim) throw std::invalid_argument("grid dimension out of range (1 to 6)");
+    ScalarField f;
+    f.shape = shape;
+    f.type = type;
+    f.data = data;
+    int64_t s = 1;
+    for (int a = 0; a < shape.dim; ++a) {
+        f.stride[a] = s;
+        s *= shape.size[a];
+    }
+    return f;
+}
+
+double ScalarField::value(const std::array<int64_t, kMaxGridDim>& index) const {
+    int64_t offset = 0;
+    for (int a = 0; a < shape.dim; ++a) offset += index[a] * stride[a];
+    const auto* p = static_cast<const unsigned char*>(data) + offset * static_cast<int64_t>(scalar_type_size(type));
+    switch (type) {
+        case ScalarType::u8: return *p;
+        case ScalarType::i8: return static_cast<signed char>(*p);
+#define ISOHULL_READ(tag, ctype) \
+    case ScalarType::tag: {      \
+        ctype v;                 \
+        std::memcpy(&v, p, sizeof v); \
+        return static_cast<double>(v); \
+    }
+        ISOHULL_READ(u16, uint16_t)
+        ISOHULL_READ(i16, int16_t)
+        ISOHULL_READ(u32, uint32_t)
+        ISOHULL_READ(i32, int32_t)
+        ISOHULL_READ(f32, float)
+        ISOHULL_READ(f64, double)
+#undef ISOHULL_READ
+    }
+    return 0;
+}
+
+}  // namespace isohull

@@ -1,0 +1,60 @@
+// Regular d-dimensional grids of scalars (d = 1 to 6) and the meshes extracted from them:
+// plain data, 64-bit sizes and indices throughout.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace isohull {
+
+inline constexpr int kMaxGridDim = 6;
+
+enum class ScalarType : uint8_t { u8, i8, u16, i16, u32, i32, f32, f64 };
+
+std::string_view scalar_type_name(ScalarType t);
+size_t scalar_type_size(ScalarType t);
+
+// Vertex counts per axis (axis 0 fastest in linear order), spacing and origin in world units.
+struct GridShape {
+    int dim = 0;
+    std::array<int64_t, kMaxGridDim> size{};
+    std::array<double, kMaxGridDim> spacing{1, 1, 1, 1, 1, 1};
+    std::array<double, kMaxGridDim> origin{};
+
+    int64_t num_vertices() const;
+    int64_t num_cells() const;  // product of (size - 1); 0 if any axis has fewer than 2 vertices
+};
+
+// A read-only view of the scalars: value of grid vertex (i_0, ..., i_{d-1}) at
+// data + sum_j i_j * stride[j] * scalar_type_size(type) bytes. Any strides, so that C and
+// Fortran order and sub-volumes are read without a copy.
+struct ScalarField {
+    GridShape shape;
+    ScalarType type = ScalarType::f32;
+    const void* data = nullptr;
+    std::array<int64_t, kMaxGridDim> stride{};  // in elements
+
+    // A dense field with axis 0 fastest.
+    static ScalarField dense(const GridShape& shape, ScalarType type, const void* data);
+    double value(const std::array<int64_t, kMaxGridDim>& index) const;
+};
+
+// The isosurface: a (d-1)-dimensional simplicial complex in R^d. Vertex i has coordinates
+// positions[i * dim .. i * dim + dim); simplex s has vertex indices simplices[s * dim ..].
+// Order (deterministic, the same for every thread count and backend): vertices by their grid
+// edge (lower vertex's linear index, then axis); simplices by cell linear index, then table
+// order. `edge_of_vertex` names each vertex's grid edge as lower_vertex * dim + axis.
+struct Mesh {
+    int dim = 0;
+    std::vector<float> positions;
+    std::vector<uint64_t> simplices;
+    std::vector<uint64_t> edge_of_vertex;
+
+    size_t num_vertices() const { return dim ? positions.size() / dim : 0; }
+    size_t num_simplices() const { return dim ? simplices.size() / dim : 0; }
+};
+
+}  // namespace isohull

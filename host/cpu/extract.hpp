@@ -1,0 +1,29 @@
+// The CPU reference extractor: classify, scan and generate passes over a d-dimensional grid
+// (d = 1 to 6) with the canonical cube tables (built in up to 4D, lazy for 5D and 6D).
+#pragma once
+
+#include <cstdint>
+
+#include "../core/grid.hpp"
+
+namespace isohull {
+
+struct ExtractOptions {
+    double isovalue = 0;
+    int threads = 1;         // the output does not depend on it
+    bool pure_hull = false;  // see tables/ and README: the opposite-corner exception
+};
+
+struct ExtractStats {
+    int64_t cells = 0;
+    int64_t active_cells = 0;  // cells that produced at least one simplex
+};
+
+// A grid vertex is positive when its value is >= isovalue (this realises the paper's
+// perturbation: no vertex lies on the isosurface). A cell with a NaN vertex produces
+// nothing, and an edge is a mesh vertex only if some NaN-free cell contains it. Vertex
+// positions: t = (iso - a) / (b - a) in float, position = origin + spacing * (index + t) on
+// the edge's axis. Throws std::invalid_argument for a bad shape.
+Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats = nullptr);
+
+}  // namespace isohull

@@ -1,0 +1,180 @@
+// The CPU extractor on d-dimensional grids: every mesh validated as a simplicial complex and
+// an oriented pseudo-manifold with boundary on the grid boundary.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "host/cpu/extract.hpp"
+#include "host/validate/mesh_checks.hpp"
+
+namespace isohull {
+namespace {
+
+GridShape shape_of(std::initializer_list<int64_t> sizes) {
+    GridShape s;
+    s.dim = static_cast<int>(sizes.size());
+    int a = 0;
+    for (int64_t n : sizes) s.size[a++] = n;
+    return s;
+}
+
+// Bipolar grid edges counted directly from the values.
+uint64_t bipolar_edges(const std::vector<double>& v, const GridShape& s, double iso) {
+    uint64_t n = 0;
+    std::array<int64_t, kMaxGridDim> stride{};
+    int64_t st = 1;
+    for (int a = 0; a < s.dim; ++a) {
+        stride[a] = st;
+        st *= s.size[a];
+    }
+    for (int64_t i = 0; i < s.num_vertices(); ++i)
+        for (int a = 0; a < s.dim; ++a) {
+            if ((i / stride[a]) % s.size[a] + 1 >= s.size[a]) continue;
+            n += (v[i] >= iso) != (v[i + stride[a]] >= iso);
+        }
+    return n;
+}
+
+void expect_valid(const Mesh& m, const GridShape& s, const std::string& what) {
+    const MeshReport r = validate_mesh(m, s);
+    EXPECT_TRUE(r.ok()) << what << ": " << r.problem;
+    // Every vertex is used by some simplex.
+    std::set<uint64_t> used(m.simplices.begin(), m.simplices.end());
+    EXPECT_EQ(used.size(), m.num_vertices()) << what;
+}
+
+TEST(CpuExtract, RandomFieldsInEveryDimension) {
+    const std::vector<GridShape> shapes = {shape_of({13}),          shape_of({7, 5}),       shape_of({11, 7, 5}),
+                                           shape_of({5, 7, 3, 4}), shape_of({3, 4, 3, 5, 3}), shape_of({3, 3, 3, 2, 3, 3})};
+    for (const auto& s : shapes)
+        for (uint64_t seed = 1; seed <= 6; ++seed) {
+            std::mt19937_64 rng(seed * 31 + s.dim);
+            std::vector<double> v(s.num_vertices());
+            for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
+            const double iso = 0.1 * static_cast<double>(seed % 3);
+            ExtractStats stats;
+            const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {iso, 1, false}, &stats);
+            const std::string what = std::to_string(s.dim) + "D seed " + std::to_string(seed);
+            expect_valid(m, s, what);
+            EXPECT_EQ(m.num_vertices(), bipolar_edges(v, s, iso)) << what;
+            EXPECT_EQ(stats.cells, s.num_cells());
+            EXPECT_GT(m.num_simplices(), 0u) << what;
+        }
+}
+
+TEST(CpuExtract, ThreadCountDoesNotChangeTheOutput) {
+    for (const auto& s : {shape_of({31, 17, 9}), shape_of({9, 7, 6, 5}), shape_of({4, 3, 5, 3, 4})}) {
+        std::mt19937_64 rng(s.dim);
+        std::vector<float> v(s.num_vertices());
+        for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
+        const auto field = ScalarField::dense(s, ScalarType::f32, v.data());
+        const Mesh one = extract_cpu(field, {0.0, 1, false}), three = extract_cpu(field, {0.0, 3, false});
+        EXPECT_EQ(one.positions, three.positions);
+        EXPECT_EQ(one.simplices, three.simplices);
+        EXPECT_EQ(one.edge_of_vertex, three.edge_of_vertex);
+    }
+}
+
+// Closed surfaces: a sphere's Euler characteristic is 2 in 3D, 0 for the circle and the 3-sphere.
+TEST(CpuExtract, SpheresAreClosedWithTheRightEulerCharacteristic) {
+    for (int d : {2, 3, 4}) {
+        GridShape s;
+        s.dim = d;
+        const int64_t n = d == 4 ? 11 : 23;
+        for (int a = 0; a < d; ++a) {
+            s.size[a] = n;
+            s.spacing[a] = 2.0 / (n - 1);
+            s.origin[a] = -1;
+        }
+        std::vector<double> v(s.num_vertices());
+        for (int64_t i = 0; i < s.num_vertices(); ++i) {
+            double r2 = 0;
+            int64_t rest = i;
+            for (int a = 0; a < d; ++a) {
+                const double x = -1 + 2.0 * (rest % n) / (n - 1);
+                rest /= n;
+                r2 += x * x;
+            }
+            v[i] = r2;
+        }
+        const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {0.5, 2, false});
+        const MeshReport r = validate_mesh(m, s);
+        EXPECT_TRUE(r.ok()) << r.problem;
+        EXPECT_EQ(r.boundary_ridges, 0) << d;
+        EXPECT_EQ(r.euler_characteristic, d == 3 ? 2 : 0) << d;
+        // Vertices lie on the grid edges near radius sqrt(0.5).
+        for (size_t i = 0; i < m.num_vertices(); ++i) {
+            double r2 = 0;
+            for (int a = 0; a < d; ++a) r2 += m.positions[i * d + a] * m.positions[i * d + a];
+            EXPECT_NEAR(std::sqrt(r2), std::sqrt(0.5), 0.1);
+        }
+    }
+}
+
+TEST(CpuExtract, ScalarTypesGiveTheSameMesh) {
+    const GridShape s = shape_of({9, 8, 7});
+    std::mt19937_64 rng(3);
+    std::vector<uint8_t> u8(s.num_vertices());
+    for (auto& x : u8) x = static_cast<uint8_t>(rng() % 200);
+    std::vector<int16_t> i16(u8.begin(), u8.end());
+    std::vector<double> f64(u8.begin(), u8.end());
+    std::vector<uint32_t> u32(u8.begin(), u8.end());
+    const ExtractOptions opt{100.5, 1, false};
+    const Mesh a = extract_cpu(ScalarField::dense(s, ScalarType::u8, u8.data()), opt);
+    const Mesh b = extract_cpu(ScalarField::dense(s, ScalarType::i16, i16.data()), opt);
+    const Mesh c = extract_cpu(ScalarField::dense(s, ScalarType::f64, f64.data()), opt);
+    const Mesh e = extract_cpu(ScalarField::dense(s, ScalarType::u32, u32.data()), opt);
+    EXPECT_EQ(a.simplices, b.simplices);
+    EXPECT_EQ(a.simplices, c.simplices);
+    EXPECT_EQ(a.positions, c.positions);
+    EXPECT_EQ(a.positions, e.positions);
+    expect_valid(a, s, "u8");
+    // Fortran order through strides reads the same field.
+    std::vector<double> fortran(s.num_vertices());
+    for (int64_t z = 0; z < 7; ++z)
+        for (int64_t y = 0; y < 8; ++y)
+            for (int64_t x = 0; x < 9; ++x) fortran[z + 7 * (y + 8 * x)] = f64[x + 9 * (y + 8 * z)];
+    ScalarField f = ScalarField::dense(s, ScalarType::f64, fortran.data());
+    f.stride = {56, 7, 1};
+    const Mesh g = extract_cpu(f, opt);
+    EXPECT_EQ(a.simplices, g.simplices);
+}
+
+TEST(CpuExtract, NanCellsProduceNothing) {
+    const GridShape s = shape_of({9, 9, 9});
+    std::mt19937_64 rng(9);
+    std::vector<double> v(s.num_vertices());
+    for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
+    const Mesh full = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {0.0, 1, false});
+    v[4 + 9 * (4 + 9 * 4)] = std::nan("");
+    ExtractStats stats;
+    const Mesh holed = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {0.0, 2, false}, &stats);
+    EXPECT_LT(holed.num_simplices(), full.num_simplices());
+    const MeshReport r = validate_mesh(holed, s);
+    EXPECT_TRUE(r.simplicial_complex && r.pseudo_manifold && r.oriented) << r.problem;
+    std::set<uint64_t> used(holed.simplices.begin(), holed.simplices.end());
+    EXPECT_EQ(used.size(), holed.num_vertices());
+}
+
+TEST(CpuExtract, ValidatorRejectsBrokenMeshes) {
+    const GridShape s = shape_of({7, 6, 5});
+    std::mt19937_64 rng(5);
+    std::vector<double> v(s.num_vertices());
+    for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
+    const Mesh good = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {0.0, 1, false});
+    ASSERT_TRUE(validate_mesh(good, s).ok());
+    Mesh flipped = good;
+    std::swap(flipped.simplices[0], flipped.simplices[1]);
+    EXPECT_FALSE(validate_mesh(flipped, s).oriented);
+    Mesh holed = good;
+    holed.simplices.erase(holed.simplices.begin() + 3 * (good.num_simplices() / 2), holed.simplices.begin() + 3 * (good.num_simplices() / 2 + 1));
+    EXPECT_FALSE(validate_mesh(holed, s).ok());
+    Mesh doubled = good;
+    doubled.simplices.insert(doubled.simplices.end(), good.simplices.begin(), good.simplices.begin() + 3);
+    EXPECT_FALSE(validate_mesh(doubled, s).simplicial_complex);
+}
+
+}  // namespace
+}  // namespace isohull
