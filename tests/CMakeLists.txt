@@ -27,3 +27,7 @@ endif()
 add_executable(test_cpu_extract cpu/test_extract.cpp)
 target_link_libraries(test_cpu_extract PRIVATE isohull_host GTest::gtest_main)
 gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)
+
+add_executable(test_io io/test_io.cpp)
+target_link_libraries(test_io PRIVATE isohull_host GTest::gtest_main ZLIB::ZLIB)
+gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)

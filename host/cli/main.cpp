@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "extract_command.hpp"
 #include "table_command.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
         "(Bhaniramka, Wenger, Crawfis: Isosurface Construction in Any Dimension Using Convex Hulls)."};
     app.name("isohull");
     app.require_subcommand(1);
+    isohull::cli::add_extract_command(app);
     isohull::cli::add_table_commands(app);
     try {
         app.parse(argc, argv);

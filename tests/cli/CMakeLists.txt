@@ -36,3 +36,16 @@ cli_test(missing_table 1 "missing.ihtb: cannot open" --one-line -- ${cli} table-
 # Damaged copies of a good table.
 set(damage ${CMAKE_CURRENT_SOURCE_DIR}/damage_table.sh)
 add_test(NAME cli.damaged_tables COMMAND ${damage} ${cli} ${work}/damaged ${expect})
+
+# isohull extract
+cli_test(extract_help 0 "--validate" -- ${cli} extract --help)
+cli_test(extract_sphere 0 "\"euler_characteristic\":2" -- ${cli} extract --expr "x^2+y^2+z^2" --dims 33,31,29 --iso 0.5 --stats --validate --out ${work}/sphere.ply)
+cli_test(extract_s3 0 "\"boundary_ridges\":0,\"euler_characteristic\":0" -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 13,12,11,10 --iso 0.5 --stats --validate --out ${work}/s3.off)
+cli_test(extract_5d 0 "\"manifold\":true,\"oriented\":true,\"boundary_on_grid_boundary\":true" -- ${cli} extract --expr "sin(3*x)+cos(2*y)+z*t-u" --dims 6,5,5,4,4 --iso 0.1 --stats --validate --out ${work}/five.vtu)
+cli_test(extract_bad_iso 1 "isovalue 'abc' is not a number" --one-line -- ${cli} extract --expr "x" --dims 4 --iso abc)
+cli_test(extract_missing 1 "nothing.nrrd: cannot open" --one-line -- ${cli} extract ${work}/nothing.nrrd --iso 1)
+cli_test(extract_bad_expr 1 "--expr:" --one-line -- ${cli} extract --expr "x+*y" --dims 4,4 --iso 1)
+cli_test(extract_no_input 1 "INPUT file or --expr" --one-line -- ${cli} extract --iso 1)
+cli_test(extract_ply_4d 1 ".ply holds 3D" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --out ${work}/x.ply)
+cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --dims 100000,100000,100 --iso 0)
+add_test(NAME cli.extract_threads_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_output.sh ${cli} ${work}/threads)

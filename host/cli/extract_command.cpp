@@ -1,0 +1,156 @@
+#include "extract_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "host/cpu/extract.hpp"
+#include "host/io/mesh_writers.hpp"
+#include "host/io/volume.hpp"
+#include "host/validate/mesh_checks.hpp"
+
+namespace isohull::cli {
+
+namespace {
+
+struct ExtractArgs {
+    std::string input;
+    std::string expr;
+    std::string dims;
+    std::string bounds;
+    std::string type;
+    std::string iso;
+    std::string out;
+    bool stats = false;
+    bool validate = false;
+    bool quiet = false;
+    bool pure_hull = false;
+    int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
+    return out;
+}
+
+double parse_number(const std::string& text, const std::string& what) {
+    size_t used = 0;
+    double v = 0;
+    try {
+        v = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(v)) throw std::invalid_argument(what + " '" + text + "' is not a number");
+    return v;
+}
+
+std::vector<int64_t> parse_dims(const std::string& text) {
+    std::vector<int64_t> dims;
+    for (const auto& item : split(text, ',')) {
+        const double v = parse_number(item, "--dims value");
+        if (v != std::floor(v) || v < 1 || v > 1e12) throw std::invalid_argument("--dims value '" + item + "' is not a positive integer");
+        dims.push_back(static_cast<int64_t>(v));
+    }
+    if (dims.empty() || dims.size() > 6) throw std::invalid_argument("--dims needs 1 to 6 sizes");
+    return dims;
+}
+
+void run_extract(const ExtractArgs& a) {
+    if (a.iso.empty()) throw std::invalid_argument("--iso is required");
+    const double iso = parse_number(a.iso, "isovalue");
+    if (a.input.empty() == a.expr.empty()) throw std::invalid_argument("give an INPUT file or --expr (one of them)");
+
+    const auto t_read = std::chrono::steady_clock::now();
+    Volume volume;
+    if (!a.expr.empty()) {
+        if (a.dims.empty()) throw std::invalid_argument("--expr needs --dims");
+        std::vector<std::pair<double, double>> bounds;
+        if (!a.bounds.empty())
+            for (const auto& range : split(a.bounds, ',')) {
+                const auto parts = split(range, ':');
+                if (parts.size() != 2) throw std::invalid_argument("--bounds range '" + range + "' is not LO:HI");
+                bounds.emplace_back(parse_number(parts[0], "--bounds value"), parse_number(parts[1], "--bounds value"));
+            }
+        volume = expression_volume(a.expr, parse_dims(a.dims), bounds);
+    } else {
+        volume = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type);
+    }
+    const double read_seconds = seconds_since(t_read);
+
+    const auto t_extract = std::chrono::steady_clock::now();
+    ExtractStats es;
+    const Mesh mesh = extract_cpu(volume.field(), {iso, a.threads, a.pure_hull}, &es);
+    const double seconds = seconds_since(t_extract);
+
+    MeshReport report;
+    if (a.validate) report = validate_mesh(mesh, volume.shape);
+
+    const auto t_write = std::chrono::steady_clock::now();
+    if (!a.out.empty()) write_mesh(a.out, mesh);
+    const double write_seconds = seconds_since(t_write);
+
+    if (a.stats) {
+        std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld,\"vertices\":%zu,\"simplices\":%zu,\"isovalue\":%.17g,"
+                    "\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f",
+                    mesh.dim, static_cast<long long>(es.cells), static_cast<long long>(es.active_cells), mesh.num_vertices(),
+                    mesh.num_simplices(), iso, a.threads, seconds, read_seconds, write_seconds);
+        if (a.validate)
+            std::printf(",\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
+                        "\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
+                        report.simplicial_complex ? "true" : "false", report.pseudo_manifold ? "true" : "false",
+                        report.oriented ? "true" : "false", report.boundary_on_grid_boundary ? "true" : "false",
+                        static_cast<long long>(report.boundary_ridges), static_cast<long long>(report.euler_characteristic));
+        std::printf("}\n");
+    }
+    if (a.validate && !report.ok()) throw std::runtime_error("validation failed: " + report.problem);
+    if (!a.quiet && !a.stats)
+        std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s%s%s\n", mesh.num_vertices(), mesh.num_simplices(), mesh.dim,
+                     seconds, a.out.empty() ? "" : " -> ", a.out.c_str());
+}
+
+}  // namespace
+
+void add_extract_command(CLI::App& app) {
+    auto args = std::make_shared<ExtractArgs>();
+    CLI::App* cmd = app.add_subcommand("extract", "Extract the isosurface of a d-dimensional volume (d = 1 to 6) on the CPU");
+    cmd->footer(
+        "\nInput: NRRD (.nrrd, .nhdr; raw or gzip; either endianness), NumPy .npy (C or Fortran order),\n"
+        "raw files with --dims and --type, or --expr with --dims (variables x, y, z, t, u, v for axes 0-5;\n"
+        "muparser syntax: sin, cos, sqrt, ^, ...).\n"
+        "A grid vertex is positive when its value is >= the isovalue; cells touching NaN produce nothing.\n"
+        "Output by extension: .ply (3D), .obj (2D/3D), .off (OFF / 4OFF / nOFF), .vtu (any dimension),\n"
+        ".npy (NAME.vertices.npy and NAME.simplices.npy). Vertices are ordered by grid edge (lower\n"
+        "vertex's linear index, then axis), simplices by cell, then table order: the same bytes for\n"
+        "any thread count.\n"
+        "Examples:\n"
+        "  isohull extract --expr 'x^2+y^2+z^2' --dims 64,64,64 --iso 0.5 --out sphere.ply --stats\n"
+        "  isohull extract ct_head.nhdr --iso 226 --out bone.ply --validate --stats\n"
+        "  isohull extract --expr 'x^2+y^2+z^2+t^2' --dims 24,24,24,24 --iso 0.5 --out s3.off");
+    cmd->add_option("INPUT", args->input, "volume file (.nrrd, .nhdr, .npy, or raw with --dims and --type)");
+    cmd->add_option("--expr", args->expr, "analytic field instead of a file, e.g. 'x^2+y^2+z^2'");
+    cmd->add_option("--dims", args->dims, "grid sizes, axis 0 first (for --expr and raw input), e.g. 64,64,64");
+    cmd->add_option("--bounds", args->bounds, "for --expr: LO:HI per axis (default -1:1), e.g. -2:2,-2:2,0:1");
+    cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
+    cmd->add_option("--iso", args->iso, "isovalue")->required();
+    cmd->add_option("--out", args->out, "output mesh; the format follows the extension");
+    cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout (seconds: extraction only)");
+    cmd->add_flag("--validate", args->validate, "check the mesh (simplicial complex, manifold, orientation, boundary); exit 1 if it fails");
+    cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();
+    cmd->add_flag("--pure-hull", args->pure_hull, "tables without the opposite-corner exception (see README)");
+    cmd->add_flag("--quiet", args->quiet, "no summary line on stderr");
+    cmd->callback([args] { run_extract(*args); });
+}
+
+}  // namespace isohull::cli

@@ -1,0 +1,20 @@
+// Mesh output by file extension: .ply (binary little endian, 3D), .obj (2D lines, 3D
+// triangles), .off (Geomview OFF in 3D, 4OFF in 4D, nOFF otherwise), .vtu (VTK XML
+// unstructured grid, any dimension; coordinates past the third as point data), .npy (NAME.vertices.npy
+// and NAME.simplices.npy). Always written to a temporary name and renamed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "../core/grid.hpp"
+
+namespace isohull {
+
+// Per-vertex normals (3 per vertex, 3D only) for .ply and .obj; empty for none.
+void write_mesh(const std::string& path, const Mesh& mesh, const std::vector<float>& normals = {});
+
+// The file names write_mesh produces for path (two for .npy).
+std::vector<std::string> mesh_output_files(const std::string& path);
+
+}  // namespace isohull

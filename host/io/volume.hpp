@@ -1,0 +1,49 @@
+// Volumes in memory and the readers that fill them: NRRD (.nrrd, .nhdr with detached data;
+// raw or gzip encoding; either endianness), NumPy .npy (C or Fortran order), raw files, and
+// analytic fields from an expression. Errors are std::runtime_error with one line that names
+// the file and the problem; sizes are checked against the file before anything large is
+// allocated.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "../core/grid.hpp"
+
+namespace isohull {
+
+// Refuse volumes beyond this many bytes (and 2^40 vertices) before allocating.
+inline constexpr uint64_t kMaxVolumeBytes = uint64_t(64) << 30;
+
+struct Volume {
+    GridShape shape;
+    ScalarType type = ScalarType::f32;
+    std::vector<std::byte> data;            // native byte order
+    std::array<int64_t, kMaxGridDim> stride{};  // in elements (Fortran-order .npy keeps its layout)
+
+    ScalarField field() const {
+        ScalarField f;
+        f.shape = shape;
+        f.type = type;
+        f.data = data.data();
+        f.stride = stride;
+        return f;
+    }
+};
+
+ScalarType parse_scalar_type(const std::string& name);  // u8, i8, u16, i16, u32, i32, f32, f64 (and NRRD/C spellings)
+
+Volume read_nrrd(const std::string& path);
+Volume read_npy(const std::string& path);
+// Raw little-endian samples, axis 0 fastest.
+Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type);
+// By extension: .nrrd/.nhdr, .npy; anything else needs dims and type (raw).
+Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims = {}, const std::string& raw_type = "");
+
+// An analytic field sampled on a grid: variables x, y, z, t, u, v for axes 0..5, each axis
+// from bounds[a].first to .second (default -1 to 1) over dims[a] vertices. f32 samples.
+Volume expression_volume(const std::string& expression, const std::vector<int64_t>& dims,
+                         const std::vector<std::pair<double, double>>& bounds = {});
+
+}  // namespace isohull

@@ -1,0 +1,209 @@
+// Volume readers (NRRD, .npy, raw, expressions) on good and malformed files, and the mesh
+// writers.
+#include <gtest/gtest.h>
+#include <zlib.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "host/cpu/extract.hpp"
+#include "host/io/mesh_writers.hpp"
+#include "host/io/volume.hpp"
+
+namespace isohull {
+namespace {
+
+class IoFiles : public ::testing::Test {
+protected:
+    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("isohull-io-" + std::to_string(::getpid()));
+    void SetUp() override { std::filesystem::create_directories(dir); }
+    void TearDown() override { std::filesystem::remove_all(dir); }
+    std::string write(const std::string& name, const std::string& bytes) {
+        const auto p = (dir / name).string();
+        std::ofstream(p, std::ios::binary) << bytes;
+        return p;
+    }
+    template <class F>
+    static std::string error_of(F&& f) {
+        try {
+            f();
+        } catch (const std::exception& e) {
+            return e.what();
+        }
+        return "";
+    }
+};
+
+std::string bytes_of(const void* p, size_t n) { return std::string(static_cast<const char*>(p), n); }
+
+std::vector<int16_t> sample_i16(size_t n) {
+    std::vector<int16_t> v(n);
+    std::mt19937 rng(1);
+    for (auto& x : v) x = static_cast<int16_t>(static_cast<int>(rng() % 4000) - 2000);
+    return v;
+}
+
+TEST_F(IoFiles, NrrdAttachedDetachedGzipAndBigEndian) {
+    const auto v = sample_i16(5 * 4 * 3);
+    const std::string raw = bytes_of(v.data(), v.size() * 2);
+    const std::string header = "NRRD0004\n# a comment\ntype: short\ndimension: 3\nsizes: 5 4 3\nspacings: 0.5 1 2\nspace origin: (1,2,3)\n";
+    const Volume a = read_nrrd(write("a.nrrd", header + "endian: little\nencoding: raw\n\n" + raw));
+    EXPECT_EQ(a.shape.dim, 3);
+    EXPECT_EQ(a.shape.size[0], 5);
+    EXPECT_EQ(a.shape.spacing[2], 2.0);
+    EXPECT_EQ(a.shape.origin[1], 2.0);
+    EXPECT_EQ(a.type, ScalarType::i16);
+    ASSERT_EQ(a.data.size(), raw.size());
+    EXPECT_EQ(std::memcmp(a.data.data(), raw.data(), raw.size()), 0);
+
+    write("d.raw", raw);
+    const Volume b = read_nrrd(write("d.nhdr", header + "endian: little\nencoding: raw\ndata file: d.raw\n"));
+    EXPECT_EQ(b.data, a.data);
+
+    std::vector<Bytef> packed(compressBound(raw.size()) + 64);
+    z_stream z{};
+    deflateInit2(&z, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(raw.data()));
+    z.avail_in = static_cast<uInt>(raw.size());
+    z.next_out = packed.data();
+    z.avail_out = static_cast<uInt>(packed.size());
+    deflate(&z, Z_FINISH);
+    packed.resize(z.total_out);
+    deflateEnd(&z);
+    const std::string gz(packed.begin(), packed.end());
+    const Volume c = read_nrrd(write("c.nrrd", header + "endian: little\nencoding: gzip\n\n" + gz));
+    EXPECT_EQ(c.data, a.data);
+
+    std::string swapped = raw;
+    for (size_t i = 0; i < swapped.size(); i += 2) std::swap(swapped[i], swapped[i + 1]);
+    const Volume d = read_nrrd(write("big.nrrd", header + "endian: big\nencoding: raw\n\n" + swapped));
+    EXPECT_EQ(d.data, a.data);
+
+    // Malformed files: one line naming the file and the problem.
+    const std::string base = header + "endian: little\n";
+    struct Case {
+        std::string name, content, expect;
+    };
+    const std::vector<Case> cases = {
+        {"trunc.nrrd", base + "encoding: raw\n\n" + raw.substr(0, 50), "truncated data"},
+        {"badgz.nrrd", base + "encoding: gzip\n\n" + gz.substr(0, gz.size() / 2), "gzip"},
+        {"junkgz.nrrd", base + "encoding: gzip\n\nthis is not gzip", "gzip"},
+        {"type.nrrd", "NRRD0004\ntype: complex\ndimension: 1\nsizes: 4\n\n", "unknown scalar type"},
+        {"huge.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 10000 10000 10000\nencoding: raw\n\n", "exceed the"},
+        {"huger.nrrd", "NRRD0004\ntype: float\ndimension: 4\nsizes: 10000 10000 10000 10000\nencoding: raw\n\n", "2^40"},
+        {"dims.nrrd", "NRRD0004\ntype: float\ndimension: 2\nsizes: 4 4 4\n\n", "'dimension' does not match"},
+        {"magic.nrrd", "NRRX0004\n", "not a NRRD file"},
+        {"enc.nrrd", base + "encoding: bzip2\n\n", "unsupported encoding"},
+        {"nofile.nhdr", base + "encoding: raw\ndata file: missing.raw\n", "missing.raw"},
+    };
+    for (const auto& k : cases) {
+        const std::string path = write(k.name, k.content);
+        const std::string e = error_of([&] { read_volume(path); });
+        EXPECT_NE(e.find(k.expect), std::string::npos) << k.name << ": " << e;
+        EXPECT_NE(e.find(k.name == "nofile.nhdr" ? "missing.raw" : k.name), std::string::npos) << e;
+        EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    }
+}
+
+std::string npy(const std::string& descr, const std::string& shape, bool fortran, const std::string& data) {
+    std::string h = "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': (" + shape + "), }";
+    h.append((64 - (10 + h.size() + 1) % 64) % 64, ' ');
+    h += '\n';
+    const auto len = static_cast<uint16_t>(h.size());
+    return std::string("\x93NUMPY\x01\x00", 8) + bytes_of(&len, 2) + h + data;
+}
+
+TEST_F(IoFiles, NpyCAndFortranOrder) {
+    // A 3 x 4 x 5 array A[i][j][k] = 100 i + 10 j + k, saved in both orders.
+    std::vector<float> c_order, f_order(60);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j)
+            for (int k = 0; k < 5; ++k) c_order.push_back(100.0f * i + 10.0f * j + k);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j)
+            for (int k = 0; k < 5; ++k) f_order[i + 3 * (j + 4 * k)] = 100.0f * i + 10.0f * j + k;
+    const Volume c = read_npy(write("c.npy", npy("<f4", "3, 4, 5", false, bytes_of(c_order.data(), 240))));
+    const Volume f = read_npy(write("f.npy", npy("<f4", "3, 4, 5", true, bytes_of(f_order.data(), 240))));
+    ASSERT_EQ(c.shape.dim, 3);
+    EXPECT_EQ(c.shape.size[0], 5);  // axis 0 is NumPy's last axis
+    EXPECT_EQ(c.shape.size[2], 3);
+    for (int64_t x = 0; x < 5; ++x)
+        for (int64_t y = 0; y < 4; ++y)
+            for (int64_t z = 0; z < 3; ++z) {
+                const std::array<int64_t, kMaxGridDim> at{x, y, z};
+                EXPECT_EQ(c.field().value(at), 100.0 * z + 10.0 * y + x);
+                EXPECT_EQ(f.field().value(at), 100.0 * z + 10.0 * y + x);
+            }
+    std::vector<uint16_t> u(6, 0x0102);
+    std::string be = bytes_of(u.data(), 12);
+    const Volume b = read_npy(write("be.npy", npy(">u2", "6,", false, be)));
+    EXPECT_EQ(b.field().value({0}), 0x0201);
+
+    EXPECT_NE(error_of([&] { read_npy(write("t.npy", npy("<f4", "3, 4, 5", false, bytes_of(c_order.data(), 100)))); }).find("truncated"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_npy(write("x.npy", npy("<c8", "2,", false, std::string(16, '\0')))); }).find("unsupported .npy dtype"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_npy(write("m.npy", "not numpy at all")); }).find("bad magic"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_npy(write("h.npy", npy("<f4", "100000, 100000, 100000", false, ""))); }).find("2^40"), std::string::npos);
+}
+
+TEST_F(IoFiles, RawAndExpressions) {
+    const auto v = sample_i16(24);
+    const std::string p = write("v.raw", bytes_of(v.data(), 48));
+    const Volume r = read_volume(p, {4, 3, 2}, "i16");
+    EXPECT_EQ(r.field().value({1, 2, 1}), v[1 + 4 * (2 + 3 * 1)]);
+    EXPECT_NE(error_of([&] { read_volume(p, {4, 3, 3}, "i16"); }).find("expected 72"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_volume(p, {4, 3, 2}, "complex"); }).find("unknown scalar type"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_volume(p); }).find("--dims and --type"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_volume((dir / "none.nrrd").string()); }).find("cannot open"), std::string::npos);
+
+    const Volume e = expression_volume("x^2 + 2*y - z", {3, 3, 5}, {{0, 2}, {-1, 1}, {0, 4}});
+    EXPECT_FLOAT_EQ(static_cast<float>(e.field().value({2, 0, 4})), 4.0f - 2.0f - 4.0f);
+    EXPECT_EQ(e.shape.spacing[2], 1.0);
+    EXPECT_NE(error_of([&] { expression_volume("x^^2", {3}); }).find("--expr"), std::string::npos);
+    EXPECT_NE(error_of([&] { expression_volume("x", {3, 3}, {{0, 1}}); }).find("--bounds"), std::string::npos);
+}
+
+TEST_F(IoFiles, MeshWriters) {
+    const Volume v = expression_volume("x^2+y^2+z^2", {12, 11, 10});
+    const Mesh m = extract_cpu(v.field(), {0.5, 1, false});
+    ASSERT_GT(m.num_simplices(), 0u);
+    const std::string ply = (dir / "m.ply").string();
+    write_mesh(ply, m);
+    std::ifstream in(ply, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    const auto end = text.find("end_header\n") + 11;
+    EXPECT_NE(text.find("element face " + std::to_string(m.num_simplices())), std::string::npos);
+    EXPECT_EQ(text.size() - end, m.num_vertices() * 12 + m.num_simplices() * 13);
+
+    const std::string off = (dir / "m.off").string();
+    write_mesh(off, m);
+    std::ifstream o(off);
+    std::string magic;
+    size_t nv, ns, ne;
+    o >> magic >> nv >> ns >> ne;
+    EXPECT_EQ(magic, "OFF");
+    EXPECT_EQ(nv, m.num_vertices());
+    float x;
+    o >> x;
+    EXPECT_EQ(x, m.positions[0]);  // %.9g round-trips a float
+
+    write_mesh((dir / "m.npy").string(), m);
+    const Volume verts = read_npy((dir / "m.vertices.npy").string());
+    EXPECT_EQ(verts.shape.size[0], 3);
+    EXPECT_EQ(static_cast<size_t>(verts.shape.size[1]), m.num_vertices());
+    write_mesh((dir / "m.vtu").string(), m);
+    write_mesh((dir / "m.obj").string(), m);
+
+    const Volume v4 = expression_volume("x^2+y^2+z^2+t^2", {5, 5, 5, 5});
+    const Mesh m4 = extract_cpu(v4.field(), {0.5, 1, false});
+    EXPECT_NE(error_of([&] { write_mesh((dir / "m4.ply").string(), m4); }).find(".ply holds 3D"), std::string::npos);
+    write_mesh((dir / "m4.off").string(), m4);
+    EXPECT_NE(error_of([&] { write_mesh((dir / "m.xyz").string(), m); }).find("unknown output format"), std::string::npos);
+    // No temporaries are left behind.
+    for (const auto& f : std::filesystem::directory_iterator(dir)) EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos);
+}
+
+}  // namespace
+}  // namespace isohull
