@@ -7,8 +7,10 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
+#include "../core/large_buffer.hpp"
 #include "isohull/tables/builtin.hpp"
 #include "isohull/tables/table.hpp"
 
@@ -23,43 +25,38 @@ constexpr uint8_t kNegative = 0, kPositive = 1, kMissing = 2;
 // The cube table for one dimension, full or lazy, behind one interface.
 class CellTable {
 public:
-    CellTable(int dim, bool pure) : cube_(tables::make_cube(dim)) {
+    CellTable(int dim, bool pure) : cube_(tables::make_cube(dim)), dim_(dim) {
         if (dim <= 4) full_ = &tables::builtin_cube_table(dim, pure);
         else lazy_ = std::make_unique<tables::LazyTable>(tables::PatchGenerator(tables::make_cube(dim), tables::PatchOptions{pure}));
     }
     const tables::Polytope& cube() const { return cube_; }
-    // The simplices of `code` as cube edge indices, dim per simplex, into out.
-    void simplices(uint64_t code, std::vector<uint32_t>& out) const {
-        out.clear();
+    size_t count(uint64_t code) const { return full_ ? full_->simplex_count(code) : lazy_->entry(code).size(); }
+    // Calls f(cube_edge) for each vertex of each simplex of `code`, in table order.
+    template <class F>
+    void for_each_edge(uint64_t code, F&& f) const {
         if (full_) {
-            const int d = full_->dim();
-            for (uint32_t s = full_->offsets()[code]; s < full_->offsets()[code + 1]; ++s)
-                for (int j = 0; j < d; ++j) out.push_back(full_->edge(s, j));
+            const uint64_t begin = full_->offsets()[code] * static_cast<uint64_t>(dim_), end = full_->offsets()[code + 1] * static_cast<uint64_t>(dim_);
+            for (uint64_t i = begin; i < end; ++i) f(full_->edge(i / dim_, static_cast<int>(i % dim_)));
         } else {
-            const auto& p = lazy_->entry(code);
-            out.assign(p.edges.begin(), p.edges.end());
+            for (uint32_t e : lazy_->entry(code).edges) f(e);
         }
-    }
-    size_t count(uint64_t code) const {
-        if (full_) return full_->simplex_count(code);
-        return lazy_->entry(code).size();
     }
 
 private:
     tables::Polytope cube_;
+    int dim_;
     const tables::Table* full_ = nullptr;
     std::unique_ptr<tables::LazyTable> lazy_;
 };
 
-// Runs body(begin, end) over [0, n) split into `threads` contiguous parts, in parallel.
+// Runs body(begin, end, part) over [0, n) split into `parts` contiguous ranges, in parallel.
 template <class Body>
-void parallel_ranges(int64_t n, int threads, const Body& body) {
-    threads = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(threads, n)));
+void parallel_ranges(int64_t n, int parts, const Body& body) {
     std::vector<std::thread> pool;
     std::exception_ptr failure;
     std::mutex m;
-    for (int t = 0; t < threads; ++t) {
-        const int64_t begin = n * t / threads, end = n * (t + 1) / threads;
+    for (int t = 0; t < parts; ++t) {
+        const int64_t begin = n * t / parts, end = n * (t + 1) / parts;
         auto run = [&, begin, end, t] {
             try {
                 body(begin, end, t);
@@ -68,193 +65,247 @@ void parallel_ranges(int64_t n, int threads, const Body& body) {
                 if (!failure) failure = std::current_exception();
             }
         };
-        if (t + 1 == threads) run();
+        if (t + 1 == parts) run();
         else pool.emplace_back(run);
     }
     for (auto& th : pool) th.join();
     if (failure) std::rethrow_exception(failure);
 }
 
-struct Grid {
-    int d;
-    Index size{}, vstride{};  // vertices per axis; linear-index stride per axis
-    Index cell_size{};
+// The grid walked row by row along axis 0: a row is a line of vertices (or cells) with the
+// other coordinates fixed; rows come in linear order.
+struct Rows {
+    int d = 0;
+    int64_t n0 = 0;                  // vertices per row
+    Index size{}, vstride{}, dstride{};  // vertices per axis, linear strides, data strides (elements)
 
-    explicit Grid(const GridShape& s) : d(s.dim) {
-        int64_t st = 1;
-        for (int a = 0; a < d; ++a) {
-            size[a] = s.size[a];
-            vstride[a] = st;
-            st *= s.size[a];
-            cell_size[a] = s.size[a] - 1;
+    // Linear index and data offset of the first vertex of vertex row r.
+    void row_start(int64_t r, const Index& extent, int64_t& linear, int64_t& data) const {
+        linear = 0;
+        data = 0;
+        for (int a = 1; a < d; ++a) {
+            const int64_t c = r % extent[a];
+            r /= extent[a];
+            linear += c * vstride[a];
+            data += c * dstride[a];
         }
-    }
-    Index unravel(int64_t linear, const Index& extent) const {
-        Index i{};
-        for (int a = 0; a < d; ++a) {
-            i[a] = linear % extent[a];
-            linear /= extent[a];
-        }
-        return i;
-    }
-    int64_t vertex(const Index& i) const {
-        int64_t v = 0;
-        for (int a = 0; a < d; ++a) v += i[a] * vstride[a];
-        return v;
     }
 };
 
-}  // namespace
+template <class T>
+double as_double(const void* base, int64_t offset) {
+    return static_cast<double>(static_cast<const T*>(base)[offset]);
+}
 
-Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {
+template <class T>
+Mesh extract_typed(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {
     const GridShape& shape = field.shape;
     const int d = shape.dim;
-    if (d < 1 || d > kMaxGridDim) throw std::invalid_argument("grid dimension " + std::to_string(d) + " out of range (1 to 6)");
-    for (int a = 0; a < d; ++a)
-        if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
-    const Grid g(shape);
+    const T* data = static_cast<const T*>(field.data);
+    Rows g;
+    g.d = d;
+    g.n0 = shape.size[0];
+    int64_t st = 1;
+    Index cell_extent{}, vertex_extent{};
+    for (int a = 0; a < d; ++a) {
+        g.size[a] = shape.size[a];
+        g.vstride[a] = st;
+        g.dstride[a] = field.stride[a];
+        st *= shape.size[a];
+        vertex_extent[a] = shape.size[a];
+        cell_extent[a] = shape.size[a] - 1;
+    }
     const int64_t nv = shape.num_vertices(), nc = shape.num_cells();
+    const int64_t vrows = nv / g.n0, crows = g.n0 > 1 ? nc / (g.n0 - 1) : 0;
     const double iso = options.isovalue;
-    const int threads = std::max(1, options.threads);
+    const int threads = static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, vrows)));
     const CellTable table(d, options.pure_hull);
     const auto& cube = table.cube();
+    const int64_t s0 = g.dstride[0];
 
     // Classify vertices.
-    std::vector<uint8_t> sign(static_cast<size_t>(nv));
-    std::vector<int> missing_in(threads, 0);
-    parallel_ranges(nv, threads, [&](int64_t b, int64_t e, int t) {
-        for (int64_t v = b; v < e; ++v) {
-            const double x = field.value(g.unravel(v, g.size));
-            sign[v] = std::isnan(x) ? kMissing : x >= iso ? kPositive : kNegative;
-            missing_in[t] |= std::isnan(x);
+    LargeBuffer<uint8_t> sign(static_cast<size_t>(nv));
+    std::vector<uint8_t> missing_in(threads, 0);
+    parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
+        uint8_t missing = 0;
+        for (int64_t r = b; r < e; ++r) {
+            int64_t lin, off;
+            g.row_start(r, vertex_extent, lin, off);
+            const T* p = data + off;
+            uint8_t* out = sign.data() + lin;
+            for (int64_t x = 0; x < g.n0; ++x) {
+                const T v = p[x * s0];
+                if constexpr (std::is_floating_point_v<T>) {
+                    const bool nan = std::isnan(v);
+                    missing |= nan;
+                    out[x] = nan ? kMissing : static_cast<double>(v) >= iso ? kPositive : kNegative;
+                } else {
+                    out[x] = static_cast<double>(v) >= iso ? kPositive : kNegative;
+                }
+            }
         }
+        missing_in[t] = missing;
     });
     const bool has_missing = std::find(missing_in.begin(), missing_in.end(), 1) != missing_in.end();
 
     auto cell_is_complete = [&](const Index& c) {
+        for (int a = 0; a < d; ++a)
+            if (c[a] < 0 || c[a] >= cell_extent[a]) return false;
+        int64_t base = 0;
+        for (int a = 0; a < d; ++a) base += c[a] * g.vstride[a];
         for (uint32_t u = 0; u < (1u << d); ++u) {
-            int64_t v = 0;
-            for (int a = 0; a < d; ++a) {
-                if (c[a] < 0 || c[a] >= g.cell_size[a]) return false;
-                v += (c[a] + ((u >> a) & 1)) * g.vstride[a];
-            }
+            int64_t v = base;
+            for (int a = 0; a < d; ++a) v += ((u >> a) & 1) * g.vstride[a];
             if (sign[v] == kMissing) return false;
         }
         return true;
     };
 
-    // Mesh vertices: per grid vertex, the mask of its bipolar +axis edges that some NaN-free
-    // cell contains, then an exclusive scan of the counts.
-    std::vector<uint8_t> edge_mask(static_cast<size_t>(nv), 0);
-    std::vector<uint64_t> vertex_base(static_cast<size_t>(nv) + 1, 0);
+    // Mesh vertices: per grid vertex the mask of its bipolar +axis edges that some NaN-free
+    // cell contains; an exclusive scan of the counts numbers them.
+    LargeBuffer<uint8_t> edge_mask(static_cast<size_t>(nv));
     std::vector<uint64_t> part_vertices(threads + 1, 0);
-    parallel_ranges(nv, threads, [&](int64_t b, int64_t e, int t) {
+    parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
         uint64_t count = 0;
-        for (int64_t v = b; v < e; ++v) {
-            if (sign[v] == kMissing) continue;
-            const Index i = g.unravel(v, g.size);
-            uint8_t mask = 0;
-            for (int a = 0; a < d; ++a) {
-                if (i[a] + 1 >= g.size[a]) continue;
-                const uint8_t other = sign[v + g.vstride[a]];
-                if (other == kMissing || other == sign[v]) continue;
-                bool used = !has_missing;
-                // The cells containing the edge have lower corners i - s for s over the other axes.
-                for (uint32_t s = 0; !used && s < (1u << d); ++s) {
-                    if ((s >> a) & 1) continue;
-                    Index c = i;
-                    for (int x = 0; x < d; ++x) c[x] -= (s >> x) & 1;
-                    used = cell_is_complete(c);
-                }
-                if (used) mask |= static_cast<uint8_t>(1u << a);
+        for (int64_t r = b; r < e; ++r) {
+            int64_t lin, off;
+            g.row_start(r, vertex_extent, lin, off);
+            // Which axes have a +neighbour row (axis 0 is handled per vertex).
+            Index coord{};
+            int64_t rest = r;
+            for (int a = 1; a < d; ++a) {
+                coord[a] = rest % vertex_extent[a];
+                rest /= vertex_extent[a];
             }
-            edge_mask[v] = mask;
-            count += std::popcount(mask);
+            for (int64_t x = 0; x < g.n0; ++x) {
+                const int64_t v = lin + x;
+                const uint8_t sv = sign[v];
+                edge_mask[v] = 0;
+                if (sv == kMissing) continue;
+                uint8_t mask = 0;
+                for (int a = 0; a < d; ++a) {
+                    if ((a == 0 ? x : coord[a]) + 1 >= g.size[a]) continue;
+                    const uint8_t other = sign[v + g.vstride[a]];
+                    if (other == kMissing || other == sv) continue;
+                    bool used = !has_missing;
+                    for (uint32_t s = 0; !used && s < (1u << d); ++s) {
+                        if ((s >> a) & 1) continue;
+                        Index c = coord;
+                        c[0] = x;
+                        for (int k = 0; k < d; ++k) c[k] -= (s >> k) & 1;
+                        used = cell_is_complete(c);
+                    }
+                    mask |= static_cast<uint8_t>(used) << a;
+                }
+                edge_mask[v] = mask;
+                count += std::popcount(mask);
+            }
         }
         part_vertices[t + 1] = count;
     });
     for (int t = 0; t < threads; ++t) part_vertices[t + 1] += part_vertices[t];
 
+    // Vertex ids and positions. vertex_base[v] is the id of v's first edge vertex.
     Mesh mesh;
     mesh.dim = d;
     const uint64_t total_vertices = part_vertices[threads];
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
+    LargeBuffer<uint64_t> vertex_base(static_cast<size_t>(nv));
     const float iso_f = static_cast<float>(iso);
-    parallel_ranges(nv, threads, [&](int64_t b, int64_t e, int t) {
+    std::array<float, kMaxGridDim> origin{}, spacing{};
+    for (int a = 0; a < d; ++a) {
+        origin[a] = static_cast<float>(shape.origin[a]);
+        spacing[a] = static_cast<float>(shape.spacing[a]);
+    }
+    parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
         uint64_t id = part_vertices[t];
-        for (int64_t v = b; v < e; ++v) {
-            vertex_base[v] = id;
-            if (!edge_mask[v]) continue;
-            const Index i = g.unravel(v, g.size);
-            const float a_val = static_cast<float>(field.value(i));
-            for (int a = 0; a < d; ++a) {
-                if (!((edge_mask[v] >> a) & 1)) continue;
-                Index j = i;
-                ++j[a];
-                const float b_val = static_cast<float>(field.value(j));
-                const float tt = (iso_f - a_val) / (b_val - a_val);
-                float* p = mesh.positions.data() + id * d;
-                for (int x = 0; x < d; ++x) {
-                    const float index = static_cast<float>(i[x]) + (x == a ? tt : 0.0f);
-                    p[x] = static_cast<float>(shape.origin[x]) + static_cast<float>(shape.spacing[x]) * index;
+        for (int64_t r = b; r < e; ++r) {
+            int64_t lin, off;
+            g.row_start(r, vertex_extent, lin, off);
+            Index coord{};
+            int64_t rest = r;
+            for (int a = 1; a < d; ++a) {
+                coord[a] = rest % vertex_extent[a];
+                rest /= vertex_extent[a];
+            }
+            for (int64_t x = 0; x < g.n0; ++x) {
+                const int64_t v = lin + x;
+                vertex_base[v] = id;
+                const uint8_t mask = edge_mask[v];
+                if (!mask) continue;
+                coord[0] = x;
+                const int64_t dv = off + x * s0;
+                const float a_val = static_cast<float>(data[dv]);
+                for (int a = 0; a < d; ++a) {
+                    if (!((mask >> a) & 1)) continue;
+                    const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
+                    const float tt = (iso_f - a_val) / (b_val - a_val);
+                    float* p = mesh.positions.data() + id * d;
+                    for (int k = 0; k < d; ++k) {
+                        const float index = static_cast<float>(coord[k]) + (k == a ? tt : 0.0f);
+                        p[k] = origin[k] + spacing[k] * index;
+                    }
+                    mesh.edge_of_vertex[id] = static_cast<uint64_t>(v) * d + a;
+                    ++id;
                 }
-                mesh.edge_of_vertex[id] = static_cast<uint64_t>(v) * d + a;
-                ++id;
             }
         }
     });
 
-    // Cells: count simplices per part, scan, then generate in cell order.
-    // The cell's labeling (bit u: corner u positive); false for a cell with a NaN corner.
-    auto case_code = [&](int64_t cell, int64_t& base, uint64_t& code) {
-        base = g.vertex(g.unravel(cell, g.cell_size));
+    // Cells, row by row: count simplices per part, scan, then generate in cell order.
+    std::array<int64_t, 64> corner{};
+    for (uint32_t u = 0; u < (1u << d); ++u)
+        for (int a = 0; a < d; ++a) corner[u] += ((u >> a) & 1) * g.vstride[a];
+    auto case_code = [&](int64_t base, uint64_t& code) {
         code = 0;
         for (uint32_t u = 0; u < (1u << d); ++u) {
-            int64_t v = base;
-            for (int a = 0; a < d; ++a) v += ((u >> a) & 1) * g.vstride[a];
-            if (sign[v] == kMissing) return false;
-            code |= static_cast<uint64_t>(sign[v]) << u;
+            const uint8_t s = sign[base + corner[u]];
+            if (s == kMissing) return false;
+            code |= static_cast<uint64_t>(s) << u;
         }
         return true;
     };
-    std::vector<uint64_t> part_simplices(threads + 1, 0), part_active(threads, 0);
-    parallel_ranges(nc, threads, [&](int64_t b, int64_t e, int t) {
+    const int64_t cells_per_row = g.n0 - 1;
+    const int cell_parts = static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, crows)));
+    std::vector<uint64_t> part_simplices(cell_parts + 1, 0), part_active(cell_parts, 0);
+    parallel_ranges(crows, cell_parts, [&](int64_t b, int64_t e, int t) {
         uint64_t count = 0, active = 0, code = 0;
-        int64_t base;
-        for (int64_t cell = b; cell < e; ++cell) {
-            if (!case_code(cell, base, code)) continue;
-            const size_t n = table.count(code);
-            count += n;
-            active += n > 0;
+        for (int64_t r = b; r < e; ++r) {
+            int64_t lin, off;
+            g.row_start(r, cell_extent, lin, off);
+            for (int64_t x = 0; x < cells_per_row; ++x) {
+                if (!case_code(lin + x, code)) continue;
+                const size_t n = table.count(code);
+                count += n;
+                active += n > 0;
+            }
         }
         part_simplices[t + 1] = count;
         part_active[t] = active;
     });
-    for (int t = 0; t < threads; ++t) part_simplices[t + 1] += part_simplices[t];
-    mesh.simplices.resize(part_simplices[threads] * d);
-    // Per cube edge: offset of its lower vertex from the cell's base vertex, and its axis.
+    for (int t = 0; t < cell_parts; ++t) part_simplices[t + 1] += part_simplices[t];
+    mesh.simplices.resize(part_simplices[cell_parts] * d);
     std::vector<int64_t> edge_offset(cube.edges.size());
-    std::vector<int> edge_axis(cube.edges.size());
-    for (size_t e = 0; e < cube.edges.size(); ++e) {
-        auto [u, w] = cube.edges[e];
-        edge_axis[e] = std::countr_zero(u ^ w);
-        int64_t off = 0;
-        for (int a = 0; a < d; ++a) off += ((u >> a) & 1) * g.vstride[a];
-        edge_offset[e] = off;
+    std::vector<uint8_t> below_axis(cube.edges.size());  // mask of the axes below the edge's
+    for (size_t ce = 0; ce < cube.edges.size(); ++ce) {
+        auto [u, w] = cube.edges[ce];
+        edge_offset[ce] = corner[u];
+        below_axis[ce] = static_cast<uint8_t>((1u << std::countr_zero(u ^ w)) - 1);
     }
-    parallel_ranges(nc, threads, [&](int64_t b, int64_t e, int t) {
+    parallel_ranges(crows, cell_parts, [&](int64_t b, int64_t e, int t) {
         uint64_t* out = mesh.simplices.data() + part_simplices[t] * d;
-        std::vector<uint32_t> entry;
         uint64_t code = 0;
-        int64_t base;
-        for (int64_t cell = b; cell < e; ++cell) {
-            if (!case_code(cell, base, code)) continue;
-            table.simplices(code, entry);
-            for (uint32_t ce : entry) {
-                const int64_t v = base + edge_offset[ce];
-                const int axis = edge_axis[ce];
-                *out++ = vertex_base[v] + std::popcount(static_cast<unsigned>(edge_mask[v] & ((1u << axis) - 1)));
+        for (int64_t r = b; r < e; ++r) {
+            int64_t lin, off;
+            g.row_start(r, cell_extent, lin, off);
+            for (int64_t x = 0; x < cells_per_row; ++x) {
+                const int64_t base = lin + x;
+                if (!case_code(base, code) || code == 0) continue;
+                table.for_each_edge(code, [&](uint32_t ce) {
+                    const int64_t v = base + edge_offset[ce];
+                    *out++ = vertex_base[v] + std::popcount(static_cast<unsigned>(edge_mask[v] & below_axis[ce]));
+                });
             }
         }
     });
@@ -264,6 +315,27 @@ Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, Extrac
         for (uint64_t a : part_active) stats->active_cells += static_cast<int64_t>(a);
     }
     return mesh;
+}
+
+}  // namespace
+
+Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {
+    const GridShape& shape = field.shape;
+    const int d = shape.dim;
+    if (d < 1 || d > kMaxGridDim) throw std::invalid_argument("grid dimension " + std::to_string(d) + " out of range (1 to 6)");
+    for (int a = 0; a < d; ++a)
+        if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
+    switch (field.type) {
+        case ScalarType::u8: return extract_typed<uint8_t>(field, options, stats);
+        case ScalarType::i8: return extract_typed<int8_t>(field, options, stats);
+        case ScalarType::u16: return extract_typed<uint16_t>(field, options, stats);
+        case ScalarType::i16: return extract_typed<int16_t>(field, options, stats);
+        case ScalarType::u32: return extract_typed<uint32_t>(field, options, stats);
+        case ScalarType::i32: return extract_typed<int32_t>(field, options, stats);
+        case ScalarType::f32: return extract_typed<float>(field, options, stats);
+        case ScalarType::f64: return extract_typed<double>(field, options, stats);
+    }
+    throw std::invalid_argument("unknown scalar type");
 }
 
 }  // namespace isohull

@@ -1,0 +1,56 @@
+// Uninitialized scratch arrays for the extraction passes. On this kind of machine a first
+// touch of fresh memory costs a page fault per 4 KiB, which dominates one-shot runs: large
+// buffers are 2 MiB aligned and advised for transparent huge pages (THP "madvise" mode), and
+// they are not zero-filled, since every pass writes each element before reading it.
+#pragma once
+
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <algorithm>
+#include <cstdlib>
+#include <new>
+#include <type_traits>
+
+namespace isohull {
+
+template <class T>
+class LargeBuffer {
+    static_assert(std::is_trivially_copyable_v<T>);
+
+public:
+    LargeBuffer() = default;
+    explicit LargeBuffer(size_t n) : size_(n) {
+        constexpr size_t kHuge = size_t(2) << 20;
+        const size_t bytes = std::max<size_t>(n * sizeof(T), 1);
+        if (bytes >= kHuge) {
+            const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+            data_ = static_cast<T*>(std::aligned_alloc(kHuge, rounded));
+            if (data_) ::madvise(data_, rounded, MADV_HUGEPAGE);
+        } else {
+            data_ = static_cast<T*>(std::malloc(bytes));
+        }
+        if (!data_) throw std::bad_alloc();
+    }
+    ~LargeBuffer() { std::free(data_); }
+    LargeBuffer(const LargeBuffer&) = delete;
+    LargeBuffer& operator=(const LargeBuffer&) = delete;
+    LargeBuffer(LargeBuffer&& o) noexcept : data_(o.data_), size_(o.size_) { o.data_ = nullptr, o.size_ = 0; }
+    LargeBuffer& operator=(LargeBuffer&& o) noexcept {
+        std::swap(data_, o.data_);
+        std::swap(size_, o.size_);
+        return *this;
+    }
+
+    T* data() { return data_; }
+    const T* data() const { return data_; }
+    size_t size() const { return size_; }
+    T& operator[](size_t i) { return data_[i]; }
+    const T& operator[](size_t i) const { return data_[i]; }
+
+private:
+    T* data_ = nullptr;
+    size_t size_ = 0;
+};
+
+}  // namespace isohull
