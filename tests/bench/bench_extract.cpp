@@ -1,0 +1,106 @@
+// CPU extraction benchmarks: isohull-bench-extract [--benchmark_filter=REGEX].
+// 3D: 256^3 sphere, gyroid (8 periods) and Marschner-Lobb fields (float), and the CT head from
+// shared/data/fetch.sh when present (ISOHULL_DATA or ~/.cache/isohull-data). 4D: a 64^4
+// sphere and a 40x40x40x36 moving sphere. Arguments: threads.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <string>
+
+#include "host/cpu/extract.hpp"
+#include "host/io/volume.hpp"
+
+namespace {
+
+using namespace isohull;
+
+Volume sampled(std::vector<int64_t> dims, const std::function<double(const double*)>& f) {
+    Volume v;
+    v.type = ScalarType::f32;
+    v.shape.dim = static_cast<int>(dims.size());
+    int64_t st = 1;
+    for (size_t a = 0; a < dims.size(); ++a) {
+        v.shape.size[a] = dims[a];
+        v.shape.origin[a] = -1;
+        v.shape.spacing[a] = 2.0 / static_cast<double>(dims[a] - 1);
+        v.stride[a] = st;
+        st *= dims[a];
+    }
+    v.data.resize(static_cast<size_t>(st) * 4);
+    auto* out = reinterpret_cast<float*>(v.data.data());
+    std::array<int64_t, kMaxGridDim> i{};
+    double x[kMaxGridDim];
+    for (int64_t n = 0; n < st; ++n) {
+        for (size_t a = 0; a < dims.size(); ++a) x[a] = -1 + v.shape.spacing[a] * static_cast<double>(i[a]);
+        out[n] = static_cast<float>(f(x));
+        for (size_t a = 0; a < dims.size() && ++i[a] == dims[a]; ++a) i[a] = 0;
+    }
+    return v;
+}
+
+const Volume& volume(const std::string& name) {
+    static std::map<std::string, Volume> cache;
+    auto it = cache.find(name);
+    if (it != cache.end()) return it->second;
+    constexpr double pi = std::numbers::pi;
+    Volume v;
+    if (name == "sphere") {
+        v = sampled({256, 256, 256}, [](const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2]; });
+    } else if (name == "gyroid") {
+        const double k = 8 * pi;  // 8 periods over [-1, 1]
+        v = sampled({256, 256, 256}, [k](const double* x) {
+            return std::sin(k * x[0]) * std::cos(k * x[1]) + std::sin(k * x[1]) * std::cos(k * x[2]) + std::sin(k * x[2]) * std::cos(k * x[0]);
+        });
+    } else if (name == "marschner_lobb") {
+        v = sampled({256, 256, 256}, [pi](const double* x) {
+            const double r = std::sqrt(x[0] * x[0] + x[1] * x[1]), alpha = 0.25, fm = 6;
+            return (1 - std::sin(pi * x[2] / 2) + alpha * (1 + std::cos(2 * pi * fm * std::cos(pi * r / 2)))) / (2 * (1 + alpha));
+        });
+    } else if (name == "ct_head") {
+        const char* env = std::getenv("ISOHULL_DATA");
+        const std::string dir = env ? env : std::string(std::getenv("HOME") ? std::getenv("HOME") : "") + "/.cache/isohull-data";
+        const std::string path = dir + "/ct-head/ct_head.nhdr";
+        if (std::filesystem::exists(path)) v = read_volume(path);
+    } else if (name == "sphere4") {
+        v = sampled({64, 64, 64, 64}, [](const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]; });
+    } else if (name == "moving4") {
+        v = sampled({40, 40, 40, 36}, [](const double* x) {
+            const double c = 0.5 * x[3];
+            return (x[0] - c) * (x[0] - c) + x[1] * x[1] + x[2] * x[2];
+        });
+    }
+    return cache.emplace(name, std::move(v)).first->second;
+}
+
+void extract(benchmark::State& state, const std::string& name, double iso) {
+    const Volume& v = volume(name);
+    if (v.data.empty()) {
+        state.SkipWithError("volume not available (run shared/data/fetch.sh)");
+        return;
+    }
+    const int threads = static_cast<int>(state.range(0));
+    size_t simplices = 0;
+    for (auto _ : state) {
+        Mesh m = extract_cpu(v.field(), {iso, threads, false});
+        simplices = m.num_simplices();
+        benchmark::DoNotOptimize(m.simplices.data());
+    }
+    state.counters["simplices"] = static_cast<double>(simplices);
+    state.counters["Mcells/s"] = benchmark::Counter(static_cast<double>(v.shape.num_cells()) * state.iterations() / 1e6, benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(extract, sphere, std::string("sphere"), 0.5)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, gyroid, std::string("gyroid"), 0.0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, marschner_lobb, std::string("marschner_lobb"), 0.5)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, ct_head_bone, std::string("ct_head"), 226.0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, sphere4_64, std::string("sphere4"), 0.5)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, moving_sphere4, std::string("moving4"), 0.25)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
