@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "large_buffer.hpp"
+
 namespace isohull {
 
 inline constexpr int kMaxGridDim = 6;
@@ -49,9 +51,9 @@ struct ScalarField {
 // order. `edge_of_vertex` names each vertex's grid edge as lower_vertex * dim + axis.
 struct Mesh {
     int dim = 0;
-    std::vector<float> positions;
-    std::vector<uint64_t> simplices;
-    std::vector<uint64_t> edge_of_vertex;
+    OutputVector<float> positions;
+    OutputVector<uint64_t> simplices;
+    OutputVector<uint64_t> edge_of_vertex;
 
     size_t num_vertices() const { return dim ? positions.size() / dim : 0; }
     size_t num_simplices() const { return dim ? simplices.size() / dim : 0; }

@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <new>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace isohull {
 
@@ -52,5 +54,46 @@ private:
     T* data_ = nullptr;
     size_t size_ = 0;
 };
+
+}  // namespace isohull
+
+namespace isohull {
+
+// A std::allocator that leaves elements default-initialized (no zero fill on resize) and
+// advises large blocks for transparent huge pages: the mesh's output arrays are written once,
+// in full, by the extraction passes.
+template <class T>
+struct OutputAllocator {
+    using value_type = T;
+    OutputAllocator() = default;
+    template <class U>
+    OutputAllocator(const OutputAllocator<U>&) noexcept {}
+
+    T* allocate(size_t n) {
+        constexpr size_t kHuge = size_t(2) << 20;
+        const size_t bytes = n * sizeof(T);
+        if (bytes >= kHuge) {
+            const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+            void* p = std::aligned_alloc(kHuge, rounded);
+            if (!p) throw std::bad_alloc();
+            ::madvise(p, rounded, MADV_HUGEPAGE);
+            return static_cast<T*>(p);
+        }
+        void* p = std::malloc(std::max<size_t>(bytes, 1));
+        if (!p) throw std::bad_alloc();
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, size_t) noexcept { std::free(p); }
+
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        if constexpr (sizeof...(Args) == 0) ::new (static_cast<void*>(p)) U;  // default-init: no zeroing
+        else ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+    friend bool operator==(const OutputAllocator&, const OutputAllocator&) { return true; }
+};
+
+template <class T>
+using OutputVector = std::vector<T, OutputAllocator<T>>;
 
 }  // namespace isohull
