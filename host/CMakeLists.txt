@@ -3,6 +3,7 @@
 add_library(isohull_host
   core/grid.cpp
   cpu/extract.cpp
+  cpu/normals.cpp
   validate/mesh_checks.cpp
   io/volume.cpp
   io/mesh_writers.cpp

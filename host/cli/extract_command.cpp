@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "host/cpu/extract.hpp"
+#include "host/cpu/normals.hpp"
 #include "host/io/mesh_writers.hpp"
 #include "host/io/volume.hpp"
 #include "host/validate/mesh_checks.hpp"
@@ -30,6 +31,7 @@ struct ExtractArgs {
     bool validate = false;
     bool quiet = false;
     bool pure_hull = false;
+    bool normals = false;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
 
@@ -98,7 +100,8 @@ void run_extract(const ExtractArgs& a) {
     if (a.validate) report = validate_mesh(mesh, volume.shape);
 
     const auto t_write = std::chrono::steady_clock::now();
-    if (!a.out.empty()) write_mesh(a.out, mesh);
+    if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
+    if (!a.out.empty()) write_mesh(a.out, mesh, a.normals ? vertex_normals(volume.field(), mesh, iso) : std::vector<float>{});
     const double write_seconds = seconds_since(t_write);
 
     if (a.stats) {
@@ -148,6 +151,7 @@ void add_extract_command(CLI::App& app) {
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout (seconds: extraction only)");
     cmd->add_flag("--validate", args->validate, "check the mesh (simplicial complex, manifold, orientation, boundary); exit 1 if it fails");
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();
+    cmd->add_flag("--normals", args->normals, "3D: per-vertex normals (negated gradient) in .ply and .obj output");
     cmd->add_flag("--pure-hull", args->pure_hull, "tables without the opposite-corner exception (see README)");
     cmd->add_flag("--quiet", args->quiet, "no summary line on stderr");
     cmd->callback([args] { run_extract(*args); });

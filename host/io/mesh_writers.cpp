@@ -146,6 +146,7 @@ std::vector<std::string> mesh_output_files(const std::string& path) {
 void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>& normals) {
     const std::string ext = extension(path);
     if (!normals.empty() && (m.dim != 3 || normals.size() != m.num_vertices() * 3)) throw std::invalid_argument("normals need a 3D mesh, 3 per vertex");
+    if (!normals.empty() && ext != ".ply" && ext != ".obj") throw std::runtime_error(path + ": normals are written to .ply and .obj only");
     if (ext == ".ply") {
         if (m.dim != 3) throw std::runtime_error(path + ": .ply holds 3D triangle meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
         if (m.num_vertices() > UINT32_MAX) throw std::runtime_error(path + ": more than 2^32 vertices for .ply's 32-bit indices");

@@ -49,3 +49,5 @@ cli_test(extract_no_input 1 "INPUT file or --expr" --one-line -- ${cli} extract 
 cli_test(extract_ply_4d 1 ".ply holds 3D" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --out ${work}/x.ply)
 cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --dims 100000,100000,100 --iso 0)
 add_test(NAME cli.extract_threads_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_output.sh ${cli} ${work}/threads)
+cli_test(extract_normals 0 "property float nx" -- sh -c "${cli} extract --expr 'x^2+y^2+z^2' --dims 20,20,20 --iso 0.5 --normals --out ${work}/n.ply --quiet && head -c 400 ${work}/n.ply")
+cli_test(extract_normals_4d 1 "--normals needs a 3D volume" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --normals --out ${work}/n4.off)

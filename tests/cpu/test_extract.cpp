@@ -178,3 +178,53 @@ TEST(CpuExtract, ValidatorRejectsBrokenMeshes) {
 
 }  // namespace
 }  // namespace isohull
+
+#include "host/cpu/normals.hpp"
+
+namespace isohull {
+namespace {
+
+TEST(CpuExtract, SphereNormalsPointInwardsAndAgreeWithTriangles) {
+    GridShape s;
+    s.dim = 3;
+    for (int a = 0; a < 3; ++a) {
+        s.size[a] = 21;
+        s.spacing[a] = 0.1;
+        s.origin[a] = -1;
+    }
+    std::vector<float> v(s.num_vertices());
+    for (int64_t i = 0; i < s.num_vertices(); ++i) {
+        const double x = -1 + 0.1 * (i % 21), y = -1 + 0.1 * ((i / 21) % 21), z = -1 + 0.1 * (i / 441);
+        v[i] = static_cast<float>(x * x + y * y + z * z);
+    }
+    // An isovalue no grid value equals: where one does, its crossings sit on the grid vertex
+    // and the triangles there have zero area (the topology stays right).
+    const double iso = 0.503;
+    const auto field = ScalarField::dense(s, ScalarType::f32, v.data());
+    const Mesh m = extract_cpu(field, {iso, 1, false});
+    const std::vector<float> n = vertex_normals(field, m, iso);
+    ASSERT_EQ(n.size(), m.num_vertices() * 3);
+    for (size_t i = 0; i < m.num_vertices(); ++i) {
+        double dot = 0, len = 0;
+        for (int a = 0; a < 3; ++a) {
+            dot += n[i * 3 + a] * m.positions[i * 3 + a];
+            len += n[i * 3 + a] * n[i * 3 + a];
+        }
+        EXPECT_LT(dot, 0) << i;  // towards the inside, where values are lower
+        EXPECT_NEAR(len, 1.0, 1e-5);
+    }
+    // The triangles' orientation (normal towards lower values) agrees with the vertex normals.
+    for (size_t t = 0; t < m.num_simplices(); ++t) {
+        const float* p[3];
+        for (int j = 0; j < 3; ++j) p[j] = &m.positions[m.simplices[t * 3 + j] * 3];
+        const double e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+        const double e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+        const double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        const float* nv = &n[m.simplices[t * 3] * 3];
+        EXPECT_GT(c[0] * nv[0] + c[1] * nv[1] + c[2] * nv[2], 0) << t;
+    }
+    EXPECT_THROW(vertex_normals(ScalarField::dense(GridShape{2, {4, 4}}, ScalarType::f32, v.data()), m, 0.5), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace isohull
