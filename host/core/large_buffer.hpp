@@ -28,7 +28,7 @@ public:
         if (bytes >= kHuge) {
             const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
             data_ = static_cast<T*>(std::aligned_alloc(kHuge, rounded));
-            if (data_) ::madvise(data_, rounded, MADV_HUGEPAGE);
+            if (data_ && !std::getenv("ISOHULL_NO_THP")) ::madvise(data_, rounded, MADV_HUGEPAGE);
         } else {
             data_ = static_cast<T*>(std::malloc(bytes));
         }
@@ -76,7 +76,7 @@ struct OutputAllocator {
             const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
             void* p = std::aligned_alloc(kHuge, rounded);
             if (!p) throw std::bad_alloc();
-            ::madvise(p, rounded, MADV_HUGEPAGE);
+            if (!std::getenv("ISOHULL_NO_THP")) ::madvise(p, rounded, MADV_HUGEPAGE);
             return static_cast<T*>(p);
         }
         void* p = std::malloc(std::max<size_t>(bytes, 1));

@@ -97,8 +97,15 @@ double as_double(const void* base, int64_t offset) {
     return static_cast<double>(static_cast<const T*>(base)[offset]);
 }
 
+// Grows a scratch buffer to hold n elements (contents unspecified).
 template <class T>
-Mesh extract_typed(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {
+T* ensure(LargeBuffer<T>& b, size_t n) {
+    if (b.size() < n) b = LargeBuffer<T>(n);
+    return b.data();
+}
+
+template <class T>
+void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, ExtractWorkspace& ws, ExtractStats* stats) {
     const GridShape& shape = field.shape;
     const int d = shape.dim;
     const T* data = static_cast<const T*>(field.data);
@@ -124,7 +131,7 @@ Mesh extract_typed(const ScalarField& field, const ExtractOptions& options, Extr
     const int64_t s0 = g.dstride[0];
 
     // Classify vertices.
-    LargeBuffer<uint8_t> sign(static_cast<size_t>(nv));
+    uint8_t* const sign = ensure(ws.sign, static_cast<size_t>(nv));
     std::vector<uint8_t> missing_in(threads, 0);
     parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
         uint8_t missing = 0;
@@ -132,7 +139,7 @@ Mesh extract_typed(const ScalarField& field, const ExtractOptions& options, Extr
             int64_t lin, off;
             g.row_start(r, vertex_extent, lin, off);
             const T* p = data + off;
-            uint8_t* out = sign.data() + lin;
+            uint8_t* out = sign + lin;
             for (int64_t x = 0; x < g.n0; ++x) {
                 const T v = p[x * s0];
                 if constexpr (std::is_floating_point_v<T>) {
@@ -163,7 +170,7 @@ Mesh extract_typed(const ScalarField& field, const ExtractOptions& options, Extr
 
     // Mesh vertices: per grid vertex the mask of its bipolar +axis edges that some NaN-free
     // cell contains; an exclusive scan of the counts numbers them.
-    LargeBuffer<uint8_t> edge_mask(static_cast<size_t>(nv));
+    uint8_t* const edge_mask = ensure(ws.edge_mask, static_cast<size_t>(nv));
     std::vector<uint64_t> part_vertices(threads + 1, 0);
     parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
         uint64_t count = 0;
@@ -206,12 +213,11 @@ Mesh extract_typed(const ScalarField& field, const ExtractOptions& options, Extr
     for (int t = 0; t < threads; ++t) part_vertices[t + 1] += part_vertices[t];
 
     // Vertex ids and positions. vertex_base[v] is the id of v's first edge vertex.
-    Mesh mesh;
     mesh.dim = d;
     const uint64_t total_vertices = part_vertices[threads];
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
-    LargeBuffer<uint64_t> vertex_base(static_cast<size_t>(nv));
+    uint64_t* const vertex_base = ensure(ws.vertex_base, static_cast<size_t>(nv));
     const float iso_f = static_cast<float>(iso);
     std::array<float, kMaxGridDim> origin{}, spacing{};
     for (int a = 0; a < d; ++a) {
@@ -314,28 +320,34 @@ Mesh extract_typed(const ScalarField& field, const ExtractOptions& options, Extr
         stats->active_cells = 0;
         for (uint64_t a : part_active) stats->active_cells += static_cast<int64_t>(a);
     }
-    return mesh;
 }
 
 }  // namespace
 
-Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {
+void extract_cpu(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractWorkspace& ws, ExtractStats* stats) {
     const GridShape& shape = field.shape;
     const int d = shape.dim;
     if (d < 1 || d > kMaxGridDim) throw std::invalid_argument("grid dimension " + std::to_string(d) + " out of range (1 to 6)");
     for (int a = 0; a < d; ++a)
         if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
     switch (field.type) {
-        case ScalarType::u8: return extract_typed<uint8_t>(field, options, stats);
-        case ScalarType::i8: return extract_typed<int8_t>(field, options, stats);
-        case ScalarType::u16: return extract_typed<uint16_t>(field, options, stats);
-        case ScalarType::i16: return extract_typed<int16_t>(field, options, stats);
-        case ScalarType::u32: return extract_typed<uint32_t>(field, options, stats);
-        case ScalarType::i32: return extract_typed<int32_t>(field, options, stats);
-        case ScalarType::f32: return extract_typed<float>(field, options, stats);
-        case ScalarType::f64: return extract_typed<double>(field, options, stats);
+        case ScalarType::u8: return extract_typed<uint8_t>(field, options, out, ws, stats);
+        case ScalarType::i8: return extract_typed<int8_t>(field, options, out, ws, stats);
+        case ScalarType::u16: return extract_typed<uint16_t>(field, options, out, ws, stats);
+        case ScalarType::i16: return extract_typed<int16_t>(field, options, out, ws, stats);
+        case ScalarType::u32: return extract_typed<uint32_t>(field, options, out, ws, stats);
+        case ScalarType::i32: return extract_typed<int32_t>(field, options, out, ws, stats);
+        case ScalarType::f32: return extract_typed<float>(field, options, out, ws, stats);
+        case ScalarType::f64: return extract_typed<double>(field, options, out, ws, stats);
     }
     throw std::invalid_argument("unknown scalar type");
+}
+
+Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {
+    Mesh mesh;
+    ExtractWorkspace ws;
+    extract_cpu(field, options, mesh, ws, stats);
+    return mesh;
 }
 
 }  // namespace isohull

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "../core/grid.hpp"
+#include "../core/large_buffer.hpp"
 
 namespace isohull {
 
@@ -19,11 +20,22 @@ struct ExtractStats {
     int64_t active_cells = 0;  // cells that produced at least one simplex
 };
 
+// Scratch arrays kept between calls: with a workspace and a reused output mesh, repeated
+// extractions touch no fresh memory (first touches of new pages dominate one-shot runs).
+struct ExtractWorkspace {
+    LargeBuffer<uint8_t> sign, edge_mask;
+    LargeBuffer<uint64_t> vertex_base;
+};
+
 // A grid vertex is positive when its value is >= isovalue (this realises the paper's
 // perturbation: no vertex lies on the isosurface). A cell with a NaN vertex produces
 // nothing, and an edge is a mesh vertex only if some NaN-free cell contains it. Vertex
 // positions: t = (iso - a) / (b - a) in float, position = origin + spacing * (index + t) on
 // the edge's axis. Throws std::invalid_argument for a bad shape.
 Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats = nullptr);
+
+// The same into `out`, reusing its capacity and the workspace's buffers.
+void extract_cpu(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractWorkspace& workspace,
+                 ExtractStats* stats = nullptr);
 
 }  // namespace isohull

@@ -1,7 +1,8 @@
 // CPU extraction benchmarks: isohull-bench-extract [--benchmark_filter=REGEX].
 // 3D: 256^3 sphere, gyroid (8 periods) and Marschner-Lobb fields (float), and the CT head from
 // shared/data/fetch.sh when present (ISOHULL_DATA or ~/.cache/isohull-data). 4D: a 64^4
-// sphere and a 40x40x40x36 moving sphere. Arguments: threads.
+// sphere and a 40x40x40x36 moving sphere. Arguments: threads, and whether calls reuse the output
+// mesh and scratch buffers (1) or start fresh as a one-shot process does (0).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -84,11 +85,19 @@ void extract(benchmark::State& state, const std::string& name, double iso) {
         return;
     }
     const int threads = static_cast<int>(state.range(0));
+    const bool reuse = state.range(1) != 0;  // reuse the output mesh and scratch buffers
     size_t simplices = 0;
+    Mesh kept;
+    ExtractWorkspace ws;
     for (auto _ : state) {
-        Mesh m = extract_cpu(v.field(), {iso, threads, false});
-        simplices = m.num_simplices();
-        benchmark::DoNotOptimize(m.simplices.data());
+        if (reuse) {
+            extract_cpu(v.field(), {iso, threads, false}, kept, ws);
+            simplices = kept.num_simplices();
+        } else {
+            Mesh m = extract_cpu(v.field(), {iso, threads, false});
+            simplices = m.num_simplices();
+            benchmark::DoNotOptimize(m.simplices.data());
+        }
     }
     state.counters["simplices"] = static_cast<double>(simplices);
     state.counters["Mcells/s"] = benchmark::Counter(static_cast<double>(v.shape.num_cells()) * state.iterations() / 1e6, benchmark::Counter::kIsRate);
@@ -96,11 +105,11 @@ void extract(benchmark::State& state, const std::string& name, double iso) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(extract, sphere, std::string("sphere"), 0.5)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract, gyroid, std::string("gyroid"), 0.0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract, marschner_lobb, std::string("marschner_lobb"), 0.5)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract, ct_head_bone, std::string("ct_head"), 226.0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract, sphere4_64, std::string("sphere4"), 0.5)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract, moving_sphere4, std::string("moving4"), 0.25)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, sphere, std::string("sphere"), 0.5)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, gyroid, std::string("gyroid"), 0.0)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, marschner_lobb, std::string("marschner_lobb"), 0.5)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, ct_head_bone, std::string("ct_head"), 226.0)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, sphere4_64, std::string("sphere4"), 0.5)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, moving_sphere4, std::string("moving4"), 0.25)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
