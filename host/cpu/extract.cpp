@@ -36,7 +36,12 @@ public:
     void for_each_edge(uint64_t code, F&& f) const {
         if (full_) {
             const uint64_t begin = full_->offsets()[code] * static_cast<uint64_t>(dim_), end = full_->offsets()[code + 1] * static_cast<uint64_t>(dim_);
-            for (uint64_t i = begin; i < end; ++i) f(full_->edge(i / dim_, static_cast<int>(i % dim_)));
+            if (full_->header().index_bytes == 1) {  // the cube tables up to 4D: edge indices are bytes
+                const uint8_t* idx = full_->index_data();
+                for (uint64_t i = begin; i < end; ++i) f(idx[i]);
+            } else {
+                for (uint64_t i = begin; i < end; ++i) f(full_->edge(i / dim_, static_cast<int>(i % dim_)));
+            }
         } else {
             for (uint32_t e : lazy_->entry(code).edges) f(e);
         }
@@ -104,6 +109,78 @@ T* ensure(LargeBuffer<T>& b, size_t n) {
     return b.data();
 }
 
+// Popcount of a byte, by table (no library call on baseline x86-64).
+constexpr std::array<uint8_t, 256> kPopcount8 = [] {
+    std::array<uint8_t, 256> t{};
+    for (int i = 0; i < 256; ++i) t[i] = static_cast<uint8_t>(std::popcount(static_cast<unsigned>(i)));
+    return t;
+}();
+
+// The cell passes, with the dimension fixed at compile time: per part, count the simplices
+// of the cells' cases; scan; generate them in cell order, each table edge mapped to its mesh
+// vertex (the lower grid vertex's first id plus its lower-axis edges).
+template <int D>
+void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_t* vertex_base, const Rows& g, const Index& cell_extent,
+                    int64_t crows, int parts, const CellTable& table, Mesh& mesh, std::vector<uint64_t>& part_active) {
+    constexpr uint32_t kCorners = 1u << D;
+    std::array<int64_t, kCorners> corner{};
+    for (uint32_t u = 0; u < kCorners; ++u)
+        for (int a = 0; a < D; ++a) corner[u] += ((u >> a) & 1) * g.vstride[a];
+    auto case_code = [&](int64_t base, uint64_t& code) {
+        code = 0;
+        uint8_t any_missing = 0;
+        for (uint32_t u = 0; u < kCorners; ++u) {
+            const uint8_t s = sign[base + corner[u]];
+            any_missing |= s;
+            code |= static_cast<uint64_t>(s & 1) << u;
+        }
+        return (any_missing & kMissing) == 0;
+    };
+    const int64_t cells_per_row = g.n0 - 1;
+    std::vector<uint64_t> part_simplices(parts + 1, 0);
+    parallel_ranges(crows, parts, [&](int64_t b, int64_t e, int t) {
+        uint64_t count = 0, active = 0, code = 0;
+        for (int64_t r = b; r < e; ++r) {
+            int64_t lin, off;
+            g.row_start(r, cell_extent, lin, off);
+            for (int64_t x = 0; x < cells_per_row; ++x) {
+                if (!case_code(lin + x, code) || code == 0) continue;
+                const size_t n = table.count(code);
+                count += n;
+                active += n > 0;
+            }
+        }
+        part_simplices[t + 1] = count;
+        part_active[t] = active;
+    });
+    for (int t = 0; t < parts; ++t) part_simplices[t + 1] += part_simplices[t];
+    mesh.simplices.resize(part_simplices[parts] * D);
+    const auto& cube = table.cube();
+    std::vector<int64_t> edge_offset(cube.edges.size());
+    std::vector<uint8_t> below_axis(cube.edges.size());  // mask of the axes below the edge's
+    for (size_t ce = 0; ce < cube.edges.size(); ++ce) {
+        auto [u, w] = cube.edges[ce];
+        edge_offset[ce] = corner[u];
+        below_axis[ce] = static_cast<uint8_t>((1u << std::countr_zero(u ^ w)) - 1);
+    }
+    parallel_ranges(crows, parts, [&](int64_t b, int64_t e, int t) {
+        uint64_t* out = mesh.simplices.data() + part_simplices[t] * D;
+        uint64_t code = 0;
+        for (int64_t r = b; r < e; ++r) {
+            int64_t lin, off;
+            g.row_start(r, cell_extent, lin, off);
+            for (int64_t x = 0; x < cells_per_row; ++x) {
+                const int64_t base = lin + x;
+                if (!case_code(base, code) || code == 0) continue;
+                table.for_each_edge(code, [&](uint32_t ce) {
+                    const int64_t v = base + edge_offset[ce];
+                    *out++ = vertex_base[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
+                });
+            }
+        }
+    });
+}
+
 template <class T>
 void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, ExtractWorkspace& ws, ExtractStats* stats) {
     const GridShape& shape = field.shape;
@@ -127,7 +204,6 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     const double iso = options.isovalue;
     const int threads = static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, vrows)));
     const CellTable table(d, options.pure_hull);
-    const auto& cube = table.cube();
     const int64_t s0 = g.dstride[0];
 
     // Classify vertices.
@@ -205,7 +281,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
                     mask |= static_cast<uint8_t>(used) << a;
                 }
                 edge_mask[v] = mask;
-                count += std::popcount(mask);
+                count += kPopcount8[mask];
             }
         }
         part_vertices[t + 1] = count;
@@ -259,62 +335,16 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
         }
     });
 
-    // Cells, row by row: count simplices per part, scan, then generate in cell order.
-    std::array<int64_t, 64> corner{};
-    for (uint32_t u = 0; u < (1u << d); ++u)
-        for (int a = 0; a < d; ++a) corner[u] += ((u >> a) & 1) * g.vstride[a];
-    auto case_code = [&](int64_t base, uint64_t& code) {
-        code = 0;
-        for (uint32_t u = 0; u < (1u << d); ++u) {
-            const uint8_t s = sign[base + corner[u]];
-            if (s == kMissing) return false;
-            code |= static_cast<uint64_t>(s) << u;
-        }
-        return true;
-    };
-    const int64_t cells_per_row = g.n0 - 1;
     const int cell_parts = static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, crows)));
-    std::vector<uint64_t> part_simplices(cell_parts + 1, 0), part_active(cell_parts, 0);
-    parallel_ranges(crows, cell_parts, [&](int64_t b, int64_t e, int t) {
-        uint64_t count = 0, active = 0, code = 0;
-        for (int64_t r = b; r < e; ++r) {
-            int64_t lin, off;
-            g.row_start(r, cell_extent, lin, off);
-            for (int64_t x = 0; x < cells_per_row; ++x) {
-                if (!case_code(lin + x, code)) continue;
-                const size_t n = table.count(code);
-                count += n;
-                active += n > 0;
-            }
-        }
-        part_simplices[t + 1] = count;
-        part_active[t] = active;
-    });
-    for (int t = 0; t < cell_parts; ++t) part_simplices[t + 1] += part_simplices[t];
-    mesh.simplices.resize(part_simplices[cell_parts] * d);
-    std::vector<int64_t> edge_offset(cube.edges.size());
-    std::vector<uint8_t> below_axis(cube.edges.size());  // mask of the axes below the edge's
-    for (size_t ce = 0; ce < cube.edges.size(); ++ce) {
-        auto [u, w] = cube.edges[ce];
-        edge_offset[ce] = corner[u];
-        below_axis[ce] = static_cast<uint8_t>((1u << std::countr_zero(u ^ w)) - 1);
+    std::vector<uint64_t> part_active(cell_parts, 0);
+    switch (d) {
+        case 1: generate_cells<1>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
+        case 2: generate_cells<2>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
+        case 3: generate_cells<3>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
+        case 4: generate_cells<4>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
+        case 5: generate_cells<5>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
+        default: generate_cells<6>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
     }
-    parallel_ranges(crows, cell_parts, [&](int64_t b, int64_t e, int t) {
-        uint64_t* out = mesh.simplices.data() + part_simplices[t] * d;
-        uint64_t code = 0;
-        for (int64_t r = b; r < e; ++r) {
-            int64_t lin, off;
-            g.row_start(r, cell_extent, lin, off);
-            for (int64_t x = 0; x < cells_per_row; ++x) {
-                const int64_t base = lin + x;
-                if (!case_code(base, code) || code == 0) continue;
-                table.for_each_edge(code, [&](uint32_t ce) {
-                    const int64_t v = base + edge_offset[ce];
-                    *out++ = vertex_base[v] + std::popcount(static_cast<unsigned>(edge_mask[v] & below_axis[ce]));
-                });
-            }
-        }
-    });
     if (stats) {
         stats->cells = nc;
         stats->active_cells = 0;

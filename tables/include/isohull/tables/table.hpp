@@ -95,6 +95,8 @@ public:
         }
     }
     Patch entry(uint64_t labeling) const;
+    // The raw edge indices, header().index_bytes wide, dim per simplex.
+    const uint8_t* index_data() const { return indices_; }
 
 private:
     static Table parse(std::shared_ptr<const std::vector<std::byte>> owned, std::span<const std::byte> bytes);
