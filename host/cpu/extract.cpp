@@ -116,6 +116,19 @@ constexpr std::array<uint8_t, 256> kPopcount8 = [] {
     return t;
 }();
 
+// Spreads the bits of v to the even positions (bit k to bit 2k).
+inline uint64_t interleave(uint64_t v) {
+    static constexpr auto kSpread = [] {
+        std::array<uint16_t, 256> t{};
+        for (uint32_t b = 0; b < 256; ++b)
+            for (int k = 0; k < 8; ++k) t[b] |= static_cast<uint16_t>(((b >> k) & 1u) << (2 * k));
+        return t;
+    }();
+    uint64_t out = 0;
+    for (int i = 0; v; ++i, v >>= 8) out |= static_cast<uint64_t>(kSpread[v & 255]) << (16 * i);
+    return out;
+}
+
 // The cell passes, with the dimension fixed at compile time: per part, count the simplices
 // of the cells' cases; scan; generate them in cell order, each table edge mapped to its mesh
 // vertex (the lower grid vertex's first id plus its lower-axis edges).
@@ -126,32 +139,47 @@ void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_
     std::array<int64_t, kCorners> corner{};
     for (uint32_t u = 0; u < kCorners; ++u)
         for (int a = 0; a < D; ++a) corner[u] += ((u >> a) & 1) * g.vstride[a];
-    auto case_code = [&](int64_t base, uint64_t& code) {
-        code = 0;
-        uint8_t any_missing = 0;
-        for (uint32_t u = 0; u < kCorners; ++u) {
-            const uint8_t s = sign[base + corner[u]];
-            any_missing |= s;
-            code |= static_cast<uint64_t>(s & 1) << u;
+    // Corners with bit 0 clear lie in the cell's x column, the others in column x + 1, which is
+    // the next cell's x column: along a row each column's signs are gathered once.
+    constexpr uint32_t kHalf = kCorners / 2;
+    auto column = [&](int64_t v, uint64_t& bits, uint8_t& flags) {
+        bits = 0;
+        flags = 0;
+        for (uint32_t k = 0; k < kHalf; ++k) {
+            const uint8_t s = sign[v + corner[2 * k]];
+            flags |= s;
+            bits |= static_cast<uint64_t>(s & 1) << k;
         }
-        return (any_missing & kMissing) == 0;
     };
     const int64_t cells_per_row = g.n0 - 1;
     std::vector<uint64_t> part_simplices(parts + 1, 0);
+    // The active cells (base vertex and case) of each part, compacted in cell order, so that
+    // generation visits only them.
+    std::vector<std::vector<std::pair<int64_t, uint64_t>>> active_cells(parts);
     parallel_ranges(crows, parts, [&](int64_t b, int64_t e, int t) {
-        uint64_t count = 0, active = 0, code = 0;
+        uint64_t count = 0, code = 0;
+        auto& active = active_cells[t];
         for (int64_t r = b; r < e; ++r) {
             int64_t lin, off;
             g.row_start(r, cell_extent, lin, off);
+            uint64_t lo, hi;
+            uint8_t lo_flags, hi_flags;
+            column(lin, lo, lo_flags);
             for (int64_t x = 0; x < cells_per_row; ++x) {
-                if (!case_code(lin + x, code) || code == 0) continue;
+                column(lin + x + 1, hi, hi_flags);
+                const bool complete = ((lo_flags | hi_flags) & kMissing) == 0;
+                code = interleave(lo) | interleave(hi) << 1;
+                lo = hi;
+                lo_flags = hi_flags;
+                if (!complete || code == 0) continue;
                 const size_t n = table.count(code);
+                if (n == 0) continue;
                 count += n;
-                active += n > 0;
+                active.emplace_back(lin + x, code);
             }
         }
         part_simplices[t + 1] = count;
-        part_active[t] = active;
+        part_active[t] = active.size();
     });
     for (int t = 0; t < parts; ++t) part_simplices[t + 1] += part_simplices[t];
     mesh.simplices.resize(part_simplices[parts] * D);
@@ -163,21 +191,13 @@ void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_
         edge_offset[ce] = corner[u];
         below_axis[ce] = static_cast<uint8_t>((1u << std::countr_zero(u ^ w)) - 1);
     }
-    parallel_ranges(crows, parts, [&](int64_t b, int64_t e, int t) {
+    parallel_ranges(parts, parts, [&](int64_t, int64_t, int t) {
         uint64_t* out = mesh.simplices.data() + part_simplices[t] * D;
-        uint64_t code = 0;
-        for (int64_t r = b; r < e; ++r) {
-            int64_t lin, off;
-            g.row_start(r, cell_extent, lin, off);
-            for (int64_t x = 0; x < cells_per_row; ++x) {
-                const int64_t base = lin + x;
-                if (!case_code(base, code) || code == 0) continue;
-                table.for_each_edge(code, [&](uint32_t ce) {
-                    const int64_t v = base + edge_offset[ce];
-                    *out++ = vertex_base[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
-                });
-            }
-        }
+        for (const auto& [base, code] : active_cells[t])
+            table.for_each_edge(code, [&](uint32_t ce) {
+                const int64_t v = base + edge_offset[ce];
+                *out++ = vertex_base[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
+            });
     });
 }
 
