@@ -112,7 +112,7 @@ void run_extract(const ExtractArgs& a) {
         if (a.validate)
             std::printf(",\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
                         "\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
-                        report.simplicial_complex ? "true" : "false", report.pseudo_manifold ? "true" : "false",
+                        report.simplicial_complex ? "true" : "false", report.pseudo_manifold && report.vertex_links ? "true" : "false",
                         report.oriented ? "true" : "false", report.boundary_on_grid_boundary ? "true" : "false",
                         static_cast<long long>(report.boundary_ridges), static_cast<long long>(report.euler_characteristic));
         std::printf("}\n");

@@ -47,7 +47,93 @@ std::vector<Ridge> ridges_of(const Mesh& mesh) {
     return ridges;
 }
 
+using Complex = std::vector<std::vector<uint64_t>>;
+
+// All faces with `size` vertices of the simplices, sorted, duplicates kept.
+Complex faces_of(const Complex& simplices, size_t size) {
+    Complex faces;
+    for (const auto& s : simplices) {
+        const size_t n = s.size();
+        for (uint32_t m = 0; m < (1u << n); ++m) {
+            if (static_cast<size_t>(std::popcount(m)) != size) continue;
+            std::vector<uint64_t> f;
+            for (size_t j = 0; j < n; ++j)
+                if ((m >> j) & 1) f.push_back(s[j]);
+            faces.push_back(std::move(f));
+        }
+    }
+    std::sort(faces.begin(), faces.end());
+    return faces;
+}
+
 }  // namespace
+
+LinkShape sphere_or_ball(const Complex& simplices) {
+    if (simplices.empty()) return LinkShape::neither;
+    const size_t n = simplices[0].size();  // k + 1
+    if (n == 1) return simplices.size() == 2 ? LinkShape::sphere : simplices.size() == 1 ? LinkShape::ball : LinkShape::neither;
+    // (k-1)-faces: at most two simplices each; those in one are the boundary.
+    const Complex ridges = faces_of(simplices, n - 1);
+    Complex boundary;
+    for (size_t i = 0; i < ridges.size();) {
+        size_t j = i + 1;
+        while (j < ridges.size() && ridges[j] == ridges[i]) ++j;
+        if (j - i > 2) return LinkShape::neither;
+        if (j - i == 1) boundary.push_back(ridges[i]);
+        i = j;
+    }
+    // Connected through ridges: union-find over simplices.
+    std::vector<size_t> parent(simplices.size());
+    for (size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+    auto find = [&](size_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    std::vector<std::pair<std::vector<uint64_t>, size_t>> owned;
+    for (size_t s = 0; s < simplices.size(); ++s)
+        for (size_t omit = 0; omit < n; ++omit) {
+            std::vector<uint64_t> f;
+            for (size_t j = 0; j < n; ++j)
+                if (j != omit) f.push_back(simplices[s][j]);
+            owned.emplace_back(std::move(f), s);
+        }
+    std::sort(owned.begin(), owned.end());
+    for (size_t i = 0; i + 1 < owned.size(); ++i)
+        if (owned[i].first == owned[i + 1].first) parent[find(owned[i].second)] = find(owned[i + 1].second);
+    for (size_t s = 1; s < simplices.size(); ++s)
+        if (find(s) != find(0)) return LinkShape::neither;
+    // Vertex links, recursively: balls exactly at boundary vertices.
+    std::vector<uint64_t> on_boundary;
+    for (const auto& f : boundary) on_boundary.insert(on_boundary.end(), f.begin(), f.end());
+    std::sort(on_boundary.begin(), on_boundary.end());
+    std::vector<std::pair<uint64_t, size_t>> by_vertex;
+    for (size_t s = 0; s < simplices.size(); ++s)
+        for (uint64_t v : simplices[s]) by_vertex.emplace_back(v, s);
+    std::sort(by_vertex.begin(), by_vertex.end());
+    for (size_t i = 0; i < by_vertex.size();) {
+        size_t j = i;
+        Complex link;
+        for (; j < by_vertex.size() && by_vertex[j].first == by_vertex[i].first; ++j) {
+            std::vector<uint64_t> f;
+            for (uint64_t w : simplices[by_vertex[j].second])
+                if (w != by_vertex[i].first) f.push_back(w);
+            link.push_back(std::move(f));
+        }
+        const bool boundary_vertex = std::binary_search(on_boundary.begin(), on_boundary.end(), by_vertex[i].first);
+        if (sphere_or_ball(link) != (boundary_vertex ? LinkShape::ball : LinkShape::sphere)) return LinkShape::neither;
+        i = j;
+    }
+    // Euler characteristic.
+    int64_t chi = 0;
+    for (size_t size = 1; size <= n; ++size) {
+        Complex f = faces_of(simplices, size);
+        const auto distinct = std::unique(f.begin(), f.end()) - f.begin();
+        chi += (size % 2 ? 1 : -1) * distinct;
+    }
+    const int k = static_cast<int>(n) - 1;
+    if (boundary.empty()) return chi == 1 + (k % 2 ? -1 : 1) ? LinkShape::sphere : LinkShape::neither;
+    return chi == 1 ? LinkShape::ball : LinkShape::neither;
+}
 
 std::vector<int64_t> simplex_adjacency(const Mesh& mesh) {
     const int d = mesh.dim;
@@ -124,6 +210,33 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid) {
                     fail(r.boundary_on_grid_boundary, "a boundary ridge lies inside the grid (a crack) at simplex " + std::to_string(ridges[i].simplex));
             } else if (ridges[i].sign == ridges[i + 1].sign) {
                 fail(r.oriented, "orientation flips across a ridge at simplex " + std::to_string(ridges[i].simplex));
+            }
+            i = j;
+        }
+    }
+
+    // Vertex links (Theorem 2's neighbourhoods): a (d-2)-sphere inside, a ball on the boundary.
+    if (d >= 2 && d <= 4 && r.pseudo_manifold) {
+        std::vector<std::pair<uint64_t, size_t>> by_vertex;
+        for (size_t s = 0; s < ns; ++s)
+            for (int j = 0; j < d; ++j) by_vertex.emplace_back(mesh.simplices[s * d + j], s);
+        std::sort(by_vertex.begin(), by_vertex.end());
+        Complex link;
+        for (size_t i = 0; i < by_vertex.size();) {
+            size_t j = i;
+            link.clear();
+            for (; j < by_vertex.size() && by_vertex[j].first == by_vertex[i].first; ++j) {
+                std::vector<uint64_t> f;
+                for (int t = 0; t < d; ++t) {
+                    const uint64_t w = mesh.simplices[by_vertex[j].second * d + t];
+                    if (w != by_vertex[i].first) f.push_back(w);
+                }
+                std::sort(f.begin(), f.end());
+                link.push_back(std::move(f));
+            }
+            if (sphere_or_ball(link) == LinkShape::neither) {
+                fail(r.vertex_links, "the link of vertex " + std::to_string(by_vertex[i].first) + " is neither a sphere nor a ball");
+                break;
             }
             i = j;
         }

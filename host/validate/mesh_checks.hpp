@@ -14,6 +14,7 @@ namespace isohull {
 struct MeshReport {
     bool simplicial_complex = true;  // no repeated vertex in a simplex, no duplicate simplex
     bool pseudo_manifold = true;     // every ridge in at most two simplices
+    bool vertex_links = true;        // every vertex's link is a (d-2)-sphere or ball (checked for d <= 4)
     bool boundary_on_grid_boundary = true;  // ridges in one simplex lie in a boundary facet of the grid
     bool oriented = true;            // the two simplices at an interior ridge induce opposite orientations
     int64_t boundary_ridges = 0;
@@ -24,6 +25,13 @@ struct MeshReport {
 };
 
 MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid);
+
+// Combinatorial test of a pure k-dimensional complex (simplices of k+1 sorted vertices):
+// connected through its (k-1)-faces, each of those in at most two simplices, every vertex link
+// a (k-1)-sphere or ball (recursively), and Euler characteristic 1 + (-1)^k without boundary
+// (a sphere) or 1 with boundary (a ball). Necessary conditions, exact for k <= 2.
+enum class LinkShape { sphere, ball, neither };
+LinkShape sphere_or_ball(const std::vector<std::vector<uint64_t>>& simplices);
 
 // Neighbours across (d-2)-faces: for simplex s and its face opposite vertex j, the adjacent
 // simplex at adjacency[s * dim + j], or -1 on the boundary.

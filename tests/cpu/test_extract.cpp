@@ -228,3 +228,48 @@ TEST(CpuExtract, SphereNormalsPointInwardsAndAgreeWithTriangles) {
 
 }  // namespace
 }  // namespace isohull
+
+namespace isohull {
+namespace {
+
+TEST(MeshChecks, SphereOrBall) {
+    using C = std::vector<std::vector<uint64_t>>;
+    EXPECT_EQ(sphere_or_ball(C{{0, 1}, {1, 2}, {0, 2}}), LinkShape::sphere);        // a triangle's boundary
+    EXPECT_EQ(sphere_or_ball(C{{0, 1}, {1, 2}}), LinkShape::ball);                  // a path
+    EXPECT_EQ(sphere_or_ball(C{{0, 1}, {1, 2}, {0, 2}, {3, 4}}), LinkShape::neither);  // disconnected
+    EXPECT_EQ(sphere_or_ball(C{{0, 1}, {0, 2}, {0, 3}}), LinkShape::neither);       // a star: not a manifold
+    // The boundary of a tetrahedron (a 2-sphere), a disk, and two triangles sharing only a vertex.
+    EXPECT_EQ(sphere_or_ball(C{{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}}), LinkShape::sphere);
+    EXPECT_EQ(sphere_or_ball(C{{0, 1, 2}, {0, 2, 3}}), LinkShape::ball);
+    EXPECT_EQ(sphere_or_ball(C{{0, 1, 2}, {0, 3, 4}}), LinkShape::neither);
+    // A torus-like closed surface fails on the Euler characteristic (7-vertex torus).
+    C torus;
+    for (uint64_t i = 0; i < 7; ++i) {
+        std::vector<uint64_t> a = {i, (i + 1) % 7, (i + 3) % 7}, b = {i, (i + 2) % 7, (i + 3) % 7};
+        std::sort(a.begin(), a.end());
+        std::sort(b.begin(), b.end());
+        torus.push_back(a);
+        torus.push_back(b);
+    }
+    EXPECT_EQ(sphere_or_ball(torus), LinkShape::neither);
+}
+
+TEST(MeshChecks, VertexLinksCatchAPinchedSurface) {
+    // Two spheres touching at one grid vertex's edges would pinch; build it directly: two
+    // tetrahedron boundaries sharing one vertex pass the ridge checks but not the link check.
+    Mesh m;
+    m.dim = 3;
+    m.positions.assign(7 * 3, 0.0f);
+    m.edge_of_vertex.assign(7, 0);
+    const std::vector<uint64_t> tris = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2, 0, 4, 5, 0, 6, 4, 0, 5, 6, 4, 6, 5};
+    m.simplices.assign(tris.begin(), tris.end());
+    GridShape s;
+    s.dim = 3;
+    s.size = {4, 4, 4};
+    const MeshReport r = validate_mesh(m, s);
+    EXPECT_TRUE(r.pseudo_manifold);
+    EXPECT_FALSE(r.vertex_links) << r.problem;
+}
+
+}  // namespace
+}  // namespace isohull
