@@ -21,6 +21,7 @@ struct Scratch {
     Hull snapshot{new_hull_workspace<T>(), delete_hull_workspace<T>};
     std::vector<int64_t> pts;
     std::vector<uint32_t> which;
+    std::vector<uint64_t> supports;
     std::vector<BoundaryFacet> boundary;
     std::vector<T> matrix;
 };
@@ -117,7 +118,7 @@ struct PatchGenerator::Impl {
     // Appends the W+ points among candidates [begin, end) to pts (and their candidate
     // positions to which).
     void collect(std::span<const uint64_t> labeling, bool complement, size_t begin, size_t end, std::vector<int64_t>& pts,
-                 std::vector<uint32_t>& which) const {
+                 std::vector<uint32_t>& which, std::vector<uint64_t>& supports) const {
         auto positive = [&](uint32_t v) { return bit(labeling, v) != complement; };
         for (size_t i = begin; i < end; ++i) {
             uint32_t id = ids[i];
@@ -125,17 +126,23 @@ struct PatchGenerator::Impl {
             if (!in) continue;
             pts.insert(pts.end(), coords.begin() + i * dim, coords.begin() + (i + 1) * dim);
             which.push_back(static_cast<uint32_t>(i));
+            if (facet_words == 1) supports.push_back(facet_mask[i]);
         }
     }
+
+    // The polytope's facets through each point, for the hull to skip facets that lie in one
+    // (no later point can see them, and they are not part of the patch).
+    const uint64_t* supports_of(const std::vector<uint64_t>& s) const { return facet_words == 1 ? s.data() : nullptr; }
 
     template <class T>
     Patch build(std::span<const uint64_t> labeling, bool complement) const {
         Scratch<T>& sc = scratch<T>();
         sc.pts.clear();
         sc.which.clear();
-        collect(labeling, complement, 0, ids.size(), sc.pts, sc.which);
+        sc.supports.clear();
+        collect(labeling, complement, 0, ids.size(), sc.pts, sc.which, sc.supports);
         if (sc.which.empty()) return Patch{dim, {}};
-        placing_hull_insert<T>(dim, sc.pts.data(), 0, static_cast<uint32_t>(sc.which.size()), *sc.hull);
+        placing_hull_insert<T>(dim, sc.pts.data(), 0, static_cast<uint32_t>(sc.which.size()), *sc.hull, supports_of(sc.supports));
         return emit<T>(complement);
     }
 
@@ -151,6 +158,7 @@ struct PatchGenerator::Impl {
                          [&](size_t a, size_t b) { return (labelings[a] & prefix_vertices) < (labelings[b] & prefix_vertices); });
         std::vector<int64_t> prefix_pts;
         std::vector<uint32_t> prefix_which;
+        std::vector<uint64_t> prefix_supports;
         bool have_prefix = false;
         uint64_t current = 0;
         for (size_t o = 0; o < order.size(); ++o) {
@@ -165,21 +173,24 @@ struct PatchGenerator::Impl {
                 have_prefix = true;
                 prefix_pts.clear();
                 prefix_which.clear();
-                collect(lab, false, 0, prefix_end, prefix_pts, prefix_which);
-                placing_hull_insert<T>(dim, prefix_pts.data(), 0, static_cast<uint32_t>(prefix_which.size()), *sc.hull);
+                prefix_supports.clear();
+                collect(lab, false, 0, prefix_end, prefix_pts, prefix_which, prefix_supports);
+                placing_hull_insert<T>(dim, prefix_pts.data(), 0, static_cast<uint32_t>(prefix_which.size()), *sc.hull,
+                                       supports_of(prefix_supports));
                 save_hull_state(*sc.hull, *sc.snapshot);
             } else {
                 restore_hull_state(*sc.snapshot, *sc.hull);
             }
             sc.pts = prefix_pts;
             sc.which = prefix_which;
-            collect(lab, false, prefix_end, ids.size(), sc.pts, sc.which);
+            sc.supports = prefix_supports;
+            collect(lab, false, prefix_end, ids.size(), sc.pts, sc.which, sc.supports);
             if (sc.which.empty()) {
                 out[order[o]] = Patch{dim, {}};
                 continue;
             }
             placing_hull_insert<T>(dim, sc.pts.data(), static_cast<uint32_t>(prefix_which.size()), static_cast<uint32_t>(sc.which.size()),
-                                   *sc.hull);
+                                   *sc.hull, supports_of(sc.supports));
             out[order[o]] = emit<T>(false);
         }
     }

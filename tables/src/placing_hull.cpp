@@ -41,6 +41,7 @@ struct HullWorkspace {
     int d = 0;
     int k = 0;
     const int64_t* pts = nullptr;
+    const uint64_t* supports = nullptr;  // see placing_hull_insert
     uint32_t count = 0;
     std::array<int, kMaxDim> axes{};
     std::vector<int64_t> local;  // projected coordinates, k per point
@@ -69,6 +70,15 @@ struct HullWorkspace {
 
 template <class T>
 HullWorkspace<T>* new_hull_workspace() { return new HullWorkspace<T>(); }
+
+// Whether a full-dimensional facet lies in a supporting hyperplane (see placing_hull_insert).
+template <class T>
+bool frozen(const HullWorkspace<T>& ws, const Facet& f) {
+    if (!ws.supports || ws.k < ws.d) return false;
+    uint64_t common = ~uint64_t(0);
+    for (int j = 0; j < ws.k; ++j) common &= ws.supports[f.v[j]];
+    return common != 0;
+}
 
 namespace {
 
@@ -459,7 +469,7 @@ void add_lifted(HullWorkspace<T>& ws, const std::vector<Facet>& grown, const std
             if (at_inner > 0)
                 for (int j = 0; j <= k; ++j) plane[j] = -plane[j];
         }
-        ws.live.push_back(id);
+        if (!frozen(ws, f)) ws.live.push_back(id);
         if (id < first_cone)
             for (int slot = 0; slot < k; ++slot) link_ridge(ws, f, id, slot, -1);
         else
@@ -577,7 +587,8 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
     size_t n = 0;
     for (int32_t f : ws.live)
         if (ws.seen[f] != ws.stamp) ws.next_live[n++] = f;
-    for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f) ws.next_live[n++] = f;
+    for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f)
+        if (!frozen(ws, ws.facets[f])) ws.next_live[n++] = f;
     ws.next_live.resize(n);
     std::swap(ws.live, ws.next_live);
 }
@@ -597,7 +608,7 @@ void place_any(HullWorkspace<T>& ws, uint32_t p) {
 }  // namespace
 
 template <class T>
-void placing_hull_insert(int dim, const int64_t* points, uint32_t begin, uint32_t end, HullWorkspace<T>& ws) {
+void placing_hull_insert(int dim, const int64_t* points, uint32_t begin, uint32_t end, HullWorkspace<T>& ws, const uint64_t* supports) {
     if (dim < 1 || dim > kMaxDim) throw std::invalid_argument("placing hull: dimension out of range");
     if (begin == 0) {
         ws.d = dim;
@@ -613,6 +624,7 @@ void placing_hull_insert(int dim, const int64_t* points, uint32_t begin, uint32_
         throw std::invalid_argument("placing hull: dimension changed while extending");
     }
     ws.pts = points;
+    ws.supports = supports;
     ws.count = end;
     // Projected coordinates for every point, the new ones included.
     ws.local.resize(static_cast<size_t>(end) * ws.k);
@@ -669,7 +681,7 @@ template <class T>
 void restore_hull_state(const HullWorkspace<T>& snapshot, HullWorkspace<T>& ws) { copy_hull_state(snapshot, ws); }
 
 #define ISOHULL_INSTANTIATE(T)                                                                                   \
-    template void placing_hull_insert<T>(int, const int64_t*, uint32_t, uint32_t, HullWorkspace<T>&);           \
+    template void placing_hull_insert<T>(int, const int64_t*, uint32_t, uint32_t, HullWorkspace<T>&, const uint64_t*); \
     template bool placing_hull_result<T>(const HullWorkspace<T>&, std::vector<BoundaryFacet>&);                 \
     template void save_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);                               \
     template void restore_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);
