@@ -84,8 +84,9 @@ struct Rows {
     int64_t n0 = 0;                  // vertices per row
     Index size{}, vstride{}, dstride{};  // vertices per axis, linear strides, data strides (elements)
 
-    // Linear index and data offset of the first vertex of vertex row r.
-    void row_start(int64_t r, const Index& extent, int64_t& linear, int64_t& data) const {
+    // Linear index and data offset of the first vertex of row r (rows of vertices or cells, as
+    // `extent` says), and optionally the row's coordinates on axes 1..d-1.
+    void row_start(int64_t r, const Index& extent, int64_t& linear, int64_t& data, Index* coord = nullptr) const {
         linear = 0;
         data = 0;
         for (int a = 1; a < d; ++a) {
@@ -93,6 +94,7 @@ struct Rows {
             r /= extent[a];
             linear += c * vstride[a];
             data += c * dstride[a];
+            if (coord) (*coord)[a] = c;
         }
     }
 };
@@ -272,14 +274,8 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
         uint64_t count = 0;
         for (int64_t r = b; r < e; ++r) {
             int64_t lin, off;
-            g.row_start(r, vertex_extent, lin, off);
-            // Which axes have a +neighbour row (axis 0 is handled per vertex).
             Index coord{};
-            int64_t rest = r;
-            for (int a = 1; a < d; ++a) {
-                coord[a] = rest % vertex_extent[a];
-                rest /= vertex_extent[a];
-            }
+            g.row_start(r, vertex_extent, lin, off, &coord);
             for (int64_t x = 0; x < g.n0; ++x) {
                 const int64_t v = lin + x;
                 const uint8_t sv = sign[v];
@@ -324,13 +320,8 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
         uint64_t id = part_vertices[t];
         for (int64_t r = b; r < e; ++r) {
             int64_t lin, off;
-            g.row_start(r, vertex_extent, lin, off);
             Index coord{};
-            int64_t rest = r;
-            for (int a = 1; a < d; ++a) {
-                coord[a] = rest % vertex_extent[a];
-                rest /= vertex_extent[a];
-            }
+            g.row_start(r, vertex_extent, lin, off, &coord);
             for (int64_t x = 0; x < g.n0; ++x) {
                 const int64_t v = lin + x;
                 vertex_base[v] = id;
