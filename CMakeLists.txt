@@ -19,7 +19,8 @@ pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 find_package(CLI11 CONFIG REQUIRED)
 
-add_compile_options(-Wall -Wextra)
+# Aggregates with default members are initialized partially on purpose.
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 add_subdirectory(tables)
 add_subdirectory(host)

@@ -14,6 +14,7 @@
 #include "host/io/mesh_writers.hpp"
 #include "host/io/volume.hpp"
 #include "host/validate/mesh_checks.hpp"
+#include "progress.hpp"
 
 namespace isohull::cli {
 
@@ -93,7 +94,9 @@ void run_extract(const ExtractArgs& a) {
 
     const auto t_extract = std::chrono::steady_clock::now();
     ExtractStats es;
-    const Mesh mesh = extract_cpu(volume.field(), {iso, a.threads, a.pure_hull}, &es);
+    Progress progress("extract", a.quiet);
+    ExtractOptions options{iso, a.threads, a.pure_hull, [&](int64_t done, int64_t total) { progress(done, total); }};
+    const Mesh mesh = extract_cpu(volume.field(), options, &es);
     const double seconds = seconds_since(t_extract);
 
     MeshReport report;
@@ -153,7 +156,7 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();
     cmd->add_flag("--normals", args->normals, "3D: per-vertex normals (negated gradient) in .ply and .obj output");
     cmd->add_flag("--pure-hull", args->pure_hull, "tables without the opposite-corner exception (see README)");
-    cmd->add_flag("--quiet", args->quiet, "no summary line on stderr");
+    cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
     cmd->callback([args] { run_extract(*args); });
 }
 

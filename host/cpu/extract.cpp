@@ -1,6 +1,7 @@
 #include "extract.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <memory>
@@ -118,6 +119,18 @@ constexpr std::array<uint8_t, 256> kPopcount8 = [] {
     return t;
 }();
 
+// Rows done over all passes, reported by the calling thread (the last part of each pass runs
+// there, see parallel_ranges).
+struct PassProgress {
+    const std::function<void(int64_t, int64_t)>& report;
+    int64_t total = 0;
+    std::atomic<int64_t> done{0};
+    void row_done(bool calling_thread) {
+        const int64_t now = done.fetch_add(1, std::memory_order_relaxed) + 1;
+        if (calling_thread && report) report(now, total);
+    }
+};
+
 // Spreads the bits of v to the even positions (bit k to bit 2k).
 inline uint64_t interleave(uint64_t v) {
     static constexpr auto kSpread = [] {
@@ -136,7 +149,8 @@ inline uint64_t interleave(uint64_t v) {
 // vertex (the lower grid vertex's first id plus its lower-axis edges).
 template <int D>
 void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_t* vertex_base, const Rows& g, const Index& cell_extent,
-                    int64_t crows, int parts, const CellTable& table, Mesh& mesh, std::vector<uint64_t>& part_active) {
+                    int64_t crows, int parts, const CellTable& table, Mesh& mesh, std::vector<uint64_t>& part_active,
+                    PassProgress& progress) {
     constexpr uint32_t kCorners = 1u << D;
     std::array<int64_t, kCorners> corner{};
     for (uint32_t u = 0; u < kCorners; ++u)
@@ -179,6 +193,7 @@ void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_
                 count += n;
                 active.emplace_back(lin + x, code);
             }
+            progress.row_done(t + 1 == parts);
         }
         part_simplices[t + 1] = count;
         part_active[t] = active.size();
@@ -201,6 +216,7 @@ void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_
                 *out++ = vertex_base[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
             });
     });
+    if (progress.report) progress.report(progress.total, progress.total);
 }
 
 template <class T>
@@ -228,6 +244,8 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     const CellTable table(d, options.pure_hull);
     const int64_t s0 = g.dstride[0];
 
+    PassProgress progress{options.progress, 3 * vrows + crows};
+
     // Classify vertices.
     uint8_t* const sign = ensure(ws.sign, static_cast<size_t>(nv));
     std::vector<uint8_t> missing_in(threads, 0);
@@ -248,6 +266,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
                     out[x] = static_cast<double>(v) >= iso ? kPositive : kNegative;
                 }
             }
+            progress.row_done(t + 1 == threads);
         }
         missing_in[t] = missing;
     });
@@ -299,6 +318,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
                 edge_mask[v] = mask;
                 count += kPopcount8[mask];
             }
+            progress.row_done(t + 1 == threads);
         }
         part_vertices[t + 1] = count;
     });
@@ -343,18 +363,19 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
                     ++id;
                 }
             }
+            progress.row_done(t + 1 == threads);
         }
     });
 
     const int cell_parts = static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, crows)));
     std::vector<uint64_t> part_active(cell_parts, 0);
     switch (d) {
-        case 1: generate_cells<1>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
-        case 2: generate_cells<2>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
-        case 3: generate_cells<3>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
-        case 4: generate_cells<4>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
-        case 5: generate_cells<5>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
-        default: generate_cells<6>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active); break;
+        case 1: generate_cells<1>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 2: generate_cells<2>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 3: generate_cells<3>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 4: generate_cells<4>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 5: generate_cells<5>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        default: generate_cells<6>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
     }
     if (stats) {
         stats->cells = nc;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 #include "../core/grid.hpp"
 #include "../core/large_buffer.hpp"
@@ -13,6 +14,8 @@ struct ExtractOptions {
     double isovalue = 0;
     int threads = 1;         // the output does not depend on it
     bool pure_hull = false;  // see tables/ and README: the opposite-corner exception
+    // Called now and then on the calling thread with the rows done so far over all passes.
+    std::function<void(int64_t done, int64_t total)> progress;
 };
 
 struct ExtractStats {

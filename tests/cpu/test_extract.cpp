@@ -273,3 +273,26 @@ TEST(MeshChecks, VertexLinksCatchAPinchedSurface) {
 
 }  // namespace
 }  // namespace isohull
+
+namespace isohull {
+namespace {
+
+TEST(CpuExtract, ProgressIsMonotoneAndEndsAtTheTotal) {
+    GridShape s;
+    s.dim = 3;
+    s.size = {17, 13, 11};
+    std::vector<float> v(s.num_vertices());
+    std::mt19937_64 rng(2);
+    for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
+    std::vector<std::pair<int64_t, int64_t>> calls;
+    ExtractOptions opt{0.0, 2, false, [&](int64_t done, int64_t total) { calls.emplace_back(done, total); }};
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), opt);
+    ASSERT_FALSE(calls.empty());
+    for (size_t i = 1; i < calls.size(); ++i) EXPECT_LE(calls[i - 1].first, calls[i].first);
+    EXPECT_EQ(calls.back().first, calls.back().second);
+    EXPECT_EQ(calls.back().second, 3 * 13 * 11 + 12 * 10);  // three passes over vertex rows, one over cell rows
+    EXPECT_GT(m.num_simplices(), 0u);
+}
+
+}  // namespace
+}  // namespace isohull
