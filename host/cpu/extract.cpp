@@ -148,7 +148,8 @@ inline uint64_t interleave(uint64_t v) {
 // of the cells' cases; scan; generate them in cell order, each table edge mapped to its mesh
 // vertex (the lower grid vertex's first id plus its lower-axis edges).
 template <int D>
-void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_t* vertex_base, const Rows& g, const Index& cell_extent,
+void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_t* row_first, const uint32_t* local_id, const Rows& g,
+                    const Index& cell_extent,
                     int64_t crows, int parts, const CellTable& table, Mesh& mesh, std::vector<uint64_t>& part_active,
                     PassProgress& progress) {
     constexpr uint32_t kCorners = 1u << D;
@@ -171,13 +172,19 @@ void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_
     std::vector<uint64_t> part_simplices(parts + 1, 0);
     // The active cells (base vertex and case) of each part, compacted in cell order, so that
     // generation visits only them.
-    std::vector<std::vector<std::pair<int64_t, uint64_t>>> active_cells(parts);
+    struct Active {
+        int64_t base;  // the cell's lowest vertex
+        int64_t row;   // that vertex's row
+        uint64_t code;
+    };
+    std::vector<std::vector<Active>> active_cells(parts);
     parallel_ranges(crows, parts, [&](int64_t b, int64_t e, int t) {
         uint64_t count = 0, code = 0;
         auto& active = active_cells[t];
         for (int64_t r = b; r < e; ++r) {
             int64_t lin, off;
             g.row_start(r, cell_extent, lin, off);
+            const int64_t vrow = lin / g.n0;
             uint64_t lo, hi;
             uint8_t lo_flags, hi_flags;
             column(lin, lo, lo_flags);
@@ -191,7 +198,7 @@ void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_
                 const size_t n = table.count(code);
                 if (n == 0) continue;
                 count += n;
-                active.emplace_back(lin + x, code);
+                active.push_back({lin + x, vrow, code});
             }
             progress.row_done(t + 1 == parts);
         }
@@ -201,19 +208,20 @@ void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_
     for (int t = 0; t < parts; ++t) part_simplices[t + 1] += part_simplices[t];
     mesh.simplices.resize(part_simplices[parts] * D);
     const auto& cube = table.cube();
-    std::vector<int64_t> edge_offset(cube.edges.size());
+    std::vector<int64_t> edge_offset(cube.edges.size()), edge_row(cube.edges.size());
     std::vector<uint8_t> below_axis(cube.edges.size());  // mask of the axes below the edge's
     for (size_t ce = 0; ce < cube.edges.size(); ++ce) {
         auto [u, w] = cube.edges[ce];
         edge_offset[ce] = corner[u];
+        edge_row[ce] = corner[u] / g.n0;  // rows between the cell's base vertex and the edge's
         below_axis[ce] = static_cast<uint8_t>((1u << std::countr_zero(u ^ w)) - 1);
     }
     parallel_ranges(parts, parts, [&](int64_t, int64_t, int t) {
         uint64_t* out = mesh.simplices.data() + part_simplices[t] * D;
-        for (const auto& [base, code] : active_cells[t])
-            table.for_each_edge(code, [&](uint32_t ce) {
-                const int64_t v = base + edge_offset[ce];
-                *out++ = vertex_base[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
+        for (const Active& c : active_cells[t])
+            table.for_each_edge(c.code, [&](uint32_t ce) {
+                const int64_t v = c.base + edge_offset[ce];
+                *out++ = row_first[c.row + edge_row[ce]] + local_id[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
             });
     });
     if (progress.report) progress.report(progress.total, progress.total);
@@ -324,12 +332,13 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     });
     for (int t = 0; t < threads; ++t) part_vertices[t + 1] += part_vertices[t];
 
-    // Vertex ids and positions. vertex_base[v] is the id of v's first edge vertex.
+    // Vertex ids and positions: the id of v's first edge vertex is row_first[row] + local_id[v].
     mesh.dim = d;
     const uint64_t total_vertices = part_vertices[threads];
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
-    uint64_t* const vertex_base = ensure(ws.vertex_base, static_cast<size_t>(nv));
+    uint64_t* const row_first = ensure(ws.row_first, static_cast<size_t>(vrows));
+    uint32_t* const local_id = ensure(ws.local_id, static_cast<size_t>(nv));
     const float iso_f = static_cast<float>(iso);
     std::array<float, kMaxGridDim> origin{}, spacing{};
     for (int a = 0; a < d; ++a) {
@@ -342,9 +351,10 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
             int64_t lin, off;
             Index coord{};
             g.row_start(r, vertex_extent, lin, off, &coord);
+            row_first[r] = id;
             for (int64_t x = 0; x < g.n0; ++x) {
                 const int64_t v = lin + x;
-                vertex_base[v] = id;
+                local_id[v] = static_cast<uint32_t>(id - row_first[r]);
                 const uint8_t mask = edge_mask[v];
                 if (!mask) continue;
                 coord[0] = x;
@@ -370,12 +380,12 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     const int cell_parts = static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, crows)));
     std::vector<uint64_t> part_active(cell_parts, 0);
     switch (d) {
-        case 1: generate_cells<1>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 2: generate_cells<2>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 3: generate_cells<3>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 4: generate_cells<4>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 5: generate_cells<5>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        default: generate_cells<6>(sign, edge_mask, vertex_base, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 1: generate_cells<1>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 2: generate_cells<2>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 3: generate_cells<3>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 4: generate_cells<4>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 5: generate_cells<5>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        default: generate_cells<6>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
     }
     if (stats) {
         stats->cells = nc;

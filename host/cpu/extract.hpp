@@ -27,7 +27,8 @@ struct ExtractStats {
 // extractions touch no fresh memory (first touches of new pages dominate one-shot runs).
 struct ExtractWorkspace {
     LargeBuffer<uint8_t> sign, edge_mask;
-    LargeBuffer<uint64_t> vertex_base;
+    LargeBuffer<uint64_t> row_first;  // per vertex row: the id of its first mesh vertex
+    LargeBuffer<uint32_t> local_id;   // per grid vertex: its first mesh vertex's id within the row
 };
 
 // A grid vertex is positive when its value is >= isovalue (this realises the paper's
