@@ -6,8 +6,8 @@
 
 #include <sys/mman.h>
 
-#include <cstddef>
 #include <algorithm>
+#include <cstddef>
 #include <cstdlib>
 #include <new>
 #include <type_traits>
@@ -16,24 +16,29 @@
 
 namespace isohull {
 
+// Uninitialized memory for `bytes` bytes, released with std::free: blocks of 2 MiB and more
+// are 2 MiB aligned and advised for huge pages.
+inline void* allocate_large(size_t bytes) {
+    constexpr size_t kHuge = size_t(2) << 20;
+    void* p = nullptr;
+    if (bytes >= kHuge) {
+        const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+        p = std::aligned_alloc(kHuge, rounded);
+        if (p) ::madvise(p, rounded, MADV_HUGEPAGE);
+    } else {
+        p = std::malloc(std::max<size_t>(bytes, 1));
+    }
+    if (!p) throw std::bad_alloc();
+    return p;
+}
+
 template <class T>
 class LargeBuffer {
     static_assert(std::is_trivially_copyable_v<T>);
 
 public:
     LargeBuffer() = default;
-    explicit LargeBuffer(size_t n) : size_(n) {
-        constexpr size_t kHuge = size_t(2) << 20;
-        const size_t bytes = std::max<size_t>(n * sizeof(T), 1);
-        if (bytes >= kHuge) {
-            const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-            data_ = static_cast<T*>(std::aligned_alloc(kHuge, rounded));
-            if (data_ && !std::getenv("ISOHULL_NO_THP")) ::madvise(data_, rounded, MADV_HUGEPAGE);
-        } else {
-            data_ = static_cast<T*>(std::malloc(bytes));
-        }
-        if (!data_) throw std::bad_alloc();
-    }
+    explicit LargeBuffer(size_t n) : data_(static_cast<T*>(allocate_large(n * sizeof(T)))), size_(n) {}
     ~LargeBuffer() { std::free(data_); }
     LargeBuffer(const LargeBuffer&) = delete;
     LargeBuffer& operator=(const LargeBuffer&) = delete;
@@ -55,10 +60,6 @@ private:
     size_t size_ = 0;
 };
 
-}  // namespace isohull
-
-namespace isohull {
-
 // A std::allocator that leaves elements default-initialized (no zero fill on resize) and
 // advises large blocks for transparent huge pages: the mesh's output arrays are written once,
 // in full, by the extraction passes.
@@ -69,20 +70,7 @@ struct OutputAllocator {
     template <class U>
     OutputAllocator(const OutputAllocator<U>&) noexcept {}
 
-    T* allocate(size_t n) {
-        constexpr size_t kHuge = size_t(2) << 20;
-        const size_t bytes = n * sizeof(T);
-        if (bytes >= kHuge) {
-            const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-            void* p = std::aligned_alloc(kHuge, rounded);
-            if (!p) throw std::bad_alloc();
-            if (!std::getenv("ISOHULL_NO_THP")) ::madvise(p, rounded, MADV_HUGEPAGE);
-            return static_cast<T*>(p);
-        }
-        void* p = std::malloc(std::max<size_t>(bytes, 1));
-        if (!p) throw std::bad_alloc();
-        return static_cast<T*>(p);
-    }
+    T* allocate(size_t n) { return static_cast<T*>(allocate_large(n * sizeof(T))); }
     void deallocate(T* p, size_t) noexcept { std::free(p); }
 
     template <class U, class... Args>
