@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <stdexcept>
 
 namespace isohull {
 
@@ -49,21 +50,27 @@ std::vector<Ridge> ridges_of(const Mesh& mesh) {
 
 using Complex = std::vector<std::vector<uint64_t>>;
 
-// All faces with `size` vertices of the simplices, sorted, duplicates kept.
-Complex faces_of(const Complex& simplices, size_t size) {
-    Complex faces;
-    for (const auto& s : simplices) {
-        const size_t n = s.size();
-        for (uint32_t m = 0; m < (1u << n); ++m) {
-            if (static_cast<size_t>(std::popcount(m)) != size) continue;
-            std::vector<uint64_t> f;
-            for (size_t j = 0; j < n; ++j)
-                if ((m >> j) & 1) f.push_back(s[j]);
-            faces.push_back(std::move(f));
-        }
+// Euler characteristic of the complex spanned by simplices of n vertices each (sorted
+// tuples): every face of every dimension counted once.
+int64_t euler_characteristic(const std::vector<Face>& simplices, int n) {
+    int64_t chi = 0;
+    std::vector<Face> faces;
+    for (int k = 1; k <= n; ++k) {  // faces with k vertices
+        faces.clear();
+        for (const Face& s : simplices)
+            for (uint32_t m = 0; m < (1u << n); ++m) {
+                if (std::popcount(m) != k) continue;
+                Face f{};
+                int c = 0;
+                for (int j = 0; j < n; ++j)
+                    if ((m >> j) & 1) f[c++] = s[j];
+                faces.push_back(f);
+            }
+        std::sort(faces.begin(), faces.end());
+        const auto distinct = std::unique(faces.begin(), faces.end()) - faces.begin();
+        chi += (k % 2 ? 1 : -1) * distinct;
     }
-    std::sort(faces.begin(), faces.end());
-    return faces;
+    return chi;
 }
 
 }  // namespace
@@ -71,18 +78,10 @@ Complex faces_of(const Complex& simplices, size_t size) {
 LinkShape sphere_or_ball(const Complex& simplices) {
     if (simplices.empty()) return LinkShape::neither;
     const size_t n = simplices[0].size();  // k + 1
+    if (n > static_cast<size_t>(kMaxGridDim)) throw std::invalid_argument("sphere_or_ball: simplices of more than 6 vertices");
     if (n == 1) return simplices.size() == 2 ? LinkShape::sphere : simplices.size() == 1 ? LinkShape::ball : LinkShape::neither;
-    // (k-1)-faces: at most two simplices each; those in one are the boundary.
-    const Complex ridges = faces_of(simplices, n - 1);
-    Complex boundary;
-    for (size_t i = 0; i < ridges.size();) {
-        size_t j = i + 1;
-        while (j < ridges.size() && ridges[j] == ridges[i]) ++j;
-        if (j - i > 2) return LinkShape::neither;
-        if (j - i == 1) boundary.push_back(ridges[i]);
-        i = j;
-    }
-    // Connected through ridges: union-find over simplices.
+    // (k-1)-faces with the simplices that have them: at most two each, those in one are the
+    // boundary, and the simplices sharing one are joined (the complex must be connected).
     std::vector<size_t> parent(simplices.size());
     for (size_t i = 0; i < parent.size(); ++i) parent[i] = i;
     auto find = [&](size_t x) {
@@ -98,8 +97,15 @@ LinkShape sphere_or_ball(const Complex& simplices) {
             owned.emplace_back(std::move(f), s);
         }
     std::sort(owned.begin(), owned.end());
-    for (size_t i = 0; i + 1 < owned.size(); ++i)
-        if (owned[i].first == owned[i + 1].first) parent[find(owned[i].second)] = find(owned[i + 1].second);
+    Complex boundary;
+    for (size_t i = 0; i < owned.size();) {
+        size_t j = i + 1;
+        while (j < owned.size() && owned[j].first == owned[i].first) ++j;
+        if (j - i > 2) return LinkShape::neither;
+        if (j - i == 1) boundary.push_back(owned[i].first);
+        else parent[find(owned[i].second)] = find(owned[i + 1].second);
+        i = j;
+    }
     for (size_t s = 1; s < simplices.size(); ++s)
         if (find(s) != find(0)) return LinkShape::neither;
     // Vertex links, recursively: balls exactly at boundary vertices.
@@ -123,13 +129,9 @@ LinkShape sphere_or_ball(const Complex& simplices) {
         if (sphere_or_ball(link) != (boundary_vertex ? LinkShape::ball : LinkShape::sphere)) return LinkShape::neither;
         i = j;
     }
-    // Euler characteristic.
-    int64_t chi = 0;
-    for (size_t size = 1; size <= n; ++size) {
-        Complex f = faces_of(simplices, size);
-        const auto distinct = std::unique(f.begin(), f.end()) - f.begin();
-        chi += (size % 2 ? 1 : -1) * distinct;
-    }
+    std::vector<Face> as_faces(simplices.size());
+    for (size_t s = 0; s < simplices.size(); ++s) std::copy(simplices[s].begin(), simplices[s].end(), as_faces[s].begin());
+    const int64_t chi = euler_characteristic(as_faces, static_cast<int>(n));
     const int k = static_cast<int>(n) - 1;
     if (boundary.empty()) return chi == 1 + (k % 2 ? -1 : 1) ? LinkShape::sphere : LinkShape::neither;
     return chi == 1 ? LinkShape::ball : LinkShape::neither;
@@ -242,25 +244,7 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid) {
         }
     }
 
-    // Euler characteristic: faces of every dimension, each counted once.
-    int64_t chi = 0;
-    std::vector<Face> faces;
-    for (int k = 1; k <= d; ++k) {  // faces with k vertices
-        faces.clear();
-        for (const Face& s : sorted)
-            for (uint32_t m = 0; m < (1u << d); ++m) {
-                if (std::popcount(m) != k) continue;
-                Face f{};
-                int n = 0;
-                for (int j = 0; j < d; ++j)
-                    if ((m >> j) & 1) f[n++] = s[j];
-                faces.push_back(f);
-            }
-        std::sort(faces.begin(), faces.end());
-        const auto distinct = std::unique(faces.begin(), faces.end()) - faces.begin();
-        chi += (k % 2 ? 1 : -1) * distinct;
-    }
-    r.euler_characteristic = chi;
+    r.euler_characteristic = euler_characteristic(sorted, d);
     return r;
 }
 

@@ -29,7 +29,8 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid);
 // Combinatorial test of a pure k-dimensional complex (simplices of k+1 sorted vertices):
 // connected through its (k-1)-faces, each of those in at most two simplices, every vertex link
 // a (k-1)-sphere or ball (recursively), and Euler characteristic 1 + (-1)^k without boundary
-// (a sphere) or 1 with boundary (a ball). Necessary conditions, exact for k <= 2.
+// (a sphere) or 1 with boundary (a ball). Necessary conditions, exact for k <= 2. Simplices
+// of up to 6 vertices (std::invalid_argument beyond).
 enum class LinkShape { sphere, ball, neither };
 LinkShape sphere_or_ball(const std::vector<std::vector<uint64_t>>& simplices);
 
