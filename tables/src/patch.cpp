@@ -24,6 +24,7 @@ struct Scratch {
     std::vector<uint64_t> supports;
     std::vector<BoundaryFacet> boundary;
     std::vector<T> matrix;
+    std::vector<uint32_t> edges;
 };
 
 template <class T>
@@ -50,8 +51,7 @@ struct PatchGenerator::Impl {
     size_t facet_words = 0;
     std::vector<uint64_t> facet_mask;  // facets through each candidate
     bool exact_int64 = true;
-    size_t prefix_end = 0;          // candidates [0, prefix_end) lie on the lowest level
-    uint64_t prefix_vertices = 0;   // the vertices there (polytopes with at most 64 vertices)
+    uint64_t prefix_vertices = 0;   // the vertices of lowest last coordinate (polytopes with at most 64 vertices)
 
     void prepare() {
         dim = polytope.dim;
@@ -86,8 +86,6 @@ struct PatchGenerator::Impl {
         exact_int64 = exact::int64_is_exact(dim, max_abs);
         // The candidates on the lowest level of the last coordinate come first; they depend
         // only on the vertices there (a midpoint there joins two vertices there).
-        prefix_end = 0;
-        while (prefix_end < total && coords[prefix_end * dim + dim - 1] == coords[dim - 1]) ++prefix_end;
         prefix_vertices = 0;
         for (uint32_t v = 0; v < n && v < 64; ++v)
             if (2 * polytope.vertex(v)[dim - 1] == coords[dim - 1]) prefix_vertices |= uint64_t(1) << v;
@@ -115,15 +113,19 @@ struct PatchGenerator::Impl {
         return bit(labeling, first ^ (n - 1));
     }
 
+    // Whether candidate i is in W+.
+    bool candidate_in(std::span<const uint64_t> labeling, bool complement, size_t i) const {
+        auto positive = [&](uint32_t v) { return bit(labeling, v) != complement; };
+        const uint32_t id = ids[i];
+        return id < n ? positive(id) : positive(polytope.edges[id - n].first) != positive(polytope.edges[id - n].second);
+    }
+
     // Appends the W+ points among candidates [begin, end) to pts (and their candidate
     // positions to which).
     void collect(std::span<const uint64_t> labeling, bool complement, size_t begin, size_t end, std::vector<int64_t>& pts,
                  std::vector<uint32_t>& which, std::vector<uint64_t>& supports) const {
-        auto positive = [&](uint32_t v) { return bit(labeling, v) != complement; };
         for (size_t i = begin; i < end; ++i) {
-            uint32_t id = ids[i];
-            bool in = id < n ? positive(id) : positive(polytope.edges[id - n].first) != positive(polytope.edges[id - n].second);
-            if (!in) continue;
+            if (!candidate_in(labeling, complement, i)) continue;
             pts.insert(pts.end(), coords.begin() + i * dim, coords.begin() + (i + 1) * dim);
             which.push_back(static_cast<uint32_t>(i));
             if (facet_words == 1) supports.push_back(facet_mask[i]);
@@ -141,64 +143,90 @@ struct PatchGenerator::Impl {
         sc.which.clear();
         sc.supports.clear();
         collect(labeling, complement, 0, ids.size(), sc.pts, sc.which, sc.supports);
-        if (sc.which.empty()) return Patch{dim, {}};
+        Patch patch{dim, {}};
+        if (sc.which.empty()) return patch;
         placing_hull_insert<T>(dim, sc.pts.data(), 0, static_cast<uint32_t>(sc.which.size()), *sc.hull, supports_of(sc.supports));
-        return emit<T>(complement);
+        emit<T>(complement, patch.edges);
+        return patch;
     }
 
-    // Labelings that agree on the first facet's vertices (the vertices of lowest last
-    // coordinate, whose points come first in lexicographic order) share the hull of those
-    // points: it is built once and each labeling continues from a copy.
+    // A batch of labelings as a depth-first walk over the trie of their W+ candidate sets:
+    // labelings whose sets agree on the first candidates share the hull of those points, and
+    // each branching continues from a mark of it (sharing whole levels of the polytope, such
+    // as a cube's bottom facet, and runs of the levels after it).
     template <class T>
-    void build_sharing_prefix(std::span<const uint64_t> labelings, Patch* out) const {
+    void build_sharing_prefixes(std::span<const uint64_t> labelings, const PatchSink& out) const {
         Scratch<T>& sc = scratch<T>();
-        std::vector<size_t> order(labelings.size());
-        std::iota(order.begin(), order.end(), size_t(0));
-        std::stable_sort(order.begin(), order.end(),
-                         [&](size_t a, size_t b) { return (labelings[a] & prefix_vertices) < (labelings[b] & prefix_vertices); });
-        std::vector<int64_t> prefix_pts;
-        std::vector<uint32_t> prefix_which;
-        std::vector<uint64_t> prefix_supports;
-        bool have_prefix = false;
-        uint64_t current = 0;
-        for (size_t o = 0; o < order.size(); ++o) {
-            const uint64_t l = labelings[order[o]];
-            const std::span<const uint64_t> lab(&l, 1);
+        const size_t total = ids.size(), pw = (total + 63) / 64;
+        std::vector<size_t> order;
+        std::vector<uint64_t> presence(labelings.size() * pw, 0);
+        for (size_t t = 0; t < labelings.size(); ++t) {
+            const std::span<const uint64_t> lab(&labelings[t], 1);
             if (takes_complement(lab)) {
-                out[order[o]] = build<T>(lab, true);
+                const Patch patch = build<T>(lab, true);
+                out(t, patch.edges);
                 continue;
             }
-            if (!have_prefix || (l & prefix_vertices) != current) {
-                current = l & prefix_vertices;
-                have_prefix = true;
-                prefix_pts.clear();
-                prefix_which.clear();
-                prefix_supports.clear();
-                collect(lab, false, 0, prefix_end, prefix_pts, prefix_which, prefix_supports);
-                placing_hull_insert<T>(dim, prefix_pts.data(), 0, static_cast<uint32_t>(prefix_which.size()), *sc.hull,
-                                       supports_of(prefix_supports));
-                save_hull_state(*sc.hull, *sc.snapshot);
-            } else {
-                restore_hull_state(*sc.snapshot, *sc.hull);
-            }
-            sc.pts = prefix_pts;
-            sc.which = prefix_which;
-            sc.supports = prefix_supports;
-            collect(lab, false, prefix_end, ids.size(), sc.pts, sc.which, sc.supports);
-            if (sc.which.empty()) {
-                out[order[o]] = Patch{dim, {}};
-                continue;
-            }
-            placing_hull_insert<T>(dim, sc.pts.data(), static_cast<uint32_t>(prefix_which.size()), static_cast<uint32_t>(sc.which.size()),
-                                   *sc.hull, supports_of(sc.supports));
-            out[order[o]] = emit<T>(false);
+            order.push_back(t);
+            for (size_t i = 0; i < total; ++i)
+                if (candidate_in(lab, false, i)) presence[t * pw + i / 64] |= uint64_t(1) << (i % 64);
         }
+        // Lexicographic order of the candidate sets, candidate 0 first, absent before present.
+        std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+            for (size_t w = 0; w < pw; ++w) {
+                const uint64_t x = presence[a * pw + w] ^ presence[b * pw + w];
+                if (x) return ((presence[a * pw + w] >> std::countr_zero(x)) & 1) == 0;
+            }
+            return a < b;
+        });
+        sc.pts.clear();
+        sc.which.clear();
+        sc.supports.clear();
+        if (!order.empty()) walk<T>(order, presence, pw, 0, order.size(), 0, out);
+    }
+
+    // The labelings order[lo..hi) agree on candidates [0, pos), whose points the hull holds.
+    template <class T>
+    void walk(const std::vector<size_t>& order, const std::vector<uint64_t>& presence, size_t pw, size_t lo, size_t hi, size_t pos,
+              const PatchSink& out) const {
+        Scratch<T>& sc = scratch<T>();
+        const size_t total = ids.size();
+        auto present = [&](size_t t, size_t i) { return ((presence[order[t] * pw + i / 64] >> (i % 64)) & 1) != 0; };
+        const auto first_new = static_cast<uint32_t>(sc.which.size());
+        // Sorted, the range agrees on a candidate exactly when its first and last labelings do.
+        for (; pos < total && present(lo, pos) == present(hi - 1, pos); ++pos) {
+            if (!present(lo, pos)) continue;
+            sc.pts.insert(sc.pts.end(), coords.begin() + static_cast<std::ptrdiff_t>(pos * dim),
+                          coords.begin() + static_cast<std::ptrdiff_t>((pos + 1) * dim));
+            sc.which.push_back(static_cast<uint32_t>(pos));
+            if (facet_words == 1) sc.supports.push_back(facet_mask[pos]);
+        }
+        const auto count = static_cast<uint32_t>(sc.which.size());
+        if (count > first_new)
+            placing_hull_insert<T>(dim, sc.pts.data(), first_new, count, *sc.hull, supports_of(sc.supports));
+        if (pos == total) {
+            sc.edges.clear();
+            if (count > 0) emit<T>(false, sc.edges);
+            for (size_t t = lo; t < hi; ++t) out(order[t], sc.edges);  // more than one: repeated labelings
+            return;
+        }
+        size_t mid = lo;
+        while (!present(mid, pos)) ++mid;
+        // With no point yet there is nothing to keep: the next insertion starts afresh.
+        const bool mark = count > 0;
+        if (mark) hull_mark(*sc.hull);
+        walk<T>(order, presence, pw, lo, mid, pos + 1, out);
+        if (mark) hull_rollback(*sc.hull);
+        sc.pts.resize(static_cast<size_t>(count) * dim);
+        sc.which.resize(count);
+        if (facet_words == 1) sc.supports.resize(count);
+        walk<T>(order, presence, pw, mid, hi, pos, out);
     }
 
     // The patch from the hull of the points in scratch: the boundary facets in no polytope
     // facet, oriented and sorted.
     template <class T>
-    Patch emit(bool complement) const {
+    void emit(bool complement, std::vector<uint32_t>& edges) const {
         Scratch<T>& sc = scratch<T>();
         const auto& pts = sc.pts;
         const auto& which = sc.which;
@@ -248,14 +276,11 @@ struct PatchGenerator::Impl {
         std::sort(out.begin(), out.end(), [&](const Out& a, const Out& b) {
             return std::lexicographical_compare(a.e.begin(), a.e.begin() + dim, b.e.begin(), b.e.begin() + dim);
         });
-        Patch patch;
-        patch.dim = dim;
-        patch.edges.reserve(out.size() * dim);
+        edges.clear();
         for (auto& o : out) {
             if (o.swap) std::swap(o.e[dim - 2], o.e[dim - 1]);
-            patch.edges.insert(patch.edges.end(), o.e.begin(), o.e.begin() + dim);
+            edges.insert(edges.end(), o.e.begin(), o.e.begin() + dim);
         }
-        return patch;
     }
 };
 
@@ -291,12 +316,16 @@ Patch PatchGenerator::patch(std::span<const uint64_t> labeling) const {
     return impl_->exact_int64 ? impl_->build<int64_t>(labeling, complement) : impl_->build<mpz_class>(labeling, complement);
 }
 
-std::vector<Patch> PatchGenerator::patches(std::span<const uint64_t> labelings) const {
+void PatchGenerator::patches(std::span<const uint64_t> labelings, const PatchSink& sink) const {
     if (impl_->words != 1) throw std::invalid_argument("patches(): polytopes with at most 64 vertices");
     for (const uint64_t& l : labelings) check_labeling({&l, 1}, 1, impl_->n);
+    if (impl_->exact_int64) impl_->build_sharing_prefixes<int64_t>(labelings, sink);
+    else impl_->build_sharing_prefixes<mpz_class>(labelings, sink);
+}
+
+std::vector<Patch> PatchGenerator::patches(std::span<const uint64_t> labelings) const {
     std::vector<Patch> out(labelings.size());
-    if (impl_->exact_int64) impl_->build_sharing_prefix<int64_t>(labelings, out.data());
-    else impl_->build_sharing_prefix<mpz_class>(labelings, out.data());
+    patches(labelings, [&](size_t i, std::span<const uint32_t> edges) { out[i] = Patch{impl_->dim, {edges.begin(), edges.end()}}; });
     return out;
 }
 

@@ -1,6 +1,7 @@
 #include "placing_hull.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -17,10 +18,17 @@ using Ids = std::array<uint32_t, kMaxDim>;
 struct Facet {
     Facet() noexcept {}  // user-provided, so that emplace_back() does not zero the arrays
     Ids v;                             // k vertices in increasing order, k the flat's dimension
-    std::array<int32_t, kMaxDim> nbr;  // neighbour across the ridge opposite v[i]
+    std::array<int32_t, kMaxDim> nbr;  // neighbour across the ridge opposite v[i], or kWall
     std::array<uint8_t, kMaxDim> back; // that ridge's slot in the neighbour
     uint32_t inner = 0;
 };
+
+// A frozen facet made by an insertion (see placing_hull_insert) is never stored: no point can
+// see it and it is not in the result, so its neighbours only need to know that the ridge they
+// share with it is on the hidden side. kWall stands for it in their links; kUnlinked marks a
+// new facet's ridge not linked yet.
+constexpr int32_t kWall = -2;
+constexpr int32_t kUnlinked = -1;
 
 // A ridge of a new facet, waiting for the other new facet that shares it: the facet's vertices
 // less those at `slot` and `skip`.
@@ -29,6 +37,23 @@ struct Link {
     int32_t facet = 0;
     int8_t slot = 0;
     int8_t skip = 0;
+};
+
+// An old facet's link before an insertion changed it, for rolling back to a mark.
+struct LinkUndo {
+    int32_t facet;
+    int32_t nbr;
+    uint8_t slot;
+    uint8_t back;
+};
+
+// A mark (see hull_mark). Below full dimension a lift rebuilds everything, so the mark is a
+// full copy; at full dimension insertions only append facets and relink old ones, so the
+// mark is the sizes, the live list and a position in the undo log.
+struct HullMark {
+    bool full = false;
+    uint32_t count = 0;
+    size_t facets = 0, undo = 0, live = 0;
 };
 
 }  // namespace
@@ -64,6 +89,12 @@ struct HullWorkspace {
     std::vector<uint32_t> coned;
     std::vector<int32_t> cone_of;  // lift(): old boundary facet -> its cone's index
     std::vector<std::pair<int32_t, int>> origin;  // place(): each new facet's visible facet and slot
+    // Marks, innermost last; full copies for the marks below full dimension.
+    std::vector<HullMark> marks;
+    std::vector<LinkUndo> undo;
+    std::vector<int32_t> saved_live;
+    std::vector<std::unique_ptr<HullWorkspace>> saved_full;
+    size_t log_below = 0;  // links of facets below this index are logged (0: none)
 
     const int64_t* point(uint32_t p) const { return local.data() + static_cast<size_t>(p) * k; }
 };
@@ -78,6 +109,15 @@ bool frozen(const HullWorkspace<T>& ws, const Facet& f) {
     uint64_t common = ~uint64_t(0);
     for (int j = 0; j < ws.k; ++j) common &= ws.supports[f.v[j]];
     return common != 0;
+}
+
+// Relinks old facet f's slot, logging the old link when a mark may roll it back.
+template <class T>
+void relink(HullWorkspace<T>& ws, int32_t f, int slot, int32_t nbr, int back) {
+    Facet& facet = ws.facets[f];
+    if (static_cast<size_t>(f) < ws.log_below) ws.undo.push_back({f, facet.nbr[slot], static_cast<uint8_t>(slot), facet.back[slot]});
+    facet.nbr[slot] = nbr;
+    facet.back[slot] = static_cast<uint8_t>(back);
 }
 
 namespace {
@@ -215,7 +255,7 @@ int32_t add_horizon_facet(HullWorkspace<T>& ws, int32_t f, int32_t g, const int6
     if constexpr (K >= 1 && K <= 4 && std::is_same_v<T, int64_t>) {
         set_plane<T, K>(ws, id);  // written-out cofactors are cheaper here
     } else {
-        if (!pencil_plane(ws, id, f, g, p)) set_plane<T, K>(ws, id);
+        if (g < 0 || !pencil_plane(ws, id, f, g, p)) set_plane<T, K>(ws, id);  // no plane for a wall
     }
     return id;
 }
@@ -489,8 +529,8 @@ int position_of(const Facet& f, int k, uint32_t vertex) {
 // ridge r of visible facet F, which has vertex w off r) opposite u in r is s + p, s = r - u;
 // its partner is the new facet on the next horizon ridge around s. Walk there: from F cross
 // the ridge opposite u, and on through visible facets, each time across the ridge that
-// contains s but not the vertex just crossed to, until a hidden facet; the ridge crossed then
-// is on the horizon, and the hidden facet's link across it already names its new facet.
+// contains s but not the vertex just crossed to, until a horizon ridge; place() has replaced
+// each visible facet's link across a horizon ridge by the new facet there (or kWall).
 template <class T, int K>
 void link_cone(HullWorkspace<T>& ws, int32_t first_new) {
     const int k = K ? K : ws.k;
@@ -498,7 +538,7 @@ void link_cone(HullWorkspace<T>& ws, int32_t first_new) {
         const int32_t id = first_new + static_cast<int32_t>(n);
         const auto [f, i] = ws.origin[n];
         for (int j = 0; j + 1 < k; ++j) {
-            if (ws.facets[id].nbr[j] >= 0) continue;  // set from the partner's side
+            if (ws.facets[id].nbr[j] != kUnlinked) continue;  // set from the partner's side
             int32_t cur = f;
             uint32_t a = ws.facets[id].v[j], b = ws.facets[f].v[i];
             for (size_t steps = 0;; ++steps) {
@@ -506,18 +546,20 @@ void link_cone(HullWorkspace<T>& ws, int32_t first_new) {
                 const Facet& c = ws.facets[cur];
                 const int pa = position_of<K>(c, k, a);
                 const int32_t next = c.nbr[pa];
-                const Facet& nf = ws.facets[next];
-                if (ws.seen[next] != ws.stamp) {
-                    const int32_t partner = nf.nbr[c.back[pa]];
-                    const int slot = position_of<K>(ws.facets[partner], k, b);
-                    if (ws.facets[partner].nbr[slot] >= 0) throw std::logic_error("placing hull: ridge linked twice");
-                    ws.facets[id].nbr[j] = partner;
-                    ws.facets[id].back[j] = static_cast<uint8_t>(slot);
-                    ws.facets[partner].nbr[slot] = id;
-                    ws.facets[partner].back[slot] = static_cast<uint8_t>(j);
+                if (next == kWall) {
+                    ws.facets[id].nbr[j] = kWall;
                     break;
                 }
-                const uint32_t c_next = nf.v[c.back[pa]];
+                if (next >= first_new) {
+                    const int slot = position_of<K>(ws.facets[next], k, b);
+                    if (ws.facets[next].nbr[slot] != kUnlinked) throw std::logic_error("placing hull: ridge linked twice");
+                    ws.facets[id].nbr[j] = next;
+                    ws.facets[id].back[j] = static_cast<uint8_t>(slot);
+                    ws.facets[next].nbr[slot] = id;
+                    ws.facets[next].back[slot] = static_cast<uint8_t>(j);
+                    break;
+                }
+                const uint32_t c_next = ws.facets[next].v[c.back[pa]];
                 cur = next;
                 a = b;
                 b = c_next;
@@ -555,29 +597,40 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
     const size_t room = ws.facets.size() + ws.visible.size() * k;
     check_size(room);
     if (ws.facets.capacity() < room) ws.facets.reserve(std::max(room, 2 * ws.facets.capacity()));
+    const bool may_freeze = ws.supports && k == ws.d;
     for (int32_t f : ws.visible) {
         if (k < ws.d) {
             ws.cells.insert(ws.cells.end(), ws.facets[f].v.begin(), ws.facets[f].v.begin() + k);
             ws.cells.push_back(p);
         }
         for (int i = 0; i < k; ++i) {
-            int32_t g = ws.facets[f].nbr[i];
-            if (ws.seen[g] == ws.stamp) continue;
+            const int32_t g = ws.facets[f].nbr[i];
+            if (g >= 0 && ws.seen[g] == ws.stamp) continue;
             // The ridge opposite v[i] is on the horizon: cone it to p.
+            const int back = ws.facets[f].back[i];
+            if (may_freeze) {
+                uint64_t common = ws.supports[p];
+                for (int j = 0; j < k; ++j)
+                    if (j != i) common &= ws.supports[ws.facets[f].v[j]];
+                if (common != 0) {  // the cone facet is frozen: a wall
+                    relink(ws, f, i, kWall, 0);
+                    if (g >= 0) relink(ws, g, back, kWall, 0);
+                    continue;
+                }
+            }
             // Vertices stay sorted (p is the newest point), so ridge keys need no sorting.
             const Facet& from = ws.facets[f];
             Facet& facet = ws.facets.emplace_back();
             for (int j = 0, t = 0; j < k; ++j)
                 if (j != i) facet.v[t++] = from.v[j];
             facet.v[k - 1] = p;
-            std::fill(facet.nbr.begin(), facet.nbr.begin() + k - 1, -1);
+            std::fill(facet.nbr.begin(), facet.nbr.begin() + k - 1, kUnlinked);
             facet.inner = from.v[i];
             facet.nbr[k - 1] = g;
-            const int back = from.back[i];
             facet.back[k - 1] = static_cast<uint8_t>(back);
             const int32_t id = add_horizon_facet<T, K>(ws, f, g, pp);
-            ws.facets[g].nbr[back] = id;
-            ws.facets[g].back[back] = static_cast<uint8_t>(k - 1);
+            if (g >= 0) relink(ws, g, back, id, k - 1);
+            relink(ws, f, i, id, 0);  // f is dead: its link now leads link_cone to the new facet
             ws.origin.emplace_back(f, i);
         }
     }
@@ -587,8 +640,7 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
     size_t n = 0;
     for (int32_t f : ws.live)
         if (ws.seen[f] != ws.stamp) ws.next_live[n++] = f;
-    for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f)
-        if (!frozen(ws, ws.facets[f])) ws.next_live[n++] = f;
+    for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f) ws.next_live[n++] = f;
     ws.next_live.resize(n);
     std::swap(ws.live, ws.next_live);
 }
@@ -619,6 +671,9 @@ void placing_hull_insert(int dim, const int64_t* points, uint32_t begin, uint32_
         ws.seen.clear();
         ws.planes.clear();
         ws.live.clear();
+        ws.marks.clear();
+        ws.undo.clear();
+        ws.log_below = 0;
         begin = end > 0 ? 1 : 0;
     } else if (dim != ws.d) {
         throw std::invalid_argument("placing hull: dimension changed while extending");
@@ -677,6 +732,53 @@ void copy_hull_state(const HullWorkspace<T>& from, HullWorkspace<T>& to) {
 
 template <class T>
 void save_hull_state(const HullWorkspace<T>& ws, HullWorkspace<T>& snapshot) { copy_hull_state(ws, snapshot); }
+
+template <class T>
+void hull_mark(HullWorkspace<T>& ws) {
+    HullMark m;
+    m.count = ws.count;
+    m.full = ws.k < ws.d;
+    if (m.full) {
+        const size_t depth = static_cast<size_t>(std::count_if(ws.marks.begin(), ws.marks.end(), [](const HullMark& x) { return x.full; }));
+        if (ws.saved_full.size() <= depth) ws.saved_full.push_back(std::make_unique<HullWorkspace<T>>());
+        copy_hull_state(ws, *ws.saved_full[depth]);
+        ws.log_below = 0;
+    } else {
+        m.facets = ws.facets.size();
+        m.undo = ws.undo.size();
+        m.live = ws.saved_live.size();
+        ws.saved_live.insert(ws.saved_live.end(), ws.live.begin(), ws.live.end());
+        ws.log_below = m.facets;
+    }
+    ws.marks.push_back(m);
+}
+
+template <class T>
+void hull_rollback(HullWorkspace<T>& ws) {
+    if (ws.marks.empty()) throw std::logic_error("placing hull: rollback without a mark");
+    const HullMark m = ws.marks.back();
+    ws.marks.pop_back();
+    if (m.full) {
+        const size_t depth = static_cast<size_t>(std::count_if(ws.marks.begin(), ws.marks.end(), [](const HullMark& x) { return x.full; }));
+        copy_hull_state(*ws.saved_full[depth], ws);
+        ws.undo.clear();
+        ws.saved_live.clear();
+    } else {
+        for (size_t u = ws.undo.size(); u-- > m.undo;) {
+            const LinkUndo& e = ws.undo[u];
+            ws.facets[e.facet].nbr[e.slot] = e.nbr;
+            ws.facets[e.facet].back[e.slot] = e.back;
+        }
+        ws.undo.resize(m.undo);
+        ws.facets.resize(m.facets);
+        ws.seen.resize(m.facets);
+        ws.planes.resize(m.facets * (ws.k + 1));
+        ws.live.assign(ws.saved_live.begin() + static_cast<std::ptrdiff_t>(m.live), ws.saved_live.end());
+        ws.saved_live.resize(m.live);
+    }
+    ws.count = m.count;
+    ws.log_below = !ws.marks.empty() && !ws.marks.back().full ? ws.marks.back().facets : 0;
+}
 template <class T>
 void restore_hull_state(const HullWorkspace<T>& snapshot, HullWorkspace<T>& ws) { copy_hull_state(snapshot, ws); }
 
@@ -684,7 +786,9 @@ void restore_hull_state(const HullWorkspace<T>& snapshot, HullWorkspace<T>& ws) 
     template void placing_hull_insert<T>(int, const int64_t*, uint32_t, uint32_t, HullWorkspace<T>&, const uint64_t*); \
     template bool placing_hull_result<T>(const HullWorkspace<T>&, std::vector<BoundaryFacet>&);                 \
     template void save_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);                               \
-    template void restore_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);
+    template void restore_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);                            \
+    template void hull_mark<T>(HullWorkspace<T>&);                                                              \
+    template void hull_rollback<T>(HullWorkspace<T>&);
 ISOHULL_INSTANTIATE(int64_t)
 ISOHULL_INSTANTIATE(mpz_class)
 #undef ISOHULL_INSTANTIATE

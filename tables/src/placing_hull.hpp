@@ -54,6 +54,15 @@ void save_hull_state(const HullWorkspace<T>& ws, HullWorkspace<T>& snapshot);
 template <class T>
 void restore_hull_state(const HullWorkspace<T>& snapshot, HullWorkspace<T>& ws);
 
+// Marks for a depth-first walk over point sets that share prefixes: hull_mark remembers the
+// hull as it is, hull_rollback returns to the latest mark and forgets it. Marks nest. Between
+// them, insertions must continue the same points array (see placing_hull_insert); begin == 0
+// drops all marks.
+template <class T>
+void hull_mark(HullWorkspace<T>& ws);
+template <class T>
+void hull_rollback(HullWorkspace<T>& ws);
+
 // Workspaces are opaque; these make one per number type.
 template <class T>
 HullWorkspace<T>* new_hull_workspace();

@@ -167,7 +167,12 @@ Table build_table(const PatchGenerator& generator, int threads, const std::funct
         throw std::invalid_argument(poly.description() + " has 2^" + std::to_string(n) + " labelings, too many to tabulate (limit 2^" +
                                     std::to_string(kMaxTabulatedVertices) + "); use lazily computed entries");
     const uint64_t entries = uint64_t(1) << n;
-    std::vector<Patch> patches(entries);
+    const uint32_t index_bytes = index_width(poly.edges.size());
+    const auto dim = static_cast<uint32_t>(poly.dim);
+    // Each work unit's patches go to one buffer of table-width indices (one allocation per
+    // unit, not per entry); each entry remembers its simplex count and where it went.
+    std::vector<uint32_t> counts(entries);
+    std::vector<uint64_t> located(entries);  // unit << 32 | byte offset in the unit's buffer
     threads = std::max(1, threads);
     // Work units: labelings that agree on the generator's prefix vertices (they share the
     // hull of the first points), at most kChunk of them a unit.
@@ -176,6 +181,7 @@ Table build_table(const PatchGenerator& generator, int threads, const std::funct
     constexpr uint64_t kChunk = 256;
     const uint64_t chunks_per_group = (group_size + kChunk - 1) / kChunk;
     const uint64_t units = (entries / group_size) * chunks_per_group;
+    std::vector<std::vector<std::byte>> unit_bytes(units);
     auto deposit = [](uint64_t bits, uint64_t mask) {  // bits of `bits` into the set bits of mask
         uint64_t out = 0;
         for (uint64_t m = mask; m; m &= m - 1, bits >>= 1)
@@ -194,8 +200,19 @@ Table build_table(const PatchGenerator& generator, int threads, const std::funct
                 const uint64_t first = (unit % chunks_per_group) * kChunk, last = std::min(group_size, first + kChunk);
                 labelings.clear();
                 for (uint64_t t = first; t < last; ++t) labelings.push_back(base | deposit(t, rest));
-                std::vector<Patch> ps = generator.patches(labelings);
-                for (size_t i = 0; i < labelings.size(); ++i) patches[labelings[i]] = std::move(ps[i]);
+                auto& buffer = unit_bytes[unit];
+                generator.patches(labelings, [&](size_t i, std::span<const uint32_t> edges) {
+                    const uint64_t l = labelings[i];
+                    if (buffer.size() > UINT32_MAX - edges.size() * index_bytes) throw std::length_error("table work unit too large");
+                    counts[l] = static_cast<uint32_t>(edges.size() / dim);
+                    located[l] = unit << 32 | buffer.size();
+                    buffer.resize(buffer.size() + edges.size() * index_bytes);
+                    std::byte* at = buffer.data() + buffer.size() - edges.size() * index_bytes;
+                    for (uint32_t edge : edges) {
+                        std::memcpy(at, &edge, index_bytes);  // little endian: the low bytes
+                        at += index_bytes;
+                    }
+                });
                 const uint64_t now = done += labelings.size();
                 if (report && progress) progress(now, entries);
             }
@@ -220,9 +237,9 @@ Table build_table(const PatchGenerator& generator, int threads, const std::funct
     h.num_vertices = n;
     h.num_edges = static_cast<uint32_t>(poly.edges.size());
     h.num_entries = entries;
-    for (const auto& p : patches) h.num_simplices += p.size();
+    for (uint32_t c : counts) h.num_simplices += c;
     if (h.num_simplices > UINT32_MAX) throw std::invalid_argument("table too large for 32-bit offsets");
-    h.index_bytes = index_width(poly.edges.size());
+    h.index_bytes = index_bytes;
     Layout l;
     layout(h, l);
     h.body_bytes = l.end;
@@ -237,11 +254,10 @@ Table build_table(const PatchGenerator& generator, int threads, const std::funct
     size_t at = l.indices;
     for (uint64_t e = 0; e < entries; ++e) {
         std::memcpy(b + l.offsets + 4 * e, &offset, 4);
-        offset += static_cast<uint32_t>(patches[e].size());
-        for (uint32_t edge : patches[e].edges) {
-            std::memcpy(b + at, &edge, h.index_bytes);  // little endian: the low bytes
-            at += h.index_bytes;
-        }
+        offset += counts[e];
+        const size_t size = static_cast<size_t>(counts[e]) * dim * index_bytes;
+        if (size) std::memcpy(b + at, unit_bytes[located[e] >> 32].data() + (located[e] & UINT32_MAX), size);
+        at += size;
     }
     std::memcpy(b + l.offsets + 4 * entries, &offset, 4);
     h.checksum = crc(std::span<const std::byte>(b, l.end));

@@ -93,8 +93,8 @@ TEST(Tables, BuiltinTablesEqualFreshGeneration) {
     EXPECT_THROW(builtin_cube_table(5), std::invalid_argument);
 }
 
-// Tables are built with patches(), which shares the hull of the first facet's points between
-// labelings; every entry must equal patch() computed alone.
+// Tables are built with patches(), which walks the labelings' candidate sets as a trie and
+// rolls the hull back to marks between branches; every entry must equal patch() computed alone.
 TEST(Tables, SharedPrefixEntriesEqualSingleEntries) {
     for (bool pure : {false, true}) {
         const PatchGenerator gen(make_cube(4), PatchOptions{pure});
@@ -109,6 +109,18 @@ TEST(Tables, SharedPrefixEntriesEqualSingleEntries) {
         const auto batch = gen.patches(some);
         for (size_t i = 0; i < some.size(); ++i) EXPECT_EQ(batch[i], gen.patch(some[i]));
     }
+    // Cube 5 (a pencil for each new facet's plane): labelings that share many levels, the
+    // opposite-corner ones and repeats, in one batch.
+    const PatchGenerator gen(make_cube(5));
+    std::mt19937_64 rng(7);
+    std::vector<uint64_t> batch_labelings;
+    for (int i = 0; i < 600; ++i) {
+        const uint64_t common = rng() & 0xffff;
+        for (int j = 0; j < 3; ++j) batch_labelings.push_back(common | ((rng() & 0xffff) << 16));
+    }
+    batch_labelings.insert(batch_labelings.end(), {0, 0xffffffffu, 1u | (1u << 31), batch_labelings[5], batch_labelings[5]});
+    const auto batch = gen.patches(batch_labelings);
+    for (size_t i = 0; i < batch_labelings.size(); ++i) ASSERT_EQ(batch[i], gen.patch(batch_labelings[i])) << batch_labelings[i];
 }
 
 TEST(Tables, ThreadCountDoesNotChangeTheTable) {

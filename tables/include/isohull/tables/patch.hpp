@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -31,6 +32,9 @@ struct Patch {
     friend bool operator==(const Patch&, const Patch&) = default;
 };
 
+// Receives patch i of a batch as its edge list (Patch::edges), valid during the call.
+using PatchSink = std::function<void(size_t i, std::span<const uint32_t> edges)>;
+
 // Labelings are bit sets over the polytope's vertices: bit v (word v / 64, bit v % 64) set
 // means vertex v is positive (value >= isovalue).
 class PatchGenerator {
@@ -49,9 +53,11 @@ public:
     Patch patch(uint64_t labeling) const;  // polytopes with at most 64 vertices
 
     // Many labelings at once (polytopes with at most 64 vertices), the same patches as patch()
-    // one by one: labelings that agree on prefix_vertices() share the hull of the points
-    // there, which come first in the insertion order.
+    // one by one: labelings whose W+ candidates agree in a prefix of the insertion order
+    // share the hull of those points. Labelings that agree on prefix_vertices() (the
+    // vertices of lowest last coordinate) share at least the points there, which come first.
     std::vector<Patch> patches(std::span<const uint64_t> labelings) const;
+    void patches(std::span<const uint64_t> labelings, const PatchSink& sink) const;  // in no particular order
     uint64_t prefix_vertices() const;
 
     // True for the labelings that take their complement's patch under the default options.
