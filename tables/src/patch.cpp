@@ -237,9 +237,10 @@ struct PatchGenerator::Impl {
             bool swap;
         };
         thread_local std::vector<Out> out;
-        auto& m = sc.matrix;
         out.clear();
-        m.resize(static_cast<size_t>(dim) * dim);
+        sc.matrix.resize(static_cast<size_t>(dim) * dim);
+        T* m = sc.matrix.data();
+        const int64_t* all_pts = pts.data();
         for (const auto& f : sc.boundary) {
             bool on_polytope_facet = false;
             for (size_t w = 0; w < facet_words && !on_polytope_facet; ++w) {
@@ -249,27 +250,27 @@ struct PatchGenerator::Impl {
             }
             if (on_polytope_facet) continue;
             // Sort the vertices by edge index, then fix the orientation.
-            std::array<uint32_t, kMaxDim> local{};
-            std::array<std::pair<uint32_t, uint32_t>, kMaxDim> by_edge{};
+            std::array<uint32_t, kMaxDim> local;  // only the first dim entries are used
+            std::array<std::pair<uint32_t, uint32_t>, kMaxDim> by_edge;
             for (int j = 0; j < dim; ++j) {
                 uint32_t id = ids[which[f.v[j]]];
                 if (id < n) throw std::logic_error("patch: a polytope vertex on the isosurface");  // Theorem 2
                 by_edge[j] = {id - n, f.v[j]};
             }
             std::sort(by_edge.begin(), by_edge.begin() + dim);
-            Out o{};
+            Out o;
             for (int j = 0; j < dim; ++j) {
                 o.e[j] = by_edge[j].first;
                 local[j] = by_edge[j].second;
             }
-            const int64_t* p0 = pts.data() + static_cast<size_t>(local[0]) * dim;
+            const int64_t* p0 = all_pts + static_cast<size_t>(local[0]) * dim;
             for (int r = 0; r < dim; ++r) {
-                const int64_t* p = pts.data() + static_cast<size_t>(r + 1 < dim ? local[r + 1] : f.inner) * dim;
+                const int64_t* p = all_pts + static_cast<size_t>(r + 1 < dim ? local[r + 1] : f.inner) * dim;
                 for (int j = 0; j < dim; ++j) m[r * dim + j] = T(p[j] - p0[j]);
             }
             // The inner point lies inside conv(W+): the outward normal gives a negative sign.
             // A complemented patch is the hull of the negative side, so there it is positive.
-            int s = exact::orientation_sign(m.data(), dim);
+            int s = exact::orientation_sign(m, dim);
             o.swap = dim >= 2 && (complement ? s < 0 : s > 0);
             out.push_back(o);
         }

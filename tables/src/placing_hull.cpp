@@ -1,6 +1,7 @@
 #include "placing_hull.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -539,19 +540,20 @@ void link_cone(HullWorkspace<T>& ws, int32_t first_new) {
         const auto [f, i] = ws.origin[n];
         for (int j = 0; j + 1 < k; ++j) {
             if (ws.facets[id].nbr[j] != kUnlinked) continue;  // set from the partner's side
+            // Positions are tracked rather than searched for where the construction gives
+            // them: N's vertices are F's less v[i], then p; so are those of every new facet.
             int32_t cur = f;
-            uint32_t a = ws.facets[id].v[j], b = ws.facets[f].v[i];
+            int pa = j < i ? j : j + 1, pb = i;  // where a = N.v[j] and b = F.v[i] sit in cur
             for (size_t steps = 0;; ++steps) {
                 if (steps > ws.facets.size()) throw std::logic_error("placing hull: open ridge cycle");
                 const Facet& c = ws.facets[cur];
-                const int pa = position_of<K>(c, k, a);
                 const int32_t next = c.nbr[pa];
                 if (next == kWall) {
                     ws.facets[id].nbr[j] = kWall;
                     break;
                 }
-                if (next >= first_new) {
-                    const int slot = position_of<K>(ws.facets[next], k, b);
+                if (next >= first_new) {  // the new facet on ridge (cur less a): b sits at pb or pb - 1
+                    const int slot = pb - (pb > pa ? 1 : 0);
                     if (ws.facets[next].nbr[slot] != kUnlinked) throw std::logic_error("placing hull: ridge linked twice");
                     ws.facets[id].nbr[j] = next;
                     ws.facets[id].back[j] = static_cast<uint8_t>(slot);
@@ -559,10 +561,11 @@ void link_cone(HullWorkspace<T>& ws, int32_t first_new) {
                     ws.facets[next].back[slot] = static_cast<uint8_t>(j);
                     break;
                 }
-                const uint32_t c_next = ws.facets[next].v[c.back[pa]];
+                // Into visible facet next, across its ridge opposite c_next: now a = b, b = c_next.
+                const int back = c.back[pa];
+                pa = position_of<K>(ws.facets[next], k, c.v[pb]);
+                pb = back;
                 cur = next;
-                a = b;
-                b = c_next;
             }
         }
     }
@@ -603,23 +606,37 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
             ws.cells.insert(ws.cells.end(), ws.facets[f].v.begin(), ws.facets[f].v.begin() + k);
             ws.cells.push_back(p);
         }
+        // The horizon ridges of f (opposite v[i], next to a hidden facet or a wall) as a bit
+        // mask, and those whose cone to p is frozen: branch-free, as visibility is a coin flip.
+        uint32_t horizon = 0, walls = 0;
         for (int i = 0; i < k; ++i) {
             const int32_t g = ws.facets[f].nbr[i];
-            if (g >= 0 && ws.seen[g] == ws.stamp) continue;
-            // The ridge opposite v[i] is on the horizon: cone it to p.
-            const int back = ws.facets[f].back[i];
-            if (may_freeze) {
-                uint64_t common = ws.supports[p];
-                for (int j = 0; j < k; ++j)
-                    if (j != i) common &= ws.supports[ws.facets[f].v[j]];
-                if (common != 0) {  // the cone facet is frozen: a wall
-                    relink(ws, f, i, kWall, 0);
-                    if (g >= 0) relink(ws, g, back, kWall, 0);
-                    continue;
-                }
+            horizon |= uint32_t(g < 0 || ws.seen[g] != ws.stamp) << i;
+        }
+        if (may_freeze) {  // the cone on the ridge opposite v[i] shares a supporting hyperplane
+            std::array<uint64_t, kMaxDim + 1> below;  // below[i]: AND of supports of v[0..i)
+            below[0] = ws.supports[p];
+            for (int j = 0; j < k; ++j) below[j + 1] = below[j] & ws.supports[ws.facets[f].v[j]];
+            uint64_t above = ~uint64_t(0);  // AND of supports of v(i..k)
+            for (int i = k - 1; i >= 0; --i) {
+                walls |= uint32_t((below[i] & above) != 0) << i;
+                above &= ws.supports[ws.facets[f].v[i]];
             }
+            walls &= horizon;
+        }
+        for (uint32_t w = walls; w; w &= w - 1) {
+            const int i = std::countr_zero(w);
+            const int32_t g = ws.facets[f].nbr[i];
+            if (g >= 0) relink(ws, g, ws.facets[f].back[i], kWall, 0);
+            relink(ws, f, i, kWall, 0);
+        }
+        for (uint32_t h = horizon & ~walls; h; h &= h - 1) {
+            const int i = std::countr_zero(h);
+            // The ridge opposite v[i] is on the horizon: cone it to p.
             // Vertices stay sorted (p is the newest point), so ridge keys need no sorting.
             const Facet& from = ws.facets[f];
+            const int32_t g = from.nbr[i];
+            const int back = from.back[i];
             Facet& facet = ws.facets.emplace_back();
             for (int j = 0, t = 0; j < k; ++j)
                 if (j != i) facet.v[t++] = from.v[j];
@@ -638,8 +655,10 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
 
     ws.next_live.resize(ws.live.size() + ws.facets.size() - first_new);
     size_t n = 0;
-    for (int32_t f : ws.live)
-        if (ws.seen[f] != ws.stamp) ws.next_live[n++] = f;
+    for (int32_t f : ws.live) {  // branch-free, as above
+        ws.next_live[n] = f;
+        n += ws.seen[f] != ws.stamp;
+    }
     for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f) ws.next_live[n++] = f;
     ws.next_live.resize(n);
     std::swap(ws.live, ws.next_live);

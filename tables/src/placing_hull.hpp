@@ -43,7 +43,7 @@ bool placing_hull_boundary(int dim, const int64_t* points, uint32_t count, HullW
 // `supports`, when given, holds per point a bit mask of the supporting hyperplanes it lies on
 // (hyperplanes no point lies beyond, such as a polytope's facets). A full-dimensional facet
 // whose vertices share one lies in that hyperplane, so no point can ever see it: it is left out
-// of the visibility scans and of the result (it stays in the structure as a neighbour).
+// of the visibility scans and of the result.
 template <class T>
 void placing_hull_insert(int dim, const int64_t* points, uint32_t begin, uint32_t end, HullWorkspace<T>& ws,
                          const uint64_t* supports = nullptr);
