@@ -33,3 +33,11 @@ gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)
 add_executable(test_io io/test_io.cpp)
 target_link_libraries(test_io PRIVATE isohull_host GTest::gtest_main ZLIB::ZLIB)
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
+
+# The Vulkan backend, on whatever device there is (lavapipe in CI), with validation on.
+if(TARGET isohull_vulkan)
+  add_executable(test_vulkan_extract vulkan/test_vulkan_extract.cpp)
+  target_link_libraries(test_vulkan_extract PRIVATE isohull_vulkan GTest::gtest_main)
+  gtest_discover_tests(test_vulkan_extract DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT")
+endif()

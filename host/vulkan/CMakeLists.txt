@@ -1,0 +1,30 @@
+# host/vulkan: the Vulkan compute backend. Shaders (shaders/*.comp) are compiled to SPIR-V by
+# glslangValidator at build time and embedded as C arrays; the Vulkan loader is opened at run
+# time (Vulkan-Hpp's dynamic loader), so the tool still runs, on the CPU, where there is none.
+set(shader_dir ${PROJECT_SOURCE_DIR}/shaders)
+set(spirv_dir ${CMAKE_CURRENT_BINARY_DIR}/spirv)
+file(MAKE_DIRECTORY ${spirv_dir})
+file(GLOB shader_includes ${shader_dir}/*.glsl)
+set(spirv_headers)
+function(isohull_shader name source)
+  set(out ${spirv_dir}/${name}.h)
+  add_custom_command(OUTPUT ${out}
+    COMMAND Vulkan::glslangValidator -V --target-env vulkan1.2 ${ARGN} --vn spirv_${name} -o ${out} ${shader_dir}/${source}
+    DEPENDS ${shader_dir}/${source} ${shader_includes}
+    COMMENT "Compiling ${source} (${name}) to SPIR-V")
+  set(spirv_headers ${spirv_headers} ${out} PARENT_SCOPE)
+endfunction()
+foreach(s classify_cells compact_cells edge_masks generate_simplices scan_add64 scan_local32 scan_local64)
+  isohull_shader(${s} ${s}.comp)
+endforeach()
+foreach(t 0 1 2 3 4 5 6 7)  # isohull::ScalarType
+  isohull_shader(classify_vertices_${t} classify_vertices.comp -DTYPE=${t})
+  isohull_shader(generate_vertices_${t} generate_vertices.comp -DTYPE=${t})
+endforeach()
+add_custom_target(isohull_spirv DEPENDS ${spirv_headers})
+
+add_library(isohull_vulkan context.cpp extract_vulkan.cpp)
+add_dependencies(isohull_vulkan isohull_spirv)
+target_include_directories(isohull_vulkan PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(isohull_vulkan PUBLIC isohull_host PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS})
+target_compile_definitions(isohull_vulkan PUBLIC ISOHULL_HAVE_VULKAN=1)

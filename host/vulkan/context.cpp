@@ -1,0 +1,251 @@
+#include "context.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace isohull::gpu {
+
+namespace {
+
+constexpr uint32_t kApiVersion = VK_API_VERSION_1_2;
+
+// The features every isohull shader needs (64-bit integers and doubles, 8- and 16-bit storage).
+bool has_required_features(const vk::raii::PhysicalDevice& pd) {
+    const auto chain = pd.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features>();
+    const auto& f = chain.get<vk::PhysicalDeviceFeatures2>().features;
+    const auto& f11 = chain.get<vk::PhysicalDeviceVulkan11Features>();
+    const auto& f12 = chain.get<vk::PhysicalDeviceVulkan12Features>();
+    return f.shaderInt64 && f.shaderFloat64 && f.shaderInt16 && f11.storageBuffer16BitAccess && f12.storageBuffer8BitAccess &&
+           f12.shaderInt8;
+}
+
+int type_rank(vk::PhysicalDeviceType t) {
+    switch (t) {
+        case vk::PhysicalDeviceType::eDiscreteGpu: return 0;
+        case vk::PhysicalDeviceType::eIntegratedGpu: return 1;
+        case vk::PhysicalDeviceType::eVirtualGpu: return 2;
+        case vk::PhysicalDeviceType::eCpu: return 3;
+        default: return 4;
+    }
+}
+
+}  // namespace
+
+std::vector<DeviceDescription> list_devices() {
+    vk::raii::Context loader;
+    vk::ApplicationInfo app("isohull", 1, nullptr, 0, kApiVersion);
+    vk::raii::Instance instance(loader, vk::InstanceCreateInfo({}, &app));
+    std::vector<DeviceDescription> out;
+    for (const auto& pd : instance.enumeratePhysicalDevices()) {
+        const auto p = pd.getProperties();
+        out.push_back({p.deviceName.data(), p.deviceType});
+    }
+    return out;
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
+                                                   const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+    if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
+        auto* self = static_cast<Context*>(user);
+        std::lock_guard lock(self->messages_mutex_);
+        self->messages_.emplace_back(data->pMessage ? data->pMessage : "(no message)");
+    }
+    return VK_FALSE;
+}
+
+Context::Context(const ContextOptions& options) {
+    vk::ApplicationInfo app("isohull", 1, "isohull", 1, kApiVersion);
+    std::vector<const char*> layers, extensions;
+    const vk::ValidationFeatureEnableEXT sync = vk::ValidationFeatureEnableEXT::eSynchronizationValidation;
+    vk::ValidationFeaturesEXT features(sync);
+    vk::DebugUtilsMessengerCreateInfoEXT messenger_info(
+        {}, vk::DebugUtilsMessageSeverityFlagBitsEXT::eWarning | vk::DebugUtilsMessageSeverityFlagBitsEXT::eError,
+        vk::DebugUtilsMessageTypeFlagBitsEXT::eGeneral | vk::DebugUtilsMessageTypeFlagBitsEXT::eValidation |
+            vk::DebugUtilsMessageTypeFlagBitsEXT::ePerformance,
+        &Context::on_message, this);
+    vk::InstanceCreateInfo info({}, &app);
+    if (options.validation) {
+        bool found = false;
+        for (const auto& l : loader_.enumerateInstanceLayerProperties()) found = found || std::string(l.layerName.data()) == "VK_LAYER_KHRONOS_validation";
+        if (!found) throw std::runtime_error("Vulkan validation requested, but VK_LAYER_KHRONOS_validation is not installed (Debian: vulkan-validationlayers)");
+        layers.push_back("VK_LAYER_KHRONOS_validation");
+        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        features.pNext = &messenger_info;
+        info.pNext = &features;
+    }
+    info.setPEnabledLayerNames(layers);
+    info.setPEnabledExtensionNames(extensions);
+    instance_ = vk::raii::Instance(loader_, info);
+    if (options.validation) messenger_ = vk::raii::DebugUtilsMessengerEXT(instance_, messenger_info);
+
+    auto devices = instance_.enumeratePhysicalDevices();
+    if (devices.empty()) throw std::runtime_error("no Vulkan device");
+    std::string wanted = options.device;
+    if (wanted.empty())
+        if (const char* env = std::getenv("ISOHULL_VULKAN_DEVICE")) wanted = env;
+    int chosen = -1;
+    if (!wanted.empty()) {
+        const bool numeric = std::all_of(wanted.begin(), wanted.end(), [](char c) { return c >= '0' && c <= '9'; });
+        for (size_t i = 0; i < devices.size() && chosen < 0; ++i) {
+            const std::string name = devices[i].getProperties().deviceName.data();
+            if (numeric ? std::stoul(wanted) == i : name.find(wanted) != std::string::npos) chosen = static_cast<int>(i);
+        }
+        if (chosen < 0) {
+            std::string names;
+            for (size_t i = 0; i < devices.size(); ++i) names += (i ? ", " : "") + std::to_string(i) + ": " + devices[i].getProperties().deviceName.data();
+            throw std::runtime_error("no Vulkan device matches '" + wanted + "' (devices: " + names + ")");
+        }
+        if (!has_required_features(devices[chosen]))
+            throw std::runtime_error(std::string("Vulkan device ") + devices[chosen].getProperties().deviceName.data() +
+                                     " lacks 64-bit integers, doubles or 8/16-bit storage");
+    } else {
+        for (size_t i = 0; i < devices.size(); ++i) {
+            if (!has_required_features(devices[i])) continue;
+            if (chosen < 0 || type_rank(devices[i].getProperties().deviceType) < type_rank(devices[chosen].getProperties().deviceType))
+                chosen = static_cast<int>(i);
+        }
+        if (chosen < 0) throw std::runtime_error("no Vulkan device with 64-bit integers, doubles and 8/16-bit storage");
+    }
+    physical_ = std::move(devices[chosen]);
+    properties_ = physical_.getProperties();
+    device_name_ = properties_.deviceName.data();
+
+    const auto families = physical_.getQueueFamilyProperties();
+    bool found_queue = false;
+    for (uint32_t q = 0; q < families.size() && !found_queue; ++q)
+        if ((families[q].queueFlags & vk::QueueFlagBits::eCompute) && families[q].timestampValidBits > 0) {
+            queue_family_ = q;
+            found_queue = true;
+        }
+    if (!found_queue) throw std::runtime_error("Vulkan device " + device_name_ + " has no compute queue with timestamps");
+
+    const auto memory = physical_.getMemoryProperties();
+    const auto wanted_flags = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
+    int best = -1;
+    for (uint32_t t = 0; t < memory.memoryTypeCount; ++t) {
+        const auto flags = memory.memoryTypes[t].propertyFlags;
+        if ((flags & wanted_flags) != wanted_flags) continue;
+        // Prefer memory the device reads fast (lavapipe's only type is all of these).
+        if (best < 0 || ((flags & vk::MemoryPropertyFlagBits::eDeviceLocal) &&
+                         !(memory.memoryTypes[best].propertyFlags & vk::MemoryPropertyFlagBits::eDeviceLocal)))
+            best = static_cast<int>(t);
+    }
+    if (best < 0) throw std::runtime_error("Vulkan device " + device_name_ + " has no host-visible coherent memory");
+    host_memory_type_ = static_cast<uint32_t>(best);
+
+    const float priority = 1.0f;
+    vk::DeviceQueueCreateInfo queue_info({}, queue_family_, 1, &priority);
+    vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features>
+        chain;
+    chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(queue_info);
+    auto& f = chain.get<vk::PhysicalDeviceFeatures2>().features;
+    f.shaderInt64 = f.shaderFloat64 = f.shaderInt16 = VK_TRUE;
+    chain.get<vk::PhysicalDeviceVulkan11Features>().storageBuffer16BitAccess = VK_TRUE;
+    chain.get<vk::PhysicalDeviceVulkan12Features>().storageBuffer8BitAccess = VK_TRUE;
+    chain.get<vk::PhysicalDeviceVulkan12Features>().shaderInt8 = VK_TRUE;
+    device_ = vk::raii::Device(physical_, chain.get<vk::DeviceCreateInfo>());
+    queue_ = device_.getQueue(queue_family_, 0);
+}
+
+std::vector<std::string> Context::take_validation_messages() {
+    std::lock_guard lock(messages_mutex_);
+    return std::exchange(messages_, {});
+}
+
+Buffer::Buffer(const Context& context, vk::DeviceSize bytes, vk::BufferUsageFlags usage)
+    : size_(std::max<vk::DeviceSize>(bytes, 16)),
+      buffer_(context.device(), vk::BufferCreateInfo({}, size_, usage | vk::BufferUsageFlagBits::eStorageBuffer |
+                                                                    vk::BufferUsageFlagBits::eUniformBuffer)) {
+    const auto req = buffer_.getMemoryRequirements();
+    if (!(req.memoryTypeBits & (1u << context.host_memory_type())))
+        throw std::runtime_error("Vulkan device " + context.device_name() + ": buffers cannot live in host-visible memory");
+    memory_ = vk::raii::DeviceMemory(context.device(), vk::MemoryAllocateInfo(req.size, context.host_memory_type()));
+    buffer_.bindMemory(*memory_, 0);
+    mapped_ = memory_.mapMemory(0, VK_WHOLE_SIZE);
+}
+
+Kernel::Kernel(const Context& context, std::span<const uint32_t> spirv, uint32_t storage_bindings) : storage_bindings_(storage_bindings) {
+    std::vector<vk::DescriptorSetLayoutBinding> bindings;
+    bindings.emplace_back(0, vk::DescriptorType::eUniformBuffer, 1, vk::ShaderStageFlagBits::eCompute);
+    for (uint32_t b = 1; b <= storage_bindings; ++b) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eCompute);
+    set_layout_ = vk::raii::DescriptorSetLayout(context.device(), vk::DescriptorSetLayoutCreateInfo({}, bindings));
+    const vk::PushConstantRange push(vk::ShaderStageFlagBits::eCompute, 0, 16);
+    const vk::DescriptorSetLayout set_layout = *set_layout_;
+    layout_ = vk::raii::PipelineLayout(context.device(), vk::PipelineLayoutCreateInfo({}, set_layout, push));
+    module_ = vk::raii::ShaderModule(context.device(), vk::ShaderModuleCreateInfo({}, spirv.size_bytes(), spirv.data()));
+    const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module_, "main");
+    pipeline_ = vk::raii::Pipeline(context.device(), nullptr, vk::ComputePipelineCreateInfo({}, stage, *layout_));
+}
+
+Recorder::Recorder(const Context& context, uint32_t max_dispatches, uint32_t max_timestamps)
+    : context_(context), max_timestamps_(max_timestamps) {
+    pool_ = vk::raii::CommandPool(context.device(), vk::CommandPoolCreateInfo({}, context.queue_family()));
+    commands_ = vk::raii::CommandBuffers(context.device(), vk::CommandBufferAllocateInfo(*pool_, vk::CommandBufferLevel::ePrimary, 1));
+    const std::array<vk::DescriptorPoolSize, 2> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformBuffer, max_dispatches),
+                                                         vk::DescriptorPoolSize(vk::DescriptorType::eStorageBuffer, 16 * max_dispatches)};
+    descriptors_ = vk::raii::DescriptorPool(context.device(),
+                                            vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, max_dispatches, sizes));
+    queries_ = vk::raii::QueryPool(context.device(), vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, max_timestamps));
+    commands_[0].begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+    commands_[0].resetQueryPool(*queries_, 0, max_timestamps);
+}
+
+void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count,
+                        uint64_t per_group, uint64_t first) {
+    if (storage.size() != kernel.storage_bindings()) throw std::logic_error("vulkan: wrong number of buffers for a kernel");
+    if (count == 0) return;
+    const vk::DescriptorSetLayout layout = *kernel.set_layout();
+    auto sets = vk::raii::DescriptorSets(context_.device(), vk::DescriptorSetAllocateInfo(*descriptors_, layout));
+    sets_.push_back(std::move(sets[0]));
+    const vk::DescriptorSet set = *sets_.back();
+    std::vector<vk::DescriptorBufferInfo> infos;
+    infos.reserve(storage.size() + 1);
+    infos.emplace_back(uniforms.handle(), 0, VK_WHOLE_SIZE);
+    for (const Buffer* b : storage) infos.emplace_back(b->handle(), 0, VK_WHOLE_SIZE);
+    std::vector<vk::WriteDescriptorSet> writes;
+    for (uint32_t b = 0; b < infos.size(); ++b)
+        writes.emplace_back(set, b, 0, 1, b == 0 ? vk::DescriptorType::eUniformBuffer : vk::DescriptorType::eStorageBuffer, nullptr, &infos[b]);
+    context_.device().updateDescriptorSets(writes, nullptr);
+
+    auto& cmd = commands_[0];
+    cmd.bindPipeline(vk::PipelineBindPoint::eCompute, *kernel.pipeline());
+    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *kernel.layout(), 0, set, nullptr);
+    const uint64_t push[2] = {count, first};
+    cmd.pushConstants<uint64_t>(*kernel.layout(), vk::ShaderStageFlagBits::eCompute, 0, push);
+    const uint64_t groups = (count + per_group - 1) / per_group;
+    const uint64_t limit = context_.properties().limits.maxComputeWorkGroupCount[0];
+    const uint64_t gx = std::min(groups, limit), gy = (groups + gx - 1) / gx;
+    if (gy > context_.properties().limits.maxComputeWorkGroupCount[1]) throw std::runtime_error("vulkan: dispatch too large");
+    cmd.dispatch(static_cast<uint32_t>(gx), static_cast<uint32_t>(gy), 1);
+    // Every pass reads what the one before wrote.
+    const vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eComputeShader, {}, barrier, nullptr, nullptr);
+}
+
+void Recorder::timestamp() {
+    if (timestamps_ >= max_timestamps_) throw std::logic_error("vulkan: too many timestamps");
+    commands_[0].writeTimestamp(vk::PipelineStageFlagBits::eComputeShader, *queries_, timestamps_++);
+}
+
+std::vector<double> Recorder::submit() {
+    auto& cmd = commands_[0];
+    const vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, to_host, nullptr, nullptr);
+    cmd.end();
+    vk::raii::Fence fence(context_.device(), vk::FenceCreateInfo());
+    const vk::CommandBuffer handle = *cmd;
+    context_.queue().submit(vk::SubmitInfo({}, {}, handle), *fence);
+    if (context_.device().waitForFences(*fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
+        throw std::runtime_error("vulkan: waiting for the device failed");
+    std::vector<double> ms;
+    if (timestamps_ > 1) {
+        const auto [result, ticks] = queries_.getResults<uint64_t>(0, timestamps_, timestamps_ * sizeof(uint64_t), sizeof(uint64_t),
+                                                                   vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+        const double period = context_.properties().limits.timestampPeriod;
+        for (uint32_t t = 1; t < timestamps_; ++t) ms.push_back(static_cast<double>(ticks[t] - ticks[t - 1]) * period * 1e-6);
+    }
+    return ms;
+}
+
+}  // namespace isohull::gpu

@@ -1,0 +1,124 @@
+// The Vulkan layer, written once: instance, device, buffers, compute kernels and command
+// recording, with RAII (Vulkan-Hpp's raii handles). Nothing above this file creates or destroys
+// a Vulkan object itself. Internal to host/vulkan.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan_raii.hpp>
+
+namespace isohull::gpu {
+
+struct ContextOptions {
+    std::string device;       // name substring or index; empty: ISOHULL_VULKAN_DEVICE, else the best
+    bool validation = false;  // Khronos validation with synchronization validation
+};
+
+// The physical devices the loader lists (name, whether it is a software rasterizer such as
+// lavapipe). Throws std::runtime_error when no Vulkan loader or driver is there.
+struct DeviceDescription {
+    std::string name;
+    vk::PhysicalDeviceType type;
+};
+std::vector<DeviceDescription> list_devices();
+
+class Context {
+public:
+    explicit Context(const ContextOptions& options);
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    const vk::raii::Device& device() const { return device_; }
+    const vk::raii::Queue& queue() const { return queue_; }
+    uint32_t queue_family() const { return queue_family_; }
+    const vk::PhysicalDeviceProperties& properties() const { return properties_; }
+    const std::string& device_name() const { return device_name_; }
+    bool software() const { return properties_.deviceType == vk::PhysicalDeviceType::eCpu; }
+    uint32_t host_memory_type() const { return host_memory_type_; }
+
+    // Validation messages (warnings and errors) since the last call.
+    std::vector<std::string> take_validation_messages();
+
+private:
+    static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
+                                                     const VkDebugUtilsMessengerCallbackDataEXT*, void*);
+
+    vk::raii::Context loader_;
+    vk::raii::Instance instance_{nullptr};
+    vk::raii::DebugUtilsMessengerEXT messenger_{nullptr};
+    vk::raii::PhysicalDevice physical_{nullptr};
+    vk::raii::Device device_{nullptr};
+    vk::raii::Queue queue_{nullptr};
+    uint32_t queue_family_ = 0;
+    uint32_t host_memory_type_ = 0;
+    vk::PhysicalDeviceProperties properties_;
+    std::string device_name_;
+    std::mutex messages_mutex_;
+    std::vector<std::string> messages_;
+};
+
+// A storage buffer in host-visible, coherent memory, mapped for its lifetime. (On lavapipe
+// the only memory type is device-local and host-visible; a discrete GPU would want staging.)
+class Buffer {
+public:
+    Buffer(const Context& context, vk::DeviceSize bytes, vk::BufferUsageFlags usage = {});
+    vk::Buffer handle() const { return *buffer_; }
+    vk::DeviceSize size() const { return size_; }
+    void* data() const { return mapped_; }
+    template <class T>
+    T* as() const { return static_cast<T*>(mapped_); }
+
+private:
+    vk::DeviceSize size_;
+    vk::raii::Buffer buffer_;
+    vk::raii::DeviceMemory memory_{nullptr};
+    void* mapped_ = nullptr;
+};
+
+// One compute pipeline: binding 0 a uniform buffer, bindings 1..storage storage buffers, and
+// the 16-byte push constant block of shaders/common.glsl.
+class Kernel {
+public:
+    Kernel(const Context& context, std::span<const uint32_t> spirv, uint32_t storage_bindings);
+    const vk::raii::Pipeline& pipeline() const { return pipeline_; }
+    const vk::raii::PipelineLayout& layout() const { return layout_; }
+    const vk::raii::DescriptorSetLayout& set_layout() const { return set_layout_; }
+    uint32_t storage_bindings() const { return storage_bindings_; }
+
+private:
+    uint32_t storage_bindings_;
+    vk::raii::DescriptorSetLayout set_layout_{nullptr};
+    vk::raii::PipelineLayout layout_{nullptr};
+    vk::raii::ShaderModule module_{nullptr};
+    vk::raii::Pipeline pipeline_{nullptr};
+};
+
+// Records dispatches into one command buffer, each followed by a global compute barrier,
+// with timestamps between named stages; submit() runs it and waits.
+class Recorder {
+public:
+    Recorder(const Context& context, uint32_t max_dispatches, uint32_t max_timestamps);
+    // Dispatches ceil(count / per_group) workgroups (as a 2D grid within the device's limits)
+    // with push constants {count, first}.
+    void dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count,
+                  uint64_t per_group = 256, uint64_t first = 0);
+    void timestamp();
+    // Ends with a barrier that makes the shaders' writes visible to the host, submits, waits.
+    // Returns the intervals between timestamps in milliseconds.
+    std::vector<double> submit();
+
+private:
+    const Context& context_;
+    vk::raii::CommandPool pool_{nullptr};
+    vk::raii::CommandBuffers commands_{nullptr};
+    vk::raii::DescriptorPool descriptors_{nullptr};
+    vk::raii::QueryPool queries_{nullptr};
+    std::vector<vk::raii::DescriptorSet> sets_;
+    uint32_t timestamps_ = 0, max_timestamps_ = 0;
+};
+
+}  // namespace isohull::gpu

@@ -1,0 +1,362 @@
+#include "extract_vulkan.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "context.hpp"
+#include "isohull/tables/builtin.hpp"
+#include "isohull/tables/polytope.hpp"
+
+// SPIR-V of shaders/*.comp, compiled at build time (one module per scalar type where the
+// shader reads the field).
+#include "spirv/classify_cells.h"
+#include "spirv/compact_cells.h"
+#include "spirv/edge_masks.h"
+#include "spirv/generate_simplices.h"
+#include "spirv/scan_add64.h"
+#include "spirv/scan_local32.h"
+#include "spirv/scan_local64.h"
+#include "spirv/classify_vertices_0.h"
+#include "spirv/classify_vertices_1.h"
+#include "spirv/classify_vertices_2.h"
+#include "spirv/classify_vertices_3.h"
+#include "spirv/classify_vertices_4.h"
+#include "spirv/classify_vertices_5.h"
+#include "spirv/classify_vertices_6.h"
+#include "spirv/classify_vertices_7.h"
+#include "spirv/generate_vertices_0.h"
+#include "spirv/generate_vertices_1.h"
+#include "spirv/generate_vertices_2.h"
+#include "spirv/generate_vertices_3.h"
+#include "spirv/generate_vertices_4.h"
+#include "spirv/generate_vertices_5.h"
+#include "spirv/generate_vertices_6.h"
+#include "spirv/generate_vertices_7.h"
+
+namespace isohull {
+
+namespace {
+
+using gpu::Buffer;
+using gpu::Kernel;
+
+// shaders/common.glsl's uniform block Grid, std140.
+struct alignas(32) GridParams {
+    uint32_t dim;
+    uint32_t pad;
+    int64_t int_threshold;
+    float float_threshold;
+    float iso;
+    double double_iso;
+    uint32_t size[8];
+    float origin[8];
+    float spacing[8];
+    int64_t vstride[8];
+    int64_t cstride[8];
+};
+static_assert(offsetof(GridParams, size) == 32 && offsetof(GridParams, origin) == 64 && offsetof(GridParams, spacing) == 96 &&
+              offsetof(GridParams, vstride) == 128 && offsetof(GridParams, cstride) == 192 && sizeof(GridParams) == 256);
+
+// shaders/generate_simplices.comp's CubeEdge.
+struct CubeEdge {
+    int64_t offset;
+    uint32_t below;
+    uint32_t pad;
+};
+
+template <size_t N>
+std::span<const uint32_t> code(const uint32_t (&words)[N]) {
+    return {words, N};
+}
+
+bool env_flag(const char* name) {
+    const char* v = std::getenv(name);
+    return v && *v && std::string(v) != "0";
+}
+
+// The smallest float f with double(f) >= iso: `value >= f` in float is then exactly the
+// CPU's `double(value) >= iso`.
+float float_threshold(double iso) {
+    float f = static_cast<float>(iso);
+    if (static_cast<double>(f) < iso) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    return f;
+}
+
+// For integer fields: `value >= ceil(iso)` is `double(value) >= iso` (values fit in 32 bits).
+int64_t int_threshold(double iso) {
+    if (std::isnan(iso)) return std::numeric_limits<int64_t>::max();  // nothing is >= NaN
+    const double c = std::ceil(iso);
+    if (c > 9.0e18) return std::numeric_limits<int64_t>::max();
+    if (c < -9.0e18) return std::numeric_limits<int64_t>::min();
+    return static_cast<int64_t>(c);
+}
+
+}  // namespace
+
+struct VulkanExtractor::Impl {
+    gpu::Context context;
+    Kernel classify_cells, compact_cells, edge_masks, generate_simplices, scan_add64, scan_local32, scan_local64;
+    std::vector<Kernel> classify_vertices, generate_vertices;  // by ScalarType
+
+    // Buffers reused between calls, grown when too small.
+    enum Slot { uniforms, field, signs, flags, masks, vertex_local, cell_codes, simplex_local, active_local, active_cells, edges,
+                table_offsets, table_edges, positions, edge_of_vertex, simplices, kSlots };
+    std::vector<std::optional<Buffer>> buffers = std::vector<std::optional<Buffer>>(kSlots);
+    // Scan levels above the first, per scanned array (vertex, simplex, active counts).
+    std::vector<std::optional<Buffer>> levels[3];
+    int table_dim = 0;
+    bool table_pure = false;
+
+    explicit Impl(const VulkanOptions& o)
+        : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}),
+          classify_cells(context, code(spirv_classify_cells), 5),
+          compact_cells(context, code(spirv_compact_cells), 4),
+          edge_masks(context, code(spirv_edge_masks), 4),
+          generate_simplices(context, code(spirv_generate_simplices), 11),
+          scan_add64(context, code(spirv_scan_add64), 2),
+          scan_local32(context, code(spirv_scan_local32), 2),
+          scan_local64(context, code(spirv_scan_local64), 2) {
+        const std::span<const uint32_t> cv[] = {code(spirv_classify_vertices_0), code(spirv_classify_vertices_1), code(spirv_classify_vertices_2),
+                                                code(spirv_classify_vertices_3), code(spirv_classify_vertices_4), code(spirv_classify_vertices_5),
+                                                code(spirv_classify_vertices_6), code(spirv_classify_vertices_7)};
+        const std::span<const uint32_t> gv[] = {code(spirv_generate_vertices_0), code(spirv_generate_vertices_1), code(spirv_generate_vertices_2),
+                                                code(spirv_generate_vertices_3), code(spirv_generate_vertices_4), code(spirv_generate_vertices_5),
+                                                code(spirv_generate_vertices_6), code(spirv_generate_vertices_7)};
+        for (const auto& c : cv) classify_vertices.emplace_back(context, c, 3);
+        for (const auto& c : gv) generate_vertices.emplace_back(context, c, 6);
+    }
+
+    Buffer& buffer(std::optional<Buffer>& slot, uint64_t bytes) {
+        const uint64_t limit = context.properties().limits.maxStorageBufferRange;
+        if (bytes > limit)
+            throw std::runtime_error("grid too large for one pass on " + context.device_name() + ": a buffer of " + std::to_string(bytes) +
+                                     " bytes exceeds maxStorageBufferRange (" + std::to_string(limit) +
+                                     "); streaming in slabs is not implemented yet, use --backend cpu");
+        if (!slot || slot->size() < bytes) {
+            slot.reset();
+            slot.emplace(context, bytes);
+        }
+        return *slot;
+    }
+    Buffer& buffer(Slot s, uint64_t bytes) { return buffer(buffers[s], bytes); }
+
+    // Records the scan of n 32-bit values in `values` (in place, exclusive within blocks of
+    // 1024) and returns the first level of block sums: a value's prefix sum is its local one
+    // plus sums[index / 1024], and sums[ceil(n / 1024)] is the total.
+    Buffer& record_scan(gpu::Recorder& rec, const Buffer& grid, Buffer& values, uint64_t n, int which) {
+        auto& lv = levels[which];
+        std::vector<uint64_t> counts;  // elements per level, each with one extra for the total
+        for (uint64_t m = n; counts.empty() || m > 1024;) {
+            m = (m + 1023) / 1024 + 1;
+            counts.push_back(m);
+        }
+        counts.push_back(1);
+        if (lv.size() < counts.size()) lv.resize(counts.size());
+        std::vector<Buffer*> level;
+        for (size_t k = 0; k < counts.size(); ++k) {
+            level.push_back(&buffer(lv[k], counts[k] * 8));
+            if (counts[k] > 1) level.back()->as<uint64_t>()[counts[k] - 1] = 0;  // the extra element's count
+        }
+        const Buffer* up[] = {&values, level[0]};
+        rec.dispatch(scan_local32, grid, up, n, 1024);
+        for (size_t k = 0; k + 1 < counts.size(); ++k) {
+            const Buffer* b[] = {level[k], level[k + 1]};
+            rec.dispatch(scan_local64, grid, b, counts[k], 1024);
+        }
+        for (size_t k = counts.size() - 1; k-- > 1;) {
+            const Buffer* b[] = {level[k - 1], level[k]};
+            rec.dispatch(scan_add64, grid, b, counts[k - 1]);
+        }
+        return *level[0];
+    }
+
+    void ensure_table(int dim, bool pure) {
+        if (table_dim == dim && table_pure == pure) return;
+        const tables::Table& t = tables::builtin_cube_table(dim, pure);
+        const auto offsets = t.offsets();
+        Buffer& o = buffer(table_offsets, offsets.size_bytes());
+        std::memcpy(o.data(), offsets.data(), offsets.size_bytes());
+        const size_t index_bytes = t.num_simplices() * static_cast<size_t>(dim) * t.header().index_bytes;
+        Buffer& e = buffer(table_edges, index_bytes);
+        std::memcpy(e.data(), t.index_data(), index_bytes);
+        table_dim = dim;
+        table_pure = pure;
+    }
+
+    void extract(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times);
+};
+
+void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
+    const GridShape& shape = f.shape;
+    const int d = shape.dim;
+    if (d < 1 || d > 4)
+        throw std::runtime_error("the Vulkan backend extracts grids of dimension 1 to 4 (this one has " + std::to_string(d) +
+                                 "; 5 and 6 need lazy tables on the GPU, not written yet: use --backend cpu)");
+    for (int a = 0; a < d; ++a)
+        if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
+    const uint64_t nv = static_cast<uint64_t>(shape.num_vertices()), nc = static_cast<uint64_t>(shape.num_cells());
+    const size_t scalar = scalar_type_size(f.type);
+    if (nv > std::numeric_limits<uint32_t>::max()) throw std::runtime_error("grid too large for one pass on the Vulkan backend");
+
+    // Uniforms.
+    Buffer& grid = buffer(uniforms, sizeof(GridParams));
+    GridParams p{};
+    p.dim = static_cast<uint32_t>(d);
+    p.int_threshold = int_threshold(options.isovalue);
+    p.float_threshold = float_threshold(options.isovalue);
+    p.iso = static_cast<float>(options.isovalue);
+    p.double_iso = options.isovalue;
+    int64_t vs = 1, cs = 1;
+    for (int a = 0; a < d; ++a) {
+        p.size[a] = static_cast<uint32_t>(shape.size[a]);
+        p.origin[a] = static_cast<float>(shape.origin[a]);
+        p.spacing[a] = static_cast<float>(shape.spacing[a]);
+        p.vstride[a] = vs;
+        p.cstride[a] = cs;
+        vs *= shape.size[a];
+        cs *= std::max<int64_t>(shape.size[a] - 1, 1);
+    }
+    std::memcpy(grid.data(), &p, sizeof p);
+
+    // The field, dense with axis 0 fastest (a gather for strided views).
+    Buffer& values = buffer(field, nv * scalar);
+    {
+        auto* out = static_cast<std::byte*>(values.data());
+        const auto* in = static_cast<const std::byte*>(f.data);
+        bool dense = true;
+        for (int a = 0, s = 1; a < d; s *= static_cast<int>(shape.size[a]), ++a) dense = dense && f.stride[a] == s;
+        if (dense) {
+            std::memcpy(out, in, nv * scalar);
+        } else {
+            std::array<int64_t, kMaxGridDim> c{};
+            for (uint64_t v = 0; v < nv; ++v) {
+                int64_t off = 0;
+                for (int a = 0; a < d; ++a) off += c[a] * f.stride[a];
+                std::memcpy(out + v * scalar, in + off * static_cast<int64_t>(scalar), scalar);
+                for (int a = 0; a < d && ++c[a] == shape.size[a]; ++a) c[a] = 0;
+            }
+        }
+    }
+    ensure_table(d, options.pure_hull);
+    Buffer& sign = buffer(signs, nv);
+    Buffer& flag = buffer(flags, 16);
+    flag.as<uint32_t>()[0] = 0;
+    Buffer& mask = buffer(masks, nv);
+    Buffer& vlocal = buffer(vertex_local, nv * 4);
+    Buffer& codes = buffer(cell_codes, nc * 4);
+    Buffer& slocal = buffer(simplex_local, nc * 4);
+    Buffer& alocal = buffer(active_local, nc * 4);
+
+    // Cube edges: lower corner's offset from the cell's base vertex, the axes below.
+    const tables::Polytope cube = tables::make_cube(d);
+    Buffer& edge_info = buffer(edges, cube.edges.size() * sizeof(CubeEdge));
+    for (size_t e = 0; e < cube.edges.size(); ++e) {
+        auto [u, w] = cube.edges[e];
+        CubeEdge ce{0, (1u << std::countr_zero(u ^ w)) - 1, 0};
+        for (int a = 0; a < d; ++a) ce.offset += ((u >> a) & 1) * p.vstride[a];
+        edge_info.as<CubeEdge>()[e] = ce;
+    }
+
+    // Phase 1: classify, scan; the totals size the outputs exactly.
+    gpu::Recorder first(context, 64, 8);
+    first.timestamp();
+    {
+        const Buffer* b[] = {&values, &sign, &flag};
+        first.dispatch(classify_vertices[static_cast<int>(f.type)], grid, b, nv);
+    }
+    {
+        const Buffer* b[] = {&sign, &flag, &mask, &vlocal};
+        first.dispatch(edge_masks, grid, b, nv);
+    }
+    {
+        const Buffer* b[] = {&sign, &*buffers[table_offsets], &codes, &slocal, &alocal};
+        first.dispatch(classify_cells, grid, b, nc);
+    }
+    first.timestamp();
+    Buffer& vsums = record_scan(first, grid, vlocal, nv, 0);
+    Buffer& asums = record_scan(first, grid, alocal, nc, 2);
+    first.timestamp();
+    const std::vector<double> ms1 = first.submit();
+
+    const uint64_t total_vertices = vsums.as<uint64_t>()[(nv + 1023) / 1024];
+    const uint64_t total_active = asums.as<uint64_t>()[(nc + 1023) / 1024];
+    if (total_vertices > std::numeric_limits<uint32_t>::max()) throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
+
+    // Phase 2: compact, scan the simplex counts (their total sizes the simplex output).
+    Buffer& cells = buffer(active_cells, total_active * 4);
+    gpu::Recorder second(context, 64, 8);
+    second.timestamp();
+    {
+        const Buffer* b[] = {&slocal, &alocal, &asums, &cells};
+        second.dispatch(compact_cells, grid, b, nc);
+    }
+    second.timestamp();
+    Buffer& ssums = record_scan(second, grid, slocal, nc, 1);
+    second.timestamp();
+    const std::vector<double> ms2 = second.submit();
+    const uint64_t total_simplices = ssums.as<uint64_t>()[(nc + 1023) / 1024];
+
+    Buffer& pos = buffer(positions, total_vertices * d * sizeof(float));
+    Buffer& eov = buffer(edge_of_vertex, total_vertices * 8);
+    Buffer& simp = buffer(simplices, total_simplices * d * 4);
+    // Phase 3: generate.
+    gpu::Recorder third(context, 8, 4);
+    third.timestamp();
+    {
+        const Buffer* b[] = {&values, &mask, &vlocal, &vsums, &pos, &eov};
+        third.dispatch(generate_vertices[static_cast<int>(f.type)], grid, b, nv);
+    }
+    {
+        const Buffer* b[] = {&cells, &codes, &slocal, &ssums, &*buffers[table_offsets], &*buffers[table_edges], &edge_info, &mask, &vlocal, &vsums, &simp};
+        third.dispatch(generate_simplices, grid, b, total_active);
+    }
+    third.timestamp();
+    const std::vector<double> ms3 = third.submit();
+
+    if (auto messages = context.take_validation_messages(); !messages.empty())
+        throw std::runtime_error("Vulkan validation: " + messages.front() + (messages.size() > 1 ? " (and " + std::to_string(messages.size() - 1) + " more)" : ""));
+
+    mesh.dim = d;
+    mesh.positions.resize(total_vertices * d);
+    std::memcpy(mesh.positions.data(), pos.data(), total_vertices * d * sizeof(float));
+    mesh.edge_of_vertex.resize(total_vertices);
+    std::memcpy(mesh.edge_of_vertex.data(), eov.data(), total_vertices * 8);
+    mesh.simplices.resize(total_simplices * d);
+    const uint32_t* s = simp.as<uint32_t>();
+    for (uint64_t i = 0; i < total_simplices * d; ++i) mesh.simplices.data()[i] = s[i];
+    if (stats) {
+        stats->cells = static_cast<int64_t>(nc);
+        stats->active_cells = static_cast<int64_t>(total_active);
+    }
+    if (times) {
+        times->classify = ms1.size() > 0 ? ms1[0] : 0;
+        times->scan = (ms1.size() > 1 ? ms1[1] : 0) + (ms2.size() > 1 ? ms2[1] : 0);
+        times->compact = ms2.size() > 0 ? ms2[0] : 0;
+        times->generate = ms3.size() > 0 ? ms3[0] : 0;
+    }
+}
+
+bool vulkan_available(std::string* why) {
+    try {
+        gpu::Context c(gpu::ContextOptions{});
+        return true;
+    } catch (const std::exception& e) {
+        if (why) *why = e.what();
+        return false;
+    }
+}
+
+VulkanExtractor::VulkanExtractor(const VulkanOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+VulkanExtractor::~VulkanExtractor() = default;
+const std::string& VulkanExtractor::device_name() const { return impl_->context.device_name(); }
+bool VulkanExtractor::software_device() const { return impl_->context.software(); }
+
+void VulkanExtractor::extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats, VulkanPassTimes* times) {
+    impl_->extract(field, options, out, stats, times);
+}
+
+}  // namespace isohull

@@ -1,0 +1,49 @@
+// The Vulkan compute extractor: the CPU reference's passes (classify, scan, compact, generate)
+// as GLSL compute shaders over the same tables, with the same output byte for byte.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../core/grid.hpp"
+#include "../cpu/extract.hpp"
+
+namespace isohull {
+
+struct VulkanOptions {
+    std::string device;       // name substring or index (see `isohull extract --help`)
+    bool validation = false;  // also with ISOHULL_VULKAN_VALIDATION=1 in the environment
+};
+
+// GPU times of the passes, in milliseconds (device timestamps).
+struct VulkanPassTimes {
+    double classify = 0, scan = 0, compact = 0, generate = 0;
+};
+
+// Whether a Vulkan device that isohull can use is there (false, with the reason, otherwise).
+bool vulkan_available(std::string* why = nullptr);
+
+class VulkanExtractor {
+public:
+    explicit VulkanExtractor(const VulkanOptions& options = {});
+    ~VulkanExtractor();
+    VulkanExtractor(const VulkanExtractor&) = delete;
+    VulkanExtractor& operator=(const VulkanExtractor&) = delete;
+
+    const std::string& device_name() const;
+    bool software_device() const;  // lavapipe and other CPU implementations
+
+    // The same mesh as extract_cpu (dimensions 1 to 4 so far; 5 and 6 need the lazy tables on
+    // the GPU, not written yet). Buffers are kept and reused between calls. Throws
+    // std::runtime_error for a grid beyond the device's binding size (no streaming yet) and,
+    // with validation on, when the validation layer reported anything.
+    void extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats = nullptr,
+                 VulkanPassTimes* times = nullptr);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace isohull

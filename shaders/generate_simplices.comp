@@ -1,0 +1,43 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Pass 5: per active cell, its table entry's simplices, each table edge mapped to the mesh
+// vertex on it: the id of the first vertex of the edge's lower grid vertex plus its marked
+// edges on lower axes.
+#include "common.glsl"
+
+layout(std430, set = 0, binding = 1) readonly buffer Cells { uint active_cells[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Codes { uint cell_code[]; };
+layout(std430, set = 0, binding = 3) readonly buffer SimplexLocal { uint simplex_local[]; };
+layout(std430, set = 0, binding = 4) readonly buffer SimplexSums { uint64_t simplex_sums[]; };
+layout(std430, set = 0, binding = 5) readonly buffer Offsets { uint table_offsets[]; };
+layout(std430, set = 0, binding = 6) readonly buffer Indices { uint8_t table_edges[]; };
+// Per cube edge: its lower corner's offset from the cell's lowest vertex, and the mask of the
+// axes below its own.
+struct CubeEdge {
+    int64_t offset;
+    uint below;
+    uint pad;
+};
+layout(std430, set = 0, binding = 7) readonly buffer Edges { CubeEdge cube_edges[]; };
+layout(std430, set = 0, binding = 8) readonly buffer Masks { uint8_t edge_mask[]; };
+layout(std430, set = 0, binding = 9) readonly buffer VertexLocal { uint vertex_local[]; };
+layout(std430, set = 0, binding = 10) readonly buffer VertexSums { uint64_t vertex_sums[]; };
+layout(std430, set = 0, binding = 11) writeonly buffer Simplices { uint simplices[]; };
+
+void main() {
+    const uint64_t i = invocation_index();
+    if (i >= dispatch.count) return;
+    const uint c = active_cells[uint(dispatch.first + i)];
+    const uint d = grid.dim;
+    uint base = 0;
+    for (uint a = 0; a < d; ++a) base += uint((int64_t(c) / cstride(a)) % int64_t(axis_size(a) - 1)) * uint(vstride(a));
+    const uint code = cell_code[c];
+    const uint begin = table_offsets[code] * d, end = table_offsets[code + 1] * d;
+    uint out_at = uint(simplex_sums[c / 1024] + simplex_local[c]) * d;
+    for (uint e = begin; e < end; ++e) {
+        const CubeEdge ce = cube_edges[uint(table_edges[e])];
+        const uint w = base + uint(ce.offset);
+        const uint64_t id = vertex_sums[w / 1024] + vertex_local[w] + bitCount(uint(edge_mask[w]) & ce.below);
+        simplices[out_at++] = uint(id);
+    }
+}

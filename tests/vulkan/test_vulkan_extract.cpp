@@ -1,0 +1,165 @@
+// The Vulkan backend against the CPU reference: the same vertex order, the same simplex index
+// arrays and bit-identical positions, on lavapipe in CI with validation (and synchronization
+// validation) on; any validation message fails the extraction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "host/cpu/extract.hpp"
+#include "host/validate/mesh_checks.hpp"
+#include "host/vulkan/extract_vulkan.hpp"
+
+namespace isohull {
+namespace {
+
+GridShape shape_of(std::initializer_list<int64_t> sizes) {
+    GridShape s;
+    s.dim = static_cast<int>(sizes.size());
+    int a = 0;
+    for (int64_t n : sizes) {
+        s.origin[a] = -0.5 * a;
+        s.spacing[a] = 0.25 + 0.5 * a;
+        s.size[a++] = n;
+    }
+    return s;
+}
+
+VulkanExtractor& extractor() {
+    static VulkanExtractor x(VulkanOptions{"", true});
+    return x;
+}
+
+template <class T>
+std::vector<T> as(const OutputVector<T>& v) {
+    return {v.begin(), v.end()};
+}
+
+// `holes`: missing data makes boundary inside the grid, which is then allowed.
+void expect_same(const ScalarField& field, const ExtractOptions& options, const std::string& what, bool holes = false) {
+    const Mesh cpu = extract_cpu(field, options);
+    Mesh gpu;
+    ExtractStats stats;
+    VulkanPassTimes times;
+    ASSERT_NO_THROW(extractor().extract(field, options, gpu, &stats, &times)) << what;
+    ASSERT_EQ(gpu.dim, cpu.dim) << what;
+    ASSERT_EQ(as(gpu.simplices), as(cpu.simplices)) << what;
+    ASSERT_EQ(as(gpu.edge_of_vertex), as(cpu.edge_of_vertex)) << what;
+    ASSERT_EQ(gpu.positions.size(), cpu.positions.size()) << what;
+    // Bit for bit, not approximately.
+    EXPECT_EQ(std::memcmp(gpu.positions.data(), cpu.positions.data(), cpu.positions.size() * sizeof(float)), 0) << what;
+    const MeshReport r = validate_mesh(gpu, field.shape);
+    if (holes) EXPECT_TRUE(r.simplicial_complex && r.pseudo_manifold && r.vertex_links && r.oriented) << what << ": " << r.problem;
+    else EXPECT_TRUE(r.ok()) << what << ": " << r.problem;
+    EXPECT_EQ(stats.cells, field.shape.num_cells()) << what;
+}
+
+TEST(VulkanExtract, RandomFieldsEqualTheCpuReference) {
+    std::cout << "device: " << extractor().device_name() << "\n";
+    // Odd and prime sizes; sizes past one workgroup (256) and one scan block (1024 elements).
+    const std::vector<GridShape> shapes = {shape_of({13}), shape_of({7, 5}), shape_of({41, 37}), shape_of({11, 7, 5}), shape_of({31, 29, 23}),
+                                           shape_of({5, 7, 3, 4}), shape_of({11, 13, 7, 9})};
+    for (const auto& s : shapes)
+        for (uint64_t seed = 1; seed <= 3; ++seed) {
+            std::mt19937_64 rng(seed * 17 + s.dim);
+            std::vector<double> v(s.num_vertices());
+            for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
+            const double iso = 0.1 * static_cast<double>(seed % 3);
+            for (bool pure : {false, true})
+                expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {iso, 1, pure},
+                            std::to_string(s.dim) + "D seed " + std::to_string(seed) + (pure ? " pure" : ""));
+        }
+}
+
+// Every scalar type, with isovalues between and on the values (the threshold must match the
+// CPU's double comparison exactly).
+TEST(VulkanExtract, EveryScalarTypeEqualsTheCpuReference) {
+    const GridShape s = shape_of({17, 13, 11});
+    const size_t n = static_cast<size_t>(s.num_vertices());
+    std::mt19937_64 rng(5);
+    std::vector<uint8_t> u8(n);
+    std::vector<int8_t> i8(n);
+    std::vector<uint16_t> u16(n);
+    std::vector<int16_t> i16(n);
+    std::vector<uint32_t> u32(n);
+    std::vector<int32_t> i32(n);
+    std::vector<float> f32(n);
+    std::vector<double> f64(n);
+    for (size_t i = 0; i < n; ++i) {
+        const uint64_t r = rng();
+        u8[i] = static_cast<uint8_t>(r);
+        i8[i] = static_cast<int8_t>(r >> 8);
+        u16[i] = static_cast<uint16_t>(r >> 16);
+        i16[i] = static_cast<int16_t>(r >> 24);
+        u32[i] = static_cast<uint32_t>(r >> 32);
+        i32[i] = static_cast<int32_t>(r >> 20);
+        f32[i] = std::ldexp(static_cast<float>(r % 100000) - 50000.0f, -7);
+        f64[i] = std::ldexp(static_cast<double>(r % 1000003) - 500000.0, -9);
+    }
+    struct Case {
+        ScalarType type;
+        const void* data;
+        std::vector<double> isos;
+    };
+    const std::vector<Case> cases = {
+        {ScalarType::u8, u8.data(), {127.5, 128, 0.3}},
+        {ScalarType::i8, i8.data(), {-0.5, 0, 17}},
+        {ScalarType::u16, u16.data(), {32768, 1000.25}},
+        {ScalarType::i16, i16.data(), {-1, 0.5}},
+        {ScalarType::u32, u32.data(), {2147483648.0, 3.1e9}},
+        {ScalarType::i32, i32.data(), {0, -123456.5}},
+        {ScalarType::f32, f32.data(), {0.1, 0, static_cast<double>(f32[7])}},
+        {ScalarType::f64, f64.data(), {0.1, f64[3]}},
+    };
+    for (const auto& c : cases)
+        for (double iso : c.isos)
+            expect_same(ScalarField::dense(s, c.type, c.data), {iso, 1, false},
+                        std::string(scalar_type_name(c.type)) + " iso " + std::to_string(iso));
+}
+
+TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
+    GridShape s = shape_of({9, 8, 7});
+    std::mt19937_64 rng(3);
+    std::vector<float> v(static_cast<size_t>(s.num_vertices()));
+    for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
+    for (size_t i = 0; i < v.size(); i += 37) v[i] = std::nanf("");
+    expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.0, 1, false}, "NaN holes", true);
+    // Axis 2 fastest in memory (Fortran-like view of a C array).
+    std::vector<float> fortran(v.size());
+    for (int64_t z = 0; z < 7; ++z)
+        for (int64_t y = 0; y < 8; ++y)
+            for (int64_t x = 0; x < 9; ++x) fortran[(x * 8 + y) * 7 + z] = v[(z * 8 + y) * 9 + x];
+    ScalarField f = ScalarField::dense(s, ScalarType::f32, fortran.data());
+    f.stride = {56, 7, 1};
+    expect_same(f, {0.0, 1, false}, "strided", true);
+}
+
+TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
+    // Large, then small, then large again: results stay equal with buffers kept between calls.
+    for (int64_t n : {40, 9, 33}) {
+        const GridShape s = shape_of({n, n - 1, n - 2});
+        std::vector<float> v(static_cast<size_t>(s.num_vertices()));
+        int64_t i = 0;
+        for (int64_t z = 0; z < s.size[2]; ++z)
+            for (int64_t y = 0; y < s.size[1]; ++y)
+                for (int64_t x = 0; x < s.size[0]; ++x, ++i)
+                    v[i] = std::sin(0.4f * x) + std::cos(0.3f * y) + std::sin(0.5f * z);
+        expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.25, 1, false}, "size " + std::to_string(n));
+    }
+}
+
+TEST(VulkanExtract, FiveDimensionsAreRefusedClearly) {
+    const GridShape s = shape_of({3, 3, 3, 3, 3});
+    std::vector<float> v(static_cast<size_t>(s.num_vertices()), 0.0f);
+    Mesh m;
+    try {
+        extractor().extract(ScalarField::dense(s, ScalarType::f32, v.data()), {0.5, 1, false}, m);
+        FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("dimension 1 to 4"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace isohull
