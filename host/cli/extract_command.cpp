@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,9 @@
 #include "host/io/volume.hpp"
 #include "host/validate/mesh_checks.hpp"
 #include "progress.hpp"
+#ifdef ISOHULL_HAVE_VULKAN
+#include "host/vulkan/extract_vulkan.hpp"
+#endif
 
 namespace isohull::cli {
 
@@ -33,8 +37,19 @@ struct ExtractArgs {
     bool quiet = false;
     bool pure_hull = false;
     bool normals = false;
+    std::string backend = "auto";
+    std::string device;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
+
+std::string json_escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        if (static_cast<unsigned char>(c) >= 0x20) out += c;
+    }
+    return out;
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -92,12 +107,50 @@ void run_extract(const ExtractArgs& a) {
     }
     const double read_seconds = seconds_since(t_read);
 
-    const auto t_extract = std::chrono::steady_clock::now();
+    // The backend: Vulkan when asked for, or with auto on a real GPU (lavapipe runs shaders on
+    // the CPU, slower than the CPU path itself); otherwise the CPU.
+    std::string backend = "cpu", device_name, times_json;
     ExtractStats es;
-    Progress progress("extract", a.quiet);
-    ExtractOptions options{iso, a.threads, a.pure_hull, [&](int64_t done, int64_t total) { progress(done, total); }};
-    const Mesh mesh = extract_cpu(volume.field(), options, &es);
-    const double seconds = seconds_since(t_extract);
+    Mesh mesh;
+    ExtractOptions options{iso, a.threads, a.pure_hull, {}};
+    if (a.backend != "cpu" && a.backend != "vulkan" && a.backend != "auto")
+        throw std::invalid_argument("--backend must be cpu, vulkan or auto, not '" + a.backend + "'");
+    double seconds = 0;
+#ifdef ISOHULL_HAVE_VULKAN
+    std::unique_ptr<VulkanExtractor> gpu;
+    if (a.backend != "cpu" && volume.shape.dim <= 4) {
+        try {
+            gpu = std::make_unique<VulkanExtractor>(VulkanOptions{a.device, false});
+            if (a.backend == "auto" && gpu->software_device()) gpu.reset();
+        } catch (const std::exception& e) {
+            if (a.backend == "vulkan") throw std::runtime_error(std::string("--backend vulkan: ") + e.what());
+        }
+    } else if (a.backend == "vulkan") {
+        throw std::runtime_error("--backend vulkan: grids of dimension 1 to 4 (this one has " + std::to_string(volume.shape.dim) + ")");
+    }
+    if (gpu) {
+        VulkanPassTimes times;
+        const auto t_extract = std::chrono::steady_clock::now();
+        gpu->extract(volume.field(), options, mesh, &es, &times);
+        seconds = seconds_since(t_extract);
+        backend = "vulkan";
+        device_name = gpu->device_name();
+        char buf[256];
+        std::snprintf(buf, sizeof buf, ",\"gpu_ms\":{\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", times.classify,
+                      times.scan, times.compact, times.generate);
+        times_json = buf;
+    }
+#else
+    if (a.backend == "vulkan") throw std::runtime_error("--backend vulkan: this isohull was built without the Vulkan backend");
+#endif
+    if (backend == "cpu") {
+        Progress progress("extract", a.quiet);
+        options.progress = [&](int64_t done, int64_t total) { progress(done, total); };
+        const auto t_extract = std::chrono::steady_clock::now();
+        ExtractWorkspace workspace;
+        extract_cpu(volume.field(), options, mesh, workspace, &es);
+        seconds = seconds_since(t_extract);
+    }
 
     MeshReport report;
     if (a.validate) report = validate_mesh(mesh, volume.shape);
@@ -112,6 +165,8 @@ void run_extract(const ExtractArgs& a) {
                     "\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f",
                     mesh.dim, static_cast<long long>(es.cells), static_cast<long long>(es.active_cells), mesh.num_vertices(),
                     mesh.num_simplices(), iso, a.threads, seconds, read_seconds, write_seconds);
+        std::printf(",\"backend\":\"%s\"", backend.c_str());
+        if (!device_name.empty()) std::printf(",\"device\":\"%s\"%s", json_escape(device_name).c_str(), times_json.c_str());
         if (a.validate)
             std::printf(",\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
                         "\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
@@ -130,7 +185,7 @@ void run_extract(const ExtractArgs& a) {
 
 void add_extract_command(CLI::App& app) {
     auto args = std::make_shared<ExtractArgs>();
-    CLI::App* cmd = app.add_subcommand("extract", "Extract the isosurface of a d-dimensional volume (d = 1 to 6) on the CPU");
+    CLI::App* cmd = app.add_subcommand("extract", "Extract the isosurface of a d-dimensional volume (d = 1 to 6), on the CPU or with Vulkan compute");
     cmd->footer(
         "\nInput: NRRD (.nrrd, .nhdr; raw or gzip; either endianness), NumPy .npy (C or Fortran order),\n"
         "raw files with --dims and --type, or --expr with --dims (variables x, y, z, t, u, v for axes 0-5;\n"
@@ -139,7 +194,11 @@ void add_extract_command(CLI::App& app) {
         "Output by extension: .ply (3D), .obj (2D/3D), .off (OFF / 4OFF / nOFF), .vtu (any dimension),\n"
         ".npy (NAME.vertices.npy and NAME.simplices.npy). Vertices are ordered by grid edge (lower\n"
         "vertex's linear index, then axis), simplices by cell, then table order: the same bytes for\n"
-        "any thread count.\n"
+        "any thread count and either backend.\n"
+        "Backends: cpu; vulkan (compute shaders, d = 1 to 4; the device by --device or the\n"
+        "ISOHULL_VULKAN_DEVICE variable, else the first discrete GPU, else any, lavapipe included;\n"
+        "ISOHULL_VULKAN_VALIDATION=1 turns on the Khronos validation layer); auto: vulkan on a real\n"
+        "GPU, the CPU otherwise (also when no Vulkan device is there).\n"
         "Examples:\n"
         "  isohull extract --expr 'x^2+y^2+z^2' --dims 64,64,64 --iso 0.5 --out sphere.ply --stats\n"
         "  isohull extract ct_head.nhdr --iso 226 --out bone.ply --validate --stats\n"
@@ -157,6 +216,8 @@ void add_extract_command(CLI::App& app) {
     cmd->add_flag("--normals", args->normals, "3D: per-vertex normals (negated gradient) in .ply and .obj output");
     cmd->add_flag("--pure-hull", args->pure_hull, "tables without the opposite-corner exception (see README)");
     cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
+    cmd->add_option("--backend", args->backend, "cpu, vulkan or auto")->capture_default_str();
+    cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name (see --backend)");
     cmd->callback([args] { run_extract(*args); });
 }
 
