@@ -12,17 +12,16 @@ layout(std430, set = 0, binding = 4) writeonly buffer Counts { uint simplex_coun
 layout(std430, set = 0, binding = 5) writeonly buffer Active { uint active_flag[]; };
 
 void main() {
-    const uint64_t i = invocation_index();
-    if (i >= dispatch.count) return;
-    const uint c = uint(dispatch.first + i);
+    if (outside_rows()) return;  // a row dispatch over the cells: see common.glsl
+    uint coord[6];
+    const uint base = row_start(row_index(), true, coord) + row_x();
+    const uint c = row_index() * uint(dispatch.count) + row_x();
     const uint d = grid.dim;
-    uint base = 0;
-    for (uint a = 0; a < d; ++a) base += uint((int64_t(c) / cstride(a)) % int64_t(axis_size(a) - 1)) * uint(vstride(a));
     uint code = 0;
     bool complete = true;
     for (uint u = 0; u < (1u << d); ++u) {
         uint w = base;
-        for (uint a = 0; a < d; ++a) w += ((u >> a) & 1u) * uint(vstride(a));
+        for (uint a = 0; a < d; ++a) w += ((u >> a) & 1u) * vstride(a);
         const uint s = uint(sign[w]);
         complete = complete && s != kMissing;
         code |= (s & 1u) << u;

@@ -26,15 +26,15 @@ layout(std140, set = 0, binding = 0) uniform Grid {
     uvec4 size_hi;         // axes 4..5
     vec4 origin_lo, origin_hi;
     vec4 spacing_lo, spacing_hi;
-    i64vec4 vstride_lo;    // linear vertex strides
-    i64vec4 vstride_hi;
-    i64vec4 cstride_lo;    // linear cell strides (cells per axis = size - 1)
-    i64vec4 cstride_hi;
+    uvec4 vstride_lo;      // linear vertex strides (32-bit: see below)
+    uvec4 vstride_hi;
+    uvec4 cstride_lo;      // linear cell strides (cells per axis = size - 1)
+    uvec4 cstride_hi;
 } grid;
 
 uint axis_size(uint a) { return a < 4 ? grid.size_lo[a] : grid.size_hi[a - 4]; }
-int64_t vstride(uint a) { return a < 4 ? grid.vstride_lo[a] : grid.vstride_hi[a - 4]; }
-int64_t cstride(uint a) { return a < 4 ? grid.cstride_lo[a] : grid.cstride_hi[a - 4]; }
+uint vstride(uint a) { return a < 4 ? grid.vstride_lo[a] : grid.vstride_hi[a - 4]; }
+uint cstride(uint a) { return a < 4 ? grid.cstride_lo[a] : grid.cstride_hi[a - 4]; }
 float axis_origin(uint a) { return a < 4 ? grid.origin_lo[a] : grid.origin_hi[a - 4]; }
 float axis_spacing(uint a) { return a < 4 ? grid.spacing_lo[a] : grid.spacing_hi[a - 4]; }
 
@@ -42,7 +42,39 @@ float axis_spacing(uint a) { return a < 4 ? grid.spacing_lo[a] : grid.spacing_hi
 const uint kNegative = 0u, kPositive = 1u, kMissing = 2u;
 
 // Coordinates of vertex v along axis a.
-uint vertex_coord(uint v, uint a) { return uint((int64_t(v) / vstride(a)) % int64_t(axis_size(a))); }
-
 // Buffer indices are 32-bit (GLSL's rule): a grid vertex or cell is a uint within its binding,
-// and a binding stays within maxStorageBufferRange (at most 4 GiB). Mesh ids are 64-bit.
+// and a binding stays within maxStorageBufferRange (at most 4 GiB); so are the grid's strides
+// (64-bit division is emulated, and slow, on many devices). Mesh ids are 64-bit.
+uint vertex_coord(uint v, uint a) { return (v / vstride(a)) % axis_size(a); }
+
+// Row dispatches (Recorder::dispatch_rows): workgroups along axis 0 in x, one row of the grid
+// (the other axes' coordinates) per (y, z). The invocation's axis-0 coordinate comes from its
+// id and the row's coordinates are the same for the whole workgroup, so the divisions that
+// turn a linear index into coordinates happen once per workgroup, not per invocation.
+// dispatch.count is the row length, dispatch.first the number of rows.
+uint row_x() { return gl_WorkGroupID.x * 256 + gl_LocalInvocationID.x; }
+uint row_index() { return gl_WorkGroupID.z * gl_NumWorkGroups.y + gl_WorkGroupID.y; }
+bool outside_rows() { return uint64_t(row_x()) >= dispatch.count || uint64_t(row_index()) >= dispatch.first; }
+
+// Coordinates on axes 1.. of row r of vertices (cells: extent size - 1), and its first
+// vertex (cells: the first cell's lowest vertex) as a linear vertex index.
+uint row_start(uint r, bool cells, out uint coord[6]) {
+    uint base = 0;
+    coord[0] = 0;
+    for (uint a = 1; a < 6; ++a) {
+        coord[a] = 0;
+        if (a >= grid.dim) continue;
+        const uint extent = axis_size(a) - (cells ? 1 : 0);
+        coord[a] = r % extent;
+        r /= extent;
+        base += coord[a] * vstride(a);
+    }
+    return base;
+}
+
+// The lowest vertex of cell c.
+uint cell_base(uint c) {
+    uint base = 0;
+    for (uint a = 0; a < grid.dim; ++a) base += ((c / cstride(a)) % (axis_size(a) - 1)) * vstride(a);
+    return base;
+}

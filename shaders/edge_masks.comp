@@ -16,30 +16,31 @@ bool cell_is_complete(int c[6]) {
     uint base = 0;
     for (uint a = 0; a < d; ++a) {
         if (c[a] < 0 || uint(c[a]) + 1 >= axis_size(a)) return false;
-        base += uint(c[a]) * uint(vstride(a));
+        base += uint(c[a]) * vstride(a);
     }
     for (uint u = 0; u < (1u << d); ++u) {
         uint w = base;
-        for (uint a = 0; a < d; ++a) w += ((u >> a) & 1u) * uint(vstride(a));
+        for (uint a = 0; a < d; ++a) w += ((u >> a) & 1u) * vstride(a);
         if (uint(sign[w]) == kMissing) return false;
     }
     return true;
 }
 
 void main() {
-    const uint64_t i = invocation_index();
-    if (i >= dispatch.count) return;
-    const uint v = uint(dispatch.first + i);
+    if (outside_rows()) return;  // a row dispatch: see common.glsl
+    uint ucoord[6];
+    const uint v = row_start(row_index(), false, ucoord) + row_x();
+    ucoord[0] = row_x();
     const uint d = grid.dim;
     const uint sv = uint(sign[v]);
     const bool has_missing = (flags[0] & 1u) != 0;
     uint mask = 0;
     if (sv != kMissing) {
         int coord[6];
-        for (uint a = 0; a < 6; ++a) coord[a] = a < d ? int(vertex_coord(v, a)) : 0;
+        for (uint a = 0; a < 6; ++a) coord[a] = int(ucoord[a]);
         for (uint a = 0; a < d; ++a) {
             if (uint(coord[a]) + 1 >= axis_size(a)) continue;
-            const uint other = uint(sign[v + uint(vstride(a))]);
+            const uint other = uint(sign[v + vstride(a)]);
             if (other == kMissing || other == sv) continue;
             bool used = !has_missing;
             for (uint s = 0; !used && s < (1u << d); ++s) {

@@ -29,8 +29,7 @@ void main() {
     if (i >= dispatch.count) return;
     const uint c = active_cells[uint(dispatch.first + i)];
     const uint d = grid.dim;
-    uint base = 0;
-    for (uint a = 0; a < d; ++a) base += uint((int64_t(c) / cstride(a)) % int64_t(axis_size(a) - 1)) * uint(vstride(a));
+    const uint base = cell_base(c);
     const uint code = cell_code[c];
     const uint begin = table_offsets[code] * d, end = table_offsets[code + 1] * d;
     uint out_at = uint(simplex_sums[c / 1024] + simplex_local[c]) * d;

@@ -15,9 +15,10 @@ layout(std430, set = 0, binding = 5) writeonly buffer Positions { float position
 layout(std430, set = 0, binding = 6) writeonly buffer EdgeOf { uint64_t edge_of_vertex[]; };
 
 void main() {
-    const uint64_t i = invocation_index();
-    if (i >= dispatch.count) return;
-    const uint v = uint(dispatch.first + i);
+    if (outside_rows()) return;  // a row dispatch: see common.glsl
+    uint coord[6];
+    const uint v = row_start(row_index(), false, coord) + row_x();
+    coord[0] = row_x();
     const uint mask = uint(edge_mask[v]);
     if (mask == 0u) return;
     const uint d = grid.dim;
@@ -25,12 +26,12 @@ void main() {
     precise const float a_val = value_as_float(v);
     for (uint a = 0; a < d; ++a) {
         if (((mask >> a) & 1u) == 0u) continue;
-        precise const float b_val = value_as_float(v + uint(vstride(a)));
+        precise const float b_val = value_as_float(v + vstride(a));
         precise const float num = grid.iso - a_val;
         precise const float den = b_val - a_val;
         precise const float t = float(double(num) / double(den));
         for (uint k = 0; k < d; ++k) {
-            precise float index = float(vertex_coord(v, k));
+            precise float index = float(coord[k]);
             if (k == a) index = index + t;
             precise const float p = axis_origin(k) + axis_spacing(k) * index;
             positions[uint(id) * d + k] = p;

@@ -191,10 +191,8 @@ Recorder::Recorder(const Context& context, uint32_t max_dispatches, uint32_t max
     commands_[0].resetQueryPool(*queries_, 0, max_timestamps);
 }
 
-void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count,
-                        uint64_t per_group, uint64_t first) {
+void Recorder::bind(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count, uint64_t first) {
     if (storage.size() != kernel.storage_bindings()) throw std::logic_error("vulkan: wrong number of buffers for a kernel");
-    if (count == 0) return;
     const vk::DescriptorSetLayout layout = *kernel.set_layout();
     auto sets = vk::raii::DescriptorSets(context_.device(), vk::DescriptorSetAllocateInfo(*descriptors_, layout));
     sets_.push_back(std::move(sets[0]));
@@ -207,20 +205,38 @@ void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<
     for (uint32_t b = 0; b < infos.size(); ++b)
         writes.emplace_back(set, b, 0, 1, b == 0 ? vk::DescriptorType::eUniformBuffer : vk::DescriptorType::eStorageBuffer, nullptr, &infos[b]);
     context_.device().updateDescriptorSets(writes, nullptr);
-
     auto& cmd = commands_[0];
     cmd.bindPipeline(vk::PipelineBindPoint::eCompute, *kernel.pipeline());
     cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *kernel.layout(), 0, set, nullptr);
     const uint64_t push[2] = {count, first};
     cmd.pushConstants<uint64_t>(*kernel.layout(), vk::ShaderStageFlagBits::eCompute, 0, push);
-    const uint64_t groups = (count + per_group - 1) / per_group;
-    const uint64_t limit = context_.properties().limits.maxComputeWorkGroupCount[0];
-    const uint64_t gx = std::min(groups, limit), gy = (groups + gx - 1) / gx;
-    if (gy > context_.properties().limits.maxComputeWorkGroupCount[1]) throw std::runtime_error("vulkan: dispatch too large");
-    cmd.dispatch(static_cast<uint32_t>(gx), static_cast<uint32_t>(gy), 1);
+}
+
+void Recorder::launch(uint64_t gx, uint64_t gy, uint64_t gz) {
+    const auto& limit = context_.properties().limits.maxComputeWorkGroupCount;
+    if (gx > limit[0] || gy > limit[1] || gz > limit[2]) throw std::runtime_error("vulkan: dispatch beyond maxComputeWorkGroupCount");
+    auto& cmd = commands_[0];
+    cmd.dispatch(static_cast<uint32_t>(gx), static_cast<uint32_t>(gy), static_cast<uint32_t>(gz));
     // Every pass reads what the one before wrote.
     const vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
     cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eComputeShader, {}, barrier, nullptr, nullptr);
+}
+
+void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count,
+                        uint64_t per_group, uint64_t first) {
+    if (count == 0) return;
+    bind(kernel, uniforms, storage, count, first);
+    const uint64_t groups = (count + per_group - 1) / per_group;
+    const uint64_t gx = std::min<uint64_t>(groups, context_.properties().limits.maxComputeWorkGroupCount[0]);
+    launch(gx, (groups + gx - 1) / gx, 1);
+}
+
+void Recorder::dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t row_length,
+                             uint64_t rows) {
+    if (row_length == 0 || rows == 0) return;
+    bind(kernel, uniforms, storage, row_length, rows);
+    const uint64_t gy = std::min<uint64_t>(rows, context_.properties().limits.maxComputeWorkGroupCount[1]);
+    launch((row_length + 255) / 256, gy, (rows + gy - 1) / gy);
 }
 
 void Recorder::timestamp() {

@@ -106,12 +106,19 @@ public:
     // with push constants {count, first}.
     void dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count,
                   uint64_t per_group = 256, uint64_t first = 0);
+    // A row dispatch (shaders/common.glsl): row_length invocations along axis 0 for each of
+    // `rows` rows, push constants {row_length, rows}.
+    void dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t row_length,
+                       uint64_t rows);
     void timestamp();
     // Ends with a barrier that makes the shaders' writes visible to the host, submits, waits.
     // Returns the intervals between timestamps in milliseconds.
     std::vector<double> submit();
 
 private:
+    void bind(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count, uint64_t first);
+    void launch(uint64_t gx, uint64_t gy, uint64_t gz);
+
     const Context& context_;
     vk::raii::CommandPool pool_{nullptr};
     vk::raii::CommandBuffers commands_{nullptr};

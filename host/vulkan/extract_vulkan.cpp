@@ -45,7 +45,7 @@ using gpu::Buffer;
 using gpu::Kernel;
 
 // shaders/common.glsl's uniform block Grid, std140.
-struct alignas(32) GridParams {
+struct alignas(16) GridParams {
     uint32_t dim;
     uint32_t pad;
     int64_t int_threshold;
@@ -55,11 +55,11 @@ struct alignas(32) GridParams {
     uint32_t size[8];
     float origin[8];
     float spacing[8];
-    int64_t vstride[8];
-    int64_t cstride[8];
+    uint32_t vstride[8];
+    uint32_t cstride[8];
 };
 static_assert(offsetof(GridParams, size) == 32 && offsetof(GridParams, origin) == 64 && offsetof(GridParams, spacing) == 96 &&
-              offsetof(GridParams, vstride) == 128 && offsetof(GridParams, cstride) == 192 && sizeof(GridParams) == 256);
+              offsetof(GridParams, vstride) == 128 && offsetof(GridParams, cstride) == 160 && sizeof(GridParams) == 192);
 
 // shaders/generate_simplices.comp's CubeEdge.
 struct CubeEdge {
@@ -215,8 +215,8 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
         p.size[a] = static_cast<uint32_t>(shape.size[a]);
         p.origin[a] = static_cast<float>(shape.origin[a]);
         p.spacing[a] = static_cast<float>(shape.spacing[a]);
-        p.vstride[a] = vs;
-        p.cstride[a] = cs;
+        p.vstride[a] = static_cast<uint32_t>(vs);
+        p.cstride[a] = static_cast<uint32_t>(cs);
         vs *= shape.size[a];
         cs *= std::max<int64_t>(shape.size[a] - 1, 1);
     }
@@ -270,11 +270,11 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     }
     {
         const Buffer* b[] = {&sign, &flag, &mask, &vlocal};
-        first.dispatch(edge_masks, grid, b, nv);
+        first.dispatch_rows(edge_masks, grid, b, shape.size[0], nv / shape.size[0]);
     }
     {
         const Buffer* b[] = {&sign, &*buffers[table_offsets], &codes, &slocal, &alocal};
-        first.dispatch(classify_cells, grid, b, nc);
+        if (nc > 0) first.dispatch_rows(classify_cells, grid, b, shape.size[0] - 1, nc / (shape.size[0] - 1));
     }
     first.timestamp();
     Buffer& vsums = record_scan(first, grid, vlocal, nv, 0);
@@ -308,7 +308,7 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     third.timestamp();
     {
         const Buffer* b[] = {&values, &mask, &vlocal, &vsums, &pos, &eov};
-        third.dispatch(generate_vertices[static_cast<int>(f.type)], grid, b, nv);
+        third.dispatch_rows(generate_vertices[static_cast<int>(f.type)], grid, b, shape.size[0], nv / shape.size[0]);
     }
     {
         const Buffer* b[] = {&cells, &codes, &slocal, &ssums, &*buffers[table_offsets], &*buffers[table_edges], &edge_info, &mask, &vlocal, &vsums, &simp};

@@ -1,8 +1,10 @@
-// CPU extraction benchmarks: isohull-bench-extract [--benchmark_filter=REGEX].
+// Extraction benchmarks, CPU and Vulkan: isohull-bench-extract [--benchmark_filter=REGEX].
 // 3D: 256^3 sphere, gyroid (8 periods) and Marschner-Lobb fields (float), and the CT head from
 // shared/data/fetch.sh when present (ISOHULL_DATA or ~/.cache/isohull-data). 4D: a 64^4
 // sphere and a 40x40x40x36 moving sphere. Arguments: threads, and whether calls reuse the output
-// mesh and scratch buffers (1) or start fresh as a one-shot process does (0).
+// mesh and scratch buffers (1) or start fresh as a one-shot process does (0). The vulkan_*
+// cases run the Vulkan backend on its default device (lavapipe without a GPU; the extractor
+// keeps its buffers between calls) with the GPU time of each pass as counters (ms).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -15,6 +17,9 @@
 
 #include "host/cpu/extract.hpp"
 #include "host/io/volume.hpp"
+#ifdef ISOHULL_HAVE_VULKAN
+#include "host/vulkan/extract_vulkan.hpp"
+#endif
 
 namespace {
 
@@ -103,8 +108,44 @@ void extract(benchmark::State& state, const std::string& name, double iso) {
     state.counters["Mcells/s"] = benchmark::Counter(static_cast<double>(v.shape.num_cells()) * state.iterations() / 1e6, benchmark::Counter::kIsRate);
 }
 
+#ifdef ISOHULL_HAVE_VULKAN
+void extract_vulkan(benchmark::State& state, const std::string& name, double iso) {
+    const Volume& v = volume(name);
+    if (v.data.empty()) {
+        state.SkipWithError("volume not available (run shared/data/fetch.sh)");
+        return;
+    }
+    static VulkanExtractor gpu;
+    Mesh kept;
+    VulkanPassTimes sum;
+    for (auto _ : state) {
+        VulkanPassTimes t;
+        gpu.extract(v.field(), {iso, 1, false}, kept, nullptr, &t);
+        sum.classify += t.classify;
+        sum.scan += t.scan;
+        sum.compact += t.compact;
+        sum.generate += t.generate;
+    }
+    const double n = static_cast<double>(state.iterations());
+    state.counters["simplices"] = static_cast<double>(kept.num_simplices());
+    state.counters["classify_ms"] = sum.classify / n;
+    state.counters["scan_ms"] = sum.scan / n;
+    state.counters["compact_ms"] = sum.compact / n;
+    state.counters["generate_ms"] = sum.generate / n;
+    state.SetLabel(gpu.device_name());
+}
+#endif
+
 }  // namespace
 
+#ifdef ISOHULL_HAVE_VULKAN
+BENCHMARK_CAPTURE(extract_vulkan, sphere, std::string("sphere"), 0.5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract_vulkan, gyroid, std::string("gyroid"), 0.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract_vulkan, marschner_lobb, std::string("marschner_lobb"), 0.5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract_vulkan, ct_head_bone, std::string("ct_head"), 226.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract_vulkan, sphere4_64, std::string("sphere4"), 0.5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract_vulkan, moving_sphere4, std::string("moving4"), 0.25)->Unit(benchmark::kMillisecond);
+#endif
 BENCHMARK_CAPTURE(extract, sphere, std::string("sphere"), 0.5)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract, gyroid, std::string("gyroid"), 0.0)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract, marschner_lobb, std::string("marschner_lobb"), 0.5)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
