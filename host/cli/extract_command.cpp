@@ -118,15 +118,15 @@ void run_extract(const ExtractArgs& a) {
     double seconds = 0;
 #ifdef ISOHULL_HAVE_VULKAN
     std::unique_ptr<VulkanExtractor> gpu;
-    if (a.backend != "cpu" && volume.shape.dim <= 4) {
+    if (a.backend == "vulkan" || (a.backend == "auto" && volume.shape.dim <= 4 && vulkan_hardware_device_present())) {
+        if (volume.shape.dim > 4)
+            throw std::runtime_error("--backend vulkan: grids of dimension 1 to 4 (this one has " + std::to_string(volume.shape.dim) + ")");
         try {
             gpu = std::make_unique<VulkanExtractor>(VulkanOptions{a.device, false});
             if (a.backend == "auto" && gpu->software_device()) gpu.reset();
         } catch (const std::exception& e) {
             if (a.backend == "vulkan") throw std::runtime_error(std::string("--backend vulkan: ") + e.what());
         }
-    } else if (a.backend == "vulkan") {
-        throw std::runtime_error("--backend vulkan: grids of dimension 1 to 4 (this one has " + std::to_string(volume.shape.dim) + ")");
     }
     if (gpu) {
         VulkanPassTimes times;

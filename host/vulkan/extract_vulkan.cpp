@@ -340,14 +340,13 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     }
 }
 
-bool vulkan_available(std::string* why) {
+bool vulkan_hardware_device_present() {
     try {
-        gpu::Context c(gpu::ContextOptions{});
-        return true;
-    } catch (const std::exception& e) {
-        if (why) *why = e.what();
-        return false;
+        for (const auto& d : gpu::list_devices())
+            if (d.type != vk::PhysicalDeviceType::eCpu) return true;
+    } catch (const std::exception&) {
     }
+    return false;
 }
 
 VulkanExtractor::VulkanExtractor(const VulkanOptions& options) : impl_(std::make_unique<Impl>(options)) {}

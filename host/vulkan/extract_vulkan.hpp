@@ -21,8 +21,9 @@ struct VulkanPassTimes {
     double classify = 0, scan = 0, compact = 0, generate = 0;
 };
 
-// Whether a Vulkan device that isohull can use is there (false, with the reason, otherwise).
-bool vulkan_available(std::string* why = nullptr);
+// Whether the Vulkan loader lists a device that is not a CPU implementation such as lavapipe
+// (cheap: no device is created). False without a loader or driver.
+bool vulkan_hardware_device_present();
 
 class VulkanExtractor {
 public:

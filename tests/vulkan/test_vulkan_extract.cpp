@@ -149,6 +149,11 @@ TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
     }
 }
 
+// `--backend auto` asks this before creating a device: it must agree with the default choice.
+TEST(VulkanExtract, HardwareDevicePresenceMatchesTheDefaultChoice) {
+    EXPECT_EQ(vulkan_hardware_device_present(), !extractor().software_device());
+}
+
 TEST(VulkanExtract, FiveDimensionsAreRefusedClearly) {
     const GridShape s = shape_of({3, 3, 3, 3, 3});
     std::vector<float> v(static_cast<size_t>(s.num_vertices()), 0.0f);
