@@ -118,9 +118,7 @@ void run_extract(const ExtractArgs& a) {
     double seconds = 0;
 #ifdef ISOHULL_HAVE_VULKAN
     std::unique_ptr<VulkanExtractor> gpu;
-    if (a.backend == "vulkan" || (a.backend == "auto" && volume.shape.dim <= 4 && vulkan_hardware_device_present())) {
-        if (volume.shape.dim > 4)
-            throw std::runtime_error("--backend vulkan: grids of dimension 1 to 4 (this one has " + std::to_string(volume.shape.dim) + ")");
+    if (a.backend == "vulkan" || (a.backend == "auto" && vulkan_hardware_device_present())) {
         try {
             gpu = std::make_unique<VulkanExtractor>(VulkanOptions{a.device, false});
             if (a.backend == "auto" && gpu->software_device()) gpu.reset();
@@ -195,7 +193,7 @@ void add_extract_command(CLI::App& app) {
         ".npy (NAME.vertices.npy and NAME.simplices.npy). Vertices are ordered by grid edge (lower\n"
         "vertex's linear index, then axis), simplices by cell, then table order: the same bytes for\n"
         "any thread count and either backend.\n"
-        "Backends: cpu; vulkan (compute shaders, d = 1 to 4; the device by --device or the\n"
+        "Backends: cpu; vulkan (compute shaders; the device by --device or the\n"
         "ISOHULL_VULKAN_DEVICE variable, else the first discrete GPU, else any, lavapipe included;\n"
         "ISOHULL_VULKAN_VALIDATION=1 turns on the Khronos validation layer); auto: vulkan on a real\n"
         "GPU, the CPU otherwise (also when no Vulkan device is there).\n"

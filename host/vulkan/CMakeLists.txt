@@ -14,7 +14,7 @@ function(isohull_shader name source)
     COMMENT "Compiling ${source} (${name}) to SPIR-V")
   set(spirv_headers ${spirv_headers} ${out} PARENT_SCOPE)
 endfunction()
-foreach(s classify_cells compact_cells edge_masks generate_simplices scan_add64 scan_local32 scan_local64)
+foreach(s classify_cells classify_cells_lazy compact_cells edge_masks generate_simplices lookup_cells scan_add64 scan_local32 scan_local64)
   isohull_shader(${s} ${s}.comp)
 endforeach()
 foreach(t 0 1 2 3 4 5 6 7)  # isohull::ScalarType

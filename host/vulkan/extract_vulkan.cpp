@@ -1,6 +1,8 @@
 #include "extract_vulkan.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -10,10 +12,13 @@
 #include "context.hpp"
 #include "isohull/tables/builtin.hpp"
 #include "isohull/tables/polytope.hpp"
+#include "isohull/tables/table.hpp"
 
 // SPIR-V of shaders/*.comp, compiled at build time (one module per scalar type where the
 // shader reads the field).
 #include "spirv/classify_cells.h"
+#include "spirv/classify_cells_lazy.h"
+#include "spirv/lookup_cells.h"
 #include "spirv/compact_cells.h"
 #include "spirv/edge_masks.h"
 #include "spirv/generate_simplices.h"
@@ -99,24 +104,28 @@ int64_t int_threshold(double iso) {
 
 struct VulkanExtractor::Impl {
     gpu::Context context;
-    Kernel classify_cells, compact_cells, edge_masks, generate_simplices, scan_add64, scan_local32, scan_local64;
+    Kernel classify_cells, classify_cells_lazy, compact_cells, edge_masks, generate_simplices, lookup_cells, scan_add64, scan_local32,
+        scan_local64;
     std::vector<Kernel> classify_vertices, generate_vertices;  // by ScalarType
 
     // Buffers reused between calls, grown when too small.
     enum Slot { uniforms, field, signs, flags, masks, vertex_local, cell_codes, simplex_local, active_local, active_cells, edges,
-                table_offsets, table_edges, positions, edge_of_vertex, simplices, kSlots };
+                table_offsets, table_edges, positions, edge_of_vertex, simplices, cell_codes64, cases, kSlots };
     std::vector<std::optional<Buffer>> buffers = std::vector<std::optional<Buffer>>(kSlots);
     // Scan levels above the first, per scanned array (vertex, simplex, active counts).
     std::vector<std::optional<Buffer>> levels[3];
-    int table_dim = 0;
+    int table_dim = 0;  // the full table in table_offsets / table_edges (0: a compact one)
     bool table_pure = false;
+    std::map<std::pair<int, bool>, std::unique_ptr<tables::LazyTable>> lazy;  // 5D, 6D: entries kept between calls
 
     explicit Impl(const VulkanOptions& o)
         : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}),
           classify_cells(context, code(spirv_classify_cells), 5),
+          classify_cells_lazy(context, code(spirv_classify_cells_lazy), 2),
           compact_cells(context, code(spirv_compact_cells), 4),
           edge_masks(context, code(spirv_edge_masks), 4),
           generate_simplices(context, code(spirv_generate_simplices), 11),
+          lookup_cells(context, code(spirv_lookup_cells), 6),
           scan_add64(context, code(spirv_scan_add64), 2),
           scan_local32(context, code(spirv_scan_local32), 2),
           scan_local64(context, code(spirv_scan_local64), 2) {
@@ -187,15 +196,44 @@ struct VulkanExtractor::Impl {
         table_pure = pure;
     }
 
+    // 5D and 6D: the distinct cases of the grid's cells (read back from cell_code64), their
+    // lazy entries as a compact table (sorted case list, offsets, edge indices) on the device.
+    // Returns the number of cases.
+    uint64_t upload_compact_table(int dim, bool pure, uint64_t cells) {
+        auto& table = lazy[{dim, pure}];
+        if (!table) table = std::make_unique<tables::LazyTable>(tables::PatchGenerator(tables::make_cube(dim), tables::PatchOptions{pure}));
+        const uint64_t* codes = buffers[cell_codes64]->as<uint64_t>();
+        std::vector<uint64_t> distinct(codes, codes + cells);
+        std::sort(distinct.begin(), distinct.end());
+        distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+        if (!distinct.empty() && distinct.front() == 0) distinct.erase(distinct.begin());
+        std::vector<uint32_t> offsets{0};
+        std::vector<uint8_t> edge_indices;
+        for (uint64_t c : distinct) {
+            const tables::Patch& p = table->entry(c);
+            for (uint32_t e : p.edges) {
+                if (e > 255) throw std::logic_error("vulkan: cube edge index beyond a byte");
+                edge_indices.push_back(static_cast<uint8_t>(e));
+            }
+            offsets.push_back(offsets.back() + static_cast<uint32_t>(p.size()));
+        }
+        Buffer& k = buffer(cases, distinct.size() * 8);
+        std::memcpy(k.data(), distinct.data(), distinct.size() * 8);
+        Buffer& o = buffer(table_offsets, offsets.size() * 4);
+        std::memcpy(o.data(), offsets.data(), offsets.size() * 4);
+        Buffer& e = buffer(table_edges, edge_indices.size());
+        std::memcpy(e.data(), edge_indices.data(), edge_indices.size());
+        table_dim = 0;
+        return distinct.size();
+    }
+
     void extract(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times);
 };
 
 void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
     const GridShape& shape = f.shape;
     const int d = shape.dim;
-    if (d < 1 || d > 4)
-        throw std::runtime_error("the Vulkan backend extracts grids of dimension 1 to 4 (this one has " + std::to_string(d) +
-                                 "; 5 and 6 need lazy tables on the GPU, not written yet: use --backend cpu)");
+    if (d < 1 || d > kMaxGridDim) throw std::invalid_argument("grid dimension " + std::to_string(d) + " out of range (1 to 6)");
     for (int a = 0; a < d; ++a)
         if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
     const uint64_t nv = static_cast<uint64_t>(shape.num_vertices()), nc = static_cast<uint64_t>(shape.num_cells());
@@ -241,7 +279,7 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
             }
         }
     }
-    ensure_table(d, options.pure_hull);
+    if (d <= 4) ensure_table(d, options.pure_hull);
     Buffer& sign = buffer(signs, nv);
     Buffer& flag = buffer(flags, 16);
     flag.as<uint32_t>()[0] = 0;
@@ -272,15 +310,35 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
         const Buffer* b[] = {&sign, &flag, &mask, &vlocal};
         first.dispatch_rows(edge_masks, grid, b, shape.size[0], nv / shape.size[0]);
     }
-    {
+    const uint64_t rows_of_cells = nc > 0 ? nc / (shape.size[0] - 1) : 0;
+    std::vector<double> ms1;
+    std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
+    if (d <= 4) {
         const Buffer* b[] = {&sign, &*buffers[table_offsets], &codes, &slocal, &alocal};
-        if (nc > 0) first.dispatch_rows(classify_cells, grid, b, shape.size[0] - 1, nc / (shape.size[0] - 1));
+        first.dispatch_rows(classify_cells, grid, b, shape.size[0] - 1, rows_of_cells);
+    } else {
+        Buffer& codes64 = buffer(cell_codes64, nc * 8);
+        const Buffer* b[] = {&sign, &codes64};
+        first.dispatch_rows(classify_cells_lazy, grid, b, shape.size[0] - 1, rows_of_cells);
+        first.timestamp();
+        ms1 = first.submit();
+        const uint64_t distinct = upload_compact_table(d, options.pure_hull, nc);
+        lookup.emplace(context, 64, 8);
+        lookup->timestamp();
+        const Buffer* l[] = {&codes64, &*buffers[cases], &*buffers[table_offsets], &codes, &slocal, &alocal};
+        lookup->dispatch(lookup_cells, grid, l, nc, 256, distinct);
     }
-    first.timestamp();
-    Buffer& vsums = record_scan(first, grid, vlocal, nv, 0);
-    Buffer& asums = record_scan(first, grid, alocal, nc, 2);
-    first.timestamp();
-    const std::vector<double> ms1 = first.submit();
+    gpu::Recorder& scans = lookup ? *lookup : first;
+    scans.timestamp();
+    Buffer& vsums = record_scan(scans, grid, vlocal, nv, 0);
+    Buffer& asums = record_scan(scans, grid, alocal, nc, 2);
+    scans.timestamp();
+    {
+        const std::vector<double> ms = scans.submit();
+        ms1.insert(ms1.end(), ms.begin(), ms.end());
+    }
+    // Intervals: classify (the full-table pass, or the code pass then the lookup), then scan.
+    if (ms1.size() == 3) ms1 = {ms1[0] + ms1[1], ms1[2]};
 
     const uint64_t total_vertices = vsums.as<uint64_t>()[(nv + 1023) / 1024];
     const uint64_t total_active = asums.as<uint64_t>()[(nc + 1023) / 1024];

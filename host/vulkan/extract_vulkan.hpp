@@ -35,8 +35,9 @@ public:
     const std::string& device_name() const;
     bool software_device() const;  // lavapipe and other CPU implementations
 
-    // The same mesh as extract_cpu (dimensions 1 to 4 so far; 5 and 6 need the lazy tables on
-    // the GPU, not written yet). Buffers are kept and reused between calls. Throws
+    // The same mesh as extract_cpu, dimensions 1 to 6 (5 and 6: the cells' cases are read
+    // back, their lazy entries filled on the host and uploaded as a compact table). Buffers
+    // and lazy entries are kept and reused between calls. Throws
     // std::runtime_error for a grid beyond the device's binding size (no streaming yet) and,
     // with validation on, when the validation layer reported anything.
     void extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats = nullptr,

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # same_backend_output.sh ISOHULL WORKDIR: --backend vulkan and --backend cpu write byte-identical
-# files (2D, 3D and 4D; .off prints every coordinate with %.9g, so positions are compared bit
+# files (2D, 3D, 4D and 5D; .off prints every coordinate with %.9g, so positions are compared bit
 # for bit), and --stats names the backend and device.
 set -eu
 isohull=$1 dir=$2
@@ -15,5 +15,6 @@ run() {  # run NAME ARGS...: both backends, compare
 run circle --expr "x^2+y^2" --dims 101,89 --iso 0.3
 run gyroid --expr "sin(6*x)*cos(6*y)+sin(6*y)*cos(6*z)+sin(6*z)*cos(6*x)" --dims 45,41,37 --iso 0.1
 run sphere4 --expr "x^2+y^2+z^2+t^2" --dims 13,11,12,9 --iso 0.6
+run sphere5 --expr "x^2+y^2+z^2+t^2+u^2" --dims 7,6,5,6,5 --iso 0.7
 "$isohull" extract --expr "x^2+y^2+z^2" --dims 9,9,9 --iso 0.5 --backend vulkan --stats | grep -q '"backend":"vulkan","device":"'
 echo "identical"

@@ -154,16 +154,26 @@ TEST(VulkanExtract, HardwareDevicePresenceMatchesTheDefaultChoice) {
     EXPECT_EQ(vulkan_hardware_device_present(), !extractor().software_device());
 }
 
-TEST(VulkanExtract, FiveDimensionsAreRefusedClearly) {
-    const GridShape s = shape_of({3, 3, 3, 3, 3});
-    std::vector<float> v(static_cast<size_t>(s.num_vertices()), 0.0f);
-    Mesh m;
-    try {
-        extractor().extract(ScalarField::dense(s, ScalarType::f32, v.data()), {0.5, 1, false}, m);
-        FAIL() << "no error";
-    } catch (const std::runtime_error& e) {
-        EXPECT_NE(std::string(e.what()).find("dimension 1 to 4"), std::string::npos) << e.what();
-    }
+// 5D and 6D: cases read back, lazy entries filled on the host, a compact table uploaded.
+TEST(VulkanExtract, FiveAndSixDimensionsEqualTheCpuReference) {
+    const std::vector<GridShape> shapes = {shape_of({3, 4, 3, 5, 3}), shape_of({7, 5, 4, 3, 5}), shape_of({3, 3, 3, 2, 3, 3}),
+                                           shape_of({4, 3, 3, 3, 3, 4})};
+    for (const auto& s : shapes)
+        for (uint64_t seed = 1; seed <= 2; ++seed) {
+            std::mt19937_64 rng(seed * 7 + s.dim);
+            std::vector<float> v(static_cast<size_t>(s.num_vertices()));
+            for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
+            for (bool pure : {false, true})
+                expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.05 * static_cast<double>(seed), 1, pure},
+                            std::to_string(s.dim) + "D seed " + std::to_string(seed) + (pure ? " pure" : ""));
+        }
+    // NaN holes in 5D.
+    const GridShape s = shape_of({5, 4, 4, 3, 4});
+    std::vector<double> v(static_cast<size_t>(s.num_vertices()));
+    std::mt19937_64 rng(11);
+    for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
+    for (size_t i = 0; i < v.size(); i += 29) v[i] = std::nan("");
+    expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {0.0, 1, false}, "5D NaN holes", true);
 }
 
 }  // namespace
