@@ -16,11 +16,10 @@
 
 // SPIR-V of shaders/*.comp, compiled at build time (one module per scalar type where the
 // shader reads the field).
-#include "spirv/classify_cells.h"
-#include "spirv/classify_cells_lazy.h"
-#include "spirv/lookup_cells.h"
+#include "spirv/classify_grid.h"
+#include "spirv/classify_grid_lazy.h"
 #include "spirv/compact_cells.h"
-#include "spirv/edge_masks.h"
+#include "spirv/lookup_cells.h"
 #include "spirv/generate_simplices.h"
 #include "spirv/scan_add64.h"
 #include "spirv/scan_local32.h"
@@ -104,8 +103,7 @@ int64_t int_threshold(double iso) {
 
 struct VulkanExtractor::Impl {
     gpu::Context context;
-    Kernel classify_cells, classify_cells_lazy, compact_cells, edge_masks, generate_simplices, lookup_cells, scan_add64, scan_local32,
-        scan_local64;
+    Kernel classify_grid, classify_grid_lazy, compact_cells, generate_simplices, lookup_cells, scan_add64, scan_local32, scan_local64;
     std::vector<Kernel> classify_vertices, generate_vertices;  // by ScalarType
 
     // Buffers reused between calls, grown when too small.
@@ -120,10 +118,9 @@ struct VulkanExtractor::Impl {
 
     explicit Impl(const VulkanOptions& o)
         : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}),
-          classify_cells(context, code(spirv_classify_cells), 5),
-          classify_cells_lazy(context, code(spirv_classify_cells_lazy), 2),
+          classify_grid(context, code(spirv_classify_grid), 8),
+          classify_grid_lazy(context, code(spirv_classify_grid_lazy), 5),
           compact_cells(context, code(spirv_compact_cells), 4),
-          edge_masks(context, code(spirv_edge_masks), 4),
           generate_simplices(context, code(spirv_generate_simplices), 11),
           lookup_cells(context, code(spirv_lookup_cells), 6),
           scan_add64(context, code(spirv_scan_add64), 2),
@@ -306,20 +303,15 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
         const Buffer* b[] = {&values, &sign, &flag};
         first.dispatch(classify_vertices[static_cast<int>(f.type)], grid, b, nv);
     }
-    {
-        const Buffer* b[] = {&sign, &flag, &mask, &vlocal};
-        first.dispatch_rows(edge_masks, grid, b, shape.size[0], nv / shape.size[0]);
-    }
-    const uint64_t rows_of_cells = nc > 0 ? nc / (shape.size[0] - 1) : 0;
     std::vector<double> ms1;
     std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
     if (d <= 4) {
-        const Buffer* b[] = {&sign, &*buffers[table_offsets], &codes, &slocal, &alocal};
-        first.dispatch_rows(classify_cells, grid, b, shape.size[0] - 1, rows_of_cells);
+        const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &slocal, &alocal};
+        first.dispatch_rows(classify_grid, grid, b, shape.size[0], nv / shape.size[0]);
     } else {
         Buffer& codes64 = buffer(cell_codes64, nc * 8);
-        const Buffer* b[] = {&sign, &codes64};
-        first.dispatch_rows(classify_cells_lazy, grid, b, shape.size[0] - 1, rows_of_cells);
+        const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &codes64};
+        first.dispatch_rows(classify_grid_lazy, grid, b, shape.size[0], nv / shape.size[0]);
         first.timestamp();
         ms1 = first.submit();
         const uint64_t distinct = upload_compact_table(d, options.pure_hull, nc);
