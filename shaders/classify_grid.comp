@@ -6,7 +6,7 @@
 //   missing vertex) and their count, the number to scan;
 // - that cell's case (bit u: corner u = v plus the axes of u's bits is positive; 0 for a cell
 //   touching a missing vertex) and, with a full table, its simplex count and whether it is
-//   active. With LAZY (5D, 6D) only the 64-bit case: the host collects the distinct ones, fills
+//   active (packed, see common.glsl). With LAZY (5D, 6D) only the 64-bit case: the host collects the distinct ones, fills
 //   their lazy entries and uploads a compact table for lookup_cells.
 #include "common.glsl"
 
@@ -19,8 +19,7 @@ layout(std430, set = 0, binding = 5) writeonly buffer Codes { uint64_t cell_code
 #else
 layout(std430, set = 0, binding = 5) readonly buffer Offsets { uint table_offsets[]; };
 layout(std430, set = 0, binding = 6) writeonly buffer Codes { uint cell_code[]; };
-layout(std430, set = 0, binding = 7) writeonly buffer SimplexCounts { uint simplex_count[]; };
-layout(std430, set = 0, binding = 8) writeonly buffer Active { uint active_flag[]; };
+layout(std430, set = 0, binding = 7) writeonly buffer Packed { uint cell_packed[]; };  // see pack_cell
 #endif
 
 // Whether the cell with lowest vertex at coordinates c (possibly off the grid) exists and has
@@ -92,7 +91,6 @@ void main() {
 #else
     const uint n = table_offsets[uint(code) + 1] - table_offsets[uint(code)];
     cell_code[cell] = uint(code);
-    simplex_count[cell] = n;
-    active_flag[cell] = n > 0 ? 1u : 0u;
+    cell_packed[cell] = pack_cell(n);
 #endif
 }

@@ -38,6 +38,15 @@ uint cstride(uint a) { return a < 4 ? grid.cstride_lo[a] : grid.cstride_hi[a - 4
 float axis_origin(uint a) { return a < 4 ? grid.origin_lo[a] : grid.origin_hi[a - 4]; }
 float axis_spacing(uint a) { return a < 4 ? grid.spacing_lo[a] : grid.spacing_hi[a - 4]; }
 
+// A cell's scanned value packs its simplex count (low 16 bits) and whether it is active (bit
+// 16): one scan numbers both its simplices and its place among the active cells. Within a
+// block of 1024 cells neither field can carry (at most 26 * 1024 simplices, 1024 cells); the
+// first level's block sums unpack them into the low and high 32 bits of a 64-bit value
+// (scan_local32 with PACKED), whose upper levels then scan both at once.
+uint pack_cell(uint simplices) { return simplices | (simplices > 0 ? 1u << 16 : 0u); }
+uint64_t cell_first_simplex(uint local, uint64_t block) { return uint64_t(local & 0xffffu) + (block & 0xffffffffu); }
+uint64_t cell_active_slot(uint local, uint64_t block) { return uint64_t(local >> 16) + (block >> 32); }
+
 // Vertex signs, as on the CPU: negative, positive, missing (NaN).
 const uint kNegative = 0u, kPositive = 1u, kMissing = 2u;
 

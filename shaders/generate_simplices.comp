@@ -7,8 +7,8 @@
 
 layout(std430, set = 0, binding = 1) readonly buffer Cells { uint active_cells[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Codes { uint cell_code[]; };
-layout(std430, set = 0, binding = 3) readonly buffer SimplexLocal { uint simplex_local[]; };
-layout(std430, set = 0, binding = 4) readonly buffer SimplexSums { uint64_t simplex_sums[]; };
+layout(std430, set = 0, binding = 3) readonly buffer CellLocal { uint cell_local[]; };  // packed scan, see pack_cell
+layout(std430, set = 0, binding = 4) readonly buffer CellSums { uint64_t cell_sums[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Offsets { uint table_offsets[]; };
 layout(std430, set = 0, binding = 6) readonly buffer Indices { uint8_t table_edges[]; };
 // Per cube edge: its lower corner's offset from the cell's lowest vertex, and the mask of the
@@ -32,7 +32,7 @@ void main() {
     const uint base = cell_base(c);
     const uint code = cell_code[c];
     const uint begin = table_offsets[code] * d, end = table_offsets[code + 1] * d;
-    uint out_at = uint(simplex_sums[c / 1024] + simplex_local[c]) * d;
+    uint out_at = uint(cell_first_simplex(cell_local[c], cell_sums[c / 1024])) * d;
     for (uint e = begin; e < end; ++e) {
         const CubeEdge ce = cube_edges[uint(table_edges[e])];
         const uint w = base + uint(ce.offset);

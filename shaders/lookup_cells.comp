@@ -2,15 +2,14 @@
 #extension GL_GOOGLE_include_directive : require
 // Pass 3b, 5D and 6D: each cell's case looked up in the compact table's sorted case list
 // (binary search); then, as classify_cells does for the full tables, its index there (the
-// compact table's entry), its simplex count and whether it is active. Case 0 is never listed.
+// compact table's entry), its simplex count and whether it is active (packed). Case 0 is never listed.
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 1) readonly buffer Codes { uint64_t cell_code64[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Cases { uint64_t cases[]; };  // sorted, distinct
 layout(std430, set = 0, binding = 3) readonly buffer Offsets { uint table_offsets[]; };
 layout(std430, set = 0, binding = 4) writeonly buffer Index { uint cell_code[]; };
-layout(std430, set = 0, binding = 5) writeonly buffer Counts { uint simplex_count[]; };
-layout(std430, set = 0, binding = 6) writeonly buffer Active { uint active_flag[]; };
+layout(std430, set = 0, binding = 5) writeonly buffer Packed { uint cell_packed[]; };  // see pack_cell
 
 void main() {
     const uint64_t i = invocation_index();
@@ -25,10 +24,9 @@ void main() {
             if (cases[mid] < code) lo = mid + 1;
             else hi = mid;
         }
-        k = lo;
+        k = lo + 1;  // entry 0 of the compact table is the empty one, for case 0
         n = table_offsets[k + 1] - table_offsets[k];
     }
     cell_code[c] = k;
-    simplex_count[c] = n;
-    active_flag[c] = n > 0 ? 1u : 0u;
+    cell_packed[c] = pack_cell(n);
 }

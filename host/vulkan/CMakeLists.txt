@@ -18,6 +18,7 @@ foreach(s classify_grid compact_cells generate_simplices lookup_cells scan_add64
   isohull_shader(${s} ${s}.comp)
 endforeach()
 isohull_shader(classify_grid_lazy classify_grid.comp -DLAZY)
+isohull_shader(scan_local32_packed scan_local32.comp -DPACKED)
 foreach(t 0 1 2 3 4 5 6 7)  # isohull::ScalarType
   isohull_shader(classify_vertices_${t} classify_vertices.comp -DTYPE=${t})
   isohull_shader(generate_vertices_${t} generate_vertices.comp -DTYPE=${t})

@@ -23,6 +23,7 @@
 #include "spirv/generate_simplices.h"
 #include "spirv/scan_add64.h"
 #include "spirv/scan_local32.h"
+#include "spirv/scan_local32_packed.h"
 #include "spirv/scan_local64.h"
 #include "spirv/classify_vertices_0.h"
 #include "spirv/classify_vertices_1.h"
@@ -103,28 +104,30 @@ int64_t int_threshold(double iso) {
 
 struct VulkanExtractor::Impl {
     gpu::Context context;
-    Kernel classify_grid, classify_grid_lazy, compact_cells, generate_simplices, lookup_cells, scan_add64, scan_local32, scan_local64;
+    Kernel classify_grid, classify_grid_lazy, compact_cells, generate_simplices, lookup_cells, scan_add64, scan_local32, scan_local32_packed,
+        scan_local64;
     std::vector<Kernel> classify_vertices, generate_vertices;  // by ScalarType
 
     // Buffers reused between calls, grown when too small.
-    enum Slot { uniforms, field, signs, flags, masks, vertex_local, cell_codes, simplex_local, active_local, active_cells, edges,
+    enum Slot { uniforms, field, signs, flags, masks, vertex_local, cell_codes, cell_local, active_cells, edges,
                 table_offsets, table_edges, positions, edge_of_vertex, simplices, cell_codes64, cases, kSlots };
     std::vector<std::optional<Buffer>> buffers = std::vector<std::optional<Buffer>>(kSlots);
-    // Scan levels above the first, per scanned array (vertex, simplex, active counts).
-    std::vector<std::optional<Buffer>> levels[3];
+    // Scan levels, per scanned array (vertex counts, packed cell values).
+    std::vector<std::optional<Buffer>> levels[2];
     int table_dim = 0;  // the full table in table_offsets / table_edges (0: a compact one)
     bool table_pure = false;
     std::map<std::pair<int, bool>, std::unique_ptr<tables::LazyTable>> lazy;  // 5D, 6D: entries kept between calls
 
     explicit Impl(const VulkanOptions& o)
         : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}),
-          classify_grid(context, code(spirv_classify_grid), 8),
+          classify_grid(context, code(spirv_classify_grid), 7),
           classify_grid_lazy(context, code(spirv_classify_grid_lazy), 5),
-          compact_cells(context, code(spirv_compact_cells), 4),
+          compact_cells(context, code(spirv_compact_cells), 5),
           generate_simplices(context, code(spirv_generate_simplices), 11),
-          lookup_cells(context, code(spirv_lookup_cells), 6),
+          lookup_cells(context, code(spirv_lookup_cells), 5),
           scan_add64(context, code(spirv_scan_add64), 2),
           scan_local32(context, code(spirv_scan_local32), 2),
+          scan_local32_packed(context, code(spirv_scan_local32_packed), 2),
           scan_local64(context, code(spirv_scan_local64), 2) {
         const std::span<const uint32_t> cv[] = {code(spirv_classify_vertices_0), code(spirv_classify_vertices_1), code(spirv_classify_vertices_2),
                                                 code(spirv_classify_vertices_3), code(spirv_classify_vertices_4), code(spirv_classify_vertices_5),
@@ -153,7 +156,7 @@ struct VulkanExtractor::Impl {
     // Records the scan of n 32-bit values in `values` (in place, exclusive within blocks of
     // 1024) and returns the first level of block sums: a value's prefix sum is its local one
     // plus sums[index / 1024], and sums[ceil(n / 1024)] is the total.
-    Buffer& record_scan(gpu::Recorder& rec, const Buffer& grid, Buffer& values, uint64_t n, int which) {
+    Buffer& record_scan(gpu::Recorder& rec, const Buffer& grid, Buffer& values, uint64_t n, int which, bool packed = false) {
         auto& lv = levels[which];
         std::vector<uint64_t> counts;  // elements per level, each with one extra for the total
         for (uint64_t m = n; counts.empty() || m > 1024;) {
@@ -168,7 +171,7 @@ struct VulkanExtractor::Impl {
             if (counts[k] > 1) level.back()->as<uint64_t>()[counts[k] - 1] = 0;  // the extra element's count
         }
         const Buffer* up[] = {&values, level[0]};
-        rec.dispatch(scan_local32, grid, up, n, 1024);
+        rec.dispatch(packed ? scan_local32_packed : scan_local32, grid, up, n, 1024);
         for (size_t k = 0; k + 1 < counts.size(); ++k) {
             const Buffer* b[] = {level[k], level[k + 1]};
             rec.dispatch(scan_local64, grid, b, counts[k], 1024);
@@ -204,7 +207,7 @@ struct VulkanExtractor::Impl {
         std::sort(distinct.begin(), distinct.end());
         distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
         if (!distinct.empty() && distinct.front() == 0) distinct.erase(distinct.begin());
-        std::vector<uint32_t> offsets{0};
+        std::vector<uint32_t> offsets{0, 0};  // entry 0: the empty one, for case 0 (see lookup_cells)
         std::vector<uint8_t> edge_indices;
         for (uint64_t c : distinct) {
             const tables::Patch& p = table->entry(c);
@@ -283,8 +286,7 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     Buffer& mask = buffer(masks, nv);
     Buffer& vlocal = buffer(vertex_local, nv * 4);
     Buffer& codes = buffer(cell_codes, nc * 4);
-    Buffer& slocal = buffer(simplex_local, nc * 4);
-    Buffer& alocal = buffer(active_local, nc * 4);
+    Buffer& clocal = buffer(cell_local, nc * 4);  // packed simplex counts and active flags, then their scan
 
     // Cube edges: lower corner's offset from the cell's base vertex, the axes below.
     const tables::Polytope cube = tables::make_cube(d);
@@ -296,7 +298,7 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
         edge_info.as<CubeEdge>()[e] = ce;
     }
 
-    // Phase 1: classify, scan; the totals size the outputs exactly.
+    // Phase 1: classify, scan; the totals size every output exactly.
     gpu::Recorder first(context, 64, 8);
     first.timestamp();
     {
@@ -306,7 +308,7 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     std::vector<double> ms1;
     std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
     if (d <= 4) {
-        const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &slocal, &alocal};
+        const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
         first.dispatch_rows(classify_grid, grid, b, shape.size[0], nv / shape.size[0]);
     } else {
         Buffer& codes64 = buffer(cell_codes64, nc * 8);
@@ -317,13 +319,13 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
         const uint64_t distinct = upload_compact_table(d, options.pure_hull, nc);
         lookup.emplace(context, 64, 8);
         lookup->timestamp();
-        const Buffer* l[] = {&codes64, &*buffers[cases], &*buffers[table_offsets], &codes, &slocal, &alocal};
+        const Buffer* l[] = {&codes64, &*buffers[cases], &*buffers[table_offsets], &codes, &clocal};
         lookup->dispatch(lookup_cells, grid, l, nc, 256, distinct);
     }
     gpu::Recorder& scans = lookup ? *lookup : first;
     scans.timestamp();
     Buffer& vsums = record_scan(scans, grid, vlocal, nv, 0);
-    Buffer& asums = record_scan(scans, grid, alocal, nc, 2);
+    Buffer& csums = record_scan(scans, grid, clocal, nc, 1, true);
     scans.timestamp();
     {
         const std::vector<double> ms = scans.submit();
@@ -333,39 +335,32 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     if (ms1.size() == 3) ms1 = {ms1[0] + ms1[1], ms1[2]};
 
     const uint64_t total_vertices = vsums.as<uint64_t>()[(nv + 1023) / 1024];
-    const uint64_t total_active = asums.as<uint64_t>()[(nc + 1023) / 1024];
+    const uint64_t cell_totals = csums.as<uint64_t>()[(nc + 1023) / 1024];  // packed: see pack_cell
+    const uint64_t total_simplices = cell_totals & 0xffffffffu, total_active = cell_totals >> 32;
     if (total_vertices > std::numeric_limits<uint32_t>::max()) throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
 
-    // Phase 2: compact, scan the simplex counts (their total sizes the simplex output).
+    // Phase 2: compact, generate.
     Buffer& cells = buffer(active_cells, total_active * 4);
-    gpu::Recorder second(context, 64, 8);
-    second.timestamp();
-    {
-        const Buffer* b[] = {&slocal, &alocal, &asums, &cells};
-        second.dispatch(compact_cells, grid, b, nc);
-    }
-    second.timestamp();
-    Buffer& ssums = record_scan(second, grid, slocal, nc, 1);
-    second.timestamp();
-    const std::vector<double> ms2 = second.submit();
-    const uint64_t total_simplices = ssums.as<uint64_t>()[(nc + 1023) / 1024];
-
     Buffer& pos = buffer(positions, total_vertices * d * sizeof(float));
     Buffer& eov = buffer(edge_of_vertex, total_vertices * 8);
     Buffer& simp = buffer(simplices, total_simplices * d * 4);
-    // Phase 3: generate.
-    gpu::Recorder third(context, 8, 4);
-    third.timestamp();
+    gpu::Recorder second(context, 8, 4);
+    second.timestamp();
+    {
+        const Buffer* b[] = {&codes, &*buffers[table_offsets], &clocal, &csums, &cells};
+        second.dispatch(compact_cells, grid, b, nc);
+    }
+    second.timestamp();
     {
         const Buffer* b[] = {&values, &mask, &vlocal, &vsums, &pos, &eov};
-        third.dispatch_rows(generate_vertices[static_cast<int>(f.type)], grid, b, shape.size[0], nv / shape.size[0]);
+        second.dispatch_rows(generate_vertices[static_cast<int>(f.type)], grid, b, shape.size[0], nv / shape.size[0]);
     }
     {
-        const Buffer* b[] = {&cells, &codes, &slocal, &ssums, &*buffers[table_offsets], &*buffers[table_edges], &edge_info, &mask, &vlocal, &vsums, &simp};
-        third.dispatch(generate_simplices, grid, b, total_active);
+        const Buffer* b[] = {&cells, &codes, &clocal, &csums, &*buffers[table_offsets], &*buffers[table_edges], &edge_info, &mask, &vlocal, &vsums, &simp};
+        second.dispatch(generate_simplices, grid, b, total_active);
     }
-    third.timestamp();
-    const std::vector<double> ms3 = third.submit();
+    second.timestamp();
+    const std::vector<double> ms2 = second.submit();
 
     if (auto messages = context.take_validation_messages(); !messages.empty())
         throw std::runtime_error("Vulkan validation: " + messages.front() + (messages.size() > 1 ? " (and " + std::to_string(messages.size() - 1) + " more)" : ""));
@@ -384,9 +379,9 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     }
     if (times) {
         times->classify = ms1.size() > 0 ? ms1[0] : 0;
-        times->scan = (ms1.size() > 1 ? ms1[1] : 0) + (ms2.size() > 1 ? ms2[1] : 0);
+        times->scan = ms1.size() > 1 ? ms1[1] : 0;
         times->compact = ms2.size() > 0 ? ms2[0] : 0;
-        times->generate = ms3.size() > 0 ? ms3[0] : 0;
+        times->generate = ms2.size() > 1 ? ms2[1] : 0;
     }
 }
 
