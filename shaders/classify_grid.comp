@@ -31,11 +31,8 @@ bool cell_is_complete(int c[6]) {
         if (c[a] < 0 || uint(c[a]) + 1 >= axis_size(a)) return false;
         base += uint(c[a]) * vstride(a);
     }
-    for (uint u = 0; u < (1u << d); ++u) {
-        uint w = base;
-        for (uint a = 0; a < d; ++a) w += ((u >> a) & 1u) * vstride(a);
-        if (uint(sign[w]) == kMissing) return false;
-    }
+    for (uint u = 0; u < (1u << d); ++u)
+        if (uint(sign[base + corner_offset(u)]) == kMissing) return false;
     return true;
 }
 
@@ -55,9 +52,7 @@ void main() {
     uint64_t positive = 0, missing = 0;
     if (has_cell) {
         for (uint u = 0; u < (1u << d); ++u) {
-            uint w = v;
-            for (uint a = 0; a < d; ++a) w += ((u >> a) & 1u) * vstride(a);
-            const uint s = uint(sign[w]);
+            const uint s = uint(sign[v + corner_offset(u)]);
             positive |= uint64_t(s & 1u) << u;
             missing |= uint64_t(s == kMissing ? 1u : 0u) << u;
         }

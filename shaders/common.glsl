@@ -30,7 +30,10 @@ layout(std140, set = 0, binding = 0) uniform Grid {
     uvec4 vstride_hi;
     uvec4 cstride_lo;      // linear cell strides (cells per axis = size - 1)
     uvec4 cstride_hi;
+    uvec4 corner_offset[16];  // corner u of a cell (bit a of u: +1 on axis a): its offset from the lowest vertex
 } grid;
+
+uint corner_offset(uint u) { return grid.corner_offset[u / 4][u % 4]; }
 
 uint axis_size(uint a) { return a < 4 ? grid.size_lo[a] : grid.size_hi[a - 4]; }
 uint vstride(uint a) { return a < 4 ? grid.vstride_lo[a] : grid.vstride_hi[a - 4]; }

@@ -62,9 +62,11 @@ struct alignas(16) GridParams {
     float spacing[8];
     uint32_t vstride[8];
     uint32_t cstride[8];
+    uint32_t corner_offset[64];
 };
 static_assert(offsetof(GridParams, size) == 32 && offsetof(GridParams, origin) == 64 && offsetof(GridParams, spacing) == 96 &&
-              offsetof(GridParams, vstride) == 128 && offsetof(GridParams, cstride) == 160 && sizeof(GridParams) == 192);
+              offsetof(GridParams, vstride) == 128 && offsetof(GridParams, cstride) == 160 && offsetof(GridParams, corner_offset) == 192 &&
+              sizeof(GridParams) == 448);
 
 // shaders/generate_simplices.comp's CubeEdge.
 struct CubeEdge {
@@ -258,6 +260,8 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
         vs *= shape.size[a];
         cs *= std::max<int64_t>(shape.size[a] - 1, 1);
     }
+    for (uint32_t u = 0; u < (1u << d); ++u)
+        for (int a = 0; a < d; ++a) p.corner_offset[u] += ((u >> a) & 1) * p.vstride[a];
     std::memcpy(grid.data(), &p, sizeof p);
 
     // The field, dense with axis 0 fastest (a gather for strided views).
