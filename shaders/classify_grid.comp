@@ -77,10 +77,13 @@ void main() {
             if (used) mask |= 1u << a;
         }
     }
+    const uint layer = layer_of(coord);
     edge_mask[v] = uint8_t(mask);
-    vertex_count[v] = bitCount(mask);
+    vertex_count[v] = layer >= grid.owned_begin && layer < grid.counted_end ? bitCount(mask) : 0u;
     if (!has_cell) return;
-    const uint64_t code = missing != 0ul ? 0ul : positive;
+    // Cells outside the slab's own layers get case 0, which has no simplices.
+    const bool owned = layer >= grid.owned_begin && layer < grid.owned_end;
+    const uint64_t code = missing != 0ul || !owned ? 0ul : positive;
 #ifdef LAZY
     cell_code64[cell] = code;
 #else

@@ -31,7 +31,16 @@ layout(std140, set = 0, binding = 0) uniform Grid {
     uvec4 cstride_lo;      // linear cell strides (cells per axis = size - 1)
     uvec4 cstride_hi;
     uvec4 corner_offset[16];  // corner u of a cell (bit a of u: +1 on axis a): its offset from the lowest vertex
+    // A slab of a larger grid (host/vulkan/extract_vulkan.cpp): the grid above is the slab.
+    uint64_t vertex_base;     // the id of the slab's first own mesh vertex
+    uint64_t linear_base;     // the slab's vertex 0 as a linear index of the whole grid
+    uint z_offset;            // the slab's layer 0 on the slowest axis, in the whole grid
+    uint owned_begin;         // layers [owned_begin, owned_end) on the slowest axis: the slab's own
+    uint owned_end;           //   vertices and cells (the cells above those vertices)
+    uint counted_end;         // vertices of layers [owned_begin, counted_end) are numbered
 } grid;
+
+uint layer_of(uint coord[6]) { return coord[grid.dim - 1]; }
 
 uint corner_offset(uint u) { return grid.corner_offset[u / 4][u % 4]; }
 

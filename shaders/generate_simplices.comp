@@ -36,7 +36,7 @@ void main() {
     for (uint e = begin; e < end; ++e) {
         const CubeEdge ce = cube_edges[uint(table_edges[e])];
         const uint w = base + uint(ce.offset);
-        const uint64_t id = vertex_sums[w / 1024] + vertex_local[w] + bitCount(uint(edge_mask[w]) & ce.below);
+        const uint64_t id = grid.vertex_base + vertex_sums[w / 1024] + vertex_local[w] + bitCount(uint(edge_mask[w]) & ce.below);
         simplices[out_at++] = uint(id);
     }
 }

@@ -19,8 +19,10 @@ void main() {
     uint coord[6];
     const uint v = row_start(row_index(), false, coord) + row_x();
     coord[0] = row_x();
-    const uint mask = uint(edge_mask[v]);
+    const uint layer = layer_of(coord);
+    const uint mask = layer >= grid.owned_begin && layer < grid.owned_end ? uint(edge_mask[v]) : 0u;  // the slab's own
     if (mask == 0u) return;
+    coord[grid.dim - 1] += grid.z_offset;  // coordinates in the whole grid
     const uint d = grid.dim;
     uint64_t id = vertex_sums[v / 1024] + vertex_local[v];
     precise const float a_val = value_as_float(v);
@@ -36,7 +38,7 @@ void main() {
             precise const float p = axis_origin(k) + axis_spacing(k) * index;
             positions[uint(id) * d + k] = p;
         }
-        edge_of_vertex[uint(id)] = uint64_t(v) * d + a;
+        edge_of_vertex[uint(id)] = (grid.linear_base + v) * d + a;
         ++id;
     }
 }

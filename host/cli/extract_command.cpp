@@ -134,8 +134,8 @@ void run_extract(const ExtractArgs& a) {
         backend = "vulkan";
         device_name = gpu->device_name();
         char buf[256];
-        std::snprintf(buf, sizeof buf, ",\"gpu_ms\":{\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", times.classify,
-                      times.scan, times.compact, times.generate);
+        std::snprintf(buf, sizeof buf, ",\"slabs\":%d,\"gpu_ms\":{\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}",
+                      times.slabs, times.classify, times.scan, times.compact, times.generate);
         times_json = buf;
     }
 #else

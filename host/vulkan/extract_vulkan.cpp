@@ -63,10 +63,15 @@ struct alignas(16) GridParams {
     uint32_t vstride[8];
     uint32_t cstride[8];
     uint32_t corner_offset[64];
+    uint64_t vertex_base;   // the slab's first vertex id
+    uint64_t linear_base;   // the slab's first grid vertex, as a linear index of the whole grid
+    uint32_t z_offset;      // the slab's first layer on the slowest axis
+    uint32_t owned_begin, owned_end;  // the layers whose vertices and cells the slab emits
+    uint32_t counted_end;   // vertices in layers [owned_begin, counted_end) are counted
 };
 static_assert(offsetof(GridParams, size) == 32 && offsetof(GridParams, origin) == 64 && offsetof(GridParams, spacing) == 96 &&
               offsetof(GridParams, vstride) == 128 && offsetof(GridParams, cstride) == 160 && offsetof(GridParams, corner_offset) == 192 &&
-              sizeof(GridParams) == 448);
+              offsetof(GridParams, vertex_base) == 448 && sizeof(GridParams) == 480);
 
 // shaders/generate_simplices.comp's CubeEdge.
 struct CubeEdge {
@@ -130,7 +135,8 @@ struct VulkanExtractor::Impl {
           scan_add64(context, code(spirv_scan_add64), 2),
           scan_local32(context, code(spirv_scan_local32), 2),
           scan_local32_packed(context, code(spirv_scan_local32_packed), 2),
-          scan_local64(context, code(spirv_scan_local64), 2) {
+          scan_local64(context, code(spirv_scan_local64), 2),
+          max_binding_bytes(o.max_binding_bytes) {
         const std::span<const uint32_t> cv[] = {code(spirv_classify_vertices_0), code(spirv_classify_vertices_1), code(spirv_classify_vertices_2),
                                                 code(spirv_classify_vertices_3), code(spirv_classify_vertices_4), code(spirv_classify_vertices_5),
                                                 code(spirv_classify_vertices_6), code(spirv_classify_vertices_7)};
@@ -141,12 +147,17 @@ struct VulkanExtractor::Impl {
         for (const auto& c : gv) generate_vertices.emplace_back(context, c, 6);
     }
 
+    uint64_t max_binding_bytes = 0;  // VulkanOptions::max_binding_bytes
+    uint64_t binding_limit() const {
+        const uint64_t device = context.properties().limits.maxStorageBufferRange;
+        return max_binding_bytes ? std::min(device, max_binding_bytes) : device;
+    }
+
     Buffer& buffer(std::optional<Buffer>& slot, uint64_t bytes) {
         const uint64_t limit = context.properties().limits.maxStorageBufferRange;
         if (bytes > limit)
             throw std::runtime_error("grid too large for one pass on " + context.device_name() + ": a buffer of " + std::to_string(bytes) +
-                                     " bytes exceeds maxStorageBufferRange (" + std::to_string(limit) +
-                                     "); streaming in slabs is not implemented yet, use --backend cpu");
+                                     " bytes exceeds the binding limit (" + std::to_string(limit) + ") even in slabs");
         if (!slot || slot->size() < bytes) {
             slot.reset();
             slot.emplace(context, bytes);
@@ -238,155 +249,198 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     if (d < 1 || d > kMaxGridDim) throw std::invalid_argument("grid dimension " + std::to_string(d) + " out of range (1 to 6)");
     for (int a = 0; a < d; ++a)
         if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
-    const uint64_t nv = static_cast<uint64_t>(shape.num_vertices()), nc = static_cast<uint64_t>(shape.num_cells());
+    const uint64_t nv = static_cast<uint64_t>(shape.num_vertices());
     const size_t scalar = scalar_type_size(f.type);
-    if (nv > std::numeric_limits<uint32_t>::max()) throw std::runtime_error("grid too large for one pass on the Vulkan backend");
+    if (nv > std::numeric_limits<uint32_t>::max()) throw std::runtime_error("grid too large for 32-bit vertex indices on the Vulkan backend");
 
-    // Uniforms.
-    Buffer& grid = buffer(uniforms, sizeof(GridParams));
-    GridParams p{};
-    p.dim = static_cast<uint32_t>(d);
-    p.int_threshold = int_threshold(options.isovalue);
-    p.float_threshold = float_threshold(options.isovalue);
-    p.iso = static_cast<float>(options.isovalue);
-    p.double_iso = options.isovalue;
-    int64_t vs = 1, cs = 1;
-    for (int a = 0; a < d; ++a) {
-        p.size[a] = static_cast<uint32_t>(shape.size[a]);
-        p.origin[a] = static_cast<float>(shape.origin[a]);
-        p.spacing[a] = static_cast<float>(shape.spacing[a]);
-        p.vstride[a] = static_cast<uint32_t>(vs);
-        p.cstride[a] = static_cast<uint32_t>(cs);
-        vs *= shape.size[a];
-        cs *= std::max<int64_t>(shape.size[a] - 1, 1);
+    // Slabs along the slowest axis: each owns layers [z0, z1) (their vertices and the cells
+    // above them) and also holds the layer below (for the missing-data test of the cells there)
+    // and two above (layer z1's vertex ids, which the top cells use, need z1's full edge masks).
+    // Layers per slab: as many as keep every buffer within one binding.
+    const int top = d - 1;
+    const int64_t layers = shape.size[top];
+    int64_t layer_vertices = 1, layer_cells = 1;
+    for (int a = 0; a < top; ++a) {
+        layer_vertices *= shape.size[a];
+        layer_cells *= std::max<int64_t>(shape.size[a] - 1, 0);
     }
-    for (uint32_t u = 0; u < (1u << d); ++u)
-        for (int a = 0; a < d; ++a) p.corner_offset[u] += ((u >> a) & 1) * p.vstride[a];
-    std::memcpy(grid.data(), &p, sizeof p);
+    const uint64_t binding = binding_limit();
+    const uint64_t per_layer = static_cast<uint64_t>(layer_vertices) * std::max<uint64_t>(scalar, 4);
+    const uint64_t per_cell_layer = static_cast<uint64_t>(layer_cells) * (d <= 4 ? 4 : 8);
+    const int64_t fit = static_cast<int64_t>(binding / std::max<uint64_t>({per_layer, per_cell_layer, 1}));
+    if (fit < 4 && layers > fit)
+        throw std::runtime_error("grid too large for " + context.device_name() + ": one layer along axis " + std::to_string(top) +
+                                 " does not fit in a binding (" + std::to_string(binding) + " bytes)");
+    const int64_t owned_per_slab = std::max<int64_t>(1, fit - 3);
 
-    // The field, dense with axis 0 fastest (a gather for strided views).
-    Buffer& values = buffer(field, nv * scalar);
-    {
-        auto* out = static_cast<std::byte*>(values.data());
-        const auto* in = static_cast<const std::byte*>(f.data);
-        bool dense = true;
-        for (int a = 0, s = 1; a < d; s *= static_cast<int>(shape.size[a]), ++a) dense = dense && f.stride[a] == s;
-        if (dense) {
-            std::memcpy(out, in, nv * scalar);
-        } else {
-            std::array<int64_t, kMaxGridDim> c{};
-            for (uint64_t v = 0; v < nv; ++v) {
-                int64_t off = 0;
-                for (int a = 0; a < d; ++a) off += c[a] * f.stride[a];
-                std::memcpy(out + v * scalar, in + off * static_cast<int64_t>(scalar), scalar);
-                for (int a = 0; a < d && ++c[a] == shape.size[a]; ++a) c[a] = 0;
+    if (d <= 4) ensure_table(d, options.pure_hull);
+    const tables::Polytope cube = tables::make_cube(d);
+    mesh.dim = d;
+    mesh.positions.clear();
+    mesh.edge_of_vertex.clear();
+    mesh.simplices.clear();
+    uint64_t vertex_base = 0, total_active = 0;
+    VulkanPassTimes sum;
+    for (int64_t z0 = 0; z0 < layers; z0 += owned_per_slab) {
+        const int64_t z1 = std::min(layers, z0 + owned_per_slab);
+        const int64_t zs = std::max<int64_t>(z0 - 1, 0), ze = std::min(layers - 1, z1 + 1);  // held: [zs, ze]
+        GridShape sub = shape;
+        sub.size[top] = ze - zs + 1;
+        const uint64_t snv = static_cast<uint64_t>(sub.num_vertices()), snc = static_cast<uint64_t>(sub.num_cells());
+
+        Buffer& grid = buffer(uniforms, sizeof(GridParams));
+        GridParams p{};
+        p.dim = static_cast<uint32_t>(d);
+        p.int_threshold = int_threshold(options.isovalue);
+        p.float_threshold = float_threshold(options.isovalue);
+        p.iso = static_cast<float>(options.isovalue);
+        p.double_iso = options.isovalue;
+        int64_t vs = 1, cs = 1;
+        for (int a = 0; a < d; ++a) {
+            p.size[a] = static_cast<uint32_t>(sub.size[a]);
+            p.origin[a] = static_cast<float>(shape.origin[a]);
+            p.spacing[a] = static_cast<float>(shape.spacing[a]);
+            p.vstride[a] = static_cast<uint32_t>(vs);
+            p.cstride[a] = static_cast<uint32_t>(cs);
+            vs *= sub.size[a];
+            cs *= std::max<int64_t>(sub.size[a] - 1, 1);
+        }
+        for (uint32_t u = 0; u < (1u << d); ++u)
+            for (int a = 0; a < d; ++a) p.corner_offset[u] += ((u >> a) & 1) * p.vstride[a];
+        p.vertex_base = vertex_base;
+        p.linear_base = static_cast<uint64_t>(zs * layer_vertices);
+        p.z_offset = static_cast<uint32_t>(zs);
+        p.owned_begin = static_cast<uint32_t>(z0 - zs);
+        p.owned_end = static_cast<uint32_t>(z1 - zs);
+        p.counted_end = static_cast<uint32_t>(std::min(z1 + 1, layers) - zs);
+        std::memcpy(grid.data(), &p, sizeof p);
+
+        // The slab's field, dense with axis 0 fastest (a gather for strided views).
+        Buffer& values = buffer(field, snv * scalar);
+        {
+            auto* out = static_cast<std::byte*>(values.data());
+            const auto* in = static_cast<const std::byte*>(f.data);
+            bool dense = true;
+            for (int a = 0, st = 1; a < d; st *= static_cast<int>(shape.size[a]), ++a) dense = dense && f.stride[a] == st;
+            if (dense) {
+                std::memcpy(out, in + static_cast<uint64_t>(zs * layer_vertices) * scalar, snv * scalar);
+            } else {
+                std::array<int64_t, kMaxGridDim> c{};
+                c[top] = zs;
+                for (uint64_t v = 0; v < snv; ++v) {
+                    int64_t off = 0;
+                    for (int a = 0; a < d; ++a) off += c[a] * f.stride[a];
+                    std::memcpy(out + v * scalar, in + off * static_cast<int64_t>(scalar), scalar);
+                    for (int a = 0; a < d && ++c[a] == (a == top ? ze + 1 : shape.size[a]); ++a) c[a] = a == top ? zs : 0;
+                }
             }
         }
-    }
-    if (d <= 4) ensure_table(d, options.pure_hull);
-    Buffer& sign = buffer(signs, nv);
-    Buffer& flag = buffer(flags, 16);
-    flag.as<uint32_t>()[0] = 0;
-    Buffer& mask = buffer(masks, nv);
-    Buffer& vlocal = buffer(vertex_local, nv * 4);
-    Buffer& codes = buffer(cell_codes, nc * 4);
-    Buffer& clocal = buffer(cell_local, nc * 4);  // packed simplex counts and active flags, then their scan
+        Buffer& sign = buffer(signs, snv);
+        Buffer& flag = buffer(flags, 16);
+        flag.as<uint32_t>()[0] = 0;
+        Buffer& mask = buffer(masks, snv);
+        Buffer& vlocal = buffer(vertex_local, snv * 4);
+        Buffer& codes = buffer(cell_codes, snc * 4);
+        Buffer& clocal = buffer(cell_local, snc * 4);  // packed simplex counts and active flags, then their scan
+        Buffer& edge_info = buffer(edges, cube.edges.size() * sizeof(CubeEdge));
+        for (size_t e = 0; e < cube.edges.size(); ++e) {
+            auto [u, w] = cube.edges[e];
+            edge_info.as<CubeEdge>()[e] = CubeEdge{p.corner_offset[u], (1u << std::countr_zero(u ^ w)) - 1, 0};
+        }
 
-    // Cube edges: lower corner's offset from the cell's base vertex, the axes below.
-    const tables::Polytope cube = tables::make_cube(d);
-    Buffer& edge_info = buffer(edges, cube.edges.size() * sizeof(CubeEdge));
-    for (size_t e = 0; e < cube.edges.size(); ++e) {
-        auto [u, w] = cube.edges[e];
-        CubeEdge ce{0, (1u << std::countr_zero(u ^ w)) - 1, 0};
-        for (int a = 0; a < d; ++a) ce.offset += ((u >> a) & 1) * p.vstride[a];
-        edge_info.as<CubeEdge>()[e] = ce;
-    }
-
-    // Phase 1: classify, scan; the totals size every output exactly.
-    gpu::Recorder first(context, 64, 8);
-    first.timestamp();
-    {
-        const Buffer* b[] = {&values, &sign, &flag};
-        first.dispatch(classify_vertices[static_cast<int>(f.type)], grid, b, nv);
-    }
-    std::vector<double> ms1;
-    std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
-    if (d <= 4) {
-        const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
-        first.dispatch_rows(classify_grid, grid, b, shape.size[0], nv / shape.size[0]);
-    } else {
-        Buffer& codes64 = buffer(cell_codes64, nc * 8);
-        const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &codes64};
-        first.dispatch_rows(classify_grid_lazy, grid, b, shape.size[0], nv / shape.size[0]);
+        // Phase 1: classify, scan; the totals size every output exactly.
+        gpu::Recorder first(context, 64, 8);
         first.timestamp();
-        ms1 = first.submit();
-        const uint64_t distinct = upload_compact_table(d, options.pure_hull, nc);
-        lookup.emplace(context, 64, 8);
-        lookup->timestamp();
-        const Buffer* l[] = {&codes64, &*buffers[cases], &*buffers[table_offsets], &codes, &clocal};
-        lookup->dispatch(lookup_cells, grid, l, nc, 256, distinct);
-    }
-    gpu::Recorder& scans = lookup ? *lookup : first;
-    scans.timestamp();
-    Buffer& vsums = record_scan(scans, grid, vlocal, nv, 0);
-    Buffer& csums = record_scan(scans, grid, clocal, nc, 1, true);
-    scans.timestamp();
-    {
-        const std::vector<double> ms = scans.submit();
-        ms1.insert(ms1.end(), ms.begin(), ms.end());
-    }
-    // Intervals: classify (the full-table pass, or the code pass then the lookup), then scan.
-    if (ms1.size() == 3) ms1 = {ms1[0] + ms1[1], ms1[2]};
+        {
+            const Buffer* b[] = {&values, &sign, &flag};
+            first.dispatch(classify_vertices[static_cast<int>(f.type)], grid, b, snv);
+        }
+        std::vector<double> ms1;
+        std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
+        if (d <= 4) {
+            const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
+            first.dispatch_rows(classify_grid, grid, b, sub.size[0], snv / sub.size[0]);
+        } else {
+            Buffer& codes64 = buffer(cell_codes64, snc * 8);
+            const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &codes64};
+            first.dispatch_rows(classify_grid_lazy, grid, b, sub.size[0], snv / sub.size[0]);
+            first.timestamp();
+            ms1 = first.submit();
+            const uint64_t distinct = upload_compact_table(d, options.pure_hull, snc);
+            lookup.emplace(context, 64, 8);
+            lookup->timestamp();
+            const Buffer* l[] = {&codes64, &*buffers[cases], &*buffers[table_offsets], &codes, &clocal};
+            lookup->dispatch(lookup_cells, grid, l, snc, 256, distinct);
+        }
+        gpu::Recorder& scans = lookup ? *lookup : first;
+        scans.timestamp();
+        Buffer& vsums = record_scan(scans, grid, vlocal, snv, 0);
+        Buffer& csums = record_scan(scans, grid, clocal, snc, 1, true);
+        scans.timestamp();
+        {
+            const std::vector<double> ms = scans.submit();
+            ms1.insert(ms1.end(), ms.begin(), ms.end());
+        }
+        // Intervals: classify (the full-table pass, or the code pass then the lookup), then scan.
+        if (ms1.size() == 3) ms1 = {ms1[0] + ms1[1], ms1[2]};
 
-    const uint64_t total_vertices = vsums.as<uint64_t>()[(nv + 1023) / 1024];
-    const uint64_t cell_totals = csums.as<uint64_t>()[(nc + 1023) / 1024];  // packed: see pack_cell
-    const uint64_t total_simplices = cell_totals & 0xffffffffu, total_active = cell_totals >> 32;
-    if (total_vertices > std::numeric_limits<uint32_t>::max()) throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
+        // The slab's own vertices end where layer z1 (counted for its ids, owned by the next
+        // slab) begins; the layers outside [z0, z1] count nothing.
+        const uint64_t owned_end = static_cast<uint64_t>(z1 - zs) * static_cast<uint64_t>(layer_vertices);
+        const uint64_t owned_vertices = owned_end < snv ? vlocal.as<uint32_t>()[owned_end] + vsums.as<uint64_t>()[owned_end / 1024]
+                                                        : vsums.as<uint64_t>()[(snv + 1023) / 1024];
+        const uint64_t cell_totals = csums.as<uint64_t>()[(snc + 1023) / 1024];  // packed: see pack_cell
+        const uint64_t slab_simplices = cell_totals & 0xffffffffu, slab_active = cell_totals >> 32;
+        if (vertex_base + owned_vertices > std::numeric_limits<uint32_t>::max())
+            throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
 
-    // Phase 2: compact, generate.
-    Buffer& cells = buffer(active_cells, total_active * 4);
-    Buffer& pos = buffer(positions, total_vertices * d * sizeof(float));
-    Buffer& eov = buffer(edge_of_vertex, total_vertices * 8);
-    Buffer& simp = buffer(simplices, total_simplices * d * 4);
-    gpu::Recorder second(context, 8, 4);
-    second.timestamp();
-    {
-        const Buffer* b[] = {&codes, &*buffers[table_offsets], &clocal, &csums, &cells};
-        second.dispatch(compact_cells, grid, b, nc);
-    }
-    second.timestamp();
-    {
-        const Buffer* b[] = {&values, &mask, &vlocal, &vsums, &pos, &eov};
-        second.dispatch_rows(generate_vertices[static_cast<int>(f.type)], grid, b, shape.size[0], nv / shape.size[0]);
-    }
-    {
-        const Buffer* b[] = {&cells, &codes, &clocal, &csums, &*buffers[table_offsets], &*buffers[table_edges], &edge_info, &mask, &vlocal, &vsums, &simp};
-        second.dispatch(generate_simplices, grid, b, total_active);
-    }
-    second.timestamp();
-    const std::vector<double> ms2 = second.submit();
+        // Phase 2: compact, generate into this slab's outputs.
+        Buffer& cells = buffer(active_cells, slab_active * 4);
+        Buffer& pos = buffer(positions, owned_vertices * d * sizeof(float));
+        Buffer& eov = buffer(edge_of_vertex, owned_vertices * 8);
+        Buffer& simp = buffer(simplices, slab_simplices * d * 4);
+        gpu::Recorder second(context, 8, 4);
+        second.timestamp();
+        {
+            const Buffer* b[] = {&codes, &*buffers[table_offsets], &clocal, &csums, &cells};
+            second.dispatch(compact_cells, grid, b, snc);
+        }
+        second.timestamp();
+        {
+            const Buffer* b[] = {&values, &mask, &vlocal, &vsums, &pos, &eov};
+            second.dispatch_rows(generate_vertices[static_cast<int>(f.type)], grid, b, sub.size[0], snv / sub.size[0]);
+        }
+        {
+            const Buffer* b[] = {&cells, &codes, &clocal, &csums, &*buffers[table_offsets], &*buffers[table_edges], &edge_info, &mask, &vlocal, &vsums, &simp};
+            second.dispatch(generate_simplices, grid, b, slab_active);
+        }
+        second.timestamp();
+        const std::vector<double> ms2 = second.submit();
+        if (auto messages = context.take_validation_messages(); !messages.empty())
+            throw std::runtime_error("Vulkan validation: " + messages.front() +
+                                     (messages.size() > 1 ? " (and " + std::to_string(messages.size() - 1) + " more)" : ""));
 
-    if (auto messages = context.take_validation_messages(); !messages.empty())
-        throw std::runtime_error("Vulkan validation: " + messages.front() + (messages.size() > 1 ? " (and " + std::to_string(messages.size() - 1) + " more)" : ""));
-
-    mesh.dim = d;
-    mesh.positions.resize(total_vertices * d);
-    std::memcpy(mesh.positions.data(), pos.data(), total_vertices * d * sizeof(float));
-    mesh.edge_of_vertex.resize(total_vertices);
-    std::memcpy(mesh.edge_of_vertex.data(), eov.data(), total_vertices * 8);
-    mesh.simplices.resize(total_simplices * d);
-    const uint32_t* s = simp.as<uint32_t>();
-    for (uint64_t i = 0; i < total_simplices * d; ++i) mesh.simplices.data()[i] = s[i];
+        const size_t at_v = mesh.edge_of_vertex.size(), at_s = mesh.simplices.size();
+        mesh.positions.resize((at_v + owned_vertices) * d);
+        std::memcpy(mesh.positions.data() + at_v * d, pos.data(), owned_vertices * d * sizeof(float));
+        mesh.edge_of_vertex.resize(at_v + owned_vertices);
+        std::memcpy(mesh.edge_of_vertex.data() + at_v, eov.data(), owned_vertices * 8);
+        mesh.simplices.resize(at_s + slab_simplices * d);
+        const uint32_t* si = simp.as<uint32_t>();
+        for (uint64_t i = 0; i < slab_simplices * d; ++i) mesh.simplices.data()[at_s + i] = si[i];
+        vertex_base += owned_vertices;
+        total_active += slab_active;
+        sum.classify += ms1.size() > 0 ? ms1[0] : 0;
+        sum.scan += ms1.size() > 1 ? ms1[1] : 0;
+        sum.compact += ms2.size() > 0 ? ms2[0] : 0;
+        sum.generate += ms2.size() > 1 ? ms2[1] : 0;
+        ++sum.slabs;
+    }
     if (stats) {
-        stats->cells = static_cast<int64_t>(nc);
+        stats->cells = shape.num_cells();
         stats->active_cells = static_cast<int64_t>(total_active);
     }
-    if (times) {
-        times->classify = ms1.size() > 0 ? ms1[0] : 0;
-        times->scan = ms1.size() > 1 ? ms1[1] : 0;
-        times->compact = ms2.size() > 0 ? ms2[0] : 0;
-        times->generate = ms2.size() > 1 ? ms2[1] : 0;
-    }
+    if (times) *times = sum;
 }
 
 bool vulkan_hardware_device_present() {

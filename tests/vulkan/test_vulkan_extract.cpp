@@ -149,6 +149,49 @@ TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
     }
 }
 
+// Slabs: a binding limit of a few layers makes every grid cross several slab boundaries;
+// the output must not change (vertex ids across slabs, cells at the seams, NaN tests that
+// reach into the layer below, strided input).
+TEST(VulkanExtract, SlabsGiveTheSameOutput) {
+    static VulkanExtractor slabbed(VulkanOptions{"", true, 4096});
+    auto same = [&](const ScalarField& field, const ExtractOptions& options, const std::string& what, int min_slabs) {
+        const Mesh cpu = extract_cpu(field, options);
+        Mesh gpu;
+        VulkanPassTimes times;
+        ASSERT_NO_THROW(slabbed.extract(field, options, gpu, nullptr, &times)) << what;
+        EXPECT_GE(times.slabs, min_slabs) << what;
+        ASSERT_EQ(as(gpu.simplices), as(cpu.simplices)) << what;
+        ASSERT_EQ(as(gpu.edge_of_vertex), as(cpu.edge_of_vertex)) << what;
+        ASSERT_EQ(gpu.positions.size(), cpu.positions.size()) << what;
+        EXPECT_EQ(std::memcmp(gpu.positions.data(), cpu.positions.data(), cpu.positions.size() * sizeof(float)), 0) << what;
+    };
+    std::mt19937_64 rng(23);
+    for (const GridShape& s : {shape_of({131, 40}), shape_of({13, 11, 29}), shape_of({7, 6, 5, 23}), shape_of({4, 3, 4, 3, 9})}) {
+        std::vector<float> v(static_cast<size_t>(s.num_vertices()));
+        for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.1, 1, false}, std::to_string(s.dim) + "D", 3);
+        for (size_t i = 5; i < v.size(); i += 41) v[i] = std::nanf("");
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.1, 1, false}, std::to_string(s.dim) + "D with NaN", 3);
+    }
+    // A strided view: axis 0 slowest in memory.
+    const GridShape s = shape_of({9, 8, 40});
+    std::vector<int16_t> c(static_cast<size_t>(s.num_vertices()));
+    for (auto& x : c) x = static_cast<int16_t>(rng() % 2000) - 1000;
+    ScalarField f = ScalarField::dense(s, ScalarType::i16, c.data());
+    f.stride = {8 * 40, 40, 1};
+    same(f, {12.5, 1, false}, "strided i16", 3);
+    // One layer beyond the limit: a clear error.
+    const GridShape wide = shape_of({300, 300, 3});
+    std::vector<float> w(static_cast<size_t>(wide.num_vertices()), 0.0f);
+    Mesh m;
+    try {
+        slabbed.extract(ScalarField::dense(wide, ScalarType::f32, w.data()), {0.5, 1, false}, m);
+        FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("does not fit in a binding"), std::string::npos) << e.what();
+    }
+}
+
 // `--backend auto` asks this before creating a device: it must agree with the default choice.
 TEST(VulkanExtract, HardwareDevicePresenceMatchesTheDefaultChoice) {
     EXPECT_EQ(vulkan_hardware_device_present(), !extractor().software_device());
