@@ -108,8 +108,7 @@ Context::Context(const ContextOptions& options) {
         if (chosen < 0) throw std::runtime_error("no Vulkan device with 64-bit integers, doubles and 8/16-bit storage");
     }
     physical_ = std::move(devices[chosen]);
-    properties_ = physical_.getProperties();
-    device_name_ = properties_.deviceName.data();
+    finish_setup();
 
     const auto families = physical_.getQueueFamilyProperties();
     bool found_queue = false;
@@ -119,20 +118,6 @@ Context::Context(const ContextOptions& options) {
             found_queue = true;
         }
     if (!found_queue) throw std::runtime_error("Vulkan device " + device_name_ + " has no compute queue with timestamps");
-
-    const auto memory = physical_.getMemoryProperties();
-    const auto wanted_flags = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
-    int best = -1;
-    for (uint32_t t = 0; t < memory.memoryTypeCount; ++t) {
-        const auto flags = memory.memoryTypes[t].propertyFlags;
-        if ((flags & wanted_flags) != wanted_flags) continue;
-        // Prefer memory the device reads fast (lavapipe's only type is all of these).
-        if (best < 0 || ((flags & vk::MemoryPropertyFlagBits::eDeviceLocal) &&
-                         !(memory.memoryTypes[best].propertyFlags & vk::MemoryPropertyFlagBits::eDeviceLocal)))
-            best = static_cast<int>(t);
-    }
-    if (best < 0) throw std::runtime_error("Vulkan device " + device_name_ + " has no host-visible coherent memory");
-    host_memory_type_ = static_cast<uint32_t>(best);
 
     const float priority = 1.0f;
     vk::DeviceQueueCreateInfo queue_info({}, queue_family_, 1, &priority);
@@ -146,6 +131,45 @@ Context::Context(const ContextOptions& options) {
     chain.get<vk::PhysicalDeviceVulkan12Features>().shaderInt8 = VK_TRUE;
     device_ = vk::raii::Device(physical_, chain.get<vk::DeviceCreateInfo>());
     queue_ = device_.getQueue(queue_family_, 0);
+}
+
+Context::Context(const Borrowed& h) : borrowed_(true) {
+    instance_ = vk::raii::Instance(loader_, h.instance);
+    physical_ = vk::raii::PhysicalDevice(instance_, h.physical_device);
+    device_ = vk::raii::Device(physical_, h.device);
+    queue_ = vk::raii::Queue(device_, h.queue);
+    queue_family_ = h.queue_family;
+    if (!has_required_features(physical_))
+        throw std::runtime_error("Vulkan device " + std::string(physical_.getProperties().deviceName.data()) +
+                                 " lacks 64-bit integers, doubles or 8/16-bit storage");
+    finish_setup();
+}
+
+Context::~Context() {
+    if (!borrowed_) return;
+    // The caller's handles: let go of them without destroying them.
+    (void)queue_.release();
+    (void)device_.release();
+    (void)physical_.release();
+    (void)instance_.release();
+}
+
+void Context::finish_setup() {
+    properties_ = physical_.getProperties();
+    device_name_ = properties_.deviceName.data();
+    const auto memory = physical_.getMemoryProperties();
+    const auto wanted_flags = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
+    int best = -1;
+    for (uint32_t t = 0; t < memory.memoryTypeCount; ++t) {
+        const auto flags = memory.memoryTypes[t].propertyFlags;
+        if ((flags & wanted_flags) != wanted_flags) continue;
+        // Prefer memory the device reads fast (lavapipe's only type is all of these).
+        if (best < 0 || ((flags & vk::MemoryPropertyFlagBits::eDeviceLocal) &&
+                         !(memory.memoryTypes[best].propertyFlags & vk::MemoryPropertyFlagBits::eDeviceLocal)))
+            best = static_cast<int>(t);
+    }
+    if (best < 0) throw std::runtime_error("Vulkan device " + device_name_ + " has no host-visible coherent memory");
+    host_memory_type_ = static_cast<uint32_t>(best);
 }
 
 std::vector<std::string> Context::take_validation_messages() {
@@ -187,11 +211,29 @@ Recorder::Recorder(const Context& context, uint32_t max_dispatches, uint32_t max
     descriptors_ = vk::raii::DescriptorPool(context.device(),
                                             vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, max_dispatches, sizes));
     queries_ = vk::raii::QueryPool(context.device(), vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, max_timestamps));
+    cmd_ = *commands_[0];
     commands_[0].begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
     commands_[0].resetQueryPool(*queries_, 0, max_timestamps);
 }
 
-void Recorder::bind(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count, uint64_t first) {
+Recorder::Recorder(const Context& context, vk::CommandBuffer external, uint32_t max_dispatches) : context_(context), cmd_(external) {
+    const std::array<vk::DescriptorPoolSize, 2> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformBuffer, max_dispatches),
+                                                         vk::DescriptorPoolSize(vk::DescriptorType::eStorageBuffer, 16 * max_dispatches)};
+    descriptors_ = vk::raii::DescriptorPool(context.device(),
+                                            vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, max_dispatches, sizes));
+    // What our own submissions wrote before is read by these passes.
+    const vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eHostWrite,
+                                    vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
+    cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eHost, vk::PipelineStageFlagBits::eComputeShader, {},
+                         barrier, nullptr, nullptr, dispatcher());
+}
+
+void Recorder::finish_for_drawing() {
+    const vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eVertexAttributeRead | vk::AccessFlagBits::eIndexRead);
+    cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eVertexInput, {}, barrier, nullptr, nullptr, dispatcher());
+}
+
+void Recorder::bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first) {
     if (storage.size() != kernel.storage_bindings()) throw std::logic_error("vulkan: wrong number of buffers for a kernel");
     const vk::DescriptorSetLayout layout = *kernel.set_layout();
     auto sets = vk::raii::DescriptorSets(context_.device(), vk::DescriptorSetAllocateInfo(*descriptors_, layout));
@@ -200,29 +242,29 @@ void Recorder::bind(const Kernel& kernel, const Buffer& uniforms, std::span<cons
     std::vector<vk::DescriptorBufferInfo> infos;
     infos.reserve(storage.size() + 1);
     infos.emplace_back(uniforms.handle(), 0, VK_WHOLE_SIZE);
-    for (const Buffer* b : storage) infos.emplace_back(b->handle(), 0, VK_WHOLE_SIZE);
+    for (const BufferRef& b : storage) infos.emplace_back(b.handle, b.offset, b.range);
     std::vector<vk::WriteDescriptorSet> writes;
     for (uint32_t b = 0; b < infos.size(); ++b)
         writes.emplace_back(set, b, 0, 1, b == 0 ? vk::DescriptorType::eUniformBuffer : vk::DescriptorType::eStorageBuffer, nullptr, &infos[b]);
     context_.device().updateDescriptorSets(writes, nullptr);
-    auto& cmd = commands_[0];
-    cmd.bindPipeline(vk::PipelineBindPoint::eCompute, *kernel.pipeline());
-    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *kernel.layout(), 0, set, nullptr);
+    const vk::CommandBuffer cmd = cmd_;
+    cmd.bindPipeline(vk::PipelineBindPoint::eCompute, *kernel.pipeline(), dispatcher());
+    cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *kernel.layout(), 0, set, nullptr, dispatcher());
     const uint64_t push[2] = {count, first};
-    cmd.pushConstants<uint64_t>(*kernel.layout(), vk::ShaderStageFlagBits::eCompute, 0, push);
+    cmd.pushConstants(*kernel.layout(), vk::ShaderStageFlagBits::eCompute, 0, sizeof push, push, dispatcher());
 }
 
 void Recorder::launch(uint64_t gx, uint64_t gy, uint64_t gz) {
     const auto& limit = context_.properties().limits.maxComputeWorkGroupCount;
     if (gx > limit[0] || gy > limit[1] || gz > limit[2]) throw std::runtime_error("vulkan: dispatch beyond maxComputeWorkGroupCount");
-    auto& cmd = commands_[0];
-    cmd.dispatch(static_cast<uint32_t>(gx), static_cast<uint32_t>(gy), static_cast<uint32_t>(gz));
+    const vk::CommandBuffer cmd = cmd_;
+    cmd.dispatch(static_cast<uint32_t>(gx), static_cast<uint32_t>(gy), static_cast<uint32_t>(gz), dispatcher());
     // Every pass reads what the one before wrote.
     const vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eComputeShader, {}, barrier, nullptr, nullptr);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eComputeShader, {}, barrier, nullptr, nullptr, dispatcher());
 }
 
-void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count,
+void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count,
                         uint64_t per_group, uint64_t first) {
     if (count == 0) return;
     bind(kernel, uniforms, storage, count, first);
@@ -231,7 +273,7 @@ void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<
     launch(gx, (groups + gx - 1) / gx, 1);
 }
 
-void Recorder::dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t row_length,
+void Recorder::dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t row_length,
                              uint64_t rows) {
     if (row_length == 0 || rows == 0) return;
     bind(kernel, uniforms, storage, row_length, rows);
@@ -240,6 +282,7 @@ void Recorder::dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::
 }
 
 void Recorder::timestamp() {
+    if (!*queries_) return;  // an external recording has none
     if (timestamps_ >= max_timestamps_) throw std::logic_error("vulkan: too many timestamps");
     commands_[0].writeTimestamp(vk::PipelineStageFlagBits::eComputeShader, *queries_, timestamps_++);
 }

@@ -29,6 +29,17 @@ std::vector<DeviceDescription> list_devices();
 class Context {
 public:
     explicit Context(const ContextOptions& options);
+    // A caller's instance and device (embedding), made through the system's Vulkan loader: used,
+    // never destroyed. The device must have the features of embed.hpp enabled.
+    struct Borrowed {
+        VkInstance instance;
+        VkPhysicalDevice physical_device;
+        VkDevice device;
+        uint32_t queue_family;
+        VkQueue queue;
+    };
+    explicit Context(const Borrowed& handles);
+    ~Context();
     Context(const Context&) = delete;
     Context& operator=(const Context&) = delete;
 
@@ -39,11 +50,13 @@ public:
     const std::string& device_name() const { return device_name_; }
     bool software() const { return properties_.deviceType == vk::PhysicalDeviceType::eCpu; }
     uint32_t host_memory_type() const { return host_memory_type_; }
+    bool borrowed() const { return borrowed_; }
 
     // Validation messages (warnings and errors) since the last call.
     std::vector<std::string> take_validation_messages();
 
 private:
+    void finish_setup();
     static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
                                                      const VkDebugUtilsMessengerCallbackDataEXT*, void*);
 
@@ -57,6 +70,7 @@ private:
     uint32_t host_memory_type_ = 0;
     vk::PhysicalDeviceProperties properties_;
     std::string device_name_;
+    bool borrowed_ = false;
     std::mutex messages_mutex_;
     std::vector<std::string> messages_;
 };
@@ -77,6 +91,16 @@ private:
     vk::raii::Buffer buffer_;
     vk::raii::DeviceMemory memory_{nullptr};
     void* mapped_ = nullptr;
+};
+
+// A storage buffer binding: one of ours, or a caller's (embedding, see embed.hpp).
+struct BufferRef {
+    vk::Buffer handle;
+    vk::DeviceSize offset = 0;
+    vk::DeviceSize range = VK_WHOLE_SIZE;
+    BufferRef(const Buffer& b) : handle(b.handle()) {}
+    BufferRef(const Buffer* b) : handle(b->handle()) {}
+    BufferRef(vk::Buffer h, vk::DeviceSize o, vk::DeviceSize r) : handle(h), offset(o), range(r) {}
 };
 
 // One compute pipeline: binding 0 a uniform buffer, bindings 1..storage storage buffers, and
@@ -102,13 +126,17 @@ private:
 class Recorder {
 public:
     Recorder(const Context& context, uint32_t max_dispatches, uint32_t max_timestamps);
+    // Into a caller's command buffer, already begun (embedding): no timestamps, no submit().
+    Recorder(const Context& context, vk::CommandBuffer external, uint32_t max_dispatches);
+    // The last barrier of an external recording: shader writes to vertex input and index reads.
+    void finish_for_drawing();
     // Dispatches ceil(count / per_group) workgroups (as a 2D grid within the device's limits)
     // with push constants {count, first}.
-    void dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count,
+    void dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count,
                   uint64_t per_group = 256, uint64_t first = 0);
     // A row dispatch (shaders/common.glsl): row_length invocations along axis 0 for each of
     // `rows` rows, push constants {row_length, rows}.
-    void dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t row_length,
+    void dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t row_length,
                        uint64_t rows);
     void timestamp();
     // Ends with a barrier that makes the shaders' writes visible to the host, submits, waits.
@@ -116,12 +144,15 @@ public:
     std::vector<double> submit();
 
 private:
-    void bind(const Kernel& kernel, const Buffer& uniforms, std::span<const Buffer* const> storage, uint64_t count, uint64_t first);
+    void bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first);
     void launch(uint64_t gx, uint64_t gy, uint64_t gz);
+    // Commands on cmd_ go through the device's function pointers, as the raii handles' do.
+    const vk::raii::DeviceDispatcher& dispatcher() const { return *context_.device().getDispatcher(); }
 
     const Context& context_;
     vk::raii::CommandPool pool_{nullptr};
     vk::raii::CommandBuffers commands_{nullptr};
+    vk::CommandBuffer cmd_;  // ours (commands_[0]) or the caller's
     vk::raii::DescriptorPool descriptors_{nullptr};
     vk::raii::QueryPool queries_{nullptr};
     std::vector<vk::raii::DescriptorSet> sets_;

@@ -183,14 +183,14 @@ struct VulkanExtractor::Impl {
             level.push_back(&buffer(lv[k], counts[k] * 8));
             if (counts[k] > 1) level.back()->as<uint64_t>()[counts[k] - 1] = 0;  // the extra element's count
         }
-        const Buffer* up[] = {&values, level[0]};
+        const gpu::BufferRef up[] = {&values, level[0]};
         rec.dispatch(packed ? scan_local32_packed : scan_local32, grid, up, n, 1024);
         for (size_t k = 0; k + 1 < counts.size(); ++k) {
-            const Buffer* b[] = {level[k], level[k + 1]};
+            const gpu::BufferRef b[] = {level[k], level[k + 1]};
             rec.dispatch(scan_local64, grid, b, counts[k], 1024);
         }
         for (size_t k = counts.size() - 1; k-- > 1;) {
-            const Buffer* b[] = {level[k - 1], level[k]};
+            const gpu::BufferRef b[] = {level[k - 1], level[k]};
             rec.dispatch(scan_add64, grid, b, counts[k - 1]);
         }
         return *level[0];
@@ -240,204 +240,261 @@ struct VulkanExtractor::Impl {
         return distinct.size();
     }
 
+    struct SlabPlan {
+        int top = 0;                  // the slowest axis
+        int64_t layers = 0, layer_vertices = 1, owned_per_slab = 0;
+        int slabs = 0;
+    };
+    // The slab phase 1 last classified: its grid, and the totals phase 2 needs.
+    struct SlabState {
+        GridShape shape;
+        uint64_t grid_vertices = 0, cells = 0;
+        uint64_t vertices = 0, simplices = 0, active = 0;  // the slab's own mesh vertices, its simplices and active cells
+    } slab;
+
+    SlabPlan plan_slabs(const ScalarField& f) const;
+    void check_grid(const ScalarField& f) const;
+    void classify_slab(const ScalarField& f, const ExtractOptions& options, const SlabPlan& plan, int64_t z0, uint64_t vertex_base,
+                       VulkanPassTimes& sum);
+    void record_generation(gpu::Recorder& rec, ScalarType type, gpu::BufferRef pos, gpu::BufferRef eov, gpu::BufferRef simp);
+    void throw_validation_messages();
     void extract(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times);
 };
 
-void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
+// How a grid is cut into slabs along its slowest axis: each slab owns layers [z0, z1) (their
+// vertices and the cells above them) and also holds the layer below (for the missing-data
+// test of the cells there) and two above (layer z1's vertex ids, which the top cells use,
+// need z1's full edge masks). Layers per slab: as many as keep every grid-sized buffer within
+// one binding.
+VulkanExtractor::Impl::SlabPlan VulkanExtractor::Impl::plan_slabs(const ScalarField& f) const {
+    const GridShape& shape = f.shape;
+    const int d = shape.dim;
+    const size_t scalar = scalar_type_size(f.type);
+    SlabPlan plan;
+    plan.top = d - 1;
+    const int top = plan.top;
+    plan.layers = shape.size[top];
+    int64_t layer_cells = 1;
+    for (int a = 0; a < top; ++a) {
+        plan.layer_vertices *= shape.size[a];
+        layer_cells *= std::max<int64_t>(shape.size[a] - 1, 0);
+    }
+    const uint64_t binding = binding_limit();
+    const uint64_t per_layer = static_cast<uint64_t>(plan.layer_vertices) * std::max<uint64_t>(scalar, 4);
+    const uint64_t per_cell_layer = static_cast<uint64_t>(layer_cells) * (d <= 4 ? 4 : 8);
+    const int64_t fit = static_cast<int64_t>(binding / std::max<uint64_t>({per_layer, per_cell_layer, 1}));
+    if (fit < 4 && plan.layers > fit)
+        throw std::runtime_error("grid too large for " + context.device_name() + ": one layer along axis " + std::to_string(top) +
+                                 " does not fit in a binding (" + std::to_string(binding) + " bytes)");
+    plan.owned_per_slab = std::max<int64_t>(1, fit - 3);
+    plan.slabs = static_cast<int>((plan.layers + plan.owned_per_slab - 1) / plan.owned_per_slab);
+    return plan;
+}
+
+// Phase 1 for the slab that owns layers [z0, z1): upload, classify, scan (one or two
+// submissions, waited for); the totals size its outputs exactly.
+void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOptions& options, const SlabPlan& plan, int64_t z0,
+                                          uint64_t vertex_base, VulkanPassTimes& sum) {
+    const GridShape& shape = f.shape;
+    const int d = shape.dim, top = plan.top;
+    const int64_t layers = plan.layers, layer_vertices = plan.layer_vertices;
+    const size_t scalar = scalar_type_size(f.type);
+    if (d <= 4) ensure_table(d, options.pure_hull);
+    const tables::Polytope cube = tables::make_cube(d);
+    const int64_t z1 = std::min(layers, z0 + plan.owned_per_slab);
+    const int64_t zs = std::max<int64_t>(z0 - 1, 0), ze = std::min(layers - 1, z1 + 1);  // held: [zs, ze]
+    GridShape sub = shape;
+    sub.size[top] = ze - zs + 1;
+    const uint64_t snv = static_cast<uint64_t>(sub.num_vertices()), snc = static_cast<uint64_t>(sub.num_cells());
+
+    Buffer& grid = buffer(uniforms, sizeof(GridParams));
+    GridParams p{};
+    p.dim = static_cast<uint32_t>(d);
+    p.int_threshold = int_threshold(options.isovalue);
+    p.float_threshold = float_threshold(options.isovalue);
+    p.iso = static_cast<float>(options.isovalue);
+    p.double_iso = options.isovalue;
+    int64_t vs = 1, cs = 1;
+    for (int a = 0; a < d; ++a) {
+        p.size[a] = static_cast<uint32_t>(sub.size[a]);
+        p.origin[a] = static_cast<float>(shape.origin[a]);
+        p.spacing[a] = static_cast<float>(shape.spacing[a]);
+        p.vstride[a] = static_cast<uint32_t>(vs);
+        p.cstride[a] = static_cast<uint32_t>(cs);
+        vs *= sub.size[a];
+        cs *= std::max<int64_t>(sub.size[a] - 1, 1);
+    }
+    for (uint32_t u = 0; u < (1u << d); ++u)
+        for (int a = 0; a < d; ++a) p.corner_offset[u] += ((u >> a) & 1) * p.vstride[a];
+    p.vertex_base = vertex_base;
+    p.linear_base = static_cast<uint64_t>(zs * layer_vertices);
+    p.z_offset = static_cast<uint32_t>(zs);
+    p.owned_begin = static_cast<uint32_t>(z0 - zs);
+    p.owned_end = static_cast<uint32_t>(z1 - zs);
+    p.counted_end = static_cast<uint32_t>(std::min(z1 + 1, layers) - zs);
+    std::memcpy(grid.data(), &p, sizeof p);
+
+    // The slab's field, dense with axis 0 fastest (a gather for strided views).
+    Buffer& values = buffer(field, snv * scalar);
+    {
+        auto* out = static_cast<std::byte*>(values.data());
+        const auto* in = static_cast<const std::byte*>(f.data);
+        bool dense = true;
+        for (int a = 0, st = 1; a < d; st *= static_cast<int>(shape.size[a]), ++a) dense = dense && f.stride[a] == st;
+        if (dense) {
+            std::memcpy(out, in + static_cast<uint64_t>(zs * layer_vertices) * scalar, snv * scalar);
+        } else {
+            std::array<int64_t, kMaxGridDim> c{};
+            c[top] = zs;
+            for (uint64_t v = 0; v < snv; ++v) {
+                int64_t off = 0;
+                for (int a = 0; a < d; ++a) off += c[a] * f.stride[a];
+                std::memcpy(out + v * scalar, in + off * static_cast<int64_t>(scalar), scalar);
+                for (int a = 0; a < d && ++c[a] == (a == top ? ze + 1 : shape.size[a]); ++a) c[a] = a == top ? zs : 0;
+            }
+        }
+    }
+    Buffer& sign = buffer(signs, snv);
+    Buffer& flag = buffer(flags, 16);
+    flag.as<uint32_t>()[0] = 0;
+    Buffer& mask = buffer(masks, snv);
+    Buffer& vlocal = buffer(vertex_local, snv * 4);
+    Buffer& codes = buffer(cell_codes, snc * 4);
+    Buffer& clocal = buffer(cell_local, snc * 4);  // packed simplex counts and active flags, then their scan
+    Buffer& edge_info = buffer(edges, cube.edges.size() * sizeof(CubeEdge));
+    for (size_t e = 0; e < cube.edges.size(); ++e) {
+        auto [u, w] = cube.edges[e];
+        edge_info.as<CubeEdge>()[e] = CubeEdge{p.corner_offset[u], (1u << std::countr_zero(u ^ w)) - 1, 0};
+    }
+
+    // Phase 1: classify, scan; the totals size every output exactly.
+    gpu::Recorder first(context, 64, 8);
+    first.timestamp();
+    {
+        const gpu::BufferRef b[] = {&values, &sign, &flag};
+        first.dispatch(classify_vertices[static_cast<int>(f.type)], grid, b, snv);
+    }
+    std::vector<double> ms1;
+    std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
+    if (d <= 4) {
+        const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
+        first.dispatch_rows(classify_grid, grid, b, sub.size[0], snv / sub.size[0]);
+    } else {
+        Buffer& codes64 = buffer(cell_codes64, snc * 8);
+        const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &codes64};
+        first.dispatch_rows(classify_grid_lazy, grid, b, sub.size[0], snv / sub.size[0]);
+        first.timestamp();
+        ms1 = first.submit();
+        const uint64_t distinct = upload_compact_table(d, options.pure_hull, snc);
+        lookup.emplace(context, 64, 8);
+        lookup->timestamp();
+        const gpu::BufferRef l[] = {&codes64, &*buffers[cases], &*buffers[table_offsets], &codes, &clocal};
+        lookup->dispatch(lookup_cells, grid, l, snc, 256, distinct);
+    }
+    gpu::Recorder& scans = lookup ? *lookup : first;
+    scans.timestamp();
+    Buffer& vsums = record_scan(scans, grid, vlocal, snv, 0);
+    Buffer& csums = record_scan(scans, grid, clocal, snc, 1, true);
+    scans.timestamp();
+    {
+        const std::vector<double> ms = scans.submit();
+        ms1.insert(ms1.end(), ms.begin(), ms.end());
+    }
+    // Intervals: classify (the full-table pass, or the code pass then the lookup), then scan.
+    if (ms1.size() == 3) ms1 = {ms1[0] + ms1[1], ms1[2]};
+
+    // The slab's own vertices end where layer z1 (counted for its ids, owned by the next
+    // slab) begins; the layers outside [z0, z1] count nothing.
+    const uint64_t owned_end = static_cast<uint64_t>(z1 - zs) * static_cast<uint64_t>(layer_vertices);
+    const uint64_t owned_vertices = owned_end < snv ? vlocal.as<uint32_t>()[owned_end] + vsums.as<uint64_t>()[owned_end / 1024]
+                                                    : vsums.as<uint64_t>()[(snv + 1023) / 1024];
+    const uint64_t cell_totals = csums.as<uint64_t>()[(snc + 1023) / 1024];  // packed: see pack_cell
+    const uint64_t slab_simplices = cell_totals & 0xffffffffu, slab_active = cell_totals >> 32;
+    if (vertex_base + owned_vertices > std::numeric_limits<uint32_t>::max())
+        throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
+
+    slab = SlabState{sub, snv, snc, owned_vertices, slab_simplices, slab_active};
+    sum.classify += ms1.size() > 0 ? ms1[0] : 0;
+    sum.scan += ms1.size() > 1 ? ms1[1] : 0;
+    ++sum.slabs;
+}
+
+// Phase 2 for the slab classify_slab left: compaction and generation recorded into rec, the
+// positions, edges of vertices and simplices written to the given bindings.
+void VulkanExtractor::Impl::record_generation(gpu::Recorder& rec, ScalarType type, gpu::BufferRef pos, gpu::BufferRef eov, gpu::BufferRef simp) {
+    const SlabState& s = slab;
+    Buffer& cells = buffer(active_cells, s.active * 4);
+    const Buffer& grid = *buffers[uniforms];
+    rec.timestamp();
+    {
+        const gpu::BufferRef b[] = {&*buffers[cell_codes], &*buffers[table_offsets], &*buffers[cell_local], &*levels[1][0], &cells};
+        rec.dispatch(compact_cells, grid, b, s.cells);
+    }
+    rec.timestamp();
+    if (s.vertices > 0) {
+        const gpu::BufferRef b[] = {&*buffers[field], &*buffers[masks], &*buffers[vertex_local], &*levels[0][0], pos, eov};
+        rec.dispatch_rows(generate_vertices[static_cast<int>(type)], grid, b, s.shape.size[0], s.grid_vertices / s.shape.size[0]);
+    }
+    if (s.active > 0) {
+        const gpu::BufferRef b[] = {&cells, &*buffers[cell_codes], &*buffers[cell_local], &*levels[1][0], &*buffers[table_offsets],
+                                    &*buffers[table_edges], &*buffers[edges], &*buffers[masks], &*buffers[vertex_local], &*levels[0][0], simp};
+        rec.dispatch(generate_simplices, grid, b, s.active);
+    }
+    rec.timestamp();
+}
+
+void VulkanExtractor::Impl::check_grid(const ScalarField& f) const {
     const GridShape& shape = f.shape;
     const int d = shape.dim;
     if (d < 1 || d > kMaxGridDim) throw std::invalid_argument("grid dimension " + std::to_string(d) + " out of range (1 to 6)");
     for (int a = 0; a < d; ++a)
         if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
-    const uint64_t nv = static_cast<uint64_t>(shape.num_vertices());
-    const size_t scalar = scalar_type_size(f.type);
-    if (nv > std::numeric_limits<uint32_t>::max()) throw std::runtime_error("grid too large for 32-bit vertex indices on the Vulkan backend");
+    if (static_cast<uint64_t>(shape.num_vertices()) > std::numeric_limits<uint32_t>::max())
+        throw std::runtime_error("grid too large for 32-bit vertex indices on the Vulkan backend");
+}
 
-    // Slabs along the slowest axis: each owns layers [z0, z1) (their vertices and the cells
-    // above them) and also holds the layer below (for the missing-data test of the cells there)
-    // and two above (layer z1's vertex ids, which the top cells use, need z1's full edge masks).
-    // Layers per slab: as many as keep every buffer within one binding.
-    const int top = d - 1;
-    const int64_t layers = shape.size[top];
-    int64_t layer_vertices = 1, layer_cells = 1;
-    for (int a = 0; a < top; ++a) {
-        layer_vertices *= shape.size[a];
-        layer_cells *= std::max<int64_t>(shape.size[a] - 1, 0);
-    }
-    const uint64_t binding = binding_limit();
-    const uint64_t per_layer = static_cast<uint64_t>(layer_vertices) * std::max<uint64_t>(scalar, 4);
-    const uint64_t per_cell_layer = static_cast<uint64_t>(layer_cells) * (d <= 4 ? 4 : 8);
-    const int64_t fit = static_cast<int64_t>(binding / std::max<uint64_t>({per_layer, per_cell_layer, 1}));
-    if (fit < 4 && layers > fit)
-        throw std::runtime_error("grid too large for " + context.device_name() + ": one layer along axis " + std::to_string(top) +
-                                 " does not fit in a binding (" + std::to_string(binding) + " bytes)");
-    const int64_t owned_per_slab = std::max<int64_t>(1, fit - 3);
+void VulkanExtractor::Impl::throw_validation_messages() {
+    if (auto messages = context.take_validation_messages(); !messages.empty())
+        throw std::runtime_error("Vulkan validation: " + messages.front() +
+                                 (messages.size() > 1 ? " (and " + std::to_string(messages.size() - 1) + " more)" : ""));
+}
 
-    if (d <= 4) ensure_table(d, options.pure_hull);
-    const tables::Polytope cube = tables::make_cube(d);
+void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
+    check_grid(f);
+    const int d = f.shape.dim;
+    const SlabPlan plan = plan_slabs(f);
     mesh.dim = d;
     mesh.positions.clear();
     mesh.edge_of_vertex.clear();
     mesh.simplices.clear();
     uint64_t vertex_base = 0, total_active = 0;
     VulkanPassTimes sum;
-    for (int64_t z0 = 0; z0 < layers; z0 += owned_per_slab) {
-        const int64_t z1 = std::min(layers, z0 + owned_per_slab);
-        const int64_t zs = std::max<int64_t>(z0 - 1, 0), ze = std::min(layers - 1, z1 + 1);  // held: [zs, ze]
-        GridShape sub = shape;
-        sub.size[top] = ze - zs + 1;
-        const uint64_t snv = static_cast<uint64_t>(sub.num_vertices()), snc = static_cast<uint64_t>(sub.num_cells());
-
-        Buffer& grid = buffer(uniforms, sizeof(GridParams));
-        GridParams p{};
-        p.dim = static_cast<uint32_t>(d);
-        p.int_threshold = int_threshold(options.isovalue);
-        p.float_threshold = float_threshold(options.isovalue);
-        p.iso = static_cast<float>(options.isovalue);
-        p.double_iso = options.isovalue;
-        int64_t vs = 1, cs = 1;
-        for (int a = 0; a < d; ++a) {
-            p.size[a] = static_cast<uint32_t>(sub.size[a]);
-            p.origin[a] = static_cast<float>(shape.origin[a]);
-            p.spacing[a] = static_cast<float>(shape.spacing[a]);
-            p.vstride[a] = static_cast<uint32_t>(vs);
-            p.cstride[a] = static_cast<uint32_t>(cs);
-            vs *= sub.size[a];
-            cs *= std::max<int64_t>(sub.size[a] - 1, 1);
-        }
-        for (uint32_t u = 0; u < (1u << d); ++u)
-            for (int a = 0; a < d; ++a) p.corner_offset[u] += ((u >> a) & 1) * p.vstride[a];
-        p.vertex_base = vertex_base;
-        p.linear_base = static_cast<uint64_t>(zs * layer_vertices);
-        p.z_offset = static_cast<uint32_t>(zs);
-        p.owned_begin = static_cast<uint32_t>(z0 - zs);
-        p.owned_end = static_cast<uint32_t>(z1 - zs);
-        p.counted_end = static_cast<uint32_t>(std::min(z1 + 1, layers) - zs);
-        std::memcpy(grid.data(), &p, sizeof p);
-
-        // The slab's field, dense with axis 0 fastest (a gather for strided views).
-        Buffer& values = buffer(field, snv * scalar);
-        {
-            auto* out = static_cast<std::byte*>(values.data());
-            const auto* in = static_cast<const std::byte*>(f.data);
-            bool dense = true;
-            for (int a = 0, st = 1; a < d; st *= static_cast<int>(shape.size[a]), ++a) dense = dense && f.stride[a] == st;
-            if (dense) {
-                std::memcpy(out, in + static_cast<uint64_t>(zs * layer_vertices) * scalar, snv * scalar);
-            } else {
-                std::array<int64_t, kMaxGridDim> c{};
-                c[top] = zs;
-                for (uint64_t v = 0; v < snv; ++v) {
-                    int64_t off = 0;
-                    for (int a = 0; a < d; ++a) off += c[a] * f.stride[a];
-                    std::memcpy(out + v * scalar, in + off * static_cast<int64_t>(scalar), scalar);
-                    for (int a = 0; a < d && ++c[a] == (a == top ? ze + 1 : shape.size[a]); ++a) c[a] = a == top ? zs : 0;
-                }
-            }
-        }
-        Buffer& sign = buffer(signs, snv);
-        Buffer& flag = buffer(flags, 16);
-        flag.as<uint32_t>()[0] = 0;
-        Buffer& mask = buffer(masks, snv);
-        Buffer& vlocal = buffer(vertex_local, snv * 4);
-        Buffer& codes = buffer(cell_codes, snc * 4);
-        Buffer& clocal = buffer(cell_local, snc * 4);  // packed simplex counts and active flags, then their scan
-        Buffer& edge_info = buffer(edges, cube.edges.size() * sizeof(CubeEdge));
-        for (size_t e = 0; e < cube.edges.size(); ++e) {
-            auto [u, w] = cube.edges[e];
-            edge_info.as<CubeEdge>()[e] = CubeEdge{p.corner_offset[u], (1u << std::countr_zero(u ^ w)) - 1, 0};
-        }
-
-        // Phase 1: classify, scan; the totals size every output exactly.
-        gpu::Recorder first(context, 64, 8);
-        first.timestamp();
-        {
-            const Buffer* b[] = {&values, &sign, &flag};
-            first.dispatch(classify_vertices[static_cast<int>(f.type)], grid, b, snv);
-        }
-        std::vector<double> ms1;
-        std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
-        if (d <= 4) {
-            const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
-            first.dispatch_rows(classify_grid, grid, b, sub.size[0], snv / sub.size[0]);
-        } else {
-            Buffer& codes64 = buffer(cell_codes64, snc * 8);
-            const Buffer* b[] = {&sign, &flag, &mask, &vlocal, &codes64};
-            first.dispatch_rows(classify_grid_lazy, grid, b, sub.size[0], snv / sub.size[0]);
-            first.timestamp();
-            ms1 = first.submit();
-            const uint64_t distinct = upload_compact_table(d, options.pure_hull, snc);
-            lookup.emplace(context, 64, 8);
-            lookup->timestamp();
-            const Buffer* l[] = {&codes64, &*buffers[cases], &*buffers[table_offsets], &codes, &clocal};
-            lookup->dispatch(lookup_cells, grid, l, snc, 256, distinct);
-        }
-        gpu::Recorder& scans = lookup ? *lookup : first;
-        scans.timestamp();
-        Buffer& vsums = record_scan(scans, grid, vlocal, snv, 0);
-        Buffer& csums = record_scan(scans, grid, clocal, snc, 1, true);
-        scans.timestamp();
-        {
-            const std::vector<double> ms = scans.submit();
-            ms1.insert(ms1.end(), ms.begin(), ms.end());
-        }
-        // Intervals: classify (the full-table pass, or the code pass then the lookup), then scan.
-        if (ms1.size() == 3) ms1 = {ms1[0] + ms1[1], ms1[2]};
-
-        // The slab's own vertices end where layer z1 (counted for its ids, owned by the next
-        // slab) begins; the layers outside [z0, z1] count nothing.
-        const uint64_t owned_end = static_cast<uint64_t>(z1 - zs) * static_cast<uint64_t>(layer_vertices);
-        const uint64_t owned_vertices = owned_end < snv ? vlocal.as<uint32_t>()[owned_end] + vsums.as<uint64_t>()[owned_end / 1024]
-                                                        : vsums.as<uint64_t>()[(snv + 1023) / 1024];
-        const uint64_t cell_totals = csums.as<uint64_t>()[(snc + 1023) / 1024];  // packed: see pack_cell
-        const uint64_t slab_simplices = cell_totals & 0xffffffffu, slab_active = cell_totals >> 32;
-        if (vertex_base + owned_vertices > std::numeric_limits<uint32_t>::max())
-            throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
-
-        // Phase 2: compact, generate into this slab's outputs.
-        Buffer& cells = buffer(active_cells, slab_active * 4);
-        Buffer& pos = buffer(positions, owned_vertices * d * sizeof(float));
-        Buffer& eov = buffer(edge_of_vertex, owned_vertices * 8);
-        Buffer& simp = buffer(simplices, slab_simplices * d * 4);
+    for (int64_t z0 = 0; z0 < plan.layers; z0 += plan.owned_per_slab) {
+        classify_slab(f, options, plan, z0, vertex_base, sum);
+        const SlabState& s = slab;
+        Buffer& pos = buffer(positions, s.vertices * d * sizeof(float));
+        Buffer& eov = buffer(edge_of_vertex, s.vertices * 8);
+        Buffer& simp = buffer(simplices, s.simplices * d * 4);
         gpu::Recorder second(context, 8, 4);
-        second.timestamp();
-        {
-            const Buffer* b[] = {&codes, &*buffers[table_offsets], &clocal, &csums, &cells};
-            second.dispatch(compact_cells, grid, b, snc);
-        }
-        second.timestamp();
-        {
-            const Buffer* b[] = {&values, &mask, &vlocal, &vsums, &pos, &eov};
-            second.dispatch_rows(generate_vertices[static_cast<int>(f.type)], grid, b, sub.size[0], snv / sub.size[0]);
-        }
-        {
-            const Buffer* b[] = {&cells, &codes, &clocal, &csums, &*buffers[table_offsets], &*buffers[table_edges], &edge_info, &mask, &vlocal, &vsums, &simp};
-            second.dispatch(generate_simplices, grid, b, slab_active);
-        }
-        second.timestamp();
+        record_generation(second, f.type, pos, eov, simp);
         const std::vector<double> ms2 = second.submit();
-        if (auto messages = context.take_validation_messages(); !messages.empty())
-            throw std::runtime_error("Vulkan validation: " + messages.front() +
-                                     (messages.size() > 1 ? " (and " + std::to_string(messages.size() - 1) + " more)" : ""));
+        throw_validation_messages();
 
         const size_t at_v = mesh.edge_of_vertex.size(), at_s = mesh.simplices.size();
-        mesh.positions.resize((at_v + owned_vertices) * d);
-        std::memcpy(mesh.positions.data() + at_v * d, pos.data(), owned_vertices * d * sizeof(float));
-        mesh.edge_of_vertex.resize(at_v + owned_vertices);
-        std::memcpy(mesh.edge_of_vertex.data() + at_v, eov.data(), owned_vertices * 8);
-        mesh.simplices.resize(at_s + slab_simplices * d);
+        mesh.positions.resize((at_v + s.vertices) * d);
+        std::memcpy(mesh.positions.data() + at_v * d, pos.data(), s.vertices * d * sizeof(float));
+        mesh.edge_of_vertex.resize(at_v + s.vertices);
+        std::memcpy(mesh.edge_of_vertex.data() + at_v, eov.data(), s.vertices * 8);
+        mesh.simplices.resize(at_s + s.simplices * d);
         const uint32_t* si = simp.as<uint32_t>();
-        for (uint64_t i = 0; i < slab_simplices * d; ++i) mesh.simplices.data()[at_s + i] = si[i];
-        vertex_base += owned_vertices;
-        total_active += slab_active;
-        sum.classify += ms1.size() > 0 ? ms1[0] : 0;
-        sum.scan += ms1.size() > 1 ? ms1[1] : 0;
+        for (uint64_t i = 0; i < s.simplices * d; ++i) mesh.simplices.data()[at_s + i] = si[i];
+        vertex_base += s.vertices;
+        total_active += s.active;
         sum.compact += ms2.size() > 0 ? ms2[0] : 0;
         sum.generate += ms2.size() > 1 ? ms2[1] : 0;
-        ++sum.slabs;
     }
     if (stats) {
-        stats->cells = shape.num_cells();
+        stats->cells = f.shape.num_cells();
         stats->active_cells = static_cast<int64_t>(total_active);
     }
     if (times) *times = sum;
