@@ -18,6 +18,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 find_package(CLI11 CONFIG REQUIRED)
+# The Vulkan backend needs the Vulkan headers and glslangValidator (Debian: libvulkan-dev,
+# glslang-tools); without them isohull builds CPU-only. Found here so that the tests see the
+# imported targets too.
+option(ISOHULL_REQUIRE_VULKAN "Fail the configuration when the Vulkan backend cannot be built" OFF)
+find_package(Vulkan COMPONENTS glslangValidator)
 
 # Aggregates with default members are initialized partially on purpose.
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)

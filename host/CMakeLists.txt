@@ -11,12 +11,10 @@ add_library(isohull_host
 target_include_directories(isohull_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(isohull_host PUBLIC isohull_builtin_tables Threads::Threads PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER)
 
-# The Vulkan backend needs the Vulkan headers and glslangValidator (Debian: libvulkan-dev,
-# glslang-tools); without them the tool builds CPU-only.
-option(ISOHULL_REQUIRE_VULKAN "Fail the configuration when the Vulkan backend cannot be built" OFF)
-find_package(Vulkan COMPONENTS glslangValidator)
+# The Vulkan backend (found in the top-level CMakeLists.txt).
 if(Vulkan_FOUND AND TARGET Vulkan::glslangValidator)
   add_subdirectory(vulkan)
+  add_subdirectory(examples)
 elseif(ISOHULL_REQUIRE_VULKAN)
   message(FATAL_ERROR "Vulkan headers or glslangValidator not found (Debian: libvulkan-dev glslang-tools)")
 else()

@@ -43,4 +43,14 @@ if(TARGET isohull_vulkan)
   target_link_libraries(test_vulkan_extract PRIVATE isohull_vulkan GTest::gtest_main)
   gtest_discover_tests(test_vulkan_extract DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT")
+  add_executable(test_vulkan_embed vulkan/test_vulkan_embed.cpp)
+  target_link_libraries(test_vulkan_embed PRIVATE isohull_vulkan Vulkan::Headers GTest::gtest_main ${CMAKE_DL_LIBS})
+  gtest_discover_tests(test_vulkan_embed DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+endif()
+if(TARGET isohull-render-offscreen)
+  add_test(NAME vulkan.render_offscreen COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/check_render.sh $<TARGET_FILE:isohull-render-offscreen>
+    ${CMAKE_CURRENT_BINARY_DIR}/render_offscreen.png)
+  set_tests_properties(vulkan.render_offscreen PROPERTIES
+    ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;ISOHULL_VULKAN_VALIDATION=1")
 endif()

@@ -1,5 +1,7 @@
 #include "extract_vulkan.hpp"
 
+#include "embed.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -125,8 +127,12 @@ struct VulkanExtractor::Impl {
     bool table_pure = false;
     std::map<std::pair<int, bool>, std::unique_ptr<tables::LazyTable>> lazy;  // 5D, 6D: entries kept between calls
 
-    explicit Impl(const VulkanOptions& o)
-        : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}),
+    explicit Impl(const VulkanOptions& o) : Impl(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}, o.max_binding_bytes) {}
+    explicit Impl(const VulkanDeviceHandles& h)
+        : Impl(gpu::Context::Borrowed{h.instance, h.physical_device, h.device, h.queue_family, h.queue}, 0) {}
+    template <class ContextArgument>
+    Impl(const ContextArgument& c, uint64_t max_binding)
+        : context(c),
           classify_grid(context, code(spirv_classify_grid), 7),
           classify_grid_lazy(context, code(spirv_classify_grid_lazy), 5),
           compact_cells(context, code(spirv_compact_cells), 5),
@@ -136,7 +142,7 @@ struct VulkanExtractor::Impl {
           scan_local32(context, code(spirv_scan_local32), 2),
           scan_local32_packed(context, code(spirv_scan_local32_packed), 2),
           scan_local64(context, code(spirv_scan_local64), 2),
-          max_binding_bytes(o.max_binding_bytes) {
+          max_binding_bytes(max_binding) {
         const std::span<const uint32_t> cv[] = {code(spirv_classify_vertices_0), code(spirv_classify_vertices_1), code(spirv_classify_vertices_2),
                                                 code(spirv_classify_vertices_3), code(spirv_classify_vertices_4), code(spirv_classify_vertices_5),
                                                 code(spirv_classify_vertices_6), code(spirv_classify_vertices_7)};
@@ -516,6 +522,51 @@ bool VulkanExtractor::software_device() const { return impl_->context.software()
 
 void VulkanExtractor::extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats, VulkanPassTimes* times) {
     impl_->extract(field, options, out, stats, times);
+}
+
+struct VulkanEmbeddedExtractor::Impl {
+    VulkanExtractor::Impl x;
+    ScalarType type = ScalarType::f32;
+    int dim = 0;
+    bool prepared = false;
+    std::optional<gpu::Recorder> recording;  // its descriptor sets live until the next call
+    explicit Impl(const VulkanDeviceHandles& h) : x(h) {}
+};
+
+VulkanEmbeddedExtractor::VulkanEmbeddedExtractor(const VulkanDeviceHandles& handles) : impl_(std::make_unique<Impl>(handles)) {}
+VulkanEmbeddedExtractor::~VulkanEmbeddedExtractor() = default;
+
+VulkanMeshSizes VulkanEmbeddedExtractor::prepare(const ScalarField& field, const ExtractOptions& options) {
+    auto& x = impl_->x;
+    impl_->recording.reset();
+    impl_->prepared = false;
+    x.check_grid(field);
+    const auto plan = x.plan_slabs(field);
+    if (plan.slabs != 1) throw std::runtime_error("grid too large to embed: it needs " + std::to_string(plan.slabs) + " slabs on " + x.context.device_name());
+    VulkanPassTimes times;
+    x.classify_slab(field, options, plan, 0, 0, times);
+    impl_->type = field.type;
+    impl_->dim = field.shape.dim;
+    impl_->prepared = true;
+    return {field.shape.dim, x.slab.vertices, x.slab.simplices};
+}
+
+void VulkanEmbeddedExtractor::record(VkCommandBuffer cmd, VkBuffer vertex_buffer, VkDeviceSize vertex_offset, VkBuffer index_buffer,
+                                     VkDeviceSize index_offset) {
+    auto& x = impl_->x;
+    if (!impl_->prepared) throw std::logic_error("VulkanEmbeddedExtractor::record before prepare");
+    const uint64_t align = x.context.properties().limits.minStorageBufferOffsetAlignment;
+    if (vertex_offset % align || index_offset % align)
+        throw std::invalid_argument("buffer offsets must be multiples of minStorageBufferOffsetAlignment (" + std::to_string(align) + ")");
+    const uint64_t d = static_cast<uint64_t>(impl_->dim);
+    const uint64_t vbytes = x.slab.vertices * d * 4, ibytes = x.slab.simplices * d * 4;
+    Buffer& eov = x.buffer(VulkanExtractor::Impl::edge_of_vertex, x.slab.vertices * 8);  // not asked for: scratch
+    impl_->recording.reset();
+    impl_->recording.emplace(x.context, vk::CommandBuffer(cmd), 8);
+    x.record_generation(*impl_->recording, impl_->type, gpu::BufferRef(vertex_buffer, vertex_offset, std::max<uint64_t>(vbytes, 4)), eov,
+                        gpu::BufferRef(index_buffer, index_offset, std::max<uint64_t>(ibytes, 4)));
+    impl_->recording->finish_for_drawing();
+    impl_->prepared = false;
 }
 
 }  // namespace isohull

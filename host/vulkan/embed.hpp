@@ -1,0 +1,59 @@
+// Embedding in a Vulkan renderer: the extraction passes on the caller's device, recorded into
+// the caller's command buffer, writing into the caller's buffers (positions usable as a vertex
+// buffer, 3D triangles' indices as an index buffer). Example: host/examples/render_offscreen.cpp.
+#pragma once
+
+#include <memory>
+
+#include <vulkan/vulkan_core.h>
+
+#include "../core/grid.hpp"
+#include "../cpu/extract.hpp"
+
+namespace isohull {
+
+// The caller's Vulkan objects, made through the system's loader. The device must have been
+// created with shaderInt64, shaderFloat64, shaderInt16, storageBuffer16BitAccess,
+// storageBuffer8BitAccess and shaderInt8 enabled, and the queue family must support compute.
+struct VulkanDeviceHandles {
+    VkInstance instance = VK_NULL_HANDLE;
+    VkPhysicalDevice physical_device = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    uint32_t queue_family = 0;
+    VkQueue queue = VK_NULL_HANDLE;  // prepare() submits its classification here and waits
+};
+
+struct VulkanMeshSizes {
+    int dim = 0;
+    uint64_t vertices = 0;   // positions: vertices * dim floats, tightly packed
+    uint64_t simplices = 0;  // indices: simplices * dim uint32 (triangles in 3D)
+    uint64_t position_bytes() const { return vertices * static_cast<uint64_t>(dim) * 4; }
+    uint64_t index_bytes() const { return simplices * static_cast<uint64_t>(dim) * 4; }
+};
+
+class VulkanEmbeddedExtractor {
+public:
+    explicit VulkanEmbeddedExtractor(const VulkanDeviceHandles& handles);
+    ~VulkanEmbeddedExtractor();
+    VulkanEmbeddedExtractor(const VulkanEmbeddedExtractor&) = delete;
+    VulkanEmbeddedExtractor& operator=(const VulkanEmbeddedExtractor&) = delete;
+
+    // Uploads the field, classifies and scans it on the caller's queue (waiting), and returns
+    // the exact output sizes. The grid must fit in one pass (no slabs: std::runtime_error).
+    VulkanMeshSizes prepare(const ScalarField& field, const ExtractOptions& options);
+
+    // Records compaction and generation into `cmd` (begun, outside a render pass), writing the
+    // positions at vertex_buffer + vertex_offset and the indices at index_buffer + index_offset
+    // (the mesh of extract_cpu, the same values), then a barrier to vertex input and index
+    // reads. Both buffers need VK_BUFFER_USAGE_STORAGE_BUFFER_BIT (and VERTEX_BUFFER / INDEX_BUFFER
+    // to draw), room for prepare()'s sizes, and offsets that are multiples of
+    // minStorageBufferOffsetAlignment. This extractor's own buffers are read when `cmd` runs:
+    // call it again only after that command buffer has completed.
+    void record(VkCommandBuffer cmd, VkBuffer vertex_buffer, VkDeviceSize vertex_offset, VkBuffer index_buffer, VkDeviceSize index_offset);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace isohull

@@ -1,0 +1,100 @@
+// Embedding: a caller's device, command buffer and buffers get exactly the CPU reference's mesh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include <vulkan/vulkan_raii.hpp>
+
+#include "host/cpu/extract.hpp"
+#include "host/vulkan/embed.hpp"
+
+namespace isohull {
+namespace {
+
+struct CallerDevice {
+    vk::raii::Context loader;
+    vk::raii::Instance instance{nullptr};
+    vk::raii::PhysicalDevice physical{nullptr};
+    vk::raii::Device device{nullptr};
+    vk::raii::Queue queue{nullptr};
+    uint32_t family = 0;
+
+    CallerDevice() {
+        vk::ApplicationInfo app("isohull-test", 1, nullptr, 0, VK_API_VERSION_1_2);
+        instance = vk::raii::Instance(loader, vk::InstanceCreateInfo({}, &app));
+        physical = std::move(vk::raii::PhysicalDevices(instance)[0]);
+        const auto families = physical.getQueueFamilyProperties();
+        while (!(families[family].queueFlags & vk::QueueFlagBits::eCompute)) ++family;
+        const float priority = 1;
+        vk::DeviceQueueCreateInfo q({}, family, 1, &priority);
+        vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features> chain;
+        chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(q);
+        auto& f = chain.get<vk::PhysicalDeviceFeatures2>().features;
+        f.shaderInt64 = f.shaderFloat64 = f.shaderInt16 = VK_TRUE;
+        chain.get<vk::PhysicalDeviceVulkan11Features>().storageBuffer16BitAccess = VK_TRUE;
+        chain.get<vk::PhysicalDeviceVulkan12Features>().storageBuffer8BitAccess = VK_TRUE;
+        chain.get<vk::PhysicalDeviceVulkan12Features>().shaderInt8 = VK_TRUE;
+        device = vk::raii::Device(physical, chain.get<vk::DeviceCreateInfo>());
+        queue = device.getQueue(family, 0);
+    }
+
+    // A host-visible buffer, mapped.
+    struct Mapped {
+        vk::raii::Buffer buffer{nullptr};
+        vk::raii::DeviceMemory memory{nullptr};
+        void* data = nullptr;
+    };
+    Mapped mapped(vk::DeviceSize size, vk::BufferUsageFlags usage) {
+        Mapped m;
+        m.buffer = vk::raii::Buffer(device, vk::BufferCreateInfo({}, std::max<vk::DeviceSize>(size, 16), usage));
+        const auto req = m.buffer.getMemoryRequirements();
+        const auto props = physical.getMemoryProperties();
+        uint32_t t = 0;
+        const auto want = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
+        while (!((req.memoryTypeBits >> t) & 1) || (props.memoryTypes[t].propertyFlags & want) != want) ++t;
+        m.memory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(req.size, t));
+        m.buffer.bindMemory(*m.memory, 0);
+        m.data = m.memory.mapMemory(0, VK_WHOLE_SIZE);
+        return m;
+    }
+};
+
+TEST(VulkanEmbed, CallersBuffersGetTheCpuMesh) {
+    CallerDevice caller;
+    VulkanEmbeddedExtractor extractor({*caller.instance, *caller.physical, *caller.device, caller.family, *caller.queue});
+    std::mt19937_64 rng(9);
+    for (const std::vector<int64_t>& dims : std::vector<std::vector<int64_t>>{{29, 23, 17}, {9, 8, 7, 6}, {3, 3, 4, 3, 3}}) {
+        GridShape s;
+        s.dim = static_cast<int>(dims.size());
+        for (int a = 0; a < s.dim; ++a) s.size[a] = dims[a];
+        std::vector<float> v(static_cast<size_t>(s.num_vertices()));
+        for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
+        const ScalarField field = ScalarField::dense(s, ScalarType::f32, v.data());
+        const Mesh cpu = extract_cpu(field, {0.1});
+        const VulkanMeshSizes sizes = extractor.prepare(field, {0.1});
+        ASSERT_EQ(sizes.vertices, cpu.num_vertices());
+        ASSERT_EQ(sizes.simplices, cpu.num_simplices());
+        auto vb = caller.mapped(sizes.position_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eVertexBuffer);
+        auto ib = caller.mapped(sizes.index_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eIndexBuffer);
+        vk::raii::CommandPool pool(caller.device, vk::CommandPoolCreateInfo({}, caller.family));
+        vk::raii::CommandBuffers cmds(caller.device, vk::CommandBufferAllocateInfo(*pool, vk::CommandBufferLevel::ePrimary, 1));
+        cmds[0].begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+        extractor.record(*cmds[0], *vb.buffer, 0, *ib.buffer, 0);
+        const vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+        cmds[0].pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, to_host, nullptr, nullptr);
+        cmds[0].end();
+        vk::raii::Fence fence(caller.device, vk::FenceCreateInfo());
+        const vk::CommandBuffer handle = *cmds[0];
+        caller.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
+        ASSERT_EQ(caller.device.waitForFences(*fence, VK_TRUE, UINT64_MAX), vk::Result::eSuccess);
+        EXPECT_EQ(std::memcmp(vb.data, cpu.positions.data(), sizes.position_bytes()), 0) << s.dim << "D positions";
+        const auto* idx = static_cast<const uint32_t*>(ib.data);
+        for (size_t i = 0; i < cpu.simplices.size(); ++i) ASSERT_EQ(idx[i], cpu.simplices[i]) << s.dim << "D index " << i;
+    }
+    EXPECT_THROW(extractor.record(VK_NULL_HANDLE, VK_NULL_HANDLE, 0, VK_NULL_HANDLE, 0), std::logic_error);  // not prepared
+}
+
+}  // namespace
+}  // namespace isohull
