@@ -157,19 +157,25 @@ Context::~Context() {
 void Context::finish_setup() {
     properties_ = physical_.getProperties();
     device_name_ = properties_.deviceName.data();
+    // Device memory: the device-local type on the largest heap. Host memory: host-visible and
+    // coherent, on that same type when it is host-visible too (unified memory, resizable BAR),
+    // else the first such type (system memory the device reaches over the bus; a small
+    // device-local window such as a 256 MiB BAR would run out).
     const auto memory = physical_.getMemoryProperties();
-    const auto wanted_flags = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
-    int best = -1;
+    const auto host_flags = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
+    int device = -1, host = -1;
     for (uint32_t t = 0; t < memory.memoryTypeCount; ++t) {
-        const auto flags = memory.memoryTypes[t].propertyFlags;
-        if ((flags & wanted_flags) != wanted_flags) continue;
-        // Prefer memory the device reads fast (lavapipe's only type is all of these).
-        if (best < 0 || ((flags & vk::MemoryPropertyFlagBits::eDeviceLocal) &&
-                         !(memory.memoryTypes[best].propertyFlags & vk::MemoryPropertyFlagBits::eDeviceLocal)))
-            best = static_cast<int>(t);
+        const auto& type = memory.memoryTypes[t];
+        if ((type.propertyFlags & vk::MemoryPropertyFlagBits::eDeviceLocal) &&
+            (device < 0 || memory.memoryHeaps[type.heapIndex].size > memory.memoryHeaps[memory.memoryTypes[device].heapIndex].size))
+            device = static_cast<int>(t);
     }
-    if (best < 0) throw std::runtime_error("Vulkan device " + device_name_ + " has no host-visible coherent memory");
-    host_memory_type_ = static_cast<uint32_t>(best);
+    if (device >= 0 && (memory.memoryTypes[device].propertyFlags & host_flags) == host_flags) host = device;
+    for (uint32_t t = 0; t < memory.memoryTypeCount && host < 0; ++t)
+        if ((memory.memoryTypes[t].propertyFlags & host_flags) == host_flags) host = static_cast<int>(t);
+    if (host < 0) throw std::runtime_error("Vulkan device " + device_name_ + " has no host-visible coherent memory");
+    host_memory_type_ = static_cast<uint32_t>(host);
+    device_memory_type_ = static_cast<uint32_t>(device >= 0 ? device : host);
 }
 
 std::vector<std::string> Context::take_validation_messages() {
@@ -177,16 +183,16 @@ std::vector<std::string> Context::take_validation_messages() {
     return std::exchange(messages_, {});
 }
 
-Buffer::Buffer(const Context& context, vk::DeviceSize bytes, vk::BufferUsageFlags usage)
+Buffer::Buffer(const Context& context, vk::DeviceSize bytes, Memory memory)
     : size_(std::max<vk::DeviceSize>(bytes, 16)),
-      buffer_(context.device(), vk::BufferCreateInfo({}, size_, usage | vk::BufferUsageFlagBits::eStorageBuffer |
-                                                                    vk::BufferUsageFlagBits::eUniformBuffer)) {
+      buffer_(context.device(), vk::BufferCreateInfo({}, size_, vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eUniformBuffer |
+                                                                    vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst)) {
     const auto req = buffer_.getMemoryRequirements();
-    if (!(req.memoryTypeBits & (1u << context.host_memory_type())))
-        throw std::runtime_error("Vulkan device " + context.device_name() + ": buffers cannot live in host-visible memory");
-    memory_ = vk::raii::DeviceMemory(context.device(), vk::MemoryAllocateInfo(req.size, context.host_memory_type()));
+    const uint32_t type = memory == Memory::host ? context.host_memory_type() : context.device_memory_type();
+    if (!(req.memoryTypeBits & (1u << type))) throw std::runtime_error("Vulkan device " + context.device_name() + ": no memory type for a buffer");
+    memory_ = vk::raii::DeviceMemory(context.device(), vk::MemoryAllocateInfo(req.size, type));
     buffer_.bindMemory(*memory_, 0);
-    mapped_ = memory_.mapMemory(0, VK_WHOLE_SIZE);
+    if (memory == Memory::host || context.unified_memory()) mapped_ = memory_.mapMemory(0, VK_WHOLE_SIZE);
 }
 
 Kernel::Kernel(const Context& context, std::span<const uint32_t> spirv, uint32_t storage_bindings) : storage_bindings_(storage_bindings) {
@@ -281,6 +287,23 @@ void Recorder::dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::
     launch((row_length + 255) / 256, gy, (rows + gy - 1) / gy);
 }
 
+void Recorder::fill(const Buffer& buffer, vk::DeviceSize offset, vk::DeviceSize size, uint32_t value) {
+    const vk::MemoryBarrier before(vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eTransferWrite);
+    cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, before, nullptr, nullptr, dispatcher());
+    cmd_.fillBuffer(buffer.handle(), offset, size, value, dispatcher());
+    const vk::MemoryBarrier after(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
+    cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, after, nullptr, nullptr, dispatcher());
+}
+
+void Recorder::copy(const Buffer& from, vk::DeviceSize from_offset, const Buffer& to, vk::DeviceSize to_offset, vk::DeviceSize size) {
+    const vk::MemoryBarrier before(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eShaderRead,
+                                   vk::AccessFlagBits::eTransferRead | vk::AccessFlagBits::eTransferWrite);
+    cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, before, nullptr, nullptr, dispatcher());
+    cmd_.copyBuffer(from.handle(), to.handle(), vk::BufferCopy(from_offset, to_offset, size), dispatcher());
+    const vk::MemoryBarrier after(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
+    cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, after, nullptr, nullptr, dispatcher());
+}
+
 void Recorder::timestamp() {
     if (!*queries_) return;  // an external recording has none
     if (timestamps_ >= max_timestamps_) throw std::logic_error("vulkan: too many timestamps");
@@ -289,8 +312,9 @@ void Recorder::timestamp() {
 
 std::vector<double> Recorder::submit() {
     auto& cmd = commands_[0];
-    const vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, to_host, nullptr, nullptr);
+    const vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {},
+                        to_host, nullptr, nullptr);
     cmd.end();
     vk::raii::Fence fence(context_.device(), vk::FenceCreateInfo());
     const vk::CommandBuffer handle = *cmd;

@@ -50,6 +50,10 @@ public:
     const std::string& device_name() const { return device_name_; }
     bool software() const { return properties_.deviceType == vk::PhysicalDeviceType::eCpu; }
     uint32_t host_memory_type() const { return host_memory_type_; }
+    uint32_t device_memory_type() const { return device_memory_type_; }
+    // One kind of memory for everything (lavapipe, integrated GPUs, resizable BAR): buffers
+    // the host touches are then read and written by the device at full speed too.
+    bool unified_memory() const { return host_memory_type_ == device_memory_type_; }
     bool borrowed() const { return borrowed_; }
 
     // Validation messages (warnings and errors) since the last call.
@@ -67,7 +71,7 @@ private:
     vk::raii::Device device_{nullptr};
     vk::raii::Queue queue_{nullptr};
     uint32_t queue_family_ = 0;
-    uint32_t host_memory_type_ = 0;
+    uint32_t host_memory_type_ = 0, device_memory_type_ = 0;
     vk::PhysicalDeviceProperties properties_;
     std::string device_name_;
     bool borrowed_ = false;
@@ -75,11 +79,16 @@ private:
     std::vector<std::string> messages_;
 };
 
-// A storage buffer in host-visible, coherent memory, mapped for its lifetime. (On lavapipe
-// the only memory type is device-local and host-visible; a discrete GPU would want staging.)
+// A storage buffer. Host buffers live in host-visible coherent memory, mapped for their
+// lifetime: what the host writes or reads (uniforms, the field, tables, the outputs). Device
+// buffers live in device-local memory: the passes' scratch arrays, which the host only fills
+// and reads through Recorder::fill and Recorder::copy. Where the memory is unified both are
+// the same memory (lavapipe's only type is device-local and host-visible).
+enum class Memory { host, device };
+
 class Buffer {
 public:
-    Buffer(const Context& context, vk::DeviceSize bytes, vk::BufferUsageFlags usage = {});
+    Buffer(const Context& context, vk::DeviceSize bytes, Memory memory = Memory::host);
     vk::Buffer handle() const { return *buffer_; }
     vk::DeviceSize size() const { return size_; }
     void* data() const { return mapped_; }
@@ -138,6 +147,9 @@ public:
     // `rows` rows, push constants {row_length, rows}.
     void dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t row_length,
                        uint64_t rows);
+    // Transfers, each ordered after the dispatches before it and before those after it.
+    void fill(const Buffer& buffer, vk::DeviceSize offset, vk::DeviceSize size, uint32_t value);
+    void copy(const Buffer& from, vk::DeviceSize from_offset, const Buffer& to, vk::DeviceSize to_offset, vk::DeviceSize size);
     void timestamp();
     // Ends with a barrier that makes the shaders' writes visible to the host, submits, waits.
     // Returns the intervals between timestamps in milliseconds.

@@ -119,7 +119,15 @@ struct VulkanExtractor::Impl {
 
     // Buffers reused between calls, grown when too small.
     enum Slot { uniforms, field, signs, flags, masks, vertex_local, cell_codes, cell_local, active_cells, edges,
-                table_offsets, table_edges, positions, edge_of_vertex, simplices, cell_codes64, cases, kSlots };
+                table_offsets, table_edges, positions, edge_of_vertex, simplices, cell_codes64, cases, readback, cell_codes64_host, kSlots };
+    // Scratch arrays only the passes touch live in device memory; the rest is the host's.
+    static gpu::Memory memory_of(Slot s) {
+        switch (s) {
+            case signs: case flags: case masks: case vertex_local: case cell_codes: case cell_local: case active_cells: case cell_codes64:
+                return gpu::Memory::device;
+            default: return gpu::Memory::host;
+        }
+    }
     std::vector<std::optional<Buffer>> buffers = std::vector<std::optional<Buffer>>(kSlots);
     // Scan levels, per scanned array (vertex counts, packed cell values).
     std::vector<std::optional<Buffer>> levels[2];
@@ -159,18 +167,18 @@ struct VulkanExtractor::Impl {
         return max_binding_bytes ? std::min(device, max_binding_bytes) : device;
     }
 
-    Buffer& buffer(std::optional<Buffer>& slot, uint64_t bytes) {
+    Buffer& buffer(std::optional<Buffer>& slot, uint64_t bytes, gpu::Memory memory = gpu::Memory::host) {
         const uint64_t limit = context.properties().limits.maxStorageBufferRange;
         if (bytes > limit)
             throw std::runtime_error("grid too large for one pass on " + context.device_name() + ": a buffer of " + std::to_string(bytes) +
                                      " bytes exceeds the binding limit (" + std::to_string(limit) + ") even in slabs");
         if (!slot || slot->size() < bytes) {
             slot.reset();
-            slot.emplace(context, bytes);
+            slot.emplace(context, bytes, memory);
         }
         return *slot;
     }
-    Buffer& buffer(Slot s, uint64_t bytes) { return buffer(buffers[s], bytes); }
+    Buffer& buffer(Slot s, uint64_t bytes) { return buffer(buffers[s], bytes, memory_of(s)); }
 
     // Records the scan of n 32-bit values in `values` (in place, exclusive within blocks of
     // 1024) and returns the first level of block sums: a value's prefix sum is its local one
@@ -186,8 +194,8 @@ struct VulkanExtractor::Impl {
         if (lv.size() < counts.size()) lv.resize(counts.size());
         std::vector<Buffer*> level;
         for (size_t k = 0; k < counts.size(); ++k) {
-            level.push_back(&buffer(lv[k], counts[k] * 8));
-            if (counts[k] > 1) level.back()->as<uint64_t>()[counts[k] - 1] = 0;  // the extra element's count
+            level.push_back(&buffer(lv[k], counts[k] * 8, gpu::Memory::device));
+            if (counts[k] > 1) rec.fill(*level.back(), (counts[k] - 1) * 8, 8, 0);  // the extra element's count
         }
         const gpu::BufferRef up[] = {&values, level[0]};
         rec.dispatch(packed ? scan_local32_packed : scan_local32, grid, up, n, 1024);
@@ -221,7 +229,7 @@ struct VulkanExtractor::Impl {
     uint64_t upload_compact_table(int dim, bool pure, uint64_t cells) {
         auto& table = lazy[{dim, pure}];
         if (!table) table = std::make_unique<tables::LazyTable>(tables::PatchGenerator(tables::make_cube(dim), tables::PatchOptions{pure}));
-        const uint64_t* codes = buffers[cell_codes64]->as<uint64_t>();
+        const uint64_t* codes = buffers[cell_codes64_host]->as<uint64_t>();
         std::vector<uint64_t> distinct(codes, codes + cells);
         std::sort(distinct.begin(), distinct.end());
         distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
@@ -362,7 +370,7 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     }
     Buffer& sign = buffer(signs, snv);
     Buffer& flag = buffer(flags, 16);
-    flag.as<uint32_t>()[0] = 0;
+
     Buffer& mask = buffer(masks, snv);
     Buffer& vlocal = buffer(vertex_local, snv * 4);
     Buffer& codes = buffer(cell_codes, snc * 4);
@@ -375,6 +383,7 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
 
     // Phase 1: classify, scan; the totals size every output exactly.
     gpu::Recorder first(context, 64, 8);
+    first.fill(flag, 0, 4, 0);
     first.timestamp();
     {
         const gpu::BufferRef b[] = {&values, &sign, &flag};
@@ -389,6 +398,7 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
         Buffer& codes64 = buffer(cell_codes64, snc * 8);
         const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &codes64};
         first.dispatch_rows(classify_grid_lazy, grid, b, sub.size[0], snv / sub.size[0]);
+        first.copy(codes64, 0, buffer(cell_codes64_host, snc * 8), 0, snc * 8);
         first.timestamp();
         ms1 = first.submit();
         const uint64_t distinct = upload_compact_table(d, options.pure_hull, snc);
@@ -401,6 +411,16 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     scans.timestamp();
     Buffer& vsums = record_scan(scans, grid, vlocal, snv, 0);
     Buffer& csums = record_scan(scans, grid, clocal, snc, 1, true);
+    // The totals, and where the slab's own vertices end (where layer z1 begins: counted for
+    // its ids, owned by the next slab; the layers outside [z0, z1] count nothing).
+    const uint64_t owned_end = static_cast<uint64_t>(z1 - zs) * static_cast<uint64_t>(layer_vertices);
+    Buffer& totals = buffer(readback, 32);
+    scans.copy(vsums, (snv + 1023) / 1024 * 8, totals, 0, 8);
+    scans.copy(csums, (snc + 1023) / 1024 * 8, totals, 8, 8);
+    if (owned_end < snv) {
+        scans.copy(vlocal, owned_end * 4, totals, 16, 4);
+        scans.copy(vsums, owned_end / 1024 * 8, totals, 24, 8);
+    }
     scans.timestamp();
     {
         const std::vector<double> ms = scans.submit();
@@ -409,12 +429,9 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     // Intervals: classify (the full-table pass, or the code pass then the lookup), then scan.
     if (ms1.size() == 3) ms1 = {ms1[0] + ms1[1], ms1[2]};
 
-    // The slab's own vertices end where layer z1 (counted for its ids, owned by the next
-    // slab) begins; the layers outside [z0, z1] count nothing.
-    const uint64_t owned_end = static_cast<uint64_t>(z1 - zs) * static_cast<uint64_t>(layer_vertices);
-    const uint64_t owned_vertices = owned_end < snv ? vlocal.as<uint32_t>()[owned_end] + vsums.as<uint64_t>()[owned_end / 1024]
-                                                    : vsums.as<uint64_t>()[(snv + 1023) / 1024];
-    const uint64_t cell_totals = csums.as<uint64_t>()[(snc + 1023) / 1024];  // packed: see pack_cell
+    const uint64_t* t = totals.as<uint64_t>();
+    const uint64_t owned_vertices = owned_end < snv ? (t[2] & 0xffffffffu) + t[3] : t[0];
+    const uint64_t cell_totals = t[1];  // packed: see pack_cell
     const uint64_t slab_simplices = cell_totals & 0xffffffffu, slab_active = cell_totals >> 32;
     if (vertex_base + owned_vertices > std::numeric_limits<uint32_t>::max())
         throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
