@@ -119,11 +119,13 @@ struct VulkanExtractor::Impl {
 
     // Buffers reused between calls, grown when too small.
     enum Slot { uniforms, field, signs, flags, masks, vertex_local, cell_codes, cell_local, active_cells, edges,
-                table_offsets, table_edges, positions, edge_of_vertex, simplices, cell_codes64, cases, readback, cell_codes64_host, kSlots };
+                table_offsets, table_edges, positions, edge_of_vertex, simplices, cell_codes64, cases, readback, cell_codes64_host,
+                field_device, positions_device, edge_of_vertex_device, simplices_device, kSlots };
     // Scratch arrays only the passes touch live in device memory; the rest is the host's.
     static gpu::Memory memory_of(Slot s) {
         switch (s) {
             case signs: case flags: case masks: case vertex_local: case cell_codes: case cell_local: case active_cells: case cell_codes64:
+            case field_device: case positions_device: case edge_of_vertex_device: case simplices_device:
                 return gpu::Memory::device;
             default: return gpu::Memory::host;
         }
@@ -135,7 +137,9 @@ struct VulkanExtractor::Impl {
     bool table_pure = false;
     std::map<std::pair<int, bool>, std::unique_ptr<tables::LazyTable>> lazy;  // 5D, 6D: entries kept between calls
 
-    explicit Impl(const VulkanOptions& o) : Impl(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}, o.max_binding_bytes) {}
+    explicit Impl(const VulkanOptions& o) : Impl(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}, o.max_binding_bytes) {
+        staged = staged || o.staging;
+    }
     explicit Impl(const VulkanDeviceHandles& h)
         : Impl(gpu::Context::Borrowed{h.instance, h.physical_device, h.device, h.queue_family, h.queue}, 0) {}
     template <class ContextArgument>
@@ -150,7 +154,8 @@ struct VulkanExtractor::Impl {
           scan_local32(context, code(spirv_scan_local32), 2),
           scan_local32_packed(context, code(spirv_scan_local32_packed), 2),
           scan_local64(context, code(spirv_scan_local64), 2),
-          max_binding_bytes(max_binding) {
+          max_binding_bytes(max_binding),
+          staged(!context.unified_memory()) {
         const std::span<const uint32_t> cv[] = {code(spirv_classify_vertices_0), code(spirv_classify_vertices_1), code(spirv_classify_vertices_2),
                                                 code(spirv_classify_vertices_3), code(spirv_classify_vertices_4), code(spirv_classify_vertices_5),
                                                 code(spirv_classify_vertices_6), code(spirv_classify_vertices_7)};
@@ -162,6 +167,10 @@ struct VulkanExtractor::Impl {
     }
 
     uint64_t max_binding_bytes = 0;  // VulkanOptions::max_binding_bytes
+    // Staged: the field is copied into device memory before the passes and the outputs out of
+    // it after them (without unified memory, or when asked for: VulkanOptions::staging).
+    bool staged = false;
+    Buffer* field_for_passes = nullptr;
     uint64_t binding_limit() const {
         const uint64_t device = context.properties().limits.maxStorageBufferRange;
         return max_binding_bytes ? std::min(device, max_binding_bytes) : device;
@@ -384,9 +393,14 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     // Phase 1: classify, scan; the totals size every output exactly.
     gpu::Recorder first(context, 64, 8);
     first.fill(flag, 0, 4, 0);
+    field_for_passes = &values;
+    if (staged) {
+        field_for_passes = &buffer(field_device, snv * scalar);
+        first.copy(values, 0, *field_for_passes, 0, snv * scalar);
+    }
     first.timestamp();
     {
-        const gpu::BufferRef b[] = {&values, &sign, &flag};
+        const gpu::BufferRef b[] = {field_for_passes, &sign, &flag};
         first.dispatch(classify_vertices[static_cast<int>(f.type)], grid, b, snv);
     }
     std::vector<double> ms1;
@@ -455,7 +469,7 @@ void VulkanExtractor::Impl::record_generation(gpu::Recorder& rec, ScalarType typ
     }
     rec.timestamp();
     if (s.vertices > 0) {
-        const gpu::BufferRef b[] = {&*buffers[field], &*buffers[masks], &*buffers[vertex_local], &*levels[0][0], pos, eov};
+        const gpu::BufferRef b[] = {field_for_passes, &*buffers[masks], &*buffers[vertex_local], &*levels[0][0], pos, eov};
         rec.dispatch_rows(generate_vertices[static_cast<int>(type)], grid, b, s.shape.size[0], s.grid_vertices / s.shape.size[0]);
     }
     if (s.active > 0) {
@@ -495,11 +509,22 @@ void VulkanExtractor::Impl::extract(const ScalarField& f, const ExtractOptions& 
     for (int64_t z0 = 0; z0 < plan.layers; z0 += plan.owned_per_slab) {
         classify_slab(f, options, plan, z0, vertex_base, sum);
         const SlabState& s = slab;
-        Buffer& pos = buffer(positions, s.vertices * d * sizeof(float));
-        Buffer& eov = buffer(edge_of_vertex, s.vertices * 8);
-        Buffer& simp = buffer(simplices, s.simplices * d * 4);
+        const uint64_t pos_bytes = s.vertices * d * sizeof(float), eov_bytes = s.vertices * 8, simp_bytes = s.simplices * d * 4;
+        Buffer& pos = buffer(positions, pos_bytes);
+        Buffer& eov = buffer(edge_of_vertex, eov_bytes);
+        Buffer& simp = buffer(simplices, simp_bytes);
         gpu::Recorder second(context, 8, 4);
-        record_generation(second, f.type, pos, eov, simp);
+        if (staged) {
+            Buffer& dpos = buffer(positions_device, pos_bytes);
+            Buffer& deov = buffer(edge_of_vertex_device, eov_bytes);
+            Buffer& dsimp = buffer(simplices_device, simp_bytes);
+            record_generation(second, f.type, dpos, deov, dsimp);
+            if (pos_bytes) second.copy(dpos, 0, pos, 0, pos_bytes);
+            if (eov_bytes) second.copy(deov, 0, eov, 0, eov_bytes);
+            if (simp_bytes) second.copy(dsimp, 0, simp, 0, simp_bytes);
+        } else {
+            record_generation(second, f.type, pos, eov, simp);
+        }
         const std::vector<double> ms2 = second.submit();
         throw_validation_messages();
 

@@ -18,6 +18,9 @@ struct VulkanOptions {
     // device's maxStorageBufferRange). Grids beyond it are processed in slabs; the tests lower
     // it to cross slab boundaries.
     uint64_t max_binding_bytes = 0;
+    // Copy the field into device memory and the outputs out of it even where host and device
+    // share memory (they are copied anyway where they do not); for tests of that path.
+    bool staging = false;
 };
 
 // GPU times of the passes, in milliseconds (device timestamps).

@@ -153,7 +153,7 @@ TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
 // the output must not change (vertex ids across slabs, cells at the seams, NaN tests that
 // reach into the layer below, strided input).
 TEST(VulkanExtract, SlabsGiveTheSameOutput) {
-    static VulkanExtractor slabbed(VulkanOptions{"", true, 4096});
+    static VulkanExtractor slabbed(VulkanOptions{"", true, 4096, true});  // and staged, as on a discrete GPU
     auto same = [&](const ScalarField& field, const ExtractOptions& options, const std::string& what, int min_slabs) {
         const Mesh cpu = extract_cpu(field, options);
         Mesh gpu;
