@@ -192,6 +192,19 @@ TEST(VulkanExtract, SlabsGiveTheSameOutput) {
     }
 }
 
+// Degenerate grids: no surface, a single cell, an axis of one vertex, all missing.
+TEST(VulkanExtract, DegenerateGridsEqualTheCpuReference) {
+    std::vector<float> v(64, 1.0f);
+    expect_same(ScalarField::dense(shape_of({4, 4, 4}), ScalarType::f32, v.data()), {5.0, 1, false}, "no surface");
+    const std::vector<float> cube = {0, 1, 1, 0, 1, 0, 0, 1};
+    expect_same(ScalarField::dense(shape_of({2, 2, 2}), ScalarType::f32, cube.data()), {0.5, 1, false}, "one cell");
+    expect_same(ScalarField::dense(shape_of({5, 1, 4}), ScalarType::f32, v.data()), {0.5, 1, false}, "an axis of one vertex", true);
+    std::vector<float> nan(27, std::nanf(""));
+    expect_same(ScalarField::dense(shape_of({3, 3, 3}), ScalarType::f32, nan.data()), {0.5, 1, false}, "all missing", true);
+    std::vector<float> line = {0, 1, 0, 1, 0};
+    expect_same(ScalarField::dense(shape_of({5}), ScalarType::f32, line.data()), {0.5, 1, false}, "1D");
+}
+
 // `--backend auto` asks this before creating a device: it must agree with the default choice.
 TEST(VulkanExtract, HardwareDevicePresenceMatchesTheDefaultChoice) {
     EXPECT_EQ(vulkan_hardware_device_present(), !extractor().software_device());
