@@ -470,7 +470,7 @@ void VulkanExtractor::Impl::record_generation(gpu::Recorder& rec, ScalarType typ
     rec.timestamp();
     if (s.vertices > 0) {
         const gpu::BufferRef b[] = {field_for_passes, &*buffers[masks], &*buffers[vertex_local], &*levels[0][0], pos, eov};
-        rec.dispatch_rows(generate_vertices[static_cast<int>(type)], grid, b, s.shape.size[0], s.grid_vertices / s.shape.size[0]);
+        rec.dispatch(generate_vertices[static_cast<int>(type)], grid, b, s.vertices);
     }
     if (s.active > 0) {
         const gpu::BufferRef b[] = {&cells, &*buffers[cell_codes], &*buffers[cell_local], &*levels[1][0], &*buffers[table_offsets],
