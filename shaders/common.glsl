@@ -3,7 +3,10 @@
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_8bit_storage : require
 
-layout(local_size_x = 256) in;
+#ifndef WORKGROUP_SIZE
+#define WORKGROUP_SIZE 256  // the scans use fewer (see scan.glsl)
+#endif
+layout(local_size_x = WORKGROUP_SIZE) in;
 
 // The number of elements this dispatch covers and the first of them.
 layout(push_constant) uniform Dispatch {
@@ -12,7 +15,7 @@ layout(push_constant) uniform Dispatch {
 } dispatch;
 
 uint64_t workgroup_index() { return uint64_t(gl_WorkGroupID.y) * gl_NumWorkGroups.x + gl_WorkGroupID.x; }
-uint64_t invocation_index() { return workgroup_index() * 256 + gl_LocalInvocationID.x; }
+uint64_t invocation_index() { return workgroup_index() * WORKGROUP_SIZE + gl_LocalInvocationID.x; }
 
 // The grid, as the host fills it (host/vulkan/vulkan_extract.cpp, struct GridParams).
 layout(std140, set = 0, binding = 0) uniform Grid {
