@@ -39,7 +39,7 @@ bool cell_is_complete(int c[6]) {
 void main() {
     if (outside_rows()) return;  // a row dispatch: see common.glsl
     uint coord[6];
-    const uint v = row_start(row_index(), false, coord) + row_x();
+    const uint v = row_start(coord) + row_x();
     coord[0] = row_x();
     const uint d = grid.dim;
     bool has_cell = true;

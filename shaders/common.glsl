@@ -80,17 +80,27 @@ uint row_x() { return gl_WorkGroupID.x * 256 + gl_LocalInvocationID.x; }
 uint row_index() { return gl_WorkGroupID.z * gl_NumWorkGroups.y + gl_WorkGroupID.y; }
 bool outside_rows() { return uint64_t(row_x()) >= dispatch.count || uint64_t(row_index()) >= dispatch.first; }
 
-// Coordinates on axes 1.. of row r of vertices (cells: extent size - 1), and its first
-// vertex (cells: the first cell's lowest vertex) as a linear vertex index.
-uint row_start(uint r, bool cells, out uint coord[6]) {
-    uint base = 0;
-    coord[0] = 0;
-    for (uint a = 1; a < 6; ++a) {
-        coord[a] = 0;
-        if (a >= grid.dim) continue;
-        const uint extent = axis_size(a) - (cells ? 1 : 0);
-        coord[a] = r % extent;
-        r /= extent;
+// Coordinates on axes 1.. of this invocation's row of vertices, and the row's first vertex as
+// a linear index. When the dispatch's y spans axis 1 (Recorder::dispatch_rows does so where
+// the limits allow), y is the axis-1 coordinate and z the index over the axes above, so 2D
+// and 3D rows need no division: integer division has no vector instruction on CPUs, and
+// lavapipe pays it lane by lane.
+uint row_start(out uint coord[6]) {
+    for (uint a = 0; a < 6; ++a) coord[a] = 0;
+    uint r = row_index(), first_axis = 1, base = 0;
+    if (grid.dim >= 2 && gl_NumWorkGroups.y == axis_size(1)) {
+        coord[1] = gl_WorkGroupID.y;
+        base = coord[1] * vstride(1);
+        r = gl_WorkGroupID.z;
+        first_axis = 2;
+        if (grid.dim == 3) {
+            coord[2] = r;
+            return base + r * vstride(2);
+        }
+    }
+    for (uint a = first_axis; a < grid.dim; ++a) {
+        coord[a] = r % axis_size(a);
+        r /= axis_size(a);
         base += coord[a] * vstride(a);
     }
     return base;

@@ -280,10 +280,12 @@ void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<
 }
 
 void Recorder::dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t row_length,
-                             uint64_t rows) {
+                             uint64_t rows, uint64_t axis1) {
     if (row_length == 0 || rows == 0) return;
     bind(kernel, uniforms, storage, row_length, rows);
-    const uint64_t gy = std::min<uint64_t>(rows, context_.properties().limits.maxComputeWorkGroupCount[1]);
+    const auto& limit = context_.properties().limits.maxComputeWorkGroupCount;
+    uint64_t gy = std::min<uint64_t>(rows, limit[1]);
+    if (axis1 > 0 && axis1 <= limit[1] && rows % axis1 == 0 && rows / axis1 <= limit[2]) gy = axis1;
     launch((row_length + 255) / 256, gy, (rows + gy - 1) / gy);
 }
 

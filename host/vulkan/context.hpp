@@ -144,9 +144,10 @@ public:
     void dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count,
                   uint64_t per_group = 256, uint64_t first = 0);
     // A row dispatch (shaders/common.glsl): row_length invocations along axis 0 for each of
-    // `rows` rows, push constants {row_length, rows}.
+    // `rows` rows, push constants {row_length, rows}; y spans `axis1` (the grid's vertices on
+    // axis 1, 0 for a 1D grid) where the limits allow.
     void dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t row_length,
-                       uint64_t rows);
+                       uint64_t rows, uint64_t axis1);
     // Transfers, each ordered after the dispatches before it and before those after it.
     void fill(const Buffer& buffer, vk::DeviceSize offset, vk::DeviceSize size, uint32_t value);
     void copy(const Buffer& from, vk::DeviceSize from_offset, const Buffer& to, vk::DeviceSize to_offset, vk::DeviceSize size);

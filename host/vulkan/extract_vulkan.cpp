@@ -407,11 +407,11 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
     if (d <= 4) {
         const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
-        first.dispatch_rows(classify_grid, grid, b, sub.size[0], snv / sub.size[0]);
+        first.dispatch_rows(classify_grid, grid, b, sub.size[0], snv / sub.size[0], sub.dim >= 2 ? sub.size[1] : 0);
     } else {
         Buffer& codes64 = buffer(cell_codes64, snc * 8);
         const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &codes64};
-        first.dispatch_rows(classify_grid_lazy, grid, b, sub.size[0], snv / sub.size[0]);
+        first.dispatch_rows(classify_grid_lazy, grid, b, sub.size[0], snv / sub.size[0], sub.dim >= 2 ? sub.size[1] : 0);
         first.copy(codes64, 0, buffer(cell_codes64_host, snc * 8), 0, snc * 8);
         first.timestamp();
         ms1 = first.submit();
