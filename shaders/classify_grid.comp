@@ -8,6 +8,7 @@
 //   touching a missing vertex) and, with a full table, its simplex count and whether it is
 //   active (packed, see common.glsl). With LAZY (5D, 6D) only the 64-bit case: the host collects the distinct ones, fills
 //   their lazy entries and uploads a compact table for lookup_cells.
+#define ROW_KERNEL
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 1) readonly buffer Signs { uint8_t sign[]; };

@@ -3,19 +3,28 @@
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_8bit_storage : require
 
+#ifdef ROW_KERNEL
+// Row kernels: 256 invocations as rows_per_group rows of 256 / rows_per_group, chosen by the
+// host (specialization constants 0 and 1) so that short rows do not leave most lanes idle.
+layout(local_size_x = 256, local_size_y = 1, local_size_x_id = 0, local_size_y_id = 1) in;
+#else
 #ifndef WORKGROUP_SIZE
 #define WORKGROUP_SIZE 256  // the scans use fewer (see scan.glsl)
 #endif
 layout(local_size_x = WORKGROUP_SIZE) in;
+#endif
 
 // The number of elements this dispatch covers and the first of them.
 layout(push_constant) uniform Dispatch {
     uint64_t count;
     uint64_t first;
+    uint64_t axis1;  // row dispatches: the rows' extent on axis 1 when y spans it, else 0
 } dispatch;
 
 uint64_t workgroup_index() { return uint64_t(gl_WorkGroupID.y) * gl_NumWorkGroups.x + gl_WorkGroupID.x; }
+#ifndef ROW_KERNEL
 uint64_t invocation_index() { return workgroup_index() * WORKGROUP_SIZE + gl_LocalInvocationID.x; }
+#endif
 
 // The grid, as the host fills it (host/vulkan/vulkan_extract.cpp, struct GridParams).
 layout(std140, set = 0, binding = 0) uniform Grid {
@@ -76,9 +85,14 @@ uint vertex_coord(uint v, uint a) { return (v / vstride(a)) % axis_size(a); }
 // id and the row's coordinates are the same for the whole workgroup, so the divisions that
 // turn a linear index into coordinates happen once per workgroup, not per invocation.
 // dispatch.count is the row length, dispatch.first the number of rows.
-uint row_x() { return gl_WorkGroupID.x * 256 + gl_LocalInvocationID.x; }
-uint row_index() { return gl_WorkGroupID.z * gl_NumWorkGroups.y + gl_WorkGroupID.y; }
-bool outside_rows() { return uint64_t(row_x()) >= dispatch.count || uint64_t(row_index()) >= dispatch.first; }
+#ifdef ROW_KERNEL
+uint row_x() { return gl_WorkGroupID.x * gl_WorkGroupSize.x + gl_LocalInvocationID.x; }
+uint row_y() { return gl_WorkGroupID.y * gl_WorkGroupSize.y + gl_LocalInvocationID.y; }
+uint row_index() { return gl_WorkGroupID.z * gl_NumWorkGroups.y * gl_WorkGroupSize.y + row_y(); }
+bool outside_rows() {
+    if (uint64_t(row_x()) >= dispatch.count) return true;
+    return dispatch.axis1 != 0 ? uint64_t(row_y()) >= dispatch.axis1 : uint64_t(row_index()) >= dispatch.first;
+}
 
 // Coordinates on axes 1.. of this invocation's row of vertices, and the row's first vertex as
 // a linear index. When the dispatch's y spans axis 1 (Recorder::dispatch_rows does so where
@@ -88,8 +102,8 @@ bool outside_rows() { return uint64_t(row_x()) >= dispatch.count || uint64_t(row
 uint row_start(out uint coord[6]) {
     for (uint a = 0; a < 6; ++a) coord[a] = 0;
     uint r = row_index(), first_axis = 1, base = 0;
-    if (grid.dim >= 2 && gl_NumWorkGroups.y == axis_size(1)) {
-        coord[1] = gl_WorkGroupID.y;
+    if (dispatch.axis1 != 0) {
+        coord[1] = row_y();
         base = coord[1] * vstride(1);
         r = gl_WorkGroupID.z;
         first_axis = 2;
@@ -105,6 +119,7 @@ uint row_start(out uint coord[6]) {
     }
     return base;
 }
+#endif
 
 // The lowest vertex of cell c.
 uint cell_base(uint c) {

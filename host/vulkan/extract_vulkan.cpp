@@ -113,7 +113,9 @@ int64_t int_threshold(double iso) {
 
 struct VulkanExtractor::Impl {
     gpu::Context context;
-    Kernel classify_grid, classify_grid_lazy, compact_cells, generate_simplices, lookup_cells, scan_add64, scan_local32, scan_local32_packed,
+    // Row kernels by rows per workgroup (1, 2, 4, 8: rows of 256 down to 32).
+    std::vector<Kernel> classify_grid, classify_grid_lazy;
+    Kernel compact_cells, generate_simplices, lookup_cells, scan_add64, scan_local32, scan_local32_packed,
         scan_local64;
     std::vector<Kernel> classify_vertices, generate_vertices;  // by ScalarType
 
@@ -145,8 +147,6 @@ struct VulkanExtractor::Impl {
     template <class ContextArgument>
     Impl(const ContextArgument& c, uint64_t max_binding)
         : context(c),
-          classify_grid(context, code(spirv_classify_grid), 7),
-          classify_grid_lazy(context, code(spirv_classify_grid_lazy), 5),
           compact_cells(context, code(spirv_compact_cells), 5),
           generate_simplices(context, code(spirv_generate_simplices), 11),
           lookup_cells(context, code(spirv_lookup_cells), 5),
@@ -163,6 +163,10 @@ struct VulkanExtractor::Impl {
                                                 code(spirv_generate_vertices_3), code(spirv_generate_vertices_4), code(spirv_generate_vertices_5),
                                                 code(spirv_generate_vertices_6), code(spirv_generate_vertices_7)};
         for (const auto& c : cv) classify_vertices.emplace_back(context, c, 3);
+        for (uint32_t per : {1u, 2u, 4u, 8u}) {
+            classify_grid.emplace_back(context, code(spirv_classify_grid), 7, per);
+            classify_grid_lazy.emplace_back(context, code(spirv_classify_grid_lazy), 5, per);
+        }
         for (const auto& c : gv) generate_vertices.emplace_back(context, c, 6);
     }
 
@@ -188,6 +192,10 @@ struct VulkanExtractor::Impl {
         return *slot;
     }
     Buffer& buffer(Slot s, uint64_t bytes) { return buffer(buffers[s], bytes, memory_of(s)); }
+
+    // The row kernel variant for rows of n vertices: the narrowest of 256, 128, 64, 32 lanes
+    // that holds a row, the other lanes taking the next rows.
+    static size_t row_shape(int64_t n) { return n > 128 ? 0 : n > 64 ? 1 : n > 32 ? 2 : 3; }
 
     // Records the scan of n 32-bit values in `values` (in place, exclusive within blocks of
     // 1024) and returns the first level of block sums: a value's prefix sum is its local one
@@ -407,11 +415,11 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
     if (d <= 4) {
         const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
-        first.dispatch_rows(classify_grid, grid, b, sub.size[0], snv / sub.size[0], sub.dim >= 2 ? sub.size[1] : 0);
+        first.dispatch_rows(classify_grid[row_shape(sub.size[0])], grid, b, sub.size[0], snv / sub.size[0], sub.dim >= 2 ? sub.size[1] : 0);
     } else {
         Buffer& codes64 = buffer(cell_codes64, snc * 8);
         const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &codes64};
-        first.dispatch_rows(classify_grid_lazy, grid, b, sub.size[0], snv / sub.size[0], sub.dim >= 2 ? sub.size[1] : 0);
+        first.dispatch_rows(classify_grid_lazy[row_shape(sub.size[0])], grid, b, sub.size[0], snv / sub.size[0], sub.dim >= 2 ? sub.size[1] : 0);
         first.copy(codes64, 0, buffer(cell_codes64_host, snc * 8), 0, snc * 8);
         first.timestamp();
         ms1 = first.submit();
