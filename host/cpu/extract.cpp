@@ -148,7 +148,7 @@ inline uint64_t interleave(uint64_t v) {
 // of the cells' cases; scan; generate them in cell order, each table edge mapped to its mesh
 // vertex (the lower grid vertex's first id plus its lower-axis edges).
 template <int D>
-void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_t* row_first, const uint32_t* local_id, const Rows& g,
+void generate_cells(const uint8_t* sign, const uint8_t* row_state, const uint8_t* edge_mask, const uint64_t* row_first, const uint32_t* local_id, const Rows& g,
                     const Index& cell_extent,
                     int64_t crows, int parts, const CellTable& table, Mesh& mesh, std::vector<uint64_t>& part_active,
                     PassProgress& progress) {
@@ -185,6 +185,14 @@ void generate_cells(const uint8_t* sign, const uint8_t* edge_mask, const uint64_
             int64_t lin, off;
             g.row_start(r, cell_extent, lin, off);
             const int64_t vrow = lin / g.n0;
+            // The cells of this row touch 2^(D-1) vertex rows: when those are uniform with one
+            // sign, none is active.
+            bool uniform = row_state[vrow] != kMissing;
+            for (uint32_t k = 1; uniform && k < kHalf; ++k) uniform = row_state[vrow + corner[2 * k] / g.n0] == row_state[vrow];
+            if (uniform) {
+                progress.row_done(t + 1 == parts);
+                continue;
+            }
             uint64_t lo, hi;
             uint8_t lo_flags, hi_flags;
             column(lin, lo, lo_flags);
@@ -254,8 +262,12 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
 
     PassProgress progress{options.progress, 3 * vrows + crows};
 
-    // Classify vertices.
+    // Classify vertices, and sum each row up: rows whose vertices and neighbours along the
+    // other axes share one sign carry no mesh vertex and no active cell, and are skipped
+    // below (most rows, for a compact surface in a large grid).
     uint8_t* const sign = ensure(ws.sign, static_cast<size_t>(nv));
+    uint8_t* const row_state = ensure(ws.row_state, static_cast<size_t>(vrows));
+    uint8_t* const row_quiet = ensure(ws.row_quiet, static_cast<size_t>(vrows));
     std::vector<uint8_t> missing_in(threads, 0);
     parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
         uint8_t missing = 0;
@@ -264,6 +276,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
             g.row_start(r, vertex_extent, lin, off);
             const T* p = data + off;
             uint8_t* out = sign + lin;
+            uint8_t all = 0xff, any = 0;
             for (int64_t x = 0; x < g.n0; ++x) {
                 const T v = p[x * s0];
                 if constexpr (std::is_floating_point_v<T>) {
@@ -273,12 +286,27 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
                 } else {
                     out[x] = static_cast<double>(v) >= iso ? kPositive : kNegative;
                 }
+                all &= out[x];
+                any |= out[x];
             }
+            row_state[r] = all == any && any != kMissing ? any : kMissing;
             progress.row_done(t + 1 == threads);
         }
         missing_in[t] = missing;
     });
     const bool has_missing = std::find(missing_in.begin(), missing_in.end(), 1) != missing_in.end();
+
+    // Row r (of vertices, coordinates `coord` on axes 1..) is quiet when it and its next rows
+    // along each other axis are uniform with one sign: no edge from it is bipolar.
+    Index rstride{};  // row-index strides
+    for (int a = 1; a < d; ++a) rstride[a] = g.vstride[a] / g.n0;
+    auto quiet_row = [&](int64_t r, const Index& coord) {
+        const uint8_t s = row_state[r];
+        if (s == kMissing) return false;
+        for (int a = 1; a < d; ++a)
+            if (coord[a] + 1 < g.size[a] && row_state[r + rstride[a]] != s) return false;
+        return true;
+    };
 
     auto cell_is_complete = [&](const Index& c) {
         for (int a = 0; a < d; ++a)
@@ -303,6 +331,12 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
             int64_t lin, off;
             Index coord{};
             g.row_start(r, vertex_extent, lin, off, &coord);
+            row_quiet[r] = quiet_row(r, coord);
+            if (row_quiet[r]) {  // no mesh vertex: the next pass skips the row too
+                std::fill(edge_mask + lin, edge_mask + lin + g.n0, uint8_t(0));
+                progress.row_done(t + 1 == threads);
+                continue;
+            }
             for (int64_t x = 0; x < g.n0; ++x) {
                 const int64_t v = lin + x;
                 const uint8_t sv = sign[v];
@@ -352,6 +386,10 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
             Index coord{};
             g.row_start(r, vertex_extent, lin, off, &coord);
             row_first[r] = id;
+            if (row_quiet[r]) {  // no mesh vertex (local ids are read only for vertices with edges)
+                progress.row_done(t + 1 == threads);
+                continue;
+            }
             for (int64_t x = 0; x < g.n0; ++x) {
                 const int64_t v = lin + x;
                 local_id[v] = static_cast<uint32_t>(id - row_first[r]);
@@ -380,12 +418,12 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     const int cell_parts = static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, crows)));
     std::vector<uint64_t> part_active(cell_parts, 0);
     switch (d) {
-        case 1: generate_cells<1>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 2: generate_cells<2>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 3: generate_cells<3>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 4: generate_cells<4>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 5: generate_cells<5>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        default: generate_cells<6>(sign, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 1: generate_cells<1>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 2: generate_cells<2>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 3: generate_cells<3>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 4: generate_cells<4>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 5: generate_cells<5>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        default: generate_cells<6>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
     }
     if (stats) {
         stats->cells = nc;

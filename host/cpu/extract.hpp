@@ -29,6 +29,8 @@ struct ExtractWorkspace {
     LargeBuffer<uint8_t> sign, edge_mask;
     LargeBuffer<uint64_t> row_first;  // per vertex row: the id of its first mesh vertex
     LargeBuffer<uint32_t> local_id;   // per grid vertex: its first mesh vertex's id within the row
+    LargeBuffer<uint8_t> row_state;   // per vertex row: all negative (0), all positive (1), or mixed / missing (2)
+    LargeBuffer<uint8_t> row_quiet;   // per vertex row: 1 when no edge from it is bipolar
 };
 
 // A grid vertex is positive when its value is >= isovalue (this realises the paper's
