@@ -4,6 +4,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -96,6 +97,38 @@ struct Rows {
             linear += c * vstride[a];
             data += c * dstride[a];
             if (coord) (*coord)[a] = c;
+        }
+    }
+};
+
+// The sign of a value, exactly as `double(value) >= iso` (and kMissing for NaN), with the
+// isovalue turned into a threshold of the value's own type so that the test is one compare:
+// for floats the smallest float >= iso, for integers ceil(iso) clamped to the type's range.
+template <class T>
+struct Threshold {
+    T value{};
+    bool none = false, all = false;  // integers: the threshold lies past the type's range
+    explicit Threshold(double iso) {
+        if constexpr (std::is_same_v<T, double>) {
+            value = iso;
+        } else if constexpr (std::is_same_v<T, float>) {
+            float f = static_cast<float>(iso);
+            if (static_cast<double>(f) < iso) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+            value = f;
+            none = std::isnan(iso);
+        } else {
+            const double c = std::ceil(iso);
+            none = std::isnan(iso) || c > static_cast<double>(std::numeric_limits<T>::max());
+            all = !none && c <= static_cast<double>(std::numeric_limits<T>::min());
+            if (!none && !all) value = static_cast<T>(c);
+        }
+    }
+    uint8_t sign(T v) const {
+        if constexpr (std::is_floating_point_v<T>) {
+            // NaN: not >= anything, and v != v: kMissing (2). A NaN isovalue: nothing positive.
+            return static_cast<uint8_t>((!none && v >= value ? kPositive : kNegative) | (v != v ? kMissing : 0));
+        } else {
+            return static_cast<uint8_t>(all || (!none && v >= value) ? kPositive : kNegative);
         }
     }
 };
@@ -269,6 +302,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     uint8_t* const row_state = ensure(ws.row_state, static_cast<size_t>(vrows));
     uint8_t* const row_quiet = ensure(ws.row_quiet, static_cast<size_t>(vrows));
     std::vector<uint8_t> missing_in(threads, 0);
+    const Threshold<T> threshold(iso);
     parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
         uint8_t missing = 0;
         for (int64_t r = b; r < e; ++r) {
@@ -277,18 +311,18 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
             const T* p = data + off;
             uint8_t* out = sign + lin;
             uint8_t all = 0xff, any = 0;
-            for (int64_t x = 0; x < g.n0; ++x) {
-                const T v = p[x * s0];
-                if constexpr (std::is_floating_point_v<T>) {
-                    const bool nan = std::isnan(v);
-                    missing |= nan;
-                    out[x] = nan ? kMissing : static_cast<double>(v) >= iso ? kPositive : kNegative;
-                } else {
-                    out[x] = static_cast<double>(v) >= iso ? kPositive : kNegative;
+            // Branch-free, and for the usual unit stride a loop the compiler vectorizes.
+            auto classify = [&](int64_t stride) {
+                for (int64_t x = 0; x < g.n0; ++x) {
+                    const uint8_t o = threshold.sign(p[x * stride]);
+                    out[x] = o;
+                    all &= o;
+                    any |= o;
                 }
-                all &= out[x];
-                any |= out[x];
-            }
+            };
+            if (s0 == 1) classify(1);
+            else classify(s0);
+            missing |= any >> 1;  // kMissing is bit 1
             row_state[r] = all == any && any != kMissing ? any : kMissing;
             progress.row_done(t + 1 == threads);
         }
