@@ -22,6 +22,14 @@ layout(std430, set = 0, binding = 5) readonly buffer Offsets { uint table_offset
 layout(std430, set = 0, binding = 6) writeonly buffer Codes { uint cell_code[]; };
 layout(std430, set = 0, binding = 7) writeonly buffer Packed { uint cell_packed[]; };  // see pack_cell
 #endif
+#ifdef BUSY_ROWS
+// Trimming (busy_rows.comp): only the busy rows, listed; the others' outputs are zero-filled.
+#ifdef LAZY
+layout(std430, set = 0, binding = 6) readonly buffer Rows { uint busy_rows[]; };
+#else
+layout(std430, set = 0, binding = 8) readonly buffer Rows { uint busy_rows[]; };
+#endif
+#endif
 
 // Whether the cell with lowest vertex at coordinates c (possibly off the grid) exists and has
 // no missing vertex.
@@ -40,7 +48,11 @@ bool cell_is_complete(int c[6]) {
 void main() {
     if (outside_rows()) return;  // a row dispatch: see common.glsl
     uint coord[6];
+#ifdef BUSY_ROWS
+    const uint v = row_start_of(busy_rows[row_index()], coord) + row_x();
+#else
     const uint v = row_start(coord) + row_x();
+#endif
     coord[0] = row_x();
     const uint d = grid.dim;
     bool has_cell = true;

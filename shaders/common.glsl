@@ -99,6 +99,18 @@ bool outside_rows() {
 // the limits allow), y is the axis-1 coordinate and z the index over the axes above, so 2D
 // and 3D rows need no division: integer division has no vector instruction on CPUs, and
 // lavapipe pays it lane by lane.
+// The same for row r given (trimming: busy rows from a list), always by division.
+uint row_start_of(uint r, out uint coord[6]) {
+    for (uint a = 0; a < 6; ++a) coord[a] = 0;
+    uint base = 0;
+    for (uint a = 1; a < grid.dim; ++a) {
+        coord[a] = r % axis_size(a);
+        r /= axis_size(a);
+        base += coord[a] * vstride(a);
+    }
+    return base;
+}
+
 uint row_start(out uint coord[6]) {
     for (uint a = 0; a < 6; ++a) coord[a] = 0;
     uint r = row_index(), first_axis = 1, base = 0;

@@ -19,7 +19,12 @@
 // SPIR-V of shaders/*.comp, compiled at build time (one module per scalar type where the
 // shader reads the field).
 #include "spirv/classify_grid.h"
+#include "spirv/busy_rows.h"
+#include "spirv/classify_grid_busy.h"
 #include "spirv/classify_grid_lazy.h"
+#include "spirv/classify_grid_lazy_busy.h"
+#include "spirv/compact_rows.h"
+#include "spirv/summarize_rows.h"
 #include "spirv/compact_cells.h"
 #include "spirv/lookup_cells.h"
 #include "spirv/generate_simplices.h"
@@ -114,27 +119,29 @@ int64_t int_threshold(double iso) {
 struct VulkanExtractor::Impl {
     gpu::Context context;
     // Row kernels by rows per workgroup (1, 2, 4, 8: rows of 256 down to 32).
-    std::vector<Kernel> classify_grid, classify_grid_lazy;
-    Kernel compact_cells, generate_simplices, lookup_cells, scan_add64, scan_local32, scan_local32_packed,
+    std::vector<Kernel> classify_grid, classify_grid_lazy, classify_grid_busy, classify_grid_lazy_busy;
+    Kernel summarize_rows, busy_rows_kernel, compact_rows, compact_cells, generate_simplices, lookup_cells, scan_add64, scan_local32, scan_local32_packed,
         scan_local64;
     std::vector<Kernel> classify_vertices, generate_vertices;  // by ScalarType
 
     // Buffers reused between calls, grown when too small.
     enum Slot { uniforms, field, signs, flags, masks, vertex_local, cell_codes, cell_local, active_cells, edges,
                 table_offsets, table_edges, positions, edge_of_vertex, simplices, cell_codes64, cases, readback, cell_codes64_host,
-                field_device, positions_device, edge_of_vertex_device, simplices_device, kSlots };
+                field_device, positions_device, edge_of_vertex_device, simplices_device, row_states, busy_flags, busy_local, busy_rows,
+                readback_rows, kSlots };
     // Scratch arrays only the passes touch live in device memory; the rest is the host's.
     static gpu::Memory memory_of(Slot s) {
         switch (s) {
             case signs: case flags: case masks: case vertex_local: case cell_codes: case cell_local: case active_cells: case cell_codes64:
             case field_device: case positions_device: case edge_of_vertex_device: case simplices_device:
+            case row_states: case busy_flags: case busy_local: case busy_rows:
                 return gpu::Memory::device;
             default: return gpu::Memory::host;
         }
     }
     std::vector<std::optional<Buffer>> buffers = std::vector<std::optional<Buffer>>(kSlots);
     // Scan levels, per scanned array (vertex counts, packed cell values).
-    std::vector<std::optional<Buffer>> levels[2];
+    std::vector<std::optional<Buffer>> levels[3];  // and the busy rows' flags
     int table_dim = 0;  // the full table in table_offsets / table_edges (0: a compact one)
     bool table_pure = false;
     std::map<std::pair<int, bool>, std::unique_ptr<tables::LazyTable>> lazy;  // 5D, 6D: entries kept between calls
@@ -147,6 +154,9 @@ struct VulkanExtractor::Impl {
     template <class ContextArgument>
     Impl(const ContextArgument& c, uint64_t max_binding)
         : context(c),
+          summarize_rows(context, code(spirv_summarize_rows), 2),
+          busy_rows_kernel(context, code(spirv_busy_rows), 3),
+          compact_rows(context, code(spirv_compact_rows), 4),
           compact_cells(context, code(spirv_compact_cells), 5),
           generate_simplices(context, code(spirv_generate_simplices), 11),
           lookup_cells(context, code(spirv_lookup_cells), 5),
@@ -166,6 +176,8 @@ struct VulkanExtractor::Impl {
         for (uint32_t per : {1u, 2u, 4u, 8u}) {
             classify_grid.emplace_back(context, code(spirv_classify_grid), 7, per);
             classify_grid_lazy.emplace_back(context, code(spirv_classify_grid_lazy), 5, per);
+            classify_grid_busy.emplace_back(context, code(spirv_classify_grid_busy), 8, per);
+            classify_grid_lazy_busy.emplace_back(context, code(spirv_classify_grid_lazy_busy), 6, per);
         }
         for (const auto& c : gv) generate_vertices.emplace_back(context, c, 6);
     }
@@ -388,7 +400,7 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     Buffer& sign = buffer(signs, snv);
     Buffer& flag = buffer(flags, 16);
 
-    Buffer& mask = buffer(masks, snv);
+    Buffer& mask = buffer(masks, (snv + 3) / 4 * 4);  // whole words: trimming zero-fills it
     Buffer& vlocal = buffer(vertex_local, snv * 4);
     Buffer& codes = buffer(cell_codes, snc * 4);
     Buffer& clocal = buffer(cell_local, snc * 4);  // packed simplex counts and active flags, then their scan
@@ -412,24 +424,69 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
         first.dispatch(classify_vertices[static_cast<int>(f.type)], grid, b, snv);
     }
     std::vector<double> ms1;
-    std::optional<gpu::Recorder> lookup;  // 5D and 6D: the lookup in the compact table
-    if (d <= 4) {
-        const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
-        first.dispatch_rows(classify_grid[row_shape(sub.size[0])], grid, b, sub.size[0], snv / sub.size[0], sub.dim >= 2 ? sub.size[1] : 0);
-    } else {
-        Buffer& codes64 = buffer(cell_codes64, snc * 8);
-        const gpu::BufferRef b[] = {&sign, &flag, &mask, &vlocal, &codes64};
-        first.dispatch_rows(classify_grid_lazy[row_shape(sub.size[0])], grid, b, sub.size[0], snv / sub.size[0], sub.dim >= 2 ? sub.size[1] : 0);
-        first.copy(codes64, 0, buffer(cell_codes64_host, snc * 8), 0, snc * 8);
+    gpu::Recorder* rec = &first;
+    std::optional<gpu::Recorder> trimmed, lookup;
+    // Trimming: rows that share one uniform sign with the rows their cells reach have no mesh
+    // vertex and no active cell; only the busy rows are classified, the rest is zero-filled.
+    // (Rows up to 65,535 vertices: a row is summed up by one invocation's loop.)
+    const uint64_t rows = snv / sub.size[0];
+    const bool trim = sub.size[0] <= 65535;
+    uint64_t busy_count = rows;
+    if (trim) {
+        Buffer& states = buffer(row_states, rows * 4);
+        Buffer& busy = buffer(busy_flags, rows * 4);
+        Buffer& busy_scan = buffer(busy_local, rows * 4);
+        Buffer& list = buffer(busy_rows, rows * 4);
+        {
+            const gpu::BufferRef b[] = {&sign, &states};
+            first.dispatch(summarize_rows, grid, b, rows);
+        }
+        {
+            const gpu::BufferRef b[] = {&states, &busy, &busy_scan};
+            first.dispatch(busy_rows_kernel, grid, b, rows);
+        }
+        Buffer& busy_sums = record_scan(first, grid, busy_scan, rows, 2);
+        {
+            const gpu::BufferRef b[] = {&busy, &busy_scan, &busy_sums, &list};
+            first.dispatch(compact_rows, grid, b, rows);
+        }
+        Buffer& count = buffer(readback_rows, 16);
+        first.copy(busy_sums, (rows + 1023) / 1024 * 8, count, 0, 8);
         first.timestamp();
         ms1 = first.submit();
+        busy_count = count.as<uint64_t>()[0];
+        trimmed.emplace(context, 64, 8);
+        rec = &*trimmed;
+        rec->timestamp();
+        rec->fill(mask, 0, VK_WHOLE_SIZE, 0);
+        rec->fill(vlocal, 0, VK_WHOLE_SIZE, 0);
+        rec->fill(codes, 0, VK_WHOLE_SIZE, 0);
+        rec->fill(clocal, 0, VK_WHOLE_SIZE, 0);
+    }
+    const size_t lanes = row_shape(sub.size[0]);
+    const uint64_t axis1 = trim ? 0 : sub.dim >= 2 ? sub.size[1] : 0;  // busy rows are listed, not spanned
+    if (d <= 4) {
+        std::vector<gpu::BufferRef> b = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
+        if (trim) b.push_back(&*buffers[busy_rows]);
+        rec->dispatch_rows(trim ? classify_grid_busy[lanes] : classify_grid[lanes], grid, b, sub.size[0], busy_count, axis1);
+    } else {
+        Buffer& codes64 = buffer(cell_codes64, snc * 8);
+        if (trim) rec->fill(codes64, 0, VK_WHOLE_SIZE, 0);
+        std::vector<gpu::BufferRef> b = {&sign, &flag, &mask, &vlocal, &codes64};
+        if (trim) b.push_back(&*buffers[busy_rows]);
+        rec->dispatch_rows(trim ? classify_grid_lazy_busy[lanes] : classify_grid_lazy[lanes], grid, b, sub.size[0], busy_count, axis1);
+        rec->copy(codes64, 0, buffer(cell_codes64_host, snc * 8), 0, snc * 8);
+        rec->timestamp();
+        const std::vector<double> ms = rec->submit();
+        ms1.insert(ms1.end(), ms.begin(), ms.end());
         const uint64_t distinct = upload_compact_table(d, options.pure_hull, snc);
         lookup.emplace(context, 64, 8);
-        lookup->timestamp();
+        rec = &*lookup;
+        rec->timestamp();
         const gpu::BufferRef l[] = {&codes64, &*buffers[cases], &*buffers[table_offsets], &codes, &clocal};
-        lookup->dispatch(lookup_cells, grid, l, snc, 256, distinct);
+        rec->dispatch(lookup_cells, grid, l, snc, 256, distinct);
     }
-    gpu::Recorder& scans = lookup ? *lookup : first;
+    gpu::Recorder& scans = *rec;
     scans.timestamp();
     Buffer& vsums = record_scan(scans, grid, vlocal, snv, 0);
     Buffer& csums = record_scan(scans, grid, clocal, snc, 1, true);
@@ -448,8 +505,13 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
         const std::vector<double> ms = scans.submit();
         ms1.insert(ms1.end(), ms.begin(), ms.end());
     }
-    // Intervals: classify (the full-table pass, or the code pass then the lookup), then scan.
-    if (ms1.size() == 3) ms1 = {ms1[0] + ms1[1], ms1[2]};
+    // Intervals: classification in one to three submissions, then the scans.
+    if (ms1.size() > 2) {
+        const double scan = ms1.back();
+        double classify = 0;
+        for (size_t k = 0; k + 1 < ms1.size(); ++k) classify += ms1[k];
+        ms1 = {classify, scan};
+    }
 
     const uint64_t* t = totals.as<uint64_t>();
     const uint64_t owned_vertices = owned_end < snv ? (t[2] & 0xffffffffu) + t[3] : t[0];
