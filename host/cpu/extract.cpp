@@ -202,7 +202,6 @@ void generate_cells(const uint8_t* sign, const uint8_t* row_state, const uint8_t
         }
     };
     const int64_t cells_per_row = g.n0 - 1;
-    std::vector<uint64_t> part_simplices(parts + 1, 0);
     // The active cells (base vertex and case) of each part, compacted in cell order, so that
     // generation visits only them.
     struct Active {
@@ -210,10 +209,18 @@ void generate_cells(const uint8_t* sign, const uint8_t* row_state, const uint8_t
         int64_t row;   // that vertex's row
         uint64_t code;
     };
-    std::vector<std::vector<Active>> active_cells(parts);
-    parallel_ranges(crows, parts, [&](int64_t b, int64_t e, int t) {
+    // Pieces of rows taken in turn by the threads: after trimming the work sits in few rows,
+    // which fixed ranges per thread would leave to one of them. Cells come out in piece order,
+    // the same for any thread count.
+    const int64_t pieces = parts == 1 ? 1 : std::min<int64_t>(crows, int64_t(parts) * 32);
+    std::vector<uint64_t> piece_simplices(static_cast<size_t>(pieces) + 1, 0);
+    std::vector<std::vector<Active>> active_cells(static_cast<size_t>(pieces));
+    std::atomic<int64_t> next_piece{0};
+    parallel_ranges(parts, parts, [&](int64_t, int64_t, int t) {
+      for (int64_t piece; (piece = next_piece.fetch_add(1)) < pieces;) {
+        const int64_t b = crows * piece / pieces, e = crows * (piece + 1) / pieces;
         uint64_t count = 0, code = 0;
-        auto& active = active_cells[t];
+        auto& active = active_cells[piece];
         for (int64_t r = b; r < e; ++r) {
             int64_t lin, off;
             g.row_start(r, cell_extent, lin, off);
@@ -243,11 +250,13 @@ void generate_cells(const uint8_t* sign, const uint8_t* row_state, const uint8_t
             }
             progress.row_done(t + 1 == parts);
         }
-        part_simplices[t + 1] = count;
-        part_active[t] = active.size();
+        piece_simplices[piece + 1] = count;
+      }
     });
-    for (int t = 0; t < parts; ++t) part_simplices[t + 1] += part_simplices[t];
-    mesh.simplices.resize(part_simplices[parts] * D);
+    for (int64_t p = 0; p < pieces; ++p) piece_simplices[p + 1] += piece_simplices[p];
+    std::fill(part_active.begin(), part_active.end(), 0);
+    for (const auto& a : active_cells) part_active[0] += a.size();
+    mesh.simplices.resize(piece_simplices[pieces] * D);
     const auto& cube = table.cube();
     std::vector<int64_t> edge_offset(cube.edges.size()), edge_row(cube.edges.size());
     std::vector<uint8_t> below_axis(cube.edges.size());  // mask of the axes below the edge's
@@ -257,13 +266,16 @@ void generate_cells(const uint8_t* sign, const uint8_t* row_state, const uint8_t
         edge_row[ce] = corner[u] / g.n0;  // rows between the cell's base vertex and the edge's
         below_axis[ce] = static_cast<uint8_t>((1u << std::countr_zero(u ^ w)) - 1);
     }
-    parallel_ranges(parts, parts, [&](int64_t, int64_t, int t) {
-        uint64_t* out = mesh.simplices.data() + part_simplices[t] * D;
-        for (const Active& c : active_cells[t])
-            table.for_each_edge(c.code, [&](uint32_t ce) {
-                const int64_t v = c.base + edge_offset[ce];
-                *out++ = row_first[c.row + edge_row[ce]] + local_id[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
-            });
+    next_piece = 0;
+    parallel_ranges(parts, parts, [&](int64_t, int64_t, int) {
+        for (int64_t piece; (piece = next_piece.fetch_add(1)) < pieces;) {
+            uint64_t* out = mesh.simplices.data() + piece_simplices[piece] * D;
+            for (const Active& c : active_cells[piece])
+                table.for_each_edge(c.code, [&](uint32_t ce) {
+                    const int64_t v = c.base + edge_offset[ce];
+                    *out++ = row_first[c.row + edge_row[ce]] + local_id[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
+                });
+        }
     });
     if (progress.report) progress.report(progress.total, progress.total);
 }
