@@ -13,12 +13,11 @@ namespace isohull::tables {
 
 namespace {
 
-// Per-thread scratch space for one number type: the hull, a snapshot of it, and buffers.
+// Per-thread scratch space for one number type: the hull and buffers.
 template <class T>
 struct Scratch {
     using Hull = std::unique_ptr<HullWorkspace<T>, void (*)(HullWorkspace<T>*)>;
     Hull hull{new_hull_workspace<T>(), delete_hull_workspace<T>};
-    Hull snapshot{new_hull_workspace<T>(), delete_hull_workspace<T>};
     std::vector<int64_t> pts;
     std::vector<uint32_t> which;
     std::vector<uint64_t> supports;

@@ -749,8 +749,6 @@ void copy_hull_state(const HullWorkspace<T>& from, HullWorkspace<T>& to) {
     to.stamp = std::max(to.stamp, from.stamp);  // stamps only grow: old marks stay stale
 }
 
-template <class T>
-void save_hull_state(const HullWorkspace<T>& ws, HullWorkspace<T>& snapshot) { copy_hull_state(ws, snapshot); }
 
 template <class T>
 void hull_mark(HullWorkspace<T>& ws) {
@@ -798,14 +796,10 @@ void hull_rollback(HullWorkspace<T>& ws) {
     ws.count = m.count;
     ws.log_below = !ws.marks.empty() && !ws.marks.back().full ? ws.marks.back().facets : 0;
 }
-template <class T>
-void restore_hull_state(const HullWorkspace<T>& snapshot, HullWorkspace<T>& ws) { copy_hull_state(snapshot, ws); }
 
 #define ISOHULL_INSTANTIATE(T)                                                                                   \
     template void placing_hull_insert<T>(int, const int64_t*, uint32_t, uint32_t, HullWorkspace<T>&, const uint64_t*); \
     template bool placing_hull_result<T>(const HullWorkspace<T>&, std::vector<BoundaryFacet>&);                 \
-    template void save_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);                               \
-    template void restore_hull_state<T>(const HullWorkspace<T>&, HullWorkspace<T>&);                            \
     template void hull_mark<T>(HullWorkspace<T>&);                                                              \
     template void hull_rollback<T>(HullWorkspace<T>&);
 ISOHULL_INSTANTIATE(int64_t)

@@ -36,9 +36,8 @@ bool placing_hull_boundary(int dim, const int64_t* points, uint32_t count, HullW
 
 // The same in steps, to share the work on a common prefix of several point sets: insert
 // points[begin..end) (begin == 0 starts afresh; otherwise `points` may be a new array whose
-// first `begin` points are the ones inserted before), then read the boundary. A second
-// workspace serves as a snapshot: save_hull_state copies the hull (not the scratch space)
-// into it, restore_hull_state copies it back.
+// first `begin` points are the ones inserted before), then read the boundary; hull_mark and
+// hull_rollback (below) return to an earlier prefix.
 //
 // `supports`, when given, holds per point a bit mask of the supporting hyperplanes it lies on
 // (hyperplanes no point lies beyond, such as a polytope's facets). A full-dimensional facet
@@ -49,10 +48,6 @@ void placing_hull_insert(int dim, const int64_t* points, uint32_t begin, uint32_
                          const uint64_t* supports = nullptr);
 template <class T>
 bool placing_hull_result(const HullWorkspace<T>& ws, std::vector<BoundaryFacet>& out);
-template <class T>
-void save_hull_state(const HullWorkspace<T>& ws, HullWorkspace<T>& snapshot);
-template <class T>
-void restore_hull_state(const HullWorkspace<T>& snapshot, HullWorkspace<T>& ws);
 
 // Marks for a depth-first walk over point sets that share prefixes: hull_mark remembers the
 // hull as it is, hull_rollback returns to the latest mark and forgets it. Marks nest. Between
