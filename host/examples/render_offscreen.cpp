@@ -137,14 +137,11 @@ int run(const std::string& out, uint32_t size) {
     if (family == families.size()) throw std::runtime_error("no graphics and compute queue");
     const float priority = 1;
     vk::DeviceQueueCreateInfo queue_info({}, family, 1, &priority);
-    // The features isohull's shaders need (see host/vulkan/embed.hpp).
+    // The features isohull's shaders need.
     vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features> chain;
     chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(queue_info);
-    auto& f = chain.get<vk::PhysicalDeviceFeatures2>().features;
-    f.shaderInt64 = f.shaderFloat64 = f.shaderInt16 = VK_TRUE;
-    chain.get<vk::PhysicalDeviceVulkan11Features>().storageBuffer16BitAccess = VK_TRUE;
-    chain.get<vk::PhysicalDeviceVulkan12Features>().storageBuffer8BitAccess = VK_TRUE;
-    chain.get<vk::PhysicalDeviceVulkan12Features>().shaderInt8 = VK_TRUE;
+    isohull::enable_vulkan_features(chain.get<vk::PhysicalDeviceFeatures2>(), chain.get<vk::PhysicalDeviceVulkan11Features>(),
+                                   chain.get<vk::PhysicalDeviceVulkan12Features>());
     vk::raii::Device device(pd, chain.get<vk::DeviceCreateInfo>());
     vk::raii::Queue queue = device.getQueue(family, 0);
 

@@ -1,5 +1,7 @@
 #include "context.hpp"
 
+#include "embed.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
@@ -124,11 +126,8 @@ Context::Context(const ContextOptions& options) {
     vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features>
         chain;
     chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(queue_info);
-    auto& f = chain.get<vk::PhysicalDeviceFeatures2>().features;
-    f.shaderInt64 = f.shaderFloat64 = f.shaderInt16 = VK_TRUE;
-    chain.get<vk::PhysicalDeviceVulkan11Features>().storageBuffer16BitAccess = VK_TRUE;
-    chain.get<vk::PhysicalDeviceVulkan12Features>().storageBuffer8BitAccess = VK_TRUE;
-    chain.get<vk::PhysicalDeviceVulkan12Features>().shaderInt8 = VK_TRUE;
+    enable_vulkan_features(chain.get<vk::PhysicalDeviceFeatures2>(), chain.get<vk::PhysicalDeviceVulkan11Features>(),
+                           chain.get<vk::PhysicalDeviceVulkan12Features>());
     device_ = vk::raii::Device(physical_, chain.get<vk::DeviceCreateInfo>());
     queue_ = device_.getQueue(queue_family_, 0);
 }
@@ -345,3 +344,15 @@ std::vector<double> Recorder::submit() {
 }
 
 }  // namespace isohull::gpu
+
+namespace isohull {
+
+void enable_vulkan_features(VkPhysicalDeviceFeatures2& features, VkPhysicalDeviceVulkan11Features& features11,
+                            VkPhysicalDeviceVulkan12Features& features12) {
+    features.features.shaderInt64 = features.features.shaderFloat64 = features.features.shaderInt16 = VK_TRUE;
+    features11.storageBuffer16BitAccess = VK_TRUE;
+    features12.storageBuffer8BitAccess = VK_TRUE;
+    features12.shaderInt8 = VK_TRUE;
+}
+
+}  // namespace isohull

@@ -23,6 +23,11 @@ struct VulkanDeviceHandles {
     VkQueue queue = VK_NULL_HANDLE;  // prepare() submits its classification here and waits
 };
 
+// Turns on, in the feature structures of a device about to be created, the features listed
+// above (the caller chains the three into VkDeviceCreateInfo::pNext).
+void enable_vulkan_features(VkPhysicalDeviceFeatures2& features, VkPhysicalDeviceVulkan11Features& features11,
+                            VkPhysicalDeviceVulkan12Features& features12);
+
 struct VulkanMeshSizes {
     int dim = 0;
     uint64_t vertices = 0;   // positions: vertices * dim floats, tightly packed

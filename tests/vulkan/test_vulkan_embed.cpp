@@ -31,11 +31,8 @@ struct CallerDevice {
         vk::DeviceQueueCreateInfo q({}, family, 1, &priority);
         vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features> chain;
         chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(q);
-        auto& f = chain.get<vk::PhysicalDeviceFeatures2>().features;
-        f.shaderInt64 = f.shaderFloat64 = f.shaderInt16 = VK_TRUE;
-        chain.get<vk::PhysicalDeviceVulkan11Features>().storageBuffer16BitAccess = VK_TRUE;
-        chain.get<vk::PhysicalDeviceVulkan12Features>().storageBuffer8BitAccess = VK_TRUE;
-        chain.get<vk::PhysicalDeviceVulkan12Features>().shaderInt8 = VK_TRUE;
+        isohull::enable_vulkan_features(chain.get<vk::PhysicalDeviceFeatures2>(), chain.get<vk::PhysicalDeviceVulkan11Features>(),
+                                       chain.get<vk::PhysicalDeviceVulkan12Features>());
         device = vk::raii::Device(physical, chain.get<vk::DeviceCreateInfo>());
         queue = device.getQueue(family, 0);
     }
