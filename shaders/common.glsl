@@ -99,11 +99,10 @@ bool outside_rows() {
 // the limits allow), y is the axis-1 coordinate and z the index over the axes above, so 2D
 // and 3D rows need no division: integer division has no vector instruction on CPUs, and
 // lavapipe pays it lane by lane.
-// The same for row r given (trimming: busy rows from a list), always by division.
-uint row_start_of(uint r, out uint coord[6]) {
-    for (uint a = 0; a < 6; ++a) coord[a] = 0;
-    uint base = 0;
-    for (uint a = 1; a < grid.dim; ++a) {
+// Coordinates on axes first_axis.. of a row whose index over those axes is r (coord[] zeroed
+// before), added to base as a linear vertex index: the division path.
+uint row_coords(uint r, uint first_axis, uint base, inout uint coord[6]) {
+    for (uint a = first_axis; a < grid.dim; ++a) {
         coord[a] = r % axis_size(a);
         r /= axis_size(a);
         base += coord[a] * vstride(a);
@@ -111,25 +110,21 @@ uint row_start_of(uint r, out uint coord[6]) {
     return base;
 }
 
+// The same for row r given (trimming: busy rows from a list), always by division.
+uint row_start_of(uint r, out uint coord[6]) {
+    for (uint a = 0; a < 6; ++a) coord[a] = 0;
+    return row_coords(r, 1, 0, coord);
+}
+
 uint row_start(out uint coord[6]) {
     for (uint a = 0; a < 6; ++a) coord[a] = 0;
-    uint r = row_index(), first_axis = 1, base = 0;
-    if (dispatch.axis1 != 0) {
-        coord[1] = row_y();
-        base = coord[1] * vstride(1);
-        r = gl_WorkGroupID.z;
-        first_axis = 2;
-        if (grid.dim == 3) {
-            coord[2] = r;
-            return base + r * vstride(2);
-        }
+    if (dispatch.axis1 == 0) return row_coords(row_index(), 1, 0, coord);
+    coord[1] = row_y();
+    if (grid.dim == 3) {
+        coord[2] = gl_WorkGroupID.z;
+        return coord[1] * vstride(1) + coord[2] * vstride(2);
     }
-    for (uint a = first_axis; a < grid.dim; ++a) {
-        coord[a] = r % axis_size(a);
-        r /= axis_size(a);
-        base += coord[a] * vstride(a);
-    }
-    return base;
+    return row_coords(gl_WorkGroupID.z, 2, coord[1] * vstride(1), coord);
 }
 #endif
 
