@@ -1,3 +1,14 @@
+// The CPU extractor's passes, all over rows of grid vertices (lines along axis 0) held as
+// 64-bit sign words (see sign_words.hpp):
+//  1. classify: each vertex's sign into the row's words, and whether the row is uniform;
+//  2. edges: per row word, its bipolar edges along each axis (XOR of neighbouring words),
+//     counted; rows uniform with their neighbours are skipped;
+//  3. scan the rows' counts; 4. vertices: positions, and the first mesh vertex of each word;
+//  5. cells: per row of cells, the non-uniform cells (a few word operations for 64 cells),
+//     their simplices counted; 6. scan; 7. simplices, each table edge mapped to its mesh
+//     vertex by counting the bipolar edges before it in its word.
+// Rows go to the threads in pieces taken in turn; every output position comes from a scan,
+// so the bytes do not depend on the thread count.
 #include "extract.hpp"
 
 #include <algorithm>
@@ -5,7 +16,6 @@
 #include <bit>
 #include <cmath>
 #include <limits>
-#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -13,8 +23,16 @@
 #include <vector>
 
 #include "../core/large_buffer.hpp"
-#include "isohull/tables/builtin.hpp"
-#include "isohull/tables/table.hpp"
+#include "cell_table.hpp"
+#include "sign_words.hpp"
+
+// The simplex pass counts bits (std::popcount) for every vertex it writes: on x86-64 it is
+// compiled twice, the POPCNT instruction chosen at load time where the processor has it.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ISOHULL_POPCNT_CLONES __attribute__((target_clones("popcnt", "default")))
+#else
+#define ISOHULL_POPCNT_CLONES
+#endif
 
 namespace isohull {
 
@@ -22,69 +40,41 @@ namespace {
 
 using Index = std::array<int64_t, kMaxGridDim>;
 
-constexpr uint8_t kNegative = 0, kPositive = 1, kMissing = 2;
-
-// The cube table for one dimension, full or lazy, behind one interface.
-class CellTable {
-public:
-    CellTable(int dim, bool pure) : cube_(tables::make_cube(dim)), dim_(dim) {
-        if (dim <= 4) full_ = &tables::builtin_cube_table(dim, pure);
-        else lazy_ = std::make_unique<tables::LazyTable>(tables::PatchGenerator(tables::make_cube(dim), tables::PatchOptions{pure}));
-    }
-    const tables::Polytope& cube() const { return cube_; }
-    size_t count(uint64_t code) const { return full_ ? full_->simplex_count(code) : lazy_->entry(code).size(); }
-    // Calls f(cube_edge) for each vertex of each simplex of `code`, in table order.
-    template <class F>
-    void for_each_edge(uint64_t code, F&& f) const {
-        if (full_) {
-            const uint64_t begin = full_->offsets()[code] * static_cast<uint64_t>(dim_), end = full_->offsets()[code + 1] * static_cast<uint64_t>(dim_);
-            if (full_->header().index_bytes == 1) {  // the cube tables up to 4D: edge indices are bytes
-                const uint8_t* idx = full_->index_data();
-                for (uint64_t i = begin; i < end; ++i) f(idx[i]);
-            } else {
-                for (uint64_t i = begin; i < end; ++i) f(full_->edge(i / dim_, static_cast<int>(i % dim_)));
-            }
-        } else {
-            for (uint32_t e : lazy_->entry(code).edges) f(e);
-        }
-    }
-
-private:
-    tables::Polytope cube_;
-    int dim_;
-    const tables::Table* full_ = nullptr;
-    std::unique_ptr<tables::LazyTable> lazy_;
-};
-
-// Runs body(begin, end, part) over [0, n) split into `parts` contiguous ranges, in parallel.
+// Runs body(begin, end, calling_thread) over [0, n) in pieces that `threads` threads take in
+// turn (32 per thread: after row skipping the work sits in few rows, which fixed ranges per
+// thread would leave to one of them).
 template <class Body>
-void parallel_ranges(int64_t n, int parts, const Body& body) {
-    std::vector<std::thread> pool;
+void parallel_pieces(int64_t n, int threads, const Body& body) {
+    if (n <= 0) return;
+    const int64_t pieces = std::min<int64_t>(n, int64_t(threads) * 32);
+    if (threads <= 1) {  // in pieces still, for progress reports
+        for (int64_t p = 0; p < pieces; ++p) body(n * p / pieces, n * (p + 1) / pieces, true);
+        return;
+    }
+    std::atomic<int64_t> next{0};
     std::exception_ptr failure;
     std::mutex m;
-    for (int t = 0; t < parts; ++t) {
-        const int64_t begin = n * t / parts, end = n * (t + 1) / parts;
-        auto run = [&, begin, end, t] {
-            try {
-                body(begin, end, t);
-            } catch (...) {
-                std::lock_guard lock(m);
-                if (!failure) failure = std::current_exception();
-            }
-        };
-        if (t + 1 == parts) run();
-        else pool.emplace_back(run);
-    }
+    auto run = [&](bool calling_thread) {
+        try {
+            for (int64_t p; (p = next.fetch_add(1)) < pieces;) body(n * p / pieces, n * (p + 1) / pieces, calling_thread);
+        } catch (...) {
+            std::lock_guard lock(m);
+            if (!failure) failure = std::current_exception();
+            next = pieces;
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(run, false);
+    run(true);
     for (auto& th : pool) th.join();
     if (failure) std::rethrow_exception(failure);
 }
 
-// The grid walked row by row along axis 0: a row is a line of vertices (or cells) with the
-// other coordinates fixed; rows come in linear order.
+// The grid as rows along axis 0, in linear order, each row `words` sign words long.
 struct Rows {
     int d = 0;
-    int64_t n0 = 0;                  // vertices per row
-    Index size{}, vstride{}, dstride{};  // vertices per axis, linear strides, data strides (elements)
+    int64_t n0 = 0, words = 0;  // vertices and sign words per row
+    Index size{}, vstride{}, dstride{}, rstride{};  // vertices per axis; strides of vertices, data (elements), rows
 
     // Linear index and data offset of the first vertex of row r (rows of vertices or cells, as
     // `extent` says), and optionally the row's coordinates on axes 1..d-1.
@@ -101,43 +91,6 @@ struct Rows {
     }
 };
 
-// The sign of a value, exactly as `double(value) >= iso` (and kMissing for NaN), with the
-// isovalue turned into a threshold of the value's own type so that the test is one compare:
-// for floats the smallest float >= iso, for integers ceil(iso) clamped to the type's range.
-template <class T>
-struct Threshold {
-    T value{};
-    bool none = false, all = false;  // integers: the threshold lies past the type's range
-    explicit Threshold(double iso) {
-        if constexpr (std::is_same_v<T, double>) {
-            value = iso;
-        } else if constexpr (std::is_same_v<T, float>) {
-            float f = static_cast<float>(iso);
-            if (static_cast<double>(f) < iso) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-            value = f;
-            none = std::isnan(iso);
-        } else {
-            const double c = std::ceil(iso);
-            none = std::isnan(iso) || c > static_cast<double>(std::numeric_limits<T>::max());
-            all = !none && c <= static_cast<double>(std::numeric_limits<T>::min());
-            if (!none && !all) value = static_cast<T>(c);
-        }
-    }
-    uint8_t sign(T v) const {
-        if constexpr (std::is_floating_point_v<T>) {
-            // NaN: not >= anything, and v != v: kMissing (2). A NaN isovalue: nothing positive.
-            return static_cast<uint8_t>((!none && v >= value ? kPositive : kNegative) | (v != v ? kMissing : 0));
-        } else {
-            return static_cast<uint8_t>(all || (!none && v >= value) ? kPositive : kNegative);
-        }
-    }
-};
-
-template <class T>
-double as_double(const void* base, int64_t offset) {
-    return static_cast<double>(static_cast<const T*>(base)[offset]);
-}
-
 // Grows a scratch buffer to hold n elements (contents unspecified).
 template <class T>
 T* ensure(LargeBuffer<T>& b, size_t n) {
@@ -145,139 +98,150 @@ T* ensure(LargeBuffer<T>& b, size_t n) {
     return b.data();
 }
 
-// Popcount of a byte, by table (no library call on baseline x86-64).
-constexpr std::array<uint8_t, 256> kPopcount8 = [] {
-    std::array<uint8_t, 256> t{};
-    for (int i = 0; i < 256; ++i) t[i] = static_cast<uint8_t>(std::popcount(static_cast<unsigned>(i)));
-    return t;
-}();
-
-// Rows done over all passes, reported by the calling thread (the last part of each pass runs
-// there, see parallel_ranges).
+// Rows done over all passes, reported by the calling thread.
 struct PassProgress {
     const std::function<void(int64_t, int64_t)>& report;
     int64_t total = 0;
     std::atomic<int64_t> done{0};
-    void row_done(bool calling_thread) {
-        const int64_t now = done.fetch_add(1, std::memory_order_relaxed) + 1;
+    void rows_done(int64_t n, bool calling_thread) {
+        const int64_t now = done.fetch_add(n, std::memory_order_relaxed) + n;
         if (calling_thread && report) report(now, total);
     }
 };
 
-// Spreads the bits of v to the even positions (bit k to bit 2k).
-inline uint64_t interleave(uint64_t v) {
-    static constexpr auto kSpread = [] {
-        std::array<uint16_t, 256> t{};
-        for (uint32_t b = 0; b < 256; ++b)
-            for (int k = 0; k < 8; ++k) t[b] |= static_cast<uint16_t>(((b >> k) & 1u) << (2 * k));
-        return t;
-    }();
-    uint64_t out = 0;
-    for (int i = 0; v; ++i, v >>= 8) out |= static_cast<uint64_t>(kSpread[v & 255]) << (16 * i);
-    return out;
-}
+// Scratch of one extraction, as plain pointers into the workspace.
+struct Planes {
+    uint64_t* positive;      // per vertex row: sign words
+    uint64_t* missing;       // per vertex row: NaN words (read only when the field has NaN)
+    uint64_t* complete;      // per cell row: cells with no NaN corner (only when the field has NaN)
+    uint64_t* vertex_words;  // per vertex row word: its first mesh vertex, then its bipolar edges per axis
+    uint8_t* row_state;      // per vertex row: all negative, all positive, or kMissing (mixed or NaN)
+    uint64_t* row_first;     // per vertex row: its first mesh vertex (vrows + 1 entries)
+    uint64_t* cell_row_first;  // per cell row: its first simplex (crows + 1 entries)
+    bool has_missing;
+};
 
-// The cell passes, with the dimension fixed at compile time: per part, count the simplices
-// of the cells' cases; scan; generate them in cell order, each table edge mapped to its mesh
-// vertex (the lower grid vertex's first id plus its lower-axis edges).
+// The cell rows' view: row of cells `cr` has its base vertices in vertex row r, its corners in
+// the 2^(D-1) vertex rows r + corner_row[k] (k's bit j-1 for axis j).
 template <int D>
-void generate_cells(const uint8_t* sign, const uint8_t* row_state, const uint8_t* edge_mask, const uint64_t* row_first, const uint32_t* local_id, const Rows& g,
-                    const Index& cell_extent,
-                    int64_t crows, int parts, const CellTable& table, Mesh& mesh, std::vector<uint64_t>& part_active,
-                    PassProgress& progress) {
-    constexpr uint32_t kCorners = 1u << D;
-    std::array<int64_t, kCorners> corner{};
-    for (uint32_t u = 0; u < kCorners; ++u)
-        for (int a = 0; a < D; ++a) corner[u] += ((u >> a) & 1) * g.vstride[a];
-    // Corners with bit 0 clear lie in the cell's x column, the others in column x + 1, which is
-    // the next cell's x column: along a row each column's signs are gathered once.
-    constexpr uint32_t kHalf = kCorners / 2;
-    auto column = [&](int64_t v, uint64_t& bits, uint8_t& flags) {
-        bits = 0;
-        flags = 0;
-        for (uint32_t k = 0; k < kHalf; ++k) {
-            const uint8_t s = sign[v + corner[2 * k]];
-            flags |= s;
-            bits |= static_cast<uint64_t>(s & 1) << k;
-        }
-    };
-    const int64_t cells_per_row = g.n0 - 1;
-    // The active cells (base vertex and case) of each part, compacted in cell order, so that
-    // generation visits only them.
-    struct Active {
-        int64_t base;  // the cell's lowest vertex
-        int64_t row;   // that vertex's row
-        uint64_t code;
-    };
-    // Pieces of rows taken in turn by the threads: after trimming the work sits in few rows,
-    // which fixed ranges per thread would leave to one of them. Cells come out in piece order,
-    // the same for any thread count.
-    const int64_t pieces = parts == 1 ? 1 : std::min<int64_t>(crows, int64_t(parts) * 32);
-    std::vector<uint64_t> piece_simplices(static_cast<size_t>(pieces) + 1, 0);
-    std::vector<std::vector<Active>> active_cells(static_cast<size_t>(pieces));
-    std::atomic<int64_t> next_piece{0};
-    parallel_ranges(parts, parts, [&](int64_t, int64_t, int t) {
-      for (int64_t piece; (piece = next_piece.fetch_add(1)) < pieces;) {
-        const int64_t b = crows * piece / pieces, e = crows * (piece + 1) / pieces;
-        uint64_t count = 0, code = 0;
-        auto& active = active_cells[piece];
-        for (int64_t r = b; r < e; ++r) {
-            int64_t lin, off;
-            g.row_start(r, cell_extent, lin, off);
-            const int64_t vrow = lin / g.n0;
-            // The cells of this row touch 2^(D-1) vertex rows: when those are uniform with one
-            // sign, none is active.
-            bool uniform = row_state[vrow] != kMissing;
-            for (uint32_t k = 1; uniform && k < kHalf; ++k) uniform = row_state[vrow + corner[2 * k] / g.n0] == row_state[vrow];
-            if (uniform) {
-                progress.row_done(t + 1 == parts);
-                continue;
+struct CellRows {
+    static constexpr uint32_t kRows = 1u << (D - 1);
+    const Rows& g;
+    const Planes& p;
+    Index cell_extent;
+    std::array<int64_t, kRows> corner_row{};
+
+    CellRows(const Rows& rows, const Planes& planes, const Index& extent) : g(rows), p(planes), cell_extent(extent) {
+        for (uint32_t k = 0; k < kRows; ++k)
+            for (int a = 1; a < D; ++a) corner_row[k] += ((k >> (a - 1)) & 1) * g.rstride[a];
+    }
+
+    // The base vertex row of cell row cr, or -1 when all its corner rows share one sign.
+    int64_t base_row(int64_t cr) const {
+        int64_t lin, off;
+        g.row_start(cr, cell_extent, lin, off);
+        const int64_t r = lin / g.n0;
+        const uint8_t s = p.row_state[r];
+        if (s == kMissing) return r;
+        for (uint32_t k = 1; k < kRows; ++k)
+            if (p.row_state[r + corner_row[k]] != s) return r;
+        return -1;
+    }
+
+    // Calls f(x, code) for each non-uniform cell of the row with no NaN corner, in x order;
+    // bit u of code is corner u's sign (bit 0 of u: x + 1, bit j: axis j + 1).
+    template <class F>
+    [[gnu::always_inline]] void for_each_cell(int64_t cr, int64_t r, F&& f) const {
+        const int64_t W = g.words;
+        std::array<const uint64_t*, kRows> row;
+        for (uint32_t k = 0; k < kRows; ++k) row[k] = p.positive + (r + corner_row[k]) * W;
+        for (int64_t w = 0; w < W; ++w) {
+            std::array<uint64_t, kRows> lo, hi;  // corners at x and at x + 1
+            uint64_t all = ~uint64_t(0), any = 0;
+            for (uint32_t k = 0; k < kRows; ++k) {
+                lo[k] = row[k][w];
+                hi[k] = next_vertex_bits(row[k], w, W);
+                all &= lo[k] & hi[k];
+                any |= lo[k] | hi[k];
             }
-            uint64_t lo, hi;
-            uint8_t lo_flags, hi_flags;
-            column(lin, lo, lo_flags);
-            for (int64_t x = 0; x < cells_per_row; ++x) {
-                column(lin + x + 1, hi, hi_flags);
-                const bool complete = ((lo_flags | hi_flags) & kMissing) == 0;
-                code = interleave(lo) | interleave(hi) << 1;
-                lo = hi;
-                lo_flags = hi_flags;
-                if (!complete || code == 0) continue;
-                const size_t n = table.count(code);
-                if (n == 0) continue;
-                count += n;
-                active.push_back({lin + x, vrow, code});
+            uint64_t cells = (any & ~all) & (p.has_missing ? p.complete[cr * W + w] : bits_below(g.n0 - 1, w));
+            while (cells) {
+                const int x = std::countr_zero(cells);
+                cells &= cells - 1;
+                uint64_t code = 0;
+                for (uint32_t k = 0; k < kRows; ++k) code |= ((lo[k] >> x) & 1) << (2 * k) | ((hi[k] >> x) & 1) << (2 * k + 1);
+                f(64 * w + x, code);
             }
-            progress.row_done(t + 1 == parts);
         }
-        piece_simplices[piece + 1] = count;
-      }
-    });
-    for (int64_t p = 0; p < pieces; ++p) piece_simplices[p + 1] += piece_simplices[p];
-    std::fill(part_active.begin(), part_active.end(), 0);
-    for (const auto& a : active_cells) part_active[0] += a.size();
-    mesh.simplices.resize(piece_simplices[pieces] * D);
+    }
+};
+
+// Pass 7 over cell rows [b, e): each simplex vertex is the cube edge's mesh vertex, found as
+// its word's first vertex plus the bipolar edges before it (lower x, or the same x and a
+// lower axis).
+template <int D>
+ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellTable& table, int64_t b, int64_t e, uint64_t* simplices) {
     const auto& cube = table.cube();
-    std::vector<int64_t> edge_offset(cube.edges.size()), edge_row(cube.edges.size());
-    std::vector<uint8_t> below_axis(cube.edges.size());  // mask of the axes below the edge's
+    const Planes& p = cells.p;
+    const int64_t W = cells.g.words;
+    struct Corner {
+        int64_t row;  // vertex rows above the cell's base row
+        int dx, axis;
+    };
+    std::array<Corner, D * (1 << (D - 1))> edge{};
     for (size_t ce = 0; ce < cube.edges.size(); ++ce) {
         auto [u, w] = cube.edges[ce];
-        edge_offset[ce] = corner[u];
-        edge_row[ce] = corner[u] / g.n0;  // rows between the cell's base vertex and the edge's
-        below_axis[ce] = static_cast<uint8_t>((1u << std::countr_zero(u ^ w)) - 1);
+        edge[ce] = {cells.corner_row[u >> 1], static_cast<int>(u & 1), std::countr_zero(u ^ w)};
     }
-    next_piece = 0;
-    parallel_ranges(parts, parts, [&](int64_t, int64_t, int) {
-        for (int64_t piece; (piece = next_piece.fetch_add(1)) < pieces;) {
-            uint64_t* out = mesh.simplices.data() + piece_simplices[piece] * D;
-            for (const Active& c : active_cells[piece])
-                table.for_each_edge(c.code, [&](uint32_t ce) {
-                    const int64_t v = c.base + edge_offset[ce];
-                    *out++ = row_first[c.row + edge_row[ce]] + local_id[v] + kPopcount8[edge_mask[v] & below_axis[ce]];
+    for (int64_t cr = b; cr < e; ++cr) {
+        const int64_t r = cells.base_row(cr);
+        if (r < 0) continue;
+        uint64_t* out = simplices + p.cell_row_first[cr] * D;
+        cells.for_each_cell(cr, r, [&](int64_t x, uint64_t code) [[gnu::always_inline]] {
+            table.for_each_edge(code, [&](uint32_t ce) [[gnu::always_inline]] {
+                const Corner& c = edge[ce];
+                const int64_t vx = x + c.dx;
+                const uint64_t* word = p.vertex_words + ((r + c.row) * W + (vx >> 6)) * (D + 1);
+                const uint64_t before = (uint64_t(1) << (vx & 63)) - 1, through = (uint64_t(2) << (vx & 63)) - 1;
+                uint64_t id = word[0];
+                for (int a = 0; a < D; ++a) id += static_cast<uint64_t>(std::popcount(word[1 + a] & (a < c.axis ? through : before)));
+                *out++ = id;
+            });
+        });
+    }
+}
+
+// Passes 5 to 7.
+template <int D>
+void generate_cells(const Rows& g, const Planes& p, const Index& cell_extent, int64_t crows, int threads, const CellTable& table, Mesh& mesh,
+                    int64_t& active_cells, PassProgress& progress) {
+    const CellRows<D> cells(g, p, cell_extent);
+    std::atomic<int64_t> active{0};
+    parallel_pieces(crows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+        int64_t piece_active = 0;
+        for (int64_t cr = b; cr < e; ++cr) {
+            uint64_t count = 0;
+            const int64_t r = cells.base_row(cr);
+            if (r >= 0)
+                cells.for_each_cell(cr, r, [&](int64_t, uint64_t code) {
+                    const size_t n = table.count(code);
+                    count += n;
+                    piece_active += n != 0;
                 });
+            p.cell_row_first[cr] = count;
         }
+        active += piece_active;
+        progress.rows_done(e - b, calling_thread);
     });
-    if (progress.report) progress.report(progress.total, progress.total);
+    uint64_t sum = 0;
+    for (int64_t cr = 0; cr < crows; ++cr) sum += std::exchange(p.cell_row_first[cr], sum);
+    p.cell_row_first[crows] = sum;
+    active_cells = active;
+    mesh.simplices.resize(sum * D);
+    parallel_pieces(crows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+        write_simplices<D>(cells, table, b, e, mesh.simplices.data());
+        progress.rows_done(e - b, calling_thread);
+    });
 }
 
 template <class T>
@@ -288,11 +252,13 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     Rows g;
     g.d = d;
     g.n0 = shape.size[0];
+    g.words = (g.n0 + 63) / 64;
     int64_t st = 1;
     Index cell_extent{}, vertex_extent{};
     for (int a = 0; a < d; ++a) {
         g.size[a] = shape.size[a];
         g.vstride[a] = st;
+        g.rstride[a] = st / g.n0;
         g.dstride[a] = field.stride[a];
         st *= shape.size[a];
         vertex_extent[a] = shape.size[a];
@@ -300,181 +266,188 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     }
     const int64_t nv = shape.num_vertices(), nc = shape.num_cells();
     const int64_t vrows = nv / g.n0, crows = g.n0 > 1 ? nc / (g.n0 - 1) : 0;
-    const double iso = options.isovalue;
+    const int64_t W = g.words;
+    const size_t row_words = static_cast<size_t>(vrows * W);
     const int threads = static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, vrows)));
     const CellTable table(d, options.pure_hull);
     const int64_t s0 = g.dstride[0];
+    constexpr bool kFloat = std::is_floating_point_v<T>;
 
-    PassProgress progress{options.progress, 3 * vrows + crows};
+    Planes p{};
+    p.positive = ensure(ws.positive, row_words);
+    if (kFloat) p.missing = ensure(ws.missing, row_words);
+    p.vertex_words = ensure(ws.vertex_words, row_words * static_cast<size_t>(d + 1));
+    p.row_state = ensure(ws.row_state, static_cast<size_t>(vrows));
+    p.row_first = ensure(ws.row_first, static_cast<size_t>(vrows) + 1);
+    p.cell_row_first = ensure(ws.cell_row_first, static_cast<size_t>(crows) + 1);
 
-    // Classify vertices, and sum each row up: rows whose vertices and neighbours along the
-    // other axes share one sign carry no mesh vertex and no active cell, and are skipped
-    // below (most rows, for a compact surface in a large grid).
-    uint8_t* const sign = ensure(ws.sign, static_cast<size_t>(nv));
-    uint8_t* const row_state = ensure(ws.row_state, static_cast<size_t>(vrows));
-    uint8_t* const row_quiet = ensure(ws.row_quiet, static_cast<size_t>(vrows));
-    std::vector<uint8_t> missing_in(threads, 0);
-    const Threshold<T> threshold(iso);
-    parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
+    PassProgress progress{options.progress, 3 * vrows + 2 * crows};
+
+    // 1. Classify. The signs of a row go through bytes (a loop the compiler vectorizes for unit
+    // stride) into words.
+    std::atomic<bool> has_missing{false};
+    const Threshold<T> threshold(options.isovalue);
+    parallel_pieces(vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+        std::vector<uint8_t> bytes(static_cast<size_t>(W) * 64, 0);
         uint8_t missing = 0;
         for (int64_t r = b; r < e; ++r) {
             int64_t lin, off;
             g.row_start(r, vertex_extent, lin, off);
-            const T* p = data + off;
-            uint8_t* out = sign + lin;
-            uint8_t all = 0xff, any = 0;
-            // Branch-free, and for the usual unit stride a loop the compiler vectorizes.
-            auto classify = [&](int64_t stride) {
-                for (int64_t x = 0; x < g.n0; ++x) {
-                    const uint8_t o = threshold.sign(p[x * stride]);
-                    out[x] = o;
-                    all &= o;
-                    any |= o;
-                }
-            };
-            if (s0 == 1) classify(1);
-            else classify(s0);
-            missing |= any >> 1;  // kMissing is bit 1
-            row_state[r] = all == any && any != kMissing ? any : kMissing;
-            progress.row_done(t + 1 == threads);
+            uint8_t all, any;
+            classify_values(data + off, g.n0, s0, threshold, bytes.data(), all, any);
+            uint64_t nan_word;
+            for (int64_t w = 0; w < W; ++w) {
+                pack_signs(bytes.data() + 64 * w, p.positive[r * W + w], nan_word);
+                if constexpr (kFloat) p.missing[r * W + w] = nan_word;
+            }
+            missing |= any & kMissing;
+            p.row_state[r] = all == any && any != kMissing ? any : kMissing;
         }
-        missing_in[t] = missing;
+        if (missing) has_missing = true;
+        progress.rows_done(e - b, calling_thread);
     });
-    const bool has_missing = std::find(missing_in.begin(), missing_in.end(), 1) != missing_in.end();
+    p.has_missing = has_missing;
 
-    // Row r (of vertices, coordinates `coord` on axes 1..) is quiet when it and its next rows
-    // along each other axis are uniform with one sign: no edge from it is bipolar.
-    Index rstride{};  // row-index strides
-    for (int a = 1; a < d; ++a) rstride[a] = g.vstride[a] / g.n0;
-    auto quiet_row = [&](int64_t r, const Index& coord) {
-        const uint8_t s = row_state[r];
-        if (s == kMissing) return false;
-        for (int a = 1; a < d; ++a)
-            if (coord[a] + 1 < g.size[a] && row_state[r + rstride[a]] != s) return false;
-        return true;
-    };
-
-    auto cell_is_complete = [&](const Index& c) {
-        for (int a = 0; a < d; ++a)
-            if (c[a] < 0 || c[a] >= cell_extent[a]) return false;
-        int64_t base = 0;
-        for (int a = 0; a < d; ++a) base += c[a] * g.vstride[a];
-        for (uint32_t u = 0; u < (1u << d); ++u) {
-            int64_t v = base;
-            for (int a = 0; a < d; ++a) v += ((u >> a) & 1) * g.vstride[a];
-            if (sign[v] == kMissing) return false;
+    // With NaN: per cell row, the cells whose corners are all numbers. A grid edge is a mesh
+    // vertex only if such a cell contains it.
+    Index crstride{};  // cell-row strides
+    for (int a = 1, s = 1; a < d; ++a) crstride[a] = s, s *= std::max<int64_t>(cell_extent[a], 1);
+    if (p.has_missing) {
+        p.complete = ensure(ws.complete, static_cast<size_t>(std::max<int64_t>(crows, 1) * W));
+        parallel_pieces(crows, threads, [&](int64_t b, int64_t e, bool) {
+            for (int64_t cr = b; cr < e; ++cr) {
+                int64_t lin, off;
+                g.row_start(cr, cell_extent, lin, off);
+                const int64_t r = lin / g.n0;
+                for (int64_t w = 0; w < W; ++w) {
+                    uint64_t ok = bits_below(g.n0 - 1, w);
+                    for (uint32_t k = 0; k < (1u << (d - 1)); ++k) {
+                        int64_t rk = r;
+                        for (int a = 1; a < d; ++a) rk += ((k >> (a - 1)) & 1) * g.rstride[a];
+                        const uint64_t* nan = p.missing + rk * W;
+                        ok &= ~(nan[w] | next_vertex_bits(nan, w, W));
+                    }
+                    p.complete[cr * W + w] = ok;
+                }
+            }
+        });
+    }
+    // The cells holding an edge from vertex row `coord` along `axis`, as bits of the edge's x:
+    // those of the cell rows at coord minus any set of the other axes (and x - 1 too for the
+    // axes past 0).
+    auto complete_around = [&](const Index& coord, int axis, int64_t w) {
+        uint64_t used = 0;
+        for (uint32_t s = 0; s < (1u << (d - 1)); ++s) {
+            int64_t cr = 0;
+            bool valid = true;
+            for (int a = 1; a < d && valid; ++a) {
+                const int64_t c = coord[a] - ((s >> (a - 1)) & 1);
+                valid = c >= 0 && c < cell_extent[a] && !(a == axis && c != coord[a]);
+                cr += c * crstride[a];
+            }
+            if (!valid) continue;
+            const uint64_t* row = p.complete + cr * W;
+            used |= row[w] | (axis == 0 ? 0 : previous_vertex_bits(row, w));
         }
-        return true;
+        return used;
     };
 
-    // Mesh vertices: per grid vertex the mask of its bipolar +axis edges that some NaN-free
-    // cell contains; an exclusive scan of the counts numbers them.
-    uint8_t* const edge_mask = ensure(ws.edge_mask, static_cast<size_t>(nv));
-    std::vector<uint64_t> part_vertices(threads + 1, 0);
-    parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
-        uint64_t count = 0;
+    // 2. Edges. A row uniform with its next rows along every other axis has none.
+    const int64_t S = d + 1;  // words per vertex row word
+    parallel_pieces(vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
         for (int64_t r = b; r < e; ++r) {
             int64_t lin, off;
             Index coord{};
             g.row_start(r, vertex_extent, lin, off, &coord);
-            row_quiet[r] = quiet_row(r, coord);
-            if (row_quiet[r]) {  // no mesh vertex: the next pass skips the row too
-                std::fill(edge_mask + lin, edge_mask + lin + g.n0, uint8_t(0));
-                progress.row_done(t + 1 == threads);
+            const uint8_t s = p.row_state[r];
+            bool quiet = s != kMissing;
+            for (int a = 1; quiet && a < d; ++a) quiet = coord[a] + 1 >= g.size[a] || p.row_state[r + g.rstride[a]] == s;
+            if (quiet) {
+                p.row_first[r] = 0;
                 continue;
             }
-            for (int64_t x = 0; x < g.n0; ++x) {
-                const int64_t v = lin + x;
-                const uint8_t sv = sign[v];
-                edge_mask[v] = 0;
-                if (sv == kMissing) continue;
-                uint8_t mask = 0;
+            uint64_t count = 0;
+            const uint64_t* pos = p.positive + r * W;
+            for (int64_t w = 0; w < W; ++w) {
+                uint64_t* out = p.vertex_words + (r * W + w) * S;
+                out[1] = (pos[w] ^ next_vertex_bits(pos, w, W)) & bits_below(g.n0 - 1, w);
+                for (int a = 1; a < d; ++a) out[1 + a] = coord[a] + 1 < g.size[a] ? pos[w] ^ pos[w + g.rstride[a] * W] : 0;
                 for (int a = 0; a < d; ++a) {
-                    if ((a == 0 ? x : coord[a]) + 1 >= g.size[a]) continue;
-                    const uint8_t other = sign[v + g.vstride[a]];
-                    if (other == kMissing || other == sv) continue;
-                    bool used = !has_missing;
-                    for (uint32_t s = 0; !used && s < (1u << d); ++s) {
-                        if ((s >> a) & 1) continue;
-                        Index c = coord;
-                        c[0] = x;
-                        for (int k = 0; k < d; ++k) c[k] -= (s >> k) & 1;
-                        used = cell_is_complete(c);
-                    }
-                    mask |= static_cast<uint8_t>(used) << a;
+                    if (p.has_missing) out[1 + a] &= complete_around(coord, a, w);
+                    count += static_cast<uint64_t>(std::popcount(out[1 + a]));
                 }
-                edge_mask[v] = mask;
-                count += kPopcount8[mask];
             }
-            progress.row_done(t + 1 == threads);
+            p.row_first[r] = count;
         }
-        part_vertices[t + 1] = count;
+        progress.rows_done(e - b, calling_thread);
     });
-    for (int t = 0; t < threads; ++t) part_vertices[t + 1] += part_vertices[t];
 
-    // Vertex ids and positions: the id of v's first edge vertex is row_first[row] + local_id[v].
+    // 3. Scan.
+    uint64_t total_vertices = 0;
+    for (int64_t r = 0; r < vrows; ++r) total_vertices += std::exchange(p.row_first[r], total_vertices);
+    p.row_first[vrows] = total_vertices;
+
+    // 4. Vertices, in order of their grid edge: t = (iso - a) / (b - a) in float.
     mesh.dim = d;
-    const uint64_t total_vertices = part_vertices[threads];
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
-    uint64_t* const row_first = ensure(ws.row_first, static_cast<size_t>(vrows));
-    uint32_t* const local_id = ensure(ws.local_id, static_cast<size_t>(nv));
-    const float iso_f = static_cast<float>(iso);
+    const float iso_f = static_cast<float>(options.isovalue);
     std::array<float, kMaxGridDim> origin{}, spacing{};
     for (int a = 0; a < d; ++a) {
         origin[a] = static_cast<float>(shape.origin[a]);
         spacing[a] = static_cast<float>(shape.spacing[a]);
     }
-    parallel_ranges(vrows, threads, [&](int64_t b, int64_t e, int t) {
-        uint64_t id = part_vertices[t];
+    parallel_pieces(vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
         for (int64_t r = b; r < e; ++r) {
+            uint64_t id = p.row_first[r];
+            if (id == p.row_first[r + 1]) continue;
             int64_t lin, off;
             Index coord{};
             g.row_start(r, vertex_extent, lin, off, &coord);
-            row_first[r] = id;
-            if (row_quiet[r]) {  // no mesh vertex (local ids are read only for vertices with edges)
-                progress.row_done(t + 1 == threads);
-                continue;
-            }
-            for (int64_t x = 0; x < g.n0; ++x) {
-                const int64_t v = lin + x;
-                local_id[v] = static_cast<uint32_t>(id - row_first[r]);
-                const uint8_t mask = edge_mask[v];
-                if (!mask) continue;
-                coord[0] = x;
-                const int64_t dv = off + x * s0;
-                const float a_val = static_cast<float>(data[dv]);
-                for (int a = 0; a < d; ++a) {
-                    if (!((mask >> a) & 1)) continue;
-                    const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
-                    const float tt = (iso_f - a_val) / (b_val - a_val);
-                    float* p = mesh.positions.data() + id * d;
-                    for (int k = 0; k < d; ++k) {
-                        const float index = static_cast<float>(coord[k]) + (k == a ? tt : 0.0f);
-                        p[k] = origin[k] + spacing[k] * index;
+            for (int64_t w = 0; w < W; ++w) {
+                uint64_t* word = p.vertex_words + (r * W + w) * S;
+                word[0] = id;
+                uint64_t any = 0;
+                for (int a = 0; a < d; ++a) any |= word[1 + a];
+                while (any) {
+                    const int bit = std::countr_zero(any);
+                    any &= any - 1;
+                    const int64_t x = 64 * w + bit;
+                    coord[0] = x;
+                    const int64_t dv = off + x * s0;
+                    const float a_val = static_cast<float>(data[dv]);
+                    for (int a = 0; a < d; ++a) {
+                        if (!((word[1 + a] >> bit) & 1)) continue;
+                        const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
+                        const float tt = (iso_f - a_val) / (b_val - a_val);
+                        float* pos = mesh.positions.data() + id * d;
+                        for (int k = 0; k < d; ++k) {
+                            const float index = static_cast<float>(coord[k]) + (k == a ? tt : 0.0f);
+                            pos[k] = origin[k] + spacing[k] * index;
+                        }
+                        mesh.edge_of_vertex[id] = static_cast<uint64_t>(lin + x) * d + a;
+                        ++id;
                     }
-                    mesh.edge_of_vertex[id] = static_cast<uint64_t>(v) * d + a;
-                    ++id;
                 }
             }
-            progress.row_done(t + 1 == threads);
         }
+        progress.rows_done(e - b, calling_thread);
     });
 
-    const int cell_parts = static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, crows)));
-    std::vector<uint64_t> part_active(cell_parts, 0);
+    // 5 to 7. Cells.
+    int64_t active = 0;
     switch (d) {
-        case 1: generate_cells<1>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 2: generate_cells<2>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 3: generate_cells<3>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 4: generate_cells<4>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        case 5: generate_cells<5>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
-        default: generate_cells<6>(sign, row_state, edge_mask, row_first, local_id, g, cell_extent, crows, cell_parts, table, mesh, part_active, progress); break;
+        case 1: generate_cells<1>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
+        case 2: generate_cells<2>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
+        case 3: generate_cells<3>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
+        case 4: generate_cells<4>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
+        case 5: generate_cells<5>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
+        default: generate_cells<6>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
     }
+    if (progress.report) progress.report(progress.total, progress.total);
     if (stats) {
         stats->cells = nc;
-        stats->active_cells = 0;
-        for (uint64_t a : part_active) stats->active_cells += static_cast<int64_t>(a);
+        stats->active_cells = active;
     }
 }
 

@@ -26,11 +26,11 @@ struct ExtractStats {
 // Scratch arrays kept between calls: with a workspace and a reused output mesh, repeated
 // extractions touch no fresh memory (first touches of new pages dominate one-shot runs).
 struct ExtractWorkspace {
-    LargeBuffer<uint8_t> sign, edge_mask;
-    LargeBuffer<uint64_t> row_first;  // per vertex row: the id of its first mesh vertex
-    LargeBuffer<uint32_t> local_id;   // per grid vertex: its first mesh vertex's id within the row
-    LargeBuffer<uint8_t> row_state;   // per vertex row: all negative (0), all positive (1), or mixed / missing (2)
-    LargeBuffer<uint8_t> row_quiet;   // per vertex row: 1 when no edge from it is bipolar
+    LargeBuffer<uint64_t> positive, missing;  // sign words of the vertex rows (bit x: vertex x)
+    LargeBuffer<uint64_t> complete;           // per cell row: cells with no NaN corner
+    LargeBuffer<uint64_t> vertex_words;       // per row word: first mesh vertex, bipolar edges per axis
+    LargeBuffer<uint8_t> row_state;           // per vertex row: uniform negative, positive, or neither
+    LargeBuffer<uint64_t> row_first, cell_row_first;  // first mesh vertex / simplex of each row
 };
 
 // A grid vertex is positive when its value is >= isovalue (this realises the paper's

@@ -290,7 +290,7 @@ TEST(CpuExtract, ProgressIsMonotoneAndEndsAtTheTotal) {
     ASSERT_FALSE(calls.empty());
     for (size_t i = 1; i < calls.size(); ++i) EXPECT_LE(calls[i - 1].first, calls[i].first);
     EXPECT_EQ(calls.back().first, calls.back().second);
-    EXPECT_EQ(calls.back().second, 3 * 13 * 11 + 12 * 10);  // three passes over vertex rows, one over cell rows
+    EXPECT_EQ(calls.back().second, 3 * 13 * 11 + 2 * 12 * 10);  // three passes over vertex rows, two over cell rows
     EXPECT_GT(m.num_simplices(), 0u);
 }
 

@@ -1,0 +1,44 @@
+// The cube table of one dimension behind one interface: the built-in full tables up to 4D,
+// lazily evaluated entries for 5D and 6D.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "isohull/tables/builtin.hpp"
+#include "isohull/tables/table.hpp"
+
+namespace isohull {
+
+class CellTable {
+public:
+    CellTable(int dim, bool pure) : cube_(tables::make_cube(dim)), dim_(dim) {
+        if (dim <= 4) full_ = &tables::builtin_cube_table(dim, pure);
+        else lazy_ = std::make_unique<tables::LazyTable>(tables::PatchGenerator(tables::make_cube(dim), tables::PatchOptions{pure}));
+    }
+    const tables::Polytope& cube() const { return cube_; }
+    size_t count(uint64_t code) const { return full_ ? full_->simplex_count(code) : lazy_->entry(code).size(); }
+    // Calls f(cube_edge) for each vertex of each simplex of `code`, in table order.
+    template <class F>
+    [[gnu::always_inline]] void for_each_edge(uint64_t code, F&& f) const {
+        if (full_) {
+            const uint64_t begin = full_->offsets()[code] * static_cast<uint64_t>(dim_), end = full_->offsets()[code + 1] * static_cast<uint64_t>(dim_);
+            if (full_->header().index_bytes == 1) {  // the cube tables up to 4D: edge indices are bytes
+                const uint8_t* idx = full_->index_data();
+                for (uint64_t i = begin; i < end; ++i) f(idx[i]);
+            } else {
+                for (uint64_t i = begin; i < end; ++i) f(full_->edge(i / dim_, static_cast<int>(i % dim_)));
+            }
+        } else {
+            for (uint32_t e : lazy_->entry(code).edges) f(e);
+        }
+    }
+
+private:
+    tables::Polytope cube_;
+    int dim_;
+    const tables::Table* full_ = nullptr;
+    std::unique_ptr<tables::LazyTable> lazy_;
+};
+
+}  // namespace isohull

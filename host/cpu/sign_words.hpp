@@ -1,0 +1,120 @@
+// Vertex signs as bits: the CPU extractor keeps each row of grid vertices (a line along
+// axis 0) as 64-bit words, bit x of word w standing for vertex 64 w + x. Bipolar edges and
+// non-uniform cells of 64 vertices are then a few word operations, and the scratch memory is
+// a few bits per grid vertex instead of bytes.
+#pragma once
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+
+namespace isohull {
+
+inline constexpr uint8_t kNegative = 0, kPositive = 1, kMissing = 2;
+
+// The sign of a value, exactly as `double(value) >= iso` (and kMissing for NaN), with the
+// isovalue turned into a threshold of the value's own type so that the test is one compare:
+// for floats the smallest float >= iso, for integers ceil(iso) clamped to the type's range.
+template <class T>
+struct Threshold {
+    T value{};
+    bool none = false, all = false;  // integers: the threshold lies past the type's range
+    explicit Threshold(double iso) {
+        if constexpr (std::is_same_v<T, double>) {
+            value = iso;
+        } else if constexpr (std::is_same_v<T, float>) {
+            float f = static_cast<float>(iso);
+            if (static_cast<double>(f) < iso) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+            value = f;
+            none = std::isnan(iso);
+        } else {
+            const double c = std::ceil(iso);
+            none = std::isnan(iso) || c > static_cast<double>(std::numeric_limits<T>::max());
+            all = !none && c <= static_cast<double>(std::numeric_limits<T>::min());
+            if (!none && !all) value = static_cast<T>(c);
+        }
+    }
+    uint8_t sign(T v) const {
+        if constexpr (std::is_floating_point_v<T>) {
+            // NaN: not >= anything, and v != v: kMissing (2). A NaN isovalue: nothing positive.
+            return static_cast<uint8_t>((!none && v >= value ? kPositive : kNegative) | (v != v ? kMissing : 0));
+        } else {
+            return static_cast<uint8_t>(all || (!none && v >= value) ? kPositive : kNegative);
+        }
+    }
+};
+
+// The signs of n values `stride` apart into out[0, n), with the AND and the OR of them: a
+// loop the compiler vectorizes for unit stride (the threshold is a copy, so that the byte
+// stores cannot alias it).
+template <class T>
+void classify_values(const T* in, int64_t n, int64_t stride, const Threshold<T> threshold, uint8_t* __restrict out, uint8_t& all, uint8_t& any) {
+    uint8_t a = 0xff, o = 0;
+    auto run = [&](int64_t s) {
+        for (int64_t x = 0; x < n; ++x) {
+            const uint8_t v = threshold.sign(in[x * s]);
+            out[x] = v;
+            a &= v;
+            o |= v;
+        }
+    };
+    if (stride == 1) run(1);
+    else run(stride);
+    all = a;
+    any = o;
+}
+
+// Bit `bit` of each of the 8 bytes of v gathered into one byte, byte i to bit i: one multiply
+// moves each byte's bit to the top byte at its own place (no two partial products collide).
+constexpr uint64_t gather_byte_bits(uint64_t v, int bit) {
+    return (((v >> bit) & 0x0101010101010101u) * 0x0102040810204080u) >> 56;
+}
+
+static_assert([] {
+    for (uint32_t b = 0; b < 256; ++b) {
+        const uint32_t c = (b * 37 + 11) & 255;  // other bits in the bytes' bit 1
+        uint64_t v = 0;
+        for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(((b >> i) & 1) | (((c >> i) & 1) << 1)) << (8 * i);
+        if (gather_byte_bits(v, 0) != b || gather_byte_bits(v, 1) != c) return false;
+    }
+    return true;
+}());
+
+// Packs 64 sign bytes (kNegative, kPositive, with kMissing or-ed in) into a word of positive
+// vertices and a word of missing ones.
+inline void pack_signs(const uint8_t* bytes, uint64_t& positive, uint64_t& missing) {
+    positive = 0;
+    missing = 0;
+    for (int g = 0; g < 8; ++g) {
+        uint64_t v = 0;
+        if constexpr (std::endian::native == std::endian::little) {
+            std::memcpy(&v, bytes + 8 * g, 8);
+        } else {
+            for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(bytes[8 * g + i]) << (8 * i);
+        }
+        positive |= gather_byte_bits(v, 0) << (8 * g);
+        missing |= gather_byte_bits(v, 1) << (8 * g);
+    }
+}
+
+// The bits x of word w with 64 w + x < limit.
+constexpr uint64_t bits_below(int64_t limit, int64_t w) {
+    const int64_t n = limit - 64 * w;
+    return n >= 64 ? ~uint64_t(0) : n <= 0 ? 0 : (uint64_t(1) << n) - 1;
+}
+
+// Word w of a row shifted down by one vertex: bit x holds vertex x + 1 (the next word's first
+// vertex moves in at the top).
+constexpr uint64_t next_vertex_bits(const uint64_t* row, int64_t w, int64_t words) {
+    return (row[w] >> 1) | (w + 1 < words ? row[w + 1] << 63 : 0);
+}
+
+// Word w of a row shifted up by one vertex: bit x holds vertex x - 1.
+constexpr uint64_t previous_vertex_bits(const uint64_t* row, int64_t w) {
+    return (row[w] << 1) | (w > 0 ? row[w - 1] >> 63 : 0);
+}
+
+}  // namespace isohull
