@@ -197,8 +197,8 @@ ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellT
         const int64_t r = cells.base_row(cr);
         if (r < 0) continue;
         uint64_t* out = simplices + p.cell_row_first[cr] * D;
-        cells.for_each_cell(cr, r, [&](int64_t x, uint64_t code) [[gnu::always_inline]] {
-            table.for_each_edge(code, [&](uint32_t ce) [[gnu::always_inline]] {
+        cells.for_each_cell(cr, r, [&](int64_t x, uint64_t code) __attribute__((always_inline)) {
+            table.for_each_edge(code, [&](uint32_t ce) __attribute__((always_inline)) {
                 const Corner& c = edge[ce];
                 const int64_t vx = x + c.dx;
                 const uint64_t* word = p.vertex_words + ((r + c.row) * W + (vx >> 6)) * (D + 1);
@@ -397,8 +397,22 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
         origin[a] = static_cast<float>(shape.origin[a]);
         spacing[a] = static_cast<float>(shape.spacing[a]);
     }
+    // The vertices' values along the slower axes were last read long before: the pass asks
+    // for those of a row a few rows ahead (the first vertex of each word and axis).
+    constexpr int64_t kPrefetchRows = 16;
+    auto prefetch_row = [&](int64_t q) {
+        if (q >= vrows || p.row_first[q] == p.row_first[q + 1]) return;
+        int64_t lin, off;
+        g.row_start(q, vertex_extent, lin, off);
+        for (int64_t w = 0; w < W; ++w) {
+            const uint64_t* word = p.vertex_words + (q * W + w) * S;
+            for (int a = 0; a < d; ++a)
+                if (word[1 + a]) __builtin_prefetch(data + off + (64 * w + std::countr_zero(word[1 + a])) * s0 + g.dstride[a]);
+        }
+    };
     parallel_pieces(vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
         for (int64_t r = b; r < e; ++r) {
+            prefetch_row(r + kPrefetchRows);
             uint64_t id = p.row_first[r];
             if (id == p.row_first[r + 1]) continue;
             int64_t lin, off;

@@ -1,15 +1,17 @@
 #!/usr/bin/python3
 """isohull against VTK's vtkFlyingEdges3D, in one run, at the same thread count.
 
-    /usr/bin/python3 tests/bench/flying_edges.py [--threads N] [--repeat K] [--bench build/isohull-bench-extract]
+    /usr/bin/python3 tests/bench/flying_edges.py [--threads N] [--repeat K (3)] [--bench build/isohull-bench-extract]
 
 Needs Debian's python3-vtk9 and python3-numpy (use /usr/bin/python3: a pyenv python does not see
 them). The fields are the ones of tests/bench/bench_extract.cpp (256^3 float sphere, gyroid with
 8 periods, Marschner-Lobb; the CT head from shared/data/fetch.sh when present), sampled the same
-way. FlyingEdges runs in this process: "fresh" is its first call, "reused" the best of K more
-(freed memory is reused, as a renderer's repeated calls would); isohull's figures come from its
-Google Benchmark binary in the same two modes (/T/0 fresh mesh and buffers each call, /T/1
-reused). Ratios are throughputs, isohull over FlyingEdges: above 1 means isohull is faster.
+way. Two modes, each the best of K (--repeat) runs, FlyingEdges and isohull back to back per
+case: "fresh", a process making one call, its output in memory it has not touched yet (a
+one-shot run; a child process of this script, and isohull's Google Benchmark binary /T/0 with
+one iteration); "reused", repeated calls into output memory of earlier calls (a renderer's
+case; FlyingEdges calls after its first, isohull's /T/1). Ratios are throughputs, isohull over
+FlyingEdges: above 1 means isohull is faster.
 Normals, gradients and scalars are off in FlyingEdges, as isohull computes none by default.
 """
 import argparse
@@ -48,7 +50,7 @@ def fields():
         yield "ct_head_bone", 226.0, volume, (0.9570312, 0.9570312, 1.5)
 
 
-def flying_edges(volume, spacing, iso, repeat):
+def flying_edges_filter(volume, spacing, iso):
     image = vtk.vtkImageData()
     image.SetDimensions(volume.shape[2], volume.shape[1], volume.shape[0])
     image.SetSpacing(*spacing)
@@ -60,45 +62,74 @@ def flying_edges(volume, spacing, iso, repeat):
     fe.ComputeNormalsOff()
     fe.ComputeGradientsOff()
     fe.ComputeScalarsOff()
-    times = []
-    for _ in range(repeat + 1):
-        fe.Modified()
-        t0 = time.perf_counter()
-        fe.Update()
-        times.append(time.perf_counter() - t0)
-    return times[0], min(times[1:]), fe.GetOutput().GetNumberOfCells()
+    fe._keep = (image, array)
+    return fe
 
 
-def isohull_times(bench, threads):
-    out = subprocess.run([bench, f"--benchmark_filter=^extract/.*/{threads}/[01]$", "--benchmark_format=json"],
-                         capture_output=True, text=True, check=True).stdout
-    result = {}
-    for b in json.loads(out)["benchmarks"]:
-        _, name, t, reuse = b["name"].split("/")
-        result[(name, int(reuse))] = (b["real_time"] / 1e3, b.get("simplices", 0))  # ms -> s
-    return result
+def timed_update(fe):
+    fe.Modified()
+    t0 = time.perf_counter()
+    fe.Update()
+    return time.perf_counter() - t0
+
+
+def one_shot(name, threads):
+    """Child process: one FlyingEdges call on case `name`, its output in fresh memory."""
+    vtk.vtkSMPTools.Initialize(threads)
+    for n, iso, volume, spacing in fields():
+        if n == name:
+            fe = flying_edges_filter(volume, spacing, iso)
+            t = timed_update(fe)
+            print(json.dumps({"seconds": t, "cells": fe.GetOutput().GetNumberOfCells()}))
+
+
+def flying_edges(name, volume, spacing, iso, threads, repeat):
+    """Fresh: best of `repeat` processes making one call; reused: best of `repeat` more calls of
+    one filter after its first."""
+    fresh = []
+    for _ in range(repeat):
+        out = subprocess.run([sys.executable, __file__, "--one-shot", name, "--threads", str(threads)],
+                             capture_output=True, text=True, check=True).stdout
+        fresh.append(json.loads(out)["seconds"])
+    fe = flying_edges_filter(volume, spacing, iso)
+    timed_update(fe)
+    reused = [timed_update(fe) for _ in range(repeat)]
+    return min(fresh), min(reused), fe.GetOutput().GetNumberOfCells()
+
+
+def isohull_times(bench, name, threads, repeat):
+    """isohull's benchmark binary in the same two modes, in seconds: fresh, the best of `repeat`
+    processes making one call (/T/0 with one iteration); reused, the best of `repeat`
+    repetitions of /T/1."""
+    def run(mode, extra):
+        out = subprocess.run([bench, f"--benchmark_filter=^extract/{name}/{threads}/{mode}$", "--benchmark_format=json"] + extra,
+                             capture_output=True, text=True, check=True).stdout
+        runs = [b for b in json.loads(out)["benchmarks"] if b.get("run_type") == "iteration"]
+        return min(b["real_time"] for b in runs) / 1e3, runs[0].get("simplices", 0)  # ms -> s
+
+    fresh = min(run(0, ["--benchmark_min_time=0"])[0] for _ in range(repeat))
+    reused, simplices = run(1, [f"--benchmark_repetitions={repeat}"])
+    return fresh, reused, simplices
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--threads", type=int, default=1)
-    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--bench", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "isohull-bench-extract"))
+    p.add_argument("--one-shot", help=argparse.SUPPRESS)
     a = p.parse_args()
+    if a.one_shot:
+        return one_shot(a.one_shot, a.threads)
     vtk.vtkSMPTools.Initialize(a.threads)
     print(f"VTK {vtk.vtkVersion.GetVTKVersion()} ({vtk.vtkSMPTools.GetBackend()} backend), {a.threads} thread(s)", file=sys.stderr)
-    fe = {}
-    for name, iso, volume, spacing in fields():
-        fe[name] = flying_edges(volume, spacing, iso, a.repeat)
-    iso = isohull_times(a.bench, a.threads)
     print("| case | FlyingEdges fresh / reused | triangles | isohull fresh / reused | simplices | ratio fresh / reused |")
     print("|---|---|---|---|---|---|")
-    for name, (fresh, reused, cells) in fe.items():
-        i0, s = iso.get((name, 0), (float("nan"), 0))
-        i1, _ = iso.get((name, 1), (float("nan"), 0))
+    for name, iso, volume, spacing in fields():  # each case's runs back to back: the VM's speed drifts
+        fresh, reused, cells = flying_edges(name, volume, spacing, iso, a.threads, a.repeat)
+        i0, i1, s = isohull_times(a.bench, name, a.threads, a.repeat)
         print(f"| {name} | {fresh * 1e3:.0f} / {reused * 1e3:.0f} ms | {cells:,} | {i0 * 1e3:.0f} / {i1 * 1e3:.0f} ms | {int(s):,} | "
-              f"{fresh / i0:.2f} / {reused / i1:.2f} |")
-
+              f"{fresh / i0:.2f} / {reused / i1:.2f} |", flush=True)
 
 if __name__ == "__main__":
     main()
