@@ -71,10 +71,27 @@ void parallel_pieces(int64_t n, int threads, const Body& body) {
 }
 
 // The grid as rows along axis 0, in linear order, each row `words` sign words long.
-struct Rows {
+struct RowGrid {
     int d = 0;
     int64_t n0 = 0, words = 0;  // vertices and sign words per row
+    int64_t vrows = 0, crows = 0;  // rows of vertices and of cells
     Index size{}, vstride{}, dstride{}, rstride{};  // vertices per axis; strides of vertices, data (elements), rows
+    Index vertex_extent{}, cell_extent{}, crstride{};  // vertices and cells per axis; cell-row strides
+
+    RowGrid(const ScalarField& field) : d(field.shape.dim), n0(field.shape.size[0]), words((n0 + 63) / 64) {
+        int64_t st = 1, cst = 1;
+        for (int a = 0; a < d; ++a) {
+            size[a] = vertex_extent[a] = field.shape.size[a];
+            cell_extent[a] = size[a] - 1;
+            vstride[a] = st;
+            rstride[a] = st / n0;
+            dstride[a] = field.stride[a];
+            st *= size[a];
+            if (a > 0) crstride[a] = cst, cst *= std::max<int64_t>(cell_extent[a], 1);
+        }
+        vrows = field.shape.num_vertices() / n0;
+        crows = n0 > 1 ? field.shape.num_cells() / (n0 - 1) : 0;
+    }
 
     // Linear index and data offset of the first vertex of row r (rows of vertices or cells, as
     // `extent` says), and optionally the row's coordinates on axes 1..d-1.
@@ -89,6 +106,12 @@ struct Rows {
             if (coord) (*coord)[a] = c;
         }
     }
+    // The vertex row holding the base vertices of cell row cr.
+    int64_t base_row(int64_t cr) const {
+        int64_t lin, off;
+        row_start(cr, cell_extent, lin, off);
+        return lin / n0;
+    }
 };
 
 // Grows a scratch buffer to hold n elements (contents unspecified).
@@ -96,6 +119,14 @@ template <class T>
 T* ensure(LargeBuffer<T>& b, size_t n) {
     if (b.size() < n) b = LargeBuffer<T>(n);
     return b.data();
+}
+
+// Turns counts[0, n) into their exclusive prefix sums, the total into counts[n].
+uint64_t exclusive_scan(uint64_t* counts, int64_t n) {
+    uint64_t sum = 0;
+    for (int64_t i = 0; i < n; ++i) sum += std::exchange(counts[i], sum);
+    counts[n] = sum;
+    return sum;
 }
 
 // Rows done over all passes, reported by the calling thread.
@@ -121,26 +152,177 @@ struct Planes {
     bool has_missing;
 };
 
+// Pass 1 over vertex rows [b, e): signs into words, through bytes (a loop the compiler
+// vectorizes for unit stride). Returns whether a value was NaN.
+template <class T>
+bool classify_rows(const RowGrid& g, const Planes& p, const T* data, const Threshold<T>& threshold, int64_t b, int64_t e) {
+    const int64_t W = g.words;
+    std::vector<uint8_t> bytes(static_cast<size_t>(W) * 64, 0);
+    uint8_t missing = 0;
+    for (int64_t r = b; r < e; ++r) {
+        int64_t lin, off;
+        g.row_start(r, g.vertex_extent, lin, off);
+        uint8_t all, any;
+        classify_values(data + off, g.n0, g.dstride[0], threshold, bytes.data(), all, any);
+        uint64_t nan_word;
+        for (int64_t w = 0; w < W; ++w) {
+            pack_signs(bytes.data() + 64 * w, p.positive[r * W + w], nan_word);
+            if constexpr (std::is_floating_point_v<T>) p.missing[r * W + w] = nan_word;
+        }
+        missing |= any & kMissing;
+        p.row_state[r] = all == any && any != kMissing ? any : kMissing;
+    }
+    return missing != 0;
+}
+
+// With NaN, over cell rows [b, e): the cells whose corners are all numbers. A grid edge is a
+// mesh vertex only if such a cell contains it.
+void mark_complete_cells(const RowGrid& g, const Planes& p, int64_t b, int64_t e) {
+    const int64_t W = g.words;
+    for (int64_t cr = b; cr < e; ++cr) {
+        const int64_t r = g.base_row(cr);
+        for (int64_t w = 0; w < W; ++w) {
+            uint64_t ok = bits_below(g.n0 - 1, w);
+            for (uint32_t k = 0; k < (1u << (g.d - 1)); ++k) {
+                int64_t rk = r;
+                for (int a = 1; a < g.d; ++a) rk += ((k >> (a - 1)) & 1) * g.rstride[a];
+                const uint64_t* nan = p.missing + rk * W;
+                ok &= ~(nan[w] | next_vertex_bits(nan, w, W));
+            }
+            p.complete[cr * W + w] = ok;
+        }
+    }
+}
+
+// With NaN: the cells holding an edge from vertex row `coord` along `axis`, as bits of the
+// edge's x: those of the cell rows at coord minus any set of the other axes (and at x - 1 too,
+// for the axes past 0).
+uint64_t complete_cells_around(const RowGrid& g, const Planes& p, const Index& coord, int axis, int64_t w) {
+    uint64_t used = 0;
+    for (uint32_t s = 0; s < (1u << (g.d - 1)); ++s) {
+        int64_t cr = 0;
+        bool valid = true;
+        for (int a = 1; a < g.d && valid; ++a) {
+            const int64_t c = coord[a] - ((s >> (a - 1)) & 1);
+            valid = c >= 0 && c < g.cell_extent[a] && !(a == axis && c != coord[a]);
+            cr += c * g.crstride[a];
+        }
+        if (!valid) continue;
+        const uint64_t* row = p.complete + cr * g.words;
+        used |= row[w] | (axis == 0 ? 0 : previous_vertex_bits(row, w));
+    }
+    return used;
+}
+
+// Pass 2 over vertex rows [b, e): per word, the bipolar edges along each axis, and each row's
+// count of them. A row uniform with its next rows along every other axis has none.
+ISOHULL_POPCNT_CLONES void find_edges(const RowGrid& g, const Planes& p, int64_t b, int64_t e) {
+    const int64_t W = g.words, S = g.d + 1;
+    for (int64_t r = b; r < e; ++r) {
+        int64_t lin, off;
+        Index coord{};
+        g.row_start(r, g.vertex_extent, lin, off, &coord);
+        const uint8_t s = p.row_state[r];
+        bool quiet = s != kMissing;
+        for (int a = 1; quiet && a < g.d; ++a) quiet = coord[a] + 1 >= g.size[a] || p.row_state[r + g.rstride[a]] == s;
+        if (quiet) {
+            p.row_first[r] = 0;
+            continue;
+        }
+        uint64_t count = 0;
+        const uint64_t* pos = p.positive + r * W;
+        for (int64_t w = 0; w < W; ++w) {
+            uint64_t* out = p.vertex_words + (r * W + w) * S;
+            out[1] = (pos[w] ^ next_vertex_bits(pos, w, W)) & bits_below(g.n0 - 1, w);
+            for (int a = 1; a < g.d; ++a) out[1 + a] = coord[a] + 1 < g.size[a] ? pos[w] ^ pos[w + g.rstride[a] * W] : 0;
+            for (int a = 0; a < g.d; ++a) {
+                if (p.has_missing) out[1 + a] &= complete_cells_around(g, p, coord, a, w);
+                count += static_cast<uint64_t>(std::popcount(out[1 + a]));
+            }
+        }
+        p.row_first[r] = count;
+    }
+}
+
+// Where a mesh vertex goes: t = (iso - a) / (b - a) in float, position = origin + spacing *
+// (index + t) on the edge's axis.
+struct VertexPlacement {
+    float iso;
+    std::array<float, kMaxGridDim> origin{}, spacing{};
+};
+
+// Pass 4 over vertex rows [b, e): the mesh vertices of each row's words in order (x, then
+// axis), and each word's first mesh vertex.
+template <class T>
+void place_vertices(const RowGrid& g, const Planes& p, const T* data, const VertexPlacement& at, int64_t b, int64_t e, Mesh& mesh) {
+    const int d = g.d;
+    const int64_t W = g.words, S = d + 1, s0 = g.dstride[0];
+    // The values along the slower axes were last read long before: ask for those of a row a
+    // few rows ahead (the first vertex of each word and axis).
+    constexpr int64_t kPrefetchRows = 16;
+    auto prefetch_row = [&](int64_t q) {
+        if (q >= g.vrows || p.row_first[q] == p.row_first[q + 1]) return;
+        int64_t lin, off;
+        g.row_start(q, g.vertex_extent, lin, off);
+        for (int64_t w = 0; w < W; ++w) {
+            const uint64_t* word = p.vertex_words + (q * W + w) * S;
+            for (int a = 0; a < d; ++a)
+                if (word[1 + a]) __builtin_prefetch(data + off + (64 * w + std::countr_zero(word[1 + a])) * s0 + g.dstride[a]);
+        }
+    };
+    for (int64_t r = b; r < e; ++r) {
+        prefetch_row(r + kPrefetchRows);
+        uint64_t id = p.row_first[r];
+        if (id == p.row_first[r + 1]) continue;
+        int64_t lin, off;
+        Index coord{};
+        g.row_start(r, g.vertex_extent, lin, off, &coord);
+        for (int64_t w = 0; w < W; ++w) {
+            uint64_t* word = p.vertex_words + (r * W + w) * S;
+            word[0] = id;
+            uint64_t any = 0;
+            for (int a = 0; a < d; ++a) any |= word[1 + a];
+            while (any) {
+                const int bit = std::countr_zero(any);
+                any &= any - 1;
+                const int64_t x = 64 * w + bit;
+                coord[0] = x;
+                const int64_t dv = off + x * s0;
+                const float a_val = static_cast<float>(data[dv]);
+                for (int a = 0; a < d; ++a) {
+                    if (!((word[1 + a] >> bit) & 1)) continue;
+                    const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
+                    const float tt = (at.iso - a_val) / (b_val - a_val);
+                    float* pos = mesh.positions.data() + id * d;
+                    for (int k = 0; k < d; ++k) {
+                        const float index = static_cast<float>(coord[k]) + (k == a ? tt : 0.0f);
+                        pos[k] = at.origin[k] + at.spacing[k] * index;
+                    }
+                    mesh.edge_of_vertex[id] = static_cast<uint64_t>(lin + x) * d + a;
+                    ++id;
+                }
+            }
+        }
+    }
+}
+
 // The cell rows' view: row of cells `cr` has its base vertices in vertex row r, its corners in
 // the 2^(D-1) vertex rows r + corner_row[k] (k's bit j-1 for axis j).
 template <int D>
 struct CellRows {
     static constexpr uint32_t kRows = 1u << (D - 1);
-    const Rows& g;
+    const RowGrid& g;
     const Planes& p;
-    Index cell_extent;
     std::array<int64_t, kRows> corner_row{};
 
-    CellRows(const Rows& rows, const Planes& planes, const Index& extent) : g(rows), p(planes), cell_extent(extent) {
+    CellRows(const RowGrid& grid, const Planes& planes) : g(grid), p(planes) {
         for (uint32_t k = 0; k < kRows; ++k)
             for (int a = 1; a < D; ++a) corner_row[k] += ((k >> (a - 1)) & 1) * g.rstride[a];
     }
 
     // The base vertex row of cell row cr, or -1 when all its corner rows share one sign.
-    int64_t base_row(int64_t cr) const {
-        int64_t lin, off;
-        g.row_start(cr, cell_extent, lin, off);
-        const int64_t r = lin / g.n0;
+    int64_t busy_base_row(int64_t cr) const {
+        const int64_t r = g.base_row(cr);
         const uint8_t s = p.row_state[r];
         if (s == kMissing) return r;
         for (uint32_t k = 1; k < kRows; ++k)
@@ -176,6 +358,24 @@ struct CellRows {
     }
 };
 
+// Pass 5 over cell rows [b, e): each row's count of simplices. Returns the active cells.
+template <int D>
+int64_t count_simplices(const CellRows<D>& cells, const CellTable& table, int64_t b, int64_t e) {
+    int64_t active = 0;
+    for (int64_t cr = b; cr < e; ++cr) {
+        uint64_t count = 0;
+        const int64_t r = cells.busy_base_row(cr);
+        if (r >= 0)
+            cells.for_each_cell(cr, r, [&](int64_t, uint64_t code) __attribute__((always_inline)) {
+                const size_t n = table.count(code);
+                count += n;
+                active += n != 0;
+            });
+        cells.p.cell_row_first[cr] = count;
+    }
+    return active;
+}
+
 // Pass 7 over cell rows [b, e): each simplex vertex is the cube edge's mesh vertex, found as
 // its word's first vertex plus the bipolar edges before it (lower x, or the same x and a
 // lower axis).
@@ -194,7 +394,7 @@ ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellT
         edge[ce] = {cells.corner_row[u >> 1], static_cast<int>(u & 1), std::countr_zero(u ^ w)};
     }
     for (int64_t cr = b; cr < e; ++cr) {
-        const int64_t r = cells.base_row(cr);
+        const int64_t r = cells.busy_base_row(cr);
         if (r < 0) continue;
         uint64_t* out = simplices + p.cell_row_first[cr] * D;
         cells.for_each_cell(cr, r, [&](int64_t x, uint64_t code) __attribute__((always_inline)) {
@@ -211,256 +411,83 @@ ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellT
     }
 }
 
-// Passes 5 to 7.
+// Passes 5 to 7. Returns the active cells.
 template <int D>
-void generate_cells(const Rows& g, const Planes& p, const Index& cell_extent, int64_t crows, int threads, const CellTable& table, Mesh& mesh,
-                    int64_t& active_cells, PassProgress& progress) {
-    const CellRows<D> cells(g, p, cell_extent);
+int64_t generate_cells(const RowGrid& g, const Planes& p, int threads, const CellTable& table, Mesh& mesh, PassProgress& progress) {
+    const CellRows<D> cells(g, p);
     std::atomic<int64_t> active{0};
-    parallel_pieces(crows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
-        int64_t piece_active = 0;
-        for (int64_t cr = b; cr < e; ++cr) {
-            uint64_t count = 0;
-            const int64_t r = cells.base_row(cr);
-            if (r >= 0)
-                cells.for_each_cell(cr, r, [&](int64_t, uint64_t code) {
-                    const size_t n = table.count(code);
-                    count += n;
-                    piece_active += n != 0;
-                });
-            p.cell_row_first[cr] = count;
-        }
-        active += piece_active;
+    parallel_pieces(g.crows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+        active += count_simplices<D>(cells, table, b, e);
         progress.rows_done(e - b, calling_thread);
     });
-    uint64_t sum = 0;
-    for (int64_t cr = 0; cr < crows; ++cr) sum += std::exchange(p.cell_row_first[cr], sum);
-    p.cell_row_first[crows] = sum;
-    active_cells = active;
-    mesh.simplices.resize(sum * D);
-    parallel_pieces(crows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+    mesh.simplices.resize(exclusive_scan(p.cell_row_first, g.crows) * D);
+    parallel_pieces(g.crows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
         write_simplices<D>(cells, table, b, e, mesh.simplices.data());
         progress.rows_done(e - b, calling_thread);
     });
+    return active;
 }
 
 template <class T>
 void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, ExtractWorkspace& ws, ExtractStats* stats) {
-    const GridShape& shape = field.shape;
-    const int d = shape.dim;
-    const T* data = static_cast<const T*>(field.data);
-    Rows g;
-    g.d = d;
-    g.n0 = shape.size[0];
-    g.words = (g.n0 + 63) / 64;
-    int64_t st = 1;
-    Index cell_extent{}, vertex_extent{};
-    for (int a = 0; a < d; ++a) {
-        g.size[a] = shape.size[a];
-        g.vstride[a] = st;
-        g.rstride[a] = st / g.n0;
-        g.dstride[a] = field.stride[a];
-        st *= shape.size[a];
-        vertex_extent[a] = shape.size[a];
-        cell_extent[a] = shape.size[a] - 1;
-    }
-    const int64_t nv = shape.num_vertices(), nc = shape.num_cells();
-    const int64_t vrows = nv / g.n0, crows = g.n0 > 1 ? nc / (g.n0 - 1) : 0;
-    const int64_t W = g.words;
-    const size_t row_words = static_cast<size_t>(vrows * W);
-    const int threads = static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, vrows)));
+    const RowGrid g(field);
+    const int d = g.d;
+    const size_t row_words = static_cast<size_t>(g.vrows * g.words);
+    const int threads = static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, g.vrows)));
     const CellTable table(d, options.pure_hull);
-    const int64_t s0 = g.dstride[0];
-    constexpr bool kFloat = std::is_floating_point_v<T>;
+    const T* data = static_cast<const T*>(field.data);
 
     Planes p{};
     p.positive = ensure(ws.positive, row_words);
-    if (kFloat) p.missing = ensure(ws.missing, row_words);
+    if (std::is_floating_point_v<T>) p.missing = ensure(ws.missing, row_words);
     p.vertex_words = ensure(ws.vertex_words, row_words * static_cast<size_t>(d + 1));
-    p.row_state = ensure(ws.row_state, static_cast<size_t>(vrows));
-    p.row_first = ensure(ws.row_first, static_cast<size_t>(vrows) + 1);
-    p.cell_row_first = ensure(ws.cell_row_first, static_cast<size_t>(crows) + 1);
+    p.row_state = ensure(ws.row_state, static_cast<size_t>(g.vrows));
+    p.row_first = ensure(ws.row_first, static_cast<size_t>(g.vrows) + 1);
+    p.cell_row_first = ensure(ws.cell_row_first, static_cast<size_t>(g.crows) + 1);
+    PassProgress progress{options.progress, 3 * g.vrows + 2 * g.crows};
 
-    PassProgress progress{options.progress, 3 * vrows + 2 * crows};
-
-    // 1. Classify. The signs of a row go through bytes (a loop the compiler vectorizes for unit
-    // stride) into words.
     std::atomic<bool> has_missing{false};
     const Threshold<T> threshold(options.isovalue);
-    parallel_pieces(vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
-        std::vector<uint8_t> bytes(static_cast<size_t>(W) * 64, 0);
-        uint8_t missing = 0;
-        for (int64_t r = b; r < e; ++r) {
-            int64_t lin, off;
-            g.row_start(r, vertex_extent, lin, off);
-            uint8_t all, any;
-            classify_values(data + off, g.n0, s0, threshold, bytes.data(), all, any);
-            uint64_t nan_word;
-            for (int64_t w = 0; w < W; ++w) {
-                pack_signs(bytes.data() + 64 * w, p.positive[r * W + w], nan_word);
-                if constexpr (kFloat) p.missing[r * W + w] = nan_word;
-            }
-            missing |= any & kMissing;
-            p.row_state[r] = all == any && any != kMissing ? any : kMissing;
-        }
-        if (missing) has_missing = true;
+    parallel_pieces(g.vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+        if (classify_rows(g, p, data, threshold, b, e)) has_missing = true;
         progress.rows_done(e - b, calling_thread);
     });
     p.has_missing = has_missing;
-
-    // With NaN: per cell row, the cells whose corners are all numbers. A grid edge is a mesh
-    // vertex only if such a cell contains it.
-    Index crstride{};  // cell-row strides
-    for (int a = 1, s = 1; a < d; ++a) crstride[a] = s, s *= std::max<int64_t>(cell_extent[a], 1);
     if (p.has_missing) {
-        p.complete = ensure(ws.complete, static_cast<size_t>(std::max<int64_t>(crows, 1) * W));
-        parallel_pieces(crows, threads, [&](int64_t b, int64_t e, bool) {
-            for (int64_t cr = b; cr < e; ++cr) {
-                int64_t lin, off;
-                g.row_start(cr, cell_extent, lin, off);
-                const int64_t r = lin / g.n0;
-                for (int64_t w = 0; w < W; ++w) {
-                    uint64_t ok = bits_below(g.n0 - 1, w);
-                    for (uint32_t k = 0; k < (1u << (d - 1)); ++k) {
-                        int64_t rk = r;
-                        for (int a = 1; a < d; ++a) rk += ((k >> (a - 1)) & 1) * g.rstride[a];
-                        const uint64_t* nan = p.missing + rk * W;
-                        ok &= ~(nan[w] | next_vertex_bits(nan, w, W));
-                    }
-                    p.complete[cr * W + w] = ok;
-                }
-            }
-        });
+        p.complete = ensure(ws.complete, static_cast<size_t>(std::max<int64_t>(g.crows, 1) * g.words));
+        parallel_pieces(g.crows, threads, [&](int64_t b, int64_t e, bool) { mark_complete_cells(g, p, b, e); });
     }
-    // The cells holding an edge from vertex row `coord` along `axis`, as bits of the edge's x:
-    // those of the cell rows at coord minus any set of the other axes (and x - 1 too for the
-    // axes past 0).
-    auto complete_around = [&](const Index& coord, int axis, int64_t w) {
-        uint64_t used = 0;
-        for (uint32_t s = 0; s < (1u << (d - 1)); ++s) {
-            int64_t cr = 0;
-            bool valid = true;
-            for (int a = 1; a < d && valid; ++a) {
-                const int64_t c = coord[a] - ((s >> (a - 1)) & 1);
-                valid = c >= 0 && c < cell_extent[a] && !(a == axis && c != coord[a]);
-                cr += c * crstride[a];
-            }
-            if (!valid) continue;
-            const uint64_t* row = p.complete + cr * W;
-            used |= row[w] | (axis == 0 ? 0 : previous_vertex_bits(row, w));
-        }
-        return used;
-    };
-
-    // 2. Edges. A row uniform with its next rows along every other axis has none.
-    const int64_t S = d + 1;  // words per vertex row word
-    parallel_pieces(vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
-        for (int64_t r = b; r < e; ++r) {
-            int64_t lin, off;
-            Index coord{};
-            g.row_start(r, vertex_extent, lin, off, &coord);
-            const uint8_t s = p.row_state[r];
-            bool quiet = s != kMissing;
-            for (int a = 1; quiet && a < d; ++a) quiet = coord[a] + 1 >= g.size[a] || p.row_state[r + g.rstride[a]] == s;
-            if (quiet) {
-                p.row_first[r] = 0;
-                continue;
-            }
-            uint64_t count = 0;
-            const uint64_t* pos = p.positive + r * W;
-            for (int64_t w = 0; w < W; ++w) {
-                uint64_t* out = p.vertex_words + (r * W + w) * S;
-                out[1] = (pos[w] ^ next_vertex_bits(pos, w, W)) & bits_below(g.n0 - 1, w);
-                for (int a = 1; a < d; ++a) out[1 + a] = coord[a] + 1 < g.size[a] ? pos[w] ^ pos[w + g.rstride[a] * W] : 0;
-                for (int a = 0; a < d; ++a) {
-                    if (p.has_missing) out[1 + a] &= complete_around(coord, a, w);
-                    count += static_cast<uint64_t>(std::popcount(out[1 + a]));
-                }
-            }
-            p.row_first[r] = count;
-        }
+    parallel_pieces(g.vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+        find_edges(g, p, b, e);
         progress.rows_done(e - b, calling_thread);
     });
+    const uint64_t total_vertices = exclusive_scan(p.row_first, g.vrows);
 
-    // 3. Scan.
-    uint64_t total_vertices = 0;
-    for (int64_t r = 0; r < vrows; ++r) total_vertices += std::exchange(p.row_first[r], total_vertices);
-    p.row_first[vrows] = total_vertices;
-
-    // 4. Vertices, in order of their grid edge: t = (iso - a) / (b - a) in float.
     mesh.dim = d;
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
-    const float iso_f = static_cast<float>(options.isovalue);
-    std::array<float, kMaxGridDim> origin{}, spacing{};
+    VertexPlacement at{static_cast<float>(options.isovalue)};
     for (int a = 0; a < d; ++a) {
-        origin[a] = static_cast<float>(shape.origin[a]);
-        spacing[a] = static_cast<float>(shape.spacing[a]);
+        at.origin[a] = static_cast<float>(field.shape.origin[a]);
+        at.spacing[a] = static_cast<float>(field.shape.spacing[a]);
     }
-    // The vertices' values along the slower axes were last read long before: the pass asks
-    // for those of a row a few rows ahead (the first vertex of each word and axis).
-    constexpr int64_t kPrefetchRows = 16;
-    auto prefetch_row = [&](int64_t q) {
-        if (q >= vrows || p.row_first[q] == p.row_first[q + 1]) return;
-        int64_t lin, off;
-        g.row_start(q, vertex_extent, lin, off);
-        for (int64_t w = 0; w < W; ++w) {
-            const uint64_t* word = p.vertex_words + (q * W + w) * S;
-            for (int a = 0; a < d; ++a)
-                if (word[1 + a]) __builtin_prefetch(data + off + (64 * w + std::countr_zero(word[1 + a])) * s0 + g.dstride[a]);
-        }
-    };
-    parallel_pieces(vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
-        for (int64_t r = b; r < e; ++r) {
-            prefetch_row(r + kPrefetchRows);
-            uint64_t id = p.row_first[r];
-            if (id == p.row_first[r + 1]) continue;
-            int64_t lin, off;
-            Index coord{};
-            g.row_start(r, vertex_extent, lin, off, &coord);
-            for (int64_t w = 0; w < W; ++w) {
-                uint64_t* word = p.vertex_words + (r * W + w) * S;
-                word[0] = id;
-                uint64_t any = 0;
-                for (int a = 0; a < d; ++a) any |= word[1 + a];
-                while (any) {
-                    const int bit = std::countr_zero(any);
-                    any &= any - 1;
-                    const int64_t x = 64 * w + bit;
-                    coord[0] = x;
-                    const int64_t dv = off + x * s0;
-                    const float a_val = static_cast<float>(data[dv]);
-                    for (int a = 0; a < d; ++a) {
-                        if (!((word[1 + a] >> bit) & 1)) continue;
-                        const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
-                        const float tt = (iso_f - a_val) / (b_val - a_val);
-                        float* pos = mesh.positions.data() + id * d;
-                        for (int k = 0; k < d; ++k) {
-                            const float index = static_cast<float>(coord[k]) + (k == a ? tt : 0.0f);
-                            pos[k] = origin[k] + spacing[k] * index;
-                        }
-                        mesh.edge_of_vertex[id] = static_cast<uint64_t>(lin + x) * d + a;
-                        ++id;
-                    }
-                }
-            }
-        }
+    parallel_pieces(g.vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+        place_vertices(g, p, data, at, b, e, mesh);
         progress.rows_done(e - b, calling_thread);
     });
 
-    // 5 to 7. Cells.
     int64_t active = 0;
     switch (d) {
-        case 1: generate_cells<1>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
-        case 2: generate_cells<2>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
-        case 3: generate_cells<3>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
-        case 4: generate_cells<4>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
-        case 5: generate_cells<5>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
-        default: generate_cells<6>(g, p, cell_extent, crows, threads, table, mesh, active, progress); break;
+        case 1: active = generate_cells<1>(g, p, threads, table, mesh, progress); break;
+        case 2: active = generate_cells<2>(g, p, threads, table, mesh, progress); break;
+        case 3: active = generate_cells<3>(g, p, threads, table, mesh, progress); break;
+        case 4: active = generate_cells<4>(g, p, threads, table, mesh, progress); break;
+        case 5: active = generate_cells<5>(g, p, threads, table, mesh, progress); break;
+        default: active = generate_cells<6>(g, p, threads, table, mesh, progress); break;
     }
     if (progress.report) progress.report(progress.total, progress.total);
     if (stats) {
-        stats->cells = nc;
+        stats->cells = field.shape.num_cells();
         stats->active_cells = active;
     }
 }
