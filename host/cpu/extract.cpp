@@ -93,24 +93,37 @@ struct RowGrid {
         crows = n0 > 1 ? field.shape.num_cells() / (n0 - 1) : 0;
     }
 
-    // Linear index and data offset of the first vertex of row r (rows of vertices or cells, as
-    // `extent` says), and optionally the row's coordinates on axes 1..d-1.
-    void row_start(int64_t r, const Index& extent, int64_t& linear, int64_t& data, Index* coord = nullptr) const {
-        linear = 0;
-        data = 0;
-        for (int a = 1; a < d; ++a) {
-            const int64_t c = r % extent[a];
+};
+
+// Rows r, r + 1, ... of vertices or of cells (as `extent` says) in order: the linear index, data
+// offset and vertex row of each row's first vertex, and the row's coordinates on axes 1..d-1,
+// kept up to date without a division per row.
+struct RowCursor {
+    const RowGrid& g;
+    const Index& extent;
+    int64_t linear = 0, data = 0, vrow = 0;
+    Index coord{};
+
+    RowCursor(const RowGrid& grid, const Index& ext, int64_t r) : g(grid), extent(ext) {
+        for (int a = 1; a < g.d; ++a) {
+            coord[a] = r % extent[a];
             r /= extent[a];
-            linear += c * vstride[a];
-            data += c * dstride[a];
-            if (coord) (*coord)[a] = c;
+            linear += coord[a] * g.vstride[a];
+            data += coord[a] * g.dstride[a];
+            vrow += coord[a] * g.rstride[a];
         }
     }
-    // The vertex row holding the base vertices of cell row cr.
-    int64_t base_row(int64_t cr) const {
-        int64_t lin, off;
-        row_start(cr, cell_extent, lin, off);
-        return lin / n0;
+    void next() {
+        for (int a = 1; a < g.d; ++a) {
+            linear += g.vstride[a];
+            data += g.dstride[a];
+            vrow += g.rstride[a];
+            if (++coord[a] < extent[a]) return;
+            linear -= extent[a] * g.vstride[a];
+            data -= extent[a] * g.dstride[a];
+            vrow -= extent[a] * g.rstride[a];
+            coord[a] = 0;
+        }
     }
 };
 
@@ -159,11 +172,10 @@ bool classify_rows(const RowGrid& g, const Planes& p, const T* data, const Thres
     const int64_t W = g.words;
     std::vector<uint8_t> bytes(static_cast<size_t>(W) * 64, 0);
     uint8_t missing = 0;
-    for (int64_t r = b; r < e; ++r) {
-        int64_t lin, off;
-        g.row_start(r, g.vertex_extent, lin, off);
+    RowCursor row(g, g.vertex_extent, b);
+    for (int64_t r = b; r < e; ++r, row.next()) {
         uint8_t all, any;
-        classify_values(data + off, g.n0, g.dstride[0], threshold, bytes.data(), all, any);
+        classify_values(data + row.data, g.n0, g.dstride[0], threshold, bytes.data(), all, any);
         uint64_t nan_word;
         for (int64_t w = 0; w < W; ++w) {
             pack_signs(bytes.data() + 64 * w, p.positive[r * W + w], nan_word);
@@ -179,8 +191,9 @@ bool classify_rows(const RowGrid& g, const Planes& p, const T* data, const Thres
 // mesh vertex only if such a cell contains it.
 void mark_complete_cells(const RowGrid& g, const Planes& p, int64_t b, int64_t e) {
     const int64_t W = g.words;
-    for (int64_t cr = b; cr < e; ++cr) {
-        const int64_t r = g.base_row(cr);
+    RowCursor cell(g, g.cell_extent, b);
+    for (int64_t cr = b; cr < e; ++cr, cell.next()) {
+        const int64_t r = cell.vrow;
         for (int64_t w = 0; w < W; ++w) {
             uint64_t ok = bits_below(g.n0 - 1, w);
             for (uint32_t k = 0; k < (1u << (g.d - 1)); ++k) {
@@ -218,10 +231,9 @@ uint64_t complete_cells_around(const RowGrid& g, const Planes& p, const Index& c
 // count of them. A row uniform with its next rows along every other axis has none.
 ISOHULL_POPCNT_CLONES void find_edges(const RowGrid& g, const Planes& p, int64_t b, int64_t e) {
     const int64_t W = g.words, S = g.d + 1;
-    for (int64_t r = b; r < e; ++r) {
-        int64_t lin, off;
-        Index coord{};
-        g.row_start(r, g.vertex_extent, lin, off, &coord);
+    RowCursor row(g, g.vertex_extent, b);
+    for (int64_t r = b; r < e; ++r, row.next()) {
+        const Index& coord = row.coord;
         const uint8_t s = p.row_state[r];
         bool quiet = s != kMissing;
         for (int a = 1; quiet && a < g.d; ++a) quiet = coord[a] + 1 >= g.size[a] || p.row_state[r + g.rstride[a]] == s;
@@ -258,25 +270,22 @@ void place_vertices(const RowGrid& g, const Planes& p, const T* data, const Vert
     const int d = g.d;
     const int64_t W = g.words, S = d + 1, s0 = g.dstride[0];
     // The values along the slower axes were last read long before: ask for those of a row a
-    // few rows ahead (the first vertex of each word and axis).
+    // few rows ahead.
     constexpr int64_t kPrefetchRows = 16;
-    auto prefetch_row = [&](int64_t q) {
-        if (q >= g.vrows || p.row_first[q] == p.row_first[q + 1]) return;
-        int64_t lin, off;
-        g.row_start(q, g.vertex_extent, lin, off);
-        for (int64_t w = 0; w < W; ++w) {
-            const uint64_t* word = p.vertex_words + (q * W + w) * S;
-            for (int a = 0; a < d; ++a)
-                if (word[1 + a]) __builtin_prefetch(data + off + (64 * w + std::countr_zero(word[1 + a])) * s0 + g.dstride[a]);
+    RowCursor row(g, g.vertex_extent, b), ahead(g, g.vertex_extent, b + kPrefetchRows);
+    for (int64_t r = b; r < e; ++r, row.next(), ahead.next()) {
+        if (const int64_t q = r + kPrefetchRows; q < g.vrows && p.row_first[q] != p.row_first[q + 1]) {
+            for (int64_t w = 0; w < W; ++w) {
+                const uint64_t* word = p.vertex_words + (q * W + w) * S;
+                for (int a = 0; a < d; ++a)
+                    for (uint64_t bits = word[1 + a]; bits; bits &= bits - 1)
+                        __builtin_prefetch(data + ahead.data + (64 * w + std::countr_zero(bits)) * s0 + g.dstride[a]);
+            }
         }
-    };
-    for (int64_t r = b; r < e; ++r) {
-        prefetch_row(r + kPrefetchRows);
         uint64_t id = p.row_first[r];
         if (id == p.row_first[r + 1]) continue;
-        int64_t lin, off;
-        Index coord{};
-        g.row_start(r, g.vertex_extent, lin, off, &coord);
+        const int64_t lin = row.linear, off = row.data;
+        Index coord = row.coord;
         for (int64_t w = 0; w < W; ++w) {
             uint64_t* word = p.vertex_words + (r * W + w) * S;
             word[0] = id;
@@ -320,14 +329,14 @@ struct CellRows {
             for (int a = 1; a < D; ++a) corner_row[k] += ((k >> (a - 1)) & 1) * g.rstride[a];
     }
 
-    // The base vertex row of cell row cr, or -1 when all its corner rows share one sign.
-    int64_t busy_base_row(int64_t cr) const {
-        const int64_t r = g.base_row(cr);
+    // Whether the cells based in vertex row r may be active: not when all their corner rows
+    // share one sign.
+    bool busy(int64_t r) const {
         const uint8_t s = p.row_state[r];
-        if (s == kMissing) return r;
+        if (s == kMissing) return true;
         for (uint32_t k = 1; k < kRows; ++k)
-            if (p.row_state[r + corner_row[k]] != s) return r;
-        return -1;
+            if (p.row_state[r + corner_row[k]] != s) return true;
+        return false;
     }
 
     // Calls f(x, code) for each non-uniform cell of the row with no NaN corner, in x order;
@@ -362,10 +371,11 @@ struct CellRows {
 template <int D>
 int64_t count_simplices(const CellRows<D>& cells, const CellTable& table, int64_t b, int64_t e) {
     int64_t active = 0;
-    for (int64_t cr = b; cr < e; ++cr) {
+    RowCursor cell(cells.g, cells.g.cell_extent, b);
+    for (int64_t cr = b; cr < e; ++cr, cell.next()) {
         uint64_t count = 0;
-        const int64_t r = cells.busy_base_row(cr);
-        if (r >= 0)
+        const int64_t r = cell.vrow;
+        if (cells.busy(r))
             cells.for_each_cell(cr, r, [&](int64_t, uint64_t code) __attribute__((always_inline)) {
                 const size_t n = table.count(code);
                 count += n;
@@ -393,9 +403,10 @@ ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellT
         auto [u, w] = cube.edges[ce];
         edge[ce] = {cells.corner_row[u >> 1], static_cast<int>(u & 1), std::countr_zero(u ^ w)};
     }
-    for (int64_t cr = b; cr < e; ++cr) {
-        const int64_t r = cells.busy_base_row(cr);
-        if (r < 0) continue;
+    RowCursor cell(cells.g, cells.g.cell_extent, b);
+    for (int64_t cr = b; cr < e; ++cr, cell.next()) {
+        const int64_t r = cell.vrow;
+        if (!cells.busy(r)) continue;
         uint64_t* out = simplices + p.cell_row_first[cr] * D;
         cells.for_each_cell(cr, r, [&](int64_t x, uint64_t code) __attribute__((always_inline)) {
             table.for_each_edge(code, [&](uint32_t ce) __attribute__((always_inline)) {
