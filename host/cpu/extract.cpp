@@ -165,26 +165,20 @@ struct Planes {
     bool has_missing;
 };
 
-// Pass 1 over vertex rows [b, e): signs into words, through bytes (a loop the compiler
-// vectorizes for unit stride). Returns whether a value was NaN.
+// Pass 1 over vertex rows [b, e): signs into words. Returns whether a value was NaN.
 template <class T>
 bool classify_rows(const RowGrid& g, const Planes& p, const T* data, const Threshold<T>& threshold, int64_t b, int64_t e) {
     const int64_t W = g.words;
     std::vector<uint8_t> bytes(static_cast<size_t>(W) * 64, 0);
-    uint8_t missing = 0;
+    bool missing = false;
     RowCursor row(g, g.vertex_extent, b);
     for (int64_t r = b; r < e; ++r, row.next()) {
-        uint8_t all, any;
-        classify_values(data + row.data, g.n0, g.dstride[0], threshold, bytes.data(), all, any);
-        uint64_t nan_word;
-        for (int64_t w = 0; w < W; ++w) {
-            pack_signs(bytes.data() + 64 * w, p.positive[r * W + w], nan_word);
-            if constexpr (std::is_floating_point_v<T>) p.missing[r * W + w] = nan_word;
-        }
-        missing |= any & kMissing;
-        p.row_state[r] = all == any && any != kMissing ? any : kMissing;
+        const RowSigns signs = classify_row(data + row.data, g.n0, g.dstride[0], threshold, bytes.data(), p.positive + r * W,
+                                            p.missing ? p.missing + r * W : nullptr);
+        p.row_state[r] = signs.state;
+        missing |= signs.has_nan;
     }
-    return missing != 0;
+    return missing;
 }
 
 // With NaN, over cell rows [b, e): the cells whose corners are all numbers. A grid edge is a

@@ -7,9 +7,14 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <type_traits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace isohull {
 
@@ -88,6 +93,14 @@ static_assert([] {
 inline void pack_signs(const uint8_t* bytes, uint64_t& positive, uint64_t& missing) {
     positive = 0;
     missing = 0;
+#if defined(__SSE2__)
+    // 16 bytes at a time: the wanted bit moved to the top of each byte, then the bytes' top bits.
+    for (int g = 0; g < 4; ++g) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 16 * g));
+        positive |= static_cast<uint64_t>(static_cast<uint32_t>(_mm_movemask_epi8(_mm_slli_epi16(v, 7)))) << (16 * g);
+        missing |= static_cast<uint64_t>(static_cast<uint32_t>(_mm_movemask_epi8(_mm_slli_epi16(v, 6)))) << (16 * g);
+    }
+#else
     for (int g = 0; g < 8; ++g) {
         uint64_t v = 0;
         if constexpr (std::endian::native == std::endian::little) {
@@ -98,6 +111,7 @@ inline void pack_signs(const uint8_t* bytes, uint64_t& positive, uint64_t& missi
         positive |= gather_byte_bits(v, 0) << (8 * g);
         missing |= gather_byte_bits(v, 1) << (8 * g);
     }
+#endif
 }
 
 // The bits x of word w with 64 w + x < limit.
@@ -115,6 +129,56 @@ constexpr uint64_t next_vertex_bits(const uint64_t* row, int64_t w, int64_t word
 // Word w of a row shifted up by one vertex: bit x holds vertex x - 1.
 constexpr uint64_t previous_vertex_bits(const uint64_t* row, int64_t w) {
     return (row[w] << 1) | (w > 0 ? row[w - 1] >> 63 : 0);
+}
+
+// A row of n values `stride` apart classified into sign words (bit x of word w: value
+// 64 w + x; bits past n clear). `bytes` is scratch of at least 64 * words bytes, zero past n;
+// `missing` is written for floating-point types only.
+struct RowSigns {
+    uint8_t state;  // kNegative or kPositive when all values are, kMissing otherwise
+    bool has_nan;
+};
+template <class T>
+RowSigns classify_row(const T* in, int64_t n, int64_t stride, const Threshold<T>& threshold, uint8_t* bytes, uint64_t* positive, uint64_t* missing) {
+    const int64_t words = (n + 63) / 64;
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<T, float>) {
+        if (stride == 1) {  // the common case, straight into words: 4 values per compare
+            const __m128 t = _mm_set1_ps(threshold.value);
+            uint64_t all = ~uint64_t(0), any = 0, nan = 0;
+            for (int64_t w = 0; w < words; ++w) {
+                const float* v = in + 64 * w;
+                const int count = static_cast<int>(std::min<int64_t>(64, n - 64 * w));
+                uint64_t p = 0, m = 0;
+                int i = 0;
+                for (; i + 4 <= count; i += 4) {
+                    const __m128 x = _mm_loadu_ps(v + i);
+                    p |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(x, t))) << i;
+                    m |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpunord_ps(x, x))) << i;
+                }
+                for (; i < count; ++i) {
+                    p |= static_cast<uint64_t>(v[i] >= threshold.value) << i;
+                    m |= static_cast<uint64_t>(v[i] != v[i]) << i;
+                }
+                if (threshold.none) p = 0;
+                positive[w] = p;
+                missing[w] = m;
+                all &= p | ~bits_below(count, 0);
+                any |= p;
+                nan |= m;
+            }
+            return {nan ? kMissing : all == ~uint64_t(0) ? kPositive : any == 0 ? kNegative : kMissing, nan != 0};
+        }
+    }
+#endif
+    uint8_t all, any;
+    classify_values(in, n, stride, threshold, bytes, all, any);
+    for (int64_t w = 0; w < words; ++w) {
+        uint64_t nan_word;
+        pack_signs(bytes + 64 * w, positive[w], nan_word);
+        if constexpr (std::is_floating_point_v<T>) missing[w] = nan_word;
+    }
+    return {all == any && any != kMissing ? any : kMissing, (any & kMissing) != 0};
 }
 
 }  // namespace isohull
