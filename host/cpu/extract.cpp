@@ -266,14 +266,18 @@ void place_vertices(const RowGrid& g, const Planes& p, const T* data, const Vert
     // The values along the slower axes were last read long before: ask for those of a row a
     // few rows ahead.
     constexpr int64_t kPrefetchRows = 16;
+    const int line_rest = s0 == 1 ? static_cast<int>(64 / sizeof(T)) - 1 : 0;  // values in a line after an aligned one
     RowCursor row(g, g.vertex_extent, b), ahead(g, g.vertex_extent, b + kPrefetchRows);
     for (int64_t r = b; r < e; ++r, row.next(), ahead.next()) {
         if (const int64_t q = r + kPrefetchRows; q < g.vrows && p.row_first[q] != p.row_first[q + 1]) {
             for (int64_t w = 0; w < W; ++w) {
                 const uint64_t* word = p.vertex_words + (q * W + w) * S;
                 for (int a = 0; a < d; ++a)
-                    for (uint64_t bits = word[1 + a]; bits; bits &= bits - 1)
-                        __builtin_prefetch(data + ahead.data + (64 * w + std::countr_zero(bits)) * s0 + g.dstride[a]);
+                    for (uint64_t bits = word[1 + a]; bits;) {  // once per cache line
+                        const int x = std::countr_zero(bits);
+                        __builtin_prefetch(data + ahead.data + (64 * w + x) * s0 + g.dstride[a]);
+                        bits &= ~((uint64_t(2) << (x | line_rest)) - 1);
+                    }
             }
         }
         uint64_t id = p.row_first[r];
