@@ -158,7 +158,8 @@ struct Planes {
     uint64_t* positive;      // per vertex row: sign words
     uint64_t* missing;       // per vertex row: NaN words (read only when the field has NaN)
     uint64_t* complete;      // per cell row: cells with no NaN corner (only when the field has NaN)
-    uint64_t* vertex_words;  // per vertex row word: its first mesh vertex, then its bipolar edges per axis
+    uint64_t* vertex_words;  // per word of a row with mesh vertices: its first mesh vertex, then its bipolar edges per axis
+    uint64_t* row_slot;      // per vertex row with mesh vertices: where its vertex words are (in rows)
     uint8_t* row_state;      // per vertex row: all negative, all positive, or kMissing (mixed or NaN)
     uint64_t* row_first;     // per vertex row: its first mesh vertex (vrows + 1 entries)
     uint64_t* cell_row_first;  // per cell row: its first simplex (crows + 1 entries)
@@ -221,33 +222,51 @@ uint64_t complete_cells_around(const RowGrid& g, const Planes& p, const Index& c
     return used;
 }
 
-// Pass 2 over vertex rows [b, e): per word, the bipolar edges along each axis, and each row's
-// count of them. A row uniform with its next rows along every other axis has none.
-ISOHULL_POPCNT_CLONES void find_edges(const RowGrid& g, const Planes& p, int64_t b, int64_t e) {
+// The bipolar edges along each axis from row r's vertices, word by word: out[w * (d + 1) + 1 + a]
+// for axis a. Returns their count.
+ISOHULL_POPCNT_CLONES uint64_t row_edges(const RowGrid& g, const Planes& p, int64_t r, const Index& coord, uint64_t* out) {
     const int64_t W = g.words, S = g.d + 1;
-    RowCursor row(g, g.vertex_extent, b);
-    for (int64_t r = b; r < e; ++r, row.next()) {
-        const Index& coord = row.coord;
-        const uint8_t s = p.row_state[r];
-        bool quiet = s != kMissing;
-        for (int a = 1; quiet && a < g.d; ++a) quiet = coord[a] + 1 >= g.size[a] || p.row_state[r + g.rstride[a]] == s;
-        if (quiet) {
-            p.row_first[r] = 0;
-            continue;
+    const uint64_t* pos = p.positive + r * W;
+    uint64_t count = 0;
+    for (int64_t w = 0; w < W; ++w, out += S) {
+        out[1] = (pos[w] ^ next_vertex_bits(pos, w, W)) & bits_below(g.n0 - 1, w);
+        for (int a = 1; a < g.d; ++a) out[1 + a] = coord[a] + 1 < g.size[a] ? pos[w] ^ pos[w + g.rstride[a] * W] : 0;
+        for (int a = 0; a < g.d; ++a) {
+            if (p.has_missing) out[1 + a] &= complete_cells_around(g, p, coord, a, w);
+            count += static_cast<uint64_t>(std::popcount(out[1 + a]));
         }
-        uint64_t count = 0;
-        const uint64_t* pos = p.positive + r * W;
-        for (int64_t w = 0; w < W; ++w) {
-            uint64_t* out = p.vertex_words + (r * W + w) * S;
-            out[1] = (pos[w] ^ next_vertex_bits(pos, w, W)) & bits_below(g.n0 - 1, w);
-            for (int a = 1; a < g.d; ++a) out[1 + a] = coord[a] + 1 < g.size[a] ? pos[w] ^ pos[w + g.rstride[a] * W] : 0;
-            for (int a = 0; a < g.d; ++a) {
-                if (p.has_missing) out[1 + a] &= complete_cells_around(g, p, coord, a, w);
-                count += static_cast<uint64_t>(std::popcount(out[1 + a]));
-            }
-        }
-        p.row_first[r] = count;
     }
+    return count;
+}
+
+// Whether row r has no bipolar edge for sure: it and its next rows along every other axis are
+// uniform with one sign.
+bool quiet_row(const RowGrid& g, const Planes& p, int64_t r, const Index& coord) {
+    const uint8_t s = p.row_state[r];
+    if (s == kMissing) return false;
+    for (int a = 1; a < g.d; ++a)
+        if (coord[a] + 1 < g.size[a] && p.row_state[r + g.rstride[a]] != s) return false;
+    return true;
+}
+
+// Pass 2 over vertex rows [b, e): each row's count of bipolar edges (its mesh vertices).
+void count_edges(const RowGrid& g, const Planes& p, int64_t b, int64_t e) {
+    std::vector<uint64_t> words(static_cast<size_t>(g.words * (g.d + 1)));
+    RowCursor row(g, g.vertex_extent, b);
+    for (int64_t r = b; r < e; ++r, row.next()) p.row_first[r] = quiet_row(g, p, r, row.coord) ? 0 : row_edges(g, p, r, row.coord, words.data());
+}
+
+// Pass 3: the rows' first mesh vertices, and the slots of the rows that have some. Returns the
+// mesh vertices and the slots.
+std::pair<uint64_t, uint64_t> scan_rows(const RowGrid& g, const Planes& p) {
+    uint64_t sum = 0, slots = 0;
+    for (int64_t r = 0; r < g.vrows; ++r) {
+        p.row_slot[r] = slots;
+        slots += p.row_first[r] != 0;
+        sum += std::exchange(p.row_first[r], sum);
+    }
+    p.row_first[g.vrows] = sum;
+    return {sum, slots};
 }
 
 // Where a mesh vertex goes: t = (iso - a) / (b - a) in float, position = origin + spacing *
@@ -257,35 +276,43 @@ struct VertexPlacement {
     std::array<float, kMaxGridDim> origin{}, spacing{};
 };
 
-// Pass 4 over vertex rows [b, e): the mesh vertices of each row's words in order (x, then
-// axis), and each word's first mesh vertex.
+// Pass 4 over vertex rows [b, e): each row's vertex words (edges and first mesh vertices), and
+// its mesh vertices in order (x, then axis).
 template <class T>
 void place_vertices(const RowGrid& g, const Planes& p, const T* data, const VertexPlacement& at, int64_t b, int64_t e, Mesh& mesh) {
     const int d = g.d;
     const int64_t W = g.words, S = d + 1, s0 = g.dstride[0];
-    // The values along the slower axes were last read long before: ask for those of a row a
-    // few rows ahead.
-    constexpr int64_t kPrefetchRows = 16;
+    // A row's words are made a few rows ahead, where the values of its vertices along the slower
+    // axes (last read long before) are asked for, once per cache line.
+    constexpr int64_t kAhead = 16;
     const int line_rest = s0 == 1 ? static_cast<int>(64 / sizeof(T)) - 1 : 0;  // values in a line after an aligned one
-    RowCursor row(g, g.vertex_extent, b), ahead(g, g.vertex_extent, b + kPrefetchRows);
-    for (int64_t r = b; r < e; ++r, row.next(), ahead.next()) {
-        if (const int64_t q = r + kPrefetchRows; q < g.vrows && p.row_first[q] != p.row_first[q + 1]) {
-            for (int64_t w = 0; w < W; ++w) {
-                const uint64_t* word = p.vertex_words + (q * W + w) * S;
+    RowCursor ahead(g, g.vertex_extent, b);
+    int64_t q = b;
+    auto prepare = [&] {
+        if (q < e && p.row_first[q] != p.row_first[q + 1]) {
+            uint64_t* words = p.vertex_words + p.row_slot[q] * W * S;
+            row_edges(g, p, q, ahead.coord, words);
+            for (int64_t w = 0; w < W; ++w)
                 for (int a = 0; a < d; ++a)
-                    for (uint64_t bits = word[1 + a]; bits;) {  // once per cache line
+                    for (uint64_t bits = words[w * S + 1 + a]; bits;) {
                         const int x = std::countr_zero(bits);
                         __builtin_prefetch(data + ahead.data + (64 * w + x) * s0 + g.dstride[a]);
                         bits &= ~((uint64_t(2) << (x | line_rest)) - 1);
                     }
-            }
         }
+        ++q;
+        ahead.next();
+    };
+    for (int64_t i = 0; i < kAhead; ++i) prepare();
+    RowCursor row(g, g.vertex_extent, b);
+    for (int64_t r = b; r < e; ++r, row.next()) {
+        prepare();
         uint64_t id = p.row_first[r];
         if (id == p.row_first[r + 1]) continue;
         const int64_t lin = row.linear, off = row.data;
         Index coord = row.coord;
         for (int64_t w = 0; w < W; ++w) {
-            uint64_t* word = p.vertex_words + (r * W + w) * S;
+            uint64_t* word = p.vertex_words + (p.row_slot[r] * W + w) * S;
             word[0] = id;
             uint64_t any = 0;
             for (int a = 0; a < d; ++a) any |= word[1 + a];
@@ -393,24 +420,26 @@ ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellT
     const Planes& p = cells.p;
     const int64_t W = cells.g.words;
     struct Corner {
-        int64_t row;  // vertex rows above the cell's base row
+        uint32_t row;  // the corner row (index into CellRows::corner_row)
         int dx, axis;
     };
     std::array<Corner, D * (1 << (D - 1))> edge{};
     for (size_t ce = 0; ce < cube.edges.size(); ++ce) {
         auto [u, w] = cube.edges[ce];
-        edge[ce] = {cells.corner_row[u >> 1], static_cast<int>(u & 1), std::countr_zero(u ^ w)};
+        edge[ce] = {u >> 1, static_cast<int>(u & 1), std::countr_zero(u ^ w)};
     }
     RowCursor cell(cells.g, cells.g.cell_extent, b);
     for (int64_t cr = b; cr < e; ++cr, cell.next()) {
         const int64_t r = cell.vrow;
         if (!cells.busy(r)) continue;
         uint64_t* out = simplices + p.cell_row_first[cr] * D;
+        std::array<const uint64_t*, CellRows<D>::kRows> words;  // of the corner rows (those with mesh vertices)
+        for (uint32_t k = 0; k < words.size(); ++k) words[k] = p.vertex_words + p.row_slot[r + cells.corner_row[k]] * W * (D + 1);
         cells.for_each_cell(cr, r, [&](int64_t x, uint64_t code) __attribute__((always_inline)) {
             table.for_each_edge(code, [&](uint32_t ce) __attribute__((always_inline)) {
                 const Corner& c = edge[ce];
                 const int64_t vx = x + c.dx;
-                const uint64_t* word = p.vertex_words + ((r + c.row) * W + (vx >> 6)) * (D + 1);
+                const uint64_t* word = words[c.row] + (vx >> 6) * (D + 1);
                 const uint64_t before = (uint64_t(1) << (vx & 63)) - 1, through = (uint64_t(2) << (vx & 63)) - 1;
                 uint64_t id = word[0];
                 for (int a = 0; a < D; ++a) id += static_cast<uint64_t>(std::popcount(word[1 + a] & (a < c.axis ? through : before)));
@@ -449,7 +478,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     Planes p{};
     p.positive = ensure(ws.positive, row_words);
     if (std::is_floating_point_v<T>) p.missing = ensure(ws.missing, row_words);
-    p.vertex_words = ensure(ws.vertex_words, row_words * static_cast<size_t>(d + 1));
+    p.row_slot = ensure(ws.row_slot, static_cast<size_t>(g.vrows));
     p.row_state = ensure(ws.row_state, static_cast<size_t>(g.vrows));
     p.row_first = ensure(ws.row_first, static_cast<size_t>(g.vrows) + 1);
     p.cell_row_first = ensure(ws.cell_row_first, static_cast<size_t>(g.crows) + 1);
@@ -467,10 +496,11 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
         parallel_pieces(g.crows, threads, [&](int64_t b, int64_t e, bool) { mark_complete_cells(g, p, b, e); });
     }
     parallel_pieces(g.vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
-        find_edges(g, p, b, e);
+        count_edges(g, p, b, e);
         progress.rows_done(e - b, calling_thread);
     });
-    const uint64_t total_vertices = exclusive_scan(p.row_first, g.vrows);
+    const auto [total_vertices, busy_rows] = scan_rows(g, p);
+    p.vertex_words = ensure(ws.vertex_words, static_cast<size_t>(busy_rows * g.words * (d + 1)));
 
     mesh.dim = d;
     mesh.positions.resize(total_vertices * d);

@@ -28,7 +28,8 @@ struct ExtractStats {
 struct ExtractWorkspace {
     LargeBuffer<uint64_t> positive, missing;  // sign words of the vertex rows (bit x: vertex x)
     LargeBuffer<uint64_t> complete;           // per cell row: cells with no NaN corner
-    LargeBuffer<uint64_t> vertex_words;       // per row word: first mesh vertex, bipolar edges per axis
+    LargeBuffer<uint64_t> vertex_words;       // per word of the rows with mesh vertices: first one, bipolar edges per axis
+    LargeBuffer<uint64_t> row_slot;           // per row: where its vertex words are
     LargeBuffer<uint8_t> row_state;           // per vertex row: uniform negative, positive, or neither
     LargeBuffer<uint64_t> row_first, cell_row_first;  // first mesh vertex / simplex of each row
 };
