@@ -1,14 +1,16 @@
 // The CPU extractor's passes, all over rows of grid vertices (lines along axis 0) held as
 // 64-bit sign words (see sign_words.hpp):
 //  1. classify: each vertex's sign into the row's words, and whether the row is uniform;
-//  2. edges: per row word, its bipolar edges along each axis (XOR of neighbouring words),
-//     counted; rows uniform with their neighbours are skipped;
-//  3. scan the rows' counts; 4. vertices: positions, and the first mesh vertex of each word;
+//  2. count edges: per row, its bipolar edges along each axis (XOR of neighbouring words);
+//     rows uniform with their neighbours are skipped;
+//  3. scan the rows: their first mesh vertices, and slots for the rows that have some;
+//  4. vertices: the edge words of those rows again, kept with each word's first mesh vertex,
+//     and the positions;
 //  5. cells: per row of cells, the non-uniform cells (a few word operations for 64 cells),
 //     their simplices counted; 6. scan; 7. simplices, each table edge mapped to its mesh
 //     vertex by counting the bipolar edges before it in its word.
-// Rows go to the threads in pieces taken in turn; every output position comes from a scan,
-// so the bytes do not depend on the thread count.
+// Rows go to the threads in pieces taken in turn (piece_pool.hpp); every output position comes
+// from a scan, so the bytes do not depend on the thread count.
 #include "extract.hpp"
 
 #include <algorithm>
@@ -24,6 +26,7 @@
 
 #include "../core/large_buffer.hpp"
 #include "cell_table.hpp"
+#include "piece_pool.hpp"
 #include "sign_words.hpp"
 
 // The simplex pass counts bits (std::popcount) for every vertex it writes: on x86-64 it is
@@ -39,36 +42,6 @@ namespace isohull {
 namespace {
 
 using Index = std::array<int64_t, kMaxGridDim>;
-
-// Runs body(begin, end, calling_thread) over [0, n) in pieces that `threads` threads take in
-// turn (32 per thread: after row skipping the work sits in few rows, which fixed ranges per
-// thread would leave to one of them).
-template <class Body>
-void parallel_pieces(int64_t n, int threads, const Body& body) {
-    if (n <= 0) return;
-    const int64_t pieces = std::min<int64_t>(n, int64_t(threads) * 32);
-    if (threads <= 1) {  // in pieces still, for progress reports
-        for (int64_t p = 0; p < pieces; ++p) body(n * p / pieces, n * (p + 1) / pieces, true);
-        return;
-    }
-    std::atomic<int64_t> next{0};
-    std::exception_ptr failure;
-    std::mutex m;
-    auto run = [&](bool calling_thread) {
-        try {
-            for (int64_t p; (p = next.fetch_add(1)) < pieces;) body(n * p / pieces, n * (p + 1) / pieces, calling_thread);
-        } catch (...) {
-            std::lock_guard lock(m);
-            if (!failure) failure = std::current_exception();
-            next = pieces;
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(run, false);
-    run(true);
-    for (auto& th : pool) th.join();
-    if (failure) std::rethrow_exception(failure);
-}
 
 // The grid as rows along axis 0, in linear order, each row `words` sign words long.
 struct RowGrid {
@@ -451,15 +424,15 @@ ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellT
 
 // Passes 5 to 7. Returns the active cells.
 template <int D>
-int64_t generate_cells(const RowGrid& g, const Planes& p, int threads, const CellTable& table, Mesh& mesh, PassProgress& progress) {
+int64_t generate_cells(const RowGrid& g, const Planes& p, PiecePool& pool, const CellTable& table, Mesh& mesh, PassProgress& progress) {
     const CellRows<D> cells(g, p);
     std::atomic<int64_t> active{0};
-    parallel_pieces(g.crows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+    pool.run(g.crows, [&](int64_t b, int64_t e, bool calling_thread) {
         active += count_simplices<D>(cells, table, b, e);
         progress.rows_done(e - b, calling_thread);
     });
     mesh.simplices.resize(exclusive_scan(p.cell_row_first, g.crows) * D);
-    parallel_pieces(g.crows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+    pool.run(g.crows, [&](int64_t b, int64_t e, bool calling_thread) {
         write_simplices<D>(cells, table, b, e, mesh.simplices.data());
         progress.rows_done(e - b, calling_thread);
     });
@@ -471,7 +444,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     const RowGrid g(field);
     const int d = g.d;
     const size_t row_words = static_cast<size_t>(g.vrows * g.words);
-    const int threads = static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, g.vrows)));
+    PiecePool pool(static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, g.vrows))));
     const CellTable table(d, options.pure_hull);
     const T* data = static_cast<const T*>(field.data);
 
@@ -486,16 +459,16 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
 
     std::atomic<bool> has_missing{false};
     const Threshold<T> threshold(options.isovalue);
-    parallel_pieces(g.vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+    pool.run(g.vrows, [&](int64_t b, int64_t e, bool calling_thread) {
         if (classify_rows(g, p, data, threshold, b, e)) has_missing = true;
         progress.rows_done(e - b, calling_thread);
     });
     p.has_missing = has_missing;
     if (p.has_missing) {
         p.complete = ensure(ws.complete, static_cast<size_t>(std::max<int64_t>(g.crows, 1) * g.words));
-        parallel_pieces(g.crows, threads, [&](int64_t b, int64_t e, bool) { mark_complete_cells(g, p, b, e); });
+        pool.run(g.crows, [&](int64_t b, int64_t e, bool) { mark_complete_cells(g, p, b, e); });
     }
-    parallel_pieces(g.vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+    pool.run(g.vrows, [&](int64_t b, int64_t e, bool calling_thread) {
         count_edges(g, p, b, e);
         progress.rows_done(e - b, calling_thread);
     });
@@ -510,19 +483,19 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
         at.origin[a] = static_cast<float>(field.shape.origin[a]);
         at.spacing[a] = static_cast<float>(field.shape.spacing[a]);
     }
-    parallel_pieces(g.vrows, threads, [&](int64_t b, int64_t e, bool calling_thread) {
+    pool.run(g.vrows, [&](int64_t b, int64_t e, bool calling_thread) {
         place_vertices(g, p, data, at, b, e, mesh);
         progress.rows_done(e - b, calling_thread);
     });
 
     int64_t active = 0;
     switch (d) {
-        case 1: active = generate_cells<1>(g, p, threads, table, mesh, progress); break;
-        case 2: active = generate_cells<2>(g, p, threads, table, mesh, progress); break;
-        case 3: active = generate_cells<3>(g, p, threads, table, mesh, progress); break;
-        case 4: active = generate_cells<4>(g, p, threads, table, mesh, progress); break;
-        case 5: active = generate_cells<5>(g, p, threads, table, mesh, progress); break;
-        default: active = generate_cells<6>(g, p, threads, table, mesh, progress); break;
+        case 1: active = generate_cells<1>(g, p, pool, table, mesh, progress); break;
+        case 2: active = generate_cells<2>(g, p, pool, table, mesh, progress); break;
+        case 3: active = generate_cells<3>(g, p, pool, table, mesh, progress); break;
+        case 4: active = generate_cells<4>(g, p, pool, table, mesh, progress); break;
+        case 5: active = generate_cells<5>(g, p, pool, table, mesh, progress); break;
+        default: active = generate_cells<6>(g, p, pool, table, mesh, progress); break;
     }
     if (progress.report) progress.report(progress.total, progress.total);
     if (stats) {

@@ -1,0 +1,117 @@
+// Threads for the CPU extractor's passes: started once per extraction and kept between passes
+// (the passes follow each other within milliseconds, and starting a thread costs tens of
+// microseconds on this kind of machine). Each pass runs over [0, n) in pieces that the threads,
+// the calling one included, take in turn: after row skipping the work sits in few rows, which
+// fixed ranges per thread would leave to one of them.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace isohull {
+
+class PiecePool {
+public:
+    explicit PiecePool(int threads) : threads_(std::max(threads, 1)) {
+        for (int t = 1; t < threads_; ++t) workers_.emplace_back([this] { work(); });
+    }
+    ~PiecePool() {
+        {
+            std::lock_guard lock(m_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        for (auto& w : workers_) w.join();
+    }
+    PiecePool(const PiecePool&) = delete;
+    PiecePool& operator=(const PiecePool&) = delete;
+
+    int threads() const { return threads_; }
+
+    // Runs body(begin, end, calling_thread) over [0, n) in pieces (32 per thread) and returns
+    // when all are done; rethrows the first exception a piece threw.
+    template <class Body>
+    void run(int64_t n, const Body& body) {
+        if (n <= 0) return;
+        const int64_t pieces = std::min<int64_t>(n, int64_t(threads_) * 32);
+        std::atomic<int64_t> next{0};
+        std::exception_ptr failure;
+        std::mutex failure_m;
+        auto job = [&](bool calling_thread) {
+            try {
+                for (int64_t p; (p = next.fetch_add(1)) < pieces;) body(n * p / pieces, n * (p + 1) / pieces, calling_thread);
+            } catch (...) {
+                std::lock_guard lock(failure_m);
+                if (!failure) failure = std::current_exception();
+                next = pieces;
+            }
+        };
+        if (workers_.empty()) {
+            job(true);
+        } else {
+            {
+                std::lock_guard lock(m_);
+                job_ = job;
+                busy_ = static_cast<int>(workers_.size());
+                generation_.fetch_add(1, std::memory_order_release);
+            }
+            wake_.notify_all();
+            job(true);
+            spin_while([&] { return busy_.load(std::memory_order_acquire) != 0; });
+            std::unique_lock lock(m_);
+            done_.wait(lock, [&] { return busy_ == 0; });
+            job_ = nullptr;
+        }
+        if (failure) std::rethrow_exception(failure);
+    }
+
+private:
+    // Waiting threads spin a little before they sleep: passes follow each other closely, and a
+    // sleeping thread takes long to wake on a virtual machine.
+    template <class Pred>
+    static void spin_while(const Pred& pred) {
+        for (int i = 0; i < 4000 && pred(); ++i) {
+#if defined(__x86_64__) || defined(__i386__)
+            __builtin_ia32_pause();
+#else
+            std::this_thread::yield();
+#endif
+        }
+    }
+
+    void work() {
+        uint64_t seen = 0;
+        for (;;) {
+            spin_while([&] { return generation_.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_relaxed); });
+            std::function<void(bool)> job;
+            {
+                std::unique_lock lock(m_);
+                wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+                if (stop_) return;
+                seen = generation_;
+                job = job_;
+            }
+            job(false);
+            std::lock_guard lock(m_);
+            if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) done_.notify_one();
+        }
+    }
+
+    int threads_;
+    std::vector<std::thread> workers_;
+    std::mutex m_;
+    std::condition_variable wake_, done_;
+    std::function<void(bool)> job_;
+    std::atomic<uint64_t> generation_{0};
+    std::atomic<int> busy_{0};
+    std::atomic<bool> stop_{false};
+};
+
+}  // namespace isohull
