@@ -101,9 +101,12 @@ void run_extract(const ExtractArgs& a) {
                 if (parts.size() != 2) throw std::invalid_argument("--bounds range '" + range + "' is not LO:HI");
                 bounds.emplace_back(parse_number(parts[0], "--bounds value"), parse_number(parts[1], "--bounds value"));
             }
-        volume = expression_volume(a.expr, parse_dims(a.dims), bounds);
+        Progress progress("sample", a.quiet);
+        volume = expression_volume(a.expr, parse_dims(a.dims), bounds, [&](int64_t done, int64_t total) { progress(done, total); });
     } else {
-        volume = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type);
+        Progress progress("read", a.quiet);
+        volume = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
+                             [&](int64_t done, int64_t total) { progress(done, total); });
     }
     const double read_seconds = seconds_since(t_read);
 

@@ -72,18 +72,27 @@ uint64_t file_size(const std::string& path) {
     return n;
 }
 
+// Progress reports come once per this many bytes read or decoded.
+constexpr uint64_t kProgressChunk = uint64_t(64) << 20;
+
 // Reads exactly n bytes at offset into out.
-void read_exact(const std::string& path, uint64_t offset, uint64_t n, std::vector<std::byte>& out) {
+void read_exact(const std::string& path, uint64_t offset, uint64_t n, std::vector<std::byte>& out, const ReadProgress& progress) {
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(path, "cannot open file");
     in.seekg(static_cast<std::streamoff>(offset));
     out.resize(n);
-    in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n));
-    if (static_cast<uint64_t>(in.gcount()) != n) fail(path, "read failed");
+    for (uint64_t done = 0; done < n;) {
+        const uint64_t chunk = std::min(n - done, kProgressChunk);
+        in.read(reinterpret_cast<char*>(out.data() + done), static_cast<std::streamsize>(chunk));
+        if (static_cast<uint64_t>(in.gcount()) != chunk) fail(path, "read failed");
+        done += chunk;
+        if (progress) progress(static_cast<int64_t>(done), static_cast<int64_t>(n));
+    }
 }
 
 // Inflates gzip (or zlib) data that must expand to exactly `expected` bytes.
-void gunzip(const std::string& path, const std::vector<std::byte>& packed, uint64_t expected, std::vector<std::byte>& out) {
+void gunzip(const std::string& path, const std::vector<std::byte>& packed, uint64_t expected, std::vector<std::byte>& out,
+            const ReadProgress& progress) {
     out.resize(expected);
     z_stream z{};
     if (inflateInit2(&z, 32 + MAX_WBITS) != Z_OK) fail(path, "cannot start gzip decoding");
@@ -93,7 +102,7 @@ void gunzip(const std::string& path, const std::vector<std::byte>& packed, uint6
     int rc = Z_OK;
     while (rc == Z_OK) {
         z.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
-        const uint64_t room = std::min<uint64_t>(expected - produced, 1u << 30);
+        const uint64_t room = std::min<uint64_t>(expected - produced, kProgressChunk);
         z.avail_out = static_cast<uInt>(room);
         if (room == 0) {
             unsigned char probe;
@@ -108,6 +117,7 @@ void gunzip(const std::string& path, const std::vector<std::byte>& packed, uint6
         }
         rc = inflate(&z, Z_NO_FLUSH);
         produced += room - z.avail_out;
+        if (progress) progress(static_cast<int64_t>(produced), static_cast<int64_t>(expected));
     }
     inflateEnd(&z);
     if (rc == Z_BUF_ERROR) fail(path, "truncated gzip data: " + std::to_string(produced) + " bytes decoded, expected " + std::to_string(expected));
@@ -137,19 +147,19 @@ ScalarType parse_scalar_type(const std::string& name) {
     return it->second;
 }
 
-Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type) {
+Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type, const ReadProgress& progress) {
     Volume v;
     v.type = type;
     v.shape = checked_shape(path, dims, type);
     const uint64_t want = byte_count(v), have = file_size(path);
     if (have != want)
         fail(path, "file has " + std::to_string(have) + " bytes, expected " + std::to_string(want) + " for the given --dims and --type");
-    read_exact(path, 0, want, v.data);
+    read_exact(path, 0, want, v.data, progress);
     dense_strides(v);
     return v;
 }
 
-Volume read_npy(const std::string& path) {
+Volume read_npy(const std::string& path, const ReadProgress& progress) {
     const uint64_t size = file_size(path);
     std::ifstream in(path, std::ios::binary);
     char magic[8] = {};
@@ -207,7 +217,7 @@ Volume read_npy(const std::string& path) {
     const uint64_t want = byte_count(v);
     if (size - data_offset < want) fail(path, "truncated data: " + std::to_string(size - data_offset) + " bytes, expected " + std::to_string(want));
     if (size - data_offset > want) fail(path, "file has " + std::to_string(size - data_offset - want) + " bytes after the array");
-    read_exact(path, data_offset, want, v.data);
+    read_exact(path, data_offset, want, v.data, progress);
     if (order == '>' && scalar_type_size(v.type) > 1) byteswap_all(v);
     if (!fortran) {
         dense_strides(v);
@@ -221,7 +231,7 @@ Volume read_npy(const std::string& path) {
     return v;
 }
 
-Volume read_nrrd(const std::string& path) {
+Volume read_nrrd(const std::string& path, const ReadProgress& progress) {
     const uint64_t size = file_size(path);
     std::ifstream in(path, std::ios::binary);
     std::string line;
@@ -332,21 +342,21 @@ Volume read_nrrd(const std::string& path) {
     if (!gzip) {
         if (offset + want > data_size)
             fail(data_path, "truncated data: " + std::to_string(data_size > offset ? data_size - offset : 0) + " bytes, expected " + std::to_string(want));
-        read_exact(data_path, offset, want, v.data);
+        read_exact(data_path, offset, want, v.data, progress);
     } else {
         std::vector<std::byte> packed;
-        read_exact(data_path, offset, available, packed);
-        gunzip(data_path, packed, want, v.data);
+        read_exact(data_path, offset, available, packed, {});
+        gunzip(data_path, packed, want, v.data, progress);
     }
     if ((endian == "big") == (std::endian::native == std::endian::little)) byteswap_all(v);
     dense_strides(v);
     return v;
 }
 
-Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims, const std::string& raw_type) {
+Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims, const std::string& raw_type, const ReadProgress& progress) {
     const std::string ext = lower(std::filesystem::path(path).extension().string());
-    if (ext == ".nrrd" || ext == ".nhdr") return read_nrrd(path);
-    if (ext == ".npy") return read_npy(path);
+    if (ext == ".nrrd" || ext == ".nhdr") return read_nrrd(path, progress);
+    if (ext == ".npy") return read_npy(path, progress);
     if (raw_dims.empty() || raw_type.empty()) fail(path, "unknown format '" + ext + "': give --dims and --type for raw data, or use .nrrd, .nhdr, .npy");
     ScalarType t;
     try {
@@ -354,10 +364,11 @@ Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims
     } catch (const std::invalid_argument& e) {
         fail(path, e.what());
     }
-    return read_raw(path, raw_dims, t);
+    return read_raw(path, raw_dims, t, progress);
 }
 
-Volume expression_volume(const std::string& expression, const std::vector<int64_t>& dims, const std::vector<std::pair<double, double>>& bounds) {
+Volume expression_volume(const std::string& expression, const std::vector<int64_t>& dims, const std::vector<std::pair<double, double>>& bounds,
+                         const ReadProgress& progress) {
     Volume v;
     v.type = ScalarType::f32;
     v.shape = checked_shape("--expr", dims, v.type);
@@ -383,10 +394,12 @@ Volume expression_volume(const std::string& expression, const std::vector<int64_
     auto* out = reinterpret_cast<float*>(v.data.data());
     const int d = v.shape.dim;
     std::array<int64_t, kMaxGridDim> i{};
-    for (int64_t n = 0; n < v.shape.num_vertices(); ++n) {
+    const int64_t total = v.shape.num_vertices();
+    for (int64_t n = 0; n < total; ++n) {
         for (int a = 0; a < d; ++a) var[a] = v.shape.origin[a] + v.shape.spacing[a] * static_cast<double>(i[a]);
         out[n] = static_cast<float>(parser.Eval());
         for (int a = 0; a < d && ++i[a] == v.shape.size[a]; ++a) i[a] = 0;
+        if (progress && ((n + 1) % 65536 == 0 || n + 1 == total)) progress(n + 1, total);
     }
     return v;
 }

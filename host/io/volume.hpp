@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,18 +33,22 @@ struct Volume {
     }
 };
 
+// Called now and then while a volume is read (bytes) or sampled (vertices): done, total.
+using ReadProgress = std::function<void(int64_t done, int64_t total)>;
+
 ScalarType parse_scalar_type(const std::string& name);  // u8, i8, u16, i16, u32, i32, f32, f64 (and NRRD/C spellings)
 
-Volume read_nrrd(const std::string& path);
-Volume read_npy(const std::string& path);
+Volume read_nrrd(const std::string& path, const ReadProgress& progress = {});
+Volume read_npy(const std::string& path, const ReadProgress& progress = {});
 // Raw little-endian samples, axis 0 fastest.
-Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type);
+Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type, const ReadProgress& progress = {});
 // By extension: .nrrd/.nhdr, .npy; anything else needs dims and type (raw).
-Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims = {}, const std::string& raw_type = "");
+Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims = {}, const std::string& raw_type = "",
+                   const ReadProgress& progress = {});
 
 // An analytic field sampled on a grid: variables x, y, z, t, u, v for axes 0..5, each axis
 // from bounds[a].first to .second (default -1 to 1) over dims[a] vertices. f32 samples.
 Volume expression_volume(const std::string& expression, const std::vector<int64_t>& dims,
-                         const std::vector<std::pair<double, double>>& bounds = {});
+                         const std::vector<std::pair<double, double>>& bounds = {}, const ReadProgress& progress = {});
 
 }  // namespace isohull

@@ -165,6 +165,31 @@ TEST_F(IoFiles, RawAndExpressions) {
     EXPECT_NE(error_of([&] { expression_volume("x", {3, 3}, {{0, 1}}); }).find("--bounds"), std::string::npos);
 }
 
+TEST_F(IoFiles, ReadingAndSamplingReportProgress) {
+    auto recorder = [](std::vector<std::pair<int64_t, int64_t>>& calls) {
+        return [&calls](int64_t done, int64_t total) { calls.emplace_back(done, total); };
+    };
+    auto check = [](const std::vector<std::pair<int64_t, int64_t>>& calls, int64_t total) {
+        ASSERT_FALSE(calls.empty());
+        for (size_t i = 1; i < calls.size(); ++i) EXPECT_LT(calls[i - 1].first, calls[i].first);
+        EXPECT_EQ(calls.back().first, total);
+        EXPECT_EQ(calls.back().second, total);
+    };
+    std::vector<std::pair<int64_t, int64_t>> sampled, raw, packed;
+    expression_volume("x*y", {100, 100, 10}, {}, recorder(sampled));
+    check(sampled, 100000);
+    EXPECT_EQ(sampled.size(), 2u);  // every 65,536 vertices, and at the end
+    const auto v = sample_i16(24);
+    read_volume(write("p.raw", bytes_of(v.data(), 48)), {4, 3, 2}, "i16", recorder(raw));
+    check(raw, 48);
+    uLongf n = compressBound(48);
+    std::string z(n, '\0');
+    ASSERT_EQ(compress2(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>(v.data()), 48, 6), Z_OK);
+    z.resize(n);
+    read_volume(write("p.nrrd", "NRRD0004\ntype: short\ndimension: 1\nsizes: 24\nendian: little\nencoding: gzip\n\n" + z), {}, "", recorder(packed));
+    check(packed, 48);
+}
+
 TEST_F(IoFiles, MeshWriters) {
     const Volume v = expression_volume("x^2+y^2+z^2", {12, 11, 10});
     const Mesh m = extract_cpu(v.field(), {0.5, 1, false});
