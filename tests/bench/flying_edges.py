@@ -1,16 +1,16 @@
 #!/usr/bin/python3
 """isohull against VTK's vtkFlyingEdges3D, in one run, at the same thread count.
 
-    /usr/bin/python3 tests/bench/flying_edges.py [--threads N] [--repeat K (3)] [--bench build/isohull-bench-extract]
+    /usr/bin/python3 tests/bench/flying_edges.py [--threads N] [--repeat K (5)] [--bench build/isohull-bench-extract]
 
 Needs Debian's python3-vtk9 and python3-numpy (use /usr/bin/python3: a pyenv python does not see
 them). The fields are the ones of tests/bench/bench_extract.cpp (256^3 float sphere, gyroid with
 8 periods, Marschner-Lobb; the CT head from shared/data/fetch.sh when present), sampled the same
-way. Two modes, each the best of K (--repeat) runs, FlyingEdges and isohull back to back per
-case: "fresh", a process making one call, its output in memory it has not touched yet (a
-one-shot run; a child process of this script, and isohull's Google Benchmark binary /T/0 with
-one iteration); "reused", repeated calls into output memory of earlier calls (a renderer's
-case; FlyingEdges calls after its first, isohull's /T/1). Ratios are throughputs, isohull over
+way. Two modes, each the best of K (--repeat) rounds in which FlyingEdges and isohull alternate:
+"fresh", a process making one call, its output in memory it has not touched yet (a one-shot
+run; a child process of this script, and isohull's Google Benchmark binary /T/0 with one
+iteration); "reused", repeated calls into output memory of earlier calls (a renderer's case;
+the mean of 5 FlyingEdges calls after its first, and of isohull's /T/1 iterations). Ratios are throughputs, isohull over
 FlyingEdges: above 1 means isohull is faster.
 Normals, gradients and scalars are off in FlyingEdges, as isohull computes none by default.
 """
@@ -83,39 +83,33 @@ def one_shot(name, threads):
             print(json.dumps({"seconds": t, "cells": fe.GetOutput().GetNumberOfCells()}))
 
 
-def flying_edges(name, volume, spacing, iso, threads, repeat):
-    """Fresh: best of `repeat` processes making one call; reused: best of `repeat` more calls of
-    one filter after its first."""
-    fresh = []
-    for _ in range(repeat):
-        out = subprocess.run([sys.executable, __file__, "--one-shot", name, "--threads", str(threads)],
-                             capture_output=True, text=True, check=True).stdout
-        fresh.append(json.loads(out)["seconds"])
-    fe = flying_edges_filter(volume, spacing, iso)
-    timed_update(fe)
-    reused = [timed_update(fe) for _ in range(repeat)]
-    return min(fresh), min(reused), fe.GetOutput().GetNumberOfCells()
+def flying_edges_round(name, fe, threads):
+    """One round of FlyingEdges: a process making one call (fresh), and the mean of 5 calls of
+    a filter that has run before (reused)."""
+    out = subprocess.run([sys.executable, __file__, "--one-shot", name, "--threads", str(threads)],
+                         capture_output=True, text=True, check=True).stdout
+    fresh = json.loads(out)["seconds"]
+    return fresh, sum(timed_update(fe) for _ in range(5)) / 5
 
 
-def isohull_times(bench, name, threads, repeat):
-    """isohull's benchmark binary in the same two modes, in seconds: fresh, the best of `repeat`
-    processes making one call (/T/0 with one iteration); reused, the best of `repeat`
-    repetitions of /T/1."""
+def isohull_round(bench, name, threads):
+    """One round of isohull's benchmark binary in the same modes, in seconds: a process making
+    one call (/T/0, one iteration), and the mean of /T/1's iterations."""
     def run(mode, extra):
         out = subprocess.run([bench, f"--benchmark_filter=^extract/{name}/{threads}/{mode}$", "--benchmark_format=json"] + extra,
                              capture_output=True, text=True, check=True).stdout
-        runs = [b for b in json.loads(out)["benchmarks"] if b.get("run_type") == "iteration"]
-        return min(b["real_time"] for b in runs) / 1e3, runs[0].get("simplices", 0)  # ms -> s
+        b = [b for b in json.loads(out)["benchmarks"] if b.get("run_type") == "iteration"][0]
+        return b["real_time"] / 1e3, b.get("simplices", 0)  # ms -> s
 
-    fresh = min(run(0, ["--benchmark_min_time=0"])[0] for _ in range(repeat))
-    reused, simplices = run(1, [f"--benchmark_repetitions={repeat}"])
+    fresh, _ = run(0, ["--benchmark_min_time=0"])
+    reused, simplices = run(1, [])
     return fresh, reused, simplices
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--threads", type=int, default=1)
-    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--bench", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "isohull-bench-extract"))
     p.add_argument("--one-shot", help=argparse.SUPPRESS)
     a = p.parse_args()
@@ -125,9 +119,14 @@ def main():
     print(f"VTK {vtk.vtkVersion.GetVTKVersion()} ({vtk.vtkSMPTools.GetBackend()} backend), {a.threads} thread(s)", file=sys.stderr)
     print("| case | FlyingEdges fresh / reused | triangles | isohull fresh / reused | simplices | ratio fresh / reused |")
     print("|---|---|---|---|---|---|")
-    for name, iso, volume, spacing in fields():  # each case's runs back to back: the VM's speed drifts
-        fresh, reused, cells = flying_edges(name, volume, spacing, iso, a.threads, a.repeat)
-        i0, i1, s = isohull_times(a.bench, name, a.threads, a.repeat)
+    for name, iso, volume, spacing in fields():
+        fe = flying_edges_filter(volume, spacing, iso)
+        timed_update(fe)
+        rounds = []  # the two programs alternate, so that both see the VM's slow and fast spells
+        for _ in range(a.repeat):
+            rounds.append(flying_edges_round(name, fe, a.threads) + isohull_round(a.bench, name, a.threads))
+        fresh, reused, i0, i1 = (min(r[k] for r in rounds) for k in range(4))
+        cells, s = fe.GetOutput().GetNumberOfCells(), rounds[0][4]
         print(f"| {name} | {fresh * 1e3:.0f} / {reused * 1e3:.0f} ms | {cells:,} | {i0 * 1e3:.0f} / {i1 * 1e3:.0f} ms | {int(s):,} | "
               f"{fresh / i0:.2f} / {reused / i1:.2f} |", flush=True)
 
