@@ -16,12 +16,9 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <cmath>
-#include <limits>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "../core/large_buffer.hpp"
@@ -65,7 +62,6 @@ struct RowGrid {
         vrows = field.shape.num_vertices() / n0;
         crows = n0 > 1 ? field.shape.num_cells() / (n0 - 1) : 0;
     }
-
 };
 
 // Rows r, r + 1, ... of vertices or of cells (as `extent` says) in order: the linear index, data
@@ -338,7 +334,8 @@ struct CellRows {
     }
 
     // Calls f(x, code) for each non-uniform cell of the row with no NaN corner, in x order;
-    // bit u of code is corner u's sign (bit 0 of u: x + 1, bit j: axis j + 1).
+    // bit u of code is corner u's sign, corner u lying on the far side along axis j where bit j
+    // of u is set.
     template <class F>
     [[gnu::always_inline]] void for_each_cell(int64_t cr, int64_t r, F&& f) const {
         const int64_t W = g.words;
