@@ -62,6 +62,14 @@ struct RowGrid {
         vrows = field.shape.num_vertices() / n0;
         crows = n0 > 1 ? field.shape.num_cells() / (n0 - 1) : 0;
     }
+
+    // The vertex rows of a cell's corners above its base row: corner row k (0 to 2^(d-1) - 1)
+    // is one row further along axis j where bit j - 1 of k is set.
+    int64_t corner_row(uint32_t k) const {
+        int64_t rows = 0;
+        for (int a = 1; a < d; ++a) rows += ((k >> (a - 1)) & 1) * rstride[a];
+        return rows;
+    }
 };
 
 // Rows r, r + 1, ... of vertices or of cells (as `extent` says) in order: the linear index, data
@@ -157,16 +165,10 @@ void mark_complete_cells(const RowGrid& g, const Planes& p, int64_t b, int64_t e
     const int64_t W = g.words;
     RowCursor cell(g, g.cell_extent, b);
     for (int64_t cr = b; cr < e; ++cr, cell.next()) {
-        const int64_t r = cell.vrow;
-        for (int64_t w = 0; w < W; ++w) {
-            uint64_t ok = bits_below(g.n0 - 1, w);
-            for (uint32_t k = 0; k < (1u << (g.d - 1)); ++k) {
-                int64_t rk = r;
-                for (int a = 1; a < g.d; ++a) rk += ((k >> (a - 1)) & 1) * g.rstride[a];
-                const uint64_t* nan = p.missing + rk * W;
-                ok &= ~(nan[w] | next_vertex_bits(nan, w, W));
-            }
-            p.complete[cr * W + w] = ok;
+        for (int64_t w = 0; w < W; ++w) p.complete[cr * W + w] = bits_below(g.n0 - 1, w);
+        for (uint32_t k = 0; k < (1u << (g.d - 1)); ++k) {
+            const uint64_t* nan = p.missing + (cell.vrow + g.corner_row(k)) * W;
+            for (int64_t w = 0; w < W; ++w) p.complete[cr * W + w] &= ~(nan[w] | next_vertex_bits(nan, w, W));
         }
     }
 }
@@ -310,7 +312,7 @@ void place_vertices(const RowGrid& g, const Planes& p, const T* data, const Vert
 }
 
 // The cell rows' view: row of cells `cr` has its base vertices in vertex row r, its corners in
-// the 2^(D-1) vertex rows r + corner_row[k] (k's bit j-1 for axis j).
+// the 2^(D-1) vertex rows r + corner_row[k] (RowGrid::corner_row).
 template <int D>
 struct CellRows {
     static constexpr uint32_t kRows = 1u << (D - 1);
@@ -319,8 +321,7 @@ struct CellRows {
     std::array<int64_t, kRows> corner_row{};
 
     CellRows(const RowGrid& grid, const Planes& planes) : g(grid), p(planes) {
-        for (uint32_t k = 0; k < kRows; ++k)
-            for (int a = 1; a < D; ++a) corner_row[k] += ((k >> (a - 1)) & 1) * g.rstride[a];
+        for (uint32_t k = 0; k < kRows; ++k) corner_row[k] = g.corner_row(k);
     }
 
     // Whether the cells based in vertex row r may be active: not when all their corner rows

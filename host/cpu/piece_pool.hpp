@@ -33,8 +33,6 @@ public:
     PiecePool(const PiecePool&) = delete;
     PiecePool& operator=(const PiecePool&) = delete;
 
-    int threads() const { return threads_; }
-
     // Runs body(begin, end, calling_thread) over [0, n) in pieces (32 per thread) and returns
     // when all are done; rethrows the first exception a piece threw.
     template <class Body>
