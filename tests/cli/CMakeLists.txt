@@ -60,3 +60,5 @@ if(TARGET isohull_vulkan)
     ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;ISOHULL_VULKAN_VALIDATION=1")
 endif()
 cli_test(bad_backend 1 "--backend must be cpu, vulkan or auto" --one-line -- ${cli} extract --expr "x" --dims 4 --iso 0 --backend gpu)
+# The bytes recorded before the library was restructured: a refactor keeps the output.
+add_test(NAME cli.output_checksums COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_checksums.sh ${cli} ${work}/checksums)
