@@ -1,31 +1,41 @@
 cmake_minimum_required(VERSION 3.25)
-project(isohull VERSION 0.1.0 LANGUAGES CXX)
+project(isohull VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Isosurfaces in any dimension from canonical convex-hull tables, on the CPU and with Vulkan compute")
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-option(ISOHULL_BUILD_TESTS "Build the tests" ON)
-option(ISOHULL_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
+# The library alone (tables, core, cpu) needs a C++20 compiler, CMake and GMP; everything else
+# is optional. Tests and benchmarks are on by default only when isohull is the top-level project.
+option(ISOHULL_BUILD_TESTS "Build the tests (GoogleTest)" ${PROJECT_IS_TOP_LEVEL})
+option(ISOHULL_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(ISOHULL_BUILD_CLI "Build the isohull command line (CLI11)" ON)
+option(ISOHULL_BUILD_PYTHON "Build the Python module (pybind11, numpy)" OFF)
+option(ISOHULL_BUILD_VULKAN "Build the Vulkan backend when the Vulkan headers and glslangValidator are found" ON)
+option(ISOHULL_REQUIRE_VULKAN "Fail the configuration when the Vulkan backend cannot be built" OFF)
+option(ISOHULL_INSTALL "Generate the install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 
+include(GNUInstallDirs)
 find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
-pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
-find_package(CLI11 CONFIG REQUIRED)
-# The Vulkan backend needs the Vulkan headers and glslangValidator (Debian: libvulkan-dev,
-# glslang-tools); without them isohull builds CPU-only. Found here so that the tests see the
-# imported targets too.
-option(ISOHULL_REQUIRE_VULKAN "Fail the configuration when the Vulkan backend cannot be built" OFF)
-find_package(Vulkan COMPONENTS glslangValidator)
 
 # Aggregates with default members are initialized partially on purpose.
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+
+# Where the top-level project puts its programs: build/isohull, build/isohull-bench-extract, ...
+if(PROJECT_IS_TOP_LEVEL)
+  set(ISOHULL_PROGRAM_DIR ${PROJECT_BINARY_DIR})
+else()
+  set(ISOHULL_PROGRAM_DIR ${CMAKE_CURRENT_BINARY_DIR}/bin)
+endif()
 
 add_subdirectory(tables)
 add_subdirectory(host)

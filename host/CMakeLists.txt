@@ -1,24 +1,74 @@
-# host/: the library above the tables (core grid and mesh types, the CPU extractor, mesh
-# validation) and the command-line tool.
-add_library(isohull_host
-  core/grid.cpp
-  cpu/extract.cpp
-  cpu/normals.cpp
-  validate/mesh_checks.cpp
-  io/volume.cpp
-  io/mesh_writers.cpp
-)
-target_include_directories(isohull_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(isohull_host PUBLIC isohull_builtin_tables Threads::Threads PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER)
+# host/: the library above the tables, one target a layer, public headers in include/isohull/:
+#   isohull::core       grid, field and mesh types, extraction options, the cell-table choice and
+#                       the labeling threshold shared by every backend
+#   isohull::validate   mesh checks against the paper's theorems
+#   isohull::cpu        the CPU extractor (the reference) and vertex normals
+#   isohull::vulkan     the Vulkan compute extractor and the embedding API (when found)
+#   isohull::extractor  the backend chosen at run time (cpu, vulkan, auto)
+#   isohull::io         volume readers and mesh writers (needs zlib and muparser)
+# and the programs on top: the command line, the examples, the Python module.
+set(public_include $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set(ISOHULL_EXPORTED_TARGETS isohull_tables)
 
-# The Vulkan backend (found in the top-level CMakeLists.txt).
+function(isohull_library name)
+  add_library(isohull_${name} ${ARGN})
+  add_library(isohull::${name} ALIAS isohull_${name})
+  set_target_properties(isohull_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(isohull_${name} PUBLIC ${public_include})
+  set(ISOHULL_EXPORTED_TARGETS ${ISOHULL_EXPORTED_TARGETS} isohull_${name} PARENT_SCOPE)
+endfunction()
+
+isohull_library(core core/grid.cpp)
+target_link_libraries(isohull_core PUBLIC isohull_tables)
+
+isohull_library(validate validate/mesh_checks.cpp)
+target_link_libraries(isohull_validate PUBLIC isohull_core)
+
+isohull_library(cpu cpu/extract.cpp cpu/normals.cpp)
+target_link_libraries(isohull_cpu PUBLIC isohull_core)
+
+# The Vulkan backend needs the Vulkan headers and glslangValidator (Debian: libvulkan-dev,
+# glslang-tools); without them isohull builds CPU-only.
+if(ISOHULL_BUILD_VULKAN)
+  find_package(Vulkan COMPONENTS glslangValidator GLOBAL)  # GLOBAL: the tests use its targets too
+endif()
 if(Vulkan_FOUND AND TARGET Vulkan::glslangValidator)
   add_subdirectory(vulkan)
-  add_subdirectory(examples)
 elseif(ISOHULL_REQUIRE_VULKAN)
   message(FATAL_ERROR "Vulkan headers or glslangValidator not found (Debian: libvulkan-dev glslang-tools)")
-else()
+elseif(ISOHULL_BUILD_VULKAN)
   message(WARNING "Vulkan headers or glslangValidator not found: building without the Vulkan backend")
 endif()
 
-add_subdirectory(cli)
+isohull_library(extractor extractor/extractor.cpp)
+target_link_libraries(isohull_extractor PUBLIC isohull_cpu)
+if(TARGET isohull_vulkan)
+  target_link_libraries(isohull_extractor PRIVATE isohull_vulkan)
+endif()
+
+find_package(ZLIB GLOBAL)
+pkg_check_modules(MUPARSER IMPORTED_TARGET GLOBAL muparser)
+if(ZLIB_FOUND AND MUPARSER_FOUND)
+  isohull_library(io io/volume.cpp io/mesh_writers.cpp)
+  target_link_libraries(isohull_io PUBLIC isohull_core PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER)
+else()
+  message(WARNING "zlib or muparser not found (Debian: zlib1g-dev libmuparser-dev): building without isohull::io")
+endif()
+
+set(ISOHULL_EXPORTED_TARGETS ${ISOHULL_EXPORTED_TARGETS} PARENT_SCOPE)
+
+if(ISOHULL_BUILD_CLI)
+  if(NOT TARGET isohull_io)
+    message(FATAL_ERROR "the command line needs isohull::io (zlib, muparser); or -DISOHULL_BUILD_CLI=OFF")
+  endif()
+  add_subdirectory(cli)
+endif()
+if(TARGET isohull_vulkan)
+  add_subdirectory(examples)
+endif()
+if(ISOHULL_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(ISOHULL_INSTALL)
+  add_subdirectory(cmake)
+endif()

@@ -1,17 +1,20 @@
-# The canonical table generator: polytopes, the exact placing hull, patches, the binary
-# table format, lazy tables, and the built-in cube tables made by the generator at build time.
-add_library(isohull_tables
-  src/atomic_write.cpp
+# isohull::tables — the canonical table generator (polytopes, the exact placing hull, patches),
+# the binary table format, lazy tables, the built-in cube tables made by the generator at build
+# time, and the support code every layer shares (thread pool, atomic file writes).
+set(generator_sources
+  src/support/atomic_write.cpp
   src/polytope.cpp
   src/placing_hull.cpp
   src/patch.cpp
   src/table.cpp
 )
-target_include_directories(isohull_tables PUBLIC include PRIVATE src)
-target_link_libraries(isohull_tables PUBLIC PkgConfig::GMPXX Threads::Threads PRIVATE ZLIB::ZLIB)
+# Compiled once, linked into the table generator program and into the library.
+add_library(isohull_table_generator OBJECT ${generator_sources})
+target_include_directories(isohull_table_generator PUBLIC include PRIVATE src)
+target_link_libraries(isohull_table_generator PUBLIC PkgConfig::GMPXX Threads::Threads)
 
 add_executable(isohull-tablegen tablegen.cpp)
-target_link_libraries(isohull-tablegen PRIVATE isohull_tables)
+target_link_libraries(isohull-tablegen PRIVATE isohull_table_generator)
 
 # Built-in cube tables (dimensions 1 to 4, default and pure hull), generated here and linked
 # into the library image with .incbin: never edited or downloaded.
@@ -34,5 +37,10 @@ set(builtin_asm ${CMAKE_CURRENT_BINARY_DIR}/builtin_tables.S)
 configure_file(src/builtin_tables.S.in ${builtin_asm} @ONLY)
 set_source_files_properties(${builtin_asm} PROPERTIES OBJECT_DEPENDS "${builtin_tables}" LANGUAGE ASM)
 enable_language(ASM)
-add_library(isohull_builtin_tables src/builtin.cpp ${builtin_asm})
-target_link_libraries(isohull_builtin_tables PUBLIC isohull_tables)
+
+add_library(isohull_tables $<TARGET_OBJECTS:isohull_table_generator> src/builtin.cpp ${builtin_asm})
+add_library(isohull::tables ALIAS isohull_tables)
+set_target_properties(isohull_tables PROPERTIES EXPORT_NAME tables)
+target_compile_features(isohull_tables PUBLIC cxx_std_20)
+target_include_directories(isohull_tables PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(isohull_tables PUBLIC PkgConfig::GMPXX Threads::Threads)

@@ -5,7 +5,7 @@
 #include <string>
 #include <thread>
 
-#include "isohull/tables/table.hpp"
+#include <isohull/tables/table.hpp>
 
 int main(int argc, char** argv) {
     using namespace isohull::tables;

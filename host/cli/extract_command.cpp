@@ -4,21 +4,19 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "host/cpu/extract.hpp"
-#include "host/cpu/normals.hpp"
-#include "host/io/mesh_writers.hpp"
-#include "host/io/volume.hpp"
-#include "host/validate/mesh_checks.hpp"
+#include <isohull/cpu/normals.hpp>
+#include <isohull/extractor.hpp>
+#include <isohull/io/mesh_writers.hpp>
+#include <isohull/io/volume.hpp>
+#include <isohull/validate/mesh_checks.hpp>
 #include "progress.hpp"
-#ifdef ISOHULL_HAVE_VULKAN
-#include "host/vulkan/extract_vulkan.hpp"
-#endif
 
 namespace isohull::cli {
 
@@ -85,13 +83,7 @@ std::vector<int64_t> parse_dims(const std::string& text) {
     return dims;
 }
 
-void run_extract(const ExtractArgs& a) {
-    if (a.iso.empty()) throw std::invalid_argument("--iso is required");
-    const double iso = parse_number(a.iso, "isovalue");
-    if (a.input.empty() == a.expr.empty()) throw std::invalid_argument("give an INPUT file or --expr (one of them)");
-
-    const auto t_read = std::chrono::steady_clock::now();
-    Volume volume;
+Volume load_volume(const ExtractArgs& a) {
     if (!a.expr.empty()) {
         if (a.dims.empty()) throw std::invalid_argument("--expr needs --dims");
         std::vector<std::pair<double, double>> bounds;
@@ -102,84 +94,80 @@ void run_extract(const ExtractArgs& a) {
                 bounds.emplace_back(parse_number(parts[0], "--bounds value"), parse_number(parts[1], "--bounds value"));
             }
         Progress progress("sample", a.quiet);
-        volume = expression_volume(a.expr, parse_dims(a.dims), bounds, [&](int64_t done, int64_t total) { progress(done, total); });
-    } else {
-        Progress progress("read", a.quiet);
-        volume = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
-                             [&](int64_t done, int64_t total) { progress(done, total); });
+        return expression_volume(a.expr, parse_dims(a.dims), bounds, [&](int64_t done, int64_t total) { progress(done, total); });
     }
-    const double read_seconds = seconds_since(t_read);
+    Progress progress("read", a.quiet);
+    return read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
+                       [&](int64_t done, int64_t total) { progress(done, total); });
+}
 
-    // The backend: Vulkan when asked for, or with auto on a real GPU (lavapipe runs shaders on
-    // the CPU, slower than the CPU path itself); otherwise the CPU.
-    std::string backend = "cpu", device_name, times_json;
-    ExtractStats es;
+// What --stats prints besides the mesh's counts.
+struct RunSummary {
+    double iso = 0, read_seconds = 0, seconds = 0, write_seconds = 0;
+    std::string backend, device;
+    std::optional<VulkanPassTimes> gpu;
+    ExtractStats extract;
+};
+
+void print_stats(const ExtractArgs& a, const RunSummary& r, const Mesh& mesh, const MeshReport* report) {
+    std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld,\"vertices\":%zu,\"simplices\":%zu,\"isovalue\":%.17g,"
+                "\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f",
+                mesh.dim, static_cast<long long>(r.extract.cells), static_cast<long long>(r.extract.active_cells), mesh.num_vertices(),
+                mesh.num_simplices(), r.iso, a.threads, r.seconds, r.read_seconds, r.write_seconds);
+    std::printf(",\"backend\":\"%s\"", r.backend.c_str());
+    if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
+    if (r.gpu)
+        std::printf(",\"slabs\":%d,\"gpu_ms\":{\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", r.gpu->slabs,
+                    r.gpu->classify, r.gpu->scan, r.gpu->compact, r.gpu->generate);
+    if (report)
+        std::printf(",\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
+                    "\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
+                    report->simplicial_complex ? "true" : "false", report->pseudo_manifold && report->vertex_links ? "true" : "false",
+                    report->oriented ? "true" : "false", report->boundary_on_grid_boundary ? "true" : "false",
+                    static_cast<long long>(report->boundary_ridges), static_cast<long long>(report->euler_characteristic));
+    std::printf("}\n");
+}
+
+void run_extract(const ExtractArgs& a) {
+    if (a.iso.empty()) throw std::invalid_argument("--iso is required");
+    RunSummary r;
+    r.iso = parse_number(a.iso, "isovalue");
+    if (a.input.empty() == a.expr.empty()) throw std::invalid_argument("give an INPUT file or --expr (one of them)");
+    ExtractorOptions backend_options{.vulkan = {.device = a.device}};
+    try {
+        backend_options.backend = parse_backend(a.backend);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--") + e.what());
+    }
+
+    const auto t_read = std::chrono::steady_clock::now();
+    const Volume volume = load_volume(a);
+    r.read_seconds = seconds_since(t_read);
+
+    Progress progress("extract", a.quiet);
+    backend_options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
+    Extractor extractor(backend_options);
     Mesh mesh;
-    ExtractOptions options{iso, a.threads, a.pure_hull, {}};
-    if (a.backend != "cpu" && a.backend != "vulkan" && a.backend != "auto")
-        throw std::invalid_argument("--backend must be cpu, vulkan or auto, not '" + a.backend + "'");
-    double seconds = 0;
-#ifdef ISOHULL_HAVE_VULKAN
-    std::unique_ptr<VulkanExtractor> gpu;
-    if (a.backend == "vulkan" || (a.backend == "auto" && vulkan_hardware_device_present())) {
-        try {
-            gpu = std::make_unique<VulkanExtractor>(VulkanOptions{a.device, false});
-            if (a.backend == "auto" && gpu->software_device()) gpu.reset();
-        } catch (const std::exception& e) {
-            if (a.backend == "vulkan") throw std::runtime_error(std::string("--backend vulkan: ") + e.what());
-        }
-    }
-    if (gpu) {
-        VulkanPassTimes times;
-        const auto t_extract = std::chrono::steady_clock::now();
-        gpu->extract(volume.field(), options, mesh, &es, &times);
-        seconds = seconds_since(t_extract);
-        backend = "vulkan";
-        device_name = gpu->device_name();
-        char buf[256];
-        std::snprintf(buf, sizeof buf, ",\"slabs\":%d,\"gpu_ms\":{\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}",
-                      times.slabs, times.classify, times.scan, times.compact, times.generate);
-        times_json = buf;
-    }
-#else
-    if (a.backend == "vulkan") throw std::runtime_error("--backend vulkan: this isohull was built without the Vulkan backend");
-#endif
-    if (backend == "cpu") {
-        Progress progress("extract", a.quiet);
-        options.progress = [&](int64_t done, int64_t total) { progress(done, total); };
-        const auto t_extract = std::chrono::steady_clock::now();
-        ExtractWorkspace workspace;
-        extract_cpu(volume.field(), options, mesh, workspace, &es);
-        seconds = seconds_since(t_extract);
-    }
+    const auto t_extract = std::chrono::steady_clock::now();
+    extractor.extract(volume.field(), {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+    r.seconds = seconds_since(t_extract);
+    r.backend = backend_name(extractor.backend());
+    r.device = extractor.device_name();
+    r.gpu = extractor.last_pass_times();
 
-    MeshReport report;
+    std::optional<MeshReport> report;
     if (a.validate) report = validate_mesh(mesh, volume.shape);
 
     const auto t_write = std::chrono::steady_clock::now();
     if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
-    if (!a.out.empty()) write_mesh(a.out, mesh, a.normals ? vertex_normals(volume.field(), mesh, iso) : std::vector<float>{});
-    const double write_seconds = seconds_since(t_write);
+    if (!a.out.empty()) write_mesh(a.out, mesh, a.normals ? vertex_normals(volume.field(), mesh, r.iso) : std::vector<float>{});
+    r.write_seconds = seconds_since(t_write);
 
-    if (a.stats) {
-        std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld,\"vertices\":%zu,\"simplices\":%zu,\"isovalue\":%.17g,"
-                    "\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f",
-                    mesh.dim, static_cast<long long>(es.cells), static_cast<long long>(es.active_cells), mesh.num_vertices(),
-                    mesh.num_simplices(), iso, a.threads, seconds, read_seconds, write_seconds);
-        std::printf(",\"backend\":\"%s\"", backend.c_str());
-        if (!device_name.empty()) std::printf(",\"device\":\"%s\"%s", json_escape(device_name).c_str(), times_json.c_str());
-        if (a.validate)
-            std::printf(",\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
-                        "\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
-                        report.simplicial_complex ? "true" : "false", report.pseudo_manifold && report.vertex_links ? "true" : "false",
-                        report.oriented ? "true" : "false", report.boundary_on_grid_boundary ? "true" : "false",
-                        static_cast<long long>(report.boundary_ridges), static_cast<long long>(report.euler_characteristic));
-        std::printf("}\n");
-    }
-    if (a.validate && !report.ok()) throw std::runtime_error("validation failed: " + report.problem);
+    if (a.stats) print_stats(a, r, mesh, report ? &*report : nullptr);
+    if (report && !report->ok()) throw std::runtime_error("validation failed: " + report->problem);
     if (!a.quiet && !a.stats)
         std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s%s%s\n", mesh.num_vertices(), mesh.num_simplices(), mesh.dim,
-                     seconds, a.out.empty() ? "" : " -> ", a.out.c_str());
+                     r.seconds, a.out.empty() ? "" : " -> ", a.out.c_str());
 }
 
 }  // namespace

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "isohull/tables/atomic_write.hpp"
-#include "isohull/tables/patch.hpp"
-#include "isohull/tables/polytope.hpp"
-#include "isohull/tables/table.hpp"
+#include <isohull/support/atomic_write.hpp>
+#include <isohull/tables/patch.hpp>
+#include <isohull/tables/polytope.hpp>
+#include <isohull/tables/table.hpp>
 #include "progress.hpp"
 
 namespace isohull::cli {

@@ -1,7 +1,8 @@
-#include "grid.hpp"
+#include <isohull/core/grid.hpp>
 
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 namespace isohull {
 
@@ -48,8 +49,15 @@ int64_t GridShape::num_cells() const {
     return n;
 }
 
+void check_grid_shape(const GridShape& shape) {
+    if (shape.dim < 1 || shape.dim > kMaxGridDim)
+        throw std::invalid_argument("grid dimension " + std::to_string(shape.dim) + " out of range (1 to " + std::to_string(kMaxGridDim) + ")");
+    for (int a = 0; a < shape.dim; ++a)
+        if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
+}
+
 ScalarField ScalarField::dense(const GridShape& shape, ScalarType type, const void* data) {
-    if (shape.dim < 1 || shape.dim > kMaxGridDim) throw std::invalid_argument("grid dimension out of range (1 to 6)");
+    check_grid_shape(shape);
     ScalarField f;
     f.shape = shape;
     f.type = type;

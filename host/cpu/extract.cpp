@@ -1,17 +1,20 @@
-// The CPU extractor's passes, all over rows of grid vertices (lines along axis 0) held as
-// 64-bit sign words (see sign_words.hpp):
-//  1. classify: each vertex's sign into the row's words, and whether the row is uniform;
-//  2. count edges: per row, its bipolar edges along each axis (XOR of neighbouring words);
-//     rows uniform with their neighbours are skipped;
-//  3. scan the rows: their first mesh vertices, and slots for the rows that have some;
-//  4. vertices: the edge words of those rows again, kept with each word's first mesh vertex,
-//     and the positions;
-//  5. cells: per row of cells, the non-uniform cells (a few word operations for 64 cells),
-//     their simplices counted; 6. scan; 7. simplices, each table edge mapped to its mesh
-//     vertex by counting the bipolar edges before it in its word.
-// Rows go to the threads in pieces taken in turn (piece_pool.hpp); every output position comes
-// from a scan, so the bytes do not depend on the thread count.
-#include "extract.hpp"
+// The CPU extractor: the passes of host/README.md ("The passes"), here over rows of grid
+// vertices (lines along axis 0) held as 64-bit sign words (sign_words.hpp):
+//  classify_vertices  each vertex's sign into its row's words, and whether the row is uniform;
+//  (mark_complete_cells, with NaN: the cells with no missing corner);
+//  count_edges        per row, its bipolar edges along each axis (XOR of neighbouring words),
+//                     skipping rows that are not busy (uniform with their neighbours);
+//  scan_vertices      each row's first mesh vertex, and slots for the rows that have some;
+//  place_vertices     those rows' edge words again, kept with each word's first mesh vertex,
+//                     and the positions;
+//  count_simplices    per row of cells, the non-uniform cells (a few word operations for 64
+//                     cells) and their simplices;
+//  scan_simplices     each cell row's first simplex;
+//  write_simplices    each table edge mapped to its mesh vertex by counting the bipolar edges
+//                     before it in its word.
+// Rows go to the threads in pieces taken in turn (support/piece_pool.hpp); every output
+// position comes from a scan, so the bytes do not depend on the thread count.
+#include <isohull/cpu/extract.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -21,9 +24,9 @@
 #include <utility>
 #include <vector>
 
-#include "../core/large_buffer.hpp"
-#include "cell_table.hpp"
-#include "piece_pool.hpp"
+#include <isohull/core/large_buffer.hpp>
+#include <isohull/core/cell_table.hpp>
+#include <isohull/support/piece_pool.hpp>
 #include "sign_words.hpp"
 
 // The simplex pass counts bits (std::popcount) for every vertex it writes: on x86-64 it is
@@ -111,8 +114,9 @@ T* ensure(LargeBuffer<T>& b, size_t n) {
     return b.data();
 }
 
-// Turns counts[0, n) into their exclusive prefix sums, the total into counts[n].
-uint64_t exclusive_scan(uint64_t* counts, int64_t n) {
+// scan_simplices: the cell rows' simplex counts[0, n) into their exclusive prefix sums (each row's first
+// simplex), the total into counts[n].
+uint64_t scan_simplices(uint64_t* counts, int64_t n) {
     uint64_t sum = 0;
     for (int64_t i = 0; i < n; ++i) sum += std::exchange(counts[i], sum);
     counts[n] = sum;
@@ -137,15 +141,15 @@ struct Planes {
     uint64_t* complete;      // per cell row: cells with no NaN corner (only when the field has NaN)
     uint64_t* vertex_words;  // per word of a row with mesh vertices: its first mesh vertex, then its bipolar edges per axis
     uint64_t* row_slot;      // per vertex row with mesh vertices: where its vertex words are (in rows)
-    uint8_t* row_state;      // per vertex row: all negative, all positive, or kMissing (mixed or NaN)
+    uint8_t* row_state;      // per vertex row: all negative, all positive, or kRowMixed (mixed or NaN)
     uint64_t* row_first;     // per vertex row: its first mesh vertex (vrows + 1 entries)
     uint64_t* cell_row_first;  // per cell row: its first simplex (crows + 1 entries)
     bool has_missing;
 };
 
-// Pass 1 over vertex rows [b, e): signs into words. Returns whether a value was NaN.
+// classify_vertices over vertex rows [b, e): signs into words. Returns whether a value was NaN.
 template <class T>
-bool classify_rows(const RowGrid& g, const Planes& p, const T* data, const Threshold<T>& threshold, int64_t b, int64_t e) {
+bool classify_vertices(const RowGrid& g, const Planes& p, const T* data, const Threshold<T>& threshold, int64_t b, int64_t e) {
     const int64_t W = g.words;
     std::vector<uint8_t> bytes(static_cast<size_t>(W) * 64, 0);
     bool missing = false;
@@ -214,22 +218,22 @@ ISOHULL_POPCNT_CLONES uint64_t row_edges(const RowGrid& g, const Planes& p, int6
 // uniform with one sign.
 bool quiet_row(const RowGrid& g, const Planes& p, int64_t r, const Index& coord) {
     const uint8_t s = p.row_state[r];
-    if (s == kMissing) return false;
+    if (s == kRowMixed) return false;
     for (int a = 1; a < g.d; ++a)
         if (coord[a] + 1 < g.size[a] && p.row_state[r + g.rstride[a]] != s) return false;
     return true;
 }
 
-// Pass 2 over vertex rows [b, e): each row's count of bipolar edges (its mesh vertices).
+// count_edges over vertex rows [b, e): each row's count of bipolar edges (its mesh vertices).
 void count_edges(const RowGrid& g, const Planes& p, int64_t b, int64_t e) {
     std::vector<uint64_t> words(static_cast<size_t>(g.words * (g.d + 1)));
     RowCursor row(g, g.vertex_extent, b);
     for (int64_t r = b; r < e; ++r, row.next()) p.row_first[r] = quiet_row(g, p, r, row.coord) ? 0 : row_edges(g, p, r, row.coord, words.data());
 }
 
-// Pass 3: the rows' first mesh vertices, and the slots of the rows that have some. Returns the
+// scan_vertices: the rows' first mesh vertices, and the slots of the rows that have some. Returns the
 // mesh vertices and the slots.
-std::pair<uint64_t, uint64_t> scan_rows(const RowGrid& g, const Planes& p) {
+std::pair<uint64_t, uint64_t> scan_vertices(const RowGrid& g, const Planes& p) {
     uint64_t sum = 0, slots = 0;
     for (int64_t r = 0; r < g.vrows; ++r) {
         p.row_slot[r] = slots;
@@ -247,7 +251,7 @@ struct VertexPlacement {
     std::array<float, kMaxGridDim> origin{}, spacing{};
 };
 
-// Pass 4 over vertex rows [b, e): each row's vertex words (edges and first mesh vertices), and
+// place_vertices over vertex rows [b, e): each row's vertex words (edges and first mesh vertices), and
 // its mesh vertices in order (x, then axis).
 template <class T>
 void place_vertices(const RowGrid& g, const Planes& p, const T* data, const VertexPlacement& at, int64_t b, int64_t e, Mesh& mesh) {
@@ -328,7 +332,7 @@ struct CellRows {
     // share one sign.
     bool busy(int64_t r) const {
         const uint8_t s = p.row_state[r];
-        if (s == kMissing) return true;
+        if (s == kRowMixed) return true;
         for (uint32_t k = 1; k < kRows; ++k)
             if (p.row_state[r + corner_row[k]] != s) return true;
         return false;
@@ -363,7 +367,7 @@ struct CellRows {
     }
 };
 
-// Pass 5 over cell rows [b, e): each row's count of simplices. Returns the active cells.
+// count_simplices over cell rows [b, e): each row's count of simplices. Returns the active cells.
 template <int D>
 int64_t count_simplices(const CellRows<D>& cells, const CellTable& table, int64_t b, int64_t e) {
     int64_t active = 0;
@@ -382,7 +386,7 @@ int64_t count_simplices(const CellRows<D>& cells, const CellTable& table, int64_
     return active;
 }
 
-// Pass 7 over cell rows [b, e): each simplex vertex is the cube edge's mesh vertex, found as
+// write_simplices over cell rows [b, e): each simplex vertex is the cube edge's mesh vertex, found as
 // its word's first vertex plus the bipolar edges before it (lower x, or the same x and a
 // lower axis).
 template <int D>
@@ -420,7 +424,7 @@ ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellT
     }
 }
 
-// Passes 5 to 7. Returns the active cells.
+// count_simplices, scan_simplices, write_simplices. Returns the active cells.
 template <int D>
 int64_t generate_cells(const RowGrid& g, const Planes& p, PiecePool& pool, const CellTable& table, Mesh& mesh, PassProgress& progress) {
     const CellRows<D> cells(g, p);
@@ -429,7 +433,7 @@ int64_t generate_cells(const RowGrid& g, const Planes& p, PiecePool& pool, const
         active += count_simplices<D>(cells, table, b, e);
         progress.rows_done(e - b, calling_thread);
     });
-    mesh.simplices.resize(exclusive_scan(p.cell_row_first, g.crows) * D);
+    mesh.simplices.resize(scan_simplices(p.cell_row_first, g.crows) * D);
     pool.run(g.crows, [&](int64_t b, int64_t e, bool calling_thread) {
         write_simplices<D>(cells, table, b, e, mesh.simplices.data());
         progress.rows_done(e - b, calling_thread);
@@ -438,11 +442,12 @@ int64_t generate_cells(const RowGrid& g, const Planes& p, PiecePool& pool, const
 }
 
 template <class T>
-void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, ExtractWorkspace& ws, ExtractStats* stats) {
+void extract_typed(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, Mesh& mesh, ExtractWorkspace& ws,
+                   ExtractStats* stats) {
     const RowGrid g(field);
     const int d = g.d;
     const size_t row_words = static_cast<size_t>(g.vrows * g.words);
-    PiecePool pool(static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, g.vrows))));
+    PiecePool pool(static_cast<int>(std::clamp<int64_t>(cpu.threads, 1, std::max<int64_t>(1, g.vrows))));
     const CellTable table(d, options.pure_hull);
     const T* data = static_cast<const T*>(field.data);
 
@@ -453,12 +458,12 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
     p.row_state = ensure(ws.row_state, static_cast<size_t>(g.vrows));
     p.row_first = ensure(ws.row_first, static_cast<size_t>(g.vrows) + 1);
     p.cell_row_first = ensure(ws.cell_row_first, static_cast<size_t>(g.crows) + 1);
-    PassProgress progress{options.progress, 3 * g.vrows + 2 * g.crows};
+    PassProgress progress{cpu.progress, 3 * g.vrows + 2 * g.crows};
 
     std::atomic<bool> has_missing{false};
     const Threshold<T> threshold(options.isovalue);
     pool.run(g.vrows, [&](int64_t b, int64_t e, bool calling_thread) {
-        if (classify_rows(g, p, data, threshold, b, e)) has_missing = true;
+        if (classify_vertices(g, p, data, threshold, b, e)) has_missing = true;
         progress.rows_done(e - b, calling_thread);
     });
     p.has_missing = has_missing;
@@ -470,7 +475,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
         count_edges(g, p, b, e);
         progress.rows_done(e - b, calling_thread);
     });
-    const auto [total_vertices, busy_rows] = scan_rows(g, p);
+    const auto [total_vertices, busy_rows] = scan_vertices(g, p);
     p.vertex_words = ensure(ws.vertex_words, static_cast<size_t>(busy_rows * g.words * (d + 1)));
 
     mesh.dim = d;
@@ -504,29 +509,26 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, Mesh
 
 }  // namespace
 
-void extract_cpu(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractWorkspace& ws, ExtractStats* stats) {
-    const GridShape& shape = field.shape;
-    const int d = shape.dim;
-    if (d < 1 || d > kMaxGridDim) throw std::invalid_argument("grid dimension " + std::to_string(d) + " out of range (1 to 6)");
-    for (int a = 0; a < d; ++a)
-        if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
+void extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out, ExtractWorkspace& ws,
+                 ExtractStats* stats) {
+    check_grid_shape(field.shape);
     switch (field.type) {
-        case ScalarType::u8: return extract_typed<uint8_t>(field, options, out, ws, stats);
-        case ScalarType::i8: return extract_typed<int8_t>(field, options, out, ws, stats);
-        case ScalarType::u16: return extract_typed<uint16_t>(field, options, out, ws, stats);
-        case ScalarType::i16: return extract_typed<int16_t>(field, options, out, ws, stats);
-        case ScalarType::u32: return extract_typed<uint32_t>(field, options, out, ws, stats);
-        case ScalarType::i32: return extract_typed<int32_t>(field, options, out, ws, stats);
-        case ScalarType::f32: return extract_typed<float>(field, options, out, ws, stats);
-        case ScalarType::f64: return extract_typed<double>(field, options, out, ws, stats);
+        case ScalarType::u8: return extract_typed<uint8_t>(field, options, cpu, out, ws, stats);
+        case ScalarType::i8: return extract_typed<int8_t>(field, options, cpu, out, ws, stats);
+        case ScalarType::u16: return extract_typed<uint16_t>(field, options, cpu, out, ws, stats);
+        case ScalarType::i16: return extract_typed<int16_t>(field, options, cpu, out, ws, stats);
+        case ScalarType::u32: return extract_typed<uint32_t>(field, options, cpu, out, ws, stats);
+        case ScalarType::i32: return extract_typed<int32_t>(field, options, cpu, out, ws, stats);
+        case ScalarType::f32: return extract_typed<float>(field, options, cpu, out, ws, stats);
+        case ScalarType::f64: return extract_typed<double>(field, options, cpu, out, ws, stats);
     }
     throw std::invalid_argument("unknown scalar type");
 }
 
-Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {
+Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, ExtractStats* stats) {
     Mesh mesh;
     ExtractWorkspace ws;
-    extract_cpu(field, options, mesh, ws, stats);
+    extract_cpu(field, options, cpu, mesh, ws, stats);
     return mesh;
 }
 

@@ -1,4 +1,4 @@
-#include "normals.hpp"
+#include <isohull/cpu/normals.hpp>
 
 #include <cmath>
 #include <stdexcept>

@@ -12,45 +12,13 @@
 #include <limits>
 #include <type_traits>
 
+#include <isohull/core/threshold.hpp>
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
 namespace isohull {
-
-inline constexpr uint8_t kNegative = 0, kPositive = 1, kMissing = 2;
-
-// The sign of a value, exactly as `double(value) >= iso` (and kMissing for NaN), with the
-// isovalue turned into a threshold of the value's own type so that the test is one compare:
-// for floats the smallest float >= iso, for integers ceil(iso) clamped to the type's range.
-template <class T>
-struct Threshold {
-    T value{};
-    bool none = false, all = false;  // integers: the threshold lies past the type's range
-    explicit Threshold(double iso) {
-        if constexpr (std::is_same_v<T, double>) {
-            value = iso;
-        } else if constexpr (std::is_same_v<T, float>) {
-            float f = static_cast<float>(iso);
-            if (static_cast<double>(f) < iso) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-            value = f;
-            none = std::isnan(iso);
-        } else {
-            const double c = std::ceil(iso);
-            none = std::isnan(iso) || c > static_cast<double>(std::numeric_limits<T>::max());
-            all = !none && c <= static_cast<double>(std::numeric_limits<T>::min());
-            if (!none && !all) value = static_cast<T>(c);
-        }
-    }
-    uint8_t sign(T v) const {
-        if constexpr (std::is_floating_point_v<T>) {
-            // NaN: not >= anything, and v != v: kMissing (2). A NaN isovalue: nothing positive.
-            return static_cast<uint8_t>((!none && v >= value ? kPositive : kNegative) | (v != v ? kMissing : 0));
-        } else {
-            return static_cast<uint8_t>(all || (!none && v >= value) ? kPositive : kNegative);
-        }
-    }
-};
 
 // The signs of n values `stride` apart into out[0, n), with the AND and the OR of them: a
 // loop the compiler vectorizes for unit stride (the threshold is a copy, so that the byte
@@ -134,8 +102,11 @@ constexpr uint64_t previous_vertex_bits(const uint64_t* row, int64_t w) {
 // A row of n values `stride` apart classified into sign words (bit x of word w: value
 // 64 w + x; bits past n clear). `bytes` is scratch of at least 64 * words bytes, zero past n;
 // `missing` is written for floating-point types only.
+// A row's state: kNegative or kPositive when all its values are, kRowMixed when they differ or
+// one is NaN.
+inline constexpr uint8_t kRowMixed = 2;
 struct RowSigns {
-    uint8_t state;  // kNegative or kPositive when all values are, kMissing otherwise
+    uint8_t state;
     bool has_nan;
 };
 template <class T>
@@ -167,7 +138,7 @@ RowSigns classify_row(const T* in, int64_t n, int64_t stride, const Threshold<T>
                 any |= p;
                 nan |= m;
             }
-            return {nan ? kMissing : all == ~uint64_t(0) ? kPositive : any == 0 ? kNegative : kMissing, nan != 0};
+            return {nan ? kRowMixed : all == ~uint64_t(0) ? kPositive : any == 0 ? kNegative : kRowMixed, nan != 0};
         }
     }
 #endif
@@ -178,7 +149,7 @@ RowSigns classify_row(const T* in, int64_t n, int64_t stride, const Threshold<T>
         pack_signs(bytes + 64 * w, positive[w], nan_word);
         if constexpr (std::is_floating_point_v<T>) missing[w] = nan_word;
     }
-    return {all == any && any != kMissing ? any : kMissing, (any & kMissing) != 0};
+    return {all == any && any != kMissing ? any : kRowMixed, (any & kMissing) != 0};
 }
 
 }  // namespace isohull

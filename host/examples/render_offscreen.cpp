@@ -18,7 +18,7 @@
 #include <stb_image_write.h>
 #include <vulkan/vulkan_raii.hpp>
 
-#include "host/vulkan/embed.hpp"
+#include <isohull/vulkan/embed.hpp>
 #include "spirv/render_mesh_frag.h"
 #include "spirv/render_mesh_vert.h"
 

@@ -1,11 +1,11 @@
-#include "mesh_writers.hpp"
+#include <isohull/io/mesh_writers.hpp>
 
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
-#include "isohull/tables/atomic_write.hpp"
+#include <isohull/support/atomic_write.hpp>
 
 namespace isohull {
 

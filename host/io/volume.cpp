@@ -1,4 +1,4 @@
-#include "volume.hpp"
+#include <isohull/io/volume.hpp>
 
 #include <muParser.h>
 #include <zlib.h>

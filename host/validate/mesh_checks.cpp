@@ -1,4 +1,4 @@
-#include "mesh_checks.hpp"
+#include <isohull/validate/mesh_checks.hpp>
 
 #include <algorithm>
 #include <array>

@@ -28,8 +28,9 @@ foreach(t 0 1 2 3 4 5 6 7)  # isohull::ScalarType
 endforeach()
 add_custom_target(isohull_spirv DEPENDS ${spirv_headers})
 
-add_library(isohull_vulkan context.cpp extract_vulkan.cpp)
+isohull_library(vulkan context.cpp extract_vulkan.cpp)
 add_dependencies(isohull_vulkan isohull_spirv)
 target_include_directories(isohull_vulkan PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(isohull_vulkan PUBLIC isohull_host PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS})
+target_link_libraries(isohull_vulkan PUBLIC isohull_core PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS})
 target_compile_definitions(isohull_vulkan PUBLIC ISOHULL_HAVE_VULKAN=1)
+set(ISOHULL_EXPORTED_TARGETS ${ISOHULL_EXPORTED_TARGETS} PARENT_SCOPE)

@@ -1,6 +1,6 @@
 #include "context.hpp"
 
-#include "embed.hpp"
+#include <isohull/vulkan/embed.hpp>
 
 #include <algorithm>
 #include <cstdlib>

@@ -1,6 +1,6 @@
-#include "extract_vulkan.hpp"
+#include <isohull/vulkan/extract_vulkan.hpp>
 
-#include "embed.hpp"
+#include <isohull/vulkan/embed.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,10 @@
 #include <stdexcept>
 
 #include "context.hpp"
-#include "isohull/tables/builtin.hpp"
-#include "isohull/tables/polytope.hpp"
-#include "isohull/tables/table.hpp"
+#include <isohull/core/cell_table.hpp>
+#include <isohull/core/threshold.hpp>
+#include <isohull/tables/polytope.hpp>
+#include <isohull/tables/table.hpp>
 
 // SPIR-V of shaders/*.comp, compiled at build time (one module per scalar type where the
 // shader reads the field).
@@ -97,23 +98,6 @@ bool env_flag(const char* name) {
     return v && *v && std::string(v) != "0";
 }
 
-// The smallest float f with double(f) >= iso: `value >= f` in float is then exactly the
-// CPU's `double(value) >= iso`.
-float float_threshold(double iso) {
-    float f = static_cast<float>(iso);
-    if (static_cast<double>(f) < iso) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-    return f;
-}
-
-// For integer fields: `value >= ceil(iso)` is `double(value) >= iso` (values fit in 32 bits).
-int64_t int_threshold(double iso) {
-    if (std::isnan(iso)) return std::numeric_limits<int64_t>::max();  // nothing is >= NaN
-    const double c = std::ceil(iso);
-    if (c > 9.0e18) return std::numeric_limits<int64_t>::max();
-    if (c < -9.0e18) return std::numeric_limits<int64_t>::min();
-    return static_cast<int64_t>(c);
-}
-
 }  // namespace
 
 struct VulkanExtractor::Impl {
@@ -144,7 +128,12 @@ struct VulkanExtractor::Impl {
     std::vector<std::optional<Buffer>> levels[3];  // and the busy rows' flags
     int table_dim = 0;  // the full table in table_offsets / table_edges (0: a compact one)
     bool table_pure = false;
-    std::map<std::pair<int, bool>, std::unique_ptr<tables::LazyTable>> lazy;  // 5D, 6D: entries kept between calls
+    std::map<std::pair<int, bool>, std::unique_ptr<CellTable>> cell_tables;  // lazy entries (5D, 6D) kept between calls
+    const CellTable& cell_table(int dim, bool pure) {
+        auto& t = cell_tables[{dim, pure}];
+        if (!t) t = std::make_unique<CellTable>(dim, pure);
+        return *t;
+    }
 
     explicit Impl(const VulkanOptions& o) : Impl(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}, o.max_binding_bytes) {
         staged = staged || o.staging;
@@ -241,7 +230,7 @@ struct VulkanExtractor::Impl {
 
     void ensure_table(int dim, bool pure) {
         if (table_dim == dim && table_pure == pure) return;
-        const tables::Table& t = tables::builtin_cube_table(dim, pure);
+        const tables::Table& t = *cell_table(dim, pure).full();
         const auto offsets = t.offsets();
         Buffer& o = buffer(table_offsets, offsets.size_bytes());
         std::memcpy(o.data(), offsets.data(), offsets.size_bytes());
@@ -256,8 +245,7 @@ struct VulkanExtractor::Impl {
     // lazy entries as a compact table (sorted case list, offsets, edge indices) on the device.
     // Returns the number of cases.
     uint64_t upload_compact_table(int dim, bool pure, uint64_t cells) {
-        auto& table = lazy[{dim, pure}];
-        if (!table) table = std::make_unique<tables::LazyTable>(tables::PatchGenerator(tables::make_cube(dim), tables::PatchOptions{pure}));
+        const CellTable& table = cell_table(dim, pure);
         const uint64_t* codes = buffers[cell_codes64_host]->as<uint64_t>();
         std::vector<uint64_t> distinct(codes, codes + cells);
         std::sort(distinct.begin(), distinct.end());
@@ -266,7 +254,7 @@ struct VulkanExtractor::Impl {
         std::vector<uint32_t> offsets{0, 0};  // entry 0: the empty one, for case 0 (see lookup_cells)
         std::vector<uint8_t> edge_indices;
         for (uint64_t c : distinct) {
-            const tables::Patch& p = table->entry(c);
+            const tables::Patch& p = table.lazy_entry(c);
             for (uint32_t e : p.edges) {
                 if (e > 255) throw std::logic_error("vulkan: cube edge index beyond a byte");
                 edge_indices.push_back(static_cast<uint8_t>(e));
@@ -342,7 +330,7 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     const int d = shape.dim, top = plan.top;
     const int64_t layers = plan.layers, layer_vertices = plan.layer_vertices;
     const size_t scalar = scalar_type_size(f.type);
-    if (d <= 4) ensure_table(d, options.pure_hull);
+    if (d <= CellTable::kMaxFullDim) ensure_table(d, options.pure_hull);
     const tables::Polytope cube = tables::make_cube(d);
     const int64_t z1 = std::min(layers, z0 + plan.owned_per_slab);
     const int64_t zs = std::max<int64_t>(z0 - 1, 0), ze = std::min(layers - 1, z1 + 1);  // held: [zs, ze]
@@ -353,8 +341,8 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     Buffer& grid = buffer(uniforms, sizeof(GridParams));
     GridParams p{};
     p.dim = static_cast<uint32_t>(d);
-    p.int_threshold = int_threshold(options.isovalue);
-    p.float_threshold = float_threshold(options.isovalue);
+    p.int_threshold = widened_integer_threshold(options.isovalue);
+    p.float_threshold = Threshold<float>(options.isovalue).value;
     p.iso = static_cast<float>(options.isovalue);
     p.double_iso = options.isovalue;
     int64_t vs = 1, cs = 1;
@@ -552,10 +540,7 @@ void VulkanExtractor::Impl::record_generation(gpu::Recorder& rec, ScalarType typ
 
 void VulkanExtractor::Impl::check_grid(const ScalarField& f) const {
     const GridShape& shape = f.shape;
-    const int d = shape.dim;
-    if (d < 1 || d > kMaxGridDim) throw std::invalid_argument("grid dimension " + std::to_string(d) + " out of range (1 to 6)");
-    for (int a = 0; a < d; ++a)
-        if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
+    check_grid_shape(shape);
     if (static_cast<uint64_t>(shape.num_vertices()) > std::numeric_limits<uint32_t>::max())
         throw std::runtime_error("grid too large for 32-bit vertex indices on the Vulkan backend");
 }

@@ -1,4 +1,4 @@
-#include "isohull/tables/builtin.hpp"
+#include <isohull/tables/builtin.hpp>
 
 #include <stdexcept>
 #include <string>

@@ -1,4 +1,4 @@
-#include "isohull/tables/patch.hpp"
+#include <isohull/tables/patch.hpp>
 
 #include <algorithm>
 #include <bit>

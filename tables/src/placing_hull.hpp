@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "isohull/tables/polytope.hpp"
+#include <isohull/tables/polytope.hpp>
 
 namespace isohull::tables {
 

@@ -1,4 +1,4 @@
-#include "isohull/tables/polytope.hpp"
+#include <isohull/tables/polytope.hpp>
 
 #include <algorithm>
 #include <memory>

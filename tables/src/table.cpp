@@ -1,6 +1,4 @@
-#include "isohull/tables/table.hpp"
-
-#include <zlib.h>
+#include <isohull/tables/table.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -10,7 +8,7 @@
 #include <chrono>
 #include <thread>
 
-#include "isohull/tables/atomic_write.hpp"
+#include <isohull/support/atomic_write.hpp>
 
 namespace isohull::tables {
 
@@ -42,17 +40,35 @@ bool layout(const TableHeader& h, Layout& l) {
     return true;
 }
 
-uint32_t crc(std::span<const std::byte> body) {
-    uLong c = crc32(0L, Z_NULL, 0);
-    const auto* p = reinterpret_cast<const Bytef*>(body.data());
-    size_t n = body.size();
-    while (n > 0) {
-        const auto chunk = static_cast<uInt>(std::min<size_t>(n, 1u << 30));
-        c = crc32(c, p, chunk);
-        p += chunk;
-        n -= chunk;
+// CRC-32 (ISO-HDLC, the one of zlib and PNG), eight bytes a step ("slicing by 8"): the table
+// library needs no other library for its checksum, and checking the built-in 4D table on first
+// use stays near a millisecond.
+struct CrcTables {
+    uint32_t t[8][256];
+    constexpr CrcTables() : t{} {
+        for (uint32_t i = 0; i < 256; ++i) {
+            uint32_t c = i;
+            for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+            t[0][i] = c;
+        }
+        for (uint32_t i = 0; i < 256; ++i)
+            for (int k = 1; k < 8; ++k) t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xff];
     }
-    return static_cast<uint32_t>(c);
+};
+constexpr CrcTables kCrc;
+static_assert(kCrc.t[0][1] == 0x77073096u && kCrc.t[0][255] == 0x2D02EF8Du);
+
+uint32_t crc(std::span<const std::byte> body) {
+    const auto* p = reinterpret_cast<const unsigned char*>(body.data());
+    size_t n = body.size();
+    uint32_t c = 0xFFFFFFFFu;
+    for (; n >= 8; p += 8, n -= 8) {
+        const uint32_t lo = c ^ (uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24);
+        c = kCrc.t[7][lo & 0xff] ^ kCrc.t[6][(lo >> 8) & 0xff] ^ kCrc.t[5][(lo >> 16) & 0xff] ^ kCrc.t[4][lo >> 24] ^ kCrc.t[3][p[4]] ^
+            kCrc.t[2][p[5]] ^ kCrc.t[1][p[6]] ^ kCrc.t[0][p[7]];
+    }
+    for (; n > 0; ++p, --n) c = kCrc.t[0][(c ^ *p) & 0xff] ^ (c >> 8);
+    return c ^ 0xFFFFFFFFu;
 }
 
 uint32_t index_width(size_t edges) { return edges <= 256 ? 1 : edges <= 65536 ? 2 : 4; }

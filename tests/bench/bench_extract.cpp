@@ -15,10 +15,10 @@
 #include <numbers>
 #include <string>
 
-#include "host/cpu/extract.hpp"
-#include "host/io/volume.hpp"
+#include <isohull/cpu/extract.hpp>
+#include <isohull/io/volume.hpp>
 #ifdef ISOHULL_HAVE_VULKAN
-#include "host/vulkan/extract_vulkan.hpp"
+#include <isohull/vulkan/extract_vulkan.hpp>
 #endif
 
 namespace {
@@ -96,10 +96,10 @@ void extract(benchmark::State& state, const std::string& name, double iso) {
     ExtractWorkspace ws;
     for (auto _ : state) {
         if (reuse) {
-            extract_cpu(v.field(), {iso, threads, false}, kept, ws);
+            extract_cpu(v.field(), {.isovalue = iso}, {.threads = threads}, kept, ws);
             simplices = kept.num_simplices();
         } else {
-            Mesh m = extract_cpu(v.field(), {iso, threads, false});
+            Mesh m = extract_cpu(v.field(), {.isovalue = iso}, {.threads = threads});
             simplices = m.num_simplices();
             benchmark::DoNotOptimize(m.simplices.data());
         }
@@ -120,7 +120,7 @@ void extract_vulkan(benchmark::State& state, const std::string& name, double iso
     VulkanPassTimes sum;
     for (auto _ : state) {
         VulkanPassTimes t;
-        gpu.extract(v.field(), {iso, 1, false}, kept, nullptr, &t);
+        gpu.extract(v.field(), {.isovalue = iso}, kept, nullptr, &t);
         sum.classify += t.classify;
         sum.scan += t.scan;
         sum.compact += t.compact;

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "isohull/tables/table.hpp"
+#include <isohull/tables/table.hpp>
 
 namespace {
 

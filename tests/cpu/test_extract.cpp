@@ -6,8 +6,8 @@
 #include <random>
 #include <set>
 
-#include "host/cpu/extract.hpp"
-#include "host/validate/mesh_checks.hpp"
+#include <isohull/cpu/extract.hpp>
+#include <isohull/validate/mesh_checks.hpp>
 
 namespace isohull {
 namespace {
@@ -55,7 +55,7 @@ TEST(CpuExtract, RandomFieldsInEveryDimension) {
             for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
             const double iso = 0.1 * static_cast<double>(seed % 3);
             ExtractStats stats;
-            const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {iso, 1, false}, &stats);
+            const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = iso}, {}, &stats);
             const std::string what = std::to_string(s.dim) + "D seed " + std::to_string(seed);
             expect_valid(m, s, what);
             EXPECT_EQ(m.num_vertices(), bipolar_edges(v, s, iso)) << what;
@@ -70,7 +70,7 @@ TEST(CpuExtract, ThreadCountDoesNotChangeTheOutput) {
         std::vector<float> v(s.num_vertices());
         for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
         const auto field = ScalarField::dense(s, ScalarType::f32, v.data());
-        const Mesh one = extract_cpu(field, {0.0, 1, false}), three = extract_cpu(field, {0.0, 3, false});
+        const Mesh one = extract_cpu(field, {.isovalue = 0.0}), three = extract_cpu(field, {.isovalue = 0.0}, {.threads = 3});
         EXPECT_EQ(one.positions, three.positions);
         EXPECT_EQ(one.simplices, three.simplices);
         EXPECT_EQ(one.edge_of_vertex, three.edge_of_vertex);
@@ -99,7 +99,7 @@ TEST(CpuExtract, SpheresAreClosedWithTheRightEulerCharacteristic) {
             }
             v[i] = r2;
         }
-        const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {0.5, 2, false});
+        const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.5}, {.threads = 2});
         const MeshReport r = validate_mesh(m, s);
         EXPECT_TRUE(r.ok()) << r.problem;
         EXPECT_EQ(r.boundary_ridges, 0) << d;
@@ -121,7 +121,7 @@ TEST(CpuExtract, ScalarTypesGiveTheSameMesh) {
     std::vector<int16_t> i16(u8.begin(), u8.end());
     std::vector<double> f64(u8.begin(), u8.end());
     std::vector<uint32_t> u32(u8.begin(), u8.end());
-    const ExtractOptions opt{100.5, 1, false};
+    const ExtractOptions opt{.isovalue = 100.5};
     const Mesh a = extract_cpu(ScalarField::dense(s, ScalarType::u8, u8.data()), opt);
     const Mesh b = extract_cpu(ScalarField::dense(s, ScalarType::i16, i16.data()), opt);
     const Mesh c = extract_cpu(ScalarField::dense(s, ScalarType::f64, f64.data()), opt);
@@ -147,10 +147,10 @@ TEST(CpuExtract, NanCellsProduceNothing) {
     std::mt19937_64 rng(9);
     std::vector<double> v(s.num_vertices());
     for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
-    const Mesh full = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {0.0, 1, false});
+    const Mesh full = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0});
     v[4 + 9 * (4 + 9 * 4)] = std::nan("");
     ExtractStats stats;
-    const Mesh holed = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {0.0, 2, false}, &stats);
+    const Mesh holed = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, {.threads = 2}, &stats);
     EXPECT_LT(holed.num_simplices(), full.num_simplices());
     const MeshReport r = validate_mesh(holed, s);
     EXPECT_TRUE(r.simplicial_complex && r.pseudo_manifold && r.oriented) << r.problem;
@@ -163,7 +163,7 @@ TEST(CpuExtract, ValidatorRejectsBrokenMeshes) {
     std::mt19937_64 rng(5);
     std::vector<double> v(s.num_vertices());
     for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
-    const Mesh good = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {0.0, 1, false});
+    const Mesh good = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0});
     ASSERT_TRUE(validate_mesh(good, s).ok());
     Mesh flipped = good;
     std::swap(flipped.simplices[0], flipped.simplices[1]);
@@ -179,7 +179,7 @@ TEST(CpuExtract, ValidatorRejectsBrokenMeshes) {
 }  // namespace
 }  // namespace isohull
 
-#include "host/cpu/normals.hpp"
+#include <isohull/cpu/normals.hpp>
 
 namespace isohull {
 namespace {
@@ -201,7 +201,7 @@ TEST(CpuExtract, SphereNormalsPointInwardsAndAgreeWithTriangles) {
     // and the triangles there have zero area (the topology stays right).
     const double iso = 0.503;
     const auto field = ScalarField::dense(s, ScalarType::f32, v.data());
-    const Mesh m = extract_cpu(field, {iso, 1, false});
+    const Mesh m = extract_cpu(field, {.isovalue = iso});
     const std::vector<float> n = vertex_normals(field, m, iso);
     ASSERT_EQ(n.size(), m.num_vertices() * 3);
     for (size_t i = 0; i < m.num_vertices(); ++i) {
@@ -285,8 +285,8 @@ TEST(CpuExtract, ProgressIsMonotoneAndEndsAtTheTotal) {
     std::mt19937_64 rng(2);
     for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
     std::vector<std::pair<int64_t, int64_t>> calls;
-    ExtractOptions opt{0.0, 2, false, [&](int64_t done, int64_t total) { calls.emplace_back(done, total); }};
-    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), opt);
+    const CpuOptions cpu{.threads = 2, .progress = [&](int64_t done, int64_t total) { calls.emplace_back(done, total); }};
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0}, cpu);
     ASSERT_FALSE(calls.empty());
     for (size_t i = 1; i < calls.size(); ++i) EXPECT_LE(calls[i - 1].first, calls[i].first);
     EXPECT_EQ(calls.back().first, calls.back().second);

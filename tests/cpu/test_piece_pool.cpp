@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "host/cpu/piece_pool.hpp"
+#include <isohull/support/piece_pool.hpp>
 
 namespace isohull {
 namespace {

@@ -68,7 +68,7 @@ void check_rows(double iso) {
                     any_neg |= !nan && !p;
                 }
                 EXPECT_EQ(got.has_nan, any_nan);
-                EXPECT_EQ(got.state, any_nan || (any_pos && any_neg) ? kMissing : any_pos ? kPositive : kNegative) << "n " << n;
+                EXPECT_EQ(got.state, any_nan || (any_pos && any_neg) ? kRowMixed : any_pos ? kPositive : kNegative) << "n " << n;
             }
         }
     }
@@ -96,7 +96,7 @@ TEST(SignWords, NanIsovalueMakesNothingPositive) {
     const RowSigns s = classify_row(v.data(), 5, 1, Threshold<float>(std::nan("")), bytes.data(), &positive, &missing);
     EXPECT_EQ(positive, 0u);
     EXPECT_EQ(missing, 1u << 4);
-    EXPECT_EQ(s.state, kMissing);
+    EXPECT_EQ(s.state, kRowMixed);
 }
 
 TEST(SignWords, ShiftsAcrossWords) {

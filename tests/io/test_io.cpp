@@ -9,9 +9,9 @@
 #include <fstream>
 #include <random>
 
-#include "host/cpu/extract.hpp"
-#include "host/io/mesh_writers.hpp"
-#include "host/io/volume.hpp"
+#include <isohull/cpu/extract.hpp>
+#include <isohull/io/mesh_writers.hpp>
+#include <isohull/io/volume.hpp>
 
 namespace isohull {
 namespace {
@@ -192,7 +192,7 @@ TEST_F(IoFiles, ReadingAndSamplingReportProgress) {
 
 TEST_F(IoFiles, MeshWriters) {
     const Volume v = expression_volume("x^2+y^2+z^2", {12, 11, 10});
-    const Mesh m = extract_cpu(v.field(), {0.5, 1, false});
+    const Mesh m = extract_cpu(v.field(), {.isovalue = 0.5});
     ASSERT_GT(m.num_simplices(), 0u);
     const std::string ply = (dir / "m.ply").string();
     write_mesh(ply, m);
@@ -222,7 +222,7 @@ TEST_F(IoFiles, MeshWriters) {
     write_mesh((dir / "m.obj").string(), m);
 
     const Volume v4 = expression_volume("x^2+y^2+z^2+t^2", {5, 5, 5, 5});
-    const Mesh m4 = extract_cpu(v4.field(), {0.5, 1, false});
+    const Mesh m4 = extract_cpu(v4.field(), {.isovalue = 0.5});
     EXPECT_NE(error_of([&] { write_mesh((dir / "m4.ply").string(), m4); }).find(".ply holds 3D"), std::string::npos);
     write_mesh((dir / "m4.off").string(), m4);
     EXPECT_NE(error_of([&] { write_mesh((dir / "m.xyz").string(), m); }).find("unknown output format"), std::string::npos);

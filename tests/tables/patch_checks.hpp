@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "isohull/tables/patch.hpp"
-#include "isohull/tables/polytope.hpp"
+#include <isohull/tables/patch.hpp>
+#include <isohull/tables/polytope.hpp>
 
 namespace isohull::tables::testing {
 

@@ -5,8 +5,8 @@
 #include <random>
 #include <thread>
 
-#include "isohull/tables/builtin.hpp"
-#include "isohull/tables/table.hpp"
+#include <isohull/tables/builtin.hpp>
+#include <isohull/tables/table.hpp>
 #include "patch_checks.hpp"
 
 namespace isohull::tables {

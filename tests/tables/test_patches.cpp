@@ -4,7 +4,7 @@
 #include <random>
 #include <thread>
 
-#include "isohull/tables/patch.hpp"
+#include <isohull/tables/patch.hpp>
 #include "patch_checks.hpp"
 
 namespace isohull::tables {

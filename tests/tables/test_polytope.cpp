@@ -7,7 +7,7 @@
 #include <random>
 
 #include "../../tables/src/exact.hpp"
-#include "isohull/tables/polytope.hpp"
+#include <isohull/tables/polytope.hpp>
 
 namespace isohull::tables {
 namespace {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "isohull/tables/builtin.hpp"
+#include <isohull/tables/builtin.hpp>
 #include "patch_checks.hpp"
 
 namespace isohull::tables {

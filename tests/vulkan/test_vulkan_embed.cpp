@@ -7,8 +7,8 @@
 
 #include <vulkan/vulkan_raii.hpp>
 
-#include "host/cpu/extract.hpp"
-#include "host/vulkan/embed.hpp"
+#include <isohull/cpu/extract.hpp>
+#include <isohull/vulkan/embed.hpp>
 
 namespace isohull {
 namespace {
@@ -69,8 +69,8 @@ TEST(VulkanEmbed, CallersBuffersGetTheCpuMesh) {
         std::vector<float> v(static_cast<size_t>(s.num_vertices()));
         for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
         const ScalarField field = ScalarField::dense(s, ScalarType::f32, v.data());
-        const Mesh cpu = extract_cpu(field, {0.1});
-        const VulkanMeshSizes sizes = extractor.prepare(field, {0.1});
+        const Mesh cpu = extract_cpu(field, {.isovalue = 0.1});
+        const VulkanMeshSizes sizes = extractor.prepare(field, {.isovalue = 0.1});
         ASSERT_EQ(sizes.vertices, cpu.num_vertices());
         ASSERT_EQ(sizes.simplices, cpu.num_simplices());
         auto vb = caller.mapped(sizes.position_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eVertexBuffer);

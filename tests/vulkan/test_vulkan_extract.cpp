@@ -7,9 +7,9 @@
 #include <cstring>
 #include <random>
 
-#include "host/cpu/extract.hpp"
-#include "host/validate/mesh_checks.hpp"
-#include "host/vulkan/extract_vulkan.hpp"
+#include <isohull/cpu/extract.hpp>
+#include <isohull/validate/mesh_checks.hpp>
+#include <isohull/vulkan/extract_vulkan.hpp>
 
 namespace isohull {
 namespace {
@@ -67,7 +67,7 @@ TEST(VulkanExtract, RandomFieldsEqualTheCpuReference) {
             for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
             const double iso = 0.1 * static_cast<double>(seed % 3);
             for (bool pure : {false, true})
-                expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {iso, 1, pure},
+                expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = iso, .pure_hull = pure},
                             std::to_string(s.dim) + "D seed " + std::to_string(seed) + (pure ? " pure" : ""));
         }
 }
@@ -114,7 +114,7 @@ TEST(VulkanExtract, EveryScalarTypeEqualsTheCpuReference) {
     };
     for (const auto& c : cases)
         for (double iso : c.isos)
-            expect_same(ScalarField::dense(s, c.type, c.data), {iso, 1, false},
+            expect_same(ScalarField::dense(s, c.type, c.data), {.isovalue = iso},
                         std::string(scalar_type_name(c.type)) + " iso " + std::to_string(iso));
 }
 
@@ -124,7 +124,7 @@ TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
     std::vector<float> v(static_cast<size_t>(s.num_vertices()));
     for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
     for (size_t i = 0; i < v.size(); i += 37) v[i] = std::nanf("");
-    expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.0, 1, false}, "NaN holes", true);
+    expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0}, "NaN holes", true);
     // Axis 2 fastest in memory (Fortran-like view of a C array).
     std::vector<float> fortran(v.size());
     for (int64_t z = 0; z < 7; ++z)
@@ -132,7 +132,7 @@ TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
             for (int64_t x = 0; x < 9; ++x) fortran[(x * 8 + y) * 7 + z] = v[(z * 8 + y) * 9 + x];
     ScalarField f = ScalarField::dense(s, ScalarType::f32, fortran.data());
     f.stride = {56, 7, 1};
-    expect_same(f, {0.0, 1, false}, "strided", true);
+    expect_same(f, {.isovalue = 0.0}, "strided", true);
 }
 
 TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
@@ -145,7 +145,7 @@ TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
             for (int64_t y = 0; y < s.size[1]; ++y)
                 for (int64_t x = 0; x < s.size[0]; ++x, ++i)
                     v[i] = std::sin(0.4f * x) + std::cos(0.3f * y) + std::sin(0.5f * z);
-        expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.25, 1, false}, "size " + std::to_string(n));
+        expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.25}, "size " + std::to_string(n));
     }
 }
 
@@ -169,9 +169,9 @@ TEST(VulkanExtract, SlabsGiveTheSameOutput) {
     for (const GridShape& s : {shape_of({131, 40}), shape_of({13, 11, 29}), shape_of({7, 6, 5, 23}), shape_of({4, 3, 4, 3, 9})}) {
         std::vector<float> v(static_cast<size_t>(s.num_vertices()));
         for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
-        same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.1, 1, false}, std::to_string(s.dim) + "D", 3);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D", 3);
         for (size_t i = 5; i < v.size(); i += 41) v[i] = std::nanf("");
-        same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.1, 1, false}, std::to_string(s.dim) + "D with NaN", 3);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D with NaN", 3);
     }
     // A strided view: axis 0 slowest in memory.
     const GridShape s = shape_of({9, 8, 40});
@@ -179,13 +179,13 @@ TEST(VulkanExtract, SlabsGiveTheSameOutput) {
     for (auto& x : c) x = static_cast<int16_t>(rng() % 2000) - 1000;
     ScalarField f = ScalarField::dense(s, ScalarType::i16, c.data());
     f.stride = {8 * 40, 40, 1};
-    same(f, {12.5, 1, false}, "strided i16", 3);
+    same(f, {.isovalue = 12.5}, "strided i16", 3);
     // One layer beyond the limit: a clear error.
     const GridShape wide = shape_of({300, 300, 3});
     std::vector<float> w(static_cast<size_t>(wide.num_vertices()), 0.0f);
     Mesh m;
     try {
-        slabbed.extract(ScalarField::dense(wide, ScalarType::f32, w.data()), {0.5, 1, false}, m);
+        slabbed.extract(ScalarField::dense(wide, ScalarType::f32, w.data()), {.isovalue = 0.5}, m);
         FAIL() << "no error";
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("does not fit in a binding"), std::string::npos) << e.what();
@@ -195,14 +195,14 @@ TEST(VulkanExtract, SlabsGiveTheSameOutput) {
 // Degenerate grids: no surface, a single cell, an axis of one vertex, all missing.
 TEST(VulkanExtract, DegenerateGridsEqualTheCpuReference) {
     std::vector<float> v(64, 1.0f);
-    expect_same(ScalarField::dense(shape_of({4, 4, 4}), ScalarType::f32, v.data()), {5.0, 1, false}, "no surface");
+    expect_same(ScalarField::dense(shape_of({4, 4, 4}), ScalarType::f32, v.data()), {.isovalue = 5.0}, "no surface");
     const std::vector<float> cube = {0, 1, 1, 0, 1, 0, 0, 1};
-    expect_same(ScalarField::dense(shape_of({2, 2, 2}), ScalarType::f32, cube.data()), {0.5, 1, false}, "one cell");
-    expect_same(ScalarField::dense(shape_of({5, 1, 4}), ScalarType::f32, v.data()), {0.5, 1, false}, "an axis of one vertex", true);
+    expect_same(ScalarField::dense(shape_of({2, 2, 2}), ScalarType::f32, cube.data()), {.isovalue = 0.5}, "one cell");
+    expect_same(ScalarField::dense(shape_of({5, 1, 4}), ScalarType::f32, v.data()), {.isovalue = 0.5}, "an axis of one vertex", true);
     std::vector<float> nan(27, std::nanf(""));
-    expect_same(ScalarField::dense(shape_of({3, 3, 3}), ScalarType::f32, nan.data()), {0.5, 1, false}, "all missing", true);
+    expect_same(ScalarField::dense(shape_of({3, 3, 3}), ScalarType::f32, nan.data()), {.isovalue = 0.5}, "all missing", true);
     std::vector<float> line = {0, 1, 0, 1, 0};
-    expect_same(ScalarField::dense(shape_of({5}), ScalarType::f32, line.data()), {0.5, 1, false}, "1D");
+    expect_same(ScalarField::dense(shape_of({5}), ScalarType::f32, line.data()), {.isovalue = 0.5}, "1D");
 }
 
 // `--backend auto` asks this before creating a device: it must agree with the default choice.
@@ -220,7 +220,7 @@ TEST(VulkanExtract, FiveAndSixDimensionsEqualTheCpuReference) {
             std::vector<float> v(static_cast<size_t>(s.num_vertices()));
             for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
             for (bool pure : {false, true})
-                expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {0.05 * static_cast<double>(seed), 1, pure},
+                expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.05 * static_cast<double>(seed), .pure_hull = pure},
                             std::to_string(s.dim) + "D seed " + std::to_string(seed) + (pure ? " pure" : ""));
         }
     // NaN holes in 5D.
@@ -229,7 +229,7 @@ TEST(VulkanExtract, FiveAndSixDimensionsEqualTheCpuReference) {
     std::mt19937_64 rng(11);
     for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
     for (size_t i = 0; i < v.size(); i += 29) v[i] = std::nan("");
-    expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {0.0, 1, false}, "5D NaN holes", true);
+    expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, "5D NaN holes", true);
 }
 
 }  // namespace

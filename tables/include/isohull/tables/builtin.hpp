@@ -1,7 +1,7 @@
 // The cube tables for dimensions 1 to 4, generated at build time and linked into the library.
 #pragma once
 
-#include "isohull/tables/table.hpp"
+#include <isohull/tables/table.hpp>
 
 namespace isohull::tables {
 

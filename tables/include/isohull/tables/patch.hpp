@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "isohull/tables/polytope.hpp"
+#include <isohull/tables/polytope.hpp>
 
 namespace isohull::tables {
 

@@ -29,8 +29,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "isohull/tables/patch.hpp"
-#include "isohull/tables/polytope.hpp"
+#include <isohull/tables/patch.hpp>
+#include <isohull/tables/polytope.hpp>
 
 namespace isohull::tables {
 

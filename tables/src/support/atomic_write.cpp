@@ -1,4 +1,4 @@
-#include "isohull/tables/atomic_write.hpp"
+#include <isohull/support/atomic_write.hpp>
 
 #include <unistd.h>
 

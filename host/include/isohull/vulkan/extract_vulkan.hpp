@@ -6,28 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "../core/grid.hpp"
-#include "../cpu/extract.hpp"
+#include <isohull/core/extract_options.hpp>
+#include <isohull/core/grid.hpp>
+#include <isohull/vulkan/options.hpp>
 
 namespace isohull {
-
-struct VulkanOptions {
-    std::string device;       // name substring or index (see `isohull extract --help`)
-    bool validation = false;  // also with ISOHULL_VULKAN_VALIDATION=1 in the environment
-    // Largest grid-sized buffer (field, per-vertex and per-cell arrays) to use, in bytes (0: the
-    // device's maxStorageBufferRange). Grids beyond it are processed in slabs; the tests lower
-    // it to cross slab boundaries.
-    uint64_t max_binding_bytes = 0;
-    // Copy the field into device memory and the outputs out of it even where host and device
-    // share memory (they are copied anyway where they do not); for tests of that path.
-    bool staging = false;
-};
-
-// GPU times of the passes, in milliseconds (device timestamps).
-struct VulkanPassTimes {
-    double classify = 0, scan = 0, compact = 0, generate = 0;  // summed over slabs
-    int slabs = 0;
-};
 
 // Whether the Vulkan loader lists a device that is not a CPU implementation such as lavapipe
 // (cheap: no device is created). False without a loader or driver.

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "../core/grid.hpp"
+#include <isohull/core/grid.hpp>
 
 namespace isohull {
 

@@ -1,22 +1,34 @@
-// The cube table of one dimension behind one interface: the built-in full tables up to 4D,
-// lazily evaluated entries for 5D and 6D.
+// The cube table of one dimension behind one interface, for every backend: the built-in full
+// tables up to 4D, lazily evaluated entries for 5D and 6D. This is the one place where the
+// choice is made.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 
-#include "isohull/tables/builtin.hpp"
-#include "isohull/tables/table.hpp"
+#include <isohull/tables/builtin.hpp>
+#include <isohull/tables/table.hpp>
 
 namespace isohull {
 
 class CellTable {
 public:
-    CellTable(int dim, bool pure) : cube_(tables::make_cube(dim)), dim_(dim) {
-        if (dim <= 4) full_ = &tables::builtin_cube_table(dim, pure);
-        else lazy_ = std::make_unique<tables::LazyTable>(tables::PatchGenerator(tables::make_cube(dim), tables::PatchOptions{pure}));
+    // The largest dimension served by a built-in full table.
+    static constexpr int kMaxFullDim = 4;
+
+    CellTable(int dim, bool pure) : cube_(tables::make_cube(dim)), dim_(dim), pure_(pure) {
+        if (dim <= kMaxFullDim) full_ = &tables::builtin_cube_table(dim, pure);
+        else lazy_ = std::make_unique<tables::LazyTable>(tables::PatchGenerator(tables::make_cube(dim), tables::PatchOptions{.pure_hull = pure}));
     }
+    int dim() const { return dim_; }
+    bool pure_hull() const { return pure_; }
     const tables::Polytope& cube() const { return cube_; }
+    // The full table (up to kMaxFullDim), or null when entries are computed lazily.
+    const tables::Table* full() const { return full_; }
+    // Entry `code` from the lazy table (only when full() is null); computed on first use and
+    // kept for the table's lifetime (thread-safe).
+    const tables::Patch& lazy_entry(uint64_t code) const { return lazy_->entry(code); }
+
     size_t count(uint64_t code) const { return full_ ? full_->simplex_count(code) : lazy_->entry(code).size(); }
     // Calls f(cube_edge) for each vertex of each simplex of `code`, in table order.
     template <class F>
@@ -37,6 +49,7 @@ public:
 private:
     tables::Polytope cube_;
     int dim_;
+    bool pure_;
     const tables::Table* full_ = nullptr;
     std::unique_ptr<tables::LazyTable> lazy_;
 };

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "../core/grid.hpp"
+#include <isohull/core/grid.hpp>
 
 namespace isohull {
 

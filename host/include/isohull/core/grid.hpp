@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "large_buffer.hpp"
+#include <isohull/core/large_buffer.hpp>
 
 namespace isohull {
 
@@ -29,6 +29,10 @@ struct GridShape {
     int64_t num_vertices() const;
     int64_t num_cells() const;  // product of (size - 1); 0 if any axis has fewer than 2 vertices
 };
+
+// The checks every extractor makes of a grid: a dimension from 1 to kMaxGridDim and at least
+// one vertex on every axis. Throws std::invalid_argument naming the problem.
+void check_grid_shape(const GridShape& shape);
 
 // A read-only view of the scalars: value of grid vertex (i_0, ..., i_{d-1}) at
 // data + sum_j i_j * stride[j] * scalar_type_size(type) bytes. Any strides, so that C and

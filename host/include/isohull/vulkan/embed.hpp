@@ -7,8 +7,8 @@
 
 #include <vulkan/vulkan_core.h>
 
-#include "../core/grid.hpp"
-#include "../cpu/extract.hpp"
+#include <isohull/core/extract_options.hpp>
+#include <isohull/core/grid.hpp>
 
 namespace isohull {
 

@@ -1,0 +1,60 @@
+// The library's entry point for extraction: one object whatever the backend, chosen at run
+// time. Every backend writes the same bytes (the CPU extractor's), so the choice is one of
+// speed only.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <isohull/core/extract_options.hpp>
+#include <isohull/core/grid.hpp>
+#include <isohull/cpu/extract.hpp>
+#include <isohull/vulkan/options.hpp>
+
+namespace isohull {
+
+// automatic: Vulkan when this build has it and the loader lists a GPU that is not a CPU
+// implementation (lavapipe runs the shaders on the CPU, slower than the CPU backend itself);
+// the CPU otherwise, also when no Vulkan loader or driver is there.
+enum class Backend { cpu, vulkan, automatic };
+
+std::string_view backend_name(Backend b);  // "cpu", "vulkan", "auto"
+// "cpu", "vulkan" or "auto"; std::invalid_argument otherwise.
+Backend parse_backend(std::string_view name);
+// Whether this build has the Vulkan backend.
+bool vulkan_backend_built();
+
+struct ExtractorOptions {
+    Backend backend = Backend::automatic;
+    CpuOptions cpu;        // used by the CPU backend
+    VulkanOptions vulkan;  // used by the Vulkan backend
+};
+
+class Extractor {
+public:
+    // Creates the backend (for Vulkan: the device and its pipelines). Throws std::runtime_error
+    // when Backend::vulkan was asked for and cannot be had (not built, no device, no match).
+    explicit Extractor(const ExtractorOptions& options = {});
+    ~Extractor();
+    Extractor(Extractor&&) noexcept;
+    Extractor& operator=(Extractor&&) noexcept;
+
+    Backend backend() const;                 // the one in use: cpu or vulkan
+    const std::string& device_name() const;  // the Vulkan device; empty on the CPU
+
+    // The mesh of extract_cpu, on the backend in use. Scratch buffers (and, on Vulkan, device
+    // buffers and lazy table entries) are kept for the next call; `out` is reused.
+    void extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats = nullptr);
+    Mesh extract(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats = nullptr);
+
+    // The GPU pass times of the last extraction on the Vulkan backend; empty on the CPU.
+    std::optional<VulkanPassTimes> last_pass_times() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace isohull
