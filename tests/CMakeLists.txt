@@ -65,3 +65,15 @@ if(TARGET isohull-render-offscreen)
   set_tests_properties(vulkan.render_offscreen PROPERTIES
     ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;ISOHULL_VULKAN_VALIDATION=1")
 endif()
+
+# Another project using isohull: through the installed package (CPU-only, and with the Vulkan
+# backend) and through add_subdirectory.
+if(ISOHULL_INSTALL)
+  set(consumer ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  add_test(NAME consumer.installed COMMAND ${consumer} ${CMAKE_CURRENT_BINARY_DIR}/consumer-installed installed)
+  if(TARGET isohull_vulkan)
+    add_test(NAME consumer.installed_vulkan COMMAND ${consumer} ${CMAKE_CURRENT_BINARY_DIR}/consumer-installed-vulkan installed-vulkan)
+    set_tests_properties(consumer.installed_vulkan PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+  endif()
+  add_test(NAME consumer.subdirectory COMMAND ${consumer} ${CMAKE_CURRENT_BINARY_DIR}/consumer-subdirectory subdirectory)
+endif()

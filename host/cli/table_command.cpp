@@ -156,52 +156,75 @@ void write_full_json(const std::string& path, const Polytope& poly, const Table&
     });
 }
 
-void run_table(const TableArgs& a) {
+Polytope requested_polytope(const TableArgs& a) {
     const PolytopeKind kind = parse_kind(a.polytope);
     if (kind == PolytopeKind::custom && a.vertices.empty()) throw std::invalid_argument("a custom polytope needs --vertices");
     if (kind != PolytopeKind::custom && !a.vertices.empty()) throw std::invalid_argument("--vertices is only for the custom polytope");
     if (a.dim < 1 || a.dim > kMaxDim)
         throw std::invalid_argument("dimension " + std::to_string(a.dim) + " out of range (1 to " + std::to_string(kMaxDim) + ")");
     if (kind == PolytopeKind::cube && a.dim > 12) throw std::invalid_argument("cube dimension " + std::to_string(a.dim) + " out of range (1 to 12)");
-    if (a.sample && !a.entries.empty()) throw std::invalid_argument("--sample and --entries exclude each other");
-    Polytope poly = kind == PolytopeKind::custom ? make_custom_polytope(a.dim, parse_vertices(a.vertices, a.dim)) : make_polytope(kind, a.dim);
-    PatchGenerator gen(poly, PatchOptions{a.pure_hull});
+    return kind == PolytopeKind::custom ? make_custom_polytope(a.dim, parse_vertices(a.vertices, a.dim)) : make_polytope(kind, a.dim);
+}
+
+void run_full_table(const TableArgs& a, const Polytope& poly, const PatchGenerator& gen) {
     const uint32_t n = poly.num_vertices();
+    if (n > kMaxTabulatedVertices)
+        throw std::invalid_argument(poly.description() + " has 2^" + std::to_string(n) +
+                                    " labelings, too many to tabulate: use --sample N or --entries L1,L2,...");
+    Progress progress("table " + poly.description(), a.quiet);
+    const auto t0 = std::chrono::steady_clock::now();
+    Table t = build_table(gen, a.threads, [&](uint64_t done, uint64_t total) { progress(done, total); });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!a.out.empty()) t.save(a.out);
+    if (!a.json.empty()) write_full_json(a.json, poly, t);
+    if (a.stats) print_stats(poly, a.pure_hull, summarize(t), seconds, ",\"threads\":" + std::to_string(a.threads));
+    else if (a.out.empty() && a.json.empty())
+        std::fprintf(stderr, "isohull: generated %llu entries; nothing written (give --out, --json or --stats)\n",
+                     static_cast<unsigned long long>(t.num_entries()));
+}
 
-    if (!a.sample && a.entries.empty()) {
-        if (n > kMaxTabulatedVertices)
-            throw std::invalid_argument(poly.description() + " has 2^" + std::to_string(n) +
-                                        " labelings, too many to tabulate: use --sample N or --entries L1,L2,...");
-        Progress progress("table " + poly.description(), a.quiet);
-        const auto t0 = std::chrono::steady_clock::now();
-        Table t = build_table(gen, a.threads, [&](uint64_t done, uint64_t total) { progress(done, total); });
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (!a.out.empty()) t.save(a.out);
-        if (!a.json.empty()) write_full_json(a.json, poly, t);
-        if (a.stats) print_stats(poly, a.pure_hull, summarize(t), seconds, ",\"threads\":" + std::to_string(a.threads));
-        else if (a.out.empty() && a.json.empty())
-            std::fprintf(stderr, "isohull: generated %llu entries; nothing written (give --out, --json or --stats)\n",
-                         static_cast<unsigned long long>(t.num_entries()));
-        return;
-    }
-
-    if (!a.out.empty()) throw std::invalid_argument("--out writes a full table: not with --sample or --entries");
-    if (!a.stats && a.json.empty()) throw std::invalid_argument("--sample and --entries need --stats or --json");
+// The labelings of --entries, or --sample N random ones.
+std::vector<Labeling> requested_labelings(const TableArgs& a, uint32_t vertices) {
     std::vector<Labeling> labelings;
     if (!a.entries.empty()) {
         std::stringstream list(a.entries);
         std::string item;
-        while (std::getline(list, item, ',')) labelings.push_back(parse_labeling(item, n));
-    } else {
-        std::mt19937_64 rng(a.seed);
-        const size_t words = (n + 63) / 64;
-        for (uint64_t i = 0; i < a.sample; ++i) {
-            Labeling l(words);
-            for (auto& w : l) w = rng();
-            if (n % 64) l.back() &= (uint64_t(1) << (n % 64)) - 1;
-            labelings.push_back(std::move(l));
-        }
+        while (std::getline(list, item, ',')) labelings.push_back(parse_labeling(item, vertices));
+        return labelings;
     }
+    std::mt19937_64 rng(a.seed);
+    const size_t words = (vertices + 63) / 64;
+    for (uint64_t i = 0; i < a.sample; ++i) {
+        Labeling l(words);
+        for (auto& w : l) w = rng();
+        if (vertices % 64) l.back() &= (uint64_t(1) << (vertices % 64)) - 1;
+        labelings.push_back(std::move(l));
+    }
+    return labelings;
+}
+
+void write_entries_json(const std::string& path, const Polytope& poly, bool pure, const std::vector<Labeling>& labelings,
+                        const std::vector<Patch>& patches) {
+    write_file_atomically(path, [&](std::ostream& out) {
+        write_polytope_json(out, poly, pure);
+        out << "{\n";
+        std::map<std::string, size_t> seen;  // a labeling sampled twice is written once
+        bool first = true;
+        for (size_t i = 0; i < labelings.size(); ++i) {
+            std::string key = decimal(labelings[i]);
+            if (!seen.emplace(key, i).second) continue;
+            out << (first ? "" : ",\n") << '"' << key << "\":";
+            first = false;
+            write_simplices(out, patches[i]);
+        }
+        out << "\n}}\n";
+    });
+}
+
+void run_entries(const TableArgs& a, const Polytope& poly, const PatchGenerator& gen) {
+    if (!a.out.empty()) throw std::invalid_argument("--out writes a full table: not with --sample or --entries");
+    if (!a.stats && a.json.empty()) throw std::invalid_argument("--sample and --entries need --stats or --json");
+    const std::vector<Labeling> labelings = requested_labelings(a, poly.num_vertices());
     Progress progress("entries of " + poly.description(), a.quiet);
     std::vector<Patch> patches;
     patches.reserve(labelings.size());
@@ -211,22 +234,7 @@ void run_table(const TableArgs& a) {
         progress(patches.size(), labelings.size());
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!a.json.empty()) {
-        write_file_atomically(a.json, [&](std::ostream& out) {
-            write_polytope_json(out, poly, a.pure_hull);
-            out << "{\n";
-            std::map<std::string, size_t> seen;  // a labeling sampled twice is written once
-            bool first = true;
-            for (size_t i = 0; i < labelings.size(); ++i) {
-                std::string key = decimal(labelings[i]);
-                if (!seen.emplace(key, i).second) continue;
-                out << (first ? "" : ",\n") << '"' << key << "\":";
-                first = false;
-                write_simplices(out, patches[i]);
-            }
-            out << "\n}}\n";
-        });
-    }
+    if (!a.json.empty()) write_entries_json(a.json, poly, a.pure_hull, labelings, patches);
     if (a.stats) {
         Summary s;
         for (const auto& p : patches) s.add(p.size());
@@ -237,6 +245,14 @@ void run_table(const TableArgs& a) {
         if (a.sample) more += ",\"seed\":" + std::to_string(a.seed);
         print_stats(poly, a.pure_hull, s, seconds, more);
     }
+}
+
+void run_table(const TableArgs& a) {
+    if (a.sample && !a.entries.empty()) throw std::invalid_argument("--sample and --entries exclude each other");
+    const Polytope poly = requested_polytope(a);
+    const PatchGenerator gen(poly, PatchOptions{.pure_hull = a.pure_hull});
+    if (!a.sample && a.entries.empty()) run_full_table(a, poly, gen);
+    else run_entries(a, poly, gen);
 }
 
 void run_table_info(const std::string& file, const std::string& json) {
