@@ -1,0 +1,179 @@
+#include <isohull/io/volume.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "read_support.hpp"
+
+namespace isohull {
+
+using namespace io_detail;
+
+namespace {
+
+// The "key: value" fields of a header (keys lower-case, values trimmed) and the offset just
+// past the blank line that ends it, where attached data starts.
+struct NrrdHeader {
+    std::map<std::string, std::string> fields;
+    uint64_t end = 0;
+
+    bool has(const std::string& key) const { return fields.count(key) != 0; }
+    const std::string& at(const std::string& key) const { return fields.at(key); }
+    std::string get(const std::string& key, const std::string& otherwise) const { return has(key) ? at(key) : otherwise; }
+};
+
+NrrdHeader read_header(const std::string& path, uint64_t size) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    if (!std::getline(in, line) || line.rfind("NRRD000", 0) != 0) fail(path, "not a NRRD file (no NRRD000x magic)");
+    NrrdHeader h;
+    while (std::getline(in, line)) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.empty()) break;
+        if (line[0] == '#') continue;
+        const auto colon = line.find(": ");
+        if (colon == std::string::npos) {
+            if (line.find(":=") != std::string::npos) continue;  // key/value pairs: nothing isohull uses
+            fail(path, "bad header line '" + line + "'");
+        }
+        h.fields[lower(trim(line.substr(0, colon)))] = trim(line.substr(colon + 2));
+    }
+    h.end = in.eof() ? size : static_cast<uint64_t>(in.tellg());
+    return h;
+}
+
+const std::string& need(const std::string& path, const NrrdHeader& h, const std::string& key) {
+    if (!h.has(key)) fail(path, "header has no '" + key + "' field");
+    return h.at(key);
+}
+
+// Whitespace-separated numbers of field `key`; "nan" is allowed (NRRD's unknown spacing).
+std::vector<double> numbers(const std::string& path, const std::string& key, const std::string& text) {
+    std::vector<double> out;
+    std::stringstream ss(text);
+    for (std::string w; ss >> w;) {
+        if (w == "nan" || w == "NaN") {
+            out.push_back(std::nan(""));
+            continue;
+        }
+        try {
+            size_t used = 0;
+            out.push_back(std::stod(w, &used));
+            if (used != w.size()) throw std::invalid_argument(w);
+        } catch (const std::exception&) {
+            fail(path, "bad number '" + w + "' in '" + key + "'");
+        }
+    }
+    return out;
+}
+
+// Vectors are written "(x,y,z)"; with the punctuation blanked they read as plain numbers.
+std::string unbracketed(std::string s) {
+    for (char& c : s)
+        if (c == '(' || c == ')' || c == ',') c = ' ';
+    return s;
+}
+
+std::vector<int64_t> sizes_of(const std::string& path, const NrrdHeader& h) {
+    const auto dim = numbers(path, "dimension", need(path, h, "dimension"));
+    const auto sizes = numbers(path, "sizes", need(path, h, "sizes"));
+    if (dim.size() != 1 || dim[0] != static_cast<double>(sizes.size())) fail(path, "'dimension' does not match 'sizes'");
+    std::vector<int64_t> dims;
+    for (double s : sizes) {
+        if (s != std::floor(s) || s < 1 || s > 1e13) fail(path, "bad size in 'sizes'");
+        dims.push_back(static_cast<int64_t>(s));
+    }
+    return dims;
+}
+
+// Spacing and origin; a NaN spacing (unknown) keeps the default of 1.
+void read_geometry(const std::string& path, const NrrdHeader& h, GridShape& shape) {
+    const size_t d = static_cast<size_t>(shape.dim);
+    if (h.has("spacings")) {
+        const auto sp = numbers(path, "spacings", h.at("spacings"));
+        if (sp.size() != d) fail(path, "'spacings' has " + std::to_string(sp.size()) + " values for " + std::to_string(d) + " axes");
+        for (size_t a = 0; a < sp.size(); ++a)
+            if (std::isfinite(sp[a])) shape.spacing[a] = sp[a];
+    }
+    if (h.has("space directions")) {
+        // Axis-aligned directions only: the vector's length is the spacing.
+        std::stringstream ss(h.at("space directions"));
+        size_t a = 0;
+        for (std::string w; ss >> w && a < d; ++a) {
+            if (w == "none") continue;
+            std::string vec = w;
+            while (vec.back() != ')' && ss >> w) vec += w;
+            double len2 = 0;
+            for (double x : numbers(path, "space directions", unbracketed(vec))) len2 += x * x;
+            shape.spacing[a] = std::sqrt(len2);
+        }
+    }
+    if (h.has("space origin")) {
+        const auto origin = numbers(path, "space origin", unbracketed(h.at("space origin")));
+        for (size_t a = 0; a < origin.size() && a < d; ++a) shape.origin[a] = origin[a];
+    }
+}
+
+// The file holding the samples, where they start and how many bytes follow the header there.
+struct DataSpan {
+    std::string path;
+    uint64_t offset = 0, size = 0, available = 0;
+};
+
+DataSpan locate_data(const std::string& path, const NrrdHeader& h, uint64_t want) {
+    DataSpan s{path, h.end};
+    if (h.has("data file") || h.has("datafile")) {
+        const std::string name = h.has("data file") ? h.at("data file") : h.at("datafile");
+        const std::filesystem::path p(name);
+        s.path = p.is_absolute() ? name : (std::filesystem::path(path).parent_path() / p).string();
+        s.offset = 0;
+    }
+    s.size = file_size(s.path);
+    if (s.offset > s.size) fail(s.path, "no data after the header");
+    s.available = s.size - s.offset;
+    if (h.has("byte skip")) {
+        const auto skip = numbers(path, "byte skip", h.at("byte skip"));
+        if (skip.size() != 1 || skip[0] < -1) fail(path, "bad 'byte skip'");
+        if (skip[0] == -1) s.offset = s.size - std::min(s.size, want);  // the data ends the file
+        else s.offset += static_cast<uint64_t>(skip[0]);
+    }
+    return s;
+}
+
+}  // namespace
+
+Volume read_nrrd(const std::string& path, const ReadProgress& progress) {
+    const NrrdHeader h = read_header(path, file_size(path));
+    Volume v;
+    v.type = scalar_type_in(path, need(path, h, "type"));
+    v.shape = checked_shape(path, sizes_of(path, h), v.type);
+    read_geometry(path, h, v.shape);
+    const std::string encoding = lower(h.get("encoding", "raw"));
+    const bool gzip = encoding == "gzip" || encoding == "gz";
+    if (!gzip && encoding != "raw") fail(path, "unsupported encoding '" + encoding + "' (raw or gzip)");
+    const std::string endian = lower(h.get("endian", "little"));
+    if (endian != "little" && endian != "big") fail(path, "bad endian '" + endian + "'");
+    const uint64_t want = byte_count(v);
+    const DataSpan data = locate_data(path, h, want);
+    if (!gzip) {
+        if (data.offset + want > data.size)
+            fail(data.path, "truncated data: " + std::to_string(data.size > data.offset ? data.size - data.offset : 0) + " bytes, expected " +
+                                 std::to_string(want));
+        read_exact(data.path, data.offset, want, v.data, progress);
+    } else {
+        std::vector<std::byte> packed;
+        read_exact(data.path, data.offset, data.available, packed, {});
+        gunzip(data.path, packed, want, v.data, progress);
+    }
+    if ((endian == "big") == (std::endian::native == std::endian::little)) byteswap_all(v);
+    dense_strides(v);
+    return v;
+}
+
+}  // namespace isohull

@@ -1,0 +1,39 @@
+// What the volume readers share: one-line errors naming the file, size checks made before
+// anything is allocated, exact reads and gzip inflation with progress. Internal to isohull::io.
+#pragma once
+
+#include <isohull/io/volume.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace isohull::io_detail {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what);
+
+std::string lower(std::string s);
+std::string trim(const std::string& s);
+
+// parse_scalar_type, its message prefixed with the file.
+ScalarType scalar_type_in(const std::string& path, const std::string& name);
+
+// Shape from sizes (axis 0 fastest), refusing absurd sizes before anything is allocated.
+GridShape checked_shape(const std::string& path, const std::vector<int64_t>& dims, ScalarType type);
+
+// Strides of a dense volume with axis 0 fastest.
+void dense_strides(Volume& v);
+uint64_t byte_count(const Volume& v);
+void byteswap_all(Volume& v);
+
+// Fails with "cannot open file: <reason>" when the file cannot be sized.
+uint64_t file_size(const std::string& path);
+
+// Reads exactly n bytes at offset into out.
+void read_exact(const std::string& path, uint64_t offset, uint64_t n, std::vector<std::byte>& out, const ReadProgress& progress);
+
+// Inflates gzip (or zlib) data that must expand to exactly `expected` bytes.
+void gunzip(const std::string& path, const std::vector<std::byte>& packed, uint64_t expected, std::vector<std::byte>& out,
+            const ReadProgress& progress);
+
+}  // namespace isohull::io_detail
