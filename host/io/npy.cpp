@@ -4,7 +4,6 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <stdexcept>
 
 #include "read_support.hpp"
 
@@ -63,13 +62,9 @@ NpyHeader parse_header(const std::string& path, uint64_t size) {
     for (std::string item; std::getline(ss, item, ',');) {
         item = trim(item);
         if (item.empty()) continue;  // the trailing comma of a 1-tuple
-        try {
-            size_t used = 0;
-            h.shape.push_back(std::stoll(item, &used));
-            if (used != item.size()) throw std::invalid_argument(item);
-        } catch (const std::exception&) {
-            fail(path, "bad .npy shape '" + shape_text + "'");
-        }
+        const auto n = whole_int(item);
+        if (!n) fail(path, "bad .npy shape '" + shape_text + "'");
+        h.shape.push_back(*n);
     }
     if (descr.size() < 3) fail(path, "bad .npy dtype '" + descr + "'");
     h.order = descr[0];

@@ -7,7 +7,6 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <stdexcept>
 
 #include "read_support.hpp"
 
@@ -62,13 +61,9 @@ std::vector<double> numbers(const std::string& path, const std::string& key, con
             out.push_back(std::nan(""));
             continue;
         }
-        try {
-            size_t used = 0;
-            out.push_back(std::stod(w, &used));
-            if (used != w.size()) throw std::invalid_argument(w);
-        } catch (const std::exception&) {
-            fail(path, "bad number '" + w + "' in '" + key + "'");
-        }
+        const auto x = whole_double(w);
+        if (!x) fail(path, "bad number '" + w + "' in '" + key + "'");
+        out.push_back(*x);
     }
     return out;
 }

@@ -15,7 +15,26 @@ namespace {
 // Progress reports come once per this many bytes read or decoded.
 constexpr uint64_t kProgressChunk = uint64_t(64) << 20;
 
+template <class T, class Parse>
+std::optional<T> whole(const std::string& text, Parse parse) {
+    try {
+        size_t used = 0;
+        const T x = parse(text, &used);
+        if (used == text.size()) return x;
+    } catch (const std::exception&) {  // std::invalid_argument, std::out_of_range
+    }
+    return std::nullopt;
+}
+
 }  // namespace
+
+std::optional<double> whole_double(const std::string& text) {
+    return whole<double>(text, [](const std::string& t, size_t* used) { return std::stod(t, used); });
+}
+
+std::optional<int64_t> whole_int(const std::string& text) {
+    return whole<int64_t>(text, [](const std::string& t, size_t* used) { return std::stoll(t, used); });
+}
 
 void fail(const std::string& path, const std::string& what) { throw std::runtime_error(path + ": " + what); }
 

@@ -5,6 +5,7 @@
 #include <isohull/io/volume.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,10 @@ namespace isohull::io_detail {
 
 std::string lower(std::string s);
 std::string trim(const std::string& s);
+
+// The number that is all of `text`, or nothing (junk after it, out of range).
+std::optional<double> whole_double(const std::string& text);
+std::optional<int64_t> whole_int(const std::string& text);
 
 // parse_scalar_type, its message prefixed with the file.
 ScalarType scalar_type_in(const std::string& path, const std::string& name);
