@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <span>
 #include <stdexcept>
 
 namespace isohull {
@@ -50,6 +51,30 @@ std::vector<Ridge> ridges_of(const Mesh& mesh) {
 
 using Complex = std::vector<std::vector<uint64_t>>;
 
+// Calls visit(vertex, link) for each vertex of the simplices in increasing order, until visit
+// returns false. The link is the simplices at the vertex, each without it, vertices sorted.
+// vertices_of(s) gives simplex s's vertices.
+template <class VerticesOf, class Visit>
+void each_vertex_link(size_t count, VerticesOf vertices_of, Visit visit) {
+    std::vector<std::pair<uint64_t, size_t>> by_vertex;
+    for (size_t s = 0; s < count; ++s)
+        for (uint64_t v : vertices_of(s)) by_vertex.emplace_back(v, s);
+    std::sort(by_vertex.begin(), by_vertex.end());
+    Complex link;
+    for (size_t i = 0; i < by_vertex.size();) {
+        const uint64_t v = by_vertex[i].first;
+        link.clear();
+        for (; i < by_vertex.size() && by_vertex[i].first == v; ++i) {
+            std::vector<uint64_t> f;
+            for (uint64_t w : vertices_of(by_vertex[i].second))
+                if (w != v) f.push_back(w);
+            std::sort(f.begin(), f.end());
+            link.push_back(std::move(f));
+        }
+        if (!visit(v, link)) return;
+    }
+}
+
 // Euler characteristic of the complex spanned by simplices of n vertices each (sorted
 // tuples): every face of every dimension counted once.
 int64_t euler_characteristic(const std::vector<Face>& simplices, int n) {
@@ -71,6 +96,87 @@ int64_t euler_characteristic(const std::vector<Face>& simplices, int n) {
         chi += (k % 2 ? 1 : -1) * distinct;
     }
     return chi;
+}
+
+// Clears one of the report's flags, keeping the first problem found as the report's words.
+void note(MeshReport& r, bool& flag, const std::string& why) {
+    flag = false;
+    if (r.problem.empty()) r.problem = why;
+}
+
+// Each simplex's vertices sorted, noting vertices out of range and repeated ones.
+std::vector<Face> sorted_simplices(const Mesh& mesh, MeshReport& r) {
+    const int d = mesh.dim;
+    const size_t ns = mesh.num_simplices(), nv = mesh.num_vertices();
+    std::vector<Face> sorted(ns);
+    for (size_t s = 0; s < ns; ++s) {
+        Face f{};
+        for (int j = 0; j < d; ++j) {
+            f[j] = mesh.simplices[s * d + j];
+            if (f[j] >= nv) note(r, r.simplicial_complex, "simplex " + std::to_string(s) + " names a missing vertex");
+        }
+        sort_with_parity(f.data(), d);
+        if (std::adjacent_find(f.begin(), f.begin() + d) != f.begin() + d)
+            note(r, r.simplicial_complex, "simplex " + std::to_string(s) + " repeats a vertex");
+        sorted[s] = f;
+    }
+    return sorted;
+}
+
+// Whether the first n vertices of a ridge all lie on one boundary facet of the grid: each
+// vertex sits on a grid edge (lower grid vertex and axis), so the ridge lies in the facet
+// coordinate b = side when every edge runs along another axis and starts at that side.
+bool on_grid_facet(const Mesh& mesh, const GridShape& grid, const Face& ridge, int n) {
+    const int d = mesh.dim;
+    for (int b = 0; b < d; ++b)
+        for (int64_t side : {int64_t(0), grid.size[b] - 1}) {
+            bool all = true;
+            for (int j = 0; j < n && all; ++j) {
+                const uint64_t e = mesh.edge_of_vertex[ridge[j]];
+                const int axis = static_cast<int>(e % d);
+                int64_t lin = static_cast<int64_t>(e / d);
+                int64_t coord = 0;
+                for (int x = 0; x <= b; ++x) {
+                    coord = lin % grid.size[x];
+                    lin /= grid.size[x];
+                }
+                all = axis != b && coord == side;
+            }
+            if (all) return true;
+        }
+    return false;
+}
+
+// Every ridge in at most two simplices, those in one on the grid's boundary, and the two at an
+// interior ridge inducing opposite orientations.
+void check_ridges(const Mesh& mesh, const GridShape& grid, MeshReport& r) {
+    const auto ridges = ridges_of(mesh);
+    for (size_t i = 0; i < ridges.size();) {
+        size_t j = i + 1;
+        while (j < ridges.size() && ridges[j].v == ridges[i].v) ++j;
+        if (j - i > 2) {
+            note(r, r.pseudo_manifold, "a ridge is shared by " + std::to_string(j - i) + " simplices");
+        } else if (j - i == 1) {
+            ++r.boundary_ridges;
+            if (!on_grid_facet(mesh, grid, ridges[i].v, mesh.dim - 1))
+                note(r, r.boundary_on_grid_boundary, "a boundary ridge lies inside the grid (a crack) at simplex " + std::to_string(ridges[i].simplex));
+        } else if (ridges[i].sign == ridges[i + 1].sign) {
+            note(r, r.oriented, "orientation flips across a ridge at simplex " + std::to_string(ridges[i].simplex));
+        }
+        i = j;
+    }
+}
+
+// Vertex links (Theorem 2's neighbourhoods): a (d-2)-sphere inside, a ball on the boundary.
+// Either shape passes here; where the boundary lies is check_ridges' part.
+void check_vertex_links(const Mesh& mesh, MeshReport& r) {
+    const int d = mesh.dim;
+    const auto vertices_of = [&](size_t s) { return std::span<const uint64_t>(mesh.simplices.data() + s * d, static_cast<size_t>(d)); };
+    each_vertex_link(mesh.num_simplices(), vertices_of, [&](uint64_t v, const Complex& link) {
+        if (sphere_or_ball(link) != LinkShape::neither) return true;
+        note(r, r.vertex_links, "the link of vertex " + std::to_string(v) + " is neither a sphere nor a ball");
+        return false;
+    });
 }
 
 }  // namespace
@@ -112,23 +218,14 @@ LinkShape sphere_or_ball(const Complex& simplices) {
     std::vector<uint64_t> on_boundary;
     for (const auto& f : boundary) on_boundary.insert(on_boundary.end(), f.begin(), f.end());
     std::sort(on_boundary.begin(), on_boundary.end());
-    std::vector<std::pair<uint64_t, size_t>> by_vertex;
-    for (size_t s = 0; s < simplices.size(); ++s)
-        for (uint64_t v : simplices[s]) by_vertex.emplace_back(v, s);
-    std::sort(by_vertex.begin(), by_vertex.end());
-    for (size_t i = 0; i < by_vertex.size();) {
-        size_t j = i;
-        Complex link;
-        for (; j < by_vertex.size() && by_vertex[j].first == by_vertex[i].first; ++j) {
-            std::vector<uint64_t> f;
-            for (uint64_t w : simplices[by_vertex[j].second])
-                if (w != by_vertex[i].first) f.push_back(w);
-            link.push_back(std::move(f));
-        }
-        const bool boundary_vertex = std::binary_search(on_boundary.begin(), on_boundary.end(), by_vertex[i].first);
-        if (sphere_or_ball(link) != (boundary_vertex ? LinkShape::ball : LinkShape::sphere)) return LinkShape::neither;
-        i = j;
-    }
+    bool links_ok = true;
+    each_vertex_link(simplices.size(), [&](size_t s) -> const std::vector<uint64_t>& { return simplices[s]; },
+                     [&](uint64_t v, const Complex& link) {
+                         const bool boundary_vertex = std::binary_search(on_boundary.begin(), on_boundary.end(), v);
+                         links_ok = sphere_or_ball(link) == (boundary_vertex ? LinkShape::ball : LinkShape::sphere);
+                         return links_ok;
+                     });
+    if (!links_ok) return LinkShape::neither;
     std::vector<Face> as_faces(simplices.size());
     for (size_t s = 0; s < simplices.size(); ++s) std::copy(simplices[s].begin(), simplices[s].end(), as_faces[s].begin());
     const int64_t chi = euler_characteristic(as_faces, static_cast<int>(n));
@@ -152,99 +249,18 @@ std::vector<int64_t> simplex_adjacency(const Mesh& mesh) {
 
 MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid) {
     MeshReport r;
-    const int d = mesh.dim;
-    auto fail = [&](bool& flag, const std::string& why) {
-        flag = false;
-        if (r.problem.empty()) r.problem = why;
-    };
-    if (d != grid.dim) {
+    if (mesh.dim != grid.dim) {
         r.problem = "mesh and grid dimensions differ";
         r.simplicial_complex = false;
         return r;
     }
-    const size_t ns = mesh.num_simplices(), nv = mesh.num_vertices();
-    // Simplices: in range, no repeated vertex, no duplicate.
-    std::vector<Face> sorted(ns);
-    for (size_t s = 0; s < ns; ++s) {
-        Face f{};
-        for (int j = 0; j < d; ++j) {
-            f[j] = mesh.simplices[s * d + j];
-            if (f[j] >= nv) fail(r.simplicial_complex, "simplex " + std::to_string(s) + " names a missing vertex");
-        }
-        sort_with_parity(f.data(), d);
-        if (std::adjacent_find(f.begin(), f.begin() + d) != f.begin() + d)
-            fail(r.simplicial_complex, "simplex " + std::to_string(s) + " repeats a vertex");
-        sorted[s] = f;
-    }
+    std::vector<Face> sorted = sorted_simplices(mesh, r);
     if (!r.simplicial_complex) return r;
     std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) fail(r.simplicial_complex, "a simplex appears twice");
-
-    // Grid edge of each vertex: lower grid vertex (as coordinates) and axis.
-    auto on_boundary_facet = [&](const Face& ridge, int n) {
-        for (int b = 0; b < d; ++b)
-            for (int64_t side : {int64_t(0), grid.size[b] - 1}) {
-                bool all = true;
-                for (int j = 0; j < n && all; ++j) {
-                    const uint64_t e = mesh.edge_of_vertex[ridge[j]];
-                    const int axis = static_cast<int>(e % d);
-                    int64_t lin = static_cast<int64_t>(e / d);
-                    int64_t coord = 0;
-                    for (int x = 0; x <= b; ++x) {
-                        coord = lin % grid.size[x];
-                        lin /= grid.size[x];
-                    }
-                    all = axis != b && coord == side;
-                }
-                if (all) return true;
-            }
-        return false;
-    };
-    if (d >= 2) {
-        const auto ridges = ridges_of(mesh);
-        for (size_t i = 0; i < ridges.size();) {
-            size_t j = i + 1;
-            while (j < ridges.size() && ridges[j].v == ridges[i].v) ++j;
-            if (j - i > 2) fail(r.pseudo_manifold, "a ridge is shared by " + std::to_string(j - i) + " simplices");
-            else if (j - i == 1) {
-                ++r.boundary_ridges;
-                if (!on_boundary_facet(ridges[i].v, d - 1))
-                    fail(r.boundary_on_grid_boundary, "a boundary ridge lies inside the grid (a crack) at simplex " + std::to_string(ridges[i].simplex));
-            } else if (ridges[i].sign == ridges[i + 1].sign) {
-                fail(r.oriented, "orientation flips across a ridge at simplex " + std::to_string(ridges[i].simplex));
-            }
-            i = j;
-        }
-    }
-
-    // Vertex links (Theorem 2's neighbourhoods): a (d-2)-sphere inside, a ball on the boundary.
-    if (d >= 2 && d <= 4 && r.pseudo_manifold) {
-        std::vector<std::pair<uint64_t, size_t>> by_vertex;
-        for (size_t s = 0; s < ns; ++s)
-            for (int j = 0; j < d; ++j) by_vertex.emplace_back(mesh.simplices[s * d + j], s);
-        std::sort(by_vertex.begin(), by_vertex.end());
-        Complex link;
-        for (size_t i = 0; i < by_vertex.size();) {
-            size_t j = i;
-            link.clear();
-            for (; j < by_vertex.size() && by_vertex[j].first == by_vertex[i].first; ++j) {
-                std::vector<uint64_t> f;
-                for (int t = 0; t < d; ++t) {
-                    const uint64_t w = mesh.simplices[by_vertex[j].second * d + t];
-                    if (w != by_vertex[i].first) f.push_back(w);
-                }
-                std::sort(f.begin(), f.end());
-                link.push_back(std::move(f));
-            }
-            if (sphere_or_ball(link) == LinkShape::neither) {
-                fail(r.vertex_links, "the link of vertex " + std::to_string(by_vertex[i].first) + " is neither a sphere nor a ball");
-                break;
-            }
-            i = j;
-        }
-    }
-
-    r.euler_characteristic = euler_characteristic(sorted, d);
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) note(r, r.simplicial_complex, "a simplex appears twice");
+    if (mesh.dim >= 2) check_ridges(mesh, grid, r);
+    if (mesh.dim >= 2 && mesh.dim <= 4 && r.pseudo_manifold) check_vertex_links(mesh, r);
+    r.euler_characteristic = euler_characteristic(sorted, mesh.dim);
     return r;
 }
 
