@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "read_support.hpp"
+#include "io_support.hpp"
 
 namespace isohull {
 

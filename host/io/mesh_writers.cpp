@@ -2,20 +2,17 @@
 
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <stdexcept>
 
 #include <isohull/support/atomic_write.hpp>
 
+#include "io_support.hpp"
+
 namespace isohull {
 
-namespace {
+using io_detail::lower_extension;
 
-std::string extension(const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return e;
-}
+namespace {
 
 std::string npy_base(const std::string& path) { return path.substr(0, path.size() - 4); }
 
@@ -23,6 +20,20 @@ void put_float(std::ostream& out, float x) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(x));  // round-trips a float
     out << buf;
+}
+
+// The first n coordinates of vertex v, space-separated; 0 past the mesh's dimension (for the
+// formats that always hold three).
+void put_point(std::ostream& out, const Mesh& m, size_t v, int n) {
+    for (int j = 0; j < n; ++j) {
+        if (j) out << ' ';
+        put_float(out, j < m.dim ? m.positions[v * m.dim + j] : 0.0f);
+    }
+}
+
+// Simplex s's vertex indices, space-separated.
+void put_simplex(std::ostream& out, const Mesh& m, size_t s) {
+    for (int j = 0; j < m.dim; ++j) out << (j ? " " : "") << m.simplices[s * m.dim + j];
 }
 
 void write_ply(std::ostream& out, const Mesh& m, const std::vector<float>& normals) {
@@ -48,8 +59,8 @@ void write_ply(std::ostream& out, const Mesh& m, const std::vector<float>& norma
 void write_obj(std::ostream& out, const Mesh& m, const std::vector<float>& normals) {
     out << "# isohull\n";
     for (size_t v = 0; v < m.num_vertices(); ++v) {
-        out << 'v';
-        for (int j = 0; j < 3; ++j) out << ' ', put_float(out, j < m.dim ? m.positions[v * m.dim + j] : 0.0f);
+        out << "v ";
+        put_point(out, m, v, 3);
         out << '\n';
     }
     for (size_t v = 0; v < normals.size() / 3; ++v) {
@@ -75,15 +86,12 @@ void write_off(std::ostream& out, const Mesh& m) {
     else out << "nOFF\n" << m.dim << '\n';
     out << m.num_vertices() << ' ' << m.num_simplices() << " 0\n";
     for (size_t v = 0; v < m.num_vertices(); ++v) {
-        for (int j = 0; j < m.dim; ++j) {
-            if (j) out << ' ';
-            put_float(out, m.positions[v * m.dim + j]);
-        }
+        put_point(out, m, v, m.dim);
         out << '\n';
     }
     for (size_t s = 0; s < m.num_simplices(); ++s) {
-        out << m.dim;
-        for (int j = 0; j < m.dim; ++j) out << ' ' << m.simplices[s * m.dim + j];
+        out << m.dim << ' ';
+        put_simplex(out, m, s);
         out << '\n';
     }
 }
@@ -105,15 +113,12 @@ void write_vtu(std::ostream& out, const Mesh& m) {
     }
     out << "<Points>\n<DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">\n";
     for (size_t v = 0; v < m.num_vertices(); ++v) {
-        for (int j = 0; j < 3; ++j) {
-            if (j) out << ' ';
-            put_float(out, j < m.dim ? m.positions[v * m.dim + j] : 0.0f);
-        }
+        put_point(out, m, v, 3);
         out << '\n';
     }
     out << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
     for (size_t s = 0; s < m.num_simplices(); ++s) {
-        for (int j = 0; j < m.dim; ++j) out << (j ? " " : "") << m.simplices[s * m.dim + j];
+        put_simplex(out, m, s);
         out << '\n';
     }
     out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
@@ -139,12 +144,12 @@ void write_npy(std::ostream& out, const char* descr, size_t rows, int cols, cons
 }  // namespace
 
 std::vector<std::string> mesh_output_files(const std::string& path) {
-    if (extension(path) == ".npy") return {npy_base(path) + ".vertices.npy", npy_base(path) + ".simplices.npy"};
+    if (lower_extension(path) == ".npy") return {npy_base(path) + ".vertices.npy", npy_base(path) + ".simplices.npy"};
     return {path};
 }
 
 void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>& normals) {
-    const std::string ext = extension(path);
+    const std::string ext = lower_extension(path);
     if (!normals.empty() && (m.dim != 3 || normals.size() != m.num_vertices() * 3)) throw std::invalid_argument("normals need a 3D mesh, 3 per vertex");
     if (!normals.empty() && ext != ".ply" && ext != ".obj") throw std::runtime_error(path + ": normals are written to .ply and .obj only");
     if (ext == ".ply") {

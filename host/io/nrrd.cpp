@@ -8,7 +8,7 @@
 #include <map>
 #include <sstream>
 
-#include "read_support.hpp"
+#include "io_support.hpp"
 
 namespace isohull {
 

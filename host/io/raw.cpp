@@ -1,6 +1,6 @@
 #include <isohull/io/volume.hpp>
 
-#include "read_support.hpp"
+#include "io_support.hpp"
 
 namespace isohull {
 

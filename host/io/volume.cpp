@@ -1,10 +1,9 @@
 #include <isohull/io/volume.hpp>
 
-#include <filesystem>
 #include <map>
 #include <stdexcept>
 
-#include "read_support.hpp"
+#include "io_support.hpp"
 
 namespace isohull {
 
@@ -31,7 +30,7 @@ ScalarType parse_scalar_type(const std::string& name) {
 }
 
 Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims, const std::string& raw_type, const ReadProgress& progress) {
-    const std::string ext = lower(std::filesystem::path(path).extension().string());
+    const std::string ext = lower_extension(path);
     if (ext == ".nrrd" || ext == ".nhdr") return read_nrrd(path, progress);
     if (ext == ".npy") return read_npy(path, progress);
     if (raw_dims.empty() || raw_type.empty()) fail(path, "unknown format '" + ext + "': give --dims and --type for raw data, or use .nrrd, .nhdr, .npy");

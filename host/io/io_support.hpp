@@ -1,5 +1,6 @@
-// What the volume readers share: one-line errors naming the file, size checks made before
-// anything is allocated, exact reads and gzip inflation with progress. Internal to isohull::io.
+// What host/io's readers and writers share: one-line errors naming the file, size checks made
+// before anything is allocated, exact reads and gzip inflation with progress, and the
+// extension that picks a format. Internal to isohull::io.
 #pragma once
 
 #include <isohull/io/volume.hpp>
@@ -15,6 +16,8 @@ namespace isohull::io_detail {
 
 std::string lower(std::string s);
 std::string trim(const std::string& s);
+// The extension with its dot, lower case: what the formats are chosen by.
+std::string lower_extension(const std::string& path);
 
 // The number that is all of `text`, or nothing (junk after it, out of range).
 std::optional<double> whole_double(const std::string& text);

@@ -1,4 +1,4 @@
-#include "read_support.hpp"
+#include "io_support.hpp"
 
 #include <zlib.h>
 
@@ -47,6 +47,8 @@ std::string trim(const std::string& s) {
     const auto b = s.find_first_not_of(" \t\r\n"), e = s.find_last_not_of(" \t\r\n");
     return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
+
+std::string lower_extension(const std::string& path) { return lower(std::filesystem::path(path).extension().string()); }
 
 ScalarType scalar_type_in(const std::string& path, const std::string& name) {
     try {
