@@ -17,7 +17,7 @@ die() { echo "$me: $*" >&2; exit 1; }
 say() { echo "$me: $*" >&2; }
 
 data=${1:-${ISOHULL_DATA:-${XDG_CACHE_HOME:-$HOME/.cache}/isohull-data}}
-for tool in apt-get dpkg-deb tar gzip; do
+for tool in apt-get apt-cache dpkg-deb tar gzip; do
   command -v "$tool" >/dev/null || die "needs $tool (the packages come from Debian's archive)"
 done
 mkdir -p "$data/ct-head" "$data/climate" || die "cannot create $data"
