@@ -1,6 +1,6 @@
 // Extraction benchmarks, CPU and Vulkan: isohull-bench-extract [--benchmark_filter=REGEX].
 // 3D: 256^3 sphere, gyroid (8 periods) and Marschner-Lobb fields (float), and the CT head from
-// shared/data/fetch.sh when present (ISOHULL_DATA or ~/.cache/isohull-data). 4D: a 64^4
+// tests/data/fetch.sh when present (ISOHULL_DATA or ~/.cache/isohull-data). 4D: a 64^4
 // sphere and a 40x40x40x36 moving sphere. Arguments: threads, and whether calls reuse the output
 // mesh and scratch buffers (1) or start fresh as a one-shot process does (0). The vulkan_*
 // cases run the Vulkan backend on its default device (lavapipe without a GPU; the extractor
@@ -86,7 +86,7 @@ const Volume& volume(const std::string& name) {
 void extract(benchmark::State& state, const std::string& name, double iso) {
     const Volume& v = volume(name);
     if (v.data.empty()) {
-        state.SkipWithError("volume not available (run shared/data/fetch.sh)");
+        state.SkipWithError("volume not available (run tests/data/fetch.sh)");
         return;
     }
     const int threads = static_cast<int>(state.range(0));
@@ -112,7 +112,7 @@ void extract(benchmark::State& state, const std::string& name, double iso) {
 void extract_vulkan(benchmark::State& state, const std::string& name, double iso) {
     const Volume& v = volume(name);
     if (v.data.empty()) {
-        state.SkipWithError("volume not available (run shared/data/fetch.sh)");
+        state.SkipWithError("volume not available (run tests/data/fetch.sh)");
         return;
     }
     static VulkanExtractor gpu;

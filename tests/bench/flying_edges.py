@@ -5,7 +5,7 @@
 
 Needs Debian's python3-vtk9 and python3-numpy (use /usr/bin/python3: a pyenv python does not see
 them). The fields are the ones of tests/bench/bench_extract.cpp (256^3 float sphere, gyroid with
-8 periods, Marschner-Lobb; the CT head from shared/data/fetch.sh when present), sampled the same
+8 periods, Marschner-Lobb; the CT head from tests/data/fetch.sh when present), sampled the same
 way. Two modes, each the best of K (--repeat) rounds in which FlyingEdges and isohull alternate:
 "fresh", a process making one call, its output in memory it has not touched yet (a one-shot
 run; a child process of this script, and isohull's Google Benchmark binary /T/0 with one
@@ -45,7 +45,7 @@ def fields():
     yield "marschner_lobb", 0.5, *sampled(256, ml)
     data = os.environ.get("ISOHULL_DATA", os.path.expanduser("~/.cache/isohull-data"))
     raw = os.path.join(data, "ct-head", "ct_head.raw")
-    if os.path.exists(raw):  # the header of shared/data/fetch.sh: 256 x 256 x 108 int16, little endian
+    if os.path.exists(raw):  # the header of tests/data/fetch.sh: 256 x 256 x 108 int16, little endian
         volume = np.fromfile(raw, dtype="<i2").reshape(108, 256, 256)
         yield "ct_head_bone", 226.0, volume, (0.9570312, 0.9570312, 1.5)
 
