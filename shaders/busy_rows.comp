@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Trimming, 2 of 2: a row is busy unless it and the rows its cells reach (the next row along
+// busy_rows, 2 of 2: a row is busy unless it and the rows its cells reach (the next row along
 // each combination of the other axes, where the grid goes on) share one uniform sign: then it
 // has no mesh vertex and no active cell, and classification skips it (its outputs are zero).
 #include "common.glsl"

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Pass 1: the sign of every grid vertex (negative, positive, missing), and whether any is
+// classify_vertices: the sign of every grid vertex (negative, positive, missing), and whether any is
 // missing (flags[0] bit 0).
 #include "common.glsl"
 #include "read_scalar.glsl"

@@ -26,7 +26,7 @@ uint64_t workgroup_index() { return uint64_t(gl_WorkGroupID.y) * gl_NumWorkGroup
 uint64_t invocation_index() { return workgroup_index() * WORKGROUP_SIZE + gl_LocalInvocationID.x; }
 #endif
 
-// The grid, as the host fills it (host/vulkan/vulkan_extract.cpp, struct GridParams).
+// The grid, as the host fills it (host/vulkan/slabs.hpp, struct GridParams).
 layout(std140, set = 0, binding = 0) uniform Grid {
     uint dim;
     uint pad;
@@ -43,7 +43,7 @@ layout(std140, set = 0, binding = 0) uniform Grid {
     uvec4 cstride_lo;      // linear cell strides (cells per axis = size - 1)
     uvec4 cstride_hi;
     uvec4 corner_offset[16];  // corner u of a cell (bit a of u: +1 on axis a): its offset from the lowest vertex
-    // A slab of a larger grid (host/vulkan/extract_vulkan.cpp): the grid above is the slab.
+    // A slab of a larger grid (host/vulkan/slabs.hpp): the grid above is the slab.
     uint64_t vertex_base;     // the id of the slab's first own mesh vertex
     uint64_t linear_base;     // the slab's vertex 0 as a linear index of the whole grid
     uint z_offset;            // the slab's layer 0 on the slowest axis, in the whole grid

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Trimming: the busy rows' indices, in order (from the scan of the busy flags).
+// busy_rows, the list: the busy rows' indices, in order (from the scan of the busy flags).
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 1) readonly buffer Busy { uint busy[]; };         // before the scan

@@ -1,8 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Pass 3b, 5D and 6D: each cell's case looked up in the compact table's sorted case list
-// (binary search); then, as classify_cells does for the full tables, its index there (the
-// compact table's entry), its simplex count and whether it is active (packed). Case 0 is never listed.
+// count_simplices in 5D and 6D: each cell's case looked up in the compact table's sorted case
+// list (binary search); then, as count_edges_and_simplices does with a full table, its entry
+// there (its index + 1), its simplex count and whether it is active (packed). Case 0 is never
+// listed: it has entry 0, the empty one.
 #include "common.glsl"
 
 layout(std430, set = 0, binding = 1) readonly buffer Codes { uint64_t cell_code64[]; };

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Trimming, 1 of 2: per row of vertices (axis 0; rows are contiguous in linear order) whether
+// busy_rows, 1 of 2: per row of vertices (axis 0; rows are contiguous in linear order) whether
 // all its vertices are negative (0), all positive (1), or mixed or missing (2). Rows are at most
 // 65,535 vertices long here (the host trims only then: lavapipe stops longer loops).
 #include "common.glsl"

@@ -14,17 +14,17 @@ function(isohull_shader name source)
     COMMENT "Compiling ${source} (${name}) to SPIR-V")
   set(spirv_headers ${spirv_headers} ${out} PARENT_SCOPE)
 endfunction()
-foreach(s busy_rows classify_grid compact_cells compact_rows generate_simplices lookup_cells scan_add64 scan_local32 scan_local64
-          summarize_rows)
+foreach(s busy_rows compact_cells compact_rows count_edges_and_simplices lookup_cells scan_add64 scan_local32 scan_local64
+          summarize_rows write_simplices)
   isohull_shader(${s} ${s}.comp)
 endforeach()
-isohull_shader(classify_grid_lazy classify_grid.comp -DLAZY)
-isohull_shader(classify_grid_busy classify_grid.comp -DBUSY_ROWS)
-isohull_shader(classify_grid_lazy_busy classify_grid.comp -DLAZY -DBUSY_ROWS)
+isohull_shader(count_edges_and_simplices_lazy count_edges_and_simplices.comp -DLAZY)
+isohull_shader(count_edges_and_simplices_busy count_edges_and_simplices.comp -DBUSY_ROWS)
+isohull_shader(count_edges_and_simplices_lazy_busy count_edges_and_simplices.comp -DLAZY -DBUSY_ROWS)
 isohull_shader(scan_local32_packed scan_local32.comp -DPACKED)
 foreach(t 0 1 2 3 4 5 6 7)  # isohull::ScalarType
   isohull_shader(classify_vertices_${t} classify_vertices.comp -DTYPE=${t})
-  isohull_shader(generate_vertices_${t} generate_vertices.comp -DTYPE=${t})
+  isohull_shader(place_vertices_${t} place_vertices.comp -DTYPE=${t})
 endforeach()
 add_custom_target(isohull_spirv DEPENDS ${spirv_headers})
 

@@ -19,16 +19,16 @@
 
 // SPIR-V of shaders/*.comp, compiled at build time (one module per scalar type where the
 // shader reads the field).
-#include "spirv/classify_grid.h"
+#include "spirv/count_edges_and_simplices.h"
 #include "spirv/busy_rows.h"
-#include "spirv/classify_grid_busy.h"
-#include "spirv/classify_grid_lazy.h"
-#include "spirv/classify_grid_lazy_busy.h"
+#include "spirv/count_edges_and_simplices_busy.h"
+#include "spirv/count_edges_and_simplices_lazy.h"
+#include "spirv/count_edges_and_simplices_lazy_busy.h"
 #include "spirv/compact_rows.h"
 #include "spirv/summarize_rows.h"
 #include "spirv/compact_cells.h"
 #include "spirv/lookup_cells.h"
-#include "spirv/generate_simplices.h"
+#include "spirv/write_simplices.h"
 #include "spirv/scan_add64.h"
 #include "spirv/scan_local32.h"
 #include "spirv/scan_local32_packed.h"
@@ -41,14 +41,14 @@
 #include "spirv/classify_vertices_5.h"
 #include "spirv/classify_vertices_6.h"
 #include "spirv/classify_vertices_7.h"
-#include "spirv/generate_vertices_0.h"
-#include "spirv/generate_vertices_1.h"
-#include "spirv/generate_vertices_2.h"
-#include "spirv/generate_vertices_3.h"
-#include "spirv/generate_vertices_4.h"
-#include "spirv/generate_vertices_5.h"
-#include "spirv/generate_vertices_6.h"
-#include "spirv/generate_vertices_7.h"
+#include "spirv/place_vertices_0.h"
+#include "spirv/place_vertices_1.h"
+#include "spirv/place_vertices_2.h"
+#include "spirv/place_vertices_3.h"
+#include "spirv/place_vertices_4.h"
+#include "spirv/place_vertices_5.h"
+#include "spirv/place_vertices_6.h"
+#include "spirv/place_vertices_7.h"
 
 namespace isohull {
 
@@ -81,7 +81,7 @@ static_assert(offsetof(GridParams, size) == 32 && offsetof(GridParams, origin) =
               offsetof(GridParams, vstride) == 128 && offsetof(GridParams, cstride) == 160 && offsetof(GridParams, corner_offset) == 192 &&
               offsetof(GridParams, vertex_base) == 448 && sizeof(GridParams) == 480);
 
-// shaders/generate_simplices.comp's CubeEdge.
+// shaders/write_simplices.comp's CubeEdge.
 struct CubeEdge {
     int64_t offset;
     uint32_t below;
@@ -103,10 +103,10 @@ bool env_flag(const char* name) {
 struct VulkanExtractor::Impl {
     gpu::Context context;
     // Row kernels by rows per workgroup (1, 2, 4, 8: rows of 256 down to 32).
-    std::vector<Kernel> classify_grid, classify_grid_lazy, classify_grid_busy, classify_grid_lazy_busy;
-    Kernel summarize_rows, busy_rows_kernel, compact_rows, compact_cells, generate_simplices, lookup_cells, scan_add64, scan_local32, scan_local32_packed,
+    std::vector<Kernel> count_edges_and_simplices, count_edges_and_simplices_lazy, count_edges_and_simplices_busy, count_edges_and_simplices_lazy_busy;
+    Kernel summarize_rows, busy_rows_kernel, compact_rows, compact_cells, write_simplices, lookup_cells, scan_add64, scan_local32, scan_local32_packed,
         scan_local64;
-    std::vector<Kernel> classify_vertices, generate_vertices;  // by ScalarType
+    std::vector<Kernel> classify_vertices, place_vertices;  // by ScalarType
 
     // Buffers reused between calls, grown when too small.
     enum Slot { uniforms, field, signs, flags, masks, vertex_local, cell_codes, cell_local, active_cells, edges,
@@ -147,7 +147,7 @@ struct VulkanExtractor::Impl {
           busy_rows_kernel(context, code(spirv_busy_rows), 3),
           compact_rows(context, code(spirv_compact_rows), 4),
           compact_cells(context, code(spirv_compact_cells), 5),
-          generate_simplices(context, code(spirv_generate_simplices), 11),
+          write_simplices(context, code(spirv_write_simplices), 11),
           lookup_cells(context, code(spirv_lookup_cells), 5),
           scan_add64(context, code(spirv_scan_add64), 2),
           scan_local32(context, code(spirv_scan_local32), 2),
@@ -158,17 +158,17 @@ struct VulkanExtractor::Impl {
         const std::span<const uint32_t> cv[] = {code(spirv_classify_vertices_0), code(spirv_classify_vertices_1), code(spirv_classify_vertices_2),
                                                 code(spirv_classify_vertices_3), code(spirv_classify_vertices_4), code(spirv_classify_vertices_5),
                                                 code(spirv_classify_vertices_6), code(spirv_classify_vertices_7)};
-        const std::span<const uint32_t> gv[] = {code(spirv_generate_vertices_0), code(spirv_generate_vertices_1), code(spirv_generate_vertices_2),
-                                                code(spirv_generate_vertices_3), code(spirv_generate_vertices_4), code(spirv_generate_vertices_5),
-                                                code(spirv_generate_vertices_6), code(spirv_generate_vertices_7)};
+        const std::span<const uint32_t> gv[] = {code(spirv_place_vertices_0), code(spirv_place_vertices_1), code(spirv_place_vertices_2),
+                                                code(spirv_place_vertices_3), code(spirv_place_vertices_4), code(spirv_place_vertices_5),
+                                                code(spirv_place_vertices_6), code(spirv_place_vertices_7)};
         for (const auto& c : cv) classify_vertices.emplace_back(context, c, 3);
         for (uint32_t per : {1u, 2u, 4u, 8u}) {
-            classify_grid.emplace_back(context, code(spirv_classify_grid), 7, per);
-            classify_grid_lazy.emplace_back(context, code(spirv_classify_grid_lazy), 5, per);
-            classify_grid_busy.emplace_back(context, code(spirv_classify_grid_busy), 8, per);
-            classify_grid_lazy_busy.emplace_back(context, code(spirv_classify_grid_lazy_busy), 6, per);
+            count_edges_and_simplices.emplace_back(context, code(spirv_count_edges_and_simplices), 7, per);
+            count_edges_and_simplices_lazy.emplace_back(context, code(spirv_count_edges_and_simplices_lazy), 5, per);
+            count_edges_and_simplices_busy.emplace_back(context, code(spirv_count_edges_and_simplices_busy), 8, per);
+            count_edges_and_simplices_lazy_busy.emplace_back(context, code(spirv_count_edges_and_simplices_lazy_busy), 6, per);
         }
-        for (const auto& c : gv) generate_vertices.emplace_back(context, c, 6);
+        for (const auto& c : gv) place_vertices.emplace_back(context, c, 6);
     }
 
     uint64_t max_binding_bytes = 0;  // VulkanOptions::max_binding_bytes
@@ -456,13 +456,13 @@ void VulkanExtractor::Impl::classify_slab(const ScalarField& f, const ExtractOpt
     if (d <= 4) {
         std::vector<gpu::BufferRef> b = {&sign, &flag, &mask, &vlocal, &*buffers[table_offsets], &codes, &clocal};
         if (trim) b.push_back(&*buffers[busy_rows]);
-        rec->dispatch_rows(trim ? classify_grid_busy[lanes] : classify_grid[lanes], grid, b, sub.size[0], busy_count, axis1);
+        rec->dispatch_rows(trim ? count_edges_and_simplices_busy[lanes] : count_edges_and_simplices[lanes], grid, b, sub.size[0], busy_count, axis1);
     } else {
         Buffer& codes64 = buffer(cell_codes64, snc * 8);
         if (trim) rec->fill(codes64, 0, VK_WHOLE_SIZE, 0);
         std::vector<gpu::BufferRef> b = {&sign, &flag, &mask, &vlocal, &codes64};
         if (trim) b.push_back(&*buffers[busy_rows]);
-        rec->dispatch_rows(trim ? classify_grid_lazy_busy[lanes] : classify_grid_lazy[lanes], grid, b, sub.size[0], busy_count, axis1);
+        rec->dispatch_rows(trim ? count_edges_and_simplices_lazy_busy[lanes] : count_edges_and_simplices_lazy[lanes], grid, b, sub.size[0], busy_count, axis1);
         rec->copy(codes64, 0, buffer(cell_codes64_host, snc * 8), 0, snc * 8);
         rec->timestamp();
         const std::vector<double> ms = rec->submit();
@@ -528,12 +528,12 @@ void VulkanExtractor::Impl::record_generation(gpu::Recorder& rec, ScalarType typ
     rec.timestamp();
     if (s.vertices > 0) {
         const gpu::BufferRef b[] = {field_for_passes, &*buffers[masks], &*buffers[vertex_local], &*levels[0][0], pos, eov};
-        rec.dispatch(generate_vertices[static_cast<int>(type)], grid, b, s.vertices);
+        rec.dispatch(place_vertices[static_cast<int>(type)], grid, b, s.vertices);
     }
     if (s.active > 0) {
         const gpu::BufferRef b[] = {&cells, &*buffers[cell_codes], &*buffers[cell_local], &*levels[1][0], &*buffers[table_offsets],
                                     &*buffers[table_edges], &*buffers[edges], &*buffers[masks], &*buffers[vertex_local], &*levels[0][0], simp};
-        rec.dispatch(generate_simplices, grid, b, s.active);
+        rec.dispatch(write_simplices, grid, b, s.active);
     }
     rec.timestamp();
 }

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Pass 5: per active cell, its table entry's simplices, each table edge mapped to the mesh
+// write_simplices: per active cell, its table entry's simplices, each table edge mapped to the mesh
 // vertex on it: the id of the first vertex of the edge's lower grid vertex plus its marked
 // edges on lower axes.
 #include "common.glsl"

@@ -1,13 +1,15 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Pass 2, one invocation per grid vertex v (a row dispatch), reading the signs of the corners
-// of the cell whose lowest vertex is v once for both:
+// count_edges and count_simplices (with mark_complete_cells), one invocation per grid vertex v
+// (a row dispatch), reading the signs of the corners of the cell whose lowest vertex is v once
+// for both:
 // - v's mask of +axis edges that carry a mesh vertex (bipolar, and in some cell without a
 //   missing vertex) and their count, the number to scan;
 // - that cell's case (bit u: corner u = v plus the axes of u's bits is positive; 0 for a cell
 //   touching a missing vertex) and, with a full table, its simplex count and whether it is
-//   active (packed, see common.glsl). With LAZY (5D, 6D) only the 64-bit case: the host collects the distinct ones, fills
-//   their lazy entries and uploads a compact table for lookup_cells.
+//   active (packed, see common.glsl). With LAZY (5D, 6D) only the 64-bit case: the host
+//   collects the distinct ones, fills their lazy entries and uploads a compact table for
+//   lookup_cells.
 #define ROW_KERNEL
 #include "common.glsl"
 

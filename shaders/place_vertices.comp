@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Pass 4: the mesh vertices on the grid vertices' marked edges, in edge order: linear
+// place_vertices: the mesh vertices on the grid vertices' marked edges, in edge order: linear
 // interpolation in float, t = (iso - a) / (b - a), position = origin + spacing * (index + t),
 // the CPU's formula operation for operation (`precise`: no fused multiply-add). The division
 // is done in double and rounded to float: a double quotient of two floats rounds to the
