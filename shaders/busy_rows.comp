@@ -14,7 +14,7 @@ void main() {
     if (i >= dispatch.count) return;
     const uint r = uint(i), d = grid.dim, n0 = axis_size(0);
     const uint s = row_state[r];
-    bool quiet = s != kMissing;
+    bool quiet = s != kMixedRow;
     uint coord[6];
     uint rest = r;
     for (uint a = 1; a < d; ++a) {

@@ -71,8 +71,11 @@ uint pack_cell(uint simplices) { return simplices | (simplices > 0 ? 1u << 16 : 
 uint64_t cell_first_simplex(uint local, uint64_t block) { return uint64_t(local & 0xffffu) + (block & 0xffffffffu); }
 uint64_t cell_active_slot(uint local, uint64_t block) { return uint64_t(local >> 16) + (block >> 32); }
 
-// Vertex signs, as on the CPU: negative, positive, missing (NaN).
+// Vertex signs, as on the CPU (core/threshold.hpp): negative, positive, missing (NaN).
 const uint kNegative = 0u, kPositive = 1u, kMissing = 2u;
+// Row states (summarize_rows): all negative, all positive (kNegative, kPositive), or neither:
+// mixed, or with a missing vertex.
+const uint kMixedRow = 2u;
 
 // Coordinates of vertex v along axis a.
 // Buffer indices are 32-bit (GLSL's rule): a grid vertex or cell is a uint within its binding,

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // busy_rows, 1 of 2: per row of vertices (axis 0; rows are contiguous in linear order) whether
-// all its vertices are negative (0), all positive (1), or mixed or missing (2). Rows are at most
+// all its vertices are negative, all positive, or neither (kMixedRow: mixed or missing). Rows are at most
 // 65,535 vertices long here (the host trims only then: lavapipe stops longer loops).
 #include "common.glsl"
 
@@ -18,5 +18,5 @@ void main() {
         all &= s;
         any |= s;
     }
-    row_state[r] = all == any && any != kMissing ? any : kMissing;
+    row_state[r] = all == any && any != kMissing ? any : kMixedRow;
 }
