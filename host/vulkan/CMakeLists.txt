@@ -28,7 +28,7 @@ foreach(t 0 1 2 3 4 5 6 7)  # isohull::ScalarType
 endforeach()
 add_custom_target(isohull_spirv DEPENDS ${spirv_headers})
 
-isohull_library(vulkan context.cpp extract_vulkan.cpp)
+isohull_library(vulkan buffers.cpp context.cpp embed.cpp engine.cpp extract_vulkan.cpp kernels.cpp passes.cpp slabs.cpp table_upload.cpp)
 add_dependencies(isohull_vulkan isohull_spirv)
 target_include_directories(isohull_vulkan PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(isohull_vulkan PUBLIC isohull_core PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS})

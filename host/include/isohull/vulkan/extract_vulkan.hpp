@@ -36,7 +36,6 @@ public:
                  VulkanPassTimes* times = nullptr);
 
 private:
-    friend class VulkanEmbeddedExtractor;  // the same passes on a caller's device (embed.hpp)
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,65 @@
+// The backend's buffers by name, kept between extractions and grown on demand: a grid of the
+// same size or smaller allocates nothing. Internal to host/vulkan.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <utility>
+
+#include "context.hpp"
+
+namespace isohull::gpu {
+
+enum class BufferName {
+    // Written by the host.
+    uniforms,       // shaders/common.glsl's Grid (GridParams)
+    field,          // the slab's values, dense
+    table_offsets,  // the cube table (or the compact one, 5D and 6D): simplex offsets by case
+    table_edges,    // its simplices' cube edges, a byte each
+    table_cases,    // 5D and 6D: the compact table's sorted cases
+    cube_edges,     // write_simplices' CubeEdge per cube edge
+    // Read by the host.
+    busy_count,     // the number of busy rows
+    totals,         // the scans' totals
+    cell_codes64_host,
+    positions,
+    edge_of_vertex,
+    simplices,
+    // Only the passes touch these (device-local memory).
+    field_device,   // staging: the field, and the outputs, on the device
+    positions_device,
+    edge_of_vertex_device,
+    simplices_device,
+    signs,
+    flags,
+    row_states,
+    busy_flags,
+    busy_local,
+    busy_rows,
+    busy_scan,      // levels of the busy flags' scan (index: level)
+    edge_masks,
+    vertex_counts,  // each vertex's mesh-vertex count, then its scan within blocks
+    vertex_scan,    // levels of the vertex counts' scan
+    cell_codes,     // each cell's table entry
+    cell_codes64,   // 5D and 6D: each cell's 64-bit case
+    cell_counts,    // each cell's packed simplex count and active flag, then its scan
+    cell_scan,      // levels of the cell counts' scan
+    active_cells,
+};
+
+class BufferPool {
+public:
+    explicit BufferPool(const Context& context) : context_(context) {}
+    // Buffer `index` of `name` (the scans' levels), of at least `bytes`: the one kept, or a new
+    // one when that is smaller. Throws std::runtime_error beyond the device's binding limit.
+    Buffer& get(BufferName name, uint64_t bytes, uint32_t index = 0);
+    // One made before by get() (std::logic_error if none was).
+    Buffer& at(BufferName name, uint32_t index = 0);
+
+private:
+    const Context& context_;
+    std::map<std::pair<BufferName, uint32_t>, std::optional<Buffer>> buffers_;
+};
+
+}  // namespace isohull::gpu

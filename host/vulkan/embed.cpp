@@ -1,0 +1,54 @@
+#include <isohull/vulkan/embed.hpp>
+
+#include <algorithm>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "engine.hpp"
+
+namespace isohull {
+
+struct VulkanEmbeddedExtractor::Impl {
+    gpu::Engine engine;
+    std::optional<gpu::SlabTotals> prepared;  // what prepare() classified, until record() generates it
+    std::optional<gpu::Recorder> recording;   // its descriptor sets live until the next call
+    explicit Impl(const VulkanDeviceHandles& h)
+        : engine(gpu::Context::Borrowed{h.instance, h.physical_device, h.device, h.queue_family, h.queue}) {}
+};
+
+VulkanEmbeddedExtractor::VulkanEmbeddedExtractor(const VulkanDeviceHandles& handles) : impl_(std::make_unique<Impl>(handles)) {}
+VulkanEmbeddedExtractor::~VulkanEmbeddedExtractor() = default;
+
+VulkanMeshSizes VulkanEmbeddedExtractor::prepare(const ScalarField& field, const ExtractOptions& options) {
+    gpu::Engine& e = impl_->engine;
+    impl_->recording.reset();
+    impl_->prepared.reset();
+    const gpu::SlabPlan plan = e.plan(field);
+    if (plan.slabs != 1)
+        throw std::runtime_error("grid too large to embed: it needs " + std::to_string(plan.slabs) + " slabs on " + e.context().device_name());
+    VulkanPassTimes times;
+    impl_->prepared = e.classify(field, options, plan, plan.slab(field.shape, 0), 0, times);
+    return {field.shape.dim, impl_->prepared->vertices, impl_->prepared->simplices};
+}
+
+void VulkanEmbeddedExtractor::record(VkCommandBuffer cmd, VkBuffer vertex_buffer, VkDeviceSize vertex_offset, VkBuffer index_buffer,
+                                     VkDeviceSize index_offset) {
+    gpu::Engine& e = impl_->engine;
+    if (!impl_->prepared) throw std::logic_error("VulkanEmbeddedExtractor::record before prepare");
+    const uint64_t align = e.context().properties().limits.minStorageBufferOffsetAlignment;
+    if (vertex_offset % align || index_offset % align)
+        throw std::invalid_argument("buffer offsets must be multiples of minStorageBufferOffsetAlignment (" + std::to_string(align) + ")");
+    const gpu::SlabTotals s = *impl_->prepared;
+    const uint64_t d = static_cast<uint64_t>(s.dim), vertex_bytes = s.vertices * d * 4, index_bytes = s.simplices * d * 4;
+    const gpu::Buffer& edge_of_vertex = e.buffers().get(gpu::BufferName::edge_of_vertex, s.vertices * 8);  // not asked for: scratch
+    impl_->recording.reset();
+    impl_->recording.emplace(e.context(), vk::CommandBuffer(cmd), 8);
+    e.record_generation(*impl_->recording, s,
+                        {gpu::BufferRef(vertex_buffer, vertex_offset, std::max<uint64_t>(vertex_bytes, 4)), edge_of_vertex,
+                         gpu::BufferRef(index_buffer, index_offset, std::max<uint64_t>(index_bytes, 4))});
+    impl_->recording->finish_for_drawing();
+    impl_->prepared.reset();
+}
+
+}  // namespace isohull

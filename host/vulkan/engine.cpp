@@ -1,0 +1,213 @@
+#include "engine.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace isohull::gpu {
+
+namespace {
+
+double total(const std::vector<double>& ms) { return std::accumulate(ms.begin(), ms.end(), 0.0); }
+
+}  // namespace
+
+uint64_t Engine::binding_limit() const {
+    const uint64_t device = context_.properties().limits.maxStorageBufferRange;
+    return max_binding_bytes_ ? std::min(device, max_binding_bytes_) : device;
+}
+
+SlabPlan Engine::plan(const ScalarField& f) const {
+    check_grid_shape(f.shape);
+    if (static_cast<uint64_t>(f.shape.num_vertices()) > std::numeric_limits<uint32_t>::max())
+        throw std::runtime_error("grid too large for 32-bit vertex indices on the Vulkan backend");
+    return SlabPlan::of(f.shape, scalar_type_size(f.type), binding_limit(), context_.device_name());
+}
+
+void Engine::throw_validation_messages() {
+    if (auto messages = context_.take_validation_messages(); !messages.empty())
+        throw std::runtime_error("Vulkan validation: " + messages.front() +
+                                 (messages.size() > 1 ? " (and " + std::to_string(messages.size() - 1) + " more)" : ""));
+}
+
+const Buffer& Engine::field_for_passes() { return buffers_.at(staged_ ? BufferName::field_device : BufferName::field); }
+
+// What the host writes for a slab: the uniform block, the field, the tables.
+const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base) {
+    const int d = f.shape.dim;
+    const GridParams p = grid_params(f.shape, plan, slab, o.isovalue, vertex_base);
+    Buffer& grid = buffers_.get(BufferName::uniforms, sizeof p);
+    std::memcpy(grid.data(), &p, sizeof p);
+    copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type)).data());
+    if (d <= CellTable::kMaxFullDim) tables_.upload_full(d, o.pure_hull);
+    tables_.upload_cube_edges(d, o.pure_hull, p);
+    return grid;
+}
+
+SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
+                            VulkanPassTimes& times) {
+    const bool lazy = f.shape.dim > CellTable::kMaxFullDim;
+    const Buffer& grid = upload_slab(f, o, plan, slab, vertex_base);
+    const std::optional<uint64_t> busy_rows = classify_vertices(grid, f.type, slab, times);
+    std::optional<Recorder> rec(std::in_place, context_, 64, 8);
+    rec->timestamp();
+    count_edges_and_simplices({*rec, kernels_, grid, buffers_}, slab, busy_rows, lazy);
+    if (lazy) lookup_cells(rec, grid, slab, o, times);
+    rec->timestamp();
+    const Buffer& totals = scan({*rec, kernels_, grid, buffers_}, plan, slab);
+    rec->timestamp();
+    const std::vector<double> ms = rec->submit();  // ..., the scans
+    times.classify += total(ms) - ms.back();
+    times.scan += ms.back();
+    return read_totals(totals, f, plan, slab, vertex_base);
+}
+
+// classify_vertices and, where rows are short enough, busy_rows (submitted: the host reads the
+// number of busy rows). Returns that number, or nothing when every row is to be classified.
+std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, VulkanPassTimes& times) {
+    const uint64_t vertices = slab.grid_vertices(), bytes = vertices * scalar_type_size(type);
+    const uint64_t rows = vertices / static_cast<uint64_t>(slab.shape.size[0]);
+    const bool trim = slab.shape.size[0] <= BusyRows::kMaxRowLength;
+    Recorder rec(context_, 64, 8);
+    if (staged_) rec.copy(buffers_.at(BufferName::field), 0, buffers_.get(BufferName::field_device, bytes), 0, bytes);
+    rec.timestamp();
+    const PassTarget t{rec, kernels_, grid, buffers_};
+    const Buffer& signs = buffers_.get(BufferName::signs, vertices);
+    ClassifyVertices{.type = type, .field = field_for_passes(), .signs = signs, .flags = buffers_.get(BufferName::flags, 16), .vertices = vertices}
+        .record(t);
+    const Buffer& count = buffers_.get(BufferName::busy_count, 16);
+    if (trim) BusyRows{.signs = signs, .rows = rows, .list = buffers_.get(BufferName::busy_rows, rows * 4), .count = count}.record(t);
+    rec.timestamp();
+    times.classify += total(rec.submit());
+    if (!trim) return std::nullopt;
+    return count.as<uint64_t>()[0];
+}
+
+void Engine::count_edges_and_simplices(const PassTarget& t, const Slab& slab, std::optional<uint64_t> busy_rows, bool lazy) {
+    const uint64_t vertices = slab.grid_vertices(), cells = slab.cells();
+    CountEdgesAndSimplices{
+        .shape = slab.shape,
+        .signs = buffers_.at(BufferName::signs),
+        .flags = buffers_.at(BufferName::flags),
+        .edge_masks = buffers_.get(BufferName::edge_masks, (vertices + 3) / 4 * 4),  // whole words: trimming zero-fills it
+        .vertex_counts = buffers_.get(BufferName::vertex_counts, vertices * 4),
+        .cell_codes = buffers_.get(BufferName::cell_codes, cells * 4),
+        .cell_counts = buffers_.get(BufferName::cell_counts, cells * 4),
+        .table_offsets = lazy ? nullptr : &buffers_.at(BufferName::table_offsets),
+        .cell_codes64 = lazy ? &buffers_.get(BufferName::cell_codes64, cells * 8) : nullptr,
+        .busy_rows = busy_rows ? &buffers_.at(BufferName::busy_rows) : nullptr,
+        .rows = busy_rows ? *busy_rows : vertices / static_cast<uint64_t>(slab.shape.size[0]),
+    }.record(t);
+}
+
+// 5D and 6D: the cases `rec` computed are read back (it is submitted), their lazy entries
+// uploaded as a compact table, and lookup_cells recorded into a new `rec`.
+void Engine::lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& o, VulkanPassTimes& times) {
+    const uint64_t cells = slab.cells();
+    const Buffer& codes64 = buffers_.at(BufferName::cell_codes64);
+    const Buffer& host_codes = buffers_.get(BufferName::cell_codes64_host, cells * 8);
+    rec->copy(codes64, 0, host_codes, 0, cells * 8);
+    rec->timestamp();
+    times.classify += total(rec->submit());
+    const uint64_t cases = tables_.upload_compact(slab.shape.dim, o.pure_hull, {host_codes.as<uint64_t>(), cells});
+    rec.emplace(context_, 64, 8);
+    rec->timestamp();
+    LookupCells{.cell_codes64 = codes64,
+                .table_cases = buffers_.at(BufferName::table_cases),
+                .table_offsets = buffers_.at(BufferName::table_offsets),
+                .cell_codes = buffers_.at(BufferName::cell_codes),
+                .cell_counts = buffers_.at(BufferName::cell_counts),
+                .cells = cells,
+                .cases = cases}
+        .record({*rec, kernels_, grid, buffers_});
+}
+
+// scan_vertices and scan_simplices, and the copies of what the host needs into `totals`: both
+// totals and where the slab's own vertices end (layer owned_end is numbered, for the ids the
+// top cells use, but owned by the next slab).
+const Buffer& Engine::scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab) {
+    const uint64_t vertices = slab.grid_vertices(), cells = slab.cells(), owned_end = plan.owned_vertices_end(slab);
+    const Buffer& vertex_counts = buffers_.at(BufferName::vertex_counts);
+    const Buffer& vertex_sums = scan_vertices(vertex_counts, vertices).record(t);
+    const Buffer& cell_sums = scan_simplices(buffers_.at(BufferName::cell_counts), cells).record(t);
+    const Buffer& totals = buffers_.get(BufferName::totals, 32);
+    t.recorder.copy(vertex_sums, (vertices + 1023) / 1024 * 8, totals, 0, 8);
+    t.recorder.copy(cell_sums, (cells + 1023) / 1024 * 8, totals, 8, 8);
+    if (owned_end < vertices) {
+        t.recorder.copy(vertex_counts, owned_end * 4, totals, 16, 4);
+        t.recorder.copy(vertex_sums, owned_end / 1024 * 8, totals, 24, 8);
+    }
+    return totals;
+}
+
+SlabTotals Engine::read_totals(const Buffer& totals, const ScalarField& f, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base) const {
+    const uint64_t* t = totals.as<uint64_t>();
+    const bool shared_top = plan.owned_vertices_end(slab) < slab.grid_vertices();
+    SlabTotals s{.dim = f.shape.dim, .type = f.type, .cells = slab.cells()};
+    s.vertices = shared_top ? (t[2] & 0xffffffffu) + t[3] : t[0];  // t[2]: a 32-bit count
+    s.simplices = t[1] & 0xffffffffu;  // packed: see pack_cell
+    s.active = t[1] >> 32;
+    if (vertex_base + s.vertices > std::numeric_limits<uint32_t>::max())
+        throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
+    return s;
+}
+
+void Engine::record_generation(Recorder& rec, const SlabTotals& s, const Outputs& out) {
+    const PassTarget t{rec, kernels_, buffers_.at(BufferName::uniforms), buffers_};
+    const Buffer& active_cells = buffers_.get(BufferName::active_cells, s.active * 4);
+    const Buffer &cell_codes = buffers_.at(BufferName::cell_codes), &cell_counts = buffers_.at(BufferName::cell_counts);
+    const Buffer &cell_sums = buffers_.at(BufferName::cell_scan), &table_offsets = buffers_.at(BufferName::table_offsets);
+    const Buffer &edge_masks = buffers_.at(BufferName::edge_masks), &vertex_counts = buffers_.at(BufferName::vertex_counts);
+    const Buffer& vertex_sums = buffers_.at(BufferName::vertex_scan);
+    rec.timestamp();
+    CompactCells{.cell_codes = cell_codes,
+                 .table_offsets = table_offsets,
+                 .cell_counts = cell_counts,
+                 .cell_sums = cell_sums,
+                 .active_cells = active_cells,
+                 .cells = s.cells}
+        .record(t);
+    rec.timestamp();
+    PlaceVertices{.type = s.type,
+                  .field = field_for_passes(),
+                  .edge_masks = edge_masks,
+                  .vertex_counts = vertex_counts,
+                  .vertex_sums = vertex_sums,
+                  .positions = out.positions,
+                  .edge_of_vertex = out.edge_of_vertex,
+                  .vertices = s.vertices}
+        .record(t);
+    WriteSimplices{.active_cells = active_cells,
+                   .cell_codes = cell_codes,
+                   .cell_counts = cell_counts,
+                   .cell_sums = cell_sums,
+                   .table_offsets = table_offsets,
+                   .table_edges = buffers_.at(BufferName::table_edges),
+                   .cube_edges = buffers_.at(BufferName::cube_edges),
+                   .edge_masks = edge_masks,
+                   .vertex_counts = vertex_counts,
+                   .vertex_sums = vertex_sums,
+                   .simplices = out.simplices,
+                   .active = s.active}
+        .record(t);
+    rec.timestamp();
+}
+
+void Engine::record_generation_for_host(Recorder& rec, const SlabTotals& s) {
+    const uint64_t d = static_cast<uint64_t>(s.dim);
+    const uint64_t bytes[3] = {s.vertices * d * sizeof(float), s.vertices * 8, s.simplices * d * 4};
+    const Buffer* host[3] = {&buffers_.get(BufferName::positions, bytes[0]), &buffers_.get(BufferName::edge_of_vertex, bytes[1]),
+                             &buffers_.get(BufferName::simplices, bytes[2])};
+    if (!staged_) return record_generation(rec, s, {*host[0], *host[1], *host[2]});
+    const Buffer* device[3] = {&buffers_.get(BufferName::positions_device, bytes[0]), &buffers_.get(BufferName::edge_of_vertex_device, bytes[1]),
+                               &buffers_.get(BufferName::simplices_device, bytes[2])};
+    record_generation(rec, s, {*device[0], *device[1], *device[2]});
+    for (int k = 0; k < 3; ++k)
+        if (bytes[k]) rec.copy(*device[k], 0, *host[k], 0, bytes[k]);
+}
+
+}  // namespace isohull::gpu

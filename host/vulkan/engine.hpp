@@ -1,0 +1,80 @@
+// The extraction passes over one slab on one Context, for both public APIs: VulkanExtractor
+// (slab by slab, into a Mesh) and VulkanEmbeddedExtractor (one slab, generation recorded into
+// a caller's command buffer). Internal to host/vulkan.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include <isohull/core/extract_options.hpp>
+#include <isohull/core/grid.hpp>
+#include <isohull/vulkan/options.hpp>
+
+#include "buffers.hpp"
+#include "context.hpp"
+#include "kernels.hpp"
+#include "passes.hpp"
+#include "slabs.hpp"
+#include "table_upload.hpp"
+
+namespace isohull::gpu {
+
+// What classification found in a slab: the sizes of its outputs and of the generation passes.
+struct SlabTotals {
+    int dim = 0;
+    ScalarType type = ScalarType::f32;
+    uint64_t cells = 0;  // grid cells held
+    uint64_t vertices = 0, simplices = 0, active = 0;  // the slab's own mesh vertices, its simplices and active cells
+};
+
+// Where generation writes: the pool's buffers, or a caller's.
+struct Outputs {
+    BufferRef positions, edge_of_vertex, simplices;
+};
+
+class Engine {
+public:
+    // On a Context made from ContextOptions, or on a caller's device (Context::Borrowed).
+    template <class ContextArgument>
+    explicit Engine(const ContextArgument& c, uint64_t max_binding_bytes = 0, bool staging = false)
+        : context_(c), kernels_(context_), buffers_(context_), tables_(buffers_), max_binding_bytes_(max_binding_bytes),
+          staged_(staging || !context_.unified_memory()) {}
+
+    const Context& context() const { return context_; }
+    BufferPool& buffers() { return buffers_; }
+
+    // The grid's checks (check_grid_shape, 32-bit vertex indices) and its slabs.
+    SlabPlan plan(const ScalarField& field) const;
+    // classify_vertices to scan_simplices for one slab, submitted and waited for.
+    SlabTotals classify(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
+                        VulkanPassTimes& times);
+    // compact_cells, place_vertices, write_simplices into `rec`, for the slab classify() last
+    // returned `totals` of: they read the buffers it left in the pool.
+    void record_generation(Recorder& rec, const SlabTotals& totals, const Outputs& out);
+    // The same into the pool's host buffers positions, edge_of_vertex and simplices.
+    void record_generation_for_host(Recorder& rec, const SlabTotals& totals);
+    // Throws std::runtime_error with the validation layer's messages, if it left any.
+    void throw_validation_messages();
+
+private:
+    uint64_t binding_limit() const;
+    const Buffer& field_for_passes();
+    const Buffer& upload_slab(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab,
+                              uint64_t vertex_base);
+    std::optional<uint64_t> classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, VulkanPassTimes& times);
+    void count_edges_and_simplices(const PassTarget& t, const Slab& slab, std::optional<uint64_t> busy_rows, bool lazy);
+    void lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& options, VulkanPassTimes& times);
+    const Buffer& scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab);
+    SlabTotals read_totals(const Buffer& totals, const ScalarField& field, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base) const;
+
+    Context context_;
+    Kernels kernels_;
+    BufferPool buffers_;
+    TableUploader tables_;
+    uint64_t max_binding_bytes_;  // VulkanOptions::max_binding_bytes
+    // Staged: the field is copied into device memory before the passes and the outputs out of
+    // it after them (without unified memory, or when asked for: VulkanOptions::staging).
+    bool staged_;
+};
+
+}  // namespace isohull::gpu

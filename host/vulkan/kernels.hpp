@@ -1,0 +1,35 @@
+// Every compute pipeline of the backend, made once per Context, under the pass names of
+// host/README.md. Internal to host/vulkan.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <isohull/core/grid.hpp>
+
+#include "context.hpp"
+
+namespace isohull::gpu {
+
+class Kernels {
+public:
+    explicit Kernels(const Context& context);
+
+    const Kernel& classify_vertices(ScalarType type) const { return classify_vertices_[static_cast<size_t>(type)]; }
+    const Kernel& place_vertices(ScalarType type) const { return place_vertices_[static_cast<size_t>(type)]; }
+    // The variant for rows of `row_length` vertices: a full table or (lazy, 5D and 6D) the
+    // 64-bit cases only; every row or the busy rows listed.
+    const Kernel& count_edges_and_simplices(bool lazy, bool listed_rows, int64_t row_length) const;
+
+    const Kernel summarize_rows, busy_rows, compact_rows;
+    const Kernel lookup_cells, compact_cells, write_simplices;
+    const Kernel scan_local32, scan_local32_packed, scan_local64, scan_add64;
+
+private:
+    std::vector<Kernel> classify_vertices_, place_vertices_;  // by ScalarType
+    // By variant (lazy * 2 + listed_rows), then by rows per workgroup (1, 2, 4, 8).
+    std::array<std::vector<Kernel>, 4> count_edges_and_simplices_;
+};
+
+}  // namespace isohull::gpu

@@ -1,0 +1,95 @@
+#include "passes.hpp"
+
+#include <vector>
+
+namespace isohull::gpu {
+
+void ClassifyVertices::record(const PassTarget& t) const {
+    t.recorder.fill(flags, 0, 4, 0);
+    const BufferRef b[] = {field, signs, flags};
+    t.recorder.dispatch(t.kernels.classify_vertices(type), t.grid, b, vertices);
+}
+
+void BusyRows::record(const PassTarget& t) const {
+    const Buffer& states = t.buffers.get(BufferName::row_states, rows * 4);
+    const Buffer& busy = t.buffers.get(BufferName::busy_flags, rows * 4);
+    const Buffer& busy_local = t.buffers.get(BufferName::busy_local, rows * 4);  // the flags again, scanned
+    {
+        const BufferRef b[] = {signs, states};
+        t.recorder.dispatch(t.kernels.summarize_rows, t.grid, b, rows);
+    }
+    {
+        const BufferRef b[] = {states, busy, busy_local};
+        t.recorder.dispatch(t.kernels.busy_rows, t.grid, b, rows);
+    }
+    const Buffer& sums = Scan{busy_local, rows, BufferName::busy_scan, false}.record(t);
+    const BufferRef b[] = {busy, busy_local, sums, list};
+    t.recorder.dispatch(t.kernels.compact_rows, t.grid, b, rows);
+    t.recorder.copy(sums, (rows + 1023) / 1024 * 8, count, 0, 8);
+}
+
+void CountEdgesAndSimplices::record(const PassTarget& t) const {
+    if (busy_rows) {
+        for (const Buffer* b : {&edge_masks, &vertex_counts, &cell_codes, &cell_counts, cell_codes64})
+            if (b) t.recorder.fill(*b, 0, VK_WHOLE_SIZE, 0);
+    }
+    std::vector<BufferRef> b = {signs, flags, edge_masks, vertex_counts};
+    if (cell_codes64) {
+        b.push_back(*cell_codes64);
+    } else {
+        b.insert(b.end(), {*table_offsets, cell_codes, cell_counts});
+    }
+    if (busy_rows) b.push_back(*busy_rows);
+    // Listed rows are found by division; every row by the dispatch's y and z (common.glsl).
+    const uint64_t axis1 = busy_rows || shape.dim < 2 ? 0 : static_cast<uint64_t>(shape.size[1]);
+    const Kernel& kernel = t.kernels.count_edges_and_simplices(cell_codes64 != nullptr, busy_rows != nullptr, shape.size[0]);
+    t.recorder.dispatch_rows(kernel, t.grid, b, static_cast<uint64_t>(shape.size[0]), rows, axis1);
+}
+
+void LookupCells::record(const PassTarget& t) const {
+    const BufferRef b[] = {cell_codes64, table_cases, table_offsets, cell_codes, cell_counts};
+    t.recorder.dispatch(t.kernels.lookup_cells, t.grid, b, cells, 256, cases);
+}
+
+const Buffer& Scan::record(const PassTarget& t) const {
+    std::vector<uint64_t> counts;  // elements per level, each with one extra for the total
+    for (uint64_t m = count; counts.empty() || m > 1024;) {
+        m = (m + 1023) / 1024 + 1;
+        counts.push_back(m);
+    }
+    counts.push_back(1);
+    std::vector<const Buffer*> level;
+    for (size_t k = 0; k < counts.size(); ++k) {
+        level.push_back(&t.buffers.get(levels, counts[k] * 8, static_cast<uint32_t>(k)));
+        if (counts[k] > 1) t.recorder.fill(*level.back(), (counts[k] - 1) * 8, 8, 0);  // the extra element's count
+    }
+    const BufferRef up[] = {values, *level[0]};
+    t.recorder.dispatch(packed ? t.kernels.scan_local32_packed : t.kernels.scan_local32, t.grid, up, count, 1024);
+    for (size_t k = 0; k + 1 < counts.size(); ++k) {
+        const BufferRef b[] = {*level[k], *level[k + 1]};
+        t.recorder.dispatch(t.kernels.scan_local64, t.grid, b, counts[k], 1024);
+    }
+    for (size_t k = counts.size() - 1; k-- > 1;) {
+        const BufferRef b[] = {*level[k - 1], *level[k]};
+        t.recorder.dispatch(t.kernels.scan_add64, t.grid, b, counts[k - 1]);
+    }
+    return *level[0];
+}
+
+void CompactCells::record(const PassTarget& t) const {
+    const BufferRef b[] = {cell_codes, table_offsets, cell_counts, cell_sums, active_cells};
+    t.recorder.dispatch(t.kernels.compact_cells, t.grid, b, cells);
+}
+
+void PlaceVertices::record(const PassTarget& t) const {
+    const BufferRef b[] = {field, edge_masks, vertex_counts, vertex_sums, positions, edge_of_vertex};
+    t.recorder.dispatch(t.kernels.place_vertices(type), t.grid, b, vertices);
+}
+
+void WriteSimplices::record(const PassTarget& t) const {
+    const BufferRef b[] = {active_cells, cell_codes, cell_counts, cell_sums, table_offsets, table_edges, cube_edges, edge_masks,
+                           vertex_counts, vertex_sums, simplices};
+    t.recorder.dispatch(t.kernels.write_simplices, t.grid, b, active);
+}
+
+}  // namespace isohull::gpu
