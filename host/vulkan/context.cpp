@@ -22,6 +22,12 @@ bool has_required_features(const vk::raii::PhysicalDevice& pd) {
            f12.shaderInt8;
 }
 
+void require_features(const vk::raii::PhysicalDevice& pd) {
+    if (!has_required_features(pd))
+        throw std::runtime_error(std::string("Vulkan device ") + pd.getProperties().deviceName.data() +
+                                 " lacks 64-bit integers, doubles or 8/16-bit storage");
+}
+
 int type_rank(vk::PhysicalDeviceType t) {
     switch (t) {
         case vk::PhysicalDeviceType::eDiscreteGpu: return 0;
@@ -30,6 +36,49 @@ int type_rank(vk::PhysicalDeviceType t) {
         case vk::PhysicalDeviceType::eCpu: return 3;
         default: return 4;
     }
+}
+
+// The device `wanted` names: an index, or a substring of its name.
+size_t named_device(const std::vector<vk::raii::PhysicalDevice>& devices, const std::string& wanted) {
+    const bool numeric = std::all_of(wanted.begin(), wanted.end(), [](char c) { return c >= '0' && c <= '9'; });
+    for (size_t i = 0; i < devices.size(); ++i) {
+        const std::string name = devices[i].getProperties().deviceName.data();
+        if (numeric ? std::stoul(wanted) == i : name.find(wanted) != std::string::npos) {
+            require_features(devices[i]);
+            return i;
+        }
+    }
+    std::string names;
+    for (size_t i = 0; i < devices.size(); ++i) names += (i ? ", " : "") + std::to_string(i) + ": " + devices[i].getProperties().deviceName.data();
+    throw std::runtime_error("no Vulkan device matches '" + wanted + "' (devices: " + names + ")");
+}
+
+// The first device of the best type (discrete, integrated, virtual, CPU) with the features.
+size_t best_device(const std::vector<vk::raii::PhysicalDevice>& devices) {
+    int chosen = -1;
+    for (size_t i = 0; i < devices.size(); ++i) {
+        if (!has_required_features(devices[i])) continue;
+        if (chosen < 0 || type_rank(devices[i].getProperties().deviceType) < type_rank(devices[chosen].getProperties().deviceType))
+            chosen = static_cast<int>(i);
+    }
+    if (chosen < 0) throw std::runtime_error("no Vulkan device with 64-bit integers, doubles and 8/16-bit storage");
+    return static_cast<size_t>(chosen);
+}
+
+// A queue family with compute and timestamps (the pass times come from device timestamps).
+uint32_t compute_queue_family(const vk::raii::PhysicalDevice& pd, const std::string& name) {
+    const auto families = pd.getQueueFamilyProperties();
+    for (uint32_t q = 0; q < families.size(); ++q)
+        if ((families[q].queueFlags & vk::QueueFlagBits::eCompute) && families[q].timestampValidBits > 0) return q;
+    throw std::runtime_error("Vulkan device " + name + " has no compute queue with timestamps");
+}
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+
+bool has_layer(const vk::raii::Context& loader, const std::string& layer) {
+    for (const auto& l : loader.enumerateInstanceLayerProperties())
+        if (layer == l.layerName.data()) return true;
+    return false;
 }
 
 }  // namespace
@@ -57,6 +106,19 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(VkDebugUtilsMessageSeverityFl
 }
 
 Context::Context(const ContextOptions& options) {
+    create_instance(options.validation);
+    auto devices = instance_.enumeratePhysicalDevices();
+    if (devices.empty()) throw std::runtime_error("no Vulkan device");
+    std::string wanted = options.device;
+    if (wanted.empty())
+        if (const char* env = std::getenv("ISOHULL_VULKAN_DEVICE")) wanted = env;
+    physical_ = std::move(devices[wanted.empty() ? best_device(devices) : named_device(devices, wanted)]);
+    finish_setup();
+    queue_family_ = compute_queue_family(physical_, device_name_);
+    create_device();
+}
+
+void Context::create_instance(bool validation) {
     vk::ApplicationInfo app("isohull", 1, "isohull", 1, kApiVersion);
     std::vector<const char*> layers, extensions;
     const vk::ValidationFeatureEnableEXT sync = vk::ValidationFeatureEnableEXT::eSynchronizationValidation;
@@ -67,60 +129,22 @@ Context::Context(const ContextOptions& options) {
             vk::DebugUtilsMessageTypeFlagBitsEXT::ePerformance,
         &Context::on_message, this);
     vk::InstanceCreateInfo info({}, &app);
-    if (options.validation) {
-        bool found = false;
-        for (const auto& l : loader_.enumerateInstanceLayerProperties()) found = found || std::string(l.layerName.data()) == "VK_LAYER_KHRONOS_validation";
-        if (!found) throw std::runtime_error("Vulkan validation requested, but VK_LAYER_KHRONOS_validation is not installed (Debian: vulkan-validationlayers)");
-        layers.push_back("VK_LAYER_KHRONOS_validation");
+    if (validation) {
+        if (!has_layer(loader_, kValidationLayer))
+            throw std::runtime_error("Vulkan validation requested, but VK_LAYER_KHRONOS_validation is not installed (Debian: vulkan-validationlayers)");
+        layers.push_back(kValidationLayer);
         extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        // Chained into the instance too, so that its creation and destruction are validated.
         features.pNext = &messenger_info;
         info.pNext = &features;
     }
     info.setPEnabledLayerNames(layers);
     info.setPEnabledExtensionNames(extensions);
     instance_ = vk::raii::Instance(loader_, info);
-    if (options.validation) messenger_ = vk::raii::DebugUtilsMessengerEXT(instance_, messenger_info);
+    if (validation) messenger_ = vk::raii::DebugUtilsMessengerEXT(instance_, messenger_info);
+}
 
-    auto devices = instance_.enumeratePhysicalDevices();
-    if (devices.empty()) throw std::runtime_error("no Vulkan device");
-    std::string wanted = options.device;
-    if (wanted.empty())
-        if (const char* env = std::getenv("ISOHULL_VULKAN_DEVICE")) wanted = env;
-    int chosen = -1;
-    if (!wanted.empty()) {
-        const bool numeric = std::all_of(wanted.begin(), wanted.end(), [](char c) { return c >= '0' && c <= '9'; });
-        for (size_t i = 0; i < devices.size() && chosen < 0; ++i) {
-            const std::string name = devices[i].getProperties().deviceName.data();
-            if (numeric ? std::stoul(wanted) == i : name.find(wanted) != std::string::npos) chosen = static_cast<int>(i);
-        }
-        if (chosen < 0) {
-            std::string names;
-            for (size_t i = 0; i < devices.size(); ++i) names += (i ? ", " : "") + std::to_string(i) + ": " + devices[i].getProperties().deviceName.data();
-            throw std::runtime_error("no Vulkan device matches '" + wanted + "' (devices: " + names + ")");
-        }
-        if (!has_required_features(devices[chosen]))
-            throw std::runtime_error(std::string("Vulkan device ") + devices[chosen].getProperties().deviceName.data() +
-                                     " lacks 64-bit integers, doubles or 8/16-bit storage");
-    } else {
-        for (size_t i = 0; i < devices.size(); ++i) {
-            if (!has_required_features(devices[i])) continue;
-            if (chosen < 0 || type_rank(devices[i].getProperties().deviceType) < type_rank(devices[chosen].getProperties().deviceType))
-                chosen = static_cast<int>(i);
-        }
-        if (chosen < 0) throw std::runtime_error("no Vulkan device with 64-bit integers, doubles and 8/16-bit storage");
-    }
-    physical_ = std::move(devices[chosen]);
-    finish_setup();
-
-    const auto families = physical_.getQueueFamilyProperties();
-    bool found_queue = false;
-    for (uint32_t q = 0; q < families.size() && !found_queue; ++q)
-        if ((families[q].queueFlags & vk::QueueFlagBits::eCompute) && families[q].timestampValidBits > 0) {
-            queue_family_ = q;
-            found_queue = true;
-        }
-    if (!found_queue) throw std::runtime_error("Vulkan device " + device_name_ + " has no compute queue with timestamps");
-
+void Context::create_device() {
     const float priority = 1.0f;
     vk::DeviceQueueCreateInfo queue_info({}, queue_family_, 1, &priority);
     vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features>
@@ -138,9 +162,7 @@ Context::Context(const Borrowed& h) : borrowed_(true) {
     device_ = vk::raii::Device(physical_, h.device);
     queue_ = vk::raii::Queue(device_, h.queue);
     queue_family_ = h.queue_family;
-    if (!has_required_features(physical_))
-        throw std::runtime_error("Vulkan device " + std::string(physical_.getProperties().deviceName.data()) +
-                                 " lacks 64-bit integers, doubles or 8/16-bit storage");
+    require_features(physical_);
     finish_setup();
 }
 
@@ -212,14 +234,23 @@ Kernel::Kernel(const Context& context, std::span<const uint32_t> spirv, uint32_t
     pipeline_ = vk::raii::Pipeline(context.device(), nullptr, vk::ComputePipelineCreateInfo({}, stage, *layout_));
 }
 
+namespace {
+
+// One set a dispatch: a uniform buffer and up to 16 storage buffers.
+vk::raii::DescriptorPool descriptor_pool(const Context& context, uint32_t max_dispatches) {
+    const std::array<vk::DescriptorPoolSize, 2> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformBuffer, max_dispatches),
+                                                         vk::DescriptorPoolSize(vk::DescriptorType::eStorageBuffer, 16 * max_dispatches)};
+    return vk::raii::DescriptorPool(context.device(),
+                                    vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, max_dispatches, sizes));
+}
+
+}  // namespace
+
 Recorder::Recorder(const Context& context, uint32_t max_dispatches, uint32_t max_timestamps)
     : context_(context), max_timestamps_(max_timestamps) {
     pool_ = vk::raii::CommandPool(context.device(), vk::CommandPoolCreateInfo({}, context.queue_family()));
     commands_ = vk::raii::CommandBuffers(context.device(), vk::CommandBufferAllocateInfo(*pool_, vk::CommandBufferLevel::ePrimary, 1));
-    const std::array<vk::DescriptorPoolSize, 2> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformBuffer, max_dispatches),
-                                                         vk::DescriptorPoolSize(vk::DescriptorType::eStorageBuffer, 16 * max_dispatches)};
-    descriptors_ = vk::raii::DescriptorPool(context.device(),
-                                            vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, max_dispatches, sizes));
+    descriptors_ = descriptor_pool(context, max_dispatches);
     queries_ = vk::raii::QueryPool(context.device(), vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, max_timestamps));
     cmd_ = *commands_[0];
     commands_[0].begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
@@ -227,10 +258,7 @@ Recorder::Recorder(const Context& context, uint32_t max_dispatches, uint32_t max
 }
 
 Recorder::Recorder(const Context& context, vk::CommandBuffer external, uint32_t max_dispatches) : context_(context), cmd_(external) {
-    const std::array<vk::DescriptorPoolSize, 2> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformBuffer, max_dispatches),
-                                                         vk::DescriptorPoolSize(vk::DescriptorType::eStorageBuffer, 16 * max_dispatches)};
-    descriptors_ = vk::raii::DescriptorPool(context.device(),
-                                            vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, max_dispatches, sizes));
+    descriptors_ = descriptor_pool(context, max_dispatches);
     // What our own submissions wrote before is read by these passes.
     const vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eHostWrite,
                                     vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);

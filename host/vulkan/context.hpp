@@ -60,6 +60,8 @@ public:
     std::vector<std::string> take_validation_messages();
 
 private:
+    void create_instance(bool validation);
+    void create_device();
     void finish_setup();
     static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
                                                      const VkDebugUtilsMessengerCallbackDataEXT*, void*);
