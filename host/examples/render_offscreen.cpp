@@ -104,50 +104,72 @@ std::array<float, 16> camera() {
     return m;
 }
 
-int run(const std::string& out, uint32_t size) {
-    const bool validate = std::getenv("ISOHULL_VULKAN_VALIDATION") && std::string(std::getenv("ISOHULL_VULKAN_VALIDATION")) != "0";
+// The debug messenger's settings: warnings and errors, counted by on_message.
+vk::DebugUtilsMessengerCreateInfoEXT messenger_info() {
+    return vk::DebugUtilsMessengerCreateInfoEXT({}, vk::DebugUtilsMessageSeverityFlagBitsEXT::eWarning | vk::DebugUtilsMessageSeverityFlagBitsEXT::eError,
+                                                vk::DebugUtilsMessageTypeFlagBitsEXT::eGeneral | vk::DebugUtilsMessageTypeFlagBitsEXT::eValidation,
+                                                &on_message);
+}
+
+// The renderer's instance, with the validation layer (synchronization validation included)
+// when asked for.
+struct Instance {
     vk::raii::Context loader;
-    vk::ApplicationInfo app("isohull-render-offscreen", 1, nullptr, 0, VK_API_VERSION_1_2);
-    std::vector<const char*> layers, extensions;
-    const vk::ValidationFeatureEnableEXT sync = vk::ValidationFeatureEnableEXT::eSynchronizationValidation;
-    vk::ValidationFeaturesEXT features(sync);
-    vk::DebugUtilsMessengerCreateInfoEXT messenger_info({}, vk::DebugUtilsMessageSeverityFlagBitsEXT::eWarning | vk::DebugUtilsMessageSeverityFlagBitsEXT::eError,
-                                                        vk::DebugUtilsMessageTypeFlagBitsEXT::eGeneral | vk::DebugUtilsMessageTypeFlagBitsEXT::eValidation,
-                                                        &on_message);
-    vk::InstanceCreateInfo info({}, &app);
-    if (validate) {
-        layers.push_back("VK_LAYER_KHRONOS_validation");
-        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-        features.pNext = &messenger_info;
-        info.pNext = &features;
+    vk::raii::Instance instance{nullptr};
+    vk::raii::DebugUtilsMessengerEXT messenger{nullptr};
+
+    explicit Instance(bool validate) {
+        vk::ApplicationInfo app("isohull-render-offscreen", 1, nullptr, 0, VK_API_VERSION_1_2);
+        std::vector<const char*> layers, extensions;
+        const vk::ValidationFeatureEnableEXT sync = vk::ValidationFeatureEnableEXT::eSynchronizationValidation;
+        vk::ValidationFeaturesEXT features(sync);
+        const vk::DebugUtilsMessengerCreateInfoEXT messages = messenger_info();
+        vk::InstanceCreateInfo info({}, &app);
+        if (validate) {
+            layers.push_back("VK_LAYER_KHRONOS_validation");
+            extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+            features.pNext = &messages;  // also reports on the instance's creation and destruction
+            info.pNext = &features;
+        }
+        info.setPEnabledLayerNames(layers);
+        info.setPEnabledExtensionNames(extensions);
+        instance = vk::raii::Instance(loader, info);
+        if (validate) messenger = vk::raii::DebugUtilsMessengerEXT(instance, messages);
     }
-    info.setPEnabledLayerNames(layers);
-    info.setPEnabledExtensionNames(extensions);
-    vk::raii::Instance instance(loader, info);
-    vk::raii::DebugUtilsMessengerEXT messenger = validate ? vk::raii::DebugUtilsMessengerEXT(instance, messenger_info) : vk::raii::DebugUtilsMessengerEXT(nullptr);
+};
 
-    // The first device with a graphics and compute queue.
-    vk::raii::PhysicalDevices devices(instance);
-    if (devices.empty()) throw std::runtime_error("no Vulkan device");
-    vk::raii::PhysicalDevice pd = std::move(devices[0]);
+// The first physical device, with a graphics and compute queue and the features isohull's
+// shaders need.
+struct Device {
+    vk::raii::PhysicalDevice physical{nullptr};
     uint32_t family = 0;
-    const auto families = pd.getQueueFamilyProperties();
-    while (family < families.size() && !((families[family].queueFlags & vk::QueueFlagBits::eGraphics) && (families[family].queueFlags & vk::QueueFlagBits::eCompute)))
-        ++family;
-    if (family == families.size()) throw std::runtime_error("no graphics and compute queue");
-    const float priority = 1;
-    vk::DeviceQueueCreateInfo queue_info({}, family, 1, &priority);
-    // The features isohull's shaders need.
-    vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features> chain;
-    chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(queue_info);
-    isohull::enable_vulkan_features(chain.get<vk::PhysicalDeviceFeatures2>(), chain.get<vk::PhysicalDeviceVulkan11Features>(),
-                                   chain.get<vk::PhysicalDeviceVulkan12Features>());
-    vk::raii::Device device(pd, chain.get<vk::DeviceCreateInfo>());
-    vk::raii::Queue queue = device.getQueue(family, 0);
+    vk::raii::Device device{nullptr};
+    vk::raii::Queue queue{nullptr};
 
-    // isohull on this device: sizes first, then buffers of exactly that size.
-    constexpr int n = 64;
-    const std::vector<float> values = gyroid(n);
+    explicit Device(const vk::raii::Instance& instance) {
+        vk::raii::PhysicalDevices devices(instance);
+        if (devices.empty()) throw std::runtime_error("no Vulkan device");
+        physical = std::move(devices[0]);
+        const auto families = physical.getQueueFamilyProperties();
+        const auto wanted = vk::QueueFlagBits::eGraphics | vk::QueueFlagBits::eCompute;
+        while (family < families.size() && (families[family].queueFlags & wanted) != wanted) ++family;
+        if (family == families.size()) throw std::runtime_error("no graphics and compute queue");
+        const float priority = 1;
+        vk::DeviceQueueCreateInfo queue_info({}, family, 1, &priority);
+        vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features> chain;
+        chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(queue_info);
+        isohull::enable_vulkan_features(chain.get<vk::PhysicalDeviceFeatures2>(), chain.get<vk::PhysicalDeviceVulkan11Features>(),
+                                       chain.get<vk::PhysicalDeviceVulkan12Features>());
+        device = vk::raii::Device(physical, chain.get<vk::DeviceCreateInfo>());
+        queue = device.getQueue(family, 0);
+    }
+    BufferWithMemory buffer(vk::DeviceSize size, vk::BufferUsageFlags usage, vk::MemoryPropertyFlags flags = {}) const {
+        return make_buffer(physical, device, size, usage, flags);
+    }
+};
+
+// The gyroid on an n^3 grid over [-1, 1]^3 (values kept by the caller).
+isohull::ScalarField gyroid_field(const std::vector<float>& values, int n) {
     isohull::GridShape shape;
     shape.dim = 3;
     for (int a = 0; a < 3; ++a) {
@@ -155,99 +177,150 @@ int run(const std::string& out, uint32_t size) {
         shape.origin[a] = -1;
         shape.spacing[a] = 2.0 / (n - 1);
     }
-    isohull::VulkanEmbeddedExtractor extractor({*instance, *pd, *device, family, *queue});
-    const isohull::VulkanMeshSizes sizes =
-        extractor.prepare(isohull::ScalarField::dense(shape, isohull::ScalarType::f32, values.data()), {.isovalue = 0.0});
-    auto vertices = make_buffer(pd, device, sizes.position_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eVertexBuffer, {});
-    auto indices = make_buffer(pd, device, sizes.index_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eIndexBuffer, {});
+    return isohull::ScalarField::dense(shape, isohull::ScalarType::f32, values.data());
+}
 
-    // Offscreen target, render pass, pipeline.
-    const vk::Format color_format = vk::Format::eR8G8B8A8Unorm, depth_format = vk::Format::eD32Sfloat;
-    auto color = make_image(pd, device, size, color_format, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc,
-                            vk::ImageAspectFlagBits::eColor);
-    auto depth = make_image(pd, device, size, depth_format, vk::ImageUsageFlagBits::eDepthStencilAttachment, vk::ImageAspectFlagBits::eDepth);
-    const std::array<vk::AttachmentDescription, 2> attachments = {
-        vk::AttachmentDescription({}, color_format, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eClear, vk::AttachmentStoreOp::eStore,
-                                  vk::AttachmentLoadOp::eDontCare, vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
-                                  vk::ImageLayout::eTransferSrcOptimal),
-        vk::AttachmentDescription({}, depth_format, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eClear, vk::AttachmentStoreOp::eDontCare,
-                                  vk::AttachmentLoadOp::eDontCare, vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
-                                  vk::ImageLayout::eDepthStencilAttachmentOptimal)};
-    const vk::AttachmentReference color_ref(0, vk::ImageLayout::eColorAttachmentOptimal), depth_ref(1, vk::ImageLayout::eDepthStencilAttachmentOptimal);
-    const vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, color_ref, {}, &depth_ref);
-    // The color writes are done before the copy out.
-    const vk::SubpassDependency after(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eTransfer,
-                                      vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead);
-    vk::raii::RenderPass render_pass(device, vk::RenderPassCreateInfo({}, attachments, subpass, after));
-    const std::array<vk::ImageView, 2> views = {*color.view, *depth.view};
-    vk::raii::Framebuffer framebuffer(device, vk::FramebufferCreateInfo({}, *render_pass, views, size, size, 1));
+// The offscreen color and depth images, one render pass that leaves the color image ready for
+// the copy out, and its framebuffer.
+struct Target {
+    static constexpr vk::Format kColor = vk::Format::eR8G8B8A8Unorm, kDepth = vk::Format::eD32Sfloat;
+    uint32_t size;
+    ImageWithMemory color, depth;
+    vk::raii::RenderPass render_pass{nullptr};
+    vk::raii::Framebuffer framebuffer{nullptr};
 
-    vk::raii::ShaderModule vert(device, vk::ShaderModuleCreateInfo({}, sizeof spirv_render_mesh_vert, spirv_render_mesh_vert));
-    vk::raii::ShaderModule frag(device, vk::ShaderModuleCreateInfo({}, sizeof spirv_render_mesh_frag, spirv_render_mesh_frag));
-    const std::array<vk::PipelineShaderStageCreateInfo, 2> stages = {
-        vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vert, "main"),
-        vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *frag, "main")};
-    const vk::VertexInputBindingDescription binding(0, 3 * sizeof(float));
-    const vk::VertexInputAttributeDescription attribute(0, 0, vk::Format::eR32G32B32Sfloat, 0);
-    const vk::PipelineVertexInputStateCreateInfo input({}, binding, attribute);
-    const vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
-    const vk::Viewport viewport(0, 0, static_cast<float>(size), static_cast<float>(size), 0, 1);
-    const vk::Rect2D scissor({0, 0}, {size, size});
-    const vk::PipelineViewportStateCreateInfo viewport_state({}, viewport, scissor);
-    vk::PipelineRasterizationStateCreateInfo raster({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone);
-    raster.lineWidth = 1;
-    const vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
-    const vk::PipelineDepthStencilStateCreateInfo depth_state({}, true, true, vk::CompareOp::eLess);
-    vk::PipelineColorBlendAttachmentState blend;
-    blend.colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA;
-    const vk::PipelineColorBlendStateCreateInfo blend_state({}, false, vk::LogicOp::eCopy, blend);
-    const vk::PushConstantRange push(vk::ShaderStageFlagBits::eVertex, 0, 64);
-    vk::raii::PipelineLayout layout(device, vk::PipelineLayoutCreateInfo({}, {}, push));
-    vk::raii::Pipeline pipeline(device, nullptr,
-                                vk::GraphicsPipelineCreateInfo({}, stages, &input, &assembly, nullptr, &viewport_state, &raster, &multisample,
-                                                               &depth_state, &blend_state, nullptr, *layout, *render_pass, 0));
+    Target(const Device& d, uint32_t side)
+        : size(side),
+          color(make_image(d.physical, d.device, side, kColor, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc,
+                           vk::ImageAspectFlagBits::eColor)),
+          depth(make_image(d.physical, d.device, side, kDepth, vk::ImageUsageFlagBits::eDepthStencilAttachment, vk::ImageAspectFlagBits::eDepth)) {
+        const std::array<vk::AttachmentDescription, 2> attachments = {
+            vk::AttachmentDescription({}, kColor, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eClear, vk::AttachmentStoreOp::eStore,
+                                      vk::AttachmentLoadOp::eDontCare, vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
+                                      vk::ImageLayout::eTransferSrcOptimal),
+            vk::AttachmentDescription({}, kDepth, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eClear, vk::AttachmentStoreOp::eDontCare,
+                                      vk::AttachmentLoadOp::eDontCare, vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
+                                      vk::ImageLayout::eDepthStencilAttachmentOptimal)};
+        const vk::AttachmentReference color_ref(0, vk::ImageLayout::eColorAttachmentOptimal), depth_ref(1, vk::ImageLayout::eDepthStencilAttachmentOptimal);
+        const vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, color_ref, {}, &depth_ref);
+        // The color writes are done before the copy out.
+        const vk::SubpassDependency after(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eTransfer,
+                                          vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead);
+        render_pass = vk::raii::RenderPass(d.device, vk::RenderPassCreateInfo({}, attachments, subpass, after));
+        const std::array<vk::ImageView, 2> views = {*color.view, *depth.view};
+        framebuffer = vk::raii::Framebuffer(d.device, vk::FramebufferCreateInfo({}, *render_pass, views, size, size, 1));
+    }
+    vk::Rect2D area() const { return vk::Rect2D({0, 0}, {size, size}); }
+};
 
-    auto readback = make_buffer(pd, device, static_cast<vk::DeviceSize>(size) * size * 4, vk::BufferUsageFlagBits::eTransferDst,
-                                vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent);
+// Triangles from a vertex buffer of 3 floats a vertex, shaded with depth test, the
+// view-projection matrix as a push constant.
+struct MeshPipeline {
+    vk::raii::PipelineLayout layout{nullptr};
+    vk::raii::Pipeline pipeline{nullptr};
 
-    // One command buffer: extraction, then drawing, then the copy out.
-    vk::raii::CommandPool pool(device, vk::CommandPoolCreateInfo({}, family));
-    vk::raii::CommandBuffers commands(device, vk::CommandBufferAllocateInfo(*pool, vk::CommandBufferLevel::ePrimary, 1));
-    auto& cmd = commands[0];
-    cmd.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
-    extractor.record(*cmd, *vertices.buffer, 0, *indices.buffer, 0);
+    MeshPipeline(const Device& d, const Target& target) {
+        vk::raii::ShaderModule vert(d.device, vk::ShaderModuleCreateInfo({}, sizeof spirv_render_mesh_vert, spirv_render_mesh_vert));
+        vk::raii::ShaderModule frag(d.device, vk::ShaderModuleCreateInfo({}, sizeof spirv_render_mesh_frag, spirv_render_mesh_frag));
+        const std::array<vk::PipelineShaderStageCreateInfo, 2> stages = {
+            vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vert, "main"),
+            vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *frag, "main")};
+        const vk::VertexInputBindingDescription binding(0, 3 * sizeof(float));
+        const vk::VertexInputAttributeDescription attribute(0, 0, vk::Format::eR32G32B32Sfloat, 0);
+        const vk::PipelineVertexInputStateCreateInfo input({}, binding, attribute);
+        const vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
+        const vk::Viewport viewport(0, 0, static_cast<float>(target.size), static_cast<float>(target.size), 0, 1);
+        const vk::Rect2D scissor = target.area();
+        const vk::PipelineViewportStateCreateInfo viewport_state({}, viewport, scissor);
+        vk::PipelineRasterizationStateCreateInfo raster({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone);
+        raster.lineWidth = 1;
+        const vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
+        const vk::PipelineDepthStencilStateCreateInfo depth_state({}, true, true, vk::CompareOp::eLess);
+        vk::PipelineColorBlendAttachmentState blend;
+        blend.colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA;
+        const vk::PipelineColorBlendStateCreateInfo blend_state({}, false, vk::LogicOp::eCopy, blend);
+        const vk::PushConstantRange push(vk::ShaderStageFlagBits::eVertex, 0, 64);
+        layout = vk::raii::PipelineLayout(d.device, vk::PipelineLayoutCreateInfo({}, {}, push));
+        pipeline = vk::raii::Pipeline(d.device, nullptr,
+                                      vk::GraphicsPipelineCreateInfo({}, stages, &input, &assembly, nullptr, &viewport_state, &raster, &multisample,
+                                                                     &depth_state, &blend_state, nullptr, *layout, *target.render_pass, 0));
+    }
+};
+
+// The mesh drawn into the target and the image copied into `readback`.
+void record_drawing(const vk::raii::CommandBuffer& cmd, const Target& target, const MeshPipeline& mesh, const isohull::VulkanMeshSizes& sizes,
+                    const BufferWithMemory& vertices, const BufferWithMemory& indices, const BufferWithMemory& readback) {
     const std::array<vk::ClearValue, 2> clear = {vk::ClearColorValue(std::array<float, 4>{0.08f, 0.09f, 0.12f, 1.0f}), vk::ClearDepthStencilValue(1.0f, 0)};
-    cmd.beginRenderPass(vk::RenderPassBeginInfo(*render_pass, *framebuffer, scissor, clear), vk::SubpassContents::eInline);
-    cmd.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline);
+    cmd.beginRenderPass(vk::RenderPassBeginInfo(*target.render_pass, *target.framebuffer, target.area(), clear), vk::SubpassContents::eInline);
+    cmd.bindPipeline(vk::PipelineBindPoint::eGraphics, *mesh.pipeline);
     const auto view_projection = camera();
-    cmd.pushConstants<float>(*layout, vk::ShaderStageFlagBits::eVertex, 0, view_projection);
+    cmd.pushConstants<float>(*mesh.layout, vk::ShaderStageFlagBits::eVertex, 0, view_projection);
     if (sizes.simplices > 0) {
         cmd.bindVertexBuffers(0, *vertices.buffer, vk::DeviceSize(0));
         cmd.bindIndexBuffer(*indices.buffer, 0, vk::IndexType::eUint32);
         cmd.drawIndexed(static_cast<uint32_t>(sizes.simplices * 3), 1, 0, 0, 0);
     }
     cmd.endRenderPass();
-    cmd.copyImageToBuffer(*color.image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer,
+    const uint32_t size = target.size;
+    cmd.copyImageToBuffer(*target.color.image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer,
                           vk::BufferImageCopy(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0}, {size, size, 1}));
     const vk::MemoryBarrier to_host(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
     cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, to_host, nullptr, nullptr);
-    cmd.end();
-    vk::raii::Fence fence(device, vk::FenceCreateInfo());
-    const vk::CommandBuffer handle = *cmd;
-    queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
-    if (device.waitForFences(*fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess) throw std::runtime_error("waiting for the device failed");
+}
 
+void submit_and_wait(const Device& d, const vk::raii::CommandBuffer& cmd) {
+    vk::raii::Fence fence(d.device, vk::FenceCreateInfo());
+    const vk::CommandBuffer handle = *cmd;
+    d.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
+    if (d.device.waitForFences(*fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess) throw std::runtime_error("waiting for the device failed");
+}
+
+// The image as a PNG at `out` (written beside it, then renamed: no half-written file); returns
+// the number of lit pixels.
+uint64_t write_png(const BufferWithMemory& readback, uint32_t size, const std::string& out) {
     const auto* pixels = static_cast<const uint8_t*>(readback.memory.mapMemory(0, VK_WHOLE_SIZE));
     uint64_t lit = 0;
     for (uint64_t i = 0; i < static_cast<uint64_t>(size) * size; ++i) lit += pixels[4 * i] > 40;  // the background's red is 20
     const std::string tmp = out + ".tmp";
-    if (!stbi_write_png(tmp.c_str(), static_cast<int>(size), static_cast<int>(size), 4, pixels, static_cast<int>(size) * 4) ||
-        std::rename(tmp.c_str(), out.c_str()) != 0)
-        throw std::runtime_error(out + ": cannot write the PNG");
+    const bool written = stbi_write_png(tmp.c_str(), static_cast<int>(size), static_cast<int>(size), 4, pixels, static_cast<int>(size) * 4) &&
+                         std::rename(tmp.c_str(), out.c_str()) == 0;
     readback.memory.unmapMemory();
+    if (!written) throw std::runtime_error(out + ": cannot write the PNG");
+    return lit;
+}
+
+int run(const std::string& out, uint32_t size) {
+    const bool validate = std::getenv("ISOHULL_VULKAN_VALIDATION") && std::string(std::getenv("ISOHULL_VULKAN_VALIDATION")) != "0";
+    const Instance instance(validate);
+    const Device d(instance.instance);
+
+    // isohull on this device: sizes first, then buffers of exactly that size.
+    constexpr int n = 64;
+    const std::vector<float> values = gyroid(n);
+    isohull::VulkanEmbeddedExtractor extractor({*instance.instance, *d.physical, *d.device, d.family, *d.queue});
+    const isohull::VulkanMeshSizes sizes = extractor.prepare(gyroid_field(values, n), {.isovalue = 0.0});
+    const auto vertices = d.buffer(sizes.position_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eVertexBuffer);
+    const auto indices = d.buffer(sizes.index_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eIndexBuffer);
+
+    const Target target(d, size);
+    const MeshPipeline mesh(d, target);
+    const auto readback = d.buffer(static_cast<vk::DeviceSize>(size) * size * 4, vk::BufferUsageFlagBits::eTransferDst,
+                                   vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent);
+
+    // One command buffer: extraction, then drawing, then the copy out.
+    vk::raii::CommandPool pool(d.device, vk::CommandPoolCreateInfo({}, d.family));
+    vk::raii::CommandBuffers commands(d.device, vk::CommandBufferAllocateInfo(*pool, vk::CommandBufferLevel::ePrimary, 1));
+    const auto& cmd = commands[0];
+    cmd.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+    extractor.record(*cmd, *vertices.buffer, 0, *indices.buffer, 0);
+    record_drawing(cmd, target, mesh, sizes, vertices, indices, readback);
+    cmd.end();
+    submit_and_wait(d, cmd);
+
+    const uint64_t lit = write_png(readback, size, out);
     std::printf("{\"device\":\"%s\",\"vertices\":%llu,\"triangles\":%llu,\"size\":%u,\"lit_pixels\":%llu,\"nonempty\":%s,\"png\":\"%s\"}\n",
-                pd.getProperties().deviceName.data(), static_cast<unsigned long long>(sizes.vertices), static_cast<unsigned long long>(sizes.simplices),
-                size, static_cast<unsigned long long>(lit), lit > 0 ? "true" : "false", out.c_str());
+                d.physical.getProperties().deviceName.data(), static_cast<unsigned long long>(sizes.vertices),
+                static_cast<unsigned long long>(sizes.simplices), size, static_cast<unsigned long long>(lit), lit > 0 ? "true" : "false", out.c_str());
     if (validation_messages) {
         std::fprintf(stderr, "isohull-render-offscreen: %d validation messages\n", validation_messages);
         return 1;
