@@ -70,7 +70,7 @@ SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const
 // number of busy rows). Returns that number, or nothing when every row is to be classified.
 std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, VulkanPassTimes& times) {
     const uint64_t vertices = slab.grid_vertices(), bytes = vertices * scalar_type_size(type);
-    const uint64_t rows = vertices / static_cast<uint64_t>(slab.shape.size[0]);
+    const uint64_t rows = slab.rows();
     const bool trim = slab.shape.size[0] <= BusyRows::kMaxRowLength;
     Recorder rec(context_, 64, 8);
     if (staged_) rec.copy(buffers_.at(BufferName::field), 0, buffers_.get(BufferName::field_device, bytes), 0, bytes);
@@ -100,7 +100,7 @@ void Engine::count_edges_and_simplices(const PassTarget& t, const Slab& slab, st
         .table_offsets = lazy ? nullptr : &buffers_.at(BufferName::table_offsets),
         .cell_codes64 = lazy ? &buffers_.get(BufferName::cell_codes64, cells * 8) : nullptr,
         .busy_rows = busy_rows ? &buffers_.at(BufferName::busy_rows) : nullptr,
-        .rows = busy_rows ? *busy_rows : vertices / static_cast<uint64_t>(slab.shape.size[0]),
+        .rows = busy_rows ? *busy_rows : slab.rows(),
     }.record(t);
 }
 

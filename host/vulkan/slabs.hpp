@@ -20,6 +20,7 @@ struct Slab {
     GridShape shape;          // the held layers
     uint64_t grid_vertices() const { return static_cast<uint64_t>(shape.num_vertices()); }
     uint64_t cells() const { return static_cast<uint64_t>(shape.num_cells()); }
+    uint64_t rows() const { return grid_vertices() / static_cast<uint64_t>(shape.size[0]); }  // of vertices, along axis 0
 };
 
 struct SlabPlan {

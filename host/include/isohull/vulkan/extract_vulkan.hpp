@@ -1,5 +1,6 @@
-// The Vulkan compute extractor: the CPU reference's passes (classify, scan, compact, generate)
-// as GLSL compute shaders over the same tables, with the same output byte for byte.
+// The Vulkan compute extractor: the CPU reference's passes (host/README.md, "The passes") as
+// GLSL compute shaders over the same tables, with the same output byte for byte (the design:
+// shaders/README.md).
 #pragma once
 
 #include <memory>
