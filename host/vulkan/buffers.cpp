@@ -7,6 +7,7 @@ namespace isohull::gpu {
 
 namespace {
 
+// The names are ordered: host memory first (buffers.hpp).
 Memory memory_of(BufferName name) { return name >= BufferName::field_device ? Memory::device : Memory::host; }
 
 }  // namespace

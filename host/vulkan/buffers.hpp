@@ -26,7 +26,7 @@ enum class BufferName {
     positions,
     edge_of_vertex,
     simplices,
-    // Only the passes touch these (device-local memory).
+    // Only the passes touch these: device-local memory, for every name from here on.
     field_device,   // staging: the field, and the outputs, on the device
     positions_device,
     edge_of_vertex_device,
