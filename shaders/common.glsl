@@ -26,7 +26,7 @@ uint64_t workgroup_index() { return uint64_t(gl_WorkGroupID.y) * gl_NumWorkGroup
 uint64_t invocation_index() { return workgroup_index() * WORKGROUP_SIZE + gl_LocalInvocationID.x; }
 #endif
 
-// The grid, as the host fills it (host/vulkan/vulkan_extract.cpp, struct GridParams).
+// The grid, as the host fills it (host/vulkan/slabs.hpp, struct GridParams).
 layout(std140, set = 0, binding = 0) uniform Grid {
     uint dim;
     uint pad;
@@ -43,7 +43,7 @@ layout(std140, set = 0, binding = 0) uniform Grid {
     uvec4 cstride_lo;      // linear cell strides (cells per axis = size - 1)
     uvec4 cstride_hi;
     uvec4 corner_offset[16];  // corner u of a cell (bit a of u: +1 on axis a): its offset from the lowest vertex
-    // A slab of a larger grid (host/vulkan/extract_vulkan.cpp): the grid above is the slab.
+    // A slab of a larger grid (host/vulkan/slabs.hpp): the grid above is the slab.
     uint64_t vertex_base;     // the id of the slab's first own mesh vertex
     uint64_t linear_base;     // the slab's vertex 0 as a linear index of the whole grid
     uint z_offset;            // the slab's layer 0 on the slowest axis, in the whole grid
@@ -71,8 +71,11 @@ uint pack_cell(uint simplices) { return simplices | (simplices > 0 ? 1u << 16 : 
 uint64_t cell_first_simplex(uint local, uint64_t block) { return uint64_t(local & 0xffffu) + (block & 0xffffffffu); }
 uint64_t cell_active_slot(uint local, uint64_t block) { return uint64_t(local >> 16) + (block >> 32); }
 
-// Vertex signs, as on the CPU: negative, positive, missing (NaN).
+// Vertex signs, as on the CPU (core/threshold.hpp): negative, positive, missing (NaN).
 const uint kNegative = 0u, kPositive = 1u, kMissing = 2u;
+// Row states (summarize_rows): all negative, all positive (kNegative, kPositive), or neither:
+// mixed, or with a missing vertex.
+const uint kMixedRow = 2u;
 
 // Coordinates of vertex v along axis a.
 // Buffer indices are 32-bit (GLSL's rule): a grid vertex or cell is a uint within its binding,

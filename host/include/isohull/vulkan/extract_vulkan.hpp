@@ -1,5 +1,6 @@
-// The Vulkan compute extractor: the CPU reference's passes (classify, scan, compact, generate)
-// as GLSL compute shaders over the same tables, with the same output byte for byte.
+// The Vulkan compute extractor: the CPU reference's passes (host/README.md, "The passes") as
+// GLSL compute shaders over the same tables, with the same output byte for byte (the design:
+// shaders/README.md).
 #pragma once
 
 #include <memory>
@@ -36,7 +37,6 @@ public:
                  VulkanPassTimes* times = nullptr);
 
 private:
-    friend class VulkanEmbeddedExtractor;  // the same passes on a caller's device (embed.hpp)
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
