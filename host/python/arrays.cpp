@@ -1,0 +1,97 @@
+#include "arrays.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace isohull::python {
+
+ScalarType scalar_type_of(const py::dtype& dtype, const char* what) {
+    const std::string name = py::str(static_cast<const py::handle&>(dtype));
+    if (!dtype.attr("isnative").cast<bool>())
+        throw std::invalid_argument(std::string(what) + ": dtype " + name + " is not in native byte order (use .astype(dtype.newbyteorder('=')))");
+    const char kind = dtype.kind();
+    const auto size = dtype.itemsize();
+    if (kind == 'u' && size == 1) return ScalarType::u8;
+    if (kind == 'i' && size == 1) return ScalarType::i8;
+    if (kind == 'u' && size == 2) return ScalarType::u16;
+    if (kind == 'i' && size == 2) return ScalarType::i16;
+    if (kind == 'u' && size == 4) return ScalarType::u32;
+    if (kind == 'i' && size == 4) return ScalarType::i32;
+    if (kind == 'f' && size == 4) return ScalarType::f32;
+    if (kind == 'f' && size == 8) return ScalarType::f64;
+    throw std::invalid_argument(std::string(what) + ": dtype " + name + " is not supported (uint8, int8, uint16, int16, uint32, int32, float32, float64)");
+}
+
+py::dtype dtype_of(ScalarType type) {
+    switch (type) {
+        case ScalarType::u8: return py::dtype::of<uint8_t>();
+        case ScalarType::i8: return py::dtype::of<int8_t>();
+        case ScalarType::u16: return py::dtype::of<uint16_t>();
+        case ScalarType::i16: return py::dtype::of<int16_t>();
+        case ScalarType::u32: return py::dtype::of<uint32_t>();
+        case ScalarType::i32: return py::dtype::of<int32_t>();
+        case ScalarType::f32: return py::dtype::of<float>();
+        case ScalarType::f64: return py::dtype::of<double>();
+    }
+    throw std::invalid_argument("unknown scalar type");
+}
+
+namespace {
+
+// Per-axis values in numpy order, reversed into isohull order; `fallback` where not given.
+void set_axes(std::array<double, kMaxGridDim>& out, const Coordinates& given, int d, double fallback, const char* name) {
+    if (given && static_cast<int>(given->size()) != d)
+        throw std::invalid_argument(std::string(name) + " has " + std::to_string(given->size()) + " values for a " + std::to_string(d) + "-dimensional volume");
+    for (int a = 0; a < d; ++a) out[a] = given ? (*given)[d - 1 - a] : fallback;
+}
+
+}  // namespace
+
+ScalarField field_of(const py::array& volume, const Coordinates& spacing, const Coordinates& origin, const char* what) {
+    const int d = static_cast<int>(volume.ndim());
+    if (d < 1 || d > kMaxGridDim)
+        throw std::invalid_argument(std::string(what) + " has " + std::to_string(d) + " dimensions (1 to " + std::to_string(kMaxGridDim) + " supported)");
+    ScalarField f;
+    f.type = scalar_type_of(volume.dtype(), what);
+    const auto item = static_cast<py::ssize_t>(scalar_type_size(f.type));
+    f.shape.dim = d;
+    for (int a = 0; a < d; ++a) {
+        const int k = d - 1 - a;
+        if (volume.strides(k) % item)
+            throw std::invalid_argument(std::string(what) + ": stride " + std::to_string(volume.strides(k)) + " of axis " + std::to_string(k) +
+                                        " is not a multiple of the item size " + std::to_string(item) + " (pass a copy: np.array(volume))");
+        f.shape.size[a] = volume.shape(k);
+        f.stride[a] = volume.strides(k) / item;
+    }
+    if (reinterpret_cast<uintptr_t>(volume.data()) % item)
+        throw std::invalid_argument(std::string(what) + ": the data is not aligned to its item size (pass a copy: np.array(volume))");
+    set_axes(f.shape.spacing, spacing, d, 1.0, "spacing");
+    set_axes(f.shape.origin, origin, d, 0.0, "origin");
+    check_grid_shape(f.shape);
+    f.data = volume.data();
+    return f;
+}
+
+py::tuple mesh_arrays(Mesh&& mesh, bool with_edges) {
+    auto owned = std::make_unique<Mesh>(std::move(mesh));
+    if (!with_edges) OutputVector<uint64_t>().swap(owned->edge_of_vertex);  // not kept alive for nothing
+    const Mesh& m = *owned;
+    const size_t d = static_cast<size_t>(m.dim);
+    py::capsule base = owner(std::move(owned));
+    auto vertices = matrix_view(m.positions.data(), m.num_vertices(), d, base);
+    auto simplices = matrix_view(m.simplices.data(), m.num_simplices(), d, base);
+    if (!with_edges) return py::make_tuple(vertices, simplices);
+    auto edges = py::array_t<uint64_t>({static_cast<py::ssize_t>(m.num_vertices())}, {static_cast<py::ssize_t>(sizeof(uint64_t))}, m.edge_of_vertex.data(), base);
+    return py::make_tuple(vertices, simplices, edges);
+}
+
+GridShape grid_of(const std::vector<int64_t>& numpy_shape) {
+    GridShape g;
+    g.dim = static_cast<int>(numpy_shape.size());
+    if (g.dim < 1 || g.dim > kMaxGridDim) throw std::invalid_argument("a grid shape has 1 to " + std::to_string(kMaxGridDim) + " axes, not " + std::to_string(g.dim));
+    for (int a = 0; a < g.dim; ++a) g.size[a] = numpy_shape[g.dim - 1 - a];
+    check_grid_shape(g);
+    return g;
+}
+
+}  // namespace isohull::python

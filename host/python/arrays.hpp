@@ -1,0 +1,53 @@
+// numpy arrays to and from the library's types without copies: an input array becomes a
+// ScalarField over its own memory; output buffers are moved into a capsule that the returned
+// arrays keep alive.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <isohull/core/grid.hpp>
+
+namespace isohull::python {
+
+namespace py = pybind11;
+
+using Coordinates = std::optional<std::vector<double>>;
+
+// numpy axis k is isohull axis d-1-k (the last numpy axis, fastest in C order, is axis 0);
+// spacing and origin are given in numpy axis order. Negative and zero strides are kept as they
+// are (the library takes any strides); std::invalid_argument for an unsupported dtype, byte
+// order, alignment, dimension or a stride that is not a multiple of the item size.
+ScalarField field_of(const py::array& volume, const Coordinates& spacing = {}, const Coordinates& origin = {}, const char* what = "volume");
+
+ScalarType scalar_type_of(const py::dtype& dtype, const char* what);
+py::dtype dtype_of(ScalarType type);
+
+// Takes ownership of `object`; the capsule deletes it when the last array over it goes.
+template <class T>
+py::capsule owner(std::unique_ptr<T> object) {
+    py::capsule c(object.get(), [](void* p) { delete static_cast<T*>(p); });
+    object.release();
+    return c;
+}
+
+// A (rows, cols) C-order array over data, kept alive by base (no copy).
+template <class T>
+py::array_t<T> matrix_view(const T* data, size_t rows, size_t cols, py::handle base) {
+    return py::array_t<T>({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)},
+                          {static_cast<py::ssize_t>(cols * sizeof(T)), static_cast<py::ssize_t>(sizeof(T))}, data, base);
+}
+
+// (vertices (V, d) float32, simplices (S, d) uint64[, edges (V,) uint64]) over the mesh's own
+// buffers, which move into one capsule.
+py::tuple mesh_arrays(Mesh&& mesh, bool with_edges);
+
+// The grid of a numpy shape (reversed into isohull axis order).
+GridShape grid_of(const std::vector<int64_t>& numpy_shape);
+
+}  // namespace isohull::python

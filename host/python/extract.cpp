@@ -1,0 +1,126 @@
+#include <pybind11/stl.h>
+
+#include <map>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <isohull/validate/mesh_checks.hpp>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+namespace isohull::python {
+
+namespace {
+
+// Only touched with the GIL held. Emptied at interpreter exit, while the Vulkan loader is
+// still there, rather than by static destructors.
+std::map<std::pair<Backend, int>, std::vector<std::unique_ptr<Extractor>>>& pool() {
+    static auto* p = new std::map<std::pair<Backend, int>, std::vector<std::unique_ptr<Extractor>>>;
+    return *p;
+}
+constexpr size_t kPooledPerKey = 4;
+
+}  // namespace
+
+Backend backend_of(const std::string& name) { return parse_backend(name); }
+
+int threads_of(const std::optional<int>& threads) {
+    if (!threads) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (*threads < 1 || *threads > 1024) throw std::invalid_argument("threads must be from 1 to 1024 (or None for all), not " + std::to_string(*threads));
+    return *threads;
+}
+
+PooledExtractor::PooledExtractor(Backend backend, int threads) : backend_(backend), threads_(threads) {
+    auto& free = pool()[{backend, threads}];
+    if (!free.empty()) {
+        extractor_ = std::move(free.back());
+        free.pop_back();
+        return;
+    }
+    ExtractorOptions options;
+    options.backend = backend;
+    options.cpu.threads = threads;
+    py::gil_scoped_release unlocked;  // creating a Vulkan device compiles pipelines
+    extractor_ = std::make_unique<Extractor>(options);
+}
+
+PooledExtractor::~PooledExtractor() {
+    auto& free = pool()[{backend_, threads_}];
+    if (free.size() < kPooledPerKey) free.push_back(std::move(extractor_));
+}
+
+namespace {
+
+py::tuple extract(const py::array& volume, double level, const Coordinates& spacing, const Coordinates& origin, const std::string& backend,
+                  const std::optional<int>& threads, bool pure_hull, bool return_edges) {
+    const ScalarField field = field_of(volume, spacing, origin);
+    PooledExtractor extractor(backend_of(backend), threads_of(threads));
+    ExtractOptions options;
+    options.isovalue = level;
+    options.pure_hull = pure_hull;
+    Mesh mesh;
+    {
+        py::gil_scoped_release unlocked;
+        extractor->extract(field, options, mesh);
+    }
+    return mesh_arrays(std::move(mesh), return_edges);
+}
+
+// The mesh as the library's validate_mesh sees it, copied out of the arrays.
+Mesh mesh_of(const py::array_t<float, py::array::c_style | py::array::forcecast>& vertices,
+             const py::array_t<uint64_t, py::array::c_style | py::array::forcecast>& simplices,
+             const py::array_t<uint64_t, py::array::c_style | py::array::forcecast>& edges, int d) {
+    if (vertices.ndim() != 2 || vertices.shape(1) != d) throw std::invalid_argument("vertices must have shape (V, " + std::to_string(d) + ")");
+    if (simplices.ndim() != 2 || simplices.shape(1) != d) throw std::invalid_argument("simplices must have shape (S, " + std::to_string(d) + ")");
+    if (edges.ndim() != 1 || edges.shape(0) != vertices.shape(0)) throw std::invalid_argument("edges must have shape (V,), one per vertex");
+    Mesh mesh;
+    mesh.dim = d;
+    mesh.positions.assign(vertices.data(), vertices.data() + vertices.size());
+    mesh.simplices.assign(simplices.data(), simplices.data() + simplices.size());
+    mesh.edge_of_vertex.assign(edges.data(), edges.data() + edges.size());
+    return mesh;
+}
+
+py::dict validate(const py::array_t<float, py::array::c_style | py::array::forcecast>& vertices,
+                  const py::array_t<uint64_t, py::array::c_style | py::array::forcecast>& simplices,
+                  const py::array_t<uint64_t, py::array::c_style | py::array::forcecast>& edges, const std::vector<int64_t>& shape) {
+    const GridShape grid = grid_of(shape);
+    const Mesh mesh = mesh_of(vertices, simplices, edges, grid.dim);
+    const uint64_t edge_count = static_cast<uint64_t>(grid.num_vertices()) * grid.dim;
+    for (size_t v = 0; v < mesh.edge_of_vertex.size(); ++v)
+        if (mesh.edge_of_vertex[v] >= edge_count) throw std::invalid_argument("edges[" + std::to_string(v) + "] names no edge of this grid");
+    MeshReport r;
+    {
+        py::gil_scoped_release unlocked;
+        r = validate_mesh(mesh, grid);
+    }
+    py::dict out;
+    out["ok"] = r.ok();
+    out["simplicial_complex"] = r.simplicial_complex;
+    out["pseudo_manifold"] = r.pseudo_manifold;
+    out["vertex_links"] = r.vertex_links;
+    out["boundary_on_grid_boundary"] = r.boundary_on_grid_boundary;
+    out["oriented"] = r.oriented;
+    out["boundary_ridges"] = r.boundary_ridges;
+    out["euler_characteristic"] = r.euler_characteristic;
+    out["problem"] = r.problem;
+    return out;
+}
+
+}  // namespace
+
+void bind_extract(py::module_& m) {
+    m.def("_extract", &extract, py::arg("volume"), py::arg("level"), py::arg("spacing"), py::arg("origin"), py::arg("backend"), py::arg("threads"),
+          py::arg("pure_hull"), py::arg("return_edges"));
+    m.def("_validate", &validate, py::arg("vertices"), py::arg("simplices"), py::arg("edges"), py::arg("shape"));
+    m.def("_vulkan_built", &vulkan_backend_built);
+    m.def("_clear_pool", [] { pool().clear(); });
+    m.def("_backend_in_use", [](const std::string& backend, const std::optional<int>& threads) {
+        PooledExtractor e(backend_of(backend), threads_of(threads));
+        return std::make_pair(std::string(backend_name(e->backend())), e->device_name());
+    });
+}
+
+}  // namespace isohull::python

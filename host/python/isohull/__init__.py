@@ -1,0 +1,180 @@
+"""isohull: isosurfaces of numpy arrays in any dimension (1 to 6), from canonical convex-hull
+tables (Bhaniramka, Wenger and Crawfis), on the CPU or with Vulkan compute.
+
+Axis convention. numpy's last axis, the fastest in C order, is isohull's axis 0 (x): a
+volume of shape (nz, ny, nx) is an isohull grid of nx * ny * nz vertices. `spacing` and `origin`
+are given in numpy axis order (like `volume.shape`), but the columns of the vertices that
+`extract` returns are in isohull axis order: column 0 is x (numpy's last axis), column d-1 is
+numpy's axis 0. `vertices[:, ::-1]` gives numpy order (a view; reversing the columns of both
+vertices and simplices keeps the orientation). `marching_cubes` follows scikit-image instead
+(numpy order).
+
+    vertices, simplices = isohull.extract(volume, level)
+    verts, faces, normals, values = isohull.marching_cubes(volume, level)  # skimage's API
+"""
+
+import atexit as _atexit
+import operator as _operator
+
+import numpy as _np
+
+from . import _isohull
+
+__all__ = ["extract", "marching_cubes", "table", "validate", "read_volume", "backend_in_use", "vulkan_built", "Table"]
+
+Table = _isohull.Table
+
+# Pooled extractors hold Vulkan devices: release them while the loader is still loaded.
+_atexit.register(_isohull._clear_pool)
+
+
+def _axis_values(values, ndim, name):
+    if values is None:
+        return None
+    values = [float(v) for v in values]
+    if len(values) != ndim:
+        raise ValueError(f"{name} has {len(values)} values for a {ndim}-dimensional volume")
+    return values
+
+
+def _threads(threads):
+    return None if threads is None else _operator.index(threads)
+
+
+def extract(volume, level, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False):
+    """The isosurface {volume == level} of a 1- to 6-dimensional array, as a simplicial mesh.
+
+    volume: a numpy array of dtype uint8, int8, uint16, int16, uint32, int32, float32 or
+        float64 in native byte order, any layout (C, Fortran, slices with any strides, negative
+        and zero strides included): it is read in place, never copied. Strides that are not a
+        multiple of the item size, unaligned data, other dtypes and non-native byte order raise
+        ValueError (pass np.array(volume) or volume.astype(...)). Lists and other array-likes go
+        through np.asarray.
+    level: the isovalue; a grid vertex is inside (positive) when float64(value) >= level, NaN
+        values are missing (no cell with a NaN corner produces anything).
+    spacing, origin: per axis in numpy axis order (as volume.shape); default 1 and 0. A vertex at
+        numpy index (i_0, ..., i_{d-1}) lies at origin[k] + spacing[k] * i_k on numpy axis k.
+    backend: "auto" (Vulkan on a hardware GPU when this build has it, else the CPU), "cpu" or
+        "vulkan" (RuntimeError when there is none). Every backend gives the same bytes.
+    threads: CPU threads; None for every hardware thread. The output does not depend on it.
+    pure_hull: the tables without the cube's opposite-corner exception.
+    return_edges: also return each vertex's grid edge (what `validate` needs).
+
+    Returns (vertices, simplices[, edges]):
+      vertices: (V, d) float32, columns in ISOHULL AXIS ORDER: column j is numpy axis d-1-j
+        (x, the last numpy axis, first).
+      simplices: (S, d) uint64 vertex indices, oriented so that in these coordinates the
+        normal points towards lower values (3D: (p1 - p0) x (p2 - p0) points to the side
+        where volume < level).
+      edges: (V,) uint64, vertex v on the grid edge lower_vertex * d + axis, with lower_vertex
+        the isohull linear index (axis 0 fastest) and axis an isohull axis.
+    The arrays own the library's output buffers (no copy): their .base is one capsule. The
+    GIL is released while extracting.
+    """
+    volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
+    return _isohull._extract(volume, float(level), _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
+                             backend, _threads(threads), bool(pure_hull), bool(return_edges))
+
+
+def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_direction="descent", step_size=1, allow_degenerate=True,
+                   method="lewiner", mask=None, backend="cpu", threads=None):
+    """A drop-in for skimage.measure.marching_cubes (scikit-image 0.19): the same arguments,
+    checks, errors and return value, with isohull's extraction underneath.
+
+    Returns (verts, faces, normals, values), as skimage:
+      verts: (V, 3), numpy index order (M, N, P) scaled by spacing; float32 for unit spacing,
+        float64 otherwise (skimage multiplies by a float64 array).
+      faces: (F, 3) int32. With 'descent', (v1 - v0) x (v2 - v0) in verts' coordinates points
+        towards higher values; 'ascent' turns every face over.
+      normals: (V, 3) float32 unit vectors towards lower values (whatever gradient_direction),
+        the negated gradient in index space: like skimage, spacing is not applied to them.
+      values: (V,) float32, skimage's "maximum value of the data in the local region": the
+        largest corner-value range (max - min) of the cells around each vertex.
+    The vertices are skimage's: one on each grid edge that crosses the level (value > level on
+    one end, as skimage labels), linearly interpolated. The triangles differ (isohull's tables
+    resolve the ambiguous cubes their own way, and skimage's Lewiner cases add a vertex inside
+    some cubes); both are closed, consistently oriented manifolds.
+    Not supported, a ValueError: step_size other than 1, mask, allow_degenerate=False.
+    method ('lewiner' or 'lorensen') is accepted and has no effect.
+    Extra: backend and threads as in isohull.extract (default: the CPU, all threads).
+    """
+    if not isinstance(volume, _np.ndarray) or volume.ndim != 3:
+        raise ValueError("Input volume should be a 3D numpy array.")
+    if min(volume.shape) < 2:
+        raise ValueError("Input array must be at least 2x2x2.")
+    if method not in ("lewiner", "lorensen"):
+        raise ValueError("method should be one of 'lewiner', 'lorensen' or '_lorensen'.")
+    if step_size != 1 or mask is not None or not allow_degenerate:
+        raise ValueError("isohull.marching_cubes supports step_size=1, mask=None and allow_degenerate=True only")
+    if gradient_direction not in ("descent", "ascent"):
+        raise ValueError("Incorrect input %s in `gradient_direction`, see docstring." % (gradient_direction,))
+    if len(spacing) != 3:
+        raise ValueError("`spacing` must consist of three floats.")
+    lo, hi = volume.min(), volume.max()
+    if level is None:
+        level = 0.5 * (float(lo) + float(hi))
+    else:
+        level = float(level)
+        if level < lo or level > hi:
+            raise ValueError("Surface level must be within volume data range.")
+    positions, faces, normals, values = _isohull._marching_cubes(volume, level, gradient_direction == "ascent", backend, _threads(threads))
+    if not len(positions):
+        raise RuntimeError("No surface found at the given iso value.")
+    verts = positions[:, ::-1]
+    if not _np.array_equal(spacing, (1, 1, 1)):
+        verts = verts * _np.r_[spacing]
+    return verts, faces, normals[:, ::-1], values[:, 0]
+
+
+def table(polytope, dim, *, pure_hull=False, full=None, threads=None, vertices=None):
+    """The isosurface table of a convex polytope, as `isohull table` makes it.
+
+    polytope: "cube" ([0,2]^dim), "simplex", "pyramid", "prism", or "custom" with `vertices`, an
+        (n, dim) integer array of the polytope's vertices.
+    full: tabulate every labeling now (True), or compute entries on demand (False); None: full up
+        to 16 vertices (cube 4). Full tables hold at most 2^20 entries.
+    Returns a Table: .polytope, .dim, .pure_hull, .full, .num_entries (2^vertices, an int),
+    .vertices (n, dim) int64 coordinates, .edges (E, 2) uint32 vertex pairs; .entry(L) for
+    labeling L (an int, bit v set: vertex v positive) gives that patch's simplices as an (k, dim)
+    uint32 array of edge indices, oriented towards the negative vertices; full tables also have
+    .offsets (entries + 1,) and .simplices (all entries' simplices, stored width), entry L being
+    simplices[offsets[L]:offsets[L + 1]] (views of the table, no copy).
+    """
+    if vertices is not None:
+        vertices = _np.asarray(vertices)
+    return _isohull._table(polytope, _operator.index(dim), bool(pure_hull), full if full is None else bool(full), _threads(threads), vertices)
+
+
+def validate(vertices, simplices, edges, shape):
+    """The library's checks of an extracted mesh (the paper's theorems), as a dict: ok,
+    simplicial_complex, pseudo_manifold, vertex_links (checked up to 4D), boundary_on_grid_boundary,
+    oriented, boundary_ridges, euler_characteristic, problem (the first failure in words, '' if ok).
+
+    vertices, simplices, edges: what extract(..., return_edges=True) returns; shape: the volume's
+    numpy shape.
+    """
+    return _isohull._validate(vertices, simplices, edges, [int(n) for n in shape])
+
+
+def read_volume(path, shape=None, dtype=None):
+    """A volume file as (array, spacing, origin), spacing and origin in numpy axis order.
+
+    .nrrd/.nhdr, .npy (C or Fortran order, kept as stored), or raw samples (any other
+    extension: give the numpy shape and dtype; x, the last numpy axis, fastest). The array is
+    the reader's buffer (no copy). Errors reading or parsing the file raise OSError with the
+    reader's one-line message naming the file.
+    """
+    if dtype is not None:
+        dtype = _np.dtype(dtype)
+    return _isohull._read_volume(str(path), None if shape is None else [int(n) for n in shape], dtype)
+
+
+def backend_in_use(backend="auto", threads=None):
+    """(backend, device): what extract(..., backend=backend) runs on, "cpu" or "vulkan", and the
+    Vulkan device's name ('' on the CPU)."""
+    return _isohull._backend_in_use(backend, _threads(threads))
+
+
+def vulkan_built():
+    """Whether this build has the Vulkan backend."""
+    return _isohull._vulkan_built()

@@ -1,0 +1,64 @@
+// The compiled half of the isohull package (isohull/__init__.py is the other half, and the
+// documented API): thin functions over the library that take and return numpy arrays.
+#include <pybind11/stl.h>
+
+#include <isohull/io/volume.hpp>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+namespace isohull::python {
+
+namespace {
+
+// The volume's own buffer as a numpy array (no copy), its spacing and origin in numpy order.
+// The reader's errors (one line naming the file) become OSError.
+py::tuple read_volume(const std::string& path, const std::optional<std::vector<int64_t>>& shape, const std::optional<py::dtype>& dtype) {
+    if (shape.has_value() != dtype.has_value()) throw std::invalid_argument("a raw volume needs both shape and dtype");
+    std::vector<int64_t> dims;
+    std::string type;
+    if (shape) {
+        dims.assign(shape->rbegin(), shape->rend());
+        type = scalar_type_name(scalar_type_of(*dtype, "dtype"));
+    }
+    auto volume = std::make_unique<Volume>();
+    try {
+        py::gil_scoped_release unlocked;
+        *volume = isohull::read_volume(path, dims, type);
+    } catch (const std::runtime_error& e) {
+        PyErr_SetString(PyExc_OSError, e.what());
+        throw py::error_already_set();
+    }
+    const Volume& v = *volume;
+    const int d = v.shape.dim;
+    const auto item = static_cast<py::ssize_t>(scalar_type_size(v.type));
+    std::vector<py::ssize_t> sizes(d), strides(d);
+    py::tuple spacing(d), origin(d);
+    for (int k = 0; k < d; ++k) {
+        const int a = d - 1 - k;
+        sizes[k] = v.shape.size[a];
+        strides[k] = v.stride[a] * item;
+        spacing[k] = v.shape.spacing[a];
+        origin[k] = v.shape.origin[a];
+    }
+    py::capsule base = owner(std::move(volume));
+    py::array array(dtype_of(v.type), sizes, strides, v.data.data(), base);
+    return py::make_tuple(array, spacing, origin);
+}
+
+}  // namespace
+
+void bind_io(py::module_& m) {
+    m.def("_read_volume", &read_volume, py::arg("path"), py::arg("shape"), py::arg("dtype"));
+}
+
+}  // namespace isohull::python
+
+PYBIND11_MODULE(_isohull, m) {
+    using namespace isohull::python;
+    m.doc() = "isohull's compiled extension; use the isohull package";
+    bind_extract(m);
+    bind_marching_cubes(m);
+    bind_tables(m);
+    bind_io(m);
+}

@@ -1,0 +1,196 @@
+import sys
+import threading
+import time
+import tracemalloc
+
+import numpy as np
+import pytest
+
+import isohull
+from conftest import checked_extract, grid, sphere
+
+DTYPES = ["u1", "i1", "u2", "i2", "u4", "i4", "f4", "f8"]
+
+
+@pytest.mark.parametrize("axis", [0, 1, 2])
+def test_columns_are_isohull_axes_and_normals_face_lower_values(axis):
+    shape, spacing, origin = (5, 6, 7), (1.0, 2.0, 3.0), (10.0, 20.0, 30.0)
+    volume = np.broadcast_to(np.arange(shape[axis], dtype=np.float32).reshape([-1 if k == axis else 1 for k in range(3)]), shape).copy()
+    vertices, simplices, report = checked_extract(volume, 2.5, spacing=spacing, origin=origin)
+    column = 2 - axis  # numpy axis k is column d-1-k
+    assert len(vertices) > 0 and report["boundary_ridges"] > 0
+    np.testing.assert_allclose(vertices[:, column], origin[axis] + spacing[axis] * 2.5, rtol=1e-6)
+    for other in set(range(3)) - {column}:
+        assert np.ptp(vertices[:, other]) > 0
+    p = vertices[simplices.astype(np.int64)]
+    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    assert np.all(normal[:, column] < 0), "triangles must face the lower values (smaller index on this axis)"
+
+
+@pytest.mark.parametrize("shape", [(30,), (16, 17), (12, 13, 14), (8, 9, 8, 7), (6, 6, 7, 6, 6), (5, 5, 5, 5, 5, 5)])
+def test_spheres_in_every_dimension_are_closed_spheres(shape):
+    d = len(shape)
+    vertices, simplices, report = checked_extract(sphere(shape), 0.5)
+    assert vertices.shape[1] == d and simplices.shape[1] == d and len(simplices) > 0
+    assert report["boundary_ridges"] == 0
+    assert report["euler_characteristic"] == 1 + (-1) ** (d - 1)
+    # Columns are isohull axes: scale back with the reversed numpy spacing.
+    step = np.array([2.0 / (n - 1) for n in shape[::-1]])
+    radius = np.linalg.norm(vertices * step - 1.0, axis=1)
+    assert np.all(np.abs(radius - np.sqrt(0.5)) < step.max())
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_every_dtype_gives_the_mesh_of_its_float64_values(dtype):
+    volume = np.round(40 * sphere((11, 12, 13))).astype(dtype)
+    vertices, simplices, _ = checked_extract(volume, 20.5)
+    ref_vertices, ref_simplices, _ = checked_extract(volume.astype(np.float64), 20.5)
+    assert len(simplices) > 0
+    np.testing.assert_array_equal(vertices, ref_vertices)
+    np.testing.assert_array_equal(simplices, ref_simplices)
+
+
+@pytest.mark.parametrize("dtype", ["i8", "u8", "f2", "c8", "?", ">f4" if sys.byteorder == "little" else "<f4"])
+def test_unsupported_dtypes_and_byte_orders_are_value_errors(dtype):
+    with pytest.raises(ValueError, match="dtype"):
+        isohull.extract(np.zeros((3, 3), dtype=dtype), 0.5)
+
+
+def views(volume):
+    """Non-contiguous views of a volume: Fortran order, steps, negative and zero strides, a transpose."""
+    yield "fortran", np.asfortranarray(volume)
+    yield "steps", volume[::2, 1::3, ::2]
+    yield "reversed", volume[::-1, :, ::-1]
+    yield "transposed", volume.transpose(2, 0, 1)
+    yield "zero stride", np.broadcast_to(volume[:, 10:11, :], volume.shape)
+
+
+@pytest.mark.parametrize("name", ["fortran", "steps", "reversed", "transposed", "zero stride"])
+def test_views_give_the_mesh_of_their_contiguous_copy(name):
+    volume = dict(views(sphere((21, 22, 23)).astype(np.float32) + 0.01 * np.arange(23, dtype=np.float32)))[name]
+    assert not volume.flags.c_contiguous
+    vertices, simplices, _ = checked_extract(volume, 0.5, spacing=(0.5, 1.0, 2.0))
+    copy_vertices, copy_simplices, _ = checked_extract(np.ascontiguousarray(volume), 0.5, spacing=(0.5, 1.0, 2.0))
+    assert len(simplices) > 0
+    np.testing.assert_array_equal(vertices, copy_vertices)
+    np.testing.assert_array_equal(simplices, copy_simplices)
+
+
+def test_strides_that_are_not_whole_items_and_unaligned_data_are_value_errors():
+    packed = np.zeros((4, 5), dtype=np.dtype([("tag", "u1"), ("value", "f4")]))["value"]  # 5-byte strides
+    with pytest.raises(ValueError, match="not a multiple of the item size"):
+        isohull.extract(packed, 0.5)
+    unaligned = np.frombuffer(bytes(4 * 20 + 1), dtype=np.float32, offset=1).reshape(4, 5)
+    with pytest.raises(ValueError, match="not aligned"):
+        isohull.extract(unaligned, 0.5)
+
+
+def test_input_is_not_copied_and_output_owns_the_library_buffers():
+    volume = sphere((96, 96, 96)).astype(np.float32)[:, ::-1, :]  # a view: a copy would show
+    tracemalloc.start()
+    vertices, simplices = isohull.extract(volume, 0.5, threads=1)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    # numpy's allocations are traced: no copy of the input, none of the output arrays.
+    assert peak < min(volume.nbytes, vertices.nbytes + simplices.nbytes) / 20
+    assert type(vertices.base).__name__ == "PyCapsule" and vertices.base is simplices.base
+    assert not vertices.flags.owndata and not simplices.flags.owndata
+    assert vertices.flags.c_contiguous and simplices.flags.c_contiguous
+    assert vertices.dtype == np.float32 and simplices.dtype == np.uint64
+    del simplices
+    assert float(vertices.sum()) > 0  # the capsule lives as long as either array
+
+
+def test_the_gil_is_released_while_extracting():
+    k = 8 * np.pi
+    x, y, z = grid((200, 200, 200))
+    volume = (np.sin(k * x) * np.cos(k * y) + np.sin(k * y) * np.cos(k * z) + np.sin(k * z) * np.cos(k * x)).astype(np.float32)
+    start = time.perf_counter()
+    isohull.extract(volume, 0.0, threads=1)
+    alone = time.perf_counter() - start
+    worker = threading.Thread(target=isohull.extract, args=(volume, 0.0), kwargs={"threads": 1})
+    gaps, last = [], time.perf_counter()
+    worker.start()
+    while worker.is_alive():
+        now = time.perf_counter()
+        gaps.append(now - last)
+        last = now
+    worker.join()
+    assert alone > 0.02, "the field is too small to tell"
+    assert max(gaps) < alone / 2, f"the main thread stopped for {max(gaps):.3f} s of a {alone:.3f} s extraction"
+
+
+def test_threads_and_backends_give_the_same_bytes():
+    volume = sphere((30, 31, 32)).astype(np.float32)
+    ref_vertices, ref_simplices, _ = checked_extract(volume, 0.5, backend="cpu", threads=1)
+    for kwargs in ({"threads": 2}, {"threads": None}, {"backend": "auto"}):
+        vertices, simplices, _ = checked_extract(volume, 0.5, **kwargs)
+        np.testing.assert_array_equal(vertices, ref_vertices)
+        np.testing.assert_array_equal(simplices, ref_simplices)
+    results = [None] * 4
+    def run(i):
+        results[i] = isohull.extract(volume, 0.5, threads=1)
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(len(results))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for vertices, simplices in results:
+        np.testing.assert_array_equal(vertices, ref_vertices)
+        np.testing.assert_array_equal(simplices, ref_simplices)
+
+
+def test_vulkan_backend_gives_the_cpu_bytes_or_a_runtime_error():
+    volume = sphere((20, 21, 22)).astype(np.float32)
+    if not isohull.vulkan_built():
+        with pytest.raises(RuntimeError, match="without it"):
+            isohull.extract(volume, 0.5, backend="vulkan")
+        return
+    try:
+        backend, device = isohull.backend_in_use("vulkan")
+    except RuntimeError as e:
+        assert str(e).startswith("Vulkan backend:")
+        pytest.skip(f"no Vulkan device: {e}")
+    assert backend == "vulkan" and device
+    vertices, simplices, _ = checked_extract(volume, 0.5, backend="vulkan")
+    ref_vertices, ref_simplices = isohull.extract(volume, 0.5, backend="cpu")
+    np.testing.assert_array_equal(vertices, ref_vertices)
+    np.testing.assert_array_equal(simplices, ref_simplices)
+
+
+def test_nan_cells_produce_nothing():
+    volume = sphere((15, 16, 17))
+    vertices, simplices, _ = checked_extract(volume, 0.5)
+    volume[:, :, :8] = np.nan
+    cut_vertices, cut_simplices, edges = isohull.extract(volume, 0.5, return_edges=True)
+    report = isohull.validate(cut_vertices, cut_simplices, edges, volume.shape)
+    # Open where the NaN cells begin, which is not the grid's boundary.
+    assert report["simplicial_complex"] and report["pseudo_manifold"] and report["oriented"]
+    assert not report["boundary_on_grid_boundary"]
+    assert 0 < len(cut_simplices) < len(simplices)
+    assert cut_vertices[:, 0].min() >= 8  # column 0 is the last numpy axis
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: isohull.extract(np.float32(1.0), 0.5), "0 dimensions"),
+    (lambda: isohull.extract(np.zeros((2,) * 7, np.float32), 0.5), "7 dimensions"),
+    (lambda: isohull.extract(np.zeros((0, 3), np.float32), 0.5), "axis"),
+    (lambda: isohull.extract(np.zeros((3, 3), np.float32), 0.5, spacing=(1, 2, 3)), "spacing has 3 values"),
+    (lambda: isohull.extract(np.zeros((3, 3), np.float32), 0.5, backend="gpu"), "backend must be cpu, vulkan or auto"),
+    (lambda: isohull.extract(np.zeros((3, 3), np.float32), 0.5, threads=0), "threads must be"),
+])
+def test_bad_arguments_are_value_errors_with_the_library_message(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_validate_finds_a_flipped_simplex_and_a_crack():
+    vertices, simplices, edges = isohull.extract(sphere((12, 12, 12)), 0.5, return_edges=True)
+    flipped = simplices.copy()
+    flipped[0, [1, 2]] = flipped[0, [2, 1]]
+    report = isohull.validate(vertices, flipped, edges, (12, 12, 12))
+    assert not report["ok"] and not report["oriented"] and "orientation" in report["problem"]
+    report = isohull.validate(vertices, simplices[1:], edges, (12, 12, 12))
+    assert not report["boundary_on_grid_boundary"] and "crack" in report["problem"]
+    with pytest.raises(ValueError, match="shape"):
+        isohull.validate(vertices, simplices, edges, (12, 12))
