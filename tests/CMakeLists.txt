@@ -65,3 +65,8 @@ if(TARGET isohull-render-offscreen)
   set_tests_properties(vulkan.render_offscreen PROPERTIES
     ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;ISOHULL_VULKAN_VALIDATION=1")
 endif()
+
+# The Python module's tests (pytest), with the build tree's package on PYTHONPATH.
+if(TARGET isohull_python)
+  add_subdirectory(python)
+endif()

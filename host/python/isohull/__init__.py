@@ -110,15 +110,15 @@ def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_dire
         raise ValueError("Incorrect input %s in `gradient_direction`, see docstring." % (gradient_direction,))
     if len(spacing) != 3:
         raise ValueError("`spacing` must consist of three floats.")
-    lo, hi = volume.min(), volume.max()
     if level is None:
-        level = 0.5 * (float(lo) + float(hi))
-    else:
-        level = float(level)
-        if level < lo or level > hi:
-            raise ValueError("Surface level must be within volume data range.")
+        level = 0.5 * (float(volume.min()) + float(volume.max()))
+    level = float(level)
     positions, faces, normals, values = _isohull._marching_cubes(volume, level, gradient_direction == "ascent", backend, _threads(threads))
+    # A surface means min <= level < max: the range check, a pass over the volume, only
+    # tells the two errors apart.
     if not len(positions):
+        if level < volume.min() or level > volume.max():
+            raise ValueError("Surface level must be within volume data range.")
         raise RuntimeError("No surface found at the given iso value.")
     verts = positions[:, ::-1]
     if not _np.array_equal(spacing, (1, 1, 1)):
