@@ -9,7 +9,10 @@ tests/bench/bench_extract.cpp samples it):
       (build/isohull-bench-python-baseline, a process reading the same array from a .npy),
       both with scratch buffers kept between calls and a fresh output mesh each call;
   (b) isohull.marching_cubes against skimage.measure.marching_cubes on the same array.
-Each is timed K times; the best and the median are printed, with the ratios of the medians.
+K rounds (--repeat) alternate the contenders, so that load from elsewhere falls on both: in
+(a) each round is the best of 3 calls of each side (the C++ side a process of its own, the
+first call of which warms its scratch buffers), in (b) one call of each. The best and the
+median over the rounds are printed, with the ratio of the medians.
 Needs a build with -DISOHULL_BUILD_PYTHON=ON and the benchmarks (the default), and Debian's
 python3-numpy and python3-skimage (use /usr/bin/python3: a pyenv python does not see them).
 """
@@ -61,25 +64,31 @@ def main():
     volume = sphere(args.n)
     level = 0.5
     print(f"{args.n}^3 float32 sphere, level {level}, one thread, {os.cpu_count()} CPUs here")
+    print("(a) extract")
+    extract = lambda: isohull.extract(volume, level, backend="cpu", threads=1)
+    cpp_rounds, py_rounds = [], []
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "sphere.npy")
         np.save(path, volume)
-        out = subprocess.run([baseline, path, str(level), str(args.repeat)], check=True, capture_output=True, text=True).stdout
-    cpp = json.loads(out)
-
-    print("(a) extract")
-    vertices, simplices = isohull.extract(volume, level, backend="cpu", threads=1)
-    assert (len(vertices), len(simplices)) == (cpp["vertices"], cpp["simplices"]), "not the same mesh as the C++ call"
+        for _ in range(args.repeat):
+            out = json.loads(subprocess.run([baseline, path, str(level), "3"], check=True, capture_output=True, text=True).stdout)
+            cpp_rounds.append(min(out["seconds"]))
+            py_rounds.append(min(timed(extract, 3)))
+    vertices, simplices = extract()
+    assert (len(vertices), len(simplices)) == (out["vertices"], out["simplices"]), "not the same mesh as the C++ call"
     del vertices, simplices
-    c = summary("C++ Extractor::extract", cpp["seconds"])
-    p = summary("isohull.extract", timed(lambda: isohull.extract(volume, level, backend="cpu", threads=1), args.repeat))
+    c = summary("C++ Extractor::extract", cpp_rounds)
+    p = summary("isohull.extract", py_rounds)
     print(f"  Python / C++ (medians): {p / c:.3f}  (goal: at most 1.1)")
 
     print("(b) marching_cubes")
-    ours = summary("isohull.marching_cubes", timed(lambda: isohull.marching_cubes(volume, level, threads=1), args.repeat))
-    theirs = summary("skimage.measure.marching_cubes", timed(lambda: measure.marching_cubes(volume, level), args.repeat))
-    print(f"  skimage / isohull (medians): {theirs / ours:.1f}x  (goal: at least 5)")
-
+    ours, theirs = [], []
+    for _ in range(args.repeat):
+        ours += timed(lambda: isohull.marching_cubes(volume, level, threads=1), 1)
+        theirs += timed(lambda: measure.marching_cubes(volume, level), 1)
+    o = summary("isohull.marching_cubes", ours)
+    t = summary("skimage.measure.marching_cubes", theirs)
+    print(f"  skimage / isohull (medians): {t / o:.1f}x  (goal: at least 5)")
 
 if __name__ == "__main__":
     main()
