@@ -94,6 +94,9 @@ def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_dire
     one end, as skimage labels), linearly interpolated. The triangles differ (isohull's tables
     resolve the ambiguous cubes their own way, and skimage's Lewiner cases add a vertex inside
     some cubes); both are closed, consistently oriented manifolds.
+    The volume is read in place in its own dtype (any that extract takes); skimage converts it
+    to float32 first, so float64 and large integer volumes can differ from skimage's in the
+    last bits of the positions and values.
     Not supported, a ValueError: step_size other than 1, mask, allow_degenerate=False.
     method ('lewiner' or 'lorensen') is accepted and has no effect.
     Extra: backend and threads as in isohull.extract (default: the CPU, all threads).
