@@ -77,3 +77,8 @@ if(ISOHULL_INSTALL)
   endif()
   add_test(NAME consumer.subdirectory COMMAND ${consumer} ${CMAKE_CURRENT_BINARY_DIR}/consumer-subdirectory subdirectory)
 endif()
+
+# The Python module's tests (pytest), with the build tree's package on PYTHONPATH.
+if(TARGET isohull_python)
+  add_subdirectory(python)
+endif()
