@@ -6,7 +6,9 @@ set(generator_sources
   src/polytope.cpp
   src/placing_hull.cpp
   src/patch.cpp
-  src/table.cpp
+  src/table_format.cpp
+  src/table_build.cpp
+  src/lazy_table.cpp
 )
 # Compiled once, linked into the table generator program and into the library.
 add_library(isohull_table_generator OBJECT ${generator_sources})

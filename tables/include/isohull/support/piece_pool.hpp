@@ -1,8 +1,10 @@
-// Threads for the CPU extractor's passes: started once per extraction and kept between passes
-// (the passes follow each other within milliseconds, and starting a thread costs tens of
-// microseconds on this kind of machine). Each pass runs over [0, n) in pieces that the threads,
-// the calling one included, take in turn: after row skipping the work sits in few rows, which
-// fixed ranges per thread would leave to one of them.
+// The one thread pool of the project, used by every layer (the CPU extractor's passes, the
+// full-table build). Threads are started once per pool and kept between runs: an extraction's
+// passes follow each other within milliseconds, and starting a thread costs tens of
+// microseconds on this kind of machine. Each run goes over [0, n) in pieces that the threads,
+// the calling one included, take in turn: the work is uneven (after row skipping it sits in
+// few rows; table entries differ widely in cost), which fixed ranges per thread would leave to
+// one of them.
 #pragma once
 
 #include <algorithm>

@@ -1,14 +1,14 @@
+// The binary table format (layout in table.hpp): reading and checking an image, writing one.
 #include <isohull/tables/table.hpp>
 
 #include <algorithm>
 #include <bit>
 #include <cstring>
 #include <fstream>
-#include <atomic>
-#include <chrono>
-#include <thread>
 
 #include <isohull/support/atomic_write.hpp>
+
+#include "table_format.hpp"
 
 namespace isohull::tables {
 
@@ -71,9 +71,9 @@ uint32_t crc(std::span<const std::byte> body) {
     return c ^ 0xFFFFFFFFu;
 }
 
-uint32_t index_width(size_t edges) { return edges <= 256 ? 1 : edges <= 65536 ? 2 : 4; }
-
 }  // namespace
+
+uint32_t format::index_width(size_t edges) { return edges <= 256 ? 1 : edges <= 65536 ? 2 : 4; }
 
 Table Table::parse(std::shared_ptr<const std::vector<std::byte>> owned, std::span<const std::byte> bytes) {
     if (bytes.size() < kTableHeaderBytes)
@@ -89,7 +89,7 @@ Table Table::parse(std::shared_ptr<const std::vector<std::byte>> owned, std::spa
     if (h.kind > static_cast<uint32_t>(PolytopeKind::prism)) throw TableError("bad polytope kind " + std::to_string(h.kind));
     if (h.num_vertices == 0 || h.num_vertices > kMaxTabulatedVertices || h.num_entries != (uint64_t(1) << h.num_vertices))
         throw TableError("bad entry count " + std::to_string(h.num_entries) + " for " + std::to_string(h.num_vertices) + " vertices");
-    if (h.index_bytes != index_width(h.num_edges)) throw TableError("bad index width " + std::to_string(h.index_bytes));
+    if (h.index_bytes != format::index_width(h.num_edges)) throw TableError("bad index width " + std::to_string(h.index_bytes));
     Layout l;
     if (!layout(h, l)) throw TableError("section sizes overflow");
     const size_t body = bytes.size() - kTableHeaderBytes;
@@ -176,86 +176,20 @@ Patch Table::entry(uint64_t labeling) const {
     return p;
 }
 
-Table build_table(const PatchGenerator& generator, int threads, const std::function<void(uint64_t, uint64_t)>& progress) {
-    const Polytope& poly = generator.polytope();
-    const uint32_t n = poly.num_vertices();
-    if (n > kMaxTabulatedVertices)
-        throw std::invalid_argument(poly.description() + " has 2^" + std::to_string(n) + " labelings, too many to tabulate (limit 2^" +
-                                    std::to_string(kMaxTabulatedVertices) + "); use lazily computed entries");
-    const uint64_t entries = uint64_t(1) << n;
-    const uint32_t index_bytes = index_width(poly.edges.size());
-    const auto dim = static_cast<uint32_t>(poly.dim);
-    // Each work unit's patches go to one buffer of table-width indices (one allocation per
-    // unit, not per entry); each entry remembers its simplex count and where it went.
-    std::vector<uint32_t> counts(entries);
-    std::vector<uint64_t> located(entries);  // unit << 32 | byte offset in the unit's buffer
-    threads = std::max(1, threads);
-    // Work units: labelings that agree on the generator's prefix vertices (they share the
-    // hull of the first points), at most kChunk of them a unit.
-    const uint64_t prefix = generator.prefix_vertices() & (entries - 1), rest = (entries - 1) & ~prefix;
-    const uint64_t group_size = uint64_t(1) << std::popcount(rest);
-    constexpr uint64_t kChunk = 256;
-    const uint64_t chunks_per_group = (group_size + kChunk - 1) / kChunk;
-    const uint64_t units = (entries / group_size) * chunks_per_group;
-    std::vector<std::vector<std::byte>> unit_bytes(units);
-    auto deposit = [](uint64_t bits, uint64_t mask) {  // bits of `bits` into the set bits of mask
-        uint64_t out = 0;
-        for (uint64_t m = mask; m; m &= m - 1, bits >>= 1)
-            if (bits & 1) out |= m & -m;
-        return out;
-    };
-    std::atomic<uint64_t> next{0}, done{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    // Every thread takes units in turn; the calling thread also reports progress.
-    auto work = [&](bool report) {
-        try {
-            std::vector<uint64_t> labelings;
-            for (uint64_t unit; (unit = next.fetch_add(1)) < units;) {
-                const uint64_t base = deposit(unit / chunks_per_group, prefix);
-                const uint64_t first = (unit % chunks_per_group) * kChunk, last = std::min(group_size, first + kChunk);
-                labelings.clear();
-                for (uint64_t t = first; t < last; ++t) labelings.push_back(base | deposit(t, rest));
-                auto& buffer = unit_bytes[unit];
-                generator.patches(labelings, [&](size_t i, std::span<const uint32_t> edges) {
-                    const uint64_t l = labelings[i];
-                    if (buffer.size() > UINT32_MAX - edges.size() * index_bytes) throw std::length_error("table work unit too large");
-                    counts[l] = static_cast<uint32_t>(edges.size() / dim);
-                    located[l] = unit << 32 | buffer.size();
-                    buffer.resize(buffer.size() + edges.size() * index_bytes);
-                    std::byte* at = buffer.data() + buffer.size() - edges.size() * index_bytes;
-                    for (uint32_t edge : edges) {
-                        std::memcpy(at, &edge, index_bytes);  // little endian: the low bytes
-                        at += index_bytes;
-                    }
-                });
-                const uint64_t now = done += labelings.size();
-                if (report && progress) progress(now, entries);
-            }
-        } catch (...) {
-            std::lock_guard lock(failure_mutex);
-            if (!failure) failure = std::current_exception();
-            next = units;
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, false);
-    work(true);
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-
+Table format::assemble(const Polytope& poly, bool pure_hull, std::span<const uint32_t> counts,
+                       const std::function<const std::byte*(uint64_t)>& indices_of) {
     TableHeader h{};
     std::memcpy(h.magic, kMagic, 8);
     h.version = kTableFormatVersion;
-    h.flags = generator.options().pure_hull ? 1u : 0u;
+    h.flags = pure_hull ? 1u : 0u;
     h.kind = static_cast<uint32_t>(poly.kind);
     h.dim = static_cast<uint32_t>(poly.dim);
-    h.num_vertices = n;
+    h.num_vertices = poly.num_vertices();
     h.num_edges = static_cast<uint32_t>(poly.edges.size());
-    h.num_entries = entries;
+    h.num_entries = counts.size();
     for (uint32_t c : counts) h.num_simplices += c;
     if (h.num_simplices > UINT32_MAX) throw std::invalid_argument("table too large for 32-bit offsets");
-    h.index_bytes = index_bytes;
+    h.index_bytes = format::index_width(poly.edges.size());
     Layout l;
     layout(h, l);
     h.body_bytes = l.end;
@@ -268,44 +202,16 @@ Table build_table(const PatchGenerator& generator, int threads, const std::funct
     }
     uint32_t offset = 0;
     size_t at = l.indices;
-    for (uint64_t e = 0; e < entries; ++e) {
+    for (uint64_t e = 0; e < counts.size(); ++e) {
         std::memcpy(b + l.offsets + 4 * e, &offset, 4);
         offset += counts[e];
-        const size_t size = static_cast<size_t>(counts[e]) * dim * index_bytes;
-        if (size) std::memcpy(b + at, unit_bytes[located[e] >> 32].data() + (located[e] & UINT32_MAX), size);
+        const size_t size = static_cast<size_t>(counts[e]) * h.dim * h.index_bytes;
+        if (size) std::memcpy(b + at, indices_of(e), size);
         at += size;
     }
-    std::memcpy(b + l.offsets + 4 * entries, &offset, 4);
+    std::memcpy(b + l.offsets + 4 * counts.size(), &offset, 4);
     h.checksum = crc(std::span<const std::byte>(b, l.end));
     std::memcpy(bytes.data(), &h, kTableHeaderBytes);
     return Table::from_bytes(std::move(bytes));
 }
-
-LazyTable::LazyTable(PatchGenerator generator) : generator_(std::move(generator)), shards_(new Shard[kShards]) {
-    if (generator_.labeling_words() != 1)
-        throw std::invalid_argument("lazy tables take polytopes with at most 64 vertices (" + generator_.polytope().description() + ")");
-}
-
-const Patch& LazyTable::entry(uint64_t labeling) {
-    Shard& shard = shards_[(labeling * 0x9E3779B97F4A7C15ull) >> 58];
-    {
-        std::shared_lock lock(shard.mutex);
-        auto it = shard.entries.find(labeling);
-        if (it != shard.entries.end()) return *it->second;
-    }
-    auto patch = std::make_unique<const Patch>(generator_.patch(labeling));  // outside the lock
-    std::unique_lock lock(shard.mutex);
-    auto [it, inserted] = shard.entries.try_emplace(labeling, std::move(patch));
-    return *it->second;
-}
-
-size_t LazyTable::cached_entries() const {
-    size_t n = 0;
-    for (size_t s = 0; s < kShards; ++s) {
-        std::shared_lock lock(shards_[s].mutex);
-        n += shards_[s].entries.size();
-    }
-    return n;
-}
-
 }  // namespace isohull::tables
