@@ -275,10 +275,11 @@ bool leaves_flat(HullWorkspace<T>& ws, uint32_t p, std::array<int, kMaxDim>& piv
     return exact::pivot_columns(ws.scratch.data(), rows, d, pivots.data()) == rows;
 }
 
-// p leaves the flat: the hull becomes the cone from p over it. Its boundary is the old hull's
-// cells plus the cone over the old boundary; the cells are the cone over the old cells.
+// The boundary of the cone from p over the hull, into ws.grown, before planes and links: the
+// old hull's cells (each now a facet, p on its inner side), then the cone over each live
+// boundary facet. Returns the index of the first cone facet.
 template <class T>
-void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivots) {
+int32_t cone_boundary(HullWorkspace<T>& ws, uint32_t p) {
     const int k = ws.k;
     auto& grown = ws.grown;
     grown.clear();
@@ -314,13 +315,14 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
         }
         grown.push_back(f);
     }
-    // Old boundary planes, for the pencil construction of the cone facets' planes below.
-    auto& old_planes = ws.old_planes;
-    old_planes.clear();
-    for (int32_t id : ws.live)
-        old_planes.insert(old_planes.end(), ws.planes.begin() + static_cast<size_t>(id) * (k + 1),
-                          ws.planes.begin() + static_cast<size_t>(id + 1) * (k + 1));
-    const std::array<int, kMaxDim> old_axes = ws.axes;
+    return first_cone;
+}
+
+// Raises the flat by one dimension to take in p: its basis and axes, the cells (coned to p, or
+// none once the flat is the whole space) and every point's projected coordinates.
+template <class T>
+void grow_flat(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivots) {
+    const int k = ws.k;
     ws.k = k + 1;
     ws.basis.push_back(p);
     std::copy(pivots.begin(), pivots.begin() + ws.k, ws.axes.begin());
@@ -338,56 +340,78 @@ void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivo
     ws.local.resize(static_cast<size_t>(ws.count) * ws.k);
     for (uint32_t q = 0; q < ws.count; ++q)
         for (int j = 0; j < ws.k; ++j) ws.local[static_cast<size_t>(q) * ws.k + j] = ws.pts[static_cast<size_t>(q) * ws.d + ws.axes[j]];
-    // Every cell lies in the old flat, one hyperplane H0 of the new one (oriented with p
-    // below); a cone facet b + p lies in the pencil through b spanned by H0 and b's old plane,
-    // extended by zero along the new axis (the old axes are among the new pivots).
-    const int kn = ws.k;
+}
+
+// Planes for the boundary just grown (ws.grown, its first `cells` facets the old cells), in the
+// grown flat, from the old boundary planes in ws.old_planes: every cell lies in the old flat,
+// one hyperplane H0 of the new one (oriented with p below); a cone facet b + p lies in the
+// pencil through b spanned by H0 and b's old plane, extended by zero along the new axis (the
+// old axes are among the new pivots). Left empty when one does not fit in T (or the old flat
+// was a point): add_lifted then computes each plane from the facet's vertices.
+template <class T>
+void lift_hints(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& old_axes, size_t cells) {
+    const int kn = ws.k, k = kn - 1;
     auto& hints = ws.hints;
     hints.clear();
-    if (k >= 1) {
-        auto& rows = ws.lift_rows;
-        rows.assign(2 * static_cast<size_t>(kn) * kn, T(0));
-        const int64_t* b0 = ws.point(ws.basis[0]);
-        for (int r = 0; r < k; ++r)
-            for (int j = 0; j < kn; ++j) rows[r * kn + j] = T(ws.point(ws.basis[r + 1])[j] - b0[j]);
-        auto& h0 = ws.h0;
-        h0.assign(kn + 1, T(0));
-        bool ok = true;
-        if (kn <= 6) exact::last_row_cofactors(rows.data(), kn, h0.data());
-        else ok = exact::kernel_vector(rows.data(), kn, h0.data(), rows.data() + static_cast<size_t>(kn) * kn);
-        if (ok) {
-            h0[kn] = T(0);
-            h0[kn] = plane_value(h0.data(), kn, b0);  // n . b0, with the offset still 0
-            if (plane_value(h0.data(), kn, ws.point(p)) > 0)
-                for (auto& c : h0) c = -c;
-            std::array<int, kMaxDim> pos{};
-            for (int j = 0, t = 0; j < k; ++j) {
-                while (ws.axes[t] != old_axes[j]) ++t;
-                pos[j] = t;
-            }
-            const size_t cells = grown.size() - ws.live.size() - (k == 0 ? 1 : 0);
-            for (size_t c = 0; c < cells; ++c) hints.insert(hints.end(), h0.begin(), h0.end());
-            auto& ext = ws.ext;
-            auto& out = ws.combined;
-            ext.resize(kn + 1);
-            out.resize(kn + 1);
-            for (size_t b = 0; b < ws.live.size(); ++b) {
-                std::fill(ext.begin(), ext.end(), T(0));
-                for (int j = 0; j < k; ++j) ext[pos[j]] = old_planes[b * (k + 1) + j];
-                ext[kn] = old_planes[b * (k + 1) + k];
-                if (!combine_planes(ext.data(), h0.data(), kn, ws.point(p), out.data())) {
-                    hints.clear();
-                    break;
-                }
-                hints.insert(hints.end(), out.begin(), out.end());
-            }
-        }
+    if (k < 1) return;
+    auto& rows = ws.lift_rows;
+    rows.assign(2 * static_cast<size_t>(kn) * kn, T(0));
+    const int64_t* b0 = ws.point(ws.basis[0]);
+    for (int r = 0; r < k; ++r)
+        for (int j = 0; j < kn; ++j) rows[r * kn + j] = T(ws.point(ws.basis[r + 1])[j] - b0[j]);
+    auto& h0 = ws.h0;
+    h0.assign(kn + 1, T(0));
+    if (kn <= 6) exact::last_row_cofactors(rows.data(), kn, h0.data());
+    else if (!exact::kernel_vector(rows.data(), kn, h0.data(), rows.data() + static_cast<size_t>(kn) * kn)) return;
+    h0[kn] = T(0);
+    h0[kn] = plane_value(h0.data(), kn, b0);  // n . b0, with the offset still 0
+    if (plane_value(h0.data(), kn, ws.point(p)) > 0)
+        for (auto& c : h0) c = -c;
+    std::array<int, kMaxDim> pos{};
+    for (int j = 0, t = 0; j < k; ++j) {
+        while (ws.axes[t] != old_axes[j]) ++t;
+        pos[j] = t;
     }
+    for (size_t c = 0; c < cells; ++c) hints.insert(hints.end(), h0.begin(), h0.end());
+    auto& ext = ws.ext;
+    auto& out = ws.combined;
+    ext.resize(kn + 1);
+    out.resize(kn + 1);
+    const auto& old_planes = ws.old_planes;
+    for (size_t b = 0; b < old_planes.size() / (k + 1); ++b) {
+        std::fill(ext.begin(), ext.end(), T(0));
+        for (int j = 0; j < k; ++j) ext[pos[j]] = old_planes[b * (k + 1) + j];
+        ext[kn] = old_planes[b * (k + 1) + k];
+        if (!combine_planes(ext.data(), h0.data(), kn, ws.point(p), out.data())) {
+            hints.clear();
+            return;
+        }
+        hints.insert(hints.end(), out.begin(), out.end());
+    }
+}
+
+// p leaves the flat: the hull becomes the cone from p over it. Its boundary is the old hull's
+// cells plus the cone over the old boundary; the cells are the cone over the old cells.
+template <class T>
+void lift(HullWorkspace<T>& ws, uint32_t p, const std::array<int, kMaxDim>& pivots) {
+    const int k = ws.k;
+    const int32_t first_cone = cone_boundary(ws, p);
+    // Old boundary planes, for the pencil construction of the cone facets' planes.
+    auto& old_planes = ws.old_planes;
+    old_planes.clear();
+    for (int32_t id : ws.live)
+        old_planes.insert(old_planes.end(), ws.planes.begin() + static_cast<size_t>(id) * (k + 1),
+                          ws.planes.begin() + static_cast<size_t>(id + 1) * (k + 1));
+    const std::array<int, kMaxDim> old_axes = ws.axes;
+    grow_flat(ws, p, pivots);
+    lift_hints(ws, p, old_axes, static_cast<size_t>(first_cone));
     ws.facets.clear();
     ws.seen.clear();
     ws.planes.clear();
     ws.live.clear();
     ws.links.clear();
+    const auto& grown = ws.grown;
+    const auto& hints = ws.hints;
     switch (ws.k) {
         case 1: return add_lifted<T, 1>(ws, grown, hints, first_cone);
         case 2: return add_lifted<T, 2>(ws, grown, hints, first_cone);
@@ -571,16 +595,14 @@ void link_cone(HullWorkspace<T>& ws, int32_t first_new) {
     }
 }
 
-// p lies in the flat: join it to every facet it strictly sees.
+// Stamps the live facets that strictly see p and lists them in ws.visible. Branch-free:
+// whether a facet sees p is a coin flip for the branch predictor.
 template <class T, int K>
-void place(HullWorkspace<T>& ws, uint32_t p) {
-    const int k = K ? K : ws.k;
-    const int64_t* pp = ws.point(p);
+void find_visible(HullWorkspace<T>& ws, const int64_t* pp) {
     if (++ws.stamp == 0) {
         std::fill(ws.seen.begin(), ws.seen.end(), 0u);
         ws.stamp = 1;
     }
-    // Branch-free: whether a facet sees p is a coin flip for the branch predictor.
     ws.visible.resize(ws.live.size());
     size_t nvisible = 0;
     uint32_t* seen = ws.seen.data();
@@ -591,7 +613,79 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
         nvisible += sees;
     }
     ws.visible.resize(nvisible);
-    if (nvisible == 0) return;
+}
+
+// The horizon ridges of visible facet f (opposite v[i], next to a hidden facet or a wall) as a
+// bit mask, and in `walls` those whose cone to p is frozen: branch-free, as visibility is a
+// coin flip.
+template <class T, int K>
+uint32_t horizon_of(const HullWorkspace<T>& ws, int32_t f, uint32_t p, uint32_t& walls) {
+    const int k = K ? K : ws.k;
+    const Facet& facet = ws.facets[f];
+    uint32_t horizon = 0;
+    for (int i = 0; i < k; ++i) {
+        const int32_t g = facet.nbr[i];
+        horizon |= uint32_t(g < 0 || ws.seen[g] != ws.stamp) << i;
+    }
+    walls = 0;
+    if (ws.supports && k == ws.d) {  // the cone on the ridge opposite v[i] shares a supporting hyperplane
+        std::array<uint64_t, kMaxDim + 1> below;  // below[i]: AND of supports of v[0..i)
+        below[0] = ws.supports[p];
+        for (int j = 0; j < k; ++j) below[j + 1] = below[j] & ws.supports[facet.v[j]];
+        uint64_t above = ~uint64_t(0);  // AND of supports of v(i..k)
+        for (int i = k - 1; i >= 0; --i) {
+            walls |= uint32_t((below[i] & above) != 0) << i;
+            above &= ws.supports[facet.v[i]];
+        }
+        walls &= horizon;
+    }
+    return horizon;
+}
+
+// Cones the horizon ridge of visible facet f opposite v[i] to p: a new facet, linked across
+// that ridge to f's hidden neighbour g (if not a wall); its other ridges are left to link_cone.
+template <class T, int K>
+void cone_ridge(HullWorkspace<T>& ws, int32_t f, int i, uint32_t p, const int64_t* pp) {
+    const int k = K ? K : ws.k;
+    // Vertices stay sorted (p is the newest point), so ridge keys need no sorting.
+    const Facet& from = ws.facets[f];
+    const int32_t g = from.nbr[i];
+    const int back = from.back[i];
+    Facet& facet = ws.facets.emplace_back();
+    for (int j = 0, t = 0; j < k; ++j)
+        if (j != i) facet.v[t++] = from.v[j];
+    facet.v[k - 1] = p;
+    std::fill(facet.nbr.begin(), facet.nbr.begin() + k - 1, kUnlinked);
+    facet.inner = from.v[i];
+    facet.nbr[k - 1] = g;
+    facet.back[k - 1] = static_cast<uint8_t>(back);
+    const int32_t id = add_horizon_facet<T, K>(ws, f, g, pp);
+    if (g >= 0) relink(ws, g, back, id, k - 1);
+    relink(ws, f, i, id, 0);  // f is dead: its link now leads link_cone to the new facet
+    ws.origin.emplace_back(f, i);
+}
+
+// The live facets after an insertion: the old ones that did not see it, then the new ones.
+template <class T>
+void update_live(HullWorkspace<T>& ws, int32_t first_new) {
+    ws.next_live.resize(ws.live.size() + ws.facets.size() - first_new);
+    size_t n = 0;
+    for (int32_t f : ws.live) {  // branch-free, as in find_visible
+        ws.next_live[n] = f;
+        n += ws.seen[f] != ws.stamp;
+    }
+    for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f) ws.next_live[n++] = f;
+    ws.next_live.resize(n);
+    std::swap(ws.live, ws.next_live);
+}
+
+// p lies in the flat: join it to every facet it strictly sees.
+template <class T, int K>
+void place(HullWorkspace<T>& ws, uint32_t p) {
+    const int k = K ? K : ws.k;
+    const int64_t* pp = ws.point(p);
+    find_visible<T, K>(ws, pp);
+    if (ws.visible.empty()) return;
 
     const auto first_new = static_cast<int32_t>(ws.facets.size());
     ws.origin.clear();
@@ -600,68 +694,23 @@ void place(HullWorkspace<T>& ws, uint32_t p) {
     const size_t room = ws.facets.size() + ws.visible.size() * k;
     check_size(room);
     if (ws.facets.capacity() < room) ws.facets.reserve(std::max(room, 2 * ws.facets.capacity()));
-    const bool may_freeze = ws.supports && k == ws.d;
     for (int32_t f : ws.visible) {
         if (k < ws.d) {
             ws.cells.insert(ws.cells.end(), ws.facets[f].v.begin(), ws.facets[f].v.begin() + k);
             ws.cells.push_back(p);
         }
-        // The horizon ridges of f (opposite v[i], next to a hidden facet or a wall) as a bit
-        // mask, and those whose cone to p is frozen: branch-free, as visibility is a coin flip.
-        uint32_t horizon = 0, walls = 0;
-        for (int i = 0; i < k; ++i) {
-            const int32_t g = ws.facets[f].nbr[i];
-            horizon |= uint32_t(g < 0 || ws.seen[g] != ws.stamp) << i;
-        }
-        if (may_freeze) {  // the cone on the ridge opposite v[i] shares a supporting hyperplane
-            std::array<uint64_t, kMaxDim + 1> below;  // below[i]: AND of supports of v[0..i)
-            below[0] = ws.supports[p];
-            for (int j = 0; j < k; ++j) below[j + 1] = below[j] & ws.supports[ws.facets[f].v[j]];
-            uint64_t above = ~uint64_t(0);  // AND of supports of v(i..k)
-            for (int i = k - 1; i >= 0; --i) {
-                walls |= uint32_t((below[i] & above) != 0) << i;
-                above &= ws.supports[ws.facets[f].v[i]];
-            }
-            walls &= horizon;
-        }
+        uint32_t walls;
+        const uint32_t horizon = horizon_of<T, K>(ws, f, p, walls);
         for (uint32_t w = walls; w; w &= w - 1) {
             const int i = std::countr_zero(w);
             const int32_t g = ws.facets[f].nbr[i];
             if (g >= 0) relink(ws, g, ws.facets[f].back[i], kWall, 0);
             relink(ws, f, i, kWall, 0);
         }
-        for (uint32_t h = horizon & ~walls; h; h &= h - 1) {
-            const int i = std::countr_zero(h);
-            // The ridge opposite v[i] is on the horizon: cone it to p.
-            // Vertices stay sorted (p is the newest point), so ridge keys need no sorting.
-            const Facet& from = ws.facets[f];
-            const int32_t g = from.nbr[i];
-            const int back = from.back[i];
-            Facet& facet = ws.facets.emplace_back();
-            for (int j = 0, t = 0; j < k; ++j)
-                if (j != i) facet.v[t++] = from.v[j];
-            facet.v[k - 1] = p;
-            std::fill(facet.nbr.begin(), facet.nbr.begin() + k - 1, kUnlinked);
-            facet.inner = from.v[i];
-            facet.nbr[k - 1] = g;
-            facet.back[k - 1] = static_cast<uint8_t>(back);
-            const int32_t id = add_horizon_facet<T, K>(ws, f, g, pp);
-            if (g >= 0) relink(ws, g, back, id, k - 1);
-            relink(ws, f, i, id, 0);  // f is dead: its link now leads link_cone to the new facet
-            ws.origin.emplace_back(f, i);
-        }
+        for (uint32_t h = horizon & ~walls; h; h &= h - 1) cone_ridge<T, K>(ws, f, std::countr_zero(h), p, pp);
     }
     link_cone<T, K>(ws, first_new);
-
-    ws.next_live.resize(ws.live.size() + ws.facets.size() - first_new);
-    size_t n = 0;
-    for (int32_t f : ws.live) {  // branch-free, as above
-        ws.next_live[n] = f;
-        n += ws.seen[f] != ws.stamp;
-    }
-    for (auto f = first_new; f < static_cast<int32_t>(ws.facets.size()); ++f) ws.next_live[n++] = f;
-    ws.next_live.resize(n);
-    std::swap(ws.live, ws.next_live);
+    update_live(ws, first_new);
 }
 
 template <class T>
