@@ -205,7 +205,8 @@ TEST_F(TableFiles, MalformedFilesGiveOneLineErrors) {
     auto huge = b;
     const uint64_t entries = uint64_t(1) << 40;
     std::memcpy(huge.data() + 32, &entries, 8);
-    EXPECT_NE(error_of(write("huge.ihtb", huge)), "");
+    const std::string huge_path = write("huge.ihtb", huge);
+    EXPECT_EQ(error_of(huge_path), huge_path + ": bad entry count 1099511627776 for 8 vertices");
 
     for (const auto& e : std::filesystem::directory_iterator(dir)) {
         const std::string msg = error_of(e.path().string());
