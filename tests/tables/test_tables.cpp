@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 #include <thread>
 
 #include <isohull/tables/builtin.hpp>
@@ -128,6 +129,30 @@ TEST(Tables, ThreadCountDoesNotChangeTheTable) {
     const Table one = build_table(gen, 1), three = build_table(gen, 3);
     ASSERT_EQ(one.bytes().size(), three.bytes().size());
     EXPECT_EQ(std::memcmp(one.bytes().data(), three.bytes().data(), one.bytes().size()), 0);
+}
+
+// The build's work units run on the shared thread pool: progress is reported from the calling
+// thread only, never decreasing, and an exception thrown there reaches build_table's caller.
+TEST(Tables, BuildReportsProgressOnTheCallingThreadAndPassesExceptionsOn) {
+    const PatchGenerator gen(make_cube(4));
+    const auto caller = std::this_thread::get_id();
+    uint64_t last = 0;
+    bool elsewhere = false, wrong = false;
+    const Table t = build_table(gen, 3, [&](uint64_t done, uint64_t total) {
+        elsewhere |= std::this_thread::get_id() != caller;
+        wrong |= done <= last || done > total || total != 65536;
+        last = done;
+    });
+    EXPECT_FALSE(elsewhere);
+    EXPECT_FALSE(wrong);
+    const Table& builtin = builtin_cube_table(4);
+    ASSERT_EQ(t.bytes().size(), builtin.bytes().size());
+    EXPECT_EQ(std::memcmp(t.bytes().data(), builtin.bytes().data(), t.bytes().size()), 0);
+
+    uint64_t one_thread_last = 0;
+    const Table prism = build_table(PatchGenerator(make_prism(4)), 1, [&](uint64_t done, uint64_t) { one_thread_last = done; });
+    EXPECT_EQ(one_thread_last, prism.num_entries());  // one thread: every unit is the caller's
+    EXPECT_THROW(build_table(gen, 3, [](uint64_t, uint64_t) { throw std::runtime_error("stop"); }), std::runtime_error);
 }
 
 TEST(Tables, OtherPolytopesTabulate) {
