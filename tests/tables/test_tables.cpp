@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 #include <thread>
 
 #include <isohull/tables/builtin.hpp>
@@ -130,6 +131,30 @@ TEST(Tables, ThreadCountDoesNotChangeTheTable) {
     EXPECT_EQ(std::memcmp(one.bytes().data(), three.bytes().data(), one.bytes().size()), 0);
 }
 
+// The build's work units run on the shared thread pool: progress is reported from the calling
+// thread only, never decreasing, and an exception thrown there reaches build_table's caller.
+TEST(Tables, BuildReportsProgressOnTheCallingThreadAndPassesExceptionsOn) {
+    const PatchGenerator gen(make_cube(4));
+    const auto caller = std::this_thread::get_id();
+    uint64_t last = 0;
+    bool elsewhere = false, wrong = false;
+    const Table t = build_table(gen, 3, [&](uint64_t done, uint64_t total) {
+        elsewhere |= std::this_thread::get_id() != caller;
+        wrong |= done <= last || done > total || total != 65536;
+        last = done;
+    });
+    EXPECT_FALSE(elsewhere);
+    EXPECT_FALSE(wrong);
+    const Table& builtin = builtin_cube_table(4);
+    ASSERT_EQ(t.bytes().size(), builtin.bytes().size());
+    EXPECT_EQ(std::memcmp(t.bytes().data(), builtin.bytes().data(), t.bytes().size()), 0);
+
+    uint64_t one_thread_last = 0;
+    const Table prism = build_table(PatchGenerator(make_prism(4)), 1, [&](uint64_t done, uint64_t) { one_thread_last = done; });
+    EXPECT_EQ(one_thread_last, prism.num_entries());  // one thread: every unit is the caller's
+    EXPECT_THROW(build_table(gen, 3, [](uint64_t, uint64_t) { throw std::runtime_error("stop"); }), std::runtime_error);
+}
+
 TEST(Tables, OtherPolytopesTabulate) {
     for (int d = 1; d <= 10; ++d) {
         const Table t = build_table(PatchGenerator(make_simplex(d)), 2);
@@ -205,7 +230,8 @@ TEST_F(TableFiles, MalformedFilesGiveOneLineErrors) {
     auto huge = b;
     const uint64_t entries = uint64_t(1) << 40;
     std::memcpy(huge.data() + 32, &entries, 8);
-    EXPECT_NE(error_of(write("huge.ihtb", huge)), "");
+    const std::string huge_path = write("huge.ihtb", huge);
+    EXPECT_EQ(error_of(huge_path), huge_path + ": bad entry count 1099511627776 for 8 vertices");
 
     for (const auto& e : std::filesystem::directory_iterator(dir)) {
         const std::string msg = error_of(e.path().string());
