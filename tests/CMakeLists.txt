@@ -12,6 +12,11 @@ target_link_libraries(isohull_test_checks PUBLIC isohull_tables)
 # Tests of internals (the sign words) include their private headers from the source tree.
 target_include_directories(isohull_test_checks PUBLIC ${PROJECT_SOURCE_DIR})
 
+# Helpers the suites share (tests/support): fields, mesh equality and mesh validity.
+add_library(isohull_test_support INTERFACE)
+target_include_directories(isohull_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isohull_test_support INTERFACE isohull_core isohull_validate GTest::gtest)
+
 function(isohull_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE isohull_test_checks GTest::gtest_main)
@@ -41,21 +46,21 @@ if(ISOHULL_BUILD_BENCHMARKS)
 endif()
 
 add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp)
-target_link_libraries(test_cpu_extract PRIVATE isohull_test_checks isohull_cpu isohull_validate GTest::gtest_main)
+target_link_libraries(test_cpu_extract PRIVATE isohull_test_checks isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)
 
 add_executable(test_io io/test_io.cpp)
-target_link_libraries(test_io PRIVATE isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(test_io PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB)
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
 # The Vulkan backend, on whatever device there is (lavapipe in CI), with validation on.
 if(TARGET isohull_vulkan)
   add_executable(test_vulkan_extract vulkan/test_vulkan_extract.cpp)
-  target_link_libraries(test_vulkan_extract PRIVATE isohull_vulkan isohull_cpu isohull_validate GTest::gtest_main)
+  target_link_libraries(test_vulkan_extract PRIVATE isohull_test_support isohull_vulkan isohull_cpu GTest::gtest_main)
   gtest_discover_tests(test_vulkan_extract DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT")
   add_executable(test_vulkan_embed vulkan/test_vulkan_embed.cpp)
-  target_link_libraries(test_vulkan_embed PRIVATE isohull_vulkan isohull_cpu Vulkan::Headers GTest::gtest_main ${CMAKE_DL_LIBS})
+  target_link_libraries(test_vulkan_embed PRIVATE isohull_test_support isohull_vulkan isohull_cpu Vulkan::Headers GTest::gtest_main ${CMAKE_DL_LIBS})
   gtest_discover_tests(test_vulkan_embed DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
 endif()

@@ -13,6 +13,8 @@
 #include <isohull/io/mesh_writers.hpp>
 #include <isohull/io/volume.hpp>
 
+#include "support/mesh_compare.hpp"
+
 namespace isohull {
 namespace {
 
@@ -194,6 +196,7 @@ TEST_F(IoFiles, MeshWriters) {
     const Volume v = expression_volume("x^2+y^2+z^2", {12, 11, 10});
     const Mesh m = extract_cpu(v.field(), {.isovalue = 0.5});
     ASSERT_GT(m.num_simplices(), 0u);
+    ASSERT_TRUE(test::valid_mesh(m, v.shape));
     const std::string ply = (dir / "m.ply").string();
     write_mesh(ply, m);
     std::ifstream in(ply, std::ios::binary);
@@ -223,6 +226,7 @@ TEST_F(IoFiles, MeshWriters) {
 
     const Volume v4 = expression_volume("x^2+y^2+z^2+t^2", {5, 5, 5, 5});
     const Mesh m4 = extract_cpu(v4.field(), {.isovalue = 0.5});
+    ASSERT_TRUE(test::valid_mesh(m4, v4.shape));
     EXPECT_NE(error_of([&] { write_mesh((dir / "m4.ply").string(), m4); }).find(".ply holds 3D"), std::string::npos);
     write_mesh((dir / "m4.off").string(), m4);
     EXPECT_NE(error_of([&] { write_mesh((dir / "m.xyz").string(), m); }).find("unknown output format"), std::string::npos);

@@ -3,12 +3,14 @@
 
 #include <cmath>
 #include <cstring>
-#include <random>
 
 #include <vulkan/vulkan_raii.hpp>
 
 #include <isohull/cpu/extract.hpp>
 #include <isohull/vulkan/embed.hpp>
+
+#include "support/fields.hpp"
+#include "support/mesh_compare.hpp"
 
 namespace isohull {
 namespace {
@@ -61,15 +63,11 @@ struct CallerDevice {
 TEST(VulkanEmbed, CallersBuffersGetTheCpuMesh) {
     CallerDevice caller;
     VulkanEmbeddedExtractor extractor({*caller.instance, *caller.physical, *caller.device, caller.family, *caller.queue});
-    std::mt19937_64 rng(9);
-    for (const std::vector<int64_t>& dims : std::vector<std::vector<int64_t>>{{29, 23, 17}, {9, 8, 7, 6}, {3, 3, 4, 3, 3}}) {
-        GridShape s;
-        s.dim = static_cast<int>(dims.size());
-        for (int a = 0; a < s.dim; ++a) s.size[a] = dims[a];
-        std::vector<float> v(static_cast<size_t>(s.num_vertices()));
-        for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
+    for (const GridShape& s : {test::shape_of({29, 23, 17}), test::shape_of({9, 8, 7, 6}), test::shape_of({3, 3, 4, 3, 3})}) {
+        const auto v = test::random_values<float>(s, 9 + s.dim);
         const ScalarField field = ScalarField::dense(s, ScalarType::f32, v.data());
         const Mesh cpu = extract_cpu(field, {.isovalue = 0.1});
+        ASSERT_TRUE(test::valid_mesh(cpu, s)) << s.dim << "D";
         const VulkanMeshSizes sizes = extractor.prepare(field, {.isovalue = 0.1});
         ASSERT_EQ(sizes.vertices, cpu.num_vertices());
         ASSERT_EQ(sizes.simplices, cpu.num_simplices());

@@ -4,36 +4,27 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <random>
 
 #include <isohull/cpu/extract.hpp>
-#include <isohull/validate/mesh_checks.hpp>
 #include <isohull/vulkan/extract_vulkan.hpp>
+
+#include "support/fields.hpp"
+#include "support/mesh_compare.hpp"
 
 namespace isohull {
 namespace {
 
-GridShape shape_of(std::initializer_list<int64_t> sizes) {
-    GridShape s;
-    s.dim = static_cast<int>(sizes.size());
-    int a = 0;
-    for (int64_t n : sizes) {
-        s.origin[a] = -0.5 * a;
-        s.spacing[a] = 0.25 + 0.5 * a;
-        s.size[a++] = n;
-    }
-    return s;
-}
+using test::Boundary;
+using test::same_mesh;
+using test::valid_mesh;
+
+// Skewed: positions depend on every axis's origin and spacing, so they are really compared.
+GridShape shape_of(std::initializer_list<int64_t> sizes) { return test::shape_of(sizes, test::Placement::skewed); }
 
 VulkanExtractor& extractor() {
     static VulkanExtractor x(VulkanOptions{"", true});
     return x;
-}
-
-template <class T>
-std::vector<T> as(const OutputVector<T>& v) {
-    return {v.begin(), v.end()};
 }
 
 // `holes`: missing data makes boundary inside the grid, which is then allowed.
@@ -43,15 +34,8 @@ void expect_same(const ScalarField& field, const ExtractOptions& options, const 
     ExtractStats stats;
     VulkanPassTimes times;
     ASSERT_NO_THROW(extractor().extract(field, options, gpu, &stats, &times)) << what;
-    ASSERT_EQ(gpu.dim, cpu.dim) << what;
-    ASSERT_EQ(as(gpu.simplices), as(cpu.simplices)) << what;
-    ASSERT_EQ(as(gpu.edge_of_vertex), as(cpu.edge_of_vertex)) << what;
-    ASSERT_EQ(gpu.positions.size(), cpu.positions.size()) << what;
-    // Bit for bit, not approximately.
-    EXPECT_EQ(std::memcmp(gpu.positions.data(), cpu.positions.data(), cpu.positions.size() * sizeof(float)), 0) << what;
-    const MeshReport r = validate_mesh(gpu, field.shape);
-    if (holes) EXPECT_TRUE(r.simplicial_complex && r.pseudo_manifold && r.vertex_links && r.oriented) << what << ": " << r.problem;
-    else EXPECT_TRUE(r.ok()) << what << ": " << r.problem;
+    ASSERT_TRUE(same_mesh(gpu, cpu)) << what;
+    EXPECT_TRUE(valid_mesh(gpu, field.shape, holes ? Boundary::holes : Boundary::on_grid)) << what;
     EXPECT_EQ(stats.cells, field.shape.num_cells()) << what;
 }
 
@@ -62,9 +46,7 @@ TEST(VulkanExtract, RandomFieldsEqualTheCpuReference) {
                                            shape_of({5, 7, 3, 4}), shape_of({11, 13, 7, 9})};
     for (const auto& s : shapes)
         for (uint64_t seed = 1; seed <= 3; ++seed) {
-            std::mt19937_64 rng(seed * 17 + s.dim);
-            std::vector<double> v(s.num_vertices());
-            for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
+            const auto v = test::random_values<double>(s, seed * 17 + s.dim);
             const double iso = 0.1 * static_cast<double>(seed % 3);
             for (bool pure : {false, true})
                 expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = iso, .pure_hull = pure},
@@ -120,10 +102,8 @@ TEST(VulkanExtract, EveryScalarTypeEqualsTheCpuReference) {
 
 TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
     GridShape s = shape_of({9, 8, 7});
-    std::mt19937_64 rng(3);
-    std::vector<float> v(static_cast<size_t>(s.num_vertices()));
-    for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
-    for (size_t i = 0; i < v.size(); i += 37) v[i] = std::nanf("");
+    auto v = test::random_values<float>(s, 3);
+    test::punch_nan(v, 0, 37);
     expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0}, "NaN holes", true);
     // Axis 2 fastest in memory (Fortran-like view of a C array).
     std::vector<float> fortran(v.size());
@@ -154,32 +134,27 @@ TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
 // reach into the layer below, strided input).
 TEST(VulkanExtract, SlabsGiveTheSameOutput) {
     static VulkanExtractor slabbed(VulkanOptions{"", true, 4096, true});  // and staged, as on a discrete GPU
-    auto same = [&](const ScalarField& field, const ExtractOptions& options, const std::string& what, int min_slabs) {
+    auto same = [&](const ScalarField& field, const ExtractOptions& options, const std::string& what, int min_slabs, Boundary boundary) {
         const Mesh cpu = extract_cpu(field, options);
         Mesh gpu;
         VulkanPassTimes times;
         ASSERT_NO_THROW(slabbed.extract(field, options, gpu, nullptr, &times)) << what;
         EXPECT_GE(times.slabs, min_slabs) << what;
-        ASSERT_EQ(as(gpu.simplices), as(cpu.simplices)) << what;
-        ASSERT_EQ(as(gpu.edge_of_vertex), as(cpu.edge_of_vertex)) << what;
-        ASSERT_EQ(gpu.positions.size(), cpu.positions.size()) << what;
-        EXPECT_EQ(std::memcmp(gpu.positions.data(), cpu.positions.data(), cpu.positions.size() * sizeof(float)), 0) << what;
+        ASSERT_TRUE(same_mesh(gpu, cpu)) << what;
+        EXPECT_TRUE(valid_mesh(gpu, field.shape, boundary)) << what;
     };
-    std::mt19937_64 rng(23);
     for (const GridShape& s : {shape_of({131, 40}), shape_of({13, 11, 29}), shape_of({7, 6, 5, 23}), shape_of({4, 3, 4, 3, 9})}) {
-        std::vector<float> v(static_cast<size_t>(s.num_vertices()));
-        for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
-        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D", 3);
-        for (size_t i = 5; i < v.size(); i += 41) v[i] = std::nanf("");
-        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D with NaN", 3);
+        auto v = test::random_values<float>(s, 23 + s.dim);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D", 3, Boundary::on_grid);
+        test::punch_nan(v, 5, 41);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D with NaN", 3, Boundary::pinched_holes);
     }
     // A strided view: axis 0 slowest in memory.
     const GridShape s = shape_of({9, 8, 40});
-    std::vector<int16_t> c(static_cast<size_t>(s.num_vertices()));
-    for (auto& x : c) x = static_cast<int16_t>(rng() % 2000) - 1000;
+    const auto c = test::random_values<int16_t>(s, 23);
     ScalarField f = ScalarField::dense(s, ScalarType::i16, c.data());
     f.stride = {8 * 40, 40, 1};
-    same(f, {.isovalue = 12.5}, "strided i16", 3);
+    same(f, {.isovalue = 12.5}, "strided i16", 3, Boundary::on_grid);
     // One layer beyond the limit: a clear error.
     const GridShape wide = shape_of({300, 300, 3});
     std::vector<float> w(static_cast<size_t>(wide.num_vertices()), 0.0f);
@@ -216,19 +191,15 @@ TEST(VulkanExtract, FiveAndSixDimensionsEqualTheCpuReference) {
                                            shape_of({4, 3, 3, 3, 3, 4})};
     for (const auto& s : shapes)
         for (uint64_t seed = 1; seed <= 2; ++seed) {
-            std::mt19937_64 rng(seed * 7 + s.dim);
-            std::vector<float> v(static_cast<size_t>(s.num_vertices()));
-            for (auto& x : v) x = std::uniform_real_distribution<float>(-1, 1)(rng);
+            const auto v = test::random_values<float>(s, seed * 7 + s.dim);
             for (bool pure : {false, true})
                 expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.05 * static_cast<double>(seed), .pure_hull = pure},
                             std::to_string(s.dim) + "D seed " + std::to_string(seed) + (pure ? " pure" : ""));
         }
     // NaN holes in 5D.
     const GridShape s = shape_of({5, 4, 4, 3, 4});
-    std::vector<double> v(static_cast<size_t>(s.num_vertices()));
-    std::mt19937_64 rng(11);
-    for (auto& x : v) x = std::uniform_real_distribution<double>(-1, 1)(rng);
-    for (size_t i = 0; i < v.size(); i += 29) v[i] = std::nan("");
+    auto v = test::random_values<double>(s, 11);
+    test::punch_nan(v, 0, 29);
     expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, "5D NaN holes", true);
 }
 
