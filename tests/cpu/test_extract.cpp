@@ -153,17 +153,56 @@ TEST(CpuExtract, SphereNormalsPointInwardsAndAgreeWithTriangles) {
     EXPECT_THROW(vertex_normals(ScalarField::dense(GridShape{2, {4, 4}}, ScalarType::f32, v.data()), m, 0.5), std::invalid_argument);
 }
 
+// The progress report, whatever the number of passes: on the calling thread, never backwards,
+// with one total that depends on the grid alone, ending at it.
+struct ProgressLog {
+    std::vector<std::pair<int64_t, int64_t>> calls;
+    bool on_calling_thread = true;
+};
+
+ProgressLog progress_of(const GridShape& s, double iso, int threads) {
+    const auto v = test::random_values<float>(s, 2);
+    ProgressLog log;
+    const auto caller = std::this_thread::get_id();
+    const CpuOptions cpu{.threads = threads, .progress = [&](int64_t done, int64_t total) {
+                             log.calls.emplace_back(done, total);
+                             log.on_calling_thread &= std::this_thread::get_id() == caller;
+                         }};
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = iso}, cpu);
+    EXPECT_TRUE(valid_mesh(m, s));
+    return log;
+}
+
+int64_t checked_total(const ProgressLog& log, const std::string& what) {
+    if (log.calls.empty()) {
+        ADD_FAILURE() << what << ": no progress reported";
+        return -1;
+    }
+    const int64_t total = log.calls.back().second;
+    EXPECT_GT(total, 0) << what;
+    EXPECT_TRUE(log.on_calling_thread) << what;
+    for (size_t i = 0; i < log.calls.size(); ++i) {
+        const auto [done, t] = log.calls[i];
+        EXPECT_EQ(t, total) << what << ", call " << i;
+        EXPECT_GE(done, 0) << what << ", call " << i;
+        EXPECT_LE(done, total) << what << ", call " << i;
+        if (i > 0) {
+            EXPECT_LE(log.calls[i - 1].first, done) << what << ", call " << i;
+        }
+    }
+    EXPECT_EQ(log.calls.back().first, total) << what;
+    return total;
+}
+
 TEST(CpuExtract, ProgressIsMonotoneAndEndsAtTheTotal) {
     const GridShape s = shape_of({17, 13, 11});
-    const auto v = test::random_values<float>(s, 2);
-    std::vector<std::pair<int64_t, int64_t>> calls;
-    const CpuOptions cpu{.threads = 2, .progress = [&](int64_t done, int64_t total) { calls.emplace_back(done, total); }};
-    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0}, cpu);
-    ASSERT_FALSE(calls.empty());
-    for (size_t i = 1; i < calls.size(); ++i) EXPECT_LE(calls[i - 1].first, calls[i].first);
-    EXPECT_EQ(calls.back().first, calls.back().second);
-    EXPECT_EQ(calls.back().second, 3 * 13 * 11 + 2 * 12 * 10);  // three passes over vertex rows, two over cell rows
-    EXPECT_GT(m.num_simplices(), 0u);
+    const int64_t total = checked_total(progress_of(s, 0.0, 1), "1 thread");
+    // Four threads: the workers take pieces too, and must not report.
+    EXPECT_EQ(checked_total(progress_of(s, 0.0, 4), "4 threads"), total);
+    EXPECT_EQ(checked_total(progress_of(s, 0.4, 2), "another isovalue"), total);
+    // Progress counts rows: more rows along any slower axis, a larger total.
+    EXPECT_GT(checked_total(progress_of(shape_of({17, 14, 11}), 0.0, 2), "a longer axis 1"), total);
+    EXPECT_GT(checked_total(progress_of(shape_of({17, 13, 12}), 0.0, 2), "a longer axis 2"), total);
 }
 
 }  // namespace
