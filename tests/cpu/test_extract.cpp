@@ -205,5 +205,108 @@ TEST(CpuExtract, ProgressIsMonotoneAndEndsAtTheTotal) {
     EXPECT_GT(checked_total(progress_of(shape_of({17, 13, 12}), 0.0, 2), "a longer axis 2"), total);
 }
 
+// One workspace and one output mesh through grids that shrink, grow and change dimension,
+// type, isovalue, table, missing data and thread count. The workspace's scratch is not
+// initialized, so a pass that reads what it did not write this time reads the last grid's
+// data: each result must equal a fresh extraction's, byte for byte. The fields are spheres
+// with a little noise (whole rows of one sign far from the surface, so the quiet-row paths
+// run), cylinders along the rows (every row of one sign, rows of both signs side by side, so
+// a stale row state would hide bipolar edges between rows), or noise (surface everywhere, up
+// to the last rows, so stale data anywhere shows).
+enum class Shape { sphere, cylinder, noise };
+
+struct ReuseStep {
+    GridShape shape;
+    ScalarType type;
+    double radius;  // as a fraction of the distance from the middle to a corner
+    Shape kind;
+    bool nan;
+    bool pure_hull;
+    int threads;
+};
+
+template <class T>
+void reuse_step(const ReuseStep& st, uint64_t seed, Mesh& out, ExtractWorkspace& ws, const std::string& what) {
+    const GridShape& s = st.shape;
+    const int first_axis = st.kind == Shape::cylinder ? 1 : 0;
+    std::vector<double> middle(s.dim);
+    double corner = 0;
+    for (int a = 0; a < s.dim; ++a) {
+        middle[a] = s.origin[a] + s.spacing[a] * static_cast<double>(s.size[a] - 1) / 2;
+        if (a >= first_axis) corner += std::pow(s.spacing[a] * static_cast<double>(s.size[a] - 1) / 2, 2);
+    }
+    auto r2 = test::squared_distance(s, middle, first_axis);
+    if (st.kind == Shape::noise) r2.assign(r2.size(), 0);
+    const auto noise = test::random_values<double>(s, seed, 0, st.kind == Shape::sphere ? 0.05 * corner : st.kind == Shape::noise ? corner : 0);
+    // Integer types get the field rounded on a scale of about 200 steps, shifted into i8's range.
+    // Every other step turns it upside down (positive inside): then rows uniform with one sign
+    // follow rows uniform with the other, and stale row states are wrong states.
+    const double scale = std::is_integral_v<T> ? 200 / corner : 1, shift = std::is_integral_v<T> && std::is_signed_v<T> ? -100 : 0;
+    const double top = 1.1 * corner * scale;
+    const bool invert = seed % 2 == 0;
+    std::vector<T> v(r2.size());
+    for (size_t i = 0; i < v.size(); ++i) {
+        const double x = (r2[i] + noise[i]) * scale;
+        const double y = (invert ? top - x : x) + shift;
+        v[i] = static_cast<T>(std::is_integral_v<T> ? std::round(y) : y);
+    }
+    if constexpr (std::is_floating_point_v<T>)
+        if (st.nan) test::punch_nan(v, seed % 7, 23);
+    const ScalarField field = ScalarField::dense(s, test::scalar_type_of<T>(), v.data());
+    const double iso = st.radius * st.radius * corner * scale;
+    const ExtractOptions options{.isovalue = (invert ? top - iso : iso) + shift + 0.25, .pure_hull = st.pure_hull};
+    ExtractStats reused_stats, fresh_stats;
+    extract_cpu(field, options, {.threads = st.threads}, out, ws, &reused_stats);
+    const Mesh fresh = extract_cpu(field, options, {.threads = st.threads}, &fresh_stats);
+    EXPECT_TRUE(same_mesh(out, fresh)) << what;
+    EXPECT_EQ(reused_stats.active_cells, fresh_stats.active_cells) << what;
+    // A grid without cells gets mesh vertices on its bipolar edges and no simplex (against
+    // extract.hpp's "only if some NaN-free cell contains it"; reported): only compared.
+    if (s.num_cells() > 0) {
+        EXPECT_TRUE(valid_mesh(out, s, st.nan ? Boundary::pinched_holes : Boundary::on_grid)) << what;
+    }
+}
+
+TEST(CpuExtract, AReusedWorkspaceGivesTheFreshResult) {
+    using test::Placement;
+    using enum ScalarType;
+    using enum Shape;
+    // radius, shape, NaN, pure hull, threads
+    const std::vector<ReuseStep> steps = {
+        {shape_of({70, 40, 20}), f32, 0.6, sphere, false, false, 2},  // two words a row
+        {shape_of({9, 7}), f64, 0.7, noise, true, false, 1},
+        {shape_of({130, 3}, Placement::skewed), u8, 0.7, sphere, false, false, 2},  // three words a row
+        {shape_of({30, 37, 19}), f32, 0.5, cylinder, false, false, 2},
+        {shape_of({30, 37, 19}), f32, 0.5, cylinder, false, false, 1},  // the same grid the other way up
+        {shape_of({12, 11, 10, 9}), f32, 0.5, sphere, true, false, 2},
+        {shape_of({200}), f64, 0.6, noise, false, false, 1},
+        {shape_of({5, 4, 5, 3, 4}), f32, 0.6, sphere, false, true, 2},
+        {shape_of({3, 4, 3, 3, 4, 3}), i16, 0.7, sphere, false, false, 1},
+        {shape_of({66, 30, 25}, Placement::skewed), f64, 0.4, sphere, true, false, 2},  // larger again, with NaN
+        {shape_of({64, 20, 20}), u16, 0.8, cylinder, false, false, 2},  // exactly one word a row
+        {shape_of({20, 20, 20}), f32, 0.5, sphere, false, false, 1},  // no NaN after NaN
+        {shape_of({7, 1, 6}), f32, 0.5, sphere, false, false, 2},     // an axis of one vertex: no cells
+        {shape_of({4, 5, 4, 5}), i8, 0.6, cylinder, false, true, 2},
+        {shape_of({45, 38, 21}), f32, 0.7, noise, true, false, 2},
+        {shape_of({40, 40}), f64, 0.9, cylinder, false, false, 2},
+        {shape_of({33, 41, 17}), i16, 0.45, cylinder, false, false, 1},
+        {shape_of({33, 41, 17}), f64, 0.6, noise, true, false, 2},
+    };
+    Mesh out;
+    ExtractWorkspace ws;
+    for (size_t i = 0; i < steps.size(); ++i) {
+        const ReuseStep& st = steps[i];
+        const std::string what = "step " + std::to_string(i) + " (" + std::to_string(st.shape.dim) + "D " + std::string(scalar_type_name(st.type)) + ")";
+        switch (st.type) {
+            case u8: reuse_step<uint8_t>(st, i + 1, out, ws, what); break;
+            case i8: reuse_step<int8_t>(st, i + 1, out, ws, what); break;
+            case u16: reuse_step<uint16_t>(st, i + 1, out, ws, what); break;
+            case i16: reuse_step<int16_t>(st, i + 1, out, ws, what); break;
+            case f32: reuse_step<float>(st, i + 1, out, ws, what); break;
+            default: reuse_step<double>(st, i + 1, out, ws, what); break;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace isohull
