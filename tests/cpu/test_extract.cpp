@@ -113,11 +113,15 @@ TEST(CpuExtract, NanCellsProduceNothing) {
     const GridShape s = shape_of({9, 9, 9});
     auto v = test::random_values<double>(s, 9);
     const Mesh full = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0});
+    EXPECT_TRUE(valid_mesh(full, s));
     v[4 + 9 * (4 + 9 * 4)] = std::nan("");
     ExtractStats stats;
     const Mesh holed = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, {.threads = 2}, &stats);
     EXPECT_LT(holed.num_simplices(), full.num_simplices());
     EXPECT_TRUE(valid_mesh(holed, s, Boundary::holes));
+    // The missing cells leave a hole, whose rim is boundary inside the grid.
+    EXPECT_GT(validate_mesh(holed, s).boundary_ridges, validate_mesh(full, s).boundary_ridges);
+    EXPECT_FALSE(validate_mesh(holed, s).boundary_on_grid_boundary);
 }
 
 TEST(CpuExtract, SphereNormalsPointInwardsAndAgreeWithTriangles) {
