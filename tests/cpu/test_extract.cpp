@@ -277,7 +277,7 @@ TEST(CpuExtract, AReusedWorkspaceGivesTheFreshResult) {
     using enum Shape;
     // radius, shape, NaN, pure hull, threads
     const std::vector<ReuseStep> steps = {
-        {shape_of({70, 40, 20}), f32, 0.6, sphere, false, false, 2},  // two words a row
+        {shape_of({70, 24, 14}), f32, 0.6, sphere, false, false, 2},  // two words a row
         {shape_of({9, 7}), f64, 0.7, noise, true, false, 1},
         {shape_of({130, 3}, Placement::skewed), u8, 0.7, sphere, false, false, 2},  // three words a row
         {shape_of({30, 37, 19}), f32, 0.5, cylinder, false, false, 2},
@@ -286,12 +286,12 @@ TEST(CpuExtract, AReusedWorkspaceGivesTheFreshResult) {
         {shape_of({200}), f64, 0.6, noise, false, false, 1},
         {shape_of({5, 4, 5, 3, 4}), f32, 0.6, sphere, false, true, 2},
         {shape_of({3, 4, 3, 3, 4, 3}), i16, 0.7, sphere, false, false, 1},
-        {shape_of({66, 30, 25}, Placement::skewed), f64, 0.4, sphere, true, false, 2},  // larger again, with NaN
+        {shape_of({66, 20, 15}, Placement::skewed), f64, 0.4, sphere, true, false, 2},  // larger again, with NaN
         {shape_of({64, 20, 20}), u16, 0.8, cylinder, false, false, 2},  // exactly one word a row
         {shape_of({20, 20, 20}), f32, 0.5, sphere, false, false, 1},  // no NaN after NaN
         {shape_of({7, 1, 6}), f32, 0.5, sphere, false, false, 2},     // an axis of one vertex: no cells
         {shape_of({4, 5, 4, 5}), i8, 0.6, cylinder, false, true, 2},
-        {shape_of({45, 38, 21}), f32, 0.7, noise, true, false, 2},
+        {shape_of({45, 22, 17}), f32, 0.7, noise, true, false, 2},
         {shape_of({40, 40}), f64, 0.9, cylinder, false, false, 2},
         {shape_of({33, 41, 17}), i16, 0.45, cylinder, false, false, 1},
         {shape_of({33, 41, 17}), f64, 0.6, noise, true, false, 2},
