@@ -512,6 +512,16 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
 void extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out, ExtractWorkspace& ws,
                  ExtractStats* stats) {
     check_grid_shape(field.shape);
+    if (field.shape.num_cells() == 0) {
+        // No cell holds an edge (an axis of one vertex): no mesh vertex, as for an edge whose
+        // cells all touch NaN.
+        out.dim = field.shape.dim;
+        out.positions.clear();
+        out.simplices.clear();
+        out.edge_of_vertex.clear();
+        if (stats) *stats = {};
+        return;
+    }
     switch (field.type) {
         case ScalarType::u8: return extract_typed<uint8_t>(field, options, cpu, out, ws, stats);
         case ScalarType::i8: return extract_typed<int8_t>(field, options, cpu, out, ws, stats);

@@ -148,7 +148,8 @@ SlabTotals Engine::read_totals(const Buffer& totals, const ScalarField& f, const
     const uint64_t* t = totals.as<uint64_t>();
     const bool shared_top = plan.owned_vertices_end(slab) < slab.grid_vertices();
     SlabTotals s{.dim = f.shape.dim, .type = f.type, .cells = slab.cells()};
-    s.vertices = shared_top ? (t[2] & 0xffffffffu) + t[3] : t[0];  // t[2]: a 32-bit count
+    // Without cells (an axis of one vertex; then every slab has none) no edge is a mesh vertex.
+    s.vertices = slab.cells() == 0 ? 0 : shared_top ? (t[2] & 0xffffffffu) + t[3] : t[0];  // t[2]: a 32-bit count
     s.simplices = t[1] & 0xffffffffu;  // packed: see pack_cell
     s.active = t[1] >> 32;
     if (vertex_base + s.vertices > std::numeric_limits<uint32_t>::max())

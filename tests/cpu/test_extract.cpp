@@ -264,11 +264,7 @@ void reuse_step(const ReuseStep& st, uint64_t seed, Mesh& out, ExtractWorkspace&
     const Mesh fresh = extract_cpu(field, options, {.threads = st.threads}, &fresh_stats);
     EXPECT_TRUE(same_mesh(out, fresh)) << what;
     EXPECT_EQ(reused_stats.active_cells, fresh_stats.active_cells) << what;
-    // A grid without cells gets mesh vertices on its bipolar edges and no simplex (against
-    // extract.hpp's "only if some NaN-free cell contains it"; reported): only compared.
-    if (s.num_cells() > 0) {
-        EXPECT_TRUE(valid_mesh(out, s, st.nan ? Boundary::pinched_holes : Boundary::on_grid)) << what;
-    }
+    EXPECT_TRUE(valid_mesh(out, s, st.nan ? Boundary::pinched_holes : Boundary::on_grid)) << what;
 }
 
 TEST(CpuExtract, AReusedWorkspaceGivesTheFreshResult) {

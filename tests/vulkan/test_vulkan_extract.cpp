@@ -174,6 +174,10 @@ TEST(VulkanExtract, DegenerateGridsEqualTheCpuReference) {
     const std::vector<float> cube = {0, 1, 1, 0, 1, 0, 0, 1};
     expect_same(ScalarField::dense(shape_of({2, 2, 2}), ScalarType::f32, cube.data()), {.isovalue = 0.5}, "one cell");
     expect_same(ScalarField::dense(shape_of({5, 1, 4}), ScalarType::f32, v.data()), {.isovalue = 0.5}, "an axis of one vertex", true);
+    // With bipolar edges along the other axes: no cell holds them, so no mesh vertex either.
+    const auto noise = test::random_values<float>(shape_of({7, 1, 6}), 5);
+    expect_same(ScalarField::dense(shape_of({7, 1, 6}), ScalarType::f32, noise.data()), {.isovalue = 0.0}, "bipolar edges, no cell");
+    EXPECT_EQ(extract_cpu(ScalarField::dense(shape_of({7, 1, 6}), ScalarType::f32, noise.data()), {.isovalue = 0.0}).num_vertices(), 0u);
     std::vector<float> nan(27, std::nanf(""));
     expect_same(ScalarField::dense(shape_of({3, 3, 3}), ScalarType::f32, nan.data()), {.isovalue = 0.5}, "all missing", true);
     std::vector<float> line = {0, 1, 0, 1, 0};
