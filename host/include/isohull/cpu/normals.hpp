@@ -1,6 +1,7 @@
-// Per-vertex normals of a 3D extraction, for rendering: the negated field gradient (central
-// differences at grid vertices, one-sided on the boundary, interpolated along the vertex's grid
-// edge), normalized. They point, like the triangles' orientation, towards lower values.
+// Per-vertex attributes of a 3D extraction, for rendering and for scikit-image's
+// marching_cubes: normals, the negated field gradient (central differences at grid vertices,
+// one-sided on the boundary, interpolated along the vertex's grid edge), normalized, pointing
+// like the triangles' orientation towards lower values; and the local value range.
 #pragma once
 
 #include <vector>
@@ -9,7 +10,20 @@
 
 namespace isohull {
 
-// 3 floats per mesh vertex; throws std::invalid_argument unless the field is 3D.
+struct VertexAttributeOptions {
+    float* normals = nullptr;  // 3 per vertex, or null
+    // Per vertex, or null: the largest range of the values of a cell's corners and the isovalue
+    // (max - min) over the cells that hold the vertex's grid edge (scikit-image's `values`).
+    float* value_ranges = nullptr;
+    bool index_space = false;  // gradients per grid step, the spacing ignored (scikit-image's normals)
+    int threads = 1;
+};
+
+// One visit of each vertex's neighbourhood (3 x 3 x 2 values around its grid edge, read in their
+// own type) for every attribute asked for. Throws std::invalid_argument unless the field is 3D.
+void vertex_attributes(const ScalarField& field, const Mesh& mesh, double isovalue, const VertexAttributeOptions& options);
+
+// 3 normals per mesh vertex, in world space (spacing applied).
 std::vector<float> vertex_normals(const ScalarField& field, const Mesh& mesh, double isovalue);
 
 }  // namespace isohull
