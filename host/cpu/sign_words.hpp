@@ -17,6 +17,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace isohull {
 
@@ -109,42 +112,107 @@ struct RowSigns {
     uint8_t state;
     bool has_nan;
 };
-template <class T>
-RowSigns classify_row(const T* in, int64_t n, int64_t stride, const Threshold<T>& threshold, uint8_t* bytes, uint64_t* positive, uint64_t* missing) {
-    const int64_t words = (n + 63) / 64;
-#if defined(__SSE2__)
-    if constexpr (std::is_same_v<T, float>) {
-        if (stride == 1) {  // the common case, straight into words: 4 values per compare
-            const __m128 t = _mm_set1_ps(threshold.value);
-            uint64_t all = ~uint64_t(0), any = 0, nan = 0;
-            for (int64_t w = 0; w < words; ++w) {
-                const float* v = in + 64 * w;
-                const int count = static_cast<int>(std::min<int64_t>(64, n - 64 * w));
-                uint64_t p = 0, m = 0;
-                int i = 0;
-                for (; i + 4 <= count; i += 4) {
-                    const __m128 x = _mm_loadu_ps(v + i);
-                    p |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(x, t))) << i;
-                    m |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpunord_ps(x, x))) << i;
-                }
-                for (; i < count; ++i) {
-                    p |= static_cast<uint64_t>(v[i] >= threshold.value) << i;
-                    m |= static_cast<uint64_t>(v[i] != v[i]) << i;
-                }
-                if (threshold.none) p = 0;
-                positive[w] = p;
-                missing[w] = m;
-                all &= p | ~bits_below(count, 0);
-                any |= p;
-                nan |= m;
-            }
-            return {nan ? kRowMixed : all == ~uint64_t(0) ? kPositive : any == 0 ? kNegative : kRowMixed, nan != 0};
+// What both vectorized float paths share: the scalar tail of a row's last word, and the row's
+// state gathered from its words.
+struct FloatRowWords {
+    const Threshold<float>& threshold;
+    uint64_t* positive;
+    uint64_t* missing;
+    uint64_t all = ~uint64_t(0), any = 0, nan = 0;
+
+    void tail(const float* v, int from, int count, uint64_t& p, uint64_t& m) const {
+        for (int i = from; i < count; ++i) {
+            p |= static_cast<uint64_t>(v[i] >= threshold.value) << i;
+            m |= static_cast<uint64_t>(v[i] != v[i]) << i;
         }
     }
+    void store(int64_t w, int count, uint64_t p, uint64_t m) {
+        if (threshold.none) p = 0;
+        positive[w] = p;
+        missing[w] = m;
+        all &= p | ~bits_below(count, 0);
+        any |= p;
+        nan |= m;
+    }
+    RowSigns signs() const { return {nan ? kRowMixed : all == ~uint64_t(0) ? kPositive : any == 0 ? kNegative : kRowMixed, nan != 0}; }
+};
+
+#if defined(__SSE2__)
+// A float row with unit stride straight into words: 4 values per compare.
+inline RowSigns classify_float_row_sse2(const float* in, int64_t n, const Threshold<float>& threshold, uint64_t* positive, uint64_t* missing) {
+    const __m128 t = _mm_set1_ps(threshold.value);
+    FloatRowWords row{threshold, positive, missing};
+    for (int64_t w = 0; w < (n + 63) / 64; ++w) {
+        const float* v = in + 64 * w;
+        const int count = static_cast<int>(std::min<int64_t>(64, n - 64 * w));
+        uint64_t p = 0, m = 0;
+        int i = 0;
+        for (; i + 4 <= count; i += 4) {
+            const __m128 x = _mm_loadu_ps(v + i);
+            p |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(x, t))) << i;
+            m |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpunord_ps(x, x))) << i;
+        }
+        row.tail(v, i, count, p, m);
+        row.store(w, count, p, m);
+    }
+    return row.signs();
+}
 #endif
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ISOHULL_FLOAT_ROW_AVX2 1
+// The same with AVX2, 8 values per compare, and the NaN words worked out only for words that
+// hold a NaN (classification is compute-bound once the field sits in cache: this halves it).
+// Chosen at run time where the processor has AVX2.
+__attribute__((target("avx2"))) inline RowSigns classify_float_row_avx2(const float* in, int64_t n, const Threshold<float>& threshold,
+                                                                        uint64_t* positive, uint64_t* missing) {
+    const __m256 t = _mm256_set1_ps(threshold.value);
+    FloatRowWords row{threshold, positive, missing};
+    for (int64_t w = 0; w < (n + 63) / 64; ++w) {
+        const float* v = in + 64 * w;
+        const int count = static_cast<int>(std::min<int64_t>(64, n - 64 * w));
+        uint64_t p = 0, m = 0;
+        if (count == 64) {
+            __m256 unordered = _mm256_setzero_ps();
+            for (int g = 0; g < 8; ++g) {
+                const __m256 x = _mm256_loadu_ps(v + 8 * g);
+                p |= static_cast<uint64_t>(static_cast<uint32_t>(_mm256_movemask_ps(_mm256_cmp_ps(x, t, _CMP_GE_OQ)))) << (8 * g);
+                unordered = _mm256_or_ps(unordered, _mm256_cmp_ps(x, x, _CMP_UNORD_Q));
+            }
+            if (_mm256_movemask_ps(unordered))
+                for (int g = 0; g < 8; ++g) {
+                    const __m256 x = _mm256_loadu_ps(v + 8 * g);
+                    m |= static_cast<uint64_t>(static_cast<uint32_t>(_mm256_movemask_ps(_mm256_cmp_ps(x, x, _CMP_UNORD_Q)))) << (8 * g);
+                }
+        } else {
+            row.tail(v, 0, count, p, m);
+        }
+        row.store(w, count, p, m);
+    }
+    return row.signs();
+}
+
+inline bool processor_has_avx2() {
+    static const bool has = __builtin_cpu_supports("avx2");
+    return has;
+}
+#endif
+
+template <class T>
+RowSigns classify_row(const T* in, int64_t n, int64_t stride, const Threshold<T>& threshold, uint8_t* bytes, uint64_t* positive, uint64_t* missing) {
+    if constexpr (std::is_same_v<T, float>) {
+        if (stride == 1) {  // the common case, straight into words
+#if defined(ISOHULL_FLOAT_ROW_AVX2)
+            if (processor_has_avx2()) return classify_float_row_avx2(in, n, threshold, positive, missing);
+#endif
+#if defined(__SSE2__)
+            return classify_float_row_sse2(in, n, threshold, positive, missing);
+#endif
+        }
+    }
     uint8_t all, any;
     classify_values(in, n, stride, threshold, bytes, all, any);
-    for (int64_t w = 0; w < words; ++w) {
+    for (int64_t w = 0; w < (n + 63) / 64; ++w) {
         uint64_t nan_word;
         pack_signs(bytes + 64 * w, positive[w], nan_word);
         if constexpr (std::is_floating_point_v<T>) missing[w] = nan_word;

@@ -34,6 +34,26 @@ std::vector<T> values_around(double iso, size_t n, std::mt19937_64& rng) {
     return v;
 }
 
+// Each vectorized float path the processor can run gives the words and state of classify_row
+// (which the caller checks against the definition), whichever of them classify_row picked.
+void expect_float_paths_agree(const float* data, int64_t n, const Threshold<float>& threshold, const RowSigns& expected,
+                              const std::vector<uint64_t>& positive, const std::vector<uint64_t>& missing) {
+    auto check = [&](const char* path, auto classify) {
+        std::vector<uint64_t> p(positive.size(), ~uint64_t(0)), m(missing.size(), ~uint64_t(0));
+        const RowSigns got = classify(data, n, threshold, p.data(), m.data());
+        EXPECT_EQ(p, positive) << path << " n " << n;
+        EXPECT_EQ(m, missing) << path << " n " << n;
+        EXPECT_EQ(got.state, expected.state) << path;
+        EXPECT_EQ(got.has_nan, expected.has_nan) << path;
+    };
+#if defined(__SSE2__)
+    check("sse2", classify_float_row_sse2);
+#endif
+#if defined(ISOHULL_FLOAT_ROW_AVX2)
+    if (processor_has_avx2()) check("avx2", classify_float_row_avx2);
+#endif
+}
+
 template <class T>
 void check_rows(double iso) {
     std::mt19937_64 rng(7);
@@ -50,6 +70,8 @@ void check_rows(double iso) {
                 std::vector<uint8_t> bytes(static_cast<size_t>(words) * 64, 0);
                 std::vector<uint64_t> positive(words, ~uint64_t(0)), missing(words, ~uint64_t(0));
                 const RowSigns got = classify_row(data.data(), n, stride, Threshold<T>(iso), bytes.data(), positive.data(), missing.data());
+                if constexpr (std::is_same_v<T, float>)
+                    if (stride == 1) expect_float_paths_agree(data.data(), n, Threshold<T>(iso), got, positive, missing);
                 bool any_pos = false, any_neg = false, any_nan = false;
                 for (int64_t x = 0; x < words * 64; ++x) {
                     const bool p = (positive[x / 64] >> (x % 64)) & 1;
