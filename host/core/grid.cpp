@@ -21,17 +21,7 @@ std::string_view scalar_type_name(ScalarType t) {
 }
 
 size_t scalar_type_size(ScalarType t) {
-    switch (t) {
-        case ScalarType::u8:
-        case ScalarType::i8: return 1;
-        case ScalarType::u16:
-        case ScalarType::i16: return 2;
-        case ScalarType::u32:
-        case ScalarType::i32:
-        case ScalarType::f32: return 4;
-        case ScalarType::f64: return 8;
-    }
-    return 0;
+    return visit_scalar_type(t, []<class C>() { return sizeof(C); });
 }
 
 int64_t GridShape::num_vertices() const {
@@ -74,24 +64,11 @@ double ScalarField::value(const std::array<int64_t, kMaxGridDim>& index) const {
     int64_t offset = 0;
     for (int a = 0; a < shape.dim; ++a) offset += index[a] * stride[a];
     const auto* p = static_cast<const unsigned char*>(data) + offset * static_cast<int64_t>(scalar_type_size(type));
-    switch (type) {
-        case ScalarType::u8: return *p;
-        case ScalarType::i8: return static_cast<signed char>(*p);
-#define ISOHULL_READ(tag, ctype) \
-    case ScalarType::tag: {      \
-        ctype v;                 \
-        std::memcpy(&v, p, sizeof v); \
-        return static_cast<double>(v); \
-    }
-        ISOHULL_READ(u16, uint16_t)
-        ISOHULL_READ(i16, int16_t)
-        ISOHULL_READ(u32, uint32_t)
-        ISOHULL_READ(i32, int32_t)
-        ISOHULL_READ(f32, float)
-        ISOHULL_READ(f64, double)
-#undef ISOHULL_READ
-    }
-    return 0;
+    return visit_scalar_type(type, [&]<class C>() {
+        C v;
+        std::memcpy(&v, p, sizeof v);
+        return static_cast<double>(v);
+    });
 }
 
 }  // namespace isohull

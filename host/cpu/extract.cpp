@@ -522,17 +522,7 @@ void extract_cpu(const ScalarField& field, const ExtractOptions& options, const 
         if (stats) *stats = {};
         return;
     }
-    switch (field.type) {
-        case ScalarType::u8: return extract_typed<uint8_t>(field, options, cpu, out, ws, stats);
-        case ScalarType::i8: return extract_typed<int8_t>(field, options, cpu, out, ws, stats);
-        case ScalarType::u16: return extract_typed<uint16_t>(field, options, cpu, out, ws, stats);
-        case ScalarType::i16: return extract_typed<int16_t>(field, options, cpu, out, ws, stats);
-        case ScalarType::u32: return extract_typed<uint32_t>(field, options, cpu, out, ws, stats);
-        case ScalarType::i32: return extract_typed<int32_t>(field, options, cpu, out, ws, stats);
-        case ScalarType::f32: return extract_typed<float>(field, options, cpu, out, ws, stats);
-        case ScalarType::f64: return extract_typed<double>(field, options, cpu, out, ws, stats);
-    }
-    throw std::invalid_argument("unknown scalar type");
+    visit_scalar_type(field.type, [&]<class T>() { extract_typed<T>(field, options, cpu, out, ws, stats); });
 }
 
 Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, ExtractStats* stats) {

@@ -105,16 +105,7 @@ void vertex_attributes(const ScalarField& field, const Mesh& mesh, double isoval
     PiecePool pool(static_cast<int>(std::clamp<size_t>(static_cast<size_t>(std::max(options.threads, 1)), 1, std::max<size_t>(1, nv / 16384))));
     pool.run(static_cast<int64_t>(nv), [&](int64_t begin, int64_t end, bool) {
         const auto b = static_cast<size_t>(begin), e = static_cast<size_t>(end);
-        switch (field.type) {
-            case ScalarType::u8: return attributes_of<uint8_t>(field, mesh, isovalue, options, b, e);
-            case ScalarType::i8: return attributes_of<int8_t>(field, mesh, isovalue, options, b, e);
-            case ScalarType::u16: return attributes_of<uint16_t>(field, mesh, isovalue, options, b, e);
-            case ScalarType::i16: return attributes_of<int16_t>(field, mesh, isovalue, options, b, e);
-            case ScalarType::u32: return attributes_of<uint32_t>(field, mesh, isovalue, options, b, e);
-            case ScalarType::i32: return attributes_of<int32_t>(field, mesh, isovalue, options, b, e);
-            case ScalarType::f32: return attributes_of<float>(field, mesh, isovalue, options, b, e);
-            case ScalarType::f64: return attributes_of<double>(field, mesh, isovalue, options, b, e);
-        }
+        visit_scalar_type(field.type, [&]<class T>() { attributes_of<T>(field, mesh, isovalue, options, b, e); });
     });
 }
 

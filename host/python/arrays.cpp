@@ -23,17 +23,7 @@ ScalarType scalar_type_of(const py::dtype& dtype, const char* what) {
 }
 
 py::dtype dtype_of(ScalarType type) {
-    switch (type) {
-        case ScalarType::u8: return py::dtype::of<uint8_t>();
-        case ScalarType::i8: return py::dtype::of<int8_t>();
-        case ScalarType::u16: return py::dtype::of<uint16_t>();
-        case ScalarType::i16: return py::dtype::of<int16_t>();
-        case ScalarType::u32: return py::dtype::of<uint32_t>();
-        case ScalarType::i32: return py::dtype::of<int32_t>();
-        case ScalarType::f32: return py::dtype::of<float>();
-        case ScalarType::f64: return py::dtype::of<double>();
-    }
-    throw std::invalid_argument("unknown scalar type");
+    return visit_scalar_type(type, []<class C>() { return py::dtype::of<C>(); });
 }
 
 namespace {

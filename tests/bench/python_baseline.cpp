@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
             isohull::Mesh mesh = extractor.extract(volume.field(), extract);
             const auto t1 = std::chrono::steady_clock::now();
             vertices = mesh.num_vertices(), simplices = mesh.num_simplices();
-            seconds += (r ? "," : "") + std::to_string(std::chrono::duration<double>(t1 - t0).count());
+            if (r) seconds += ",";
+            seconds += std::to_string(std::chrono::duration<double>(t1 - t0).count());
         }
         std::printf("{\"vertices\":%zu,\"simplices\":%zu,\"seconds\":[%s]}\n", vertices, simplices, seconds.c_str());
     } catch (const std::exception& e) {

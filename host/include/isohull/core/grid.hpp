@@ -19,6 +19,23 @@ enum class ScalarType : uint8_t { u8, i8, u16, i16, u32, i32, f32, f64 };
 std::string_view scalar_type_name(ScalarType t);
 size_t scalar_type_size(ScalarType t);
 
+// Calls f.template operator()<C>() with the C++ type C of t (uint8_t ... double): the one
+// place that maps the enumeration to types, e.g. visit_scalar_type(t, [&]<class C>() { ... }).
+template <class F>
+decltype(auto) visit_scalar_type(ScalarType t, F&& f) {
+    switch (t) {
+        case ScalarType::u8: return f.template operator()<uint8_t>();
+        case ScalarType::i8: return f.template operator()<int8_t>();
+        case ScalarType::u16: return f.template operator()<uint16_t>();
+        case ScalarType::i16: return f.template operator()<int16_t>();
+        case ScalarType::u32: return f.template operator()<uint32_t>();
+        case ScalarType::i32: return f.template operator()<int32_t>();
+        case ScalarType::f32: return f.template operator()<float>();
+        case ScalarType::f64: break;
+    }
+    return f.template operator()<double>();
+}
+
 // Vertex counts per axis (axis 0 fastest in linear order), spacing and origin in world units.
 struct GridShape {
     int dim = 0;
