@@ -12,7 +12,8 @@ tests/bench/bench_extract.cpp samples it):
 K rounds (--repeat) alternate the contenders, so that load from elsewhere falls on both: in
 (a) each round is the best of 3 calls of each side (the C++ side a process of its own, the
 first call of which warms its scratch buffers), in (b) one call of each. The best and the
-median over the rounds are printed, with the ratio of the medians.
+median over the rounds are printed, with the ratios of the medians and of the bests (the
+machine's noise moves the medians most).
 Needs a build with -DISOHULL_BUILD_PYTHON=ON and the benchmarks (the default), and Debian's
 python3-numpy and python3-skimage (use /usr/bin/python3: a pyenv python does not see them).
 """
@@ -73,13 +74,17 @@ def main():
         for _ in range(args.repeat):
             out = json.loads(subprocess.run([baseline, path, str(level), "3"], check=True, capture_output=True, text=True).stdout)
             cpp_rounds.append(min(out["seconds"]))
+            # The C++ side has just read its volume from the file (in cache when it extracts);
+            # the child evicted ours, so it is read once here too.
+            volume.max()
             py_rounds.append(min(timed(extract, 3)))
     vertices, simplices = extract()
     assert (len(vertices), len(simplices)) == (out["vertices"], out["simplices"]), "not the same mesh as the C++ call"
     del vertices, simplices
+    if os.environ.get("PYTHON_VS_DEBUG"): print("  rounds:", [round(x * 1e3, 1) for x in cpp_rounds], [round(x * 1e3, 1) for x in py_rounds])
     c = summary("C++ Extractor::extract", cpp_rounds)
     p = summary("isohull.extract", py_rounds)
-    print(f"  Python / C++ (medians): {p / c:.3f}  (goal: at most 1.1)")
+    print(f"  Python / C++ (medians): {p / c:.3f}, (bests): {min(py_rounds) / min(cpp_rounds):.3f}  (goal: at most 1.1)")
 
     print("(b) marching_cubes")
     ours, theirs = [], []
@@ -88,7 +93,7 @@ def main():
         theirs += timed(lambda: measure.marching_cubes(volume, level), 1)
     o = summary("isohull.marching_cubes", ours)
     t = summary("skimage.measure.marching_cubes", theirs)
-    print(f"  skimage / isohull (medians): {t / o:.1f}x  (goal: at least 5)")
+    print(f"  skimage / isohull (medians): {t / o:.1f}x, (bests): {min(theirs) / min(ours):.1f}x  (goal: at least 5)")
 
 if __name__ == "__main__":
     main()
