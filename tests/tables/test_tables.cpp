@@ -152,7 +152,9 @@ TEST(Tables, BuildReportsProgressOnTheCallingThreadAndPassesExceptionsOn) {
     uint64_t one_thread_last = 0;
     const Table prism = build_table(PatchGenerator(make_prism(4)), 1, [&](uint64_t done, uint64_t) { one_thread_last = done; });
     EXPECT_EQ(one_thread_last, prism.num_entries());  // one thread: every unit is the caller's
-    EXPECT_THROW(build_table(gen, 3, [](uint64_t, uint64_t) { throw std::runtime_error("stop"); }), std::runtime_error);
+    // One thread, so that the throwing report surely runs (with more, the workers could take
+    // every piece); exceptions from the pool's other threads are PiecePool's tests.
+    EXPECT_THROW(build_table(gen, 1, [](uint64_t, uint64_t) { throw std::runtime_error("stop"); }), std::runtime_error);
 }
 
 TEST(Tables, OtherPolytopesTabulate) {
