@@ -160,9 +160,7 @@ Polytope requested_polytope(const TableArgs& a) {
     const PolytopeKind kind = parse_kind(a.polytope);
     if (kind == PolytopeKind::custom && a.vertices.empty()) throw std::invalid_argument("a custom polytope needs --vertices");
     if (kind != PolytopeKind::custom && !a.vertices.empty()) throw std::invalid_argument("--vertices is only for the custom polytope");
-    if (a.dim < 1 || a.dim > kMaxDim)
-        throw std::invalid_argument("dimension " + std::to_string(a.dim) + " out of range (1 to " + std::to_string(kMaxDim) + ")");
-    if (kind == PolytopeKind::cube && a.dim > 12) throw std::invalid_argument("cube dimension " + std::to_string(a.dim) + " out of range (1 to 12)");
+    check_offered_dim(kind, a.dim);
     return kind == PolytopeKind::custom ? make_custom_polytope(a.dim, parse_vertices(a.vertices, a.dim)) : make_polytope(kind, a.dim);
 }
 

@@ -32,8 +32,7 @@ struct PyTable {
 
 Polytope polytope_of(const std::string& name, int dim, const std::optional<py::array_t<int64_t, py::array::c_style | py::array::forcecast>>& vertices) {
     const PolytopeKind kind = parse_kind(name);
-    if (dim < 1 || dim > kMaxDim) throw std::invalid_argument("dimension " + std::to_string(dim) + " out of range (1 to " + std::to_string(kMaxDim) + ")");
-    if (kind == PolytopeKind::cube && dim > 12) throw std::invalid_argument("cube dimension " + std::to_string(dim) + " out of range (1 to 12)");
+    check_offered_dim(kind, dim);
     if (kind != PolytopeKind::custom) {
         if (vertices) throw std::invalid_argument("vertices are only for the custom polytope");
         return make_polytope(kind, dim);
@@ -52,7 +51,7 @@ std::unique_ptr<PyTable> make_table(const std::string& name, int dim, bool pure_
             throw std::invalid_argument(t->polytope.description() + " has 2^" + std::to_string(n) + " labelings, too many to tabulate: use full=False and entry(L)");
         const int nthreads = threads_of(threads);
         py::gil_scoped_release unlocked;
-        t->full = t->polytope.kind == PolytopeKind::cube && dim <= 4 ? builtin_cube_table(dim, pure_hull) : build_table(t->generator, nthreads);
+        t->full = t->polytope.kind == PolytopeKind::cube && dim <= kMaxBuiltinCubeDim ? builtin_cube_table(dim, pure_hull) : build_table(t->generator, nthreads);
     }
     return t;
 }

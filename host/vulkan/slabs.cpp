@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <isohull/core/cell_table.hpp>
 #include <isohull/core/threshold.hpp>
 
 namespace isohull::gpu {
@@ -20,7 +21,8 @@ SlabPlan SlabPlan::of(const GridShape& shape, size_t scalar_bytes, uint64_t bind
         layer_cells *= std::max<int64_t>(shape.size[a] - 1, 0);
     }
     const uint64_t per_layer = static_cast<uint64_t>(plan.layer_vertices) * std::max<uint64_t>(scalar_bytes, 4);
-    const uint64_t per_cell_layer = static_cast<uint64_t>(layer_cells) * (d <= 4 ? 4 : 8);
+    // Cells of full tables carry 32-bit entries; lazy ones (5D, 6D) their 64-bit cases.
+    const uint64_t per_cell_layer = static_cast<uint64_t>(layer_cells) * (d <= CellTable::kMaxFullDim ? 4 : 8);
     const int64_t fit = static_cast<int64_t>(binding_limit / std::max<uint64_t>({per_layer, per_cell_layer, 1}));
     if (fit < 4 && plan.layers > fit)
         throw std::runtime_error("grid too large for " + device_name + ": one layer along axis " + std::to_string(plan.top) +

@@ -178,6 +178,12 @@ Polytope make_prism(int dim) {
     return p;
 }
 
+void check_offered_dim(PolytopeKind kind, int dim) {
+    check_dim(dim);
+    if (kind == PolytopeKind::cube && dim > kMaxOfferedCubeDim)
+        throw std::invalid_argument("cube dimension " + std::to_string(dim) + " out of range (1 to " + std::to_string(kMaxOfferedCubeDim) + ")");
+}
+
 Polytope make_polytope(PolytopeKind kind, int dim) {
     switch (kind) {
         case PolytopeKind::cube: return make_cube(dim);

@@ -14,7 +14,7 @@ namespace isohull {
 class CellTable {
 public:
     // The largest dimension served by a built-in full table.
-    static constexpr int kMaxFullDim = 4;
+    static constexpr int kMaxFullDim = tables::kMaxBuiltinCubeDim;
 
     CellTable(int dim, bool pure) : cube_(tables::make_cube(dim)), dim_(dim), pure_(pure) {
         if (dim <= kMaxFullDim) full_ = &tables::builtin_cube_table(dim, pure);

@@ -5,7 +5,10 @@
 
 namespace isohull::tables {
 
-// Throws std::invalid_argument outside 1..4. Checked (checksum, structure) on first use.
+// The cube tables built in: dimensions 1 to kMaxBuiltinCubeDim (tables/CMakeLists.txt makes them).
+inline constexpr int kMaxBuiltinCubeDim = 4;
+
+// Throws std::invalid_argument outside 1..kMaxBuiltinCubeDim. Checked (checksum, structure) on first use.
 const Table& builtin_cube_table(int dim, bool pure_hull = false);
 
 }  // namespace isohull::tables

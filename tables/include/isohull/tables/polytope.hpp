@@ -54,6 +54,13 @@ Polytope make_pyramid(int dim);
 Polytope make_prism(int dim);
 Polytope make_polytope(PolytopeKind kind, int dim);
 
+// The largest cube whose table entries the programs on top (the command line, the Python
+// module) offer.
+inline constexpr int kMaxOfferedCubeDim = 12;
+// What those programs accept, checked before anything else is parsed: a dimension from 1 to
+// kMaxDim, for a cube up to kMaxOfferedCubeDim. Throws std::invalid_argument.
+void check_offered_dim(PolytopeKind kind, int dim);
+
 // Any full-dimensional convex polytope from its vertices (each must be a vertex of the hull:
 // no repeated, interior or non-extreme points). Facets and edges are computed exactly.
 // Throws std::invalid_argument with a one-line reason.
