@@ -53,6 +53,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Taken while the program's statics are set up, before main: wall_seconds covers nearly the
+// whole process, its start and the release of its buffers included.
+const std::chrono::steady_clock::time_point g_process_start = std::chrono::steady_clock::now();
+
 std::vector<std::string> split(const std::string& s, char sep) {
     std::vector<std::string> out;
     std::stringstream ss(s);
@@ -94,11 +98,12 @@ Volume load_volume(const ExtractArgs& a) {
                 bounds.emplace_back(parse_number(parts[0], "--bounds value"), parse_number(parts[1], "--bounds value"));
             }
         Progress progress("sample", a.quiet);
-        return expression_volume(a.expr, parse_dims(a.dims), bounds, [&](int64_t done, int64_t total) { progress(done, total); });
+        return expression_volume(a.expr, parse_dims(a.dims), bounds,
+                                 {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
     }
     Progress progress("read", a.quiet);
     return read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
-                       [&](int64_t done, int64_t total) { progress(done, total); });
+                       {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
 }
 
 // What --stats prints besides the mesh's counts.
@@ -107,13 +112,17 @@ struct RunSummary {
     std::string backend, device;
     std::optional<VulkanPassTimes> gpu;
     ExtractStats extract;
+    int dim = 0;
+    size_t vertices = 0, simplices = 0;
+    std::optional<MeshReport> report;
 };
 
-void print_stats(const ExtractArgs& a, const RunSummary& r, const Mesh& mesh, const MeshReport* report) {
+void print_stats(const ExtractArgs& a, const RunSummary& r) {
     std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld,\"vertices\":%zu,\"simplices\":%zu,\"isovalue\":%.17g,"
-                "\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f",
-                mesh.dim, static_cast<long long>(r.extract.cells), static_cast<long long>(r.extract.active_cells), mesh.num_vertices(),
-                mesh.num_simplices(), r.iso, a.threads, r.seconds, r.read_seconds, r.write_seconds);
+                "\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f,\"wall_seconds\":%.6f",
+                r.dim, static_cast<long long>(r.extract.cells), static_cast<long long>(r.extract.active_cells), r.vertices, r.simplices, r.iso,
+                a.threads, r.seconds, r.read_seconds, r.write_seconds, seconds_since(g_process_start));
+    const MeshReport* report = r.report ? &*r.report : nullptr;
     std::printf(",\"backend\":\"%s\"", r.backend.c_str());
     if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
     if (r.gpu)
@@ -128,6 +137,39 @@ void print_stats(const ExtractArgs& a, const RunSummary& r, const Mesh& mesh, co
     std::printf("}\n");
 }
 
+// Reads, extracts, checks and writes; the volume and the mesh are released on return, so
+// that wall_seconds includes their release.
+void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_options, RunSummary& r) {
+    const auto t_read = std::chrono::steady_clock::now();
+    const Volume volume = load_volume(a);
+    r.read_seconds = seconds_since(t_read);
+
+    Progress progress("extract", a.quiet);
+    ExtractorOptions options = backend_options;
+    options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
+    Extractor extractor(options);
+    Mesh mesh;
+    const auto t_extract = std::chrono::steady_clock::now();
+    extractor.extract(volume.field(), {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+    r.seconds = seconds_since(t_extract);
+    r.backend = backend_name(extractor.backend());
+    r.device = extractor.device_name();
+    r.gpu = extractor.last_pass_times();
+    r.dim = mesh.dim;
+    r.vertices = mesh.num_vertices();
+    r.simplices = mesh.num_simplices();
+    if (a.validate) r.report = validate_mesh(mesh, volume.shape);
+
+    const auto t_write = std::chrono::steady_clock::now();
+    if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
+    const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), mesh, r.iso) : std::vector<float>{};
+    // A mapped input that shrank during the run read as zeros past its new end: nothing of
+    // this run can be trusted, so nothing is written.
+    if (!volume.data.intact()) throw std::runtime_error(a.input + ": the file shrank while it was read; no output written");
+    if (!a.out.empty()) write_mesh(a.out, mesh, normals);
+    r.write_seconds = seconds_since(t_write);
+}
+
 void run_extract(const ExtractArgs& a) {
     if (a.iso.empty()) throw std::invalid_argument("--iso is required");
     RunSummary r;
@@ -139,35 +181,13 @@ void run_extract(const ExtractArgs& a) {
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--") + e.what());
     }
+    extract_and_write(a, backend_options, r);
 
-    const auto t_read = std::chrono::steady_clock::now();
-    const Volume volume = load_volume(a);
-    r.read_seconds = seconds_since(t_read);
-
-    Progress progress("extract", a.quiet);
-    backend_options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
-    Extractor extractor(backend_options);
-    Mesh mesh;
-    const auto t_extract = std::chrono::steady_clock::now();
-    extractor.extract(volume.field(), {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
-    r.seconds = seconds_since(t_extract);
-    r.backend = backend_name(extractor.backend());
-    r.device = extractor.device_name();
-    r.gpu = extractor.last_pass_times();
-
-    std::optional<MeshReport> report;
-    if (a.validate) report = validate_mesh(mesh, volume.shape);
-
-    const auto t_write = std::chrono::steady_clock::now();
-    if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
-    if (!a.out.empty()) write_mesh(a.out, mesh, a.normals ? vertex_normals(volume.field(), mesh, r.iso) : std::vector<float>{});
-    r.write_seconds = seconds_since(t_write);
-
-    if (a.stats) print_stats(a, r, mesh, report ? &*report : nullptr);
-    if (report && !report->ok()) throw std::runtime_error("validation failed: " + report->problem);
+    if (a.stats) print_stats(a, r);
+    if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + r.report->problem);
     if (!a.quiet && !a.stats)
-        std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s%s%s\n", mesh.num_vertices(), mesh.num_simplices(), mesh.dim,
-                     r.seconds, a.out.empty() ? "" : " -> ", a.out.c_str());
+        std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s%s%s\n", r.vertices, r.simplices, r.dim, r.seconds,
+                     a.out.empty() ? "" : " -> ", a.out.c_str());
 }
 
 }  // namespace
@@ -199,7 +219,7 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
     cmd->add_option("--iso", args->iso, "isovalue")->required();
     cmd->add_option("--out", args->out, "output mesh; the format follows the extension");
-    cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout (seconds: extraction only)");
+    cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, and seconds for reading (read_seconds), extraction (seconds), normals and writing (write_seconds) and the whole process (wall_seconds)");
     cmd->add_flag("--validate", args->validate, "check the mesh (simplicial complex, manifold, orientation, boundary); exit 1 if it fails");
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();
     cmd->add_flag("--normals", args->normals, "3D: per-vertex normals (negated gradient) in .ply and .obj output");

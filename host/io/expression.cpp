@@ -11,7 +11,7 @@ namespace isohull {
 using namespace io_detail;
 
 Volume expression_volume(const std::string& expression, const std::vector<int64_t>& dims, const std::vector<std::pair<double, double>>& bounds,
-                         const ReadProgress& progress) {
+                         const ReadOptions& options) {
     Volume v;
     v.type = ScalarType::f32;
     v.shape = checked_shape("--expr", dims, v.type);
@@ -23,7 +23,7 @@ Volume expression_volume(const std::string& expression, const std::vector<int64_
         v.shape.spacing[a] = dims[a] > 1 ? (hi - lo) / static_cast<double>(dims[a] - 1) : 1.0;
     }
     dense_strides(v);
-    v.data.resize(byte_count(v));
+    v.data = VolumeData::allocate(byte_count(v));
     double var[kMaxGridDim] = {};
     mu::Parser parser;
     try {
@@ -34,7 +34,7 @@ Volume expression_volume(const std::string& expression, const std::vector<int64_
     } catch (const mu::Parser::exception_type& e) {
         throw std::runtime_error("--expr: " + e.GetMsg());
     }
-    auto* out = reinterpret_cast<float*>(v.data.data());
+    auto* out = reinterpret_cast<float*>(v.data.writable());
     const int d = v.shape.dim;
     std::array<int64_t, kMaxGridDim> i{};
     const int64_t total = v.shape.num_vertices();
@@ -42,7 +42,7 @@ Volume expression_volume(const std::string& expression, const std::vector<int64_
         for (int a = 0; a < d; ++a) var[a] = v.shape.origin[a] + v.shape.spacing[a] * static_cast<double>(i[a]);
         out[n] = static_cast<float>(parser.Eval());
         for (int a = 0; a < d && ++i[a] == v.shape.size[a]; ++a) i[a] = 0;
-        if (progress && ((n + 1) % 65536 == 0 || n + 1 == total)) progress(n + 1, total);
+        if (options.progress && ((n + 1) % 65536 == 0 || n + 1 == total)) options.progress(n + 1, total);
     }
     return v;
 }

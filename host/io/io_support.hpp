@@ -1,6 +1,6 @@
 // What host/io's readers and writers share: one-line errors naming the file, size checks made
-// before anything is allocated, exact reads and gzip inflation with progress, and the
-// extension that picks a format. Internal to isohull::io.
+// before anything is allocated, reading samples (mapped, or copied and swapped in parallel),
+// gzip inflation, and the extension that picks a format. Internal to isohull::io.
 #pragma once
 
 #include <isohull/io/volume.hpp>
@@ -32,16 +32,19 @@ GridShape checked_shape(const std::string& path, const std::vector<int64_t>& dim
 // Strides of a dense volume with axis 0 fastest.
 void dense_strides(Volume& v);
 uint64_t byte_count(const Volume& v);
-void byteswap_all(Volume& v);
 
 // Fails with "cannot open file: <reason>" when the file cannot be sized.
 uint64_t file_size(const std::string& path);
 
-// Reads exactly n bytes at offset into out.
-void read_exact(const std::string& path, uint64_t offset, uint64_t n, std::vector<std::byte>& out, const ReadProgress& progress);
+// The n bytes of samples of `width` bytes each at `offset`: mapped when they are in native
+// order (swap false), aligned to their width and options.map allows; otherwise copied on
+// options.threads threads, each swapping the byte order of its own piece.
+VolumeData read_samples(const std::string& path, uint64_t offset, uint64_t n, size_t width, bool swap, const ReadOptions& options);
+
+// Byte-swaps the samples of a buffer of its own in place, on options.threads threads.
+void swap_samples(VolumeData& data, size_t width, const ReadOptions& options);
 
 // Inflates gzip (or zlib) data that must expand to exactly `expected` bytes.
-void gunzip(const std::string& path, const std::vector<std::byte>& packed, uint64_t expected, std::vector<std::byte>& out,
-            const ReadProgress& progress);
+VolumeData gunzip(const std::string& path, const std::byte* packed, size_t packed_size, uint64_t expected, const ReadProgress& progress);
 
 }  // namespace isohull::io_detail

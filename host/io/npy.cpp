@@ -1,5 +1,6 @@
 #include <isohull/io/volume.hpp>
 
+#include <bit>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -80,7 +81,7 @@ NpyHeader parse_header(const std::string& path, uint64_t size) {
 
 }  // namespace
 
-Volume read_npy(const std::string& path, const ReadProgress& progress) {
+Volume read_npy(const std::string& path, const ReadOptions& options) {
     const uint64_t size = file_size(path);
     const NpyHeader h = parse_header(path, size);
     Volume v;
@@ -91,8 +92,8 @@ Volume read_npy(const std::string& path, const ReadProgress& progress) {
     const uint64_t want = byte_count(v), have = size - h.data_offset;
     if (have < want) fail(path, "truncated data: " + std::to_string(have) + " bytes, expected " + std::to_string(want));
     if (have > want) fail(path, "file has " + std::to_string(have - want) + " bytes after the array");
-    read_exact(path, h.data_offset, want, v.data, progress);
-    if (h.order == '>' && scalar_type_size(v.type) > 1) byteswap_all(v);
+    const bool swap = h.order == (std::endian::native == std::endian::little ? '>' : '<');
+    v.data = read_samples(path, h.data_offset, want, scalar_type_size(v.type), swap, options);
     if (!h.fortran) {
         dense_strides(v);
     } else {

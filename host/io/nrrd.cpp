@@ -143,7 +143,7 @@ DataSpan locate_data(const std::string& path, const NrrdHeader& h, uint64_t want
 
 }  // namespace
 
-Volume read_nrrd(const std::string& path, const ReadProgress& progress) {
+Volume read_nrrd(const std::string& path, const ReadOptions& options) {
     const NrrdHeader h = read_header(path, file_size(path));
     Volume v;
     v.type = scalar_type_in(path, need(path, h, "type"));
@@ -156,17 +156,19 @@ Volume read_nrrd(const std::string& path, const ReadProgress& progress) {
     if (endian != "little" && endian != "big") fail(path, "bad endian '" + endian + "'");
     const uint64_t want = byte_count(v);
     const DataSpan data = locate_data(path, h, want);
+    const bool swap = (endian == "big") == (std::endian::native == std::endian::little);
+    const size_t width = scalar_type_size(v.type);
     if (!gzip) {
         if (data.offset + want > data.size)
             fail(data.path, "truncated data: " + std::to_string(data.size > data.offset ? data.size - data.offset : 0) + " bytes, expected " +
                                  std::to_string(want));
-        read_exact(data.path, data.offset, want, v.data, progress);
+        v.data = read_samples(data.path, data.offset, want, width, swap, options);
     } else {
-        std::vector<std::byte> packed;
-        read_exact(data.path, data.offset, data.available, packed, {});
-        gunzip(data.path, packed, want, v.data, progress);
+        const VolumeData packed = VolumeData::map_file(data.path, data.offset, data.size - std::min(data.size, data.offset));
+        v.data = gunzip(data.path, packed.data(), packed.size(), want, options.progress);
+        if (!packed.intact()) fail(data.path, "file shrank while it was read");
+        if (swap) swap_samples(v.data, width, options);
     }
-    if ((endian == "big") == (std::endian::native == std::endian::little)) byteswap_all(v);
     dense_strides(v);
     return v;
 }

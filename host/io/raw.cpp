@@ -1,19 +1,21 @@
 #include <isohull/io/volume.hpp>
 
+#include <bit>
+
 #include "io_support.hpp"
 
 namespace isohull {
 
 using namespace io_detail;
 
-Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type, const ReadProgress& progress) {
+Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type, const ReadOptions& options) {
     Volume v;
     v.type = type;
     v.shape = checked_shape(path, dims, type);
     const uint64_t want = byte_count(v), have = file_size(path);
     if (have != want)
         fail(path, "file has " + std::to_string(have) + " bytes, expected " + std::to_string(want) + " for the given --dims and --type");
-    read_exact(path, 0, want, v.data, progress);
+    v.data = read_samples(path, 0, want, scalar_type_size(type), std::endian::native != std::endian::little, options);
     dense_strides(v);
     return v;
 }

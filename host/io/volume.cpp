@@ -29,12 +29,12 @@ ScalarType parse_scalar_type(const std::string& name) {
     return it->second;
 }
 
-Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims, const std::string& raw_type, const ReadProgress& progress) {
+Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims, const std::string& raw_type, const ReadOptions& options) {
     const std::string ext = lower_extension(path);
-    if (ext == ".nrrd" || ext == ".nhdr") return read_nrrd(path, progress);
-    if (ext == ".npy") return read_npy(path, progress);
+    if (ext == ".nrrd" || ext == ".nhdr") return read_nrrd(path, options);
+    if (ext == ".npy") return read_npy(path, options);
     if (raw_dims.empty() || raw_type.empty()) fail(path, "unknown format '" + ext + "': give --dims and --type for raw data, or use .nrrd, .nhdr, .npy");
-    return read_raw(path, raw_dims, scalar_type_in(path, raw_type), progress);
+    return read_raw(path, raw_dims, scalar_type_in(path, raw_type), options);
 }
 
 }  // namespace isohull

@@ -84,4 +84,10 @@ GridShape grid_of(const std::vector<int64_t>& numpy_shape) {
     return g;
 }
 
+void MappedInputCheck::verify() const {
+    if (mapped_input_faults() == faults_before_) return;
+    PyErr_SetString(PyExc_OSError, "a file mapped by isohull.read_volume shrank while it was read; the result is discarded");
+    throw py::error_already_set();
+}
+
 }  // namespace isohull::python

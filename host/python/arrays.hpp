@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <isohull/core/grid.hpp>
+#include <isohull/io/volume_data.hpp>
 
 namespace isohull::python {
 
@@ -49,5 +50,15 @@ py::tuple mesh_arrays(Mesh&& mesh, bool with_edges);
 
 // The grid of a numpy shape (reversed into isohull axis order).
 GridShape grid_of(const std::vector<int64_t>& numpy_shape);
+
+// Made before a call that reads a volume; verify() raises OSError when a file that
+// read_volume mapped shrank meanwhile (its lost pages read as zeros: the result is wrong).
+class MappedInputCheck {
+public:
+    void verify() const;
+
+private:
+    uint64_t faults_before_ = mapped_input_faults();
+};
 
 }  // namespace isohull::python

@@ -61,10 +61,12 @@ py::tuple extract(const py::array& volume, double level, const Coordinates& spac
     options.isovalue = level;
     options.pure_hull = pure_hull;
     Mesh mesh;
+    const MappedInputCheck check;
     {
         py::gil_scoped_release unlocked;
         extractor->extract(field, options, mesh);
     }
+    check.verify();
     return mesh_arrays(std::move(mesh), return_edges);
 }
 

@@ -45,6 +45,7 @@ py::tuple marching_cubes(const py::array& volume, double level, bool ascent, con
     PooledExtractor extractor(backend_of(backend), nthreads);
     auto out = std::make_unique<MarchingCubes>();
     const int32_t* faces = nullptr;
+    const MappedInputCheck check;
     {
         py::gil_scoped_release unlocked;
         ExtractOptions options;
@@ -60,6 +61,7 @@ py::tuple marching_cubes(const py::array& volume, double level, bool ascent, con
         vertex_attributes(field, mesh, level,
                           {.normals = out->normals.data(), .value_ranges = out->values.data(), .index_space = true, .threads = nthreads});
     }
+    check.verify();
     const MarchingCubes& r = *out;
     const size_t nv = r.mesh.num_vertices();
     py::capsule base = owner(std::move(out));

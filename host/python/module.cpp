@@ -11,7 +11,8 @@ namespace isohull::python {
 
 namespace {
 
-// The volume's own buffer as a numpy array (no copy), its spacing and origin in numpy order.
+// The volume's samples as a numpy array (no copy: read-only where the file is mapped), its
+// spacing and origin in numpy order.
 // The reader's errors (one line naming the file) become OSError.
 py::tuple read_volume(const std::string& path, const std::optional<std::vector<int64_t>>& shape, const std::optional<py::dtype>& dtype) {
     if (shape.has_value() != dtype.has_value()) throw std::invalid_argument("a raw volume needs both shape and dtype");
@@ -41,8 +42,11 @@ py::tuple read_volume(const std::string& path, const std::optional<std::vector<i
         spacing[k] = v.shape.spacing[a];
         origin[k] = v.shape.origin[a];
     }
+    const bool mapped = v.data.mapped();
     py::capsule base = owner(std::move(volume));
     py::array array(dtype_of(v.type), sizes, strides, v.data.data(), base);
+    // A mapping is read-only memory: numpy must refuse writes rather than fault on them.
+    if (mapped) py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
     return py::make_tuple(array, spacing, origin);
 }
 

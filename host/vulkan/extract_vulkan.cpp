@@ -1,7 +1,8 @@
 #include <isohull/vulkan/extract_vulkan.hpp>
 
-#include <cstdlib>
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -69,7 +70,24 @@ struct VulkanExtractor::Impl {
     }
 };
 
+namespace {
+
+// A hardware Vulkan driver on Linux talks to its GPU through one of these device nodes. Without
+// any, there is no device to find, and asking the loader would only load the software drivers
+// (lavapipe brings LLVM: tens of milliseconds of a one-shot run).
+bool gpu_device_node_present() {
+    std::error_code ec;
+    for (const char* node : {"/dev/nvidia0", "/dev/nvidiactl", "/dev/dxg", "/dev/kgsl-3d0", "/dev/mali0"})
+        if (std::filesystem::exists(node, ec)) return true;
+    for (const auto& entry : std::filesystem::directory_iterator("/dev/dri", ec))
+        if (entry.path().filename().string().rfind("renderD", 0) == 0) return true;
+    return false;
+}
+
+}  // namespace
+
 bool vulkan_hardware_device_present() {
+    if (!gpu_device_node_present()) return false;
     try {
         for (const auto& d : gpu::list_devices())
             if (d.type != vk::PhysicalDeviceType::eCpu) return true;

@@ -37,8 +37,8 @@ Volume sampled(std::vector<int64_t> dims, const std::function<double(const doubl
         v.stride[a] = st;
         st *= dims[a];
     }
-    v.data.resize(static_cast<size_t>(st) * 4);
-    auto* out = reinterpret_cast<float*>(v.data.data());
+    v.data = VolumeData::allocate(static_cast<size_t>(st) * 4);
+    auto* out = reinterpret_cast<float*>(v.data.writable());
     std::array<int64_t, kMaxGridDim> i{};
     double x[kMaxGridDim];
     for (int64_t n = 0; n < st; ++n) {

@@ -178,17 +178,17 @@ TEST_F(IoFiles, ReadingAndSamplingReportProgress) {
         EXPECT_EQ(calls.back().second, total);
     };
     std::vector<std::pair<int64_t, int64_t>> sampled, raw, packed;
-    expression_volume("x*y", {100, 100, 10}, {}, recorder(sampled));
+    expression_volume("x*y", {100, 100, 10}, {}, {.progress = recorder(sampled)});
     check(sampled, 100000);
     EXPECT_EQ(sampled.size(), 2u);  // every 65,536 vertices, and at the end
     const auto v = sample_i16(24);
-    read_volume(write("p.raw", bytes_of(v.data(), 48)), {4, 3, 2}, "i16", recorder(raw));
+    read_volume(write("p.raw", bytes_of(v.data(), 48)), {4, 3, 2}, "i16", {.progress = recorder(raw)});
     check(raw, 48);
     uLongf n = compressBound(48);
     std::string z(n, '\0');
     ASSERT_EQ(compress2(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>(v.data()), 48, 6), Z_OK);
     z.resize(n);
-    read_volume(write("p.nrrd", "NRRD0004\ntype: short\ndimension: 1\nsizes: 24\nendian: little\nencoding: gzip\n\n" + z), {}, "", recorder(packed));
+    read_volume(write("p.nrrd", "NRRD0004\ntype: short\ndimension: 1\nsizes: 24\nendian: little\nencoding: gzip\n\n" + z), {}, "", {.progress = recorder(packed)});
     check(packed, 48);
 }
 

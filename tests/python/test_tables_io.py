@@ -1,3 +1,5 @@
+import os
+
 import numpy as np
 import pytest
 
@@ -82,6 +84,27 @@ def test_read_nrrd_spacing_in_numpy_order_and_raw(tmp_path):
     data.astype("<u2").tofile(tmp_path / "v.raw")
     array, _, _ = isohull.read_volume(tmp_path / "v.raw", shape=(2, 3, 4), dtype=np.uint16)
     np.testing.assert_array_equal(array, data.astype(np.uint16))
+
+
+def test_mapped_volumes_are_read_only_and_a_shrunk_file_raises(tmp_path):
+    volume = sphere((16, 32, 64)).astype(np.float32)
+    np.save(tmp_path / "m.npy", volume)
+    array, _, _ = isohull.read_volume(tmp_path / "m.npy")
+    assert not array.flags.writeable
+    with pytest.raises(ValueError, match="read-only"):
+        array[0, 0, 0] = 1
+    swapped, _, _ = isohull.read_volume(_saved(tmp_path / "b.npy", volume.astype(">f4")))
+    assert swapped.flags.writeable and swapped.dtype == np.float32
+    np.testing.assert_array_equal(swapped, volume)
+    isohull.extract(array, 0.5)
+    os.truncate(tmp_path / "m.npy", 4096)
+    with pytest.raises(OSError, match="shrank"):
+        isohull.extract(array, 0.5)
+
+
+def _saved(path, array):
+    np.save(path, array)
+    return path
 
 
 def test_read_errors_are_oserrors_naming_the_file(tmp_path):

@@ -164,8 +164,12 @@ def read_volume(path, shape=None, dtype=None):
 
     .nrrd/.nhdr, .npy (C or Fortran order, kept as stored), or raw samples (any other
     extension: give the numpy shape and dtype; x, the last numpy axis, fastest). The array is
-    the reader's buffer (no copy). Errors reading or parsing the file raise OSError with the
-    reader's one-line message naming the file.
+    the reader's buffer (no copy): raw samples in native byte order are a read-only mapping of
+    the file, like np.load(path, mmap_mode="r") (take .copy() to modify them); byte-swapped or
+    gzip-encoded data is decoded into a writable array. Should a mapped file shrink while it is
+    in use, its lost samples read as zeros and extract() and marching_cubes() raise OSError.
+    Errors reading or parsing the file raise OSError with the reader's one-line message naming
+    the file.
     """
     if dtype is not None:
         dtype = _np.dtype(dtype)

@@ -2,7 +2,8 @@
 // raw or gzip encoding; either endianness), NumPy .npy (C or Fortran order), raw files, and
 // analytic fields from an expression. Errors are std::runtime_error with one line that names
 // the file and the problem; sizes are checked against the file before anything large is
-// allocated.
+// allocated. Raw samples in native byte order and aligned to their size are mapped, not
+// copied (see volume_data.hpp for what happens when such a file shrinks during a run).
 #pragma once
 
 #include <cstddef>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include <isohull/core/grid.hpp>
+#include <isohull/io/volume_data.hpp>
 
 namespace isohull {
 
@@ -20,7 +22,7 @@ inline constexpr uint64_t kMaxVolumeBytes = uint64_t(64) << 30;
 struct Volume {
     GridShape shape;
     ScalarType type = ScalarType::f32;
-    std::vector<std::byte> data;            // native byte order
+    VolumeData data;                         // native byte order
     std::array<int64_t, kMaxGridDim> stride{};  // in elements (Fortran-order .npy keeps its layout)
 
     ScalarField field() const {
@@ -36,19 +38,25 @@ struct Volume {
 // Called now and then while a volume is read (bytes) or sampled (vertices): done, total.
 using ReadProgress = std::function<void(int64_t done, int64_t total)>;
 
+struct ReadOptions {
+    int threads = 1;        // for byte swaps, decoding and sampling expressions
+    ReadProgress progress;  // on the calling thread
+    bool map = true;        // map raw samples in native byte order rather than copy them
+};
+
 ScalarType parse_scalar_type(const std::string& name);  // u8, i8, u16, i16, u32, i32, f32, f64 (and NRRD/C spellings)
 
-Volume read_nrrd(const std::string& path, const ReadProgress& progress = {});
-Volume read_npy(const std::string& path, const ReadProgress& progress = {});
+Volume read_nrrd(const std::string& path, const ReadOptions& options = {});
+Volume read_npy(const std::string& path, const ReadOptions& options = {});
 // Raw little-endian samples, axis 0 fastest.
-Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type, const ReadProgress& progress = {});
+Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type, const ReadOptions& options = {});
 // By extension: .nrrd/.nhdr, .npy; anything else needs dims and type (raw).
 Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims = {}, const std::string& raw_type = "",
-                   const ReadProgress& progress = {});
+                   const ReadOptions& options = {});
 
 // An analytic field sampled on a grid: variables x, y, z, t, u, v for axes 0..5, each axis
 // from bounds[a].first to .second (default -1 to 1) over dims[a] vertices. f32 samples.
 Volume expression_volume(const std::string& expression, const std::vector<int64_t>& dims,
-                         const std::vector<std::pair<double, double>>& bounds = {}, const ReadProgress& progress = {});
+                         const std::vector<std::pair<double, double>>& bounds = {}, const ReadOptions& options = {});
 
 }  // namespace isohull

@@ -14,7 +14,8 @@
 namespace isohull {
 
 // Whether the Vulkan loader lists a device that is not a CPU implementation such as lavapipe
-// (cheap: no device is created). False without a loader or driver.
+// (no device is created; the loader is not even asked when the machine has no GPU device node,
+// /dev/dri/renderD*, /dev/nvidia0 and the like). False without a loader or driver.
 bool vulkan_hardware_device_present();
 
 class VulkanExtractor {

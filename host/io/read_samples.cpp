@@ -1,0 +1,103 @@
+// Samples from a file: mapped where they can be used as they are, otherwise read into a
+// buffer of their own by several threads, each swapping the byte order of its own piece while
+// the piece is still in cache.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+
+#include <isohull/support/piece_pool.hpp>
+
+#include "io_support.hpp"
+
+namespace isohull::io_detail {
+
+namespace {
+
+// Pieces of this many bytes (a multiple of every sample width) are read and swapped in turn.
+constexpr uint64_t kPieceBytes = uint64_t(4) << 20;
+
+template <class Word, Word (*Swap)(Word)>
+void swap_words(std::byte* p, size_t bytes) {
+    for (size_t i = 0; i + sizeof(Word) <= bytes; i += sizeof(Word)) {
+        Word w;
+        std::memcpy(&w, p + i, sizeof w);
+        w = Swap(w);
+        std::memcpy(p + i, &w, sizeof w);
+    }
+}
+
+uint16_t swap16(uint16_t w) { return __builtin_bswap16(w); }
+uint32_t swap32(uint32_t w) { return __builtin_bswap32(w); }
+uint64_t swap64(uint64_t w) { return __builtin_bswap64(w); }
+
+void swap_piece(std::byte* p, size_t bytes, size_t width) {
+    if (width == 2) swap_words<uint16_t, swap16>(p, bytes);
+    else if (width == 4) swap_words<uint32_t, swap32>(p, bytes);
+    else if (width == 8) swap_words<uint64_t, swap64>(p, bytes);
+}
+
+// Closes the file however the read ends.
+struct FileDescriptor {
+    int fd;
+    ~FileDescriptor() {
+        if (fd >= 0) ::close(fd);
+    }
+};
+
+void pread_exact(const std::string& path, int fd, std::byte* out, uint64_t n, uint64_t offset) {
+    for (uint64_t done = 0; done < n;) {
+        const ssize_t got = ::pread(fd, out + done, n - done, static_cast<off_t>(offset + done));
+        if (got == 0) fail(path, "file shrank while it was read");
+        if (got < 0 && errno != EINTR) fail(path, std::string("read failed: ") + std::strerror(errno));
+        if (got > 0) done += static_cast<uint64_t>(got);
+    }
+}
+
+// Runs piece(begin, bytes) over [0, n) in kPieceBytes pieces on options.threads threads;
+// progress is reported from the calling thread only.
+template <class Piece>
+void for_each_piece(uint64_t n, const ReadOptions& options, const Piece& piece) {
+    const auto pieces = static_cast<int64_t>((n + kPieceBytes - 1) / kPieceBytes);
+    std::atomic<uint64_t> done{0};
+    PiecePool pool(static_cast<int>(std::min<int64_t>(options.threads, pieces)));
+    pool.run(pieces, [&](int64_t begin, int64_t end, bool calling_thread) {
+        for (int64_t p = begin; p < end; ++p) {
+            const uint64_t at = static_cast<uint64_t>(p) * kPieceBytes, bytes = std::min(kPieceBytes, n - at);
+            piece(at, bytes);
+            const uint64_t now = done.fetch_add(bytes) + bytes;
+            if (calling_thread && options.progress) options.progress(static_cast<int64_t>(now), static_cast<int64_t>(n));
+        }
+    });
+}
+
+}  // namespace
+
+VolumeData read_samples(const std::string& path, uint64_t offset, uint64_t n, size_t width, bool swap, const ReadOptions& options) {
+    swap = swap && width > 1;
+    if (options.map && !swap && offset % width == 0) {
+        VolumeData mapped = VolumeData::map_file(path, offset, n);
+        if (options.progress) options.progress(static_cast<int64_t>(n), static_cast<int64_t>(n));
+        return mapped;
+    }
+    VolumeData data = VolumeData::allocate(n);
+    const FileDescriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+    if (file.fd < 0) fail(path, std::string("cannot open file: ") + std::strerror(errno));
+    ::posix_fadvise(file.fd, static_cast<off_t>(offset), static_cast<off_t>(n), POSIX_FADV_SEQUENTIAL);
+    std::byte* out = data.writable();
+    for_each_piece(n, options, [&](uint64_t at, uint64_t bytes) {
+        pread_exact(path, file.fd, out + at, bytes, offset + at);
+        if (swap) swap_piece(out + at, bytes, width);
+    });
+    return data;
+}
+
+void swap_samples(VolumeData& data, size_t width, const ReadOptions& options) {
+    if (width < 2) return;
+    std::byte* p = data.writable();
+    for_each_piece(data.size(), options, [&](uint64_t at, uint64_t bytes) { swap_piece(p + at, bytes, width); });
+}
+
+}  // namespace isohull::io_detail
