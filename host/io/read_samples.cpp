@@ -78,9 +78,7 @@ void for_each_piece(uint64_t n, const ReadOptions& options, const Piece& piece) 
 VolumeData read_samples(const std::string& path, uint64_t offset, uint64_t n, size_t width, bool swap, const ReadOptions& options) {
     swap = swap && width > 1;
     if (options.map && !swap && offset % width == 0) {
-        VolumeData mapped = VolumeData::map_file(path, offset, n);
-        if (options.progress) options.progress(static_cast<int64_t>(n), static_cast<int64_t>(n));
-        return mapped;
+        return VolumeData::map_file(path, offset, n, options.progress);
     }
     VolumeData data = VolumeData::allocate(n);
     const FileDescriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};

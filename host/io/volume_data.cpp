@@ -105,15 +105,19 @@ void unregister_mapping(int slot) {
 
 // Maps the file's pages into memory ahead of use, in pieces so that a large cold file shows
 // progress; a file that shrank in the meantime reads as zeros past its end (see on_sigbus).
-void populate(const std::byte* begin, size_t length) {
+// The first `prefix` bytes (up to the requested offset) are not counted in the progress.
+void populate(const std::byte* begin, size_t length, size_t prefix, const std::function<void(int64_t, int64_t)>& progress) {
     constexpr size_t kPiece = size_t(64) << 20;
-    for (size_t done = 0; done < length; done += kPiece) {
+    for (size_t done = 0; done < length;) {
         auto* p = const_cast<std::byte*>(begin + done);
         const size_t n = std::min(kPiece, length - done);
-        if (::madvise(p, n, MADV_POPULATE_READ) == 0) continue;
-        if (errno == EFAULT) return;  // shrank already: the handler takes over on first touch
-        // Kernels before 5.14: touch a byte per page instead.
-        for (size_t i = 0; i < n; i += g_page_size) static_cast<void>(*static_cast<volatile const std::byte*>(p + i));
+        if (::madvise(p, n, MADV_POPULATE_READ) != 0) {
+            if (errno == EFAULT) return;  // shrank already: the handler takes over on first touch
+            // Kernels before 5.14: touch a byte per page instead.
+            for (size_t i = 0; i < n; i += g_page_size) static_cast<void>(*static_cast<volatile const std::byte*>(p + i));
+        }
+        done += n;
+        if (progress) progress(static_cast<int64_t>(done - prefix), static_cast<int64_t>(length - prefix));
     }
 }
 
@@ -168,7 +172,7 @@ VolumeData copied(const std::string& path, uint64_t offset, uint64_t bytes) {
 
 }  // namespace
 
-VolumeData VolumeData::map_file(const std::string& path, uint64_t offset, uint64_t bytes) {
+VolumeData VolumeData::map_file(const std::string& path, uint64_t offset, uint64_t bytes, const std::function<void(int64_t, int64_t)>& progress) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) fail(path, std::string("cannot open file: ") + std::strerror(errno));
     struct stat st {};
@@ -186,9 +190,8 @@ VolumeData VolumeData::map_file(const std::string& path, uint64_t offset, uint64
     const uint64_t start = offset & ~static_cast<uint64_t>(g_page_size - 1);
     const size_t length = static_cast<size_t>(offset - start + bytes);
     void* base = ::mmap(nullptr, length, PROT_READ, MAP_PRIVATE, fd, static_cast<off_t>(start));
-    const int map_errno = errno;
     ::close(fd);  // the mapping keeps the file
-    if (base == MAP_FAILED) fail(path, std::string("cannot map file: ") + std::strerror(map_errno));
+    if (base == MAP_FAILED) return copied(path, offset, bytes);
     const auto b = reinterpret_cast<uintptr_t>(base);
     const int slot = register_mapping(b, b + length);
     if (slot < 0) {  // more mappings alive than the handler can watch: a copy of its own
@@ -205,7 +208,7 @@ VolumeData VolumeData::map_file(const std::string& path, uint64_t offset, uint64
     d.storage_ = std::move(storage);
     d.data_ = static_cast<const std::byte*>(base) + (offset - start);
     d.size_ = static_cast<size_t>(bytes);
-    populate(static_cast<const std::byte*>(base), length);
+    populate(static_cast<const std::byte*>(base), length, static_cast<size_t>(offset - start), progress);
     return d;
 }
 

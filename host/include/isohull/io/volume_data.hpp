@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -23,10 +24,12 @@ public:
 
     // `bytes` uninitialised bytes to fill through writable().
     static VolumeData allocate(size_t bytes);
-    // Bytes [offset, offset + bytes) of the file, mapped read-only and read ahead. Throws
-    // std::runtime_error naming the file when it cannot be opened, is shorter than that, or
-    // cannot be mapped.
-    static VolumeData map_file(const std::string& path, uint64_t offset, uint64_t bytes);
+    // Bytes [offset, offset + bytes) of the file, mapped read-only and read ahead (progress:
+    // bytes done, total, now and then). A file that cannot be mapped (some file systems) is
+    // copied instead. Throws std::runtime_error naming the file when it cannot be opened or is
+    // shorter than that.
+    static VolumeData map_file(const std::string& path, uint64_t offset, uint64_t bytes,
+                               const std::function<void(int64_t, int64_t)>& progress = {});
 
     const std::byte* data() const { return data_; }
     // The bytes of an allocate()d buffer; nullptr for a mapping.
