@@ -76,7 +76,9 @@ bool same_bytes(const Volume& v, const std::string& expect) {
 TEST_F(MappedInput, NativeSamplesAreMappedAndTheRestCopied) {
     const auto w = words(1000);
     const std::string raw = bytes_of(w);
-    const Volume mapped = read_npy(write("le.npy", npy_file("<u2", w.size(), raw)));
+    std::pair<int64_t, int64_t> last{};
+    const Volume mapped = read_npy(write("le.npy", npy_file("<u2", w.size(), raw)), {.progress = [&](int64_t d, int64_t t) { last = {d, t}; }});
+    EXPECT_EQ(last, (std::pair<int64_t, int64_t>(2000, 2000)));  // the samples' bytes, not the header's
     EXPECT_TRUE(mapped.data.mapped());
     EXPECT_TRUE(mapped.data.intact());
     EXPECT_TRUE(same_bytes(mapped, raw));
