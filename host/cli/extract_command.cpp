@@ -162,7 +162,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
 
     const auto t_write = std::chrono::steady_clock::now();
     if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
-    const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), mesh, r.iso) : std::vector<float>{};
+    const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), mesh, r.iso, a.threads) : std::vector<float>{};
     // A mapped input that shrank during the run read as zeros past its new end: nothing of
     // this run can be trusted, so nothing is written.
     if (!volume.data.intact()) throw std::runtime_error(a.input + ": the file shrank while it was read; no output written");

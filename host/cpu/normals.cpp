@@ -109,9 +109,9 @@ void vertex_attributes(const ScalarField& field, const Mesh& mesh, double isoval
     });
 }
 
-std::vector<float> vertex_normals(const ScalarField& field, const Mesh& mesh, double isovalue) {
+std::vector<float> vertex_normals(const ScalarField& field, const Mesh& mesh, double isovalue, int threads) {
     std::vector<float> normals(mesh.num_vertices() * 3);
-    vertex_attributes(field, mesh, isovalue, {.normals = normals.data()});
+    vertex_attributes(field, mesh, isovalue, {.normals = normals.data(), .threads = threads});
     return normals;
 }
 

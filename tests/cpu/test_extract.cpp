@@ -135,6 +135,7 @@ TEST(CpuExtract, SphereNormalsPointInwardsAndAgreeWithTriangles) {
     ASSERT_TRUE(valid_mesh(m, s));
     const std::vector<float> n = vertex_normals(field, m, iso);
     ASSERT_EQ(n.size(), m.num_vertices() * 3);
+    EXPECT_EQ(vertex_normals(field, m, iso, 3), n);  // the same bytes on more threads
     for (size_t i = 0; i < m.num_vertices(); ++i) {
         double dot = 0, len = 0;
         for (int a = 0; a < 3; ++a) {

@@ -23,7 +23,7 @@ struct VertexAttributeOptions {
 // own type) for every attribute asked for. Throws std::invalid_argument unless the field is 3D.
 void vertex_attributes(const ScalarField& field, const Mesh& mesh, double isovalue, const VertexAttributeOptions& options);
 
-// 3 normals per mesh vertex, in world space (spacing applied).
-std::vector<float> vertex_normals(const ScalarField& field, const Mesh& mesh, double isovalue);
+// 3 normals per mesh vertex, in world space (spacing applied); the same for any thread count.
+std::vector<float> vertex_normals(const ScalarField& field, const Mesh& mesh, double isovalue, int threads = 1);
 
 }  // namespace isohull
