@@ -45,7 +45,7 @@ if(ISOHULL_BUILD_BENCHMARKS)
   set_target_properties(isohull-bench-tables isohull-bench-extract PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
 endif()
 
-add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp)
+add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp cpu/test_rectilinear.cpp)
 target_link_libraries(test_cpu_extract PRIVATE isohull_test_checks isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)
 

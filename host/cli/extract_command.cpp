@@ -28,6 +28,7 @@ struct ExtractArgs {
     std::string dims;
     std::string bounds;
     std::string type;
+    std::vector<std::string> coords;
     std::string iso;
     std::string out;
     bool stats = false;
@@ -87,8 +88,24 @@ std::vector<int64_t> parse_dims(const std::string& text) {
     return dims;
 }
 
+// --coords AXIS=FILE: that axis's vertex coordinates, checked against the grid.
+void add_axis_coordinates(const std::string& arg, GridShape& shape) {
+    const auto eq = arg.find('=');
+    const std::string axis_text = arg.substr(0, eq == std::string::npos ? 0 : eq), file = eq == std::string::npos ? "" : arg.substr(eq + 1);
+    const double axis = axis_text.empty() ? -1 : parse_number(axis_text, "--coords axis");
+    if (file.empty() || axis != std::floor(axis) || axis < 0 || axis >= shape.dim)
+        throw std::invalid_argument("--coords '" + arg + "' is not AXIS=FILE with AXIS from 0 to " + std::to_string(shape.dim - 1));
+    shape.coordinates[static_cast<int>(axis)] = read_axis_coordinates(file);
+    try {
+        check_grid_shape(shape);
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(file + ": " + e.what());
+    }
+}
+
 Volume load_volume(const ExtractArgs& a) {
     if (!a.expr.empty()) {
+        if (!a.coords.empty()) throw std::invalid_argument("--coords is for input files; --expr samples evenly within --bounds");
         if (a.dims.empty()) throw std::invalid_argument("--expr needs --dims");
         std::vector<std::pair<double, double>> bounds;
         if (!a.bounds.empty())
@@ -102,8 +119,10 @@ Volume load_volume(const ExtractArgs& a) {
                                  {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
     }
     Progress progress("read", a.quiet);
-    return read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
-                       {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
+    Volume v = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
+                           {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
+    for (const std::string& c : a.coords) add_axis_coordinates(c, v.shape);
+    return v;
 }
 
 // What --stats prints besides the mesh's counts.
@@ -216,6 +235,7 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--expr", args->expr, "analytic field instead of a file, e.g. 'x^2+y^2+z^2'");
     cmd->add_option("--dims", args->dims, "grid sizes, axis 0 first (for --expr and raw input), e.g. 64,64,64");
     cmd->add_option("--bounds", args->bounds, "for --expr: LO:HI per axis (default -1:1), e.g. -2:2,-2:2,0:1");
+    cmd->add_option("--coords", args->coords, "AXIS=FILE: a rectilinear axis, its vertex coordinates from FILE (text or 1-D .npy; strictly monotonic, uneven allowed); repeatable");
     cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
     cmd->add_option("--iso", args->iso, "isovalue")->required();
     cmd->add_option("--out", args->out, "output mesh; the format follows the extension");

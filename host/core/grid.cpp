@@ -1,5 +1,6 @@
 #include <isohull/core/grid.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -39,11 +40,41 @@ int64_t GridShape::num_cells() const {
     return n;
 }
 
+bool GridShape::rectilinear() const {
+    for (int a = 0; a < dim; ++a)
+        if (!coordinates[a].empty()) return true;
+    return false;
+}
+
+double GridShape::coordinate(int axis, int64_t i) const {
+    const auto& c = coordinates[axis];
+    return c.empty() ? origin[axis] + spacing[axis] * static_cast<double>(i) : c[static_cast<size_t>(i)];
+}
+
+namespace {
+
+void check_coordinates(const GridShape& shape, int a) {
+    const auto& c = shape.coordinates[a];
+    const std::string axis = "grid axis " + std::to_string(a);
+    if (c.size() != static_cast<size_t>(shape.size[a]))
+        throw std::invalid_argument(axis + " has " + std::to_string(c.size()) + " coordinates for " + std::to_string(shape.size[a]) + " vertices");
+    for (size_t i = 0; i < c.size(); ++i)
+        if (!std::isfinite(c[i])) throw std::invalid_argument(axis + ": coordinate " + std::to_string(i) + " is not finite");
+    const bool increasing = c.size() < 2 || c[1] > c[0];
+    for (size_t i = 1; i < c.size(); ++i)
+        if (increasing ? !(c[i] > c[i - 1]) : !(c[i] < c[i - 1]))
+            throw std::invalid_argument(axis + ": coordinates are not strictly monotonic at " + std::to_string(i));
+}
+
+}  // namespace
+
 void check_grid_shape(const GridShape& shape) {
     if (shape.dim < 1 || shape.dim > kMaxGridDim)
         throw std::invalid_argument("grid dimension " + std::to_string(shape.dim) + " out of range (1 to " + std::to_string(kMaxGridDim) + ")");
     for (int a = 0; a < shape.dim; ++a)
         if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
+    for (int a = 0; a < shape.dim; ++a)
+        if (!shape.coordinates[a].empty()) check_coordinates(shape, a);
 }
 
 ScalarField ScalarField::dense(const GridShape& shape, ScalarType type, const void* data) {

@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include <isohull/core/axis_coordinates.hpp>
 #include <isohull/core/large_buffer.hpp>
 #include <isohull/core/cell_table.hpp>
 #include <isohull/support/piece_pool.hpp>
@@ -523,6 +524,7 @@ void extract_cpu(const ScalarField& field, const ExtractOptions& options, const 
         return;
     }
     visit_scalar_type(field.type, [&]<class T>() { extract_typed<T>(field, options, cpu, out, ws, stats); });
+    finish_in_world(field, options.isovalue, out, cpu.threads);
 }
 
 Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, ExtractStats* stats) {

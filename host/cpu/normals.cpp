@@ -10,6 +10,20 @@ namespace isohull {
 
 namespace {
 
+// World distances along an axis between two grid vertices (grid steps in index space): on a
+// uniform axis the number of steps times the spacing, on one with coordinates their difference.
+struct AxisSpans {
+    const GridShape& shape;
+    bool index_space;
+
+    double between(int x, int64_t lo, int64_t hi) const {
+        const auto& c = shape.coordinates[x];
+        if (index_space) return static_cast<double>(hi - lo);
+        if (c.empty()) return static_cast<double>(hi - lo) * shape.spacing[x];
+        return c[static_cast<size_t>(hi)] - c[static_cast<size_t>(lo)];
+    }
+};
+
 // The values around one vertex's grid edge (from grid vertex i along axis a): w[p][q][r] at
 // i + (p - 1) e_b + (q - 1) e_c + r e_a for the two other axes b, c, where they exist.
 template <class T>
@@ -48,20 +62,20 @@ struct Neighbourhood {
     }
 
     // The normal at the crossing: the gradients at the edge's two ends, interpolated, negated,
-    // normalized. step[x] is the grid step along axis x (1 in index space).
-    void normal(double iso, const double* step, const int64_t* i, const int64_t* n, float* out) const {
+    // normalized; differences are central inside the grid, one-sided on its boundary.
+    void normal(double iso, const AxisSpans& spans, const int64_t* i, const int64_t* n, float* out) const {
         const double fa = w[1][1][0], fb = w[1][1][1], t = (iso - fa) / (fb - fa);
-        auto slope = [](double hi, double lo, int steps, double h) {
-            const double span = static_cast<double>(steps) * h;
-            return span > 0 ? (hi - lo) / span : 0.0;
+        auto slope = [&](double hi, double lo, int x, int64_t i_hi, int64_t i_lo) {
+            const double span = spans.between(x, i_lo, i_hi);
+            return span != 0 ? (hi - lo) / span : 0.0;
         };
         double g[3][2];  // gradient at the edge's two ends
         for (int r = 0; r < 2; ++r) {
-            g[b][r] = slope(w[in_b[2] ? 2 : 1][1][r], w[in_b[0] ? 0 : 1][1][r], in_b[0] + in_b[2], step[b]);
-            g[c][r] = slope(w[1][in_c[2] ? 2 : 1][r], w[1][in_c[0] ? 0 : 1][r], in_c[0] + in_c[2], step[c]);
+            g[b][r] = slope(w[in_b[2] ? 2 : 1][1][r], w[in_b[0] ? 0 : 1][1][r], b, i[b] + in_b[2], i[b] - in_b[0]);
+            g[c][r] = slope(w[1][in_c[2] ? 2 : 1][r], w[1][in_c[0] ? 0 : 1][r], c, i[c] + in_c[2], i[c] - in_c[0]);
         }
-        g[a][0] = slope(fb, below, i[a] > 0 ? 2 : 1, step[a]);
-        g[a][1] = slope(above, fa, i[a] + 2 < n[a] ? 2 : 1, step[a]);
+        g[a][0] = slope(fb, below, a, i[a] + 1, i[a] > 0 ? i[a] - 1 : i[a]);
+        g[a][1] = slope(above, fa, a, i[a] + 2 < n[a] ? i[a] + 2 : i[a] + 1, i[a]);
         double v[3], length = 0;
         for (int x = 0; x < 3; ++x) v[x] = -((1 - t) * g[x][0] + t * g[x][1]), length += v[x] * v[x];
         length = std::sqrt(length);
@@ -74,8 +88,7 @@ void attributes_of(const ScalarField& f, const Mesh& mesh, double iso, const Ver
     const T* data = static_cast<const T*>(f.data);
     const int64_t* n = f.shape.size.data();
     const int64_t* st = f.stride.data();
-    double step[3];
-    for (int x = 0; x < 3; ++x) step[x] = o.index_space ? 1.0 : f.shape.spacing[x];
+    const AxisSpans spans{f.shape, o.index_space};
     // The neighbourhoods of later vertices reach slices the extraction read long ago (out of
     // cache): the two slices above, where their new cache lines are, are asked for ahead.
     constexpr size_t kAhead = 32;
@@ -93,7 +106,7 @@ void attributes_of(const ScalarField& f, const Mesh& mesh, double iso, const Ver
         }
         const Neighbourhood<T> around(data + i[0] * st[0] + i[1] * st[1] + i[2] * st[2], i, n, st, static_cast<int>(mesh.edge_of_vertex[v] % 3));
         if (o.value_ranges) o.value_ranges[v] = static_cast<float>(around.value_range(iso));
-        if (o.normals) around.normal(iso, step, i, n, o.normals + 3 * v);
+        if (o.normals) around.normal(iso, spans, i, n, o.normals + 3 * v);
     }
 }
 

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <isohull/core/axis_coordinates.hpp>
+
 #include "engine.hpp"
 
 namespace isohull {
@@ -24,6 +26,10 @@ VulkanMeshSizes VulkanEmbeddedExtractor::prepare(const ScalarField& field, const
     gpu::Engine& e = impl_->engine;
     impl_->recording.reset();
     impl_->prepared.reset();
+    // The mesh goes straight into the caller's buffers, where the host cannot finish it
+    // (core/axis_coordinates.hpp).
+    if (needs_world_finish(field.shape))
+        throw std::invalid_argument("grids with axis coordinates or decreasing axes cannot be embedded: use VulkanExtractor or extract_cpu");
     const gpu::SlabPlan plan = e.plan(field);
     if (plan.slabs != 1)
         throw std::runtime_error("grid too large to embed: it needs " + std::to_string(plan.slabs) + " slabs on " + e.context().device_name());

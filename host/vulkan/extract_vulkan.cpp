@@ -4,7 +4,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <isohull/core/axis_coordinates.hpp>
 
 #include "engine.hpp"
 
@@ -62,6 +65,7 @@ struct VulkanExtractor::Impl {
             active += totals.active;
             ++sum.slabs;
         }
+        finish_in_world(f, options.isovalue, mesh, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
         if (stats) {
             stats->cells = f.shape.num_cells();
             stats->active_cells = static_cast<int64_t>(active);

@@ -75,9 +75,10 @@ inline ::testing::AssertionResult valid_mesh(const Mesh& m, const GridShape& gri
             rest /= grid.size[a];
             if (a == axis && index + 1 >= static_cast<double>(grid.size[a]))
                 return ::testing::AssertionFailure() << "vertex " << v << " names an edge that leaves the grid";
-            const double lo = grid.origin[a] + grid.spacing[a] * index;
-            const double hi = a == axis ? lo + grid.spacing[a] : lo;
-            const double slack = 1e-5 * (std::abs(lo) + std::abs(grid.spacing[a]) + 1);
+            const auto i = static_cast<int64_t>(index);
+            const double lo = grid.coordinate(a, i);
+            const double hi = a == axis ? grid.coordinate(a, i + 1) : lo;
+            const double slack = 1e-5 * (std::abs(lo) + std::abs(hi - lo) + std::abs(grid.spacing[a]) + 1);
             const double x = m.positions[v * d + a];
             if (!(x >= std::min(lo, hi) - slack && x <= std::max(lo, hi) + slack))
                 return ::testing::AssertionFailure() << "vertex " << v << " coordinate " << a << " is " << x << ", off its edge [" << lo << ", " << hi << "]";

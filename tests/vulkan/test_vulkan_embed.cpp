@@ -89,6 +89,14 @@ TEST(VulkanEmbed, CallersBuffersGetTheCpuMesh) {
         for (size_t i = 0; i < cpu.simplices.size(); ++i) ASSERT_EQ(idx[i], cpu.simplices[i]) << s.dim << "D index " << i;
     }
     EXPECT_THROW(extractor.record(VK_NULL_HANDLE, VK_NULL_HANDLE, 0, VK_NULL_HANDLE, 0), std::logic_error);  // not prepared
+    // What only the host can finish (core/axis_coordinates.hpp) is refused, not drawn wrong.
+    GridShape rectilinear = test::shape_of({4, 3, 3});
+    rectilinear.coordinates[0] = {0, 1, 5, 6};
+    GridShape mirrored = test::shape_of({4, 3, 3});
+    mirrored.spacing[2] = -1;
+    const std::vector<float> v(36, 0.0f);
+    for (const GridShape& s : {rectilinear, mirrored})
+        EXPECT_THROW(extractor.prepare(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}), std::invalid_argument);
 }
 
 }  // namespace

@@ -115,6 +115,18 @@ TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
     expect_same(f, {.isovalue = 0.0}, "strided", true);
 }
 
+// Axis coordinates and a mirrored axis are finished on the host, the same way for both backends.
+TEST(VulkanExtract, RectilinearAndMirroredGridsEqualTheCpuReference) {
+    GridShape s = shape_of({13, 9, 7});
+    s.coordinates[1] = {0, 0.5, 2, 2.25, 3, 7, 7.5, 8, 12};
+    s.coordinates[2] = {3, 2.5, 2, 1, 0, -1, -4};
+    const auto v = test::random_values<float>(s, 11);
+    expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.2}, "rectilinear");
+    GridShape m = shape_of({13, 9, 7});
+    m.spacing[0] = -m.spacing[0];
+    expect_same(ScalarField::dense(m, ScalarType::f32, v.data()), {.isovalue = 0.2}, "mirrored");
+}
+
 TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
     // Large, then small, then large again: results stay equal with buffers kept between calls.
     for (int64_t n : {40, 9, 33}) {

@@ -36,19 +36,26 @@ decltype(auto) visit_scalar_type(ScalarType t, F&& f) {
     return f.template operator()<double>();
 }
 
-// Vertex counts per axis (axis 0 fastest in linear order), spacing and origin in world units.
+// Vertex counts per axis (axis 0 fastest in linear order) and where the vertices are in world
+// units: on axis a, vertex i is at origin[a] + spacing[a] * i, unless the grid is rectilinear on
+// that axis: then coordinates[a] holds its size[a] vertex coordinates, strictly increasing or
+// strictly decreasing, and may be uneven (ocean depth levels, say).
 struct GridShape {
     int dim = 0;
     std::array<int64_t, kMaxGridDim> size{};
     std::array<double, kMaxGridDim> spacing{1, 1, 1, 1, 1, 1};
     std::array<double, kMaxGridDim> origin{};
+    std::array<std::vector<double>, kMaxGridDim> coordinates{};
 
     int64_t num_vertices() const;
     int64_t num_cells() const;  // product of (size - 1); 0 if any axis has fewer than 2 vertices
+    bool rectilinear() const;   // some axis has coordinates of its own
+    double coordinate(int axis, int64_t i) const;  // vertex i's world coordinate on the axis
 };
 
-// The checks every extractor makes of a grid: a dimension from 1 to kMaxGridDim and at least
-// one vertex on every axis. Throws std::invalid_argument naming the problem.
+// The checks every extractor makes of a grid: a dimension from 1 to kMaxGridDim, at least one
+// vertex on every axis, and coordinate arrays (where given) of the axis's size, finite and
+// strictly monotonic. Throws std::invalid_argument naming the problem.
 void check_grid_shape(const GridShape& shape);
 
 // A read-only view of the scalars: value of grid vertex (i_0, ..., i_{d-1}) at

@@ -54,6 +54,11 @@ Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, Scala
 Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims = {}, const std::string& raw_type = "",
                    const ReadOptions& options = {});
 
+// One axis's vertex coordinates for a rectilinear grid (GridShape::coordinates): a 1-D .npy of
+// numbers, or text with one number per line (or separated by blanks or commas; '#' starts a
+// comment). Not checked for monotony here: check_grid_shape does that with the grid.
+std::vector<double> read_axis_coordinates(const std::string& path);
+
 // An analytic field sampled on a grid: variables x, y, z, t, u, v for axes 0..5, each axis
 // from bounds[a].first to .second (default -1 to 1) over dims[a] vertices. f32 samples.
 Volume expression_volume(const std::string& expression, const std::vector<int64_t>& dims,
