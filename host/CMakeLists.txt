@@ -50,7 +50,7 @@ find_package(ZLIB GLOBAL)
 pkg_check_modules(MUPARSER IMPORTED_TARGET GLOBAL muparser)
 pkg_check_modules(LIBDEFLATE IMPORTED_TARGET GLOBAL libdeflate)
 if(ZLIB_FOUND AND MUPARSER_FOUND AND LIBDEFLATE_FOUND)
-  isohull_library(io io/volume.cpp io/volume_data.cpp io/axis_coordinates.cpp io/io_support.cpp io/read_samples.cpp io/gzip.cpp io/nrrd.cpp io/npy.cpp io/raw.cpp
+  isohull_library(io io/volume.cpp io/volume_data.cpp io/axis_coordinates.cpp io/time_series.cpp io/io_support.cpp io/read_samples.cpp io/gzip.cpp io/nrrd.cpp io/npy.cpp io/raw.cpp
                   io/expression.cpp io/mesh_writers.cpp)
   target_link_libraries(isohull_io PUBLIC isohull_core PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER PkgConfig::LIBDEFLATE)
 else()

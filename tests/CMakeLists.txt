@@ -53,7 +53,7 @@ add_executable(test_validate validate/test_mesh_checks.cpp)
 target_link_libraries(test_validate PRIVATE isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_validate DISCOVERY_TIMEOUT 60)
 
-add_executable(test_io io/test_io.cpp io/test_mapped_input.cpp)
+add_executable(test_io io/test_io.cpp io/test_mapped_input.cpp io/test_time_series.cpp)
 target_link_libraries(test_io PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB)
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 

@@ -29,6 +29,8 @@ struct ExtractArgs {
     std::string bounds;
     std::string type;
     std::vector<std::string> coords;
+    std::string time_series;
+    std::string times;
     std::string iso;
     std::string out;
     bool stats = false;
@@ -118,6 +120,17 @@ Volume load_volume(const ExtractArgs& a) {
         return expression_volume(a.expr, parse_dims(a.dims), bounds,
                                  {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
     }
+    if (!a.time_series.empty()) {
+        std::vector<double> times;
+        if (!a.times.empty())
+            for (const auto& t : split(a.times, ',')) times.push_back(parse_number(t, "--times value"));
+        Progress progress("frames", a.quiet);
+        Volume v = read_time_series(time_series_files(a.time_series), times,
+                                    {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
+        for (const std::string& c : a.coords) add_axis_coordinates(c, v.shape);
+        return v;
+    }
+    if (!a.times.empty()) throw std::invalid_argument("--times goes with --time-series");
     Progress progress("read", a.quiet);
     Volume v = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
                            {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
@@ -193,7 +206,8 @@ void run_extract(const ExtractArgs& a) {
     if (a.iso.empty()) throw std::invalid_argument("--iso is required");
     RunSummary r;
     r.iso = parse_number(a.iso, "isovalue");
-    if (a.input.empty() == a.expr.empty()) throw std::invalid_argument("give an INPUT file or --expr (one of them)");
+    if (!a.input.empty() + !a.expr.empty() + !a.time_series.empty() != 1)
+        throw std::invalid_argument("give an INPUT file, --time-series or --expr (one of them)");
     ExtractorOptions backend_options{.vulkan = {.device = a.device}};
     try {
         backend_options.backend = parse_backend(a.backend);
@@ -235,6 +249,9 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--expr", args->expr, "analytic field instead of a file, e.g. 'x^2+y^2+z^2'");
     cmd->add_option("--dims", args->dims, "grid sizes, axis 0 first (for --expr and raw input), e.g. 64,64,64");
     cmd->add_option("--bounds", args->bounds, "for --expr: LO:HI per axis (default -1:1), e.g. -2:2,-2:2,0:1");
+    cmd->add_option("--time-series", args->time_series,
+                    "PATTERN: files of equal size (e.g. 'frames/*.nrrd', quoted), sorted by name, stacked as a last, time axis");
+    cmd->add_option("--times", args->times, "with --time-series: the frames' times T0,T1,... (strictly monotonic; default 0,1,2,...)");
     cmd->add_option("--coords", args->coords, "AXIS=FILE: a rectilinear axis, its vertex coordinates from FILE (text or 1-D .npy; strictly monotonic, uneven allowed); repeatable");
     cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
     cmd->add_option("--iso", args->iso, "isovalue")->required();

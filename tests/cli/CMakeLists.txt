@@ -50,6 +50,8 @@ cli_test(extract_ply_4d 1 ".ply holds 3D" --one-line -- ${cli} extract --expr "x
 cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --dims 100000,100000,100 --iso 0)
 add_test(NAME cli.extract_threads_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_output.sh ${cli} ${work}/threads)
 cli_test(extract_normals 0 "property float nx" -- sh -c "${cli} extract --expr 'x^2+y^2+z^2' --dims 20,20,20 --iso 0.5 --normals --out ${work}/n.ply --quiet && head -c 400 ${work}/n.ply")
+add_test(NAME cli.extract_time_series COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_series.sh ${cli} ${work}/series)
+cli_test(extract_times_alone 1 "--times goes with --time-series" --one-line -- ${cli} extract ${work}/nothing.npy --iso 1 --times 0,1)
 add_test(NAME cli.extract_rectilinear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rectilinear.sh ${cli} ${work}/rectilinear)
 cli_test(extract_coords_size 1 "z3.txt: grid axis 2 has 3 coordinates for 4 vertices" --one-line --
          sh -c "printf '0 1 2' > ${work}/z3.txt && head -c 120 /dev/zero > ${work}/z.raw && ${cli} extract ${work}/z.raw --type u8 --dims 6,5,4 --coords 2=${work}/z3.txt --iso 1")

@@ -54,6 +54,15 @@ Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, Scala
 Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims = {}, const std::string& raw_type = "",
                    const ReadOptions& options = {});
 
+// The files a time-series pattern names (glob(3): *, ?, [..]), sorted by name; fails when none.
+std::vector<std::string> time_series_files(const std::string& pattern);
+
+// Frames of the same size, type and placement stacked into one volume of one more dimension,
+// time as its last (slowest) axis: frame k at time times[k] (strictly monotonic, uneven
+// allowed), or at k when times is empty. Frames are read by options.threads threads (each
+// frame whole); progress counts frames.
+Volume read_time_series(const std::vector<std::string>& files, const std::vector<double>& times = {}, const ReadOptions& options = {});
+
 // One axis's vertex coordinates for a rectilinear grid (GridShape::coordinates): a 1-D .npy of
 // numbers, or text with one number per line (or separated by blanks or commas; '#' starts a
 // comment). Not checked for monotony here: check_grid_shape does that with the grid.

@@ -1,0 +1,104 @@
+// Time series: frames stacked as a last axis, in name order, at given times; frames that do not
+// match, bad times and empty patterns are one-line errors.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <isohull/cpu/extract.hpp>
+#include <isohull/io/volume.hpp>
+
+#include "support/mesh_compare.hpp"
+
+namespace isohull {
+namespace {
+
+class TimeSeries : public ::testing::Test {
+protected:
+    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("isohull-series-" + std::to_string(::getpid()));
+    void SetUp() override { std::filesystem::create_directories(dir); }
+    void TearDown() override { std::filesystem::remove_all(dir); }
+
+    // A float .npy of the given numpy shape (C order) or of its transpose stored in Fortran order.
+    std::string npy(const std::string& name, const std::vector<int64_t>& shape, const std::vector<float>& values, bool fortran = false) {
+        std::string dims;
+        for (int64_t n : shape) dims += std::to_string(n) + ", ";
+        std::string header = "{'descr': '<f4', 'fortran_order': " + std::string(fortran ? "True" : "False") + ", 'shape': (" + dims + "), }";
+        header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
+        header += '\n';
+        const auto len = static_cast<uint16_t>(header.size());
+        const auto p = (dir / name).string();
+        std::ofstream out(p, std::ios::binary);
+        out << std::string("\x93NUMPY\x01\x00", 8) << std::string(reinterpret_cast<const char*>(&len), 2) << header;
+        out.write(reinterpret_cast<const char*>(values.data()), static_cast<std::streamsize>(values.size() * 4));
+        return p;
+    }
+    template <class F>
+    static std::string error_of(F&& f) {
+        try {
+            f();
+        } catch (const std::exception& e) {
+            return e.what();
+        }
+        return "";
+    }
+};
+
+// A sphere moving along x over time, sampled at (x, y, z, t) on 9 x 8 x 7 x 5 vertices.
+float moving_sphere(int x, int y, int z, int t) {
+    const float cx = 2.0f + 0.9f * static_cast<float>(t);
+    return (x - cx) * (x - cx) + (y - 3.5f) * (y - 3.5f) + (z - 3.0f) * (z - 3.0f);
+}
+
+TEST_F(TimeSeries, FramesStackInNameOrderAsTheLastAxis) {
+    std::vector<float> all;
+    for (int t = 0; t < 5; ++t) {
+        std::vector<float> frame;
+        for (int z = 0; z < 7; ++z)
+            for (int y = 0; y < 8; ++y)
+                for (int x = 0; x < 9; ++x) frame.push_back(moving_sphere(x, y, z, t));
+        all.insert(all.end(), frame.begin(), frame.end());
+        if (t == 3) {  // stored in Fortran order: the series must still come out dense
+            std::vector<float> f(frame.size());
+            for (int z = 0; z < 7; ++z)
+                for (int y = 0; y < 8; ++y)
+                    for (int x = 0; x < 9; ++x) f[(x * 8 + y) * 7 + z] = frame[(z * 8 + y) * 9 + x];
+            npy("f" + std::to_string(t) + ".npy", {7, 8, 9}, f, true);
+        } else {
+            npy("f" + std::to_string(t) + ".npy", {7, 8, 9}, frame);
+        }
+    }
+    const auto files = time_series_files((dir / "f*.npy").string());
+    ASSERT_EQ(files.size(), 5u);
+    EXPECT_EQ(std::filesystem::path(files[0]).filename(), "f0.npy");
+    for (int threads : {1, 3}) {
+        const Volume series = read_time_series(files, {0, 0.5, 1, 2, 4}, {.threads = threads});
+        ASSERT_EQ(series.shape.dim, 4);
+        EXPECT_EQ(series.shape.size[3], 5);
+        ASSERT_EQ(series.data.size(), all.size() * 4);
+        EXPECT_EQ(std::memcmp(series.data.data(), all.data(), all.size() * 4), 0) << threads << " threads";
+        EXPECT_EQ(series.shape.coordinates[3], (std::vector<double>{0, 0.5, 1, 2, 4}));
+        const Mesh m = extract_cpu(series.field(), {.isovalue = 6.0});
+        EXPECT_TRUE(test::valid_mesh(m, series.shape));
+        const Volume whole = read_npy(npy("whole.npy", {5, 7, 8, 9}, all));
+        GridShape uneven = whole.shape;
+        uneven.coordinates[3] = {0, 0.5, 1, 2, 4};
+        EXPECT_TRUE(test::same_mesh(m, extract_cpu(ScalarField::dense(uneven, ScalarType::f32, whole.data.data()), {.isovalue = 6.0})));
+    }
+}
+
+TEST_F(TimeSeries, BadSeriesAreOneLineErrors) {
+    const std::vector<float> a(9 * 8 * 7, 1.0f), b(9 * 8 * 6, 1.0f);
+    const std::string p0 = npy("a0.npy", {7, 8, 9}, a), p1 = npy("a1.npy", {6, 8, 9}, b), p2 = npy("a2.npy", {7, 8, 9}, a);
+    const std::string mismatch = error_of([&] { read_time_series({p0, p1}); });
+    EXPECT_NE(mismatch.find("a1.npy: a 9x8x6 f32 frame, unlike the 9x8x7 f32 of"), std::string::npos) << mismatch;
+    EXPECT_NE(error_of([&] { read_time_series({p0, p2}, {1, 1}); }).find("not strictly monotonic"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_time_series({p0, p2}, {1}); }).find("1 times for 2 frames"), std::string::npos);
+    EXPECT_NE(error_of([&] { time_series_files((dir / "none*.nrrd").string()); }).find("no files match"), std::string::npos);
+    for (const std::string& e : {mismatch, error_of([&] { time_series_files((dir / "x*").string()); })}) EXPECT_EQ(e.find('\n'), std::string::npos);
+}
+
+}  // namespace
+}  // namespace isohull
