@@ -19,6 +19,8 @@ namespace isohull::python {
 namespace py = pybind11;
 
 using Coordinates = std::optional<std::vector<double>>;
+// Per numpy axis, none or that axis's vertex coordinates (isohull.extract's `coordinates`).
+using AxisCoordinates = std::optional<std::vector<std::optional<std::vector<double>>>>;
 
 // numpy axis k is isohull axis d-1-k (the last numpy axis, fastest in C order, is axis 0);
 // spacing and origin are given in numpy axis order. Negative and zero strides are kept as they

@@ -54,8 +54,14 @@ PooledExtractor::~PooledExtractor() {
 namespace {
 
 py::tuple extract(const py::array& volume, double level, const Coordinates& spacing, const Coordinates& origin, const std::string& backend,
-                  const std::optional<int>& threads, bool pure_hull, bool return_edges) {
-    const ScalarField field = field_of(volume, spacing, origin);
+                  const std::optional<int>& threads, bool pure_hull, bool return_edges, const AxisCoordinates& coordinates) {
+    ScalarField field = field_of(volume, spacing, origin);
+    if (coordinates) {
+        const int d = field.shape.dim;
+        for (int k = 0; k < d; ++k)
+            if ((*coordinates)[k]) field.shape.coordinates[d - 1 - k] = *(*coordinates)[k];
+        check_grid_shape(field.shape);
+    }
     PooledExtractor extractor(backend_of(backend), threads_of(threads));
     ExtractOptions options;
     options.isovalue = level;
@@ -115,7 +121,7 @@ py::dict validate(const py::array_t<float, py::array::c_style | py::array::force
 
 void bind_extract(py::module_& m) {
     m.def("_extract", &extract, py::arg("volume"), py::arg("level"), py::arg("spacing"), py::arg("origin"), py::arg("backend"), py::arg("threads"),
-          py::arg("pure_hull"), py::arg("return_edges"));
+          py::arg("pure_hull"), py::arg("return_edges"), py::arg("coordinates"));
     m.def("_validate", &validate, py::arg("vertices"), py::arg("simplices"), py::arg("edges"), py::arg("shape"));
     m.def("_vulkan_built", &vulkan_backend_built);
     m.def("_clear_pool", [] { pool().clear(); });

@@ -194,3 +194,18 @@ def test_validate_finds_a_flipped_simplex_and_a_crack():
     assert not report["boundary_on_grid_boundary"] and "crack" in report["problem"]
     with pytest.raises(ValueError, match="shape"):
         isohull.validate(vertices, simplices, edges, (12, 12))
+
+
+def test_rectilinear_coordinates_place_vertices_and_keep_topology():
+    volume = sphere((9, 10, 11)).astype(np.float32)
+    depth = np.array([0, 1, 3, 6, 10, 15, 21, 28, 36], dtype=np.float64)  # numpy axis 0, uneven
+    plain = isohull.extract(volume, 0.5, return_edges=True)
+    v, s, e = isohull.extract(volume, 0.5, coordinates=[depth, None, None], return_edges=True)
+    np.testing.assert_array_equal(s, plain[1])
+    np.testing.assert_array_equal(e, plain[2])
+    np.testing.assert_array_equal(v[:, :2], plain[0][:, :2])  # isohull axes 0, 1: numpy axes 2, 1
+    assert v[:, 2].min() >= 0 and v[:, 2].max() <= 36 and not np.array_equal(v[:, 2], plain[0][:, 2])
+    with pytest.raises(ValueError, match="strictly monotonic"):
+        isohull.extract(volume, 0.5, coordinates=[np.zeros(9), None, None])
+    with pytest.raises(ValueError, match="entries for 3 axes"):
+        isohull.extract(volume, 0.5, coordinates=[depth])

@@ -41,7 +41,7 @@ def _threads(threads):
     return None if threads is None else _operator.index(threads)
 
 
-def extract(volume, level, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False):
+def extract(volume, level, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False, coordinates=None):
     """The isosurface {volume == level} of a 1- to 6-dimensional array, as a simplicial mesh.
 
     volume: a numpy array of dtype uint8, int8, uint16, int16, uint32, int32, float32 or
@@ -54,6 +54,9 @@ def extract(volume, level, spacing=None, origin=None, backend="auto", threads=No
         values are missing (no cell with a NaN corner produces anything).
     spacing, origin: per axis in numpy axis order (as volume.shape); default 1 and 0. A vertex at
         numpy index (i_0, ..., i_{d-1}) lies at origin[k] + spacing[k] * i_k on numpy axis k.
+    coordinates: a rectilinear grid: per numpy axis None or that axis's vertex coordinates
+        (volume.shape[k] values, strictly increasing or decreasing, uneven allowed), which
+        replace origin and spacing on that axis (ValueError when they do not fit).
     backend: "auto" (Vulkan on a hardware GPU when this build has it, else the CPU), "cpu" or
         "vulkan" (RuntimeError when there is none). Every backend gives the same bytes.
     threads: CPU threads; None for every hardware thread. The output does not depend on it.
@@ -72,8 +75,12 @@ def extract(volume, level, spacing=None, origin=None, backend="auto", threads=No
     GIL is released while extracting.
     """
     volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
+    if coordinates is not None:
+        if len(coordinates) != volume.ndim:
+            raise ValueError(f"coordinates: {len(coordinates)} entries for {volume.ndim} axes")
+        coordinates = [None if c is None else [float(x) for x in _np.asarray(c, dtype=_np.float64).ravel()] for c in coordinates]
     return _isohull._extract(volume, float(level), _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
-                             backend, _threads(threads), bool(pure_hull), bool(return_edges))
+                             backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
 
 
 def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_direction="descent", step_size=1, allow_degenerate=True,
