@@ -140,7 +140,7 @@ Volume load_volume(const ExtractArgs& a) {
 
 // What --stats prints besides the mesh's counts.
 struct RunSummary {
-    double iso = 0, read_seconds = 0, seconds = 0, write_seconds = 0;
+    double iso = 0, read_seconds = 0, seconds = 0, validate_seconds = 0, write_seconds = 0;
     std::string backend, device;
     std::optional<VulkanPassTimes> gpu;
     ExtractStats extract;
@@ -161,9 +161,9 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
         std::printf(",\"slabs\":%d,\"gpu_ms\":{\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", r.gpu->slabs,
                     r.gpu->classify, r.gpu->scan, r.gpu->compact, r.gpu->generate);
     if (report)
-        std::printf(",\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
+        std::printf(",\"validate_seconds\":%.6f,\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
                     "\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
-                    report->simplicial_complex ? "true" : "false", report->pseudo_manifold && report->vertex_links ? "true" : "false",
+                    r.validate_seconds, report->simplicial_complex ? "true" : "false", report->pseudo_manifold && report->vertex_links ? "true" : "false",
                     report->oriented ? "true" : "false", report->boundary_on_grid_boundary ? "true" : "false",
                     static_cast<long long>(report->boundary_ridges), static_cast<long long>(report->euler_characteristic));
     std::printf("}\n");
@@ -190,7 +190,11 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     r.dim = mesh.dim;
     r.vertices = mesh.num_vertices();
     r.simplices = mesh.num_simplices();
-    if (a.validate) r.report = validate_mesh(mesh, volume.shape);
+    if (a.validate) {
+        const auto t_validate = std::chrono::steady_clock::now();
+        r.report = validate_mesh(mesh, volume.shape);
+        r.validate_seconds = seconds_since(t_validate);
+    }
 
     const auto t_write = std::chrono::steady_clock::now();
     if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
