@@ -45,7 +45,7 @@ cli_test(extract_5d 0 "\"manifold\":true,\"oriented\":true,\"boundary_on_grid_bo
 cli_test(extract_bad_iso 1 "isovalue 'abc' is not a number" --one-line -- ${cli} extract --expr "x" --dims 4 --iso abc)
 cli_test(extract_missing 1 "nothing.nrrd: cannot open" --one-line -- ${cli} extract ${work}/nothing.nrrd --iso 1)
 cli_test(extract_bad_expr 1 "--expr:" --one-line -- ${cli} extract --expr "x+*y" --dims 4,4 --iso 1)
-cli_test(extract_no_input 1 "INPUT file or --expr" --one-line -- ${cli} extract --iso 1)
+cli_test(extract_no_input 1 "INPUT file, --time-series or --expr" --one-line -- ${cli} extract --iso 1)
 cli_test(extract_ply_4d 1 ".ply holds 3D" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --out ${work}/x.ply)
 cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --dims 100000,100000,100 --iso 0)
 add_test(NAME cli.extract_threads_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_output.sh ${cli} ${work}/threads)
