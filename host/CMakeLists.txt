@@ -5,7 +5,7 @@
 #   isohull::cpu        the CPU extractor (the reference) and vertex normals
 #   isohull::vulkan     the Vulkan compute extractor and the embedding API (when found)
 #   isohull::extractor  the backend chosen at run time (cpu, vulkan, auto)
-#   isohull::io         volume readers and mesh writers (needs zlib, libdeflate and muparser)
+#   isohull::io         volume readers and mesh writers (needs zlib, libdeflate, muparser and libnetcdf)
 # and the programs on top: the command line, the examples, the Python module.
 set(public_include $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set(ISOHULL_EXPORTED_TARGETS isohull_tables)
@@ -49,19 +49,21 @@ endif()
 find_package(ZLIB GLOBAL)
 pkg_check_modules(MUPARSER IMPORTED_TARGET GLOBAL muparser)
 pkg_check_modules(LIBDEFLATE IMPORTED_TARGET GLOBAL libdeflate)
-if(ZLIB_FOUND AND MUPARSER_FOUND AND LIBDEFLATE_FOUND)
+pkg_check_modules(NETCDF IMPORTED_TARGET GLOBAL netcdf)  # GLOBAL: the tests write NetCDF files too
+if(ZLIB_FOUND AND MUPARSER_FOUND AND LIBDEFLATE_FOUND AND NETCDF_FOUND)
   isohull_library(io io/volume.cpp io/volume_data.cpp io/io_support.cpp io/read_samples.cpp io/gzip.cpp io/nrrd.cpp io/npy.cpp io/raw.cpp
-                  io/expression.cpp io/mesh_writers.cpp)
-  target_link_libraries(isohull_io PUBLIC isohull_core PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER PkgConfig::LIBDEFLATE)
+                  io/netcdf.cpp io/netcdf_classic.cpp io/expression.cpp io/mesh_writers.cpp)
+  target_link_libraries(isohull_io PUBLIC isohull_core PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER PkgConfig::LIBDEFLATE PkgConfig::NETCDF)
 else()
-  message(WARNING "zlib, muparser or libdeflate not found (Debian: zlib1g-dev libmuparser-dev libdeflate-dev): building without isohull::io")
+  message(WARNING "zlib, muparser, libdeflate or libnetcdf not found (Debian: zlib1g-dev libmuparser-dev libdeflate-dev libnetcdf-dev): "
+                  "building without isohull::io")
 endif()
 
 set(ISOHULL_EXPORTED_TARGETS ${ISOHULL_EXPORTED_TARGETS} PARENT_SCOPE)
 
 if(ISOHULL_BUILD_CLI)
   if(NOT TARGET isohull_io)
-    message(FATAL_ERROR "the command line needs isohull::io (zlib, muparser, libdeflate); or -DISOHULL_BUILD_CLI=OFF")
+    message(FATAL_ERROR "the command line needs isohull::io (zlib, muparser, libdeflate, libnetcdf); or -DISOHULL_BUILD_CLI=OFF")
   endif()
   add_subdirectory(cli)
 endif()

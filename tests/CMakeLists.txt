@@ -57,6 +57,12 @@ add_executable(test_io io/test_io.cpp io/test_mapped_input.cpp)
 target_link_libraries(test_io PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB)
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
+# The NetCDF reader, on files the suite writes with libnetcdf (and the climate files of
+# tests/data/fetch.sh when they are there).
+add_executable(test_netcdf io/test_netcdf.cpp)
+target_link_libraries(test_netcdf PRIVATE isohull_test_support isohull_cpu isohull_io PkgConfig::NETCDF GTest::gtest_main)
+gtest_discover_tests(test_netcdf DISCOVERY_TIMEOUT 60)
+
 # The Vulkan backend, on whatever device there is (lavapipe in CI), with validation on.
 if(TARGET isohull_vulkan)
   add_executable(test_vulkan_extract vulkan/test_vulkan_extract.cpp)

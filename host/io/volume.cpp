@@ -31,9 +31,12 @@ ScalarType parse_scalar_type(const std::string& name) {
 
 Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims, const std::string& raw_type, const ReadOptions& options) {
     const std::string ext = lower_extension(path);
+    if (ext == ".nc" || ext == ".nc4" || ext == ".cdf" || ext == ".netcdf") return read_netcdf(path, options.variable, options);
+    if (!options.variable.empty()) fail(path, "a variable to read is for NetCDF files only (.nc, .nc4, .cdf, .netcdf)");
     if (ext == ".nrrd" || ext == ".nhdr") return read_nrrd(path, options);
     if (ext == ".npy") return read_npy(path, options);
-    if (raw_dims.empty() || raw_type.empty()) fail(path, "unknown format '" + ext + "': give --dims and --type for raw data, or use .nrrd, .nhdr, .npy");
+    if (raw_dims.empty() || raw_type.empty())
+        fail(path, "unknown format '" + ext + "': give --dims and --type for raw data, or use .nrrd, .nhdr, .npy, .nc");
     return read_raw(path, raw_dims, scalar_type_in(path, raw_type), options);
 }
 

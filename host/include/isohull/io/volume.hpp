@@ -1,6 +1,6 @@
 // Volumes in memory and the readers that fill them: NRRD (.nrrd, .nhdr with detached data;
-// raw or gzip encoding; either endianness), NumPy .npy (C or Fortran order), raw files, and
-// analytic fields from an expression. Errors are std::runtime_error with one line that names
+// raw or gzip encoding; either endianness), NumPy .npy (C or Fortran order), NetCDF (classic,
+// 64-bit offset, CDF-5 and NetCDF-4/HDF5), raw files, and analytic fields from an expression. Errors are std::runtime_error with one line that names
 // the file and the problem; sizes are checked against the file before anything large is
 // allocated. Raw samples in native byte order and aligned to their size are mapped, not
 // copied (see volume_data.hpp for what happens when such a file shrinks during a run).
@@ -24,6 +24,11 @@ struct Volume {
     ScalarType type = ScalarType::f32;
     VolumeData data;                         // native byte order
     std::array<int64_t, kMaxGridDim> stride{};  // in elements (Fortran-order .npy keeps its layout)
+    // Per axis: the vertex coordinates when the file gives them (may be uneven or decreasing),
+    // else empty. The extractors do not read them yet: they place vertices at shape.origin +
+    // shape.spacing * index, which read_netcdf sets to the coordinates only where they are
+    // evenly spaced and increasing.
+    std::array<std::vector<double>, kMaxGridDim> coordinates;
 
     ScalarField field() const {
         ScalarField f;
@@ -42,15 +47,40 @@ struct ReadOptions {
     int threads = 1;        // for byte swaps, decoding and sampling expressions
     ReadProgress progress;  // on the calling thread
     bool map = true;        // map raw samples in native byte order rather than copy them
+    std::string variable;   // NetCDF: the variable to read; may be empty when the file has one candidate
 };
 
 ScalarType parse_scalar_type(const std::string& name);  // u8, i8, u16, i16, u32, i32, f32, f64 (and NRRD/C spellings)
 
 Volume read_nrrd(const std::string& path, const ReadOptions& options = {});
 Volume read_npy(const std::string& path, const ReadOptions& options = {});
+// One variable of a NetCDF file (CF conventions), its dimensions in file order (e.g. TIME, Z,
+// Y, X) with the last one as grid axis 0, as for a C-order .npy. `variable` may be empty when
+// the file has one candidate: a numeric variable of 1 to 6 dimensions that is not a coordinate
+// variable (a 1-D variable named like its dimension); otherwise the error lists them.
+// - Types: byte, ubyte, short, ushort, int, uint, float, double keep their type and are read
+//   into the volume's buffer as they are; int64 and uint64 become f64 (an error names the
+//   variable if a value is beyond 2^53, which f64 cannot hold exactly); char, string and
+//   user-defined types are refused.
+// - _FillValue and missing_value (one value or several, compared in the stored type) become
+//   NaN, and scale_factor / add_offset unpack the values (stored * scale_factor + add_offset,
+//   computed in double). Such a variable is read as f64 when it is stored as int, uint, int64,
+//   uint64 or double or when scale_factor or add_offset is a double, otherwise as f32 (byte
+//   and short values are exact in f32, int values in f64). NaN fill values of float data are
+//   already NaN and change nothing. valid_min, valid_max, valid_range and _Unsigned are not
+//   applied.
+// - Coordinate variables fill Volume::coordinates; they must be strictly monotonic. An axis
+//   whose coordinates increase evenly (steps equal to 1e-9 of a step, beyond the rounding of
+//   their stored type) gets shape.origin = the first and shape.spacing = the step; one that is
+//   uneven gets origin = the first coordinate and spacing 1; a decreasing one origin 0 and
+//   spacing 1 (a negative spacing would mirror the mesh and turn its orientation inside out).
+//   Without a coordinate variable an axis has index coordinates (origin 0, spacing 1).
+// Only the root group of a NetCDF-4 file is searched.
+Volume read_netcdf(const std::string& path, const std::string& variable, const ReadOptions& options = {});
 // Raw little-endian samples, axis 0 fastest.
 Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type, const ReadOptions& options = {});
-// By extension: .nrrd/.nhdr, .npy; anything else needs dims and type (raw).
+// By extension: .nrrd/.nhdr, .npy, .nc/.nc4/.cdf/.netcdf (options.variable); anything else
+// needs dims and type (raw). options.variable is refused for formats other than NetCDF.
 Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims = {}, const std::string& raw_type = "",
                    const ReadOptions& options = {});
 
