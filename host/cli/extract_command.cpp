@@ -28,6 +28,7 @@ struct ExtractArgs {
     std::string dims;
     std::string bounds;
     std::string type;
+    std::string var;
     std::string iso;
     std::string out;
     bool stats = false;
@@ -90,6 +91,7 @@ std::vector<int64_t> parse_dims(const std::string& text) {
 Volume load_volume(const ExtractArgs& a) {
     if (!a.expr.empty()) {
         if (a.dims.empty()) throw std::invalid_argument("--expr needs --dims");
+        if (!a.var.empty()) throw std::invalid_argument("--var is for NetCDF input, not --expr");
         std::vector<std::pair<double, double>> bounds;
         if (!a.bounds.empty())
             for (const auto& range : split(a.bounds, ',')) {
@@ -103,7 +105,7 @@ Volume load_volume(const ExtractArgs& a) {
     }
     Progress progress("read", a.quiet);
     return read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
-                       {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
+                       {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }, .variable = a.var});
 }
 
 // What --stats prints besides the mesh's counts.
@@ -197,6 +199,8 @@ void add_extract_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("extract", "Extract the isosurface of a d-dimensional volume (d = 1 to 6), on the CPU or with Vulkan compute");
     cmd->footer(
         "\nInput: NRRD (.nrrd, .nhdr; raw or gzip; either endianness), NumPy .npy (C or Fortran order),\n"
+        "NetCDF (.nc, .nc4, .cdf, .netcdf; --var picks the variable; the last dimension is axis 0;\n"
+        "_FillValue and missing_value become NaN; scale_factor and add_offset are applied),\n"
         "raw files with --dims and --type, or --expr with --dims (variables x, y, z, t, u, v for axes 0-5;\n"
         "muparser syntax: sin, cos, sqrt, ^, ...).\n"
         "A grid vertex is positive when its value is >= the isovalue; cells touching NaN produce nothing.\n"
@@ -212,11 +216,12 @@ void add_extract_command(CLI::App& app) {
         "  isohull extract --expr 'x^2+y^2+z^2' --dims 64,64,64 --iso 0.5 --out sphere.ply --stats\n"
         "  isohull extract ct_head.nhdr --iso 226 --out bone.ply --validate --stats\n"
         "  isohull extract --expr 'x^2+y^2+z^2+t^2' --dims 24,24,24,24 --iso 0.5 --out s3.off");
-    cmd->add_option("INPUT", args->input, "volume file (.nrrd, .nhdr, .npy, or raw with --dims and --type)");
+    cmd->add_option("INPUT", args->input, "volume file (.nrrd, .nhdr, .npy, .nc, or raw with --dims and --type)");
     cmd->add_option("--expr", args->expr, "analytic field instead of a file, e.g. 'x^2+y^2+z^2'");
     cmd->add_option("--dims", args->dims, "grid sizes, axis 0 first (for --expr and raw input), e.g. 64,64,64");
     cmd->add_option("--bounds", args->bounds, "for --expr: LO:HI per axis (default -1:1), e.g. -2:2,-2:2,0:1");
     cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
+    cmd->add_option("--var", args->var, "NetCDF input: the variable to read (needed when the file has several)");
     cmd->add_option("--iso", args->iso, "isovalue")->required();
     cmd->add_option("--out", args->out, "output mesh; the format follows the extension");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, and seconds for reading (read_seconds), extraction (seconds), normals and writing (write_seconds) and the whole process (wall_seconds)");

@@ -48,6 +48,19 @@ cli_test(extract_bad_expr 1 "--expr:" --one-line -- ${cli} extract --expr "x+*y"
 cli_test(extract_no_input 1 "INPUT file or --expr" --one-line -- ${cli} extract --iso 1)
 cli_test(extract_ply_4d 1 ".ply holds 3D" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --out ${work}/x.ply)
 cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --dims 100000,100000,100 --iso 0)
+# NetCDF input: a file of two variables (written first, by make_netcdf.cpp) needs --var.
+add_executable(isohull-test-make-netcdf make_netcdf.cpp)
+target_link_libraries(isohull-test-make-netcdf PRIVATE PkgConfig::NETCDF)
+add_test(NAME cli.netcdf_write COMMAND isohull-test-make-netcdf ${work}/two.nc)
+set_tests_properties(cli.netcdf_write PROPERTIES FIXTURES_SETUP netcdf_file)
+cli_test(netcdf_var 0 "\"dim\":3,.*\"manifold\":true,\"oriented\":true,\"boundary_on_grid_boundary\":true" --
+         ${cli} extract ${work}/two.nc --var b --iso 0.5 --stats --validate --out ${work}/b.vtu)
+cli_test(netcdf_needs_var 1 "two.nc: 2 variables, give the one to read \\(--var, or variable= in Python\\): a, b" --one-line --
+         ${cli} extract ${work}/two.nc --iso 0.5)
+cli_test(netcdf_unknown_var 1 "two.nc: no variable 'c' \\(candidates: a, b\\)" --one-line -- ${cli} extract ${work}/two.nc --var c --iso 0.5)
+set_tests_properties(cli.netcdf_var cli.netcdf_needs_var cli.netcdf_unknown_var PROPERTIES FIXTURES_REQUIRED netcdf_file)
+cli_test(var_not_netcdf 1 "a variable to read is for NetCDF files only" --one-line -- ${cli} extract ${work}/two.npy --var a --iso 0.5)
+cli_test(var_with_expr 1 "--var is for NetCDF input, not --expr" --one-line -- ${cli} extract --expr "x" --dims 4 --iso 0 --var a)
 add_test(NAME cli.extract_threads_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_output.sh ${cli} ${work}/threads)
 cli_test(extract_normals 0 "property float nx" -- sh -c "${cli} extract --expr 'x^2+y^2+z^2' --dims 20,20,20 --iso 0.5 --normals --out ${work}/n.ply --quiet && head -c 400 ${work}/n.ply")
 cli_test(extract_normals_4d 1 "--normals needs a 3D volume" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --normals --out ${work}/n4.off)
