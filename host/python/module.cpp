@@ -11,10 +11,22 @@ namespace isohull::python {
 
 namespace {
 
+// Each axis's coordinates in numpy order: a float64 array, or None where the file gives none.
+py::tuple coordinates_of(const Volume& v) {
+    const int d = v.shape.dim;
+    py::tuple out(d);
+    for (int k = 0; k < d; ++k) {
+        const std::vector<double>& c = v.coordinates[static_cast<size_t>(d - 1 - k)];
+        out[k] = c.empty() ? py::object(py::none()) : py::object(py::array_t<double>(static_cast<py::ssize_t>(c.size()), c.data()));
+    }
+    return out;
+}
+
 // The volume's samples as a numpy array (no copy: read-only where the file is mapped), its
-// spacing and origin in numpy order.
+// spacing and origin in numpy order, and with return_coordinates its axes' coordinates.
 // The reader's errors (one line naming the file) become OSError.
-py::tuple read_volume(const std::string& path, const std::optional<std::vector<int64_t>>& shape, const std::optional<py::dtype>& dtype) {
+py::tuple read_volume(const std::string& path, const std::optional<std::vector<int64_t>>& shape, const std::optional<py::dtype>& dtype,
+                      const std::string& variable, bool return_coordinates) {
     if (shape.has_value() != dtype.has_value()) throw std::invalid_argument("a raw volume needs both shape and dtype");
     std::vector<int64_t> dims;
     std::string type;
@@ -25,7 +37,7 @@ py::tuple read_volume(const std::string& path, const std::optional<std::vector<i
     auto volume = std::make_unique<Volume>();
     try {
         py::gil_scoped_release unlocked;
-        *volume = isohull::read_volume(path, dims, type);
+        *volume = isohull::read_volume(path, dims, type, {.variable = variable});
     } catch (const std::runtime_error& e) {
         PyErr_SetString(PyExc_OSError, e.what());
         throw py::error_already_set();
@@ -47,13 +59,14 @@ py::tuple read_volume(const std::string& path, const std::optional<std::vector<i
     py::array array(dtype_of(v.type), sizes, strides, v.data.data(), base);
     // A mapping is read-only memory: numpy must refuse writes rather than fault on them.
     if (mapped) py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    if (return_coordinates) return py::make_tuple(array, spacing, origin, coordinates_of(v));
     return py::make_tuple(array, spacing, origin);
 }
 
 }  // namespace
 
 void bind_io(py::module_& m) {
-    m.def("_read_volume", &read_volume, py::arg("path"), py::arg("shape"), py::arg("dtype"));
+    m.def("_read_volume", &read_volume, py::arg("path"), py::arg("shape"), py::arg("dtype"), py::arg("variable"), py::arg("return_coordinates"));
 }
 
 }  // namespace isohull::python

@@ -86,6 +86,34 @@ def test_read_nrrd_spacing_in_numpy_order_and_raw(tmp_path):
     np.testing.assert_array_equal(array, data.astype(np.uint16))
 
 
+def test_read_netcdf_variable_and_coordinates_in_numpy_order(tmp_path):
+    netcdf = pytest.importorskip("scipy.io").netcdf_file  # writes the classic format
+    volume = sphere((4, 5, 6)).astype(np.float32)
+    volume[1, 2, 3] = -1e34
+    path = tmp_path / "t.nc"
+    with netcdf(path, "w") as f:
+        for name, n in zip("zyx", volume.shape):
+            f.createDimension(name, n)
+        f.createVariable("z", "f8", ("z",))[:] = [0, 10, 30, 60]  # uneven
+        f.createVariable("x", "f8", ("x",))[:] = np.arange(6) * 0.5 + 1  # even
+        t = f.createVariable("t", "f4", ("z", "y", "x"))
+        t[:] = volume
+        t._FillValue = np.float32(-1e34)
+        f.createVariable("u", "f4", ("z", "y", "x"))[:] = volume
+    array, spacing, origin, coordinates = isohull.read_volume(path, variable="t", return_coordinates=True)
+    assert array.shape == volume.shape and array.dtype == np.float32 and np.isnan(array[1, 2, 3])
+    np.testing.assert_array_equal(np.nan_to_num(array, nan=-1e34), volume)
+    assert spacing == (1.0, 1.0, 0.5) and origin == (0.0, 0.0, 1.0)
+    np.testing.assert_array_equal(coordinates[0], [0, 10, 30, 60])
+    assert coordinates[1] is None
+    np.testing.assert_array_equal(coordinates[2], np.arange(6) * 0.5 + 1)
+    assert len(isohull.extract(array, 0.5)[1]) < len(checked_extract(isohull.read_volume(path, variable="u")[0], 0.5)[1])
+    with pytest.raises(OSError, match="t.nc: 2 variables, give the one to read .*: t, u"):
+        isohull.read_volume(path)
+    with pytest.raises(OSError, match="no variable 'w'"):
+        isohull.read_volume(path, variable="w")
+
+
 def test_mapped_volumes_are_read_only_and_a_shrunk_file_raises(tmp_path):
     volume = sphere((16, 32, 64)).astype(np.float32)
     np.save(tmp_path / "m.npy", volume)

@@ -159,21 +159,29 @@ def validate(vertices, simplices, edges, shape):
     return _isohull._validate(vertices, simplices, edges, [int(n) for n in shape])
 
 
-def read_volume(path, shape=None, dtype=None):
-    """A volume file as (array, spacing, origin), spacing and origin in numpy axis order.
+def read_volume(path, shape=None, dtype=None, variable=None, return_coordinates=False):
+    """A volume file as (array, spacing, origin), spacing and origin in numpy axis order; with
+    return_coordinates=True also a tuple of each axis's coordinates in numpy order (a float64
+    array where the file gives them, may be uneven or decreasing; else None).
 
-    .nrrd/.nhdr, .npy (C or Fortran order, kept as stored), or raw samples (any other
-    extension: give the numpy shape and dtype; x, the last numpy axis, fastest). The array is
-    the reader's buffer (no copy): raw samples in native byte order are a read-only mapping of
-    the file, like np.load(path, mmap_mode="r") (take .copy() to modify them); byte-swapped or
-    gzip-encoded data is decoded into a writable array. Should a mapped file shrink while it is
-    in use, its lost samples read as zeros and extract() and marching_cubes() raise OSError.
-    Errors reading or parsing the file raise OSError with the reader's one-line message naming
-    the file.
+    .nrrd/.nhdr, .npy (C or Fortran order, kept as stored), NetCDF (.nc, .nc4, .cdf, .netcdf:
+    `variable` names the one to read, needed when the file has several; its dimensions in file
+    order are the array's axes; _FillValue and missing_value become NaN, scale_factor and
+    add_offset are applied, which makes the array float32 or float64), or raw samples (any
+    other extension: give the numpy shape and dtype; x, the last numpy axis, fastest). A NetCDF
+    axis whose coordinates increase evenly gets them as its origin and spacing; the others
+    spacing 1 (origin: the first coordinate if they increase, else 0). The array is the
+    reader's buffer (no copy): raw samples in native byte order are a read-only mapping of
+    the file, like np.load(path, mmap_mode="r") (take .copy() to modify them); byte-swapped,
+    gzip-encoded or NetCDF data is decoded into a writable array. Should a mapped file shrink
+    while it is in use, its lost samples read as zeros and extract() and marching_cubes() raise
+    OSError. Errors reading or parsing the file raise OSError with the reader's one-line message
+    naming the file.
     """
     if dtype is not None:
         dtype = _np.dtype(dtype)
-    return _isohull._read_volume(str(path), None if shape is None else [int(n) for n in shape], dtype)
+    return _isohull._read_volume(str(path), None if shape is None else [int(n) for n in shape], dtype,
+                                 "" if variable is None else str(variable), bool(return_coordinates))
 
 
 def backend_in_use(backend="auto", threads=None):
