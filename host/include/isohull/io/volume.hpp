@@ -44,7 +44,7 @@ struct Volume {
 using ReadProgress = std::function<void(int64_t done, int64_t total)>;
 
 struct ReadOptions {
-    int threads = 1;        // for byte swaps, decoding and sampling expressions
+    int threads = 1;        // for byte swaps, decoding, unpacking NetCDF and sampling expressions
     ReadProgress progress;  // on the calling thread
     bool map = true;        // map raw samples in native byte order rather than copy them
     std::string variable;   // NetCDF: the variable to read; may be empty when the file has one candidate
@@ -70,11 +70,12 @@ Volume read_npy(const std::string& path, const ReadOptions& options = {});
 //   already NaN and change nothing. valid_min, valid_max, valid_range and _Unsigned are not
 //   applied.
 // - Coordinate variables fill Volume::coordinates; they must be strictly monotonic. An axis
-//   whose coordinates increase evenly (steps equal to 1e-9 of a step, beyond the rounding of
-//   their stored type) gets shape.origin = the first and shape.spacing = the step; one that is
-//   uneven gets origin = the first coordinate and spacing 1; a decreasing one origin 0 and
-//   spacing 1 (a negative spacing would mirror the mesh and turn its orientation inside out).
-//   Without a coordinate variable an axis has index coordinates (origin 0, spacing 1).
+//   whose coordinates increase evenly (each step within 1e-9 of the mean step, plus what
+//   rounding to their stored type explains) gets shape.origin = the first and shape.spacing =
+//   the step; one that is uneven gets origin = the first coordinate and spacing 1; a
+//   decreasing one origin 0 and spacing 1 (a negative spacing would mirror the mesh and turn
+//   its orientation inside out). Without a coordinate variable an axis has index coordinates
+//   (origin 0, spacing 1).
 // Only the root group of a NetCDF-4 file is searched.
 Volume read_netcdf(const std::string& path, const std::string& variable, const ReadOptions& options = {});
 // Raw little-endian samples, axis 0 fastest.
