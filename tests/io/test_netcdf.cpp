@@ -231,7 +231,7 @@ TEST_F(NetcdfFiles, FillAndMissingValuesBecomeNaNAndTheirCellsProduceNothing) {
         const Mesh m = extract_cpu(nc.field(), {.isovalue = 0.1});
         const Mesh want = extract_cpu(ScalarField::dense(nc.shape, ScalarType::f32, with_nan.data()), {.isovalue = 0.1});
         EXPECT_TRUE(test::same_mesh(m, want)) << p;
-        EXPECT_TRUE(test::valid_mesh(m, nc.shape, test::Boundary::pinched_holes)) << p;
+        EXPECT_TRUE(test::valid_mesh(m, nc.shape, test::Boundary::holes)) << p;
         const Mesh whole = extract_cpu(ScalarField::dense(nc.shape, ScalarType::f32, ball(nz, ny, nx).data()), {.isovalue = 0.1});
         EXPECT_LT(m.num_simplices(), whole.num_simplices()) << p;  // the missing cells' patches are gone
     }
