@@ -31,6 +31,7 @@ struct ExtractArgs {
     std::vector<std::string> coords;
     std::string time_series;
     std::string times;
+    std::string var;
     std::string iso;
     std::string out;
     bool stats = false;
@@ -109,6 +110,7 @@ Volume load_volume(const ExtractArgs& a) {
     if (!a.expr.empty()) {
         if (!a.coords.empty()) throw std::invalid_argument("--coords is for input files; --expr samples evenly within --bounds");
         if (a.dims.empty()) throw std::invalid_argument("--expr needs --dims");
+        if (!a.var.empty()) throw std::invalid_argument("--var is for NetCDF input, not --expr");
         std::vector<std::pair<double, double>> bounds;
         if (!a.bounds.empty())
             for (const auto& range : split(a.bounds, ',')) {
@@ -133,7 +135,7 @@ Volume load_volume(const ExtractArgs& a) {
     if (!a.times.empty()) throw std::invalid_argument("--times goes with --time-series");
     Progress progress("read", a.quiet);
     Volume v = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
-                           {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
+                           {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }, .variable = a.var});
     for (const std::string& c : a.coords) add_axis_coordinates(c, v.shape);
     return v;
 }
@@ -234,6 +236,8 @@ void add_extract_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("extract", "Extract the isosurface of a d-dimensional volume (d = 1 to 6), on the CPU or with Vulkan compute");
     cmd->footer(
         "\nInput: NRRD (.nrrd, .nhdr; raw or gzip; either endianness), NumPy .npy (C or Fortran order),\n"
+        "NetCDF (.nc, .nc4, .cdf, .netcdf; --var picks the variable; the last dimension is axis 0;\n"
+        "_FillValue and missing_value become NaN; scale_factor and add_offset are applied),\n"
         "raw files with --dims and --type, or --expr with --dims (variables x, y, z, t, u, v for axes 0-5;\n"
         "muparser syntax: sin, cos, sqrt, ^, ...).\n"
         "A grid vertex is positive when its value is >= the isovalue; cells touching NaN produce nothing.\n"
@@ -249,7 +253,7 @@ void add_extract_command(CLI::App& app) {
         "  isohull extract --expr 'x^2+y^2+z^2' --dims 64,64,64 --iso 0.5 --out sphere.ply --stats\n"
         "  isohull extract ct_head.nhdr --iso 226 --out bone.ply --validate --stats\n"
         "  isohull extract --expr 'x^2+y^2+z^2+t^2' --dims 24,24,24,24 --iso 0.5 --out s3.off");
-    cmd->add_option("INPUT", args->input, "volume file (.nrrd, .nhdr, .npy, or raw with --dims and --type)");
+    cmd->add_option("INPUT", args->input, "volume file (.nrrd, .nhdr, .npy, .nc, or raw with --dims and --type)");
     cmd->add_option("--expr", args->expr, "analytic field instead of a file, e.g. 'x^2+y^2+z^2'");
     cmd->add_option("--dims", args->dims, "grid sizes, axis 0 first (for --expr and raw input), e.g. 64,64,64");
     cmd->add_option("--bounds", args->bounds, "for --expr: LO:HI per axis (default -1:1), e.g. -2:2,-2:2,0:1");
@@ -258,6 +262,7 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--times", args->times, "with --time-series: the frames' times T0,T1,... (strictly monotonic; default 0,1,2,...)");
     cmd->add_option("--coords", args->coords, "AXIS=FILE: a rectilinear axis, its vertex coordinates from FILE (text or 1-D .npy; strictly monotonic, uneven allowed); repeatable");
     cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
+    cmd->add_option("--var", args->var, "NetCDF input: the variable to read (needed when the file has several)");
     cmd->add_option("--iso", args->iso, "isovalue")->required();
     cmd->add_option("--out", args->out, "output mesh; the format follows the extension");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, and seconds for reading (read_seconds), extraction (seconds), normals and writing (write_seconds) and the whole process (wall_seconds)");

@@ -1,6 +1,6 @@
 // Volumes in memory and the readers that fill them: NRRD (.nrrd, .nhdr with detached data;
-// raw or gzip encoding; either endianness), NumPy .npy (C or Fortran order), raw files, and
-// analytic fields from an expression. Errors are std::runtime_error with one line that names
+// raw or gzip encoding; either endianness), NumPy .npy (C or Fortran order), NetCDF (classic,
+// 64-bit offset, CDF-5 and NetCDF-4/HDF5), raw files, and analytic fields from an expression. Errors are std::runtime_error with one line that names
 // the file and the problem; sizes are checked against the file before anything large is
 // allocated. Raw samples in native byte order and aligned to their size are mapped, not
 // copied (see volume_data.hpp for what happens when such a file shrinks during a run).
@@ -24,6 +24,10 @@ struct Volume {
     ScalarType type = ScalarType::f32;
     VolumeData data;                         // native byte order
     std::array<int64_t, kMaxGridDim> stride{};  // in elements (Fortran-order .npy keeps its layout)
+    // Per axis: the vertex coordinates as the file gives them (NetCDF coordinate variables),
+    // else empty. What places the vertices is the shape: origin and spacing where they are even
+    // and increasing, shape.coordinates (a rectilinear axis) where they are not.
+    std::array<std::vector<double>, kMaxGridDim> coordinates;
 
     ScalarField field() const {
         ScalarField f;
@@ -39,18 +43,43 @@ struct Volume {
 using ReadProgress = std::function<void(int64_t done, int64_t total)>;
 
 struct ReadOptions {
-    int threads = 1;        // for byte swaps, decoding and sampling expressions
+    int threads = 1;        // for byte swaps, decoding, unpacking NetCDF and sampling expressions
     ReadProgress progress;  // on the calling thread
     bool map = true;        // map raw samples in native byte order rather than copy them
+    std::string variable;   // NetCDF: the variable to read; may be empty when the file has one candidate
 };
 
 ScalarType parse_scalar_type(const std::string& name);  // u8, i8, u16, i16, u32, i32, f32, f64 (and NRRD/C spellings)
 
 Volume read_nrrd(const std::string& path, const ReadOptions& options = {});
 Volume read_npy(const std::string& path, const ReadOptions& options = {});
+// One variable of a NetCDF file (CF conventions), its dimensions in file order (e.g. TIME, Z,
+// Y, X) with the last one as grid axis 0, as for a C-order .npy. `variable` may be empty when
+// the file has one candidate: a numeric variable of 1 to 6 dimensions that is not a coordinate
+// variable (a 1-D variable named like its dimension); otherwise the error lists them.
+// - Types: byte, ubyte, short, ushort, int, uint, float, double keep their type and are read
+//   into the volume's buffer as they are; int64 and uint64 become f64 (an error names the
+//   variable if a value is beyond 2^53, which f64 cannot hold exactly); char, string and
+//   user-defined types are refused.
+// - _FillValue and missing_value (one value or several, compared in the stored type) become
+//   NaN, and scale_factor / add_offset unpack the values (stored * scale_factor + add_offset,
+//   computed in double). Such a variable is read as f64 when it is stored as int, uint, int64,
+//   uint64 or double or when scale_factor or add_offset is a double, otherwise as f32 (byte
+//   and short values are exact in f32, int values in f64). NaN fill values of float data are
+//   already NaN and change nothing. valid_min, valid_max, valid_range and _Unsigned are not
+//   applied.
+// - Coordinate variables fill Volume::coordinates; they must be strictly monotonic. An axis
+//   whose coordinates increase evenly (each step within 1e-9 of the mean step, plus what
+//   rounding to their stored type explains) gets shape.origin = the first and shape.spacing =
+//   the step; one that is uneven or decreasing becomes a rectilinear axis (shape.coordinates;
+//   on a decreasing one the extractors keep the orientation towards lower values). Without a
+//   coordinate variable an axis has index coordinates (origin 0, spacing 1).
+// Only the root group of a NetCDF-4 file is searched.
+Volume read_netcdf(const std::string& path, const std::string& variable, const ReadOptions& options = {});
 // Raw little-endian samples, axis 0 fastest.
 Volume read_raw(const std::string& path, const std::vector<int64_t>& dims, ScalarType type, const ReadOptions& options = {});
-// By extension: .nrrd/.nhdr, .npy; anything else needs dims and type (raw).
+// By extension: .nrrd/.nhdr, .npy, .nc/.nc4/.cdf/.netcdf (options.variable); anything else
+// needs dims and type (raw). options.variable is refused for formats other than NetCDF.
 Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims = {}, const std::string& raw_type = "",
                    const ReadOptions& options = {});
 
