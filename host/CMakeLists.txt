@@ -50,7 +50,7 @@ find_package(ZLIB GLOBAL)
 pkg_check_modules(MUPARSER IMPORTED_TARGET GLOBAL muparser)
 if(ZLIB_FOUND AND MUPARSER_FOUND)
   isohull_library(io io/volume.cpp io/io_support.cpp io/nrrd.cpp io/npy.cpp io/raw.cpp io/expression.cpp io/expression_tree.cpp
-    io/mesh_writers.cpp)
+    io/expression_plan.cpp io/mesh_writers.cpp)
   target_link_libraries(isohull_io PUBLIC isohull_core PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER)
 else()
   message(WARNING "zlib or muparser not found (Debian: zlib1g-dev libmuparser-dev): building without isohull::io")
