@@ -50,8 +50,15 @@ find_package(ZLIB GLOBAL)
 pkg_check_modules(MUPARSER IMPORTED_TARGET GLOBAL muparser)
 if(ZLIB_FOUND AND MUPARSER_FOUND)
   isohull_library(io io/volume.cpp io/io_support.cpp io/nrrd.cpp io/npy.cpp io/raw.cpp io/expression.cpp io/expression_tree.cpp
-    io/expression_plan.cpp io/mesh_writers.cpp)
+    io/expression_plan.cpp io/expression_sampler.cpp io/mesh_writers.cpp)
   target_link_libraries(isohull_io PUBLIC isohull_core PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER)
+  # Debian's muparser evaluates in bulk with OpenMP; the expression sampler limits it to one
+  # thread per sampling thread (io/expression_sampler.cpp).
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(isohull_io PRIVATE OpenMP::OpenMP_CXX)
+    target_compile_definitions(isohull_io PRIVATE ISOHULL_IO_OPENMP)
+  endif()
 else()
   message(WARNING "zlib or muparser not found (Debian: zlib1g-dev libmuparser-dev): building without isohull::io")
 endif()

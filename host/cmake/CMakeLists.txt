@@ -10,6 +10,7 @@ install(DIRECTORY ${host_include}/core ${host_include}/cpu ${host_include}/valid
 install(FILES ${host_include}/vulkan/options.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isohull/vulkan)
 set(ISOHULL_PACKAGE_HAS_VULKAN OFF)
 set(ISOHULL_PACKAGE_HAS_IO OFF)
+set(ISOHULL_PACKAGE_IO_OPENMP OFF)
 if(TARGET isohull_vulkan)
   install(FILES ${host_include}/vulkan/extract_vulkan.hpp ${host_include}/vulkan/embed.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isohull/vulkan)
   set(ISOHULL_PACKAGE_HAS_VULKAN ON)
@@ -17,6 +18,7 @@ endif()
 if(TARGET isohull_io)
   install(DIRECTORY ${host_include}/io DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isohull)
   set(ISOHULL_PACKAGE_HAS_IO ON)
+  set(ISOHULL_PACKAGE_IO_OPENMP ${OpenMP_CXX_FOUND})
 endif()
 
 install(TARGETS ${ISOHULL_EXPORTED_TARGETS} EXPORT isohullTargets

@@ -1,9 +1,8 @@
 #include <isohull/io/volume.hpp>
 
-#include <muParser.h>
-
 #include <stdexcept>
 
+#include "expression_sampler.hpp"
 #include "io_support.hpp"
 
 namespace isohull {
@@ -24,26 +23,7 @@ Volume expression_volume(const std::string& expression, const std::vector<int64_
     }
     dense_strides(v);
     v.data.resize(byte_count(v));
-    double var[kMaxGridDim] = {};
-    mu::Parser parser;
-    try {
-        const char* names[kMaxGridDim] = {"x", "y", "z", "t", "u", "v"};
-        for (int a = 0; a < kMaxGridDim; ++a) parser.DefineVar(names[a], &var[a]);
-        parser.SetExpr(expression);
-        parser.Eval();  // parse errors surface here, before the grid is walked
-    } catch (const mu::Parser::exception_type& e) {
-        throw std::runtime_error("--expr: " + e.GetMsg());
-    }
-    auto* out = reinterpret_cast<float*>(v.data.data());
-    const int d = v.shape.dim;
-    std::array<int64_t, kMaxGridDim> i{};
-    const int64_t total = v.shape.num_vertices();
-    for (int64_t n = 0; n < total; ++n) {
-        for (int a = 0; a < d; ++a) var[a] = v.shape.origin[a] + v.shape.spacing[a] * static_cast<double>(i[a]);
-        out[n] = static_cast<float>(parser.Eval());
-        for (int a = 0; a < d && ++i[a] == v.shape.size[a]; ++a) i[a] = 0;
-        if (progress && ((n + 1) % 65536 == 0 || n + 1 == total)) progress(n + 1, total);
-    }
+    sample_expression(expression, v.shape, reinterpret_cast<float*>(v.data.data()), 1, progress);
     return v;
 }
 

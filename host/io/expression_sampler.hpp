@@ -1,0 +1,22 @@
+// Samples an --expr expression on a grid: the float values that evaluating it with muparser
+// point by point gives (x, y, z, t, u, v = origin[a] + spacing[a] * i[a] for the grid's axes,
+// 0 for the others), bit for bit, from subexpressions hoisted into lower-dimensional tables
+// (expression_plan.hpp) and muparser's bulk mode on several threads. Internal to isohull::io.
+#pragma once
+
+#include <isohull/io/volume.hpp>
+
+#include <string>
+
+namespace isohull::io_detail {
+
+// out: shape.num_vertices() floats, dense, axis 0 fastest. A parse error throws
+// std::runtime_error("--expr: " + muparser's message) before anything is sampled. progress is
+// called on the calling thread only, with vertices written.
+void sample_expression(const std::string& expression, const GridShape& shape, float* out, int threads, const ReadProgress& progress);
+
+// For the tests: the hoisted plan alone, without the check of a few hundred vertices against the
+// point-by-point values that sample_expression makes; false where there is no hoisted plan.
+bool sample_hoisted(const std::string& expression, const GridShape& shape, float* out, int threads);
+
+}  // namespace isohull::io_detail
