@@ -50,8 +50,10 @@ find_package(ZLIB GLOBAL)
 pkg_check_modules(MUPARSER IMPORTED_TARGET GLOBAL muparser)
 if(ZLIB_FOUND AND MUPARSER_FOUND)
   isohull_library(io io/volume.cpp io/io_support.cpp io/nrrd.cpp io/npy.cpp io/raw.cpp io/expression.cpp io/expression_tree.cpp
-    io/expression_plan.cpp io/expression_sampler.cpp io/mesh_writers.cpp)
+    io/expression_plan.cpp io/expression_columns.cpp io/expression_sampler.cpp io/mesh_writers.cpp)
   target_link_libraries(isohull_io PUBLIC isohull_core PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER)
+  # a*b+c rounded twice, as muparser does: no fused multiply-add where the target has one.
+  set_source_files_properties(io/expression_columns.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
   # Debian's muparser evaluates in bulk with OpenMP; the expression sampler limits it to one
   # thread per sampling thread (io/expression_sampler.cpp).
   find_package(OpenMP COMPONENTS CXX)

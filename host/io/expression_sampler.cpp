@@ -15,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "expression_columns.hpp"
 #include "expression_plan.hpp"
 
 namespace isohull::io_detail {
@@ -24,15 +25,16 @@ constexpr int64_t kReportEvery = 65536;  // vertices between progress reports
 // Points per bulk Eval, which compiles the expression on every call: enough to make that
 // negligible, few enough that a worker's variables stay in the L2 cache.
 constexpr int64_t kMaxBulk = 65536, kMinBulk = 4096, kBulkBytes = int64_t(4) << 20;
+// Points per run of a column program, which compiles nothing: its columns stay in the L1 and L2
+// caches (measured on the gyroid at 256^3, one thread: 8192 points 0.05 s, 65536 0.09 s).
+constexpr int64_t kColumnChunk = 8192;
 
 double coordinate(const GridShape& s, int a, int64_t i) { return s.origin[a] + s.spacing[a] * static_cast<double>(i); }
 
-double identity(double v) { return v; }
-
 // Debian's muparser is built with OpenMP: every bulk Eval opens a team of omp_get_max_threads()
-// threads, which beside the sampler's own threads oversubscribes the cores (and was no faster
-// alone). Each thread that evaluates asks for teams of one; the calling thread gets its setting
-// back.
+// threads, which beside the sampler's own threads oversubscribes the cores (on 2 cores a team of
+// two was no faster than one even alone). Each thread that evaluates asks for teams of one; the
+// calling thread gets its setting back.
 #ifdef ISOHULL_IO_OPENMP
 class OpenMpTeamsOfOne {
 public:
@@ -161,9 +163,12 @@ struct Worker {
     mu::Parser parser;
     std::vector<std::vector<double>> values;  // one per pass variable
     std::vector<double> results;
+    std::optional<ColumnProgram> columns;  // where the pass's bytecode is plain arithmetic
 
     // The values of points 0..n, from what fill() left in values.
     const double* evaluate(int64_t n) {
+        if (columns)
+            if (const double* r = columns->run(n); !holds_nan(r, n)) return r;
         parser.Eval(results.data(), static_cast<int>(n));
         return results.data();
     }
@@ -171,11 +176,17 @@ struct Worker {
 
 std::unique_ptr<Worker> make_worker(const Pass& pass, int64_t bulk) {
     auto w = std::make_unique<Worker>();
-    w->parser.DefineFun(kIdentityName, identity, false);  // false: never folded away
+    w->parser.DefineFun(kIdentityName, pass_identity, false);  // false: never folded away
     w->values.assign(pass.vars.size(), std::vector<double>(bulk, 0.0));
-    for (size_t v = 0; v < pass.vars.size(); ++v) w->parser.DefineVar(pass.vars[v].name, w->values[v].data());
+    std::vector<double*> arrays;
+    for (size_t v = 0; v < pass.vars.size(); ++v) {
+        arrays.push_back(w->values[v].data());
+        w->parser.DefineVar(pass.vars[v].name, arrays.back());
+    }
     w->results.resize(bulk);
     w->parser.SetExpr(pass.text);
+    w->parser.Eval();  // compiles
+    w->columns = ColumnProgram::compile(w->parser.GetByteCode(), arrays, bulk);
     return w;
 }
 
@@ -252,7 +263,8 @@ private:
         double* table = pass.output >= 0 ? tables_[pass.output].data() : nullptr;
         std::mutex idle_m;
         std::vector<std::unique_ptr<Worker>> idle;  // parsers are not thread-safe: one per thread
-        const int64_t chunk = bulk;
+        idle.push_back(make_worker(pass, bulk));
+        const int64_t chunk = idle[0]->columns ? std::min(bulk, kColumnChunk) : bulk;
         pool_.run((g.count + chunk - 1) / chunk, [&](int64_t begin, int64_t end, bool calling_thread) {
             OpenMpTeamsOfOne::on_this_thread();
             std::unique_ptr<Worker> w;

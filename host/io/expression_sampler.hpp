@@ -1,7 +1,8 @@
 // Samples an --expr expression on a grid: the float values that evaluating it with muparser
 // point by point gives (x, y, z, t, u, v = origin[a] + spacing[a] * i[a] for the grid's axes,
 // 0 for the others), bit for bit, from subexpressions hoisted into lower-dimensional tables
-// (expression_plan.hpp) and muparser's bulk mode on several threads. Internal to isohull::io.
+// (expression_plan.hpp), evaluated on several threads by muparser's bulk mode or, where a pass is
+// plain arithmetic, a column at a time (expression_columns.hpp). Internal to isohull::io.
 #pragma once
 
 #include <isohull/io/volume.hpp>

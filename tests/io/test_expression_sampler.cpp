@@ -6,10 +6,13 @@
 #include <muParser.h>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <thread>
 
+#include "host/io/expression_columns.hpp"
 #include "host/io/expression_plan.hpp"
 #include "host/io/expression_sampler.hpp"
 #include "host/io/expression_tree.hpp"
@@ -162,6 +165,48 @@ TEST(ExpressionSampler, ReportsProgressOnTheCallingThread) {
         if (threads == 1) {
             EXPECT_EQ(calls.size(), 16u);  // every 65,536 vertices
         }
+    }
+}
+
+// Column programs against muparser's bulk mode on the same arrays, over pairs of awkward
+// values: signed zeros, subnormals, infinities, NaNs of both signs. Where a column holds a NaN
+// the sampler asks muparser instead; elsewhere every bit must agree.
+TEST(ExpressionColumns, EqualMuparserInBulkMode) {
+    const std::vector<double> specials = {0.0, -0.0, 1.0, -1.0, 0.1, 3.0, -2.5, 1e-310, -1e-310, 1e308, -1e308,
+                                          INFINITY, -INFINITY, NAN, -NAN};
+    std::vector<double> a, b;
+    for (double p : specials)
+        for (double q : specials) a.push_back(p), b.push_back(q);
+    const int n = static_cast<int>(a.size());
+    for (const char* text : {"a+b", "a-b", "a*b", "a/b", "a*2+1", "(a*3-1)*2", "2*a+b/3", "a+a", "a*a", "a^3*b^4", "a<b", "a<=b",
+                             "a>b", "a>=b", "a==b", "a!=b", "a&&b", "a||b", "-a*b", "sin(a)*b", "atan2(a,b)", "__id(a)*__id(b)+1"}) {
+        mu::Parser parser;
+        parser.DefineFun(kIdentityName, pass_identity, false);
+        parser.DefineVar("a", a.data());
+        parser.DefineVar("b", b.data());
+        parser.SetExpr(text);
+        parser.Eval();
+        std::optional<ColumnProgram> program = ColumnProgram::compile(parser.GetByteCode(), {a.data(), b.data()}, n);
+        ASSERT_TRUE(program) << text;
+        std::vector<double> want(n);
+        parser.Eval(want.data(), n);
+        const double* got = program->run(n);
+        for (int i = 0; i < n; ++i) {
+            if (std::isnan(want[i])) {
+                EXPECT_TRUE(std::isnan(got[i])) << text << " at " << a[i] << ", " << b[i];
+            } else {
+                EXPECT_EQ(std::bit_cast<uint64_t>(got[i]), std::bit_cast<uint64_t>(want[i])) << text << " at " << a[i] << ", " << b[i];
+            }
+        }
+        EXPECT_EQ(holds_nan(got, n), std::any_of(want.begin(), want.end(), [](double v) { return std::isnan(v); })) << text;
+    }
+    for (const char* text : {"a^b", "a>0 ? a : b", "min(a,b)", "sum(a,b,a)"}) {
+        mu::Parser parser;
+        parser.DefineVar("a", a.data());
+        parser.DefineVar("b", b.data());
+        parser.SetExpr(text);
+        parser.Eval();
+        EXPECT_FALSE(ColumnProgram::compile(parser.GetByteCode(), {a.data(), b.data()}, n)) << text;
     }
 }
 
