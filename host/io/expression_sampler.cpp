@@ -72,9 +72,10 @@ public:
         return std::any_of(code.GetBase(), code.GetBase() + code.GetSize(), [](const mu::SToken& t) { return t.Cmd == mu::cmASSIGN; });
     }
     std::vector<int> used_variables() const {
+        const mu::varmap_type& names = parser_.GetUsedVar();
         std::vector<int> used;
         for (int a = 0; a < kMaxGridDim; ++a)
-            if (parser_.GetUsedVar().count(kVariableNames[a])) used.push_back(a);
+            if (names.count(kVariableNames[a])) used.push_back(a);
         return used;
     }
 
@@ -174,7 +175,7 @@ struct Worker {
     }
 };
 
-std::unique_ptr<Worker> make_worker(const Pass& pass, int64_t bulk) {
+std::unique_ptr<Worker> make_worker(const Pass& pass, int64_t bulk, bool columns) {
     auto w = std::make_unique<Worker>();
     w->parser.DefineFun(kIdentityName, pass_identity, false);  // false: never folded away
     w->values.assign(pass.vars.size(), std::vector<double>(bulk, 0.0));
@@ -186,7 +187,7 @@ std::unique_ptr<Worker> make_worker(const Pass& pass, int64_t bulk) {
     w->results.resize(bulk);
     w->parser.SetExpr(pass.text);
     w->parser.Eval();  // compiles
-    w->columns = ColumnProgram::compile(w->parser.GetByteCode(), arrays, bulk);
+    if (columns) w->columns = ColumnProgram::compile(w->parser.GetByteCode(), arrays, bulk);
     return w;
 }
 
@@ -220,7 +221,8 @@ void fill(Worker& w, const std::vector<Source>& sources, const SubGrid& g, int64
     }
 }
 
-// Runs plans on one pool: tables filled and freed in order, the field written with progress.
+// Runs plans on one pool: tables filled and freed in order, the field written with progress;
+// without columns, muparser evaluates everything.
 class Runner {
 public:
     Runner(const GridShape& shape, int threads, float* out, Progress& progress)
@@ -231,7 +233,8 @@ public:
         }
     }
 
-    void run(const Plan& plan) {
+    void run(const Plan& plan, bool columns) {
+        columns_ = columns;
         tables_.assign(plan.tables.size(), {});
         std::vector<size_t> last_use(plan.tables.size(), 0);
         for (size_t p = 0; p < plan.passes.size(); ++p)
@@ -263,7 +266,7 @@ private:
         double* table = pass.output >= 0 ? tables_[pass.output].data() : nullptr;
         std::mutex idle_m;
         std::vector<std::unique_ptr<Worker>> idle;  // parsers are not thread-safe: one per thread
-        idle.push_back(make_worker(pass, bulk));
+        idle.push_back(make_worker(pass, bulk, columns_));
         const int64_t chunk = idle[0]->columns ? std::min(bulk, kColumnChunk) : bulk;
         pool_.run((g.count + chunk - 1) / chunk, [&](int64_t begin, int64_t end, bool calling_thread) {
             OpenMpTeamsOfOne::on_this_thread();
@@ -275,7 +278,7 @@ private:
                     idle.pop_back();
                 }
             }
-            if (!w) w = make_worker(pass, bulk);
+            if (!w) w = make_worker(pass, bulk, columns_);
             for (int64_t c = begin; c < end; ++c) {
                 const int64_t start = c * chunk, len = std::min(chunk, g.count - start);
                 fill(*w, sources, g, start, len);
@@ -298,6 +301,7 @@ private:
     Progress& progress_;
     std::array<std::vector<double>, kMaxGridDim> coordinates_;
     std::vector<std::vector<double>> tables_;
+    bool columns_ = true;
 };
 
 // The field at the grid's corners and at a few hundred vertices spread by a fixed pseudo-random
@@ -327,13 +331,15 @@ bool matches_reference(const std::string& expression, const GridShape& s, const 
 
 }  // namespace
 
-bool sample_hoisted(const std::string& expression, const GridShape& shape, float* out, int threads) {
-    const std::optional<Plan> plan = hoisted_plan(expression, shape);
-    if (!plan) return false;
+bool sample_one_way(const std::string& expression, const GridShape& shape, float* out, int threads, SampleWay way) {
+    PointByPoint f(expression);
+    const std::optional<Plan> plan =
+        way == SampleWay::hoisted ? hoisted_plan(expression, shape) : std::optional(whole_plan(expression, shape, f.used_variables()));
+    if (!plan || f.assigns()) return false;
     const ReadProgress none;
     Progress report(none, shape.num_vertices());
     OpenMpTeamsOfOne teams;
-    Runner(shape, threads, out, report).run(*plan);
+    Runner(shape, threads, out, report).run(*plan, way != SampleWay::whole_muparser_only);
     return true;
 }
 
@@ -351,15 +357,16 @@ void sample_expression(const std::string& expression, const GridShape& shape, fl
     }
     OpenMpTeamsOfOne teams;
     Runner runner(shape, threads, out, report);
-    if (const std::optional<Plan> plan = hoisted_plan(expression, shape)) {
-        try {
-            runner.run(*plan);
-            if (matches_reference(expression, shape, out)) return report.finish();
-        } catch (const mu::ParserError&) {  // a pass muparser refuses: the plan is wrong, not the expression
-        }
-        report.restart();
+    const Plan whole = whole_plan(expression, shape, f->used_variables());
+    const std::optional<Plan> hoisted = hoisted_plan(expression, shape);
+    try {
+        runner.run(hoisted ? *hoisted : whole, true);
+        if (matches_reference(expression, shape, out)) return report.finish();
+    } catch (const mu::ParserError&) {  // a pass muparser refuses: the plan is wrong, not the expression
     }
-    runner.run(whole_plan(expression, shape, f->used_variables()));
+    // Never seen: muparser alone, in bulk mode, which evaluates as it does point by point.
+    report.restart();
+    runner.run(whole, false);
     report.finish();
 }
 

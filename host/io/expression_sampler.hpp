@@ -16,8 +16,10 @@ namespace isohull::io_detail {
 // called on the calling thread only, with vertices written.
 void sample_expression(const std::string& expression, const GridShape& shape, float* out, int threads, const ReadProgress& progress);
 
-// For the tests: the hoisted plan alone, without the check of a few hundred vertices against the
-// point-by-point values that sample_expression makes; false where there is no hoisted plan.
-bool sample_hoisted(const std::string& expression, const GridShape& shape, float* out, int threads);
+// For the tests: one way alone, without the check of a few hundred vertices against the
+// point-by-point values with which sample_expression falls back to muparser alone. false where
+// the way does not apply: no hoisted plan, or an expression that assigns.
+enum class SampleWay { hoisted, whole, whole_muparser_only };
+bool sample_one_way(const std::string& expression, const GridShape& shape, float* out, int threads, SampleWay way);
 
 }  // namespace isohull::io_detail

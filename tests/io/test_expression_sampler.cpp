@@ -56,8 +56,8 @@ void expect_same(const std::vector<float>& want, const std::vector<float>& got, 
                               << (n < want.size() ? want[n] : 0);
 }
 
-// Both the sampler and its hoisted plan alone: the check inside the sampler would otherwise
-// hide a wrong plan behind the slow way.
+// The sampler, and each of its ways alone: the check inside the sampler would otherwise hide a
+// wrong way behind the fallback.
 void expect_exact(const std::string& expression, const GridShape& s, int threads) {
     const std::vector<float> want = point_by_point(expression, s);
     const std::string what = expression + " on a " + std::to_string(s.dim) + "-D grid of " + std::to_string(s.num_vertices()) +
@@ -65,8 +65,11 @@ void expect_exact(const std::string& expression, const GridShape& s, int threads
     std::vector<float> got(want.size(), 12345.0f);
     sample_expression(expression, s, got.data(), threads, {});
     expect_same(want, got, what);
-    std::fill(got.begin(), got.end(), 12345.0f);
-    if (sample_hoisted(expression, s, got.data(), threads)) expect_same(want, got, what + ", hoisted plan alone");
+    for (auto [way, name] : {std::pair(SampleWay::hoisted, "hoisted plan"), std::pair(SampleWay::whole, "whole expression"),
+                             std::pair(SampleWay::whole_muparser_only, "muparser alone")}) {
+        std::fill(got.begin(), got.end(), 12345.0f);
+        if (sample_one_way(expression, s, got.data(), threads, way)) expect_same(want, got, what + ", " + name);
+    }
 }
 
 const std::vector<std::string> kExpressions = {
