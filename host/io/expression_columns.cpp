@@ -86,12 +86,15 @@ std::optional<ColumnProgram> ColumnProgram::compile(const mu::ParserByteCode& co
         Step s{t[k].Cmd};
         if (is_push(s.cmd)) {
             if (s.cmd != mu::cmVAL && std::find(variables.begin(), variables.end(), t[k].Val.ptr) == variables.end()) return std::nullopt;
-            s.variable = t[k].Val.ptr, s.factor = t[k].Val.data, s.offset = t[k].Val.data2;
+            s.variable = t[k].Val.ptr;
+            s.factor = t[k].Val.data;
+            s.offset = t[k].Val.data2;
             ++depth;
         } else if (is_binary(s.cmd) && depth >= 2) {
             --depth;
         } else if (s.cmd == mu::cmFUNC && (t[k].Fun.argc == 1 || t[k].Fun.argc == 2) && depth >= t[k].Fun.argc) {
-            s.fun = t[k].Fun.cb, s.argc = t[k].Fun.argc;
+            s.fun = t[k].Fun.cb;
+            s.argc = t[k].Fun.argc;
             if (s.argc == 1 && s.fun._pRawFun == reinterpret_cast<mu::erased_fun_type>(pass_identity) && !s.fun._pUserData) continue;
             depth -= s.argc - 1;
         } else {
