@@ -52,8 +52,18 @@ pkg_check_modules(LIBDEFLATE IMPORTED_TARGET GLOBAL libdeflate)
 pkg_check_modules(NETCDF IMPORTED_TARGET GLOBAL netcdf)  # GLOBAL: the tests write NetCDF files too
 if(ZLIB_FOUND AND MUPARSER_FOUND AND LIBDEFLATE_FOUND AND NETCDF_FOUND)
   isohull_library(io io/volume.cpp io/volume_data.cpp io/axis_coordinates.cpp io/time_series.cpp io/io_support.cpp io/read_samples.cpp io/gzip.cpp
-                  io/nrrd.cpp io/npy.cpp io/raw.cpp io/netcdf.cpp io/netcdf_classic.cpp io/expression.cpp io/mesh_writers.cpp)
+                  io/nrrd.cpp io/npy.cpp io/raw.cpp io/netcdf.cpp io/netcdf_classic.cpp io/expression.cpp io/expression_tree.cpp
+                  io/expression_plan.cpp io/expression_columns.cpp io/expression_sampler.cpp io/mesh_writers.cpp)
   target_link_libraries(isohull_io PUBLIC isohull_core PRIVATE ZLIB::ZLIB PkgConfig::MUPARSER PkgConfig::LIBDEFLATE PkgConfig::NETCDF)
+  # a*b+c rounded twice, as muparser does: no fused multiply-add where the target has one.
+  set_source_files_properties(io/expression_columns.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
+  # Debian's muparser evaluates in bulk with OpenMP; the expression sampler limits it to one
+  # thread per sampling thread (io/expression_sampler.cpp).
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(isohull_io PRIVATE OpenMP::OpenMP_CXX)
+    target_compile_definitions(isohull_io PRIVATE ISOHULL_IO_OPENMP)
+  endif()
 else()
   message(WARNING "zlib, muparser, libdeflate or libnetcdf not found (Debian: zlib1g-dev libmuparser-dev libdeflate-dev libnetcdf-dev): "
                   "building without isohull::io")

@@ -18,7 +18,10 @@ namespace {
 
 std::string shape_text(const GridShape& s) {
     std::string t;
-    for (int a = 0; a < s.dim; ++a) t += (a ? "x" : "") + std::to_string(s.size[a]);
+    for (int a = 0; a < s.dim; ++a) {
+        if (a) t += 'x';
+        t += std::to_string(s.size[a]);
+    }
     return t;
 }
 
