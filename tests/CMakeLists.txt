@@ -53,8 +53,10 @@ add_executable(test_validate validate/test_mesh_checks.cpp)
 target_link_libraries(test_validate PRIVATE isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_validate DISCOVERY_TIMEOUT 60)
 
-add_executable(test_io io/test_io.cpp)
+add_executable(test_io io/test_io.cpp io/test_text_format.cpp)
 target_link_libraries(test_io PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB)
+# The number formatting is internal to isohull::io: its test includes it from the source tree.
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
 # The Vulkan backend, on whatever device there is (lavapipe in CI), with validation on.
