@@ -160,7 +160,7 @@ void run_extract(const ExtractArgs& a) {
 
     const auto t_write = std::chrono::steady_clock::now();
     if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
-    if (!a.out.empty()) write_mesh(a.out, mesh, a.normals ? vertex_normals(volume.field(), mesh, r.iso) : std::vector<float>{});
+    if (!a.out.empty()) write_mesh(a.out, mesh, a.normals ? vertex_normals(volume.field(), mesh, r.iso) : std::vector<float>{}, {.threads = a.threads});
     r.write_seconds = seconds_since(t_write);
 
     if (a.stats) print_stats(a, r, mesh, report ? &*report : nullptr);

@@ -1,131 +1,232 @@
 #include <isohull/io/mesh_writers.hpp>
 
-#include <cstdio>
+#include <algorithm>
+#include <bit>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include <isohull/support/atomic_write.hpp>
+#include <isohull/support/piece_pool.hpp>
 
 #include "io_support.hpp"
+#include "text_format.hpp"
 
 namespace isohull {
 
 using io_detail::lower_extension;
+using io_detail::put_float;
+using io_detail::put_uint;
+
+// The binary formats are written as the machine holds the numbers.
+static_assert(std::endian::native == std::endian::little, "the .ply, .vtu and .npy writers write little-endian numbers as they are in memory");
 
 namespace {
 
+// A mesh's records, formatted in chunks on a pool and written in chunk order, so that the bytes
+// do not depend on the thread count: one write a chunk (up to half a megabyte) instead of a
+// stream insertion a number. While the pool formats a round of chunks, one of its threads writes
+// the round before, so that the copy into the page cache overlaps the formatting; a round has
+// enough chunks to keep the other threads busy meanwhile.
+class ChunkedOutput {
+public:
+    ChunkedOutput(std::ostream& out, int threads) : out_(out), pool_(threads), per_round_(2 * std::max(threads, 1) + 2) {
+        for (auto& r : rounds_) r.resize(per_round_);
+    }
+
+    std::ostream& stream() { return out_; }
+    void bytes(const void* data, size_t size) { out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(size)); }
+
+    // Records [0, n), at most max_bytes each: format(p, begin, end) writes records [begin, end)
+    // at p and returns their end; it may scribble up to io_detail::kScratch bytes past it.
+    template <class Format>
+    void records(size_t n, size_t max_bytes, const Format& format) {
+        const size_t per_chunk = std::max<size_t>(1, kChunkBytes / max_bytes);
+        const size_t chunks = (n + per_chunk - 1) / per_chunk, capacity = per_chunk * max_bytes + io_detail::kScratch;
+        for (size_t first = 0, round = 0;; first += per_round_, ++round) {
+            const size_t count = first < chunks ? std::min(per_round_, chunks - first) : 0;
+            auto& fill = rounds_[round % 2];
+            auto& drain = rounds_[(round + 1) % 2];
+            // Task 0 writes the previous round; it comes first so that it overlaps the formatting.
+            pool_.run(static_cast<int64_t>(count + 1), [&](int64_t b, int64_t e, bool) {
+                for (auto t = static_cast<size_t>(b); t < static_cast<size_t>(e); ++t) {
+                    if (t == 0) {
+                        for (Chunk& c : drain) bytes(c.data.get(), std::exchange(c.size, 0));
+                        continue;
+                    }
+                    Chunk& c = fill[t - 1];
+                    if (c.capacity < capacity) c.data.reset(new char[capacity]), c.capacity = capacity;
+                    const size_t begin = (first + t - 1) * per_chunk, end = std::min(n, begin + per_chunk);
+                    c.size = static_cast<size_t>(format(c.data.get(), begin, end) - c.data.get());
+                }
+            });
+            if (count == 0) return;
+        }
+    }
+
+private:
+    static constexpr size_t kChunkBytes = size_t(512) << 10;  // the most a chunk may need
+    struct Chunk {
+        std::unique_ptr<char[]> data;
+        size_t capacity = 0, size = 0;
+    };
+    std::ostream& out_;
+    PiecePool pool_;
+    size_t per_round_;
+    std::vector<Chunk> rounds_[2];
+};
+
+// A Format for ChunkedOutput::records from one that writes record i at p.
+template <class One>
+auto each(const One& one) {
+    return [one](char* p, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) p = one(p, i);
+        return p;
+    };
+}
+
 std::string npy_base(const std::string& path) { return path.substr(0, path.size() - 4); }
 
-void put_float(std::ostream& out, float x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(x));  // round-trips a float
-    out << buf;
-}
+// The most text n coordinates or n indices take, with a separator after each.
+constexpr size_t point_chars(int n) { return static_cast<size_t>(n) * (io_detail::kMaxFloatChars + 1); }
+constexpr size_t index_chars(int n) { return static_cast<size_t>(n) * (io_detail::kMaxUintChars + 1); }
 
 // The first n coordinates of vertex v, space-separated; 0 past the mesh's dimension (for the
 // formats that always hold three).
-void put_point(std::ostream& out, const Mesh& m, size_t v, int n) {
+char* put_point(char* p, const Mesh& m, size_t v, int n) {
     for (int j = 0; j < n; ++j) {
-        if (j) out << ' ';
-        put_float(out, j < m.dim ? m.positions[v * m.dim + j] : 0.0f);
+        if (j) *p++ = ' ';
+        p = put_float(p, j < m.dim ? m.positions[v * m.dim + j] : 0.0f);
     }
+    return p;
 }
 
-// Simplex s's vertex indices, space-separated.
-void put_simplex(std::ostream& out, const Mesh& m, size_t s) {
-    for (int j = 0; j < m.dim; ++j) out << (j ? " " : "") << m.simplices[s * m.dim + j];
-}
-
-void write_ply(std::ostream& out, const Mesh& m, const std::vector<float>& normals) {
-    out << "ply\nformat binary_little_endian 1.0\ncomment isohull\nelement vertex " << m.num_vertices()
-        << "\nproperty float x\nproperty float y\nproperty float z\n";
-    if (!normals.empty()) out << "property float nx\nproperty float ny\nproperty float nz\n";
-    out << "element face " << m.num_simplices() << "\nproperty list uchar uint vertex_indices\nend_header\n";
-    for (size_t v = 0; v < m.num_vertices(); ++v) {
-        out.write(reinterpret_cast<const char*>(&m.positions[v * 3]), 12);
-        if (!normals.empty()) out.write(reinterpret_cast<const char*>(&normals[v * 3]), 12);
+void write_ply(ChunkedOutput& out, const Mesh& m, const std::vector<float>& normals) {
+    out.stream() << "ply\nformat binary_little_endian 1.0\ncomment isohull\nelement vertex " << m.num_vertices()
+                 << "\nproperty float x\nproperty float y\nproperty float z\n";
+    if (!normals.empty()) out.stream() << "property float nx\nproperty float ny\nproperty float nz\n";
+    out.stream() << "element face " << m.num_simplices() << "\nproperty list uchar uint vertex_indices\nend_header\n";
+    if (normals.empty()) {
+        out.bytes(m.positions.data(), m.positions.size() * sizeof(float));
+    } else {
+        out.records(m.num_vertices(), 24, [&](char* p, size_t begin, size_t end) {
+            for (size_t v = begin; v < end; ++v, p += 24) {
+                std::memcpy(p, &m.positions[v * 3], 12);
+                std::memcpy(p + 12, &normals[v * 3], 12);
+            }
+            return p;
+        });
     }
-    for (size_t s = 0; s < m.num_simplices(); ++s) {
-        char rec[13];
-        rec[0] = 3;
-        for (int j = 0; j < 3; ++j) {
-            const auto i = static_cast<uint32_t>(m.simplices[s * 3 + j]);
-            std::memcpy(rec + 1 + 4 * j, &i, 4);
+    out.records(m.num_simplices(), 13, [&](char* p, size_t begin, size_t end) {
+        for (size_t s = begin; s < end; ++s, p += 13) {
+            p[0] = 3;
+            for (int j = 0; j < 3; ++j) {
+                const auto i = static_cast<uint32_t>(m.simplices[s * 3 + j]);
+                std::memcpy(p + 1 + 4 * j, &i, 4);
+            }
         }
-        out.write(rec, 13);
-    }
+        return p;
+    });
 }
 
-void write_obj(std::ostream& out, const Mesh& m, const std::vector<float>& normals) {
-    out << "# isohull\n";
-    for (size_t v = 0; v < m.num_vertices(); ++v) {
-        out << "v ";
-        put_point(out, m, v, 3);
-        out << '\n';
-    }
-    for (size_t v = 0; v < normals.size() / 3; ++v) {
-        out << "vn";
-        for (int j = 0; j < 3; ++j) out << ' ', put_float(out, normals[v * 3 + j]);
-        out << '\n';
-    }
-    const char* kind = m.dim == 2 ? "l" : "f";
-    for (size_t s = 0; s < m.num_simplices(); ++s) {
-        out << kind;
-        for (int j = 0; j < m.dim; ++j) {
-            const uint64_t i = m.simplices[s * m.dim + j] + 1;
-            out << ' ' << i;
-            if (!normals.empty()) out << "//" << i;
-        }
-        out << '\n';
-    }
+void write_obj(ChunkedOutput& out, const Mesh& m, const std::vector<float>& normals) {
+    out.stream() << "# isohull\n";
+    out.records(m.num_vertices(), 3 + point_chars(3), each([&](char* p, size_t v) {
+                    p[0] = 'v', p[1] = ' ';
+                    p = put_point(p + 2, m, v, 3);
+                    *p = '\n';
+                    return p + 1;
+                }));
+    out.records(normals.size() / 3, 3 + point_chars(3), each([&](char* p, size_t v) {
+                    p[0] = 'v', p[1] = 'n';
+                    p += 2;
+                    for (int j = 0; j < 3; ++j) *p++ = ' ', p = put_float(p, normals[v * 3 + j]);
+                    *p = '\n';
+                    return p + 1;
+                }));
+    const char kind = m.dim == 2 ? 'l' : 'f';
+    const bool with_normals = !normals.empty();
+    const size_t face_chars = 2 + static_cast<size_t>(m.dim) * (3 + 2 * io_detail::kMaxUintChars);  // "f", " i//i" each, "\n"
+    out.records(m.num_simplices(), face_chars, each([&](char* p, size_t s) {
+                    *p++ = kind;
+                    for (int j = 0; j < m.dim; ++j) {
+                        const uint64_t i = m.simplices[s * m.dim + j] + 1;
+                        *p++ = ' ';
+                        p = put_uint(p, i);
+                        if (with_normals) p[0] = '/', p[1] = '/', p = put_uint(p + 2, i);
+                    }
+                    *p = '\n';
+                    return p + 1;
+                }));
 }
 
-void write_off(std::ostream& out, const Mesh& m) {
-    if (m.dim == 3) out << "OFF\n";
-    else if (m.dim == 4) out << "4OFF\n";
-    else out << "nOFF\n" << m.dim << '\n';
-    out << m.num_vertices() << ' ' << m.num_simplices() << " 0\n";
-    for (size_t v = 0; v < m.num_vertices(); ++v) {
-        put_point(out, m, v, m.dim);
-        out << '\n';
-    }
-    for (size_t s = 0; s < m.num_simplices(); ++s) {
-        out << m.dim << ' ';
-        put_simplex(out, m, s);
-        out << '\n';
-    }
+void write_off(ChunkedOutput& out, const Mesh& m) {
+    if (m.dim == 3) out.stream() << "OFF\n";
+    else if (m.dim == 4) out.stream() << "4OFF\n";
+    else out.stream() << "nOFF\n" << m.dim << '\n';
+    out.stream() << m.num_vertices() << ' ' << m.num_simplices() << " 0\n";
+    out.records(m.num_vertices(), point_chars(m.dim), each([&](char* p, size_t v) {
+                    p = put_point(p, m, v, m.dim);
+                    *p = '\n';
+                    return p + 1;
+                }));
+    out.records(m.num_simplices(), 3 + index_chars(m.dim), each([&](char* p, size_t s) {
+                    p = put_uint(p, static_cast<uint64_t>(m.dim));
+                    for (int j = 0; j < m.dim; ++j) *p++ = ' ', p = put_uint(p, m.simplices[s * m.dim + j]);
+                    *p = '\n';
+                    return p + 1;
+                }));
 }
 
-void write_vtu(std::ostream& out, const Mesh& m) {
+void write_vtu(ChunkedOutput& out, const Mesh& m) {
     // VTK cells by vertex count: vertex, line, triangle, tetrahedron; larger simplices as
     // poly-vertex cells (VTK has no 4-simplex).
     const int cell_type = m.dim == 1 ? 1 : m.dim == 2 ? 3 : m.dim == 3 ? 5 : m.dim == 4 ? 10 : 2;
-    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+    std::ostream& xml = out.stream();
+    xml << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
         << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << m.num_vertices() << "\" NumberOfCells=\"" << m.num_simplices() << "\">\n";
     if (m.dim > 3) {
-        out << "<PointData>\n";
+        xml << "<PointData>\n";
         for (int j = 3; j < m.dim; ++j) {
-            out << "<DataArray type=\"Float32\" Name=\"coordinate" << j << "\" format=\"ascii\">\n";
-            for (size_t v = 0; v < m.num_vertices(); ++v) put_float(out, m.positions[v * m.dim + j]), out << '\n';
-            out << "</DataArray>\n";
+            xml << "<DataArray type=\"Float32\" Name=\"coordinate" << j << "\" format=\"ascii\">\n";
+            out.records(m.num_vertices(), io_detail::kMaxFloatChars + 1, each([&](char* p, size_t v) {
+                            p = put_float(p, m.positions[v * m.dim + j]);
+                            *p = '\n';
+                            return p + 1;
+                        }));
+            xml << "</DataArray>\n";
         }
-        out << "</PointData>\n";
+        xml << "</PointData>\n";
     }
-    out << "<Points>\n<DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (size_t v = 0; v < m.num_vertices(); ++v) {
-        put_point(out, m, v, 3);
-        out << '\n';
-    }
-    out << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-    for (size_t s = 0; s < m.num_simplices(); ++s) {
-        put_simplex(out, m, s);
-        out << '\n';
-    }
-    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-    for (size_t s = 0; s < m.num_simplices(); ++s) out << (s + 1) * m.dim << '\n';
-    out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-    for (size_t s = 0; s < m.num_simplices(); ++s) out << cell_type << '\n';
-    out << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+    xml << "<Points>\n<DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    out.records(m.num_vertices(), point_chars(3), each([&](char* p, size_t v) {
+                    p = put_point(p, m, v, 3);
+                    *p = '\n';
+                    return p + 1;
+                }));
+    xml << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    out.records(m.num_simplices(), index_chars(m.dim), each([&](char* p, size_t s) {
+                    for (int j = 0; j < m.dim; ++j) {
+                        if (j) *p++ = ' ';
+                        p = put_uint(p, m.simplices[s * m.dim + j]);
+                    }
+                    *p = '\n';
+                    return p + 1;
+                }));
+    xml << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    out.records(m.num_simplices(), io_detail::kMaxUintChars + 1, each([&](char* p, size_t s) {
+                    p = put_uint(p, (s + 1) * static_cast<size_t>(m.dim));
+                    *p = '\n';
+                    return p + 1;
+                }));
+    xml << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    out.records(m.num_simplices(), 3, each([&](char* p, size_t) {
+                    p = put_uint(p, static_cast<uint64_t>(cell_type));
+                    *p = '\n';
+                    return p + 1;
+                }));
+    xml << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 }
 
 void write_npy(std::ostream& out, const char* descr, size_t rows, int cols, const void* data, size_t bytes) {
@@ -148,21 +249,31 @@ std::vector<std::string> mesh_output_files(const std::string& path) {
     return {path};
 }
 
-void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>& normals) {
+void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>& normals, const MeshWriteOptions& options) {
     const std::string ext = lower_extension(path);
     if (!normals.empty() && (m.dim != 3 || normals.size() != m.num_vertices() * 3)) throw std::invalid_argument("normals need a 3D mesh, 3 per vertex");
     if (!normals.empty() && ext != ".ply" && ext != ".obj") throw std::runtime_error(path + ": normals are written to .ply and .obj only");
+    // A thread for every 64 Ki vertices and simplices at most: a small file is written before
+    // more threads would have started.
+    const auto work = static_cast<int64_t>((m.num_vertices() + m.num_simplices()) >> 16);
+    const int threads = static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(work, 1)));
+    auto chunked = [&](const auto& write) {
+        write_file_atomically(path, [&](std::ostream& out) {
+            ChunkedOutput chunks(out, threads);
+            write(chunks);
+        });
+    };
     if (ext == ".ply") {
         if (m.dim != 3) throw std::runtime_error(path + ": .ply holds 3D triangle meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
         if (m.num_vertices() > UINT32_MAX) throw std::runtime_error(path + ": more than 2^32 vertices for .ply's 32-bit indices");
-        write_file_atomically(path, [&](std::ostream& out) { write_ply(out, m, normals); });
+        chunked([&](ChunkedOutput& out) { write_ply(out, m, normals); });
     } else if (ext == ".obj") {
         if (m.dim != 2 && m.dim != 3) throw std::runtime_error(path + ": .obj holds 2D or 3D meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
-        write_file_atomically(path, [&](std::ostream& out) { write_obj(out, m, normals); });
+        chunked([&](ChunkedOutput& out) { write_obj(out, m, normals); });
     } else if (ext == ".off") {
-        write_file_atomically(path, [&](std::ostream& out) { write_off(out, m); });
+        chunked([&](ChunkedOutput& out) { write_off(out, m); });
     } else if (ext == ".vtu") {
-        write_file_atomically(path, [&](std::ostream& out) { write_vtu(out, m); });
+        chunked([&](ChunkedOutput& out) { write_vtu(out, m); });
     } else if (ext == ".npy") {
         const auto files = mesh_output_files(path);
         write_file_atomically(files[0], [&](std::ostream& out) {

@@ -10,6 +10,7 @@
 #include <random>
 
 #include <isohull/cpu/extract.hpp>
+#include <isohull/cpu/normals.hpp>
 #include <isohull/io/mesh_writers.hpp>
 #include <isohull/io/volume.hpp>
 
@@ -232,6 +233,38 @@ TEST_F(IoFiles, MeshWriters) {
     EXPECT_NE(error_of([&] { write_mesh((dir / "m.xyz").string(), m); }).find("unknown output format"), std::string::npos);
     // No temporaries are left behind.
     for (const auto& f : std::filesystem::directory_iterator(dir)) EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos);
+}
+
+// The writers format their files in chunks on a pool: a mesh of many chunks and rounds of them
+// gives the same bytes on any number of threads, in every format, with normals too.
+TEST_F(IoFiles, MeshWritersAnyThreadCount) {
+    const Volume v = expression_volume("sin(9*x)*cos(9*y)+sin(9*y)*cos(9*z)+sin(9*z)*cos(9*x)", {90, 90, 90});
+    const Mesh m = extract_cpu(v.field(), {.isovalue = 0.1});
+    ASSERT_GT(m.num_simplices(), 200000u);
+    const std::vector<float> normals = vertex_normals(v.field(), m, 0.1);
+    const Volume v4 = expression_volume("x^2+y^2+z^2+t^2", {16, 15, 14, 13});
+    const Mesh m4 = extract_cpu(v4.field(), {.isovalue = 0.5});
+    auto bytes = [&](const std::string& name, const Mesh& mesh, const std::vector<float>& n, int threads) {
+        const std::string path = (dir / name).string();
+        write_mesh(path, mesh, n, {.threads = threads});
+        std::string all;
+        for (const auto& file : mesh_output_files(path)) {
+            std::ifstream in(file, std::ios::binary);
+            all.append(std::istreambuf_iterator<char>(in), {});
+        }
+        return all;
+    };
+    struct Case {
+        std::string name;
+        const Mesh& mesh;
+        std::vector<float> normals;
+    };
+    for (const Case& c : {Case{"m.ply", m, {}}, Case{"n.ply", m, normals}, Case{"m.obj", m, {}}, Case{"n.obj", m, normals},
+                          Case{"m.off", m, {}}, Case{"m.vtu", m, {}}, Case{"m.npy", m, {}}, Case{"m4.off", m4, {}}, Case{"m4.vtu", m4, {}}}) {
+        const std::string one = bytes(c.name, c.mesh, c.normals, 1);
+        EXPECT_GT(one.size(), c.mesh.num_simplices()) << c.name;
+        for (int threads : {2, 3, 8}) EXPECT_TRUE(bytes(c.name, c.mesh, c.normals, threads) == one) << c.name << " on " << threads << " threads";
+    }
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 // Mesh output by file extension: .ply (binary little endian, 3D), .obj (2D lines, 3D
 // triangles), .off (Geomview OFF in 3D, 4OFF in 4D, nOFF otherwise), .vtu (VTK XML
 // unstructured grid, any dimension; coordinates past the third as point data), .npy (NAME.vertices.npy
-// and NAME.simplices.npy). Always written to a temporary name and renamed.
+// and NAME.simplices.npy). Always written to a temporary name and renamed. Text coordinates are
+// printf's "%.9g" of each float, which reads back as the same float. The files are built in
+// large chunks, formatted on `threads` threads and written in order: the bytes do not depend on
+// the thread count.
 #pragma once
 
 #include <string>
@@ -11,8 +14,12 @@
 
 namespace isohull {
 
+struct MeshWriteOptions {
+    int threads = 1;
+};
+
 // Per-vertex normals (3 per vertex, 3D only) for .ply and .obj; empty for none.
-void write_mesh(const std::string& path, const Mesh& mesh, const std::vector<float>& normals = {});
+void write_mesh(const std::string& path, const Mesh& mesh, const std::vector<float>& normals = {}, const MeshWriteOptions& options = {});
 
 // The file names write_mesh produces for path (two for .npy).
 std::vector<std::string> mesh_output_files(const std::string& path);
