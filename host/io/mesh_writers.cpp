@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <utility>
@@ -179,54 +180,90 @@ void write_off(ChunkedOutput& out, const Mesh& m) {
                 }));
 }
 
+// One array of a .vtu file: its DataArray element's attributes (type, name, components) and,
+// in the appended data, its byte count as a UInt64 before the bytes that write gives.
+struct VtuArray {
+    std::string attributes;
+    uint64_t size;
+    std::function<void(ChunkedOutput&)> write;
+};
+
+// The XML, up to the '_' that starts the appended data: the arrays past the third coordinate
+// as point data, then the points and the cells' three arrays.
+void write_vtu_xml(std::ostream& out, const Mesh& m, const std::vector<VtuArray>& arrays) {
+    uint64_t offset = 0;  // from the byte after the '_'
+    size_t next = 0;
+    auto elements = [&](size_t count) {
+        for (const size_t end = next + count; next < end; ++next) {
+            out << "<DataArray " << arrays[next].attributes << " format=\"appended\" offset=\"" << offset << "\"/>\n";
+            offset += sizeof(uint64_t) + arrays[next].size;
+        }
+    };
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << m.num_vertices() << "\" NumberOfCells=\"" << m.num_simplices() << "\">\n";
+    if (m.dim > 3) {
+        out << "<PointData>\n";
+        elements(static_cast<size_t>(m.dim - 3));
+        out << "</PointData>\n";
+    }
+    out << "<Points>\n";
+    elements(1);
+    out << "</Points>\n<Cells>\n";
+    elements(3);
+    out << "</Cells>\n</Piece>\n</UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n_";
+}
+
+// VTK XML with its arrays in raw appended data, as ParaView writes it: VTK reads it without
+// parsing numbers, and it is a quarter smaller than the text for a triangle mesh (the indices
+// take eight bytes each). The arrays that are the mesh's own bytes (3D points, the indices as
+// Int64) are written straight from it.
 void write_vtu(ChunkedOutput& out, const Mesh& m) {
     // VTK cells by vertex count: vertex, line, triangle, tetrahedron; larger simplices as
     // poly-vertex cells (VTK has no 4-simplex).
-    const int cell_type = m.dim == 1 ? 1 : m.dim == 2 ? 3 : m.dim == 3 ? 5 : m.dim == 4 ? 10 : 2;
-    std::ostream& xml = out.stream();
-    xml << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-        << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << m.num_vertices() << "\" NumberOfCells=\"" << m.num_simplices() << "\">\n";
-    if (m.dim > 3) {
-        xml << "<PointData>\n";
-        for (int j = 3; j < m.dim; ++j) {
-            xml << "<DataArray type=\"Float32\" Name=\"coordinate" << j << "\" format=\"ascii\">\n";
-            out.records(m.num_vertices(), io_detail::kMaxFloatChars + 1, each([&](char* p, size_t v) {
-                            p = put_float(p, m.positions[v * m.dim + j]);
-                            *p = '\n';
-                            return p + 1;
-                        }));
-            xml << "</DataArray>\n";
-        }
-        xml << "</PointData>\n";
+    const char cell_type = m.dim == 1 ? 1 : m.dim == 2 ? 3 : m.dim == 3 ? 5 : m.dim == 4 ? 10 : 2;
+    const size_t nv = m.num_vertices(), ns = m.num_simplices(), d = static_cast<size_t>(m.dim);
+    std::vector<VtuArray> arrays;
+    for (size_t j = 3; j < d; ++j) {
+        arrays.push_back({"type=\"Float32\" Name=\"coordinate" + std::to_string(j) + "\"", nv * 4, [&, j](ChunkedOutput& o) {
+                              o.records(nv, 4, [&, j](char* p, size_t begin, size_t end) {
+                                  for (size_t v = begin; v < end; ++v, p += 4) std::memcpy(p, &m.positions[v * d + j], 4);
+                                  return p;
+                              });
+                          }});
     }
-    xml << "<Points>\n<DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    out.records(m.num_vertices(), point_chars(3), each([&](char* p, size_t v) {
-                    p = put_point(p, m, v, 3);
-                    *p = '\n';
-                    return p + 1;
-                }));
-    xml << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-    out.records(m.num_simplices(), index_chars(m.dim), each([&](char* p, size_t s) {
-                    for (int j = 0; j < m.dim; ++j) {
-                        if (j) *p++ = ' ';
-                        p = put_uint(p, m.simplices[s * m.dim + j]);
-                    }
-                    *p = '\n';
-                    return p + 1;
-                }));
-    xml << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-    out.records(m.num_simplices(), io_detail::kMaxUintChars + 1, each([&](char* p, size_t s) {
-                    p = put_uint(p, (s + 1) * static_cast<size_t>(m.dim));
-                    *p = '\n';
-                    return p + 1;
-                }));
-    xml << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-    out.records(m.num_simplices(), 3, each([&](char* p, size_t) {
-                    p = put_uint(p, static_cast<uint64_t>(cell_type));
-                    *p = '\n';
-                    return p + 1;
-                }));
-    xml << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+    arrays.push_back({"type=\"Float32\" NumberOfComponents=\"3\"", nv * 12, [&](ChunkedOutput& o) {
+                          if (d == 3) {
+                              o.bytes(m.positions.data(), nv * 12);
+                              return;
+                          }
+                          o.records(nv, 12, [&](char* p, size_t begin, size_t end) {
+                              for (size_t v = begin; v < end; ++v, p += 12) {
+                                  const float xyz[3] = {m.positions[v * d], d > 1 ? m.positions[v * d + 1] : 0.0f, d > 2 ? m.positions[v * d + 2] : 0.0f};
+                                  std::memcpy(p, xyz, 12);
+                              }
+                              return p;
+                          });
+                      }});
+    // Indices below 2^63: the same bytes as Int64.
+    arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", ns * d * 8, [&](ChunkedOutput& o) { o.bytes(m.simplices.data(), ns * d * 8); }});
+    arrays.push_back({"type=\"Int64\" Name=\"offsets\"", ns * 8, [&](ChunkedOutput& o) {
+                          o.records(ns, 8, [&](char* p, size_t begin, size_t end) {
+                              for (size_t s = begin; s < end; ++s, p += 8) {
+                                  const auto offset = static_cast<int64_t>((s + 1) * d);
+                                  std::memcpy(p, &offset, 8);
+                              }
+                              return p;
+                          });
+                      }});
+    arrays.push_back({"type=\"UInt8\" Name=\"types\"", ns, [&](ChunkedOutput& o) {
+                          o.records(ns, 1, [&](char* p, size_t begin, size_t end) { return static_cast<char*>(std::memset(p, cell_type, end - begin)) + (end - begin); });
+                      }});
+    write_vtu_xml(out.stream(), m, arrays);
+    for (const VtuArray& a : arrays) {
+        out.bytes(&a.size, sizeof a.size);
+        a.write(out);
+    }
+    out.stream() << "\n</AppendedData>\n</VTKFile>\n";
 }
 
 void write_npy(std::ostream& out, const char* descr, size_t rows, int cols, const void* data, size_t bytes) {

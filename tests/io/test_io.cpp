@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include <isohull/cpu/extract.hpp>
@@ -233,6 +234,128 @@ TEST_F(IoFiles, MeshWriters) {
     EXPECT_NE(error_of([&] { write_mesh((dir / "m.xyz").string(), m); }).find("unknown output format"), std::string::npos);
     // No temporaries are left behind.
     for (const auto& f : std::filesystem::directory_iterator(dir)) EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos);
+}
+
+// A reader for the .vtu files write_mesh writes (raw appended data, UInt64 headers), enough to
+// check that their arrays hold the mesh: each DataArray element's attributes, and its bytes.
+struct VtuFile {
+    struct Array {
+        std::map<std::string, std::string> attributes;
+        std::string bytes;
+    };
+    std::string points, cells;  // NumberOfPoints, NumberOfCells
+    std::vector<Array> arrays;  // in the order of their elements
+    std::string problem;        // empty when the file was read
+
+    const Array* named(const std::string& name) const {
+        for (const Array& a : arrays)
+            if (a.attributes.count("Name") && a.attributes.at("Name") == name) return &a;
+        return nullptr;
+    }
+};
+
+// name="value" pairs of an XML element.
+std::map<std::string, std::string> xml_attributes(const std::string& element) {
+    std::map<std::string, std::string> out;
+    for (size_t eq = element.find("=\""); eq != std::string::npos; eq = element.find("=\"", eq)) {
+        const size_t name = element.rfind(' ', eq) + 1, end = element.find('"', eq + 2);
+        out[element.substr(name, eq - name)] = element.substr(eq + 2, end - eq - 2);
+        eq = end;
+    }
+    return out;
+}
+
+VtuFile read_vtu(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    VtuFile f;
+    auto fail = [&](const char* why) {
+        f.problem = why;
+        return f;
+    };
+    const std::string start = "<AppendedData encoding=\"raw\">\n_", trailer = "\n</AppendedData>\n</VTKFile>\n";
+    const size_t data = text.find(start);
+    if (data == std::string::npos) return fail("no raw appended data");
+    const std::string xml = text.substr(0, data), header = "header_type=\"UInt64\"";
+    if (xml.find(header) == std::string::npos || xml.find("byte_order=\"LittleEndian\"") == std::string::npos) return fail("not UInt64 little endian");
+    const size_t piece = xml.find("<Piece ");
+    const auto piece_attributes = xml_attributes(xml.substr(piece, xml.find('>', piece) - piece));
+    f.points = piece_attributes.at("NumberOfPoints");
+    f.cells = piece_attributes.at("NumberOfCells");
+    const size_t base = data + start.size();
+    size_t end_of_data = base;
+    for (size_t at = 0; (at = xml.find("<DataArray ", at)) != std::string::npos; ++at) {
+        VtuFile::Array a;
+        a.attributes = xml_attributes(xml.substr(at, xml.find("/>", at) - at));
+        if (a.attributes["format"] != "appended") return fail("an array not appended");
+        const size_t offset = base + std::stoull(a.attributes["offset"]);
+        uint64_t size = 0;
+        if (offset + 8 > text.size()) return fail("an offset past the end");
+        std::memcpy(&size, text.data() + offset, 8);
+        if (offset + 8 + size > text.size()) return fail("an array past the end");
+        a.bytes = text.substr(offset + 8, size);
+        end_of_data = std::max(end_of_data, offset + 8 + size);
+        f.arrays.push_back(std::move(a));
+    }
+    if (text.compare(end_of_data, std::string::npos, trailer) != 0) return fail("no trailer after the last array");
+    return f;
+}
+
+template <class T>
+std::vector<T> values_of(const VtuFile::Array* a) {
+    std::vector<T> v(a ? a->bytes.size() / sizeof(T) : 0);
+    if (a && !v.empty()) std::memcpy(v.data(), a->bytes.data(), v.size() * sizeof(T));
+    return v;
+}
+
+// Binary .vtu read back: points (three coordinates, zero past the mesh's dimension), the
+// coordinates past the third as point data, connectivity, offsets and cell types, from 1D to
+// 6D and for an empty mesh.
+TEST_F(IoFiles, VtuArraysReadBack) {
+    struct Case {
+        std::string expr;
+        std::vector<int64_t> dims;
+        double iso;
+        uint8_t cell_type;
+    };
+    for (const Case& c : {Case{"sin(9*x)", {50}, 0.2, 1}, Case{"x^2+y^2", {31, 29}, 0.3, 3}, Case{"x^2+y^2+z^2", {12, 11, 10}, 0.5, 5},
+                          Case{"x^2+y^2+z^2", {6, 6, 6}, 100, 5}, Case{"x^2+y^2+z^2+t^2", {7, 6, 6, 5}, 0.6, 10},
+                          Case{"x^2+y^2+z^2+t^2+u^2", {5, 5, 4, 4, 4}, 0.7, 2}, Case{"sin(3*x)+cos(2*y)+z*t-u+v", {4, 4, 4, 3, 3, 3}, 0.1, 2}}) {
+        const Volume v = expression_volume(c.expr, c.dims);
+        const Mesh m = extract_cpu(v.field(), {.isovalue = c.iso});
+        const std::string path = (dir / "r.vtu").string();
+        write_mesh(path, m);
+        const VtuFile f = read_vtu(path);
+        SCOPED_TRACE(std::to_string(m.dim) + "D, " + std::to_string(m.num_simplices()) + " simplices");
+        ASSERT_EQ(f.problem, "");
+        EXPECT_EQ(f.points, std::to_string(m.num_vertices()));
+        EXPECT_EQ(f.cells, std::to_string(m.num_simplices()));
+        ASSERT_EQ(f.arrays.size(), static_cast<size_t>(std::max(m.dim - 3, 0)) + 4);
+        const VtuFile::Array& points = f.arrays[f.arrays.size() - 4];
+        EXPECT_EQ(points.attributes.at("type"), "Float32");
+        EXPECT_EQ(points.attributes.at("NumberOfComponents"), "3");
+        const auto xyz = values_of<float>(&points);
+        ASSERT_EQ(xyz.size(), m.num_vertices() * 3);
+        for (size_t i = 0; i < m.num_vertices(); ++i)
+            for (int j = 0; j < 3; ++j) ASSERT_EQ(xyz[i * 3 + j], j < m.dim ? m.positions[i * m.dim + j] : 0.0f);
+        for (int j = 3; j < m.dim; ++j) {
+            const auto* a = f.named("coordinate" + std::to_string(j));
+            ASSERT_TRUE(a);
+            EXPECT_EQ(a->attributes.at("type"), "Float32");
+            const auto coordinate = values_of<float>(a);
+            ASSERT_EQ(coordinate.size(), m.num_vertices());
+            for (size_t i = 0; i < m.num_vertices(); ++i) ASSERT_EQ(coordinate[i], m.positions[i * m.dim + j]);
+        }
+        const auto connectivity = values_of<int64_t>(f.named("connectivity"));
+        EXPECT_TRUE(std::equal(connectivity.begin(), connectivity.end(), m.simplices.begin(), m.simplices.end()));
+        const auto offsets = values_of<int64_t>(f.named("offsets"));
+        ASSERT_EQ(offsets.size(), m.num_simplices());
+        for (size_t s = 0; s < offsets.size(); ++s) ASSERT_EQ(offsets[s], static_cast<int64_t>((s + 1) * m.dim));
+        const auto types = values_of<uint8_t>(f.named("types"));
+        EXPECT_EQ(types, std::vector<uint8_t>(m.num_simplices(), c.cell_type));
+        for (const char* name : {"connectivity", "offsets"}) EXPECT_EQ(f.named(name)->attributes.at("type"), "Int64");
+        EXPECT_EQ(f.named("types")->attributes.at("type"), "UInt8");
+    }
 }
 
 // The writers format their files in chunks on a pool: a mesh of many chunks and rounds of them

@@ -1,7 +1,9 @@
 // Mesh output by file extension: .ply (binary little endian, 3D), .obj (2D lines, 3D
 // triangles), .off (Geomview OFF in 3D, 4OFF in 4D, nOFF otherwise), .vtu (VTK XML
-// unstructured grid, any dimension; coordinates past the third as point data), .npy (NAME.vertices.npy
-// and NAME.simplices.npy). Always written to a temporary name and renamed. Text coordinates are
+// unstructured grid, any dimension, its arrays in raw appended data with UInt64 sizes: Float32
+// points of three coordinates, those past the third as Float32 point data coordinate3, ...;
+// Int64 connectivity and offsets, UInt8 cell types), .npy (NAME.vertices.npy and
+// NAME.simplices.npy). Always written to a temporary name and renamed. Text coordinates are
 // printf's "%.9g" of each float, which reads back as the same float. The files are built in
 // large chunks, formatted on `threads` threads and written in order: the bytes do not depend on
 // the thread count.
