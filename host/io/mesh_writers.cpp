@@ -26,13 +26,15 @@ static_assert(std::endian::native == std::endian::little, "the .ply, .vtu and .n
 namespace {
 
 // A mesh's records, formatted in chunks on a pool and written in chunk order, so that the bytes
-// do not depend on the thread count: one write a chunk (up to half a megabyte) instead of a
-// stream insertion a number. While the pool formats a round of chunks, one of its threads writes
-// the round before, so that the copy into the page cache overlaps the formatting; a round has
-// enough chunks to keep the other threads busy meanwhile.
+// do not depend on the thread count: one write a chunk (up to a quarter of a megabyte) instead
+// of a stream insertion a number. While the pool formats a round of chunks, one of its threads
+// writes the round before, so that the copy into the page cache overlaps the formatting. A
+// round has four chunks a thread, and two: at a round's end the threads wait for the slowest,
+// which costs less the more and the smaller the chunks are; smaller chunks would take more
+// write calls.
 class ChunkedOutput {
 public:
-    ChunkedOutput(std::ostream& out, int threads) : out_(out), pool_(threads), per_round_(2 * std::max(threads, 1) + 2) {
+    ChunkedOutput(std::ostream& out, int threads) : out_(out), pool_(threads), per_round_(4 * std::max(threads, 1) + 2) {
         for (auto& r : rounds_) r.resize(per_round_);
     }
 
@@ -67,7 +69,7 @@ public:
     }
 
 private:
-    static constexpr size_t kChunkBytes = size_t(512) << 10;  // the most a chunk may need
+    static constexpr size_t kChunkBytes = size_t(256) << 10;  // the most a chunk may need
     struct Chunk {
         std::unique_ptr<char[]> data;
         size_t capacity = 0, size = 0;
