@@ -204,7 +204,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     // A mapped input that shrank during the run read as zeros past its new end: nothing of
     // this run can be trusted, so nothing is written.
     if (!volume.data.intact()) throw std::runtime_error(a.input + ": the file shrank while it was read; no output written");
-    if (!a.out.empty()) write_mesh(a.out, mesh, normals);
+    if (!a.out.empty()) write_mesh(a.out, mesh, normals, {.threads = a.threads});
     r.write_seconds = seconds_since(t_write);
 }
 
