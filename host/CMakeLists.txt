@@ -6,6 +6,7 @@
 #   isohull::vulkan     the Vulkan compute extractor and the embedding API (when found)
 #   isohull::extractor  the backend chosen at run time (cpu, vulkan, auto)
 #   isohull::io         volume readers and mesh writers (needs zlib, libdeflate and muparser)
+#   isohull::slice      slices of a mesh by a hyperplane, time layers, the sliceable mesh file
 # and the programs on top: the command line, the examples, the Python module.
 set(public_include $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set(ISOHULL_EXPORTED_TARGETS isohull_tables)
@@ -26,6 +27,9 @@ target_link_libraries(isohull_validate PUBLIC isohull_core)
 
 isohull_library(cpu cpu/extract.cpp cpu/normals.cpp)
 target_link_libraries(isohull_cpu PUBLIC isohull_core)
+
+isohull_library(slice slice/hyperplane.cpp slice/slicer.cpp slice/slice.cpp slice/mesh_file.cpp)
+target_link_libraries(isohull_slice PUBLIC isohull_core)
 
 # The Vulkan backend needs the Vulkan headers and glslangValidator (Debian: libvulkan-dev,
 # glslang-tools); without them isohull builds CPU-only.

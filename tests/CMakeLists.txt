@@ -53,6 +53,10 @@ add_executable(test_validate validate/test_mesh_checks.cpp)
 target_link_libraries(test_validate PRIVATE isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_validate DISCOVERY_TIMEOUT 60)
 
+add_executable(test_slice slice/test_slice.cpp)
+target_link_libraries(test_slice PRIVATE isohull_test_support isohull_slice isohull_cpu GTest::gtest_main)
+gtest_discover_tests(test_slice DISCOVERY_TIMEOUT 60)
+
 add_executable(test_io io/test_io.cpp io/test_mapped_input.cpp)
 target_link_libraries(test_io PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB)
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)

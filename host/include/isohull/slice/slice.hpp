@@ -1,0 +1,114 @@
+// Slices of an isosurface: the intersection of a (d-1)-simplicial mesh in R^d with a hyperplane,
+// a (d-2)-simplicial mesh in R^(d-1). A 3D field over time is one 4D field; its 4D isosurface
+// sliced at t = c is the surface at time c, between stored time steps too (the paper's §5.1).
+//
+// Each mesh simplex with p vertices below the plane and q above (p, q >= 1) meets it in a
+// product of simplices, Delta^(p-1) x Delta^(q-1), triangulated by the staircase rule with the
+// below and the above vertices each sorted by their global vertex id: simplices sharing a face
+// cut it alike, so the slice has no cracks. The slice's orientation is derived from the vertex
+// order and the sides, without floating determinants: like the extraction's, each slice simplex's
+// normal (within the plane, in the output coordinates) points towards lower field values.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <isohull/core/grid.hpp>
+
+namespace isohull {
+
+// The points x of R^dim with normal . x = offset. "Below" is normal . x < offset.
+struct Hyperplane {
+    int dim = 0;
+    std::array<double, kMaxGridDim> normal{};
+    double offset = 0;
+
+    // x_a = value. Throws std::invalid_argument for an axis outside [0, dim).
+    static Hyperplane axis(int dim, int a, double value);
+    // Throws std::invalid_argument for a dimension outside [1, kMaxGridDim], a normal of another
+    // length, a zero or non-finite normal or a non-finite offset.
+    static Hyperplane through(int dim, std::span<const double> normal, double offset);
+
+    // The axis a when the normal has one non-zero component, a; otherwise -1.
+    int aligned_axis() const;
+};
+
+// Throws std::invalid_argument naming what is wrong with h (as Hyperplane::through does).
+void check_hyperplane(const Hyperplane& h);
+
+// The output coordinates: slice vertex x (a point of the plane) has coordinates f_i . x for
+// i = 0 .. dim-2, where f_0 .. f_(dim-2) are the rows returned here, an orthonormal basis of the
+// plane's directions: Gram-Schmidt, after the unit normal, of the standard basis vectors
+// without e_k, in axis order, where k is the axis of the normal's largest component (the first
+// such). For an axis plane x_a = c the rows are e_0 .. e_(a-1), e_(a+1) .. e_(dim-1) exactly: the
+// coordinates are x's own without x_a. A point of R^dim back from coordinates y:
+// x = sum_i y_i f_i + offset * normal / |normal|^2.
+std::array<std::array<double, kMaxGridDim>, kMaxGridDim - 1> slice_frame(const Hyperplane& h);
+
+// edge_of_vertex of a slice vertex that names no grid face (see slice_mesh).
+inline constexpr uint64_t kNoGridEdge = UINT64_MAX;
+
+struct SliceOptions {
+    // The grid the mesh was extracted from (its edge_of_vertex names that grid's edges). With it,
+    // a slice by an axis plane x_a = c names in edge_of_vertex a face of sliced_grid(grid, a) that
+    // holds the vertex, as lower_vertex * (dim - 1) + axis: the smallest grid face holding both
+    // grid edges of the crossed mesh edge, by its lowest vertex and lowest free axis (for a vertex
+    // on a grid edge, exactly that edge; a vertex on a grid vertex takes an axis along which that
+    // vertex is inside the grid where there is one). validate_mesh(slice, sliced_grid(grid, a))
+    // then checks the slice's boundary against the grid's. Without a grid, or for any other
+    // plane, every vertex has kNoGridEdge.
+    std::optional<GridShape> grid;
+};
+
+// The slice of `mesh` (dim >= 2) by h (h.dim == mesh.dim): a mesh of dimension mesh.dim - 1, in
+// the coordinates of slice_frame(h).
+//
+// - Vertices: one per crossed mesh edge, welded (identified by the edge's two vertex ids), at
+//   the point where the plane cuts it, interpolated in double from the float endpoints (from
+//   the endpoint of lower id) and rounded to float once.
+// - Vertices on the plane (normal . x == offset, computed in double from the float position):
+//   the plane is taken at offset + epsilon, so they count as below, unless no vertex of the
+//   mesh's simplices lies above (the plane is at the mesh's largest extent along the normal);
+//   then at offset - epsilon, and they count as above. An edge from such a vertex meets the
+//   plane at the vertex itself: the slice vertex has its coordinates (no interpolation
+//   round-off) and is welded by it. Pieces that collapse onto repeated vertices are dropped,
+//   and pieces that lie in a mesh face in the plane and come twice (from both sides of a fold
+//   along the plane) are dropped both. Slicing a 4D isosurface at a stored time step (with the
+//   coordinate snap_to_grid gives) therefore gives that frame's own 3D isosurface, by Lemma 2.
+// - Order: vertices by their first use in the output simplices; simplices by mesh simplex, then
+//   staircase path. The same input gives the same bytes.
+// Throws std::invalid_argument for a mesh of dimension below 2, a plane of another dimension
+// or a bad plane.
+Mesh slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& options = {});
+
+// The grid without axis a (a lower-dimensional grid of the same spacing and origin per axis).
+GridShape sliced_grid(const GridShape& grid, int a);
+
+// The coordinate of grid layer k along axis a as the extractors compute a grid vertex's
+// coordinate, in float: float(origin[a]) + float(spacing[a]) * float(k).
+double grid_coordinate(const GridShape& grid, int a, int64_t k);
+
+// value, or the grid_coordinate of the grid layer along axis a within float rounding of it
+// (2^-18 of the axis's extent): slicing at a stored layer hits the mesh vertices there exactly.
+double snap_to_grid(const GridShape& grid, int a, double value);
+
+// Time layers, t the slowest axis (d-1): simplices of layer k come from the cells between
+// t-index k and k+1. A simplex's layer is the smallest t-index of the lower grid vertices of its
+// vertices' edges. Returns grid.size[d-1] + 1 offsets: the simplices of layer k are
+// [offsets[k], offsets[k+1]). An extracted mesh is in layer order already (cells in linear
+// order); throws std::invalid_argument for a mesh out of layer order, of another dimension than
+// the grid's, or naming edges outside the grid. One pass over the simplices.
+std::vector<uint64_t> layer_offsets(const Mesh& mesh, const GridShape& grid);
+
+// slice_mesh(mesh, Hyperplane::axis(d, d - 1, t), {.grid = grid}), byte for byte, from the
+// simplices of the one or two layers whose time range holds t alone: its time depends on those
+// layers' sizes, not on the number of time steps (no pass over the whole mesh). The mesh must
+// be extracted from `grid` (every vertex used, on its grid edge) and `offsets` its
+// layer_offsets. Throws std::invalid_argument for offsets of another size or total, or for t
+// outside the grid's time range (beyond float rounding).
+Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t);
+
+}  // namespace isohull

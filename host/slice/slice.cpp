@@ -1,0 +1,115 @@
+// slice_mesh over the whole mesh; time layers and slice_time over the layers at one time.
+#include <isohull/slice/slice.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "slicer.hpp"
+
+namespace isohull {
+
+using slice_detail::Slicer;
+
+Mesh slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& options) {
+    check_hyperplane(h);
+    Slicer slicer(mesh, h, options.grid);
+    const uint64_t n = mesh.num_simplices();
+    slicer.run(0, n, false);
+    // Nothing above: the plane is at the mesh's top, where offset + epsilon meets nothing, and
+    // the vertices on it are sliced from below instead.
+    if (!slicer.saw_above() && slicer.saw_on()) {
+        slicer.reset();
+        slicer.run(0, n, true);
+    }
+    return slicer.finish();
+}
+
+std::vector<uint64_t> layer_offsets(const Mesh& mesh, const GridShape& grid) {
+    check_grid_shape(grid);
+    const int d = grid.dim;
+    if (mesh.dim != d) throw std::invalid_argument("the grid is " + std::to_string(d) + "D; the mesh is " + std::to_string(mesh.dim) + "D");
+    const uint64_t frame = static_cast<uint64_t>(grid.num_vertices() / grid.size[d - 1]);  // vertices per time step
+    const uint64_t limit = static_cast<uint64_t>(grid.num_vertices()) * static_cast<uint64_t>(d);
+    const auto layers = static_cast<uint64_t>(grid.size[d - 1]);
+    std::vector<uint64_t> offsets(layers + 1, 0);
+    uint64_t current = 0;
+    const uint64_t n = mesh.num_simplices(), nv = mesh.num_vertices();
+    for (uint64_t s = 0; s < n; ++s) {
+        uint64_t layer = UINT64_MAX;
+        for (int j = 0; j < d; ++j) {
+            const uint64_t v = mesh.simplices[s * d + j];
+            if (v >= nv || v >= mesh.edge_of_vertex.size()) throw std::invalid_argument("simplex " + std::to_string(s) + " names a missing vertex");
+            const uint64_t e = mesh.edge_of_vertex[v];
+            if (e >= limit) throw std::invalid_argument("vertex " + std::to_string(v) + " names an edge outside the grid");
+            layer = std::min(layer, e / static_cast<uint64_t>(d) / frame);
+        }
+        if (layer < current)
+            throw std::invalid_argument("simplex " + std::to_string(s) + " is in time layer " + std::to_string(layer) + ", after layer " + std::to_string(current) +
+                                        ": the mesh is not in time order");
+        for (; current < layer; ++current) offsets[current + 1] = s;
+    }
+    for (; current < layers; ++current) offsets[current + 1] = n;
+    return offsets;
+}
+
+namespace {
+
+struct LayerRange {
+    uint64_t first = 0, last = 0;  // layers [first, last]
+    bool empty = true;
+};
+
+// The layers whose time range, widened by float rounding, holds t: the others have every
+// vertex strictly on one side of it.
+LayerRange layers_at(const GridShape& grid, double t) {
+    const int a = grid.dim - 1;
+    const int64_t n = grid.size[a];
+    const double o = grid.origin[a], s = grid.spacing[a];
+    const double tol = std::ldexp(std::abs(o) + std::abs(s) * static_cast<double>(n - 1), -18);
+    const double lo = std::min(o, o + s * static_cast<double>(n - 1)), hi = std::max(o, o + s * static_cast<double>(n - 1));
+    if (!(t >= lo - tol && t <= hi + tol))
+        throw std::invalid_argument("time " + std::to_string(t) + " is outside the data (" + std::to_string(lo) + " to " + std::to_string(hi) + ")");
+    LayerRange r;
+    if (n < 2) return r;
+    const double u = std::floor((t - o) / s);
+    const int64_t k = std::isfinite(u) ? static_cast<int64_t>(std::clamp(u, 0.0, static_cast<double>(n - 2))) : 0;
+    for (int64_t j = std::max<int64_t>(0, k - 1); j <= std::min<int64_t>(n - 2, k + 1); ++j) {
+        const double g0 = o + s * static_cast<double>(j), g1 = o + s * static_cast<double>(j + 1);
+        if (t < std::min(g0, g1) - tol || t > std::max(g0, g1) + tol) continue;
+        if (r.empty) r.first = static_cast<uint64_t>(j);
+        r.last = static_cast<uint64_t>(j);
+        r.empty = false;
+    }
+    return r;
+}
+
+}  // namespace
+
+Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t) {
+    check_grid_shape(grid);
+    const int d = grid.dim;
+    if (d < 2 || mesh.dim != d) throw std::invalid_argument("slice_time needs a mesh and a grid of one dimension, 2 or more");
+    if (grid.spacing[d - 1] == 0 || !std::isfinite(grid.spacing[d - 1])) throw std::invalid_argument("the grid's time spacing is zero");
+    const auto layers = static_cast<uint64_t>(grid.size[d - 1]);
+    if (offsets.size() != layers + 1 || offsets.front() != 0 || offsets.back() != mesh.num_simplices())
+        throw std::invalid_argument("the layer offsets do not match the mesh and grid (" + std::to_string(offsets.size()) + " offsets for " +
+                                    std::to_string(layers) + " time steps)");
+    const Hyperplane plane = Hyperplane::axis(d, d - 1, t);
+    const LayerRange r = layers_at(grid, t);
+    Slicer slicer(mesh, plane, grid);
+    if (r.empty) return slicer.finish();
+    const uint64_t begin = offsets[r.first], end = offsets[r.last + 1];
+    if (begin > end || end > mesh.num_simplices()) throw std::invalid_argument("the layer offsets decrease");
+    slicer.run(begin, end, false);
+    // The layers beyond the range on the later side have every vertex above t: slice_mesh's
+    // test of the whole mesh for a vertex above, from the offsets alone.
+    const bool later_above = grid.spacing[d - 1] > 0 ? end < mesh.num_simplices() : begin > 0;
+    if (!slicer.saw_above() && slicer.saw_on() && !later_above) {
+        slicer.reset();
+        slicer.run(begin, end, true);
+    }
+    return slicer.finish();
+}
+
+}  // namespace isohull

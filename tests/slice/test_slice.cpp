@@ -1,0 +1,244 @@
+// Slices of isosurfaces by hyperplanes: exact at stored grid layers (Lemma 2: the d-dimensional
+// patch restricted to a facet is the facet's own patch), valid oriented manifolds between them
+// and for oblique planes, the time layers' slice byte for byte the whole mesh's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <stdexcept>
+
+#include <isohull/cpu/extract.hpp>
+#include <isohull/slice/slice.hpp>
+#include <isohull/validate/mesh_checks.hpp>
+
+#include "slice/slice_support.hpp"
+#include "support/fields.hpp"
+#include "support/mesh_compare.hpp"
+
+namespace isohull {
+namespace {
+
+using test::same_mesh;
+using test::same_oriented_set;
+using test::shape_of;
+
+// An isovalue equal to no value of v, so that no crossing sits on a grid vertex.
+template <class T>
+double isovalue_off(const std::vector<T>& v, double iso) {
+    for (bool hit = true; hit;) {
+        hit = std::find(v.begin(), v.end(), static_cast<T>(iso)) != v.end();
+        if (hit) iso = std::nextafter(iso, 2.0);
+    }
+    return iso;
+}
+
+// Slicing at grid layer k along axis a gives the facet's own extraction: the same vertices bit
+// for bit, naming the facet's grid edges, and the same oriented simplices. The facet's
+// extraction takes the pure-hull table: the 3D default table's opposite-corner exception is
+// the 3-cube's own, and a 4-cube's hull restricted to its facet is the pure one (Lemma 2).
+void expect_facets_exact(const ScalarField& f, double iso, bool pure, const std::string& what) {
+    const Mesh m = extract_cpu(f, {.isovalue = iso, .pure_hull = pure});
+    ASSERT_GT(m.num_simplices(), 0u) << what;
+    const int d = f.shape.dim;
+    const auto layers = layer_offsets(m, f.shape);
+    for (int a = 0; a < d; ++a)
+        for (int64_t k = 0; k < f.shape.size[a]; ++k) {
+            const double at = snap_to_grid(f.shape, a, f.shape.origin[a] + f.shape.spacing[a] * static_cast<double>(k));
+            const Mesh slice = slice_mesh(m, Hyperplane::axis(d, a, at), {.grid = f.shape});
+            const Mesh facet = extract_cpu(test::facet_of(f, a, k), {.isovalue = iso, .pure_hull = true});
+            EXPECT_TRUE(same_oriented_set(slice, facet)) << what << " axis " << a << " layer " << k;
+            if (a == d - 1) {
+                EXPECT_TRUE(same_mesh(slice_time(m, f.shape, layers, at), slice)) << what << " layer " << k;
+            }
+        }
+}
+
+TEST(Slice, StoredLayersOfRandom4DFieldsAreTheirFacetsExtractions) {
+    for (uint64_t seed = 1; seed <= 6; ++seed) {
+        const GridShape s = shape_of({6, 5, 7, 4}, seed % 2 ? test::Placement::skewed : test::Placement::unit);
+        const auto v = test::random_values<float>(s, seed);
+        const double iso = isovalue_off(v, 0.05 * static_cast<double>(seed) - 0.2);
+        const auto f = ScalarField::dense(s, ScalarType::f32, v.data());
+        expect_facets_exact(f, iso, false, "seed " + std::to_string(seed));
+        expect_facets_exact(f, iso, true, "pure, seed " + std::to_string(seed));
+    }
+}
+
+// The same in 2D to 5D slices (contours of 3D fields, 4D isosurfaces of 5D ones).
+TEST(Slice, StoredLayersAreFacetExtractionsInEveryDimension) {
+    for (const GridShape& s : {shape_of({5, 6}), shape_of({7, 6, 5}, test::Placement::skewed), shape_of({4, 3, 4, 3, 4}, test::Placement::skewed)})
+        for (uint64_t seed = 1; seed <= 3; ++seed) {
+            const auto v = test::random_values<float>(s, seed * 7 + s.dim);
+            const double iso = isovalue_off(v, 0.1 * static_cast<double>(seed) - 0.2);
+            expect_facets_exact(ScalarField::dense(s, ScalarType::f32, v.data()), iso, false, std::to_string(s.dim) + "D seed " + std::to_string(seed));
+        }
+}
+
+TEST(Slice, StoredTimesOfA4DSphereAreItsFrames) {
+    GridShape s = test::centered_cube(4, 12);
+    s.spacing[3] = 0.15;
+    s.origin[3] = -0.8;
+    const auto v = test::squared_distance<float>(s);
+    expect_facets_exact(ScalarField::dense(s, ScalarType::f32, v.data()), isovalue_off(v, 0.503), false, "sphere");
+}
+
+
+// Boundary ridges lie in a boundary facet of the grid by their positions too: every vertex
+// there has the facet's float coordinate exactly (interpolated between equal coordinates).
+::testing::AssertionResult boundary_on_grid_by_position(const Mesh& m, const GridShape& g) {
+    const int n = m.dim;
+    std::map<std::vector<uint64_t>, int> ridges;
+    for (uint64_t s = 0; s < m.num_simplices(); ++s)
+        for (int omit = 0; omit < n; ++omit) {
+            std::vector<uint64_t> r;
+            for (int j = 0; j < n; ++j)
+                if (j != omit) r.push_back(m.simplices[s * n + j]);
+            std::sort(r.begin(), r.end());
+            ++ridges[r];
+        }
+    for (const auto& [r, count] : ridges) {
+        if (count != 1) continue;
+        bool on = false;
+        for (int b = 0; b < n && !on; ++b)
+            for (int64_t k : {int64_t(0), g.size[b] - 1}) {
+                const auto at = static_cast<float>(grid_coordinate(g, b, k));
+                on |= std::all_of(r.begin(), r.end(), [&](uint64_t v) { return m.positions[v * n + b] == at; });
+            }
+        if (!on) return ::testing::AssertionFailure() << "a boundary ridge at vertex " << r[0] << " lies inside the grid";
+    }
+    return ::testing::AssertionSuccess();
+}
+
+// validate_mesh's checks, every one; the boundary against `grid` unless it is closed.
+::testing::AssertionResult valid_slice(const Mesh& m, const GridShape& grid) {
+    const MeshReport r = validate_mesh(m, grid);
+    if (!(r.simplicial_complex && r.pseudo_manifold && r.vertex_links && r.oriented && r.boundary_on_grid_boundary))
+        return ::testing::AssertionFailure() << "validate_mesh: " << r.problem;
+    std::vector<bool> used(m.num_vertices(), false);
+    for (uint64_t v : m.simplices) used[v] = true;
+    if (std::find(used.begin(), used.end(), false) != used.end()) return ::testing::AssertionFailure() << "a vertex is in no simplex";
+    return boundary_on_grid_by_position(m, grid);
+}
+
+TEST(Slice, BetweenTimeStepsRandom4DFieldsGiveValidSurfaces) {
+    for (uint64_t seed = 1; seed <= 6; ++seed) {
+        const GridShape s = shape_of({6, 5, 7, 4}, seed % 2 ? test::Placement::skewed : test::Placement::unit);
+        const auto v = test::random_values<float>(s, seed + 100);
+        const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = isovalue_off(v, 0.03 * static_cast<double>(seed))});
+        const auto layers = layer_offsets(m, s);
+        for (double step : {0.25, 0.5, 0.731, 1.001, 2.999}) {
+            const double t = s.origin[3] + s.spacing[3] * step;
+            const Mesh slice = slice_time(m, s, layers, t);
+            const std::string what = "seed " + std::to_string(seed) + " t " + std::to_string(step);
+            EXPECT_GT(slice.num_simplices(), 0u) << what;
+            EXPECT_TRUE(valid_slice(slice, sliced_grid(s, 3))) << what;
+            EXPECT_TRUE(same_mesh(slice, slice_mesh(m, Hyperplane::axis(4, 3, t), {.grid = s}))) << what;
+        }
+    }
+}
+
+// A sphere of radius 1/2 moving along x through [-1, 1]^4: at any time its slice is a closed
+// surface (Euler characteristic 2) with the sphere's area, its normals pointing inwards.
+TEST(Slice, AMovingSphereBetweenTimeStepsHasTheRightTopologyAndArea) {
+    GridShape s = test::centered_cube(4, 26);
+    s.size[3] = 11;
+    s.spacing[3] = 0.2;
+    std::vector<float> v(static_cast<size_t>(s.num_vertices()));
+    for (int64_t i = 0; i < s.num_vertices(); ++i) {
+        double x[4];
+        for (int64_t a = 0, rest = i; a < 4; rest /= s.size[a], ++a) x[a] = s.origin[a] + s.spacing[a] * static_cast<double>(rest % s.size[a]);
+        v[i] = static_cast<float>((x[0] - 0.4 * x[3]) * (x[0] - 0.4 * x[3]) + x[1] * x[1] + x[2] * x[2]);
+    }
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.25});
+    const auto layers = layer_offsets(m, s);
+    for (double t : {-0.77, -0.1234, 0.05, 0.61, 0.93}) {
+        const Mesh slice = slice_time(m, s, layers, t);
+        const GridShape g = sliced_grid(s, 3);
+        ASSERT_TRUE(valid_slice(slice, g)) << t;
+        EXPECT_EQ(validate_mesh(slice, g).euler_characteristic, 2) << t;
+        EXPECT_EQ(validate_mesh(slice, g).boundary_ridges, 0) << t;
+        double area = 0;
+        for (uint64_t k = 0; k < slice.num_simplices(); ++k) area += test::simplex_volume(slice, k);
+        // The 4D hull patches have a few tetrahedra whose normal leans away from the gradient
+        // (here 2 of 3,765 at t = -0.77); their pieces do too.
+        const test::Inwardness in = test::inwardness(slice, {0.4 * t, 0, 0});
+        EXPECT_GT(in.inward_share, 0.99) << t;
+        EXPECT_NEAR(in.enclosed, 4 * std::numbers::pi / 3 * 0.125, 0.04 * 4 * std::numbers::pi / 3 * 0.125) << t;  // inscribed: 2.5% less
+        EXPECT_NEAR(area, std::numbers::pi, 0.02 * std::numbers::pi) << t;
+    }
+}
+
+// The sphere x^2 + .. = 0.503 in d dimensions, its mesh, and the checks of its slice by (n, c):
+// closed, every check of validate_mesh, each piece's normal towards the sphere's centre (the
+// origin, whose frame coordinates are 0), and the Euler characteristic of a (d-2)-sphere.
+void expect_sphere_slice(const Mesh& m, const std::vector<double>& n, double c) {
+    const int d = m.dim;
+    const Hyperplane h = Hyperplane::through(d, n, c);
+    const Mesh slice = slice_mesh(m, h);
+    std::string what = std::to_string(d) + "D, offset " + std::to_string(c) + ", normal";
+    for (double x : n) what += " " + std::to_string(x);
+    ASSERT_GT(slice.num_simplices(), 0u) << what;
+    GridShape any_grid;  // a closed slice has no boundary to check against a grid
+    any_grid.dim = d - 1;
+    const MeshReport r = validate_mesh(slice, any_grid);
+    EXPECT_TRUE(r.ok()) << what << ": " << r.problem;
+    EXPECT_EQ(r.boundary_ridges, 0) << what;
+    EXPECT_EQ(r.euler_characteristic, d - 1 == 3 ? 2 : 0) << what;
+    // Every piece of some size points to the centre (pieces a float apart from the plane's
+    // neighbours can round to nothing), and together they enclose the section's ball.
+    for (uint64_t k = 0; k < slice.num_simplices(); ++k)
+        if (test::simplex_volume(slice, k) > 1e-12) ASSERT_GT(test::towards(slice, k, std::vector<double>(d - 1, 0.0)), 0) << what << " piece " << k;
+    const double radius2 = 0.503 - c * c / std::inner_product(n.begin(), n.end(), n.begin(), 0.0);
+    const double ball = d - 1 == 2 ? std::numbers::pi * radius2 : d - 1 == 3 ? 4 * std::numbers::pi / 3 * radius2 * std::sqrt(radius2) : std::numbers::pi * std::numbers::pi / 2 * radius2 * radius2;
+    // The 5D grid has 8 vertices an axis, 2.5 cells a radius: its sections' volume is 25% short.
+    EXPECT_NEAR(test::inwardness(slice, std::vector<double>(d - 1, 0.0)).enclosed, ball, (d == 5 ? 0.3 : 0.1) * ball) << what;
+    if (d - 1 == 2) {  // closed curves: each vertex in two segments
+        std::vector<int> uses(slice.num_vertices(), 0);
+        for (uint64_t v : slice.simplices) ++uses[v];
+        EXPECT_TRUE(std::all_of(uses.begin(), uses.end(), [](int u) { return u == 2; })) << what;
+    }
+    // The vertices lie on the sphere's section.
+    for (uint64_t v = 0; v < slice.num_vertices(); ++v) {
+        double r2 = 0;
+        for (int j = 0; j < d - 1; ++j) r2 += slice.positions[v * (d - 1) + j] * slice.positions[v * (d - 1) + j];
+        EXPECT_NEAR(std::sqrt(r2), std::sqrt(radius2), 0.08) << what;
+    }
+}
+
+Mesh sphere_mesh(int d, int64_t n) {
+    const GridShape s = test::centered_cube(d, n);
+    const auto v = test::squared_distance<float>(s);
+    return extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.503});
+}
+
+TEST(Slice, ObliquePlanesCutA3DSphereInClosedCurves) {
+    const Mesh m = sphere_mesh(3, 21);
+    for (const std::vector<double>& n : {std::vector<double>{1, 2, 3}, {0.3, -1, 0.2}, {-1, -1, 1}, {0, 1, 1e-3}, {0, 0, -1}})
+        for (double c : {0.0, 0.3, -0.5}) {
+            const double len = std::sqrt(std::inner_product(n.begin(), n.end(), n.begin(), 0.0));
+            expect_sphere_slice(m, n, c * len);
+        }
+}
+
+TEST(Slice, ObliquePlanesCutA4DSphereInClosedSurfaces) {
+    const Mesh m = sphere_mesh(4, 13);
+    for (const std::vector<double>& n : {std::vector<double>{1, 2, 3, 4}, {0.3, -1, 0.2, 0.1}, {-1, -1, 1, 1}, {0, 0, 0, 1}, {0, -2, 0, 0}})
+        for (double c : {0.0, 0.25, -0.4}) {
+            const double len = std::sqrt(std::inner_product(n.begin(), n.end(), n.begin(), 0.0));
+            expect_sphere_slice(m, n, c * len);
+        }
+}
+
+TEST(Slice, ObliquePlanesCutA5DSphereInClosed3Manifolds) {
+    const Mesh m = sphere_mesh(5, 8);
+    for (const std::vector<double>& n : {std::vector<double>{1, 2, 3, 4, 5}, {0.3, -1, 0.2, 0.1, -0.7}, {0, 0, 0, 0, 1}})
+        for (double c : {0.0, 0.2}) {
+            const double len = std::sqrt(std::inner_product(n.begin(), n.end(), n.begin(), 0.0));
+            expect_sphere_slice(m, n, c * len);
+        }
+}
+
+}  // namespace
+}  // namespace isohull
