@@ -59,6 +59,36 @@ std::vector<Staircase> staircases(int d, int p) {
     return out;
 }
 
+// Whether faces [begin, end) of `links` (k vertices each) are one piece through their shared
+// (k-1)-faces.
+template <class Links>
+bool connected(const Links& links, size_t begin, size_t end, int k) {
+    const size_t count = end - begin;
+    std::vector<size_t> root(count);
+    for (size_t i = 0; i < count; ++i) root[i] = i;
+    auto find = [&](size_t x) {
+        while (root[x] != x) x = root[x] = root[root[x]];
+        return x;
+    };
+    std::vector<std::pair<std::array<uint64_t, kMaxGridDim - 1>, size_t>> sub;
+    for (size_t i = 0; i < count; ++i)
+        for (int omit = 0; omit < k; ++omit) {
+            std::array<uint64_t, kMaxGridDim - 1> f;
+            f.fill(UINT64_MAX);
+            for (int m = 0, c = 0; m < k; ++m)
+                if (m != omit) f[c++] = links[begin + i].second[m];
+            sub.emplace_back(f, i);
+        }
+    std::sort(sub.begin(), sub.end());
+    size_t parts = count;
+    for (size_t i = 1; i < sub.size(); ++i) {
+        if (sub[i].first != sub[i - 1].first) continue;
+        const size_t a = find(sub[i].second), b = find(sub[i - 1].second);
+        if (a != b) root[std::max(a, b)] = std::min(a, b), --parts;
+    }
+    return parts <= 1;
+}
+
 }  // namespace
 
 EdgeMap::EdgeMap() : slots_(size_t(1) << 12) {}
@@ -124,9 +154,12 @@ double Slicer::side(uint64_t v) const {
 }
 
 void Slicer::reset() {
-    weld_.clear();
+    crossings_.clear();
     out_ = Mesh{};
     out_.dim = d_ - 1;
+    welds_.clear();
+    at_.clear();
+    keys_.clear();
     on_pieces_.clear();
     saw_above_ = saw_on_ = false;
 }
@@ -154,6 +187,16 @@ void Slicer::cut(const uint64_t* v, bool on_above) {
     };
     by_id(below, p);
     by_id(above, q);
+    // A vertex on the plane is where all its crossed edges meet: those of one simplex are one
+    // sheet through it (welded in finish), whether or not a piece here uses them.
+    for (int i = 0; i < p + q; ++i) {
+        const int on_slot = i < p ? below[i] : above[i - p];
+        if (!on[on_slot]) continue;
+        const int* other = i < p ? above : below;
+        const int count = i < p ? q : p;
+        const uint64_t first = vertex(v[on_slot], v[other[0]], v[on_slot]);
+        for (int k = 1; k < count; ++k) welds_.push_back({v[on_slot], first, vertex(v[on_slot], v[other[k]], v[on_slot])});
+    }
     int order[kMaxGridDim], inversions = 0;
     std::copy(below, below + p, order);
     std::copy(above, above + q, order + p);
@@ -162,46 +205,40 @@ void Slicer::cut(const uint64_t* v, bool on_above) {
     const int column_sign = inversions % 2 ? -1 : 1;
 
     for (const Staircase& path : paths_[p]) {
-        EdgeKey keys[kMaxGridDim - 1];
-        bool repeated = false, all_on = true;
+        std::array<int, kMaxGridDim - 1> bs, as;
+        std::array<uint64_t, kMaxGridDim - 1> at;
+        bool all_on = true;
         for (int m = 0; m < n; ++m) {
-            const int bi = below[path.cells[m][0]], aj = above[path.cells[m][1]];
-            const uint64_t b = v[bi], a = v[aj];
-            // A vertex on the plane is the crossing of all its edges to the other side.
-            keys[m] = on[bi] ? EdgeKey{b, b} : on[aj] ? EdgeKey{a, a} : EdgeKey{std::min(a, b), std::max(a, b)};
-            all_on &= keys[m].lo == keys[m].hi;
-            repeated |= m > 0 && keys[m] == keys[m - 1];  // collapses stay within one row or column
+            bs[m] = below[path.cells[m][0]];
+            as[m] = above[path.cells[m][1]];
+            at[m] = on[bs[m]] ? v[bs[m]] : on[as[m]] ? v[as[m]] : UINT64_MAX;
+            all_on &= at[m] != UINT64_MAX;
         }
-        if (repeated) continue;
-        if (n >= 2 && column_sign * path.sign != want_sign_) std::swap(keys[0], keys[1]);
-        if (all_on) {
-            std::array<uint64_t, kMaxGridDim> ids;
-            ids.fill(UINT64_MAX);
-            for (int m = 0; m < n; ++m)
-                for (int k = m; k >= 0; --k) {  // insertion, keeping the padding last
-                    if (k == 0 || ids[k - 1] <= keys[m].lo) {
-                        ids[k] = keys[m].lo;
-                        break;
-                    }
-                    ids[k] = ids[k - 1];
-                }
-            on_pieces_.emplace_back(ids, out_.simplices.size() / n);
+        if (n >= 2 && column_sign * path.sign != want_sign_) {
+            std::swap(bs[0], bs[1]);
+            std::swap(as[0], as[1]);
+            std::swap(at[0], at[1]);
         }
-        for (int m = 0; m < n; ++m) out_.simplices.push_back(vertex(keys[m]));
+        // Pieces whose crossings weld together are dropped in finish, unless their vertex on
+        // the plane stays apart there.
+        if (all_on) on_pieces_.push_back(out_.simplices.size() / n);
+        for (int m = 0; m < n; ++m) out_.simplices.push_back(vertex(v[bs[m]], v[as[m]], at[m]));
     }
 }
 
-uint64_t Slicer::vertex(EdgeKey key) {
+uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
+    const EdgeKey key{std::min(a, b), std::max(a, b)};
     bool inserted = false;
-    const uint64_t id = weld_.find_or_add(key, out_.num_vertices(), &inserted);
+    const uint64_t id = crossings_.find_or_add(key, out_.num_vertices(), &inserted);
     if (!inserted) return id;
     const int d = d_;
-    const float* u = mesh_.positions.data() + key.lo * d;
-    const float* w = mesh_.positions.data() + key.hi * d;
     double x[kMaxGridDim];
-    if (key.lo == key.hi) {
+    if (at != UINT64_MAX) {
+        const float* u = mesh_.positions.data() + at * d;
         for (int j = 0; j < d; ++j) x[j] = u[j];
     } else {
+        const float* u = mesh_.positions.data() + key.lo * d;
+        const float* w = mesh_.positions.data() + key.hi * d;
         const double su = side(key.lo), sw = side(key.hi);
         const double l = su / (su - sw);
         for (int j = 0; j < d; ++j) x[j] = u[j] + l * (static_cast<double>(w[j]) - u[j]);
@@ -215,17 +252,19 @@ uint64_t Slicer::vertex(EdgeKey key) {
         }
         out_.positions.push_back(static_cast<float>(y));
     }
-    out_.edge_of_vertex.push_back(face_code(key));
+    out_.edge_of_vertex.push_back(at != UINT64_MAX ? face_code(at, at) : face_code(key.lo, key.hi));
+    at_.push_back(at);
+    keys_.push_back(key);
     return id;
 }
 
-// The face of the sliced grid that holds both grid edges of the key's mesh vertices.
-uint64_t Slicer::face_code(EdgeKey key) const {
+// The face of the sliced grid that holds the grid edges of mesh vertices lo and hi.
+uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
     if (!grid_) return kNoGridEdge;
     const GridShape& g = *grid_;
     const int d = d_;
     const uint64_t limit = static_cast<uint64_t>(g.num_vertices()) * d;
-    const uint64_t eu = mesh_.edge_of_vertex[key.lo], ew = mesh_.edge_of_vertex[key.hi];
+    const uint64_t eu = mesh_.edge_of_vertex[lo_vertex], ew = mesh_.edge_of_vertex[hi_vertex];
     if (eu >= limit || ew >= limit) return kNoGridEdge;
     std::array<int64_t, kMaxGridDim> lo{}, hi{};
     for (int e = 0; e < 2; ++e) {
@@ -257,35 +296,143 @@ uint64_t Slicer::face_code(EdgeKey key) const {
     return lin * static_cast<uint64_t>(d - 1) + static_cast<uint64_t>(axis);
 }
 
+// Welding the crossings at the vertices on the plane (each simplex joins those it holds: one
+// slice vertex a sheet through the vertex) can pinch the slice where the surface has a saddle
+// there; the vertices at such pinches stay apart, one slice vertex a crossed edge at the same
+// position, which is the perturbed plane's topology.
 Mesh Slicer::finish() {
-    std::sort(on_pieces_.begin(), on_pieces_.end());
+    if (welds_.empty() && on_pieces_.empty()) return std::move(out_);  // nothing to weld or fold
+    std::vector<uint64_t> loose;  // vertices on the plane whose crossings stay apart, sorted
+    for (;;) {
+        const std::vector<uint64_t> root = welded(loose);
+        std::vector<bool> dropped = collapsed(root);
+        folds(root, dropped);
+        const std::vector<uint64_t> pinched = pinches(root, dropped);
+        if (pinched.empty()) return renumbered(root, dropped, loose);
+        loose.insert(loose.end(), pinched.begin(), pinched.end());
+        std::sort(loose.begin(), loose.end());
+        loose.erase(std::unique(loose.begin(), loose.end()), loose.end());
+    }
+}
+
+// Each crossing's representative: the least crossing it is welded to.
+std::vector<uint64_t> Slicer::welded(const std::vector<uint64_t>& loose) const {
+    std::vector<uint64_t> root(out_.num_vertices());
+    for (uint64_t i = 0; i < root.size(); ++i) root[i] = i;
+    auto find = [&](uint64_t x) {
+        while (root[x] != x) x = root[x] = root[root[x]];
+        return x;
+    };
+    for (const Weld& w : welds_) {
+        if (std::binary_search(loose.begin(), loose.end(), w.at)) continue;
+        const uint64_t ra = find(w.a), rb = find(w.b);
+        root[std::max(ra, rb)] = std::min(ra, rb);
+    }
+    for (uint64_t i = 0; i < root.size(); ++i) root[i] = find(i);
+    return root;
+}
+
+// The pieces with a vertex twice once their crossings are welded.
+std::vector<bool> Slicer::collapsed(const std::vector<uint64_t>& root) const {
     const int n = d_ - 1;
-    std::vector<bool> dropped;
-    for (size_t i = 0; i < on_pieces_.size();) {
+    std::vector<bool> dropped(out_.num_simplices(), false);
+    for (uint64_t s = 0; s < out_.num_simplices(); ++s)
+        for (int a = 0; a < n && !dropped[s]; ++a)
+            for (int b = a + 1; b < n; ++b) dropped[s] = dropped[s] || root[out_.simplices[s * n + a]] == root[out_.simplices[s * n + b]];
+    return dropped;
+}
+
+// Pieces with every vertex on the plane lie in a mesh face there; from both sides of a fold
+// along the plane they come twice, and pairs cancel (an odd one out stays).
+void Slicer::folds(const std::vector<uint64_t>& root, std::vector<bool>& dropped) const {
+    const int n = d_ - 1;
+    std::vector<std::pair<std::array<uint64_t, kMaxGridDim - 1>, uint64_t>> faces;
+    for (uint64_t piece : on_pieces_) {
+        if (dropped[piece]) continue;
+        std::array<uint64_t, kMaxGridDim - 1> ids;
+        ids.fill(UINT64_MAX);
+        for (int m = 0; m < n; ++m) ids[m] = root[out_.simplices[piece * n + m]];
+        std::sort(ids.begin(), ids.end());
+        faces.emplace_back(ids, piece);
+    }
+    std::sort(faces.begin(), faces.end());
+    for (size_t i = 0; i < faces.size();) {
         size_t j = i + 1;
-        while (j < on_pieces_.size() && on_pieces_[j].first == on_pieces_[i].first) ++j;
-        if (j - i > 1) {
-            if (dropped.empty()) dropped.assign(out_.num_simplices(), false);
-            // Pairs cancel (the two sides of a fold); an odd one out stays.
-            for (size_t k = (j - i) % 2; k < j - i; ++k) dropped[on_pieces_[i + k].second] = true;
-        }
+        while (j < faces.size() && faces[j].first == faces[i].first) ++j;
+        for (size_t k = (j - i) % 2; j - i > 1 && k < j - i; ++k) dropped[faces[i + k].second] = true;
         i = j;
     }
-    if (dropped.empty()) return std::move(out_);
+}
+
+// The vertices on the plane whose welded crossings pinch the kept pieces: a ridge in more than
+// two pieces, or (pieces of three vertices or more) a link in several parts.
+std::vector<uint64_t> Slicer::pinches(const std::vector<uint64_t>& root, const std::vector<bool>& dropped) const {
+    const int n = d_ - 1;
+    std::vector<uint32_t> size(root.size(), 0);
+    for (uint64_t r : root) ++size[r];
+    using Face = std::array<uint64_t, kMaxGridDim - 1>;
+    std::vector<std::pair<Face, uint64_t>> ridges;  // (ridge, welded vertex it leaves out)
+    for (uint64_t s = 0; s < out_.num_simplices(); ++s) {
+        if (dropped[s]) continue;
+        Face ids;
+        ids.fill(UINT64_MAX);
+        bool welded = false;
+        for (int m = 0; m < n; ++m) welded |= size[ids[m] = root[out_.simplices[s * n + m]]] > 1;
+        if (!welded) continue;
+        std::sort(ids.begin(), ids.begin() + n);
+        for (int omit = 0; omit < n; ++omit) {
+            Face r = ids;
+            std::rotate(r.begin() + omit, r.begin() + omit + 1, r.begin() + n);
+            r[n - 1] = UINT64_MAX;
+            ridges.emplace_back(r, ids[omit]);
+        }
+    }
+    std::sort(ridges.begin(), ridges.end());
+    std::vector<uint64_t> pinched;
+    auto pinch = [&](uint64_t v) {
+        if (size[v] > 1) pinched.push_back(at_[v]);
+    };
+    for (size_t i = 0; i < ridges.size();) {
+        size_t j = i + 1;
+        while (j < ridges.size() && ridges[j].first == ridges[i].first) ++j;
+        if (j - i > 2)
+            for (int m = 0; m + 1 < n; ++m) pinch(ridges[i].first[m]);
+        i = j;
+    }
+    if (n >= 3) {
+        // Each welded vertex's link: the ridges leaving it out, joined through shared faces.
+        std::vector<std::pair<uint64_t, Face>> links;
+        for (const auto& [r, v] : ridges)
+            if (size[v] > 1) links.emplace_back(v, r);
+        std::sort(links.begin(), links.end());
+        for (size_t i = 0; i < links.size();) {
+            size_t j = i + 1;
+            while (j < links.size() && links[j].first == links[i].first) ++j;
+            if (!connected(links, i, j, n - 1)) pinch(links[i].first);
+            i = j;
+        }
+    }
+    return pinched;
+}
+
+// The kept pieces over the welded vertices, numbered by first use. A crossing at a vertex that
+// stays apart names the face of its own mesh edge.
+Mesh Slicer::renumbered(const std::vector<uint64_t>& root, const std::vector<bool>& dropped, const std::vector<uint64_t>& loose) const {
+    const int n = d_ - 1;
     Mesh kept;
     kept.dim = n;
-    std::vector<uint64_t> renumber(out_.num_vertices(), UINT64_MAX);
-    for (size_t s = 0; s < out_.num_simplices(); ++s) {
+    std::vector<uint64_t> to(out_.num_vertices(), UINT64_MAX);
+    for (uint64_t s = 0; s < out_.num_simplices(); ++s) {
         if (dropped[s]) continue;
         for (int m = 0; m < n; ++m) {
-            uint64_t& to = renumber[out_.simplices[s * n + m]];
-            if (to == UINT64_MAX) {
-                to = kept.num_vertices();
-                const uint64_t from = out_.simplices[s * n + m];
+            const uint64_t from = root[out_.simplices[s * n + m]];
+            if (to[from] == UINT64_MAX) {
+                to[from] = kept.num_vertices();
                 kept.positions.insert(kept.positions.end(), out_.positions.begin() + from * n, out_.positions.begin() + (from + 1) * n);
-                kept.edge_of_vertex.push_back(out_.edge_of_vertex[from]);
+                const bool apart = at_[from] != UINT64_MAX && std::binary_search(loose.begin(), loose.end(), at_[from]);
+                kept.edge_of_vertex.push_back(apart ? face_code(keys_[from].lo, keys_[from].hi) : out_.edge_of_vertex[from]);
             }
-            kept.simplices.push_back(to);
+            kept.simplices.push_back(to[from]);
         }
     }
     return kept;

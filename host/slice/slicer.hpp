@@ -12,7 +12,7 @@
 
 namespace isohull::slice_detail {
 
-// A slice vertex: the crossed mesh edge (lo < hi), or a mesh vertex on the plane (lo == hi).
+// A crossed mesh edge (lo < hi): one slice vertex before the vertices on the plane are welded.
 struct EdgeKey {
     uint64_t lo = 0, hi = 0;
     bool operator==(const EdgeKey&) const = default;
@@ -55,7 +55,8 @@ public:
     bool saw_on() const { return saw_on_; }
     // Forgets the pieces made so far.
     void reset();
-    // The slice: pieces that come twice from a fold along the plane dropped, vertices by use.
+    // The slice: the crossings at each vertex on the plane welded sheet by sheet, pieces that
+    // come twice from a fold along the plane dropped, vertices numbered by first use.
     Mesh finish();
 
 private:
@@ -66,15 +67,27 @@ private:
     std::array<std::array<double, kMaxGridDim>, kMaxGridDim - 1> frame_{};
     std::optional<GridShape> grid_;
     std::array<std::vector<Staircase>, kMaxGridDim> paths_;  // by p, the number of below vertices
-    EdgeMap weld_;
-    Mesh out_;
-    std::vector<std::pair<std::array<uint64_t, kMaxGridDim>, uint64_t>> on_pieces_;  // pieces all on the plane
+    EdgeMap crossings_;
+    Mesh out_;  // one vertex per crossed edge
+    struct Weld {
+        uint64_t at, a, b;  // crossings a and b meet at mesh vertex `at` on the plane, in one simplex
+    };
+    std::vector<Weld> welds_;
+    std::vector<uint64_t> at_;         // per crossing: its end on the plane, or UINT64_MAX
+    std::vector<EdgeKey> keys_;        // per crossing: its mesh edge
+    std::vector<uint64_t> on_pieces_;  // pieces with every vertex on the plane
     bool saw_above_ = false, saw_on_ = false;
 
     double side(uint64_t v) const;
     void cut(const uint64_t* simplex, bool on_above);
-    uint64_t vertex(EdgeKey key);
-    uint64_t face_code(EdgeKey key) const;
+    // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
+    uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
+    uint64_t face_code(uint64_t lo, uint64_t hi) const;
+    std::vector<uint64_t> welded(const std::vector<uint64_t>& loose) const;
+    std::vector<bool> collapsed(const std::vector<uint64_t>& root) const;
+    void folds(const std::vector<uint64_t>& root, std::vector<bool>& dropped) const;
+    std::vector<uint64_t> pinches(const std::vector<uint64_t>& root, const std::vector<bool>& dropped) const;
+    Mesh renumbered(const std::vector<uint64_t>& root, const std::vector<bool>& dropped, const std::vector<uint64_t>& loose) const;
 };
 
 }  // namespace isohull::slice_detail

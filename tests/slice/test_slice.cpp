@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -111,10 +112,14 @@ TEST(Slice, StoredTimesOfA4DSphereAreItsFrames) {
     return ::testing::AssertionSuccess();
 }
 
-// validate_mesh's checks, every one; the boundary against `grid` unless it is closed.
-::testing::AssertionResult valid_slice(const Mesh& m, const GridShape& grid) {
+// validate_mesh's checks, every one, and the boundary by position too. A slice vertex on a
+// grid vertex (a vertex on the plane, on an edge across it) names one grid edge from there, so
+// validate_mesh sees it off the facet across that edge: at a corner of the grid it can report a
+// crack where the positions show none (grid_vertices: check the boundary by position alone).
+enum class Codes { exact, grid_vertices };
+::testing::AssertionResult valid_slice(const Mesh& m, const GridShape& grid, Codes codes = Codes::exact) {
     const MeshReport r = validate_mesh(m, grid);
-    if (!(r.simplicial_complex && r.pseudo_manifold && r.vertex_links && r.oriented && r.boundary_on_grid_boundary))
+    if (!(r.simplicial_complex && r.pseudo_manifold && r.vertex_links && r.oriented && (r.boundary_on_grid_boundary || codes == Codes::grid_vertices)))
         return ::testing::AssertionFailure() << "validate_mesh: " << r.problem;
     std::vector<bool> used(m.num_vertices(), false);
     for (uint64_t v : m.simplices) used[v] = true;
@@ -238,6 +243,194 @@ TEST(Slice, ObliquePlanesCutA5DSphereInClosed3Manifolds) {
             const double len = std::sqrt(std::inner_product(n.begin(), n.end(), n.begin(), 0.0));
             expect_sphere_slice(m, n, c * len);
         }
+}
+
+
+// Every time from before the first step to after the last, stored steps snapped and not,
+// halfway and within float rounding of them: the layers' slice is the whole mesh's, bytes.
+void expect_layers_match_whole(const Mesh& m, const GridShape& s, const std::string& what) {
+    const auto layers = layer_offsets(m, s);
+    const int d = s.dim;
+    const int64_t n = s.size[d - 1];
+    std::vector<double> times;
+    for (int64_t k = 0; k < n; ++k) {
+        const double g = s.origin[d - 1] + s.spacing[d - 1] * static_cast<double>(k);
+        times.insert(times.end(), {g, snap_to_grid(s, d - 1, g), std::nextafter(g, -1e9), std::nextafter(g, 1e9), g + 0.5 * s.spacing[d - 1]});
+    }
+    for (double t : times) {
+        const double lo = std::min(s.origin[d - 1], s.origin[d - 1] + s.spacing[d - 1] * static_cast<double>(n - 1));
+        const double hi = std::max(s.origin[d - 1], s.origin[d - 1] + s.spacing[d - 1] * static_cast<double>(n - 1));
+        if (t < lo - 1e-6 || t > hi + 1e-6) continue;  // past the ends: refused (ErrorsAreOneLine)
+        const Mesh whole = slice_mesh(m, Hyperplane::axis(d, d - 1, t), {.grid = s});
+        EXPECT_TRUE(same_mesh(slice_time(m, s, layers, t), whole)) << what << " at t = " << t;
+    }
+}
+
+TEST(Slice, TheLayersSliceIsTheWholeMeshsSlice) {
+    for (uint64_t seed = 1; seed <= 4; ++seed) {
+        const GridShape s = shape_of({6, 5, 7, 5}, seed % 2 ? test::Placement::skewed : test::Placement::unit);
+        const auto v = test::random_values<float>(s, seed + 200);
+        expect_layers_match_whole(extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = isovalue_off(v, 0.02)}), s,
+                                  "seed " + std::to_string(seed));
+    }
+    // A sphere that exists only in the first half of the time steps, and one with time running
+    // backwards (negative spacing).
+    GridShape s = test::centered_cube(4, 11);
+    const auto early = test::squared_distance<float>(s, {0, 0, 0, -0.6});
+    expect_layers_match_whole(extract_cpu(ScalarField::dense(s, ScalarType::f32, early.data()), {.isovalue = 0.203}), s, "early sphere");
+    s.origin[3] = 1;
+    s.spacing[3] = -0.2;
+    const auto back = test::squared_distance<float>(s, {0, 0, 0, 0.6});
+    expect_layers_match_whole(extract_cpu(ScalarField::dense(s, ScalarType::f32, back.data()), {.isovalue = 0.203}), s, "backwards");
+}
+
+// The top of a surface: no vertex above the plane through its highest vertex, which counts as
+// above. The sphere's pole is a single vertex, so its slice is empty there, and just below it
+// a small closed surface.
+TEST(Slice, AtTheTopExtentVerticesOnThePlaneCountAsAbove) {
+    const GridShape s = test::centered_cube(4, 11);
+    const auto v = test::squared_distance<float>(s, {0, 0, 0, -0.3});
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.203});
+    float top = -2;
+    for (uint64_t i = 0; i < m.num_vertices(); ++i) top = std::max(top, m.positions[i * 4 + 3]);
+    const auto layers = layer_offsets(m, s);
+    const Mesh at_top = slice_time(m, s, layers, top);
+    EXPECT_TRUE(same_mesh(at_top, slice_mesh(m, Hyperplane::axis(4, 3, top), {.grid = s})));
+    EXPECT_EQ(at_top.num_simplices(), 0u);
+    const Mesh below = slice_time(m, s, layers, top - 0.05);
+    EXPECT_GT(below.num_simplices(), 0u);
+    EXPECT_EQ(validate_mesh(below, sliced_grid(s, 3)).euler_characteristic, 2);
+}
+
+// Binary data at isovalue 1/2 puts every crossing at an edge's middle: slices at half steps go
+// through all the vertices on time edges, and through the mesh's faces between them, which
+// can fold along the plane. The slice stays a valid surface, the layers' the whole mesh's.
+TEST(Slice, BinaryDataSlicedThroughItsVerticesStaysValid) {
+    for (uint64_t seed = 1; seed <= 6; ++seed) {
+        const GridShape s = shape_of({7, 6, 5, 5});
+        std::vector<float> v = test::random_values<float>(s, seed + 300, 0, 1);
+        for (float& x : v) x = x < 0.5f ? 0.0f : 1.0f;
+        const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.5});
+        const auto layers = layer_offsets(m, s);
+        for (double t : {0.5, 1.5, 2.5, 3.5, 1.0, 4.0}) {
+            const Mesh slice = slice_time(m, s, layers, t);
+            const std::string what = "seed " + std::to_string(seed) + " t " + std::to_string(t);
+            EXPECT_TRUE(valid_slice(slice, sliced_grid(s, 3), Codes::grid_vertices)) << what;
+            EXPECT_TRUE(same_mesh(slice, slice_mesh(m, Hyperplane::axis(4, 3, t), {.grid = s}))) << what;
+        }
+        expect_layers_match_whole(m, s, "binary seed " + std::to_string(seed));
+    }
+}
+
+// The plane (n, c) is the plane (-n, -c): with no vertex on it, the same pieces with the same
+// orientation and positions, bit for bit (crossings are interpolated from the endpoint of lower
+// id, whichever side is below); only their order differs.
+TEST(Slice, TheNegatedPlaneGivesTheSameBytes) {
+    const GridShape s = shape_of({6, 5, 7, 5}, test::Placement::skewed);
+    const auto v = test::random_values<float>(s, 9);
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = isovalue_off(v, 0.1)});
+    for (const std::vector<double>& n : {std::vector<double>{0, 0, 0, 1}, {0, 2, 0, 0}, {1, -2, 0.5, 3}, {0.1, 0.2, -0.3, 0}}) {
+        std::vector<double> minus(n);
+        for (double& x : minus) x = -x;
+        const Mesh a = slice_mesh(m, Hyperplane::through(4, n, 0.4321), {.grid = s});
+        const Mesh b = slice_mesh(m, Hyperplane::through(4, minus, -0.4321), {.grid = s});
+        EXPECT_GT(a.num_simplices(), 0u);
+        EXPECT_TRUE(same_oriented_set(b, a)) << n[0] << " " << n[1] << " " << n[2] << " " << n[3];
+        EXPECT_TRUE(validate_mesh(a, shape_of({2, 2, 2})).oriented);
+    }
+}
+
+// A circle cut by lines: two points. A line through its highest vertex touches it there: the
+// plane is taken just below, whose two crossings meet at the vertex, two points at its position
+// (two sheets through it, which are not welded).
+TEST(Slice, ContoursSlicedByLinesArePoints) {
+    const GridShape s = test::centered_cube(2, 21);
+    const auto v = test::squared_distance<float>(s);
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.503});
+    for (const Hyperplane& h : {Hyperplane::axis(2, 0, 0.1), Hyperplane::axis(2, 1, snap_to_grid(s, 1, 0.3)), Hyperplane::through(2, std::vector<double>{1, 1}, 0.2)}) {
+        const Mesh slice = slice_mesh(m, h, {.grid = s});
+        ASSERT_EQ(slice.dim, 1);
+        EXPECT_EQ(slice.num_simplices(), 2u);
+        EXPECT_EQ(slice.num_vertices(), 2u);
+    }
+    float top = -2;
+    for (uint64_t i = 0; i < m.num_vertices(); ++i) top = std::max(top, m.positions[i * 2 + 1]);
+    const Mesh touch = slice_mesh(m, Hyperplane::axis(2, 1, top));
+    ASSERT_EQ(touch.num_simplices(), 2u);
+    ASSERT_EQ(touch.num_vertices(), 2u);
+    EXPECT_EQ(touch.positions[0], touch.positions[1]);
+    EXPECT_EQ(slice_mesh(m, Hyperplane::axis(2, 1, top - 1e-3)).num_simplices(), 2u);
+}
+
+TEST(Slice, TheFrameIsOrthonormalAndKeepsAxisCoordinates) {
+    const auto axis = slice_frame(Hyperplane::axis(5, 2, 0.5));
+    const std::array<int, 4> kept = {0, 1, 3, 4};
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 5; ++j) EXPECT_EQ(axis[i][j], j == kept[i] ? 1.0 : 0.0);
+    const std::vector<double> n = {0.3, -2, 0.5, 1};
+    const auto f = slice_frame(Hyperplane::through(4, n, 1));
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(std::inner_product(n.begin(), n.end(), f[i].begin(), 0.0), 0, 1e-15);
+        for (int j = 0; j < 3; ++j) EXPECT_NEAR(std::inner_product(f[i].begin(), f[i].begin() + 4, f[j].begin(), 0.0), i == j ? 1 : 0, 1e-15);
+    }
+    // Gram-Schmidt of e_0, e_2, e_3 (e_1 is the axis most aligned with the normal): f_0 leans on e_0.
+    EXPECT_GT(f[0][0], 0.9);
+    EXPECT_EQ(Hyperplane::through(3, std::vector<double>{0, 0, -2}, 1).aligned_axis(), 2);
+    EXPECT_EQ(Hyperplane::through(3, std::vector<double>{0, 1, -2}, 1).aligned_axis(), -1);
+}
+
+TEST(Slice, LayerOffsetsFollowTheCellLayers) {
+    const GridShape s = shape_of({5, 6, 4, 6}, test::Placement::skewed);
+    const auto v = test::random_values<float>(s, 4);
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0});
+    const auto off = layer_offsets(m, s);
+    ASSERT_EQ(off.size(), 7u);
+    EXPECT_EQ(off.front(), 0u);
+    EXPECT_EQ(off.back(), m.num_simplices());
+    EXPECT_EQ(off[5], off[6]);  // no cells start at the last time step
+    const uint64_t frame = 5 * 6 * 4;
+    for (uint64_t k = 0; k + 1 < off.size(); ++k)
+        for (uint64_t t = off[k]; t < off[k + 1]; ++t) {
+            uint64_t layer = UINT64_MAX;
+            for (int j = 0; j < 4; ++j) layer = std::min(layer, m.edge_of_vertex[m.simplices[t * 4 + j]] / 4 / frame);
+            ASSERT_EQ(layer, k) << t;
+        }
+    Mesh reversed = m;
+    const uint64_t n = m.num_simplices();
+    for (uint64_t t = 0; t < n; ++t)
+        for (int j = 0; j < 4; ++j) reversed.simplices[t * 4 + j] = m.simplices[(n - 1 - t) * 4 + j];
+    EXPECT_THROW(layer_offsets(reversed, s), std::invalid_argument);
+    EXPECT_THROW(layer_offsets(m, shape_of({5, 6, 4})), std::invalid_argument);
+}
+
+std::string error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(Slice, BadPlanesAndTimesAreRefused) {
+    const GridShape s = shape_of({4, 4, 4, 3});
+    const auto v = test::random_values<float>(s, 1);
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0});
+    const auto layers = layer_offsets(m, s);
+    EXPECT_NE(error_of([&] { Hyperplane::through(4, std::vector<double>{0, 0, 0, 0}, 1); }).find("normal is zero"), std::string::npos);
+    EXPECT_NE(error_of([&] { Hyperplane::through(4, std::vector<double>{1, 0, 0}, 1); }).find("3 components"), std::string::npos);
+    EXPECT_NE(error_of([&] { Hyperplane::axis(4, 4, 1); }).find("axis 4 out of range"), std::string::npos);
+    EXPECT_NE(error_of([&] { Hyperplane::through(2, std::vector<double>{NAN, 1}, 1); }).find("not finite"), std::string::npos);
+    EXPECT_NE(error_of([&] { slice_mesh(m, Hyperplane{}); }).find("dimension 0"), std::string::npos);
+    EXPECT_NE(error_of([&] { slice_mesh(m, Hyperplane::axis(3, 0, 1)); }).find("3D hyperplane"), std::string::npos);
+    EXPECT_NE(error_of([&] { slice_time(m, s, layers, 2.001); }).find("outside the data"), std::string::npos);
+    EXPECT_NE(error_of([&] { slice_time(m, s, layers, -0.1); }).find("outside the data"), std::string::npos);
+    EXPECT_NE(error_of([&] { slice_time(m, s, std::vector<uint64_t>(3, 0), 1); }).find("layer offsets"), std::string::npos);
+    Mesh points;
+    points.dim = 1;
+    EXPECT_NE(error_of([&] { slice_mesh(points, Hyperplane::axis(1, 0, 0)); }).find("dimension 2 or more"), std::string::npos);
+    EXPECT_NO_THROW(slice_time(m, s, layers, 2.0));
+    EXPECT_NO_THROW(slice_time(m, s, layers, 0.0));
 }
 
 }  // namespace

@@ -66,18 +66,25 @@ struct SliceOptions {
 // The slice of `mesh` (dim >= 2) by h (h.dim == mesh.dim): a mesh of dimension mesh.dim - 1, in
 // the coordinates of slice_frame(h).
 //
-// - Vertices: one per crossed mesh edge, welded (identified by the edge's two vertex ids), at
-//   the point where the plane cuts it, interpolated in double from the float endpoints (from
-//   the endpoint of lower id) and rounded to float once.
+// - Vertices: one per crossed mesh edge (identified by the edge's two vertex ids), at the point
+//   where the plane cuts it, interpolated in double from the float endpoints (from the endpoint
+//   of lower id) and rounded to float once.
 // - Vertices on the plane (normal . x == offset, computed in double from the float position):
 //   the plane is taken at offset + epsilon, so they count as below, unless no vertex of the
-//   mesh's simplices lies above (the plane is at the mesh's largest extent along the normal);
-//   then at offset - epsilon, and they count as above. An edge from such a vertex meets the
-//   plane at the vertex itself: the slice vertex has its coordinates (no interpolation
-//   round-off) and is welded by it. Pieces that collapse onto repeated vertices are dropped,
-//   and pieces that lie in a mesh face in the plane and come twice (from both sides of a fold
-//   along the plane) are dropped both. Slicing a 4D isosurface at a stored time step (with the
-//   coordinate snap_to_grid gives) therefore gives that frame's own 3D isosurface, by Lemma 2.
+//   mesh's simplices lies above it (the plane is at the mesh's largest extent along the
+//   normal); then at offset - epsilon, and they count as above. An edge from such a vertex
+//   crosses at the vertex itself: its coordinates, no interpolation. The crossings at one such
+//   vertex are welded into one slice vertex, sheet by sheet (those joined through the simplices
+//   at the vertex), and pieces that then repeat a vertex are dropped; pieces lying in a mesh
+//   face in the plane that come twice (from both sides of a fold along the plane) are dropped
+//   both. Slicing a 4D isosurface at a stored time step (at the coordinate snap_to_grid gives)
+//   therefore gives that frame's own 3D isosurface, by Lemma 2 (the pure-hull one: the 3D
+//   default table's opposite-corner exception belongs to the 3-cube alone).
+//   Where welding would pinch the slice (the surface has a saddle at the plane, along a mesh
+//   face in it: a ridge in three or more pieces, or a vertex whose link falls apart), that
+//   vertex's crossings stay apart: one slice vertex per crossed edge, all at its position, and
+//   pieces of zero size there, the perturbed plane's topology (as the extractors keep it at
+//   grid values equal to the isovalue). The slice is a manifold with boundary then too.
 // - Order: vertices by their first use in the output simplices; simplices by mesh simplex, then
 //   staircase path. The same input gives the same bytes.
 // Throws std::invalid_argument for a mesh of dimension below 2, a plane of another dimension
