@@ -11,9 +11,21 @@ namespace isohull {
 
 using slice_detail::Slicer;
 
+SliceWorkspace::SliceWorkspace() : scratch_(std::make_unique<slice_detail::Scratch>()) {}
+SliceWorkspace::~SliceWorkspace() = default;
+SliceWorkspace::SliceWorkspace(SliceWorkspace&&) noexcept = default;
+SliceWorkspace& SliceWorkspace::operator=(SliceWorkspace&&) noexcept = default;
+
 Mesh slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& options) {
+    Mesh out;
+    SliceWorkspace workspace;
+    slice_mesh(mesh, h, options, out, workspace);
+    return out;
+}
+
+void slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& options, Mesh& out, SliceWorkspace& workspace) {
     check_hyperplane(h);
-    Slicer slicer(mesh, h, options.grid);
+    Slicer slicer(mesh, h, options.grid, workspace.scratch(), out);
     const uint64_t n = mesh.num_simplices();
     slicer.run(0, n, false);
     // Nothing above: the plane is at the mesh's top, where offset + epsilon meets nothing, and
@@ -22,7 +34,7 @@ Mesh slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& optio
         slicer.reset();
         slicer.run(0, n, true);
     }
-    return slicer.finish();
+    slicer.finish();
 }
 
 std::vector<uint64_t> layer_offsets(const Mesh& mesh, const GridShape& grid) {
@@ -87,6 +99,13 @@ LayerRange layers_at(const GridShape& grid, double t) {
 }  // namespace
 
 Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t) {
+    Mesh out;
+    SliceWorkspace workspace;
+    slice_time(mesh, grid, offsets, t, out, workspace);
+    return out;
+}
+
+void slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t, Mesh& out, SliceWorkspace& workspace) {
     check_grid_shape(grid);
     const int d = grid.dim;
     if (d < 2 || mesh.dim != d) throw std::invalid_argument("slice_time needs a mesh and a grid of one dimension, 2 or more");
@@ -97,8 +116,8 @@ Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_
                                     std::to_string(layers) + " time steps)");
     const Hyperplane plane = Hyperplane::axis(d, d - 1, t);
     const LayerRange r = layers_at(grid, t);
-    Slicer slicer(mesh, plane, grid);
-    if (r.empty) return slicer.finish();
+    Slicer slicer(mesh, plane, grid, workspace.scratch(), out);
+    if (r.empty) return;
     const uint64_t begin = offsets[r.first], end = offsets[r.last + 1];
     if (begin > end || end > mesh.num_simplices()) throw std::invalid_argument("the layer offsets decrease");
     slicer.run(begin, end, false);
@@ -109,7 +128,7 @@ Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_
         slicer.reset();
         slicer.run(begin, end, true);
     }
-    return slicer.finish();
+    slicer.finish();
 }
 
 }  // namespace isohull

@@ -59,6 +59,14 @@ std::vector<Staircase> staircases(int d, int p) {
     return out;
 }
 
+// The first n ids in increasing order (insertion: n is at most 5, and std::sort on a prefix
+// of a small array draws a false -Warray-bounds from GCC 12).
+template <class Ids>
+void sort_prefix(Ids& ids, int n) {
+    for (int a = 1; a < n; ++a)
+        for (int b = a; b > 0 && ids[b - 1] > ids[b]; --b) std::swap(ids[b - 1], ids[b]);
+}
+
 // Whether faces [begin, end) of `links` (k vertices each) are one piece through their shared
 // (k-1)-faces.
 template <class Links>
@@ -91,10 +99,24 @@ bool connected(const Links& links, size_t begin, size_t end, int k) {
 
 }  // namespace
 
-EdgeMap::EdgeMap() : slots_(size_t(1) << 12) {}
+bool EdgeMap::prepare(uint64_t first, uint64_t last, uint64_t simplices) {
+    clear();
+    slots_.assign(size_t(1) << 12, Slot{});
+    // Buckets hold 32-bit ids and offsets: at most 9 crossings a simplex (d = 6).
+    const bool dense = first <= last && last - first < 8 * simplices + (uint64_t(1) << 16) && last - first < (uint64_t(1) << 31) &&
+                       simplices < (uint64_t(1) << 28);
+    if (dense) {
+        first_ = first;
+        buckets_.resize(last - first + 1);
+        for (Bucket& b : buckets_) b.count = 0;
+    }
+    return dense;
+}
 
 void EdgeMap::clear() {
-    std::fill(slots_.begin(), slots_.end(), Slot{});
+    recent_.fill(Recent{});
+    buckets_.clear();
+    slots_.clear();
     used_ = 0;
 }
 
@@ -110,7 +132,37 @@ void EdgeMap::grow() {
     }
 }
 
-uint64_t EdgeMap::find_or_add(EdgeKey key, uint64_t next, bool* inserted) {
+inline uint64_t EdgeMap::find_or_add(uint64_t lo, uint64_t hi, uint64_t next, bool* inserted) {
+    Recent& r = recent_[(lo * 0x9E3779B1u + hi) & (kRecent - 1)];
+    if (r.lo == lo && r.hi == hi) {
+        *inserted = false;
+        return r.id;
+    }
+    const uint64_t id = find_or_add_bucket(lo, hi, next, inserted);
+    r = {lo, hi, id};
+    return id;
+}
+
+inline uint64_t EdgeMap::find_or_add_bucket(uint64_t lo, uint64_t hi, uint64_t next, bool* inserted) {
+    if (!buckets_.empty()) {
+        Bucket& b = buckets_[lo - first_];
+        const auto h = static_cast<uint32_t>(hi - first_);
+        for (uint32_t k = 0; k < b.count; ++k)
+            if (b.hi[k] == h) {
+                *inserted = false;
+                return b.id[k];
+            }
+        if (b.count < 7) {
+            b.hi[b.count] = h;
+            b.id[b.count++] = static_cast<uint32_t>(next);
+            *inserted = true;
+            return next;
+        }
+    }
+    return find_or_add_slot({lo, hi}, next, inserted);
+}
+
+uint64_t EdgeMap::find_or_add_slot(EdgeKey key, uint64_t next, bool* inserted) {
     if ((used_ + 1) * 2 > slots_.size()) grow();
     const size_t mask = slots_.size() - 1;
     for (size_t i = mix(key) & mask;; i = (i + 1) & mask) {
@@ -128,12 +180,19 @@ uint64_t EdgeMap::find_or_add(EdgeKey key, uint64_t next, bool* inserted) {
     }
 }
 
-Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid)
-    : mesh_(mesh), plane_(h), d_(mesh.dim), axis_(h.aligned_axis()), frame_(slice_frame(h)), grid_(grid) {
+Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid, Scratch& scratch, Mesh& out)
+    : mesh_(mesh), plane_(h), d_(mesh.dim), axis_(h.aligned_axis()), frame_(slice_frame(h)), grid_(grid), s_(scratch), out_(out) {
     if (mesh.dim < 2) throw std::invalid_argument("slicing needs a mesh of dimension 2 or more; this one is " + std::to_string(mesh.dim) + "D");
     if (h.dim != mesh.dim) throw std::invalid_argument("a " + std::to_string(h.dim) + "D hyperplane cannot slice a " + std::to_string(mesh.dim) + "D mesh");
     if (grid && grid->dim != mesh.dim) throw std::invalid_argument("the grid is " + std::to_string(grid->dim) + "D; the mesh is " + std::to_string(mesh.dim) + "D");
     if (axis_ < 0) grid_.reset();
+    if (grid_) {
+        for (int j = 0; j < d_; ++j) size_div_[j] = Divisor(static_cast<uint64_t>(std::max<int64_t>(grid_->size[j], 1)));
+        dim_div_ = Divisor(static_cast<uint64_t>(d_));
+        edge_limit_ = static_cast<uint64_t>(grid_->num_vertices()) * static_cast<uint64_t>(d_);
+        // Corners in 32 bits: larger grids decode each time.
+        for (int j = 0; j < d_; ++j) small_grid_ &= grid_->size[j] < (int64_t(1) << 31);
+    }
     // delta = det[F, m]: Gram-Schmidt keeps the sign of det[m, e_j (j != k)] = (-1)^k m_k, and
     // moving m last costs (-1)^(d-1).
     int k = 0;
@@ -141,11 +200,33 @@ Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridSh
         if (std::abs(h.normal[j]) > std::abs(h.normal[k])) k = j;
     const int delta = ((d_ - 1 - k) % 2 ? -1 : 1) * (h.normal[k] > 0 ? 1 : -1);
     want_sign_ = -delta;
-    for (int p = 1; p < d_; ++p) paths_[p] = staircases(d_, p);
-    out_.dim = d_ - 1;
+    cases_.resize(size_t(1) << d_);
+    for (uint32_t mask = 1; mask + 1 < (1u << d_); ++mask) {
+        Case& c = cases_[mask];
+        int below[kMaxGridDim], above[kMaxGridDim];
+        for (int k = 0; k < d_; ++k) ((mask >> k) & 1 ? above[c.q++] : below[c.p++]) = k;
+        int inversions = 0;  // below positions then above positions, against 0 .. d-1
+        for (int i = 0; i < c.p; ++i)
+            for (int j = 0; j < c.q; ++j) inversions += below[i] > above[j];
+        c.grouping_sign = inversions % 2 ? -1 : 1;
+        for (int i = 0; i < c.p; ++i)
+            for (int j = 0; j < c.q; ++j) c.cell[i * c.q + j] = {static_cast<uint8_t>(below[i]), static_cast<uint8_t>(above[j])};
+        for (const Staircase& path : staircases(d_, c.p)) {
+            std::array<uint8_t, kMaxGridDim - 1> cells{};
+            for (int m = 0; m + 1 < d_; ++m) cells[m] = static_cast<uint8_t>(path.cells[m][0] * c.q + path.cells[m][1]);
+            c.pieces.push_back(cells);
+            c.piece_sign.push_back(static_cast<int8_t>(path.sign));
+        }
+    }
+    reset();
 }
 
 double Slicer::side(uint64_t v) const {
+    if (!s_.sides.empty()) return s_.sides[v - first_];
+    return plane_side(v);
+}
+
+double Slicer::plane_side(uint64_t v) const {
     const float* x = mesh_.positions.data() + v * d_;
     if (axis_ >= 0) return plane_.normal[axis_] * static_cast<double>(x[axis_]) - plane_.offset;
     double s = 0;
@@ -154,83 +235,149 @@ double Slicer::side(uint64_t v) const {
 }
 
 void Slicer::reset() {
-    crossings_.clear();
-    out_ = Mesh{};
+    s_.crossings.clear();
     out_.dim = d_ - 1;
-    welds_.clear();
-    at_.clear();
-    keys_.clear();
-    on_pieces_.clear();
+    out_.positions.clear();
+    out_.simplices.clear();
+    out_.edge_of_vertex.clear();
+    s_.welds.clear();
+    s_.at.clear();
+    s_.keys.clear();
+    s_.on_pieces.clear();
     saw_above_ = saw_on_ = false;
 }
 
-void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
-    for (uint64_t s = begin; s < end; ++s) cut(mesh_.simplices.data() + s * d_, on_above);
-}
-
-void Slicer::cut(const uint64_t* v, bool on_above) {
-    const int d = d_, n = d - 1;
-    int below[kMaxGridDim], above[kMaxGridDim], p = 0, q = 0;
-    bool on[kMaxGridDim];
-    for (int j = 0; j < d; ++j) {
-        const double s = side(v[j]);
-        saw_above_ |= s > 0;
-        saw_on_ |= s == 0;
-        on[j] = s == 0;
-        if (s > 0 || (s == 0 && on_above)) above[q++] = j;
-        else below[p++] = j;
-    }
-    if (p == 0 || q == 0) return;
-    auto by_id = [&](int* slots, int count) {
-        for (int a = 1; a < count; ++a)
-            for (int b = a; b > 0 && v[slots[b - 1]] > v[slots[b]]; --b) std::swap(slots[b - 1], slots[b]);
+// Whether every vertex on the plane lies on a grid edge inside it: the plane is then a grid
+// layer x_a = k of the mesh's grid and holds no other mesh vertex. By Lemma 2 the slice there is
+// that facet's own isosurface, a manifold with one vertex per bipolar facet edge: the crossings
+// at each such vertex weld into one, with no sheets to tell apart and no pinch or fold to look
+// for (which finish would otherwise do, at a cost several times the slice's).
+bool Slicer::on_grid_facet(uint64_t begin, uint64_t end) const {
+    if (!grid_) return false;
+    auto in_facet = [&](uint64_t v) {
+        const uint64_t e = mesh_.edge_of_vertex[v];
+        return e < edge_limit_ && static_cast<int>(e - dim_div_.quotient(e) * static_cast<uint64_t>(d_)) != axis_;
     };
-    by_id(below, p);
-    by_id(above, q);
-    // A vertex on the plane is where all its crossed edges meet: those of one simplex are one
-    // sheet through it (welded in finish), whether or not a piece here uses them.
-    for (int i = 0; i < p + q; ++i) {
-        const int on_slot = i < p ? below[i] : above[i - p];
-        if (!on[on_slot]) continue;
-        const int* other = i < p ? above : below;
-        const int count = i < p ? q : p;
-        const uint64_t first = vertex(v[on_slot], v[other[0]], v[on_slot]);
-        for (int k = 1; k < count; ++k) welds_.push_back({v[on_slot], first, vertex(v[on_slot], v[other[k]], v[on_slot])});
+    if (!s_.sides.empty()) {
+        for (uint64_t i = 0; i < s_.sides.size(); ++i)
+            if (s_.sides[i] == 0 && !in_facet(first_ + i)) return false;
+        return true;
     }
-    int order[kMaxGridDim], inversions = 0;
-    std::copy(below, below + p, order);
-    std::copy(above, above + q, order + p);
-    for (int a = 0; a < d; ++a)
-        for (int b = a + 1; b < d; ++b) inversions += order[a] > order[b];
-    const int column_sign = inversions % 2 ? -1 : 1;
+    for (uint64_t i = begin * d_; i < end * d_; ++i)
+        if (plane_side(mesh_.simplices[i]) == 0 && !in_facet(mesh_.simplices[i])) return false;
+    return true;
+}
 
-    for (const Staircase& path : paths_[p]) {
-        std::array<int, kMaxGridDim - 1> bs, as;
-        std::array<uint64_t, kMaxGridDim - 1> at;
-        bool all_on = true;
-        for (int m = 0; m < n; ++m) {
-            bs[m] = below[path.cells[m][0]];
-            as[m] = above[path.cells[m][1]];
-            at[m] = on[bs[m]] ? v[bs[m]] : on[as[m]] ? v[as[m]] : UINT64_MAX;
-            all_on &= at[m] != UINT64_MAX;
-        }
-        if (n >= 2 && column_sign * path.sign != want_sign_) {
-            std::swap(bs[0], bs[1]);
-            std::swap(as[0], as[1]);
-            std::swap(at[0], at[1]);
-        }
-        // Pieces whose crossings weld together are dropped in finish, unless their vertex on
-        // the plane stays apart there.
-        if (all_on) on_pieces_.push_back(out_.simplices.size() / n);
-        for (int m = 0; m < n; ++m) out_.simplices.push_back(vertex(v[bs[m]], v[as[m]], at[m]));
+void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
+    uint64_t first = UINT64_MAX, last = 0;
+    for (uint64_t i = begin * d_; i < end * d_; ++i) {
+        first = std::min(first, mesh_.simplices[i]);
+        last = std::max(last, mesh_.simplices[i]);
+    }
+    // Over a range of vertices not much larger than the simplices', each vertex's side once.
+    s_.sides.clear();
+    s_.edges.clear();
+    if (s_.crossings.prepare(first, last, end - begin)) {
+        first_ = first;
+        s_.sides.resize(last - first + 1);
+        for (uint64_t v = first; v <= last; ++v) s_.sides[v - first] = plane_side(v);
+        if (grid_ && small_grid_) s_.edges.assign(last - first + 1, GridEdge{});
+    }
+    facet_ = on_grid_facet(begin, end);
+    switch (d_) {
+        case 2: return cut<2>(begin, end, on_above);
+        case 3: return cut<3>(begin, end, on_above);
+        case 4: return cut<4>(begin, end, on_above);
+        case 5: return cut<5>(begin, end, on_above);
+        default: return cut<6>(begin, end, on_above);
     }
 }
 
-uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
-    const EdgeKey key{std::min(a, b), std::max(a, b)};
+// Simplices [begin, end), D vertices each (a template: the per-simplex loops unroll). Each
+// simplex's vertices are sorted by id with their slots packed in the low bits (min and max, no
+// branches; swapping in memory stalls on store forwarding), which also counts the sorting
+// permutation's parity; the labeling of the sorted vertices picks the case.
+template <int D>
+void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
+    constexpr int n = D - 1;
+    const double* sides = s_.sides.empty() ? nullptr : s_.sides.data() - first_;
+    bool saw_above = false, saw_on = false;
+    for (uint64_t s = begin; s < end; ++s) {
+        const uint64_t* v = mesh_.simplices.data() + s * D;
+        uint64_t sorted[D];
+        for (int j = 0; j < D; ++j) sorted[j] = v[j] << 3 | static_cast<uint64_t>(j);
+        int swaps = 0;
+        for (int a = 1; a < D; ++a)
+            for (int b = a; b > 0; --b) {
+                swaps += sorted[b - 1] > sorted[b];
+                const uint64_t lo = std::min(sorted[b - 1], sorted[b]), hi = std::max(sorted[b - 1], sorted[b]);
+                sorted[b - 1] = lo;
+                sorted[b] = hi;
+            }
+        uint64_t id[D];
+        uint32_t mask = 0;
+        bool on[D], any_on = false;
+        for (int k = 0; k < D; ++k) {
+            id[k] = sorted[k] >> 3;
+            const double side_k = sides ? sides[id[k]] : plane_side(id[k]);
+            on[k] = side_k == 0;
+            any_on |= on[k];
+            saw_above |= side_k > 0;
+            mask |= static_cast<uint32_t>(side_k > 0 || (on[k] && on_above)) << k;
+        }
+        saw_on |= any_on;
+        if (mask == 0 || mask == (1u << D) - 1) continue;
+        const Case& c = cases_[mask];
+        // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
+        // crossing of all its edges (see on_grid_facet).
+        uint64_t cross[(D / 2) * (D - D / 2)], at[(D / 2) * (D - D / 2)] = {};
+        for (int k = 0; k < c.p * c.q; ++k) {
+            const int b = c.cell[k][0], a = c.cell[k][1];
+            at[k] = on[b] ? id[b] : on[a] ? id[a] : UINT64_MAX;
+            cross[k] = facet_ && at[k] != UINT64_MAX ? vertex(at[k], at[k], at[k]) : vertex(id[b], id[a], at[k]);
+        }
+        if (any_on && !facet_) weld_at_plane(c, id, on, cross);
+        const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
+        for (size_t k = 0; k < c.pieces.size(); ++k) {
+            uint64_t piece[n];
+            bool all_on = !facet_, repeated = false;
+            for (int m = 0; m < n; ++m) {
+                piece[m] = cross[c.pieces[k][m]];
+                all_on &= at[c.pieces[k][m]] != UINT64_MAX;
+                repeated |= facet_ && m > 0 && piece[m] == piece[m - 1];  // collapses stay in a row or column
+            }
+            if (repeated) continue;
+            if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
+            // Pieces whose crossings weld together are dropped in finish, unless their vertex
+            // on the plane stays apart there.
+            if (all_on) s_.on_pieces.push_back(out_.simplices.size() / n);
+            out_.simplices.insert(out_.simplices.end(), piece, piece + n);
+        }
+    }
+    saw_above_ |= saw_above;
+    saw_on_ |= saw_on;
+}
+
+// A vertex on the plane is where all its crossed edges meet: those of one simplex are one sheet
+// through it (welded in finish), whether or not a piece here uses them.
+void Slicer::weld_at_plane(const Case& c, const uint64_t* id, const bool* on, const uint64_t* cross) {
+    for (int i = 0; i < c.p; ++i)
+        for (int j = 1; j < c.q && on[c.cell[i * c.q][0]]; ++j) s_.welds.push_back({id[c.cell[i * c.q][0]], cross[i * c.q], cross[i * c.q + j]});
+    for (int j = 0; j < c.q; ++j)
+        for (int i = 1; i < c.p && on[c.cell[j][1]]; ++i) s_.welds.push_back({id[c.cell[j][1]], cross[j], cross[i * c.q + j]});
+}
+
+inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
     bool inserted = false;
-    const uint64_t id = crossings_.find_or_add(key, out_.num_vertices(), &inserted);
-    if (!inserted) return id;
+    // The count of crossings so far, from keys: num_vertices() would divide by the dimension.
+    const uint64_t id = s_.crossings.find_or_add(std::min(a, b), std::max(a, b), s_.keys.size(), &inserted);
+    if (inserted) add_vertex(std::min(a, b), std::max(a, b), at);
+    return id;
+}
+
+// The crossing of edge (lo, hi) as a new slice vertex: its position and face.
+void Slicer::add_vertex(uint64_t lo, uint64_t hi, uint64_t at) {
+    const EdgeKey key{lo, hi};
     const int d = d_;
     double x[kMaxGridDim];
     if (at != UINT64_MAX) {
@@ -253,40 +400,48 @@ uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
         out_.positions.push_back(static_cast<float>(y));
     }
     out_.edge_of_vertex.push_back(at != UINT64_MAX ? face_code(at, at) : face_code(key.lo, key.hi));
-    at_.push_back(at);
-    keys_.push_back(key);
-    return id;
+    s_.at.push_back(at);
+    s_.keys.push_back(key);
 }
 
 // The face of the sliced grid that holds the grid edges of mesh vertices lo and hi.
+// Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Kept
+// per vertex over a dense range, where most vertices are asked for by several crossings.
+GridEdge Slicer::grid_edge(uint64_t v) const {
+    if (!s_.edges.empty() && s_.edges[v - first_].axis != GridEdge::kUnknown) return s_.edges[v - first_];
+    GridEdge g;
+    const uint64_t code = mesh_.edge_of_vertex[v];
+    if (code >= edge_limit_) {
+        g.axis = -1;
+    } else {
+        uint64_t lin = dim_div_.quotient(code);
+        g.axis = static_cast<int32_t>(code - lin * static_cast<uint64_t>(d_));
+        for (int j = 0; j < d_; ++j) {
+            const uint64_t rest = size_div_[j].quotient(lin);
+            g.corner[j] = static_cast<int32_t>(lin - rest * size_div_[j].d);
+            lin = rest;
+        }
+    }
+    if (!s_.edges.empty()) s_.edges[v - first_] = g;
+    return g;
+}
+
 uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
     if (!grid_) return kNoGridEdge;
     const GridShape& g = *grid_;
     const int d = d_;
-    const uint64_t limit = static_cast<uint64_t>(g.num_vertices()) * d;
-    const uint64_t eu = mesh_.edge_of_vertex[lo_vertex], ew = mesh_.edge_of_vertex[hi_vertex];
-    if (eu >= limit || ew >= limit) return kNoGridEdge;
-    std::array<int64_t, kMaxGridDim> lo{}, hi{};
-    for (int e = 0; e < 2; ++e) {
-        const uint64_t code = e ? ew : eu;
-        const int axis = static_cast<int>(code % d);
-        uint64_t lin = code / d;
-        for (int j = 0; j < d; ++j) {
-            const auto c = static_cast<int64_t>(lin % static_cast<uint64_t>(g.size[j]));
-            lin /= static_cast<uint64_t>(g.size[j]);
-            const int64_t top = c + (j == axis);
-            lo[j] = e ? std::min(lo[j], c) : c;
-            hi[j] = e ? std::max(hi[j], top) : top;
-        }
-    }
+    const GridEdge eu = grid_edge(lo_vertex), ew = grid_edge(hi_vertex);
+    if (eu.axis < 0 || ew.axis < 0) return kNoGridEdge;
     int free_axis = -1, inside_axis = -1, along_axis = -1;
     uint64_t lin = 0, stride = 1;
     for (int j = 0, k = 0; j < d; ++j) {
         if (j == axis_) continue;
-        if (free_axis < 0 && hi[j] > lo[j]) free_axis = k;
-        if (inside_axis < 0 && lo[j] > 0 && lo[j] + 1 < g.size[j]) inside_axis = k;
-        if (along_axis < 0 && lo[j] + 1 < g.size[j]) along_axis = k;
-        lin += static_cast<uint64_t>(lo[j]) * stride;
+        const int64_t lo = std::min(eu.corner[j], ew.corner[j]);
+        const int64_t hi = std::max(eu.corner[j] + (j == eu.axis), ew.corner[j] + (j == ew.axis));
+        if (free_axis < 0 && hi > lo) free_axis = k;
+        if (inside_axis < 0 && lo > 0 && lo + 1 < g.size[j]) inside_axis = k;
+        if (along_axis < 0 && lo + 1 < g.size[j]) along_axis = k;
+        lin += static_cast<uint64_t>(lo) * stride;
         stride *= static_cast<uint64_t>(g.size[j]);
         ++k;
     }
@@ -300,15 +455,19 @@ uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
 // slice vertex a sheet through the vertex) can pinch the slice where the surface has a saddle
 // there; the vertices at such pinches stay apart, one slice vertex a crossed edge at the same
 // position, which is the perturbed plane's topology.
-Mesh Slicer::finish() {
-    if (welds_.empty() && on_pieces_.empty()) return std::move(out_);  // nothing to weld or fold
+void Slicer::finish() {
+    if (s_.welds.empty() && s_.on_pieces.empty()) return;  // nothing to weld or fold
     std::vector<uint64_t> loose;  // vertices on the plane whose crossings stay apart, sorted
     for (;;) {
         const std::vector<uint64_t> root = welded(loose);
         std::vector<bool> dropped = collapsed(root);
         folds(root, dropped);
         const std::vector<uint64_t> pinched = pinches(root, dropped);
-        if (pinched.empty()) return renumbered(root, dropped, loose);
+        if (pinched.empty()) {
+            renumber(root, dropped, loose, s_.kept);
+            std::swap(out_, s_.kept);
+            return;
+        }
         loose.insert(loose.end(), pinched.begin(), pinched.end());
         std::sort(loose.begin(), loose.end());
         loose.erase(std::unique(loose.begin(), loose.end()), loose.end());
@@ -323,7 +482,7 @@ std::vector<uint64_t> Slicer::welded(const std::vector<uint64_t>& loose) const {
         while (root[x] != x) x = root[x] = root[root[x]];
         return x;
     };
-    for (const Weld& w : welds_) {
+    for (const Weld& w : s_.welds) {
         if (std::binary_search(loose.begin(), loose.end(), w.at)) continue;
         const uint64_t ra = find(w.a), rb = find(w.b);
         root[std::max(ra, rb)] = std::min(ra, rb);
@@ -347,7 +506,7 @@ std::vector<bool> Slicer::collapsed(const std::vector<uint64_t>& root) const {
 void Slicer::folds(const std::vector<uint64_t>& root, std::vector<bool>& dropped) const {
     const int n = d_ - 1;
     std::vector<std::pair<std::array<uint64_t, kMaxGridDim - 1>, uint64_t>> faces;
-    for (uint64_t piece : on_pieces_) {
+    for (uint64_t piece : s_.on_pieces) {
         if (dropped[piece]) continue;
         std::array<uint64_t, kMaxGridDim - 1> ids;
         ids.fill(UINT64_MAX);
@@ -379,7 +538,7 @@ std::vector<uint64_t> Slicer::pinches(const std::vector<uint64_t>& root, const s
         bool welded = false;
         for (int m = 0; m < n; ++m) welded |= size[ids[m] = root[out_.simplices[s * n + m]]] > 1;
         if (!welded) continue;
-        std::sort(ids.begin(), ids.begin() + n);
+        sort_prefix(ids, n);
         for (int omit = 0; omit < n; ++omit) {
             Face r = ids;
             std::rotate(r.begin() + omit, r.begin() + omit + 1, r.begin() + n);
@@ -390,7 +549,7 @@ std::vector<uint64_t> Slicer::pinches(const std::vector<uint64_t>& root, const s
     std::sort(ridges.begin(), ridges.end());
     std::vector<uint64_t> pinched;
     auto pinch = [&](uint64_t v) {
-        if (size[v] > 1) pinched.push_back(at_[v]);
+        if (size[v] > 1) pinched.push_back(s_.at[v]);
     };
     for (size_t i = 0; i < ridges.size();) {
         size_t j = i + 1;
@@ -415,27 +574,26 @@ std::vector<uint64_t> Slicer::pinches(const std::vector<uint64_t>& root, const s
     return pinched;
 }
 
-// The kept pieces over the welded vertices, numbered by first use. A crossing at a vertex that
-// stays apart names the face of its own mesh edge.
-Mesh Slicer::renumbered(const std::vector<uint64_t>& root, const std::vector<bool>& dropped, const std::vector<uint64_t>& loose) const {
+// The kept pieces over the welded vertices, in the order of their first crossings (a class's
+// root is its first). A crossing at a vertex that stays apart names its own mesh edge's face.
+void Slicer::renumber(const std::vector<uint64_t>& root, const std::vector<bool>& dropped, const std::vector<uint64_t>& loose, Mesh& kept) const {
     const int n = d_ - 1;
-    Mesh kept;
-    kept.dim = n;
     std::vector<uint64_t> to(out_.num_vertices(), UINT64_MAX);
-    for (uint64_t s = 0; s < out_.num_simplices(); ++s) {
-        if (dropped[s]) continue;
-        for (int m = 0; m < n; ++m) {
-            const uint64_t from = root[out_.simplices[s * n + m]];
-            if (to[from] == UINT64_MAX) {
-                to[from] = kept.num_vertices();
-                kept.positions.insert(kept.positions.end(), out_.positions.begin() + from * n, out_.positions.begin() + (from + 1) * n);
-                const bool apart = at_[from] != UINT64_MAX && std::binary_search(loose.begin(), loose.end(), at_[from]);
-                kept.edge_of_vertex.push_back(apart ? face_code(keys_[from].lo, keys_[from].hi) : out_.edge_of_vertex[from]);
-            }
-            kept.simplices.push_back(to[from]);
-        }
+    for (uint64_t s = 0; s < out_.num_simplices(); ++s)
+        for (int m = 0; m < n && !dropped[s]; ++m) to[root[out_.simplices[s * n + m]]] = 0;
+    kept.dim = n;
+    kept.positions.clear();
+    kept.simplices.clear();
+    kept.edge_of_vertex.clear();
+    for (uint64_t from = 0; from < to.size(); ++from) {
+        if (to[from] == UINT64_MAX) continue;
+        to[from] = kept.num_vertices();
+        kept.positions.insert(kept.positions.end(), out_.positions.begin() + from * n, out_.positions.begin() + (from + 1) * n);
+        const bool apart = s_.at[from] != UINT64_MAX && std::binary_search(loose.begin(), loose.end(), s_.at[from]);
+        kept.edge_of_vertex.push_back(apart ? face_code(s_.keys[from].lo, s_.keys[from].hi) : out_.edge_of_vertex[from]);
     }
-    return kept;
+    for (uint64_t s = 0; s < out_.num_simplices(); ++s)
+        for (int m = 0; m < n && !dropped[s]; ++m) kept.simplices.push_back(to[root[out_.simplices[s * n + m]]]);
 }
 
 }  // namespace isohull::slice_detail

@@ -18,13 +18,21 @@ struct EdgeKey {
     bool operator==(const EdgeKey&) const = default;
 };
 
-// Welding: each crossed edge's output vertex, open addressing, grown at half load. Its memory
-// follows the slice's size, not the mesh's.
+// Each crossed edge's slice vertex (ids given in order: 0, 1, 2, ...). Where the mesh vertices
+// of the simplices sliced span a range not much larger than their count (a time layer of an
+// extracted mesh, whose vertices are in grid order), a bucket of one cache line per lower vertex
+// over that range holds its first 7 edges: a lookup reads one line, and lookups follow the
+// simplices' order through memory. Otherwise, and for the edges past a bucket's 7, open
+// addressing, grown at half load. Either way its memory follows the slice's size, not the
+// whole mesh's.
 class EdgeMap {
 public:
-    EdgeMap();
-    // The id stored for key, or the fresh id `next` stored now (and *inserted set).
-    uint64_t find_or_add(EdgeKey key, uint64_t next, bool* inserted);
+    // For keys with lo in [first, last], from `simplices` simplices; true when it has buckets
+    // over that range.
+    bool prepare(uint64_t first, uint64_t last, uint64_t simplices);
+    // The id stored for key (lo, hi), or `next` (the count of ids so far) stored now (and
+    // *inserted set). The key comes in two words: a struct argument costs a store-forwarding stall.
+    uint64_t find_or_add(uint64_t lo, uint64_t hi, uint64_t next, bool* inserted);
     void clear();
 
 private:
@@ -32,9 +40,25 @@ private:
         EdgeKey key{UINT64_MAX, UINT64_MAX};  // empty
         uint64_t id = 0;
     };
-    std::vector<Slot> slots_;
+    struct alignas(64) Bucket {
+        uint32_t count;
+        uint32_t hi[7];  // hi - first
+        uint32_t id[7];
+    };
+    static_assert(sizeof(Bucket) == 64);
+    uint64_t first_ = 0;
+    std::vector<Bucket> buckets_;  // per lo - first
+    std::vector<Slot> slots_;      // open addressing
     size_t used_ = 0;
     void grow();
+    uint64_t find_or_add_slot(EdgeKey key, uint64_t next, bool* inserted);
+    uint64_t find_or_add_bucket(uint64_t lo, uint64_t hi, uint64_t next, bool* inserted);
+    // The edges met last, direct mapped: neighbouring simplices share most of theirs.
+    struct Recent {
+        uint64_t lo = UINT64_MAX, hi = UINT64_MAX, id = 0;
+    };
+    static constexpr size_t kRecent = 64;
+    std::array<Recent, kRecent> recent_{};
 };
 
 // The staircase triangulation of Delta^(p-1) x Delta^(q-1): each lattice path from (0, 0) to
@@ -44,20 +68,57 @@ struct Staircase {
     int sign = 1;  // (-1)^(inversions + q - 1): the simplex's orientation, see slicer.cpp
 };
 
+// n / d and n % d by a multiplication for n below 2^32 (Lemire's: M = 2^64 / d + 1), by the
+// division otherwise: decoding grid edges is most of a new slice vertex's cost.
+struct Divisor {
+    uint64_t d = 1, m = 0;
+    Divisor() = default;
+    explicit Divisor(uint64_t divisor) : d(divisor), m(UINT64_MAX / divisor + 1) {}
+    uint64_t quotient(uint64_t n) const {
+        if (d == 1) return n;  // M would be 2^64
+        return n >> 32 ? n / d : static_cast<uint64_t>((static_cast<unsigned __int128>(m) * n) >> 64);
+    }
+};
+
+// A mesh vertex's grid edge, decoded: its lower grid vertex and axis.
+struct GridEdge {
+    static constexpr int32_t kUnknown = -2;
+    std::array<int32_t, kMaxGridDim> corner{};
+    int32_t axis = kUnknown;  // -1: no edge of the grid
+};
+
+struct Weld {
+    uint64_t at, a, b;  // crossings a and b meet at mesh vertex `at` on the plane, in one simplex
+};
+
+// What a slice keeps between calls (SliceWorkspace): capacity, never contents.
+struct Scratch {
+    EdgeMap crossings;
+    std::vector<Weld> welds;
+    std::vector<uint64_t> at;         // per crossing: its end on the plane, or UINT64_MAX
+    std::vector<EdgeKey> keys;        // per crossing: its mesh edge
+    std::vector<uint64_t> on_pieces;  // pieces with every vertex on the plane
+    std::vector<double> sides;        // over a dense range of vertices: each one's side
+    std::vector<GridEdge> edges;      // over it too: each one's grid edge, once asked for
+    Mesh kept;                        // the welded slice, before it is swapped into the output
+};
+
 class Slicer {
 public:
-    Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid);
+    // Writes into `out` (cleared here, its capacity kept).
+    Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid, Scratch& scratch, Mesh& out);
 
-    // Slices the simplices [begin, end); vertices on the plane count as above when on_above.
+    // Slices the simplices [begin, end), once after construction or reset; vertices on the
+    // plane count as above when on_above.
     void run(uint64_t begin, uint64_t end, bool on_above);
     // Whether some vertex of the simplices run so far lies above the plane; on it.
     bool saw_above() const { return saw_above_; }
     bool saw_on() const { return saw_on_; }
     // Forgets the pieces made so far.
     void reset();
-    // The slice: the crossings at each vertex on the plane welded sheet by sheet, pieces that
-    // come twice from a fold along the plane dropped, vertices numbered by first use.
-    Mesh finish();
+    // The slice, in `out`: the crossings at each vertex on the plane welded sheet by sheet,
+    // pieces that come twice from a fold along the plane dropped.
+    void finish();
 
 private:
     const Mesh& mesh_;
@@ -66,28 +127,42 @@ private:
     int want_sign_ = 1;  // the sign a piece's (path, up vertex) simplex must have in its simplex
     std::array<std::array<double, kMaxGridDim>, kMaxGridDim - 1> frame_{};
     std::optional<GridShape> grid_;
-    std::array<std::vector<Staircase>, kMaxGridDim> paths_;  // by p, the number of below vertices
-    EdgeMap crossings_;
-    Mesh out_;  // one vertex per crossed edge
-    struct Weld {
-        uint64_t at, a, b;  // crossings a and b meet at mesh vertex `at` on the plane, in one simplex
+    std::array<Divisor, kMaxGridDim> size_div_{};  // the grid's axis sizes
+    Divisor dim_div_;
+    uint64_t edge_limit_ = 0;  // edge codes below it name grid edges
+    bool small_grid_ = true;
+    // A simplex's vertices sorted by id, labeled: bit k of the mask set when vertex k of that
+    // order is above. Its crossed edges (cells) and pieces, from the staircase paths.
+    struct Case {
+        int p = 0, q = 0;
+        int grouping_sign = 1;  // of the sorted order -> (below vertices, above vertices)
+        std::array<std::array<uint8_t, 2>, 9> cell{};  // cell i * q + j: sorted positions of below i, above j
+        std::vector<std::array<uint8_t, kMaxGridDim - 1>> pieces;  // their cells, in path order
+        std::vector<int8_t> piece_sign;                          // the path's (-1)^(inversions + q - 1)
     };
-    std::vector<Weld> welds_;
-    std::vector<uint64_t> at_;         // per crossing: its end on the plane, or UINT64_MAX
-    std::vector<EdgeKey> keys_;        // per crossing: its mesh edge
-    std::vector<uint64_t> on_pieces_;  // pieces with every vertex on the plane
+    std::vector<Case> cases_;  // by mask
+    Scratch& s_;
+    Mesh& out_;  // one vertex per crossed edge, until finish welds them
     bool saw_above_ = false, saw_on_ = false;
+    bool facet_ = false;  // the plane is a grid layer (on_grid_facet)
+    uint64_t first_ = 0;  // the first vertex of s_.sides
 
+    double plane_side(uint64_t v) const;  // normal . x - offset
+    bool on_grid_facet(uint64_t begin, uint64_t end) const;
     double side(uint64_t v) const;
-    void cut(const uint64_t* simplex, bool on_above);
+    template <int D>
+    void cut(uint64_t begin, uint64_t end, bool on_above);
+    void weld_at_plane(const Case& c, const uint64_t* id, const bool* on, const uint64_t* cross);
     // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
+    void add_vertex(uint64_t lo, uint64_t hi, uint64_t at);
+    GridEdge grid_edge(uint64_t v) const;
     uint64_t face_code(uint64_t lo, uint64_t hi) const;
     std::vector<uint64_t> welded(const std::vector<uint64_t>& loose) const;
     std::vector<bool> collapsed(const std::vector<uint64_t>& root) const;
     void folds(const std::vector<uint64_t>& root, std::vector<bool>& dropped) const;
     std::vector<uint64_t> pinches(const std::vector<uint64_t>& root, const std::vector<bool>& dropped) const;
-    Mesh renumbered(const std::vector<uint64_t>& root, const std::vector<bool>& dropped, const std::vector<uint64_t>& loose) const;
+    void renumber(const std::vector<uint64_t>& root, const std::vector<bool>& dropped, const std::vector<uint64_t>& loose, Mesh& kept) const;
 };
 
 }  // namespace isohull::slice_detail

@@ -193,8 +193,11 @@ void expect_sphere_slice(const Mesh& m, const std::vector<double>& n, double c) 
     EXPECT_EQ(r.euler_characteristic, d - 1 == 3 ? 2 : 0) << what;
     // Every piece of some size points to the centre (pieces a float apart from the plane's
     // neighbours can round to nothing), and together they enclose the section's ball.
-    for (uint64_t k = 0; k < slice.num_simplices(); ++k)
-        if (test::simplex_volume(slice, k) > 1e-12) ASSERT_GT(test::towards(slice, k, std::vector<double>(d - 1, 0.0)), 0) << what << " piece " << k;
+    for (uint64_t k = 0; k < slice.num_simplices(); ++k) {
+        if (test::simplex_volume(slice, k) > 1e-12) {
+            ASSERT_GT(test::towards(slice, k, std::vector<double>(d - 1, 0.0)), 0) << what << " piece " << k;
+        }
+    }
     const double radius2 = 0.503 - c * c / std::inner_product(n.begin(), n.end(), n.begin(), 0.0);
     const double ball = d - 1 == 2 ? std::numbers::pi * radius2 : d - 1 == 3 ? 4 * std::numbers::pi / 3 * radius2 * std::sqrt(radius2) : std::numbers::pi * std::numbers::pi / 2 * radius2 * radius2;
     // The 5D grid has 8 vertices an axis, 2.5 cells a radius: its sections' volume is 25% short.

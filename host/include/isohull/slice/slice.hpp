@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -19,6 +20,10 @@
 #include <isohull/core/grid.hpp>
 
 namespace isohull {
+
+namespace slice_detail {
+struct Scratch;
+}
 
 // The points x of R^dim with normal . x = offset. "Below" is normal . x < offset.
 struct Hyperplane {
@@ -85,11 +90,29 @@ struct SliceOptions {
 //   vertex's crossings stay apart: one slice vertex per crossed edge, all at its position, and
 //   pieces of zero size there, the perturbed plane's topology (as the extractors keep it at
 //   grid values equal to the isovalue). The slice is a manifold with boundary then too.
-// - Order: vertices by their first use in the output simplices; simplices by mesh simplex, then
-//   staircase path. The same input gives the same bytes.
+// - Order: vertices by their first crossing (by mesh simplex, then below vertex, then above
+//   vertex, each side by id); simplices by mesh simplex, then staircase path (in the order of
+//   their step masks, a bit a below step). The same input gives the same bytes.
 // Throws std::invalid_argument for a mesh of dimension below 2, a plane of another dimension
 // or a bad plane.
 Mesh slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& options = {});
+
+// Scratch arrays kept between slices: with a workspace and a reused output mesh, repeated
+// slices (an animation through time) touch no fresh memory. Contents are not kept.
+class SliceWorkspace {
+public:
+    SliceWorkspace();
+    ~SliceWorkspace();
+    SliceWorkspace(SliceWorkspace&&) noexcept;
+    SliceWorkspace& operator=(SliceWorkspace&&) noexcept;
+    slice_detail::Scratch& scratch() { return *scratch_; }  // the library's
+
+private:
+    std::unique_ptr<slice_detail::Scratch> scratch_;
+};
+
+// The same into `out`, reusing its capacity and the workspace's.
+void slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& options, Mesh& out, SliceWorkspace& workspace);
 
 // The grid without axis a (a lower-dimensional grid of the same spacing and origin per axis).
 GridShape sliced_grid(const GridShape& grid, int a);
@@ -117,5 +140,6 @@ std::vector<uint64_t> layer_offsets(const Mesh& mesh, const GridShape& grid);
 // layer_offsets. Throws std::invalid_argument for offsets of another size or total, or for t
 // outside the grid's time range (beyond float rounding).
 Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t);
+void slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t, Mesh& out, SliceWorkspace& workspace);
 
 }  // namespace isohull

@@ -1,0 +1,118 @@
+// Slicing benchmarks: isohull-bench-slice [--benchmark_filter=REGEX]. A time slice of the 64^4
+// sphere's 4D isosurface (x^2+y^2+z^2+t^2 on [-1,1]^4, isovalue 0.5) between stored steps and at
+// one, by its layers (slice_time) and, for comparison, over the whole mesh (slice_mesh); and a
+// sphere drifting slowly through 64^3 x T grids, T = 16, 64, 256 steps of the same spacing, so
+// that each layer holds the same work whatever T: the layers' slice should take the same time.
+// One thread; the meshes are extracted once, on two threads, before the first run. The last
+// argument: 1 reuses the output mesh and a SliceWorkspace between calls (an animation), 0 starts
+// each call fresh.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include <isohull/cpu/extract.hpp>
+#include <isohull/slice/slice.hpp>
+
+namespace {
+
+using namespace isohull;
+
+struct Sliceable {
+    GridShape shape;
+    Mesh mesh;
+    std::vector<uint64_t> layers;
+};
+
+// f over a 64^3 x steps grid, spacing 2/63 on every axis from -1.
+Sliceable extracted(int64_t steps, double (*f)(const double*), double iso) {
+    Sliceable s;
+    s.shape.dim = 4;
+    for (int a = 0; a < 4; ++a) {
+        s.shape.size[a] = a < 3 ? 64 : steps;
+        s.shape.spacing[a] = 2.0 / 63;
+        s.shape.origin[a] = -1;
+    }
+    std::vector<float> v(static_cast<size_t>(s.shape.num_vertices()));
+    std::array<int64_t, 4> i{};
+    double x[4];
+    for (float& out : v) {
+        for (int a = 0; a < 4; ++a) x[a] = -1 + s.shape.spacing[a] * static_cast<double>(i[a]);
+        out = static_cast<float>(f(x));
+        for (int a = 0; a < 4 && ++i[a] == s.shape.size[a]; ++a) i[a] = 0;
+    }
+    s.mesh = extract_cpu(ScalarField::dense(s.shape, ScalarType::f32, v.data()), {.isovalue = iso}, {.threads = 2});
+    s.layers = layer_offsets(s.mesh, s.shape);
+    return s;
+}
+
+double sphere4(const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]; }
+double drifting(const double* x) {
+    const double c = 0.05 * (x[3] + 1);  // 0.05 a time unit: across 256 steps, 0.4
+    return (x[0] - c) * (x[0] - c) + x[1] * x[1] + x[2] * x[2];
+}
+
+const Sliceable& cached(int64_t steps) {
+    static std::map<int64_t, Sliceable> cache;
+    auto it = cache.find(steps);
+    if (it == cache.end()) it = cache.emplace(steps, steps == 0 ? extracted(64, sphere4, 0.5) : extracted(steps, drifting, 0.5)).first;
+    return it->second;
+}
+
+// The simplices of the layers slice_time reads at t, and its output.
+void count(benchmark::State& state, const Sliceable& s, double t, const Mesh& slice) {
+    const double u = (t - s.shape.origin[3]) / s.shape.spacing[3];
+    const auto k = static_cast<size_t>(std::floor(u));
+    const bool at_step = u == std::floor(u) && k > 0;
+    state.counters["layer_simplices"] = static_cast<double>(s.layers[k + 1] - s.layers[at_step ? k - 1 : k]);
+    state.counters["slice_simplices"] = static_cast<double>(slice.num_simplices());
+    state.counters["mesh_simplices"] = static_cast<double>(s.mesh.num_simplices());
+}
+
+// slice_time at t, fresh or into a kept mesh and workspace.
+void run_slice_time(benchmark::State& state, const Sliceable& s, double t, bool reuse) {
+    Mesh slice;
+    SliceWorkspace workspace;
+    for (auto _ : state) {
+        if (reuse) {
+            slice_time(s.mesh, s.shape, s.layers, t, slice, workspace);
+        } else {
+            slice = slice_time(s.mesh, s.shape, s.layers, t);
+        }
+        benchmark::DoNotOptimize(slice.simplices.data());
+    }
+    count(state, s, t, slice);
+}
+
+// range(0): 0 halfway between steps 32 and 33 (t = 1/63), 1 at stored step 32 (snapped).
+void slice_time_sphere4(benchmark::State& state) {
+    const Sliceable& s = cached(0);
+    const double t = state.range(0) ? snap_to_grid(s.shape, 3, -1 + 32 * s.shape.spacing[3]) : -1 + 32.5 * s.shape.spacing[3];
+    run_slice_time(state, s, t, state.range(1) != 0);
+}
+
+void slice_mesh_sphere4(benchmark::State& state) {
+    const Sliceable& s = cached(0);
+    const double t = -1 + 32.5 * s.shape.spacing[3];
+    Mesh slice;
+    for (auto _ : state) {
+        slice = slice_mesh(s.mesh, Hyperplane::axis(4, 3, t), {.grid = s.shape});
+        benchmark::DoNotOptimize(slice.simplices.data());
+    }
+    count(state, s, t, slice);
+}
+
+// range(0): time steps; the slice halfway between the middle two.
+void slice_time_drifting(benchmark::State& state) {
+    const Sliceable& s = cached(state.range(0));
+    run_slice_time(state, s, -1 + (static_cast<double>(state.range(0) / 2) - 0.5) * s.shape.spacing[3], state.range(1) != 0);
+}
+
+}  // namespace
+
+BENCHMARK(slice_time_sphere4)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(slice_mesh_sphere4)->Unit(benchmark::kMillisecond);
+BENCHMARK(slice_time_drifting)->ArgsProduct({{16, 64, 256}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
