@@ -55,7 +55,7 @@ add_executable(test_validate validate/test_mesh_checks.cpp)
 target_link_libraries(test_validate PRIVATE isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_validate DISCOVERY_TIMEOUT 60)
 
-add_executable(test_slice slice/test_slice.cpp)
+add_executable(test_slice slice/test_slice.cpp slice/test_mesh_file.cpp)
 target_link_libraries(test_slice PRIVATE isohull_test_support isohull_slice isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_slice DISCOVERY_TIMEOUT 60)
 

@@ -1,5 +1,6 @@
 #include "extract_command.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <isohull/extractor.hpp>
 #include <isohull/io/mesh_writers.hpp>
 #include <isohull/io/volume.hpp>
+#include <isohull/slice/mesh_file.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 #include "progress.hpp"
 
@@ -106,6 +108,13 @@ Volume load_volume(const ExtractArgs& a) {
                        {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
 }
 
+bool is_sliceable(const std::string& path) {
+    const size_t dot = path.rfind('.');
+    std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".ihmesh";
+}
+
 // What --stats prints besides the mesh's counts.
 struct RunSummary {
     double iso = 0, read_seconds = 0, seconds = 0, write_seconds = 0;
@@ -166,7 +175,13 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     // A mapped input that shrank during the run read as zeros past its new end: nothing of
     // this run can be trusted, so nothing is written.
     if (!volume.data.intact()) throw std::runtime_error(a.input + ": the file shrank while it was read; no output written");
-    if (!a.out.empty()) write_mesh(a.out, mesh, normals);
+    if (is_sliceable(a.out)) {
+        // The sliceable format keeps the grid and the time layers beside the mesh (isohull slice).
+        if (a.normals) throw std::runtime_error(a.out + ": normals are written to .ply and .obj only");
+        write_sliceable_mesh(a.out, mesh, volume.shape);
+    } else if (!a.out.empty()) {
+        write_mesh(a.out, mesh, normals);
+    }
     r.write_seconds = seconds_since(t_write);
 }
 
@@ -201,7 +216,8 @@ void add_extract_command(CLI::App& app) {
         "muparser syntax: sin, cos, sqrt, ^, ...).\n"
         "A grid vertex is positive when its value is >= the isovalue; cells touching NaN produce nothing.\n"
         "Output by extension: .ply (3D), .obj (2D/3D), .off (OFF / 4OFF / nOFF), .vtu (any dimension),\n"
-        ".npy (NAME.vertices.npy and NAME.simplices.npy). Vertices are ordered by grid edge (lower\n"
+        ".npy (NAME.vertices.npy and NAME.simplices.npy), .ihmesh (the mesh with its grid and time\n"
+        "layers, for isohull slice). Vertices are ordered by grid edge (lower\n"
         "vertex's linear index, then axis), simplices by cell, then table order: the same bytes for\n"
         "any thread count and either backend.\n"
         "Backends: cpu; vulkan (compute shaders; the device by --device or the\n"

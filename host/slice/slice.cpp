@@ -2,6 +2,7 @@
 #include <isohull/slice/slice.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -80,8 +81,11 @@ LayerRange layers_at(const GridShape& grid, double t) {
     const double o = grid.origin[a], s = grid.spacing[a];
     const double tol = std::ldexp(std::abs(o) + std::abs(s) * static_cast<double>(n - 1), -18);
     const double lo = std::min(o, o + s * static_cast<double>(n - 1)), hi = std::max(o, o + s * static_cast<double>(n - 1));
-    if (!(t >= lo - tol && t <= hi + tol))
-        throw std::invalid_argument("time " + std::to_string(t) + " is outside the data (" + std::to_string(lo) + " to " + std::to_string(hi) + ")");
+    if (!(t >= lo - tol && t <= hi + tol)) {
+        char what[160];
+        std::snprintf(what, sizeof what, "time %.9g is outside the data (%.9g to %.9g)", t, lo, hi);
+        throw std::invalid_argument(what);
+    }
     LayerRange r;
     if (n < 2) return r;
     const double u = std::floor((t - o) / s);

@@ -52,6 +52,20 @@ add_test(NAME cli.extract_threads_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/
 cli_test(extract_normals 0 "property float nx" -- sh -c "${cli} extract --expr 'x^2+y^2+z^2' --dims 20,20,20 --iso 0.5 --normals --out ${work}/n.ply --quiet && head -c 400 ${work}/n.ply")
 cli_test(extract_normals_4d 1 "--normals needs a 3D volume" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --normals --out ${work}/n4.off)
 
+# isohull slice: a sliceable mesh from extract, cut by a time, an axis coordinate and a plane.
+cli_test(slice_help 0 "--hyperplane" -- ${cli} slice --help)
+cli_test(extract_ihmesh 0 "\"simplices\":" -- ${cli} extract --expr "(x-0.5*t)^2+y^2+z^2" --dims 24,22,20,12 --iso 0.2 --stats --out ${work}/moving.ihmesh)
+cli_test(slice_time 0 "\"dim\":3.*\"manifold\":true,\"oriented\":true,\"boundary_on_grid_boundary\":true,\"boundary_ridges\":0,\"euler_characteristic\":2" --
+  ${cli} slice ${work}/moving.ihmesh --t 0.37 --validate --stats --out ${work}/at.ply)
+cli_test(slice_axis 0 "\"boundary_on_grid_boundary\":true,\"boundary_ridges\":[1-9][0-9]*,\"euler_characteristic\":0" --
+  ${cli} slice ${work}/moving.ihmesh --axis 1 --at 0.05 --validate --stats --out ${work}/axis.vtu)
+cli_test(slice_hyperplane 0 "\"normal\":\\[1,0,0,1\\].*\"manifold\":true,\"oriented\":true,\"boundary_on_grid_boundary\":null,\"boundary_ridges\":0,\"euler_characteristic\":2" --
+  ${cli} slice ${work}/moving.ihmesh --hyperplane 1,0,0,1:0.2 --validate --stats --out ${work}/tilted.off)
+set_tests_properties(cli.slice_time cli.slice_axis cli.slice_hyperplane PROPERTIES DEPENDS cli.extract_ihmesh)
+add_test(NAME cli.slice_frame COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slice_frame.sh ${cli} ${work}/slice_frame)
+add_test(NAME cli.slice_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slice_errors.sh ${cli} ${work}/slice_errors)
+cli_test(extract_ihmesh_normals 1 "n.ihmesh: normals are written to .ply and .obj only" --one-line -- ${cli} extract --expr "x^2+y^2+z^2" --dims 8,8,8 --iso 0.5 --normals --out ${work}/n.ihmesh)
+
 # The Vulkan backend (lavapipe in CI) writes the CPU's bytes; clear errors where it cannot run.
 if(TARGET isohull_vulkan)
   add_test(NAME cli.extract_backends_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_backend_output.sh ${cli} ${work}/backends)
