@@ -89,7 +89,8 @@ struct SliceOptions {
 //   face in it: a ridge in three or more pieces, or a vertex whose link falls apart), that
 //   vertex's crossings stay apart: one slice vertex per crossed edge, all at its position, and
 //   pieces of zero size there, the perturbed plane's topology (as the extractors keep it at
-//   grid values equal to the isovalue). The slice is a manifold with boundary then too.
+//   grid values equal to the isovalue), which is a manifold. (A pinch those two tests miss, say
+//   a vertex link in one part that is no sphere or disk, stays.)
 // - Order: vertices by their first crossing (by mesh simplex, then below vertex, then above
 //   vertex, each side by id); simplices by mesh simplex, then staircase path (in the order of
 //   their step masks, a bit a below step). The same input gives the same bytes.
