@@ -328,7 +328,7 @@ TEST(Slice, BinaryDataSlicedThroughItsVerticesStaysValid) {
 // The plane (n, c) is the plane (-n, -c): with no vertex on it, the same pieces with the same
 // orientation and positions, bit for bit (crossings are interpolated from the endpoint of lower
 // id, whichever side is below); only their order differs.
-TEST(Slice, TheNegatedPlaneGivesTheSameBytes) {
+TEST(Slice, TheNegatedPlaneGivesTheSamePieces) {
     const GridShape s = shape_of({6, 5, 7, 5}, test::Placement::skewed);
     const auto v = test::random_values<float>(s, 9);
     const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = isovalue_off(v, 0.1)});
