@@ -1,0 +1,328 @@
+// The pieces of a slice, simplex by simplex.
+//
+// Orientation without determinants. Let simplex sigma = (v_0 .. v_(d-1)) have its normal N
+// towards lower values: det[v_1 - v_0, .., v_(d-1) - v_0, N] > 0, the extractors' convention in
+// every dimension. A piece tau = (w_0 .. w_(d-2)) in the plane, with unit normal m pointing
+// above, is oriented like the extraction within the plane's frame F when
+// det[F^T (w_k - w_0) .., F^T N] > 0, that is when det[w_k - w_0 .., N, m] has the sign of
+// delta = det[F, m]. Writing m = m_P + beta N with m_P in sigma's hyperplane, pointing above,
+// det[w_k - w_0 .., N, m] = -det[w_k - w_0 .., m_P, N]: tau is right when the simplex
+// (tau, any vertex above) has, inside sigma, the orientation -delta.
+//
+// That orientation is combinatorial. In barycentric coordinates of sigma, the crossing of below
+// vertex b_i and above vertex a_j is (1 - l) b_i + l a_j with l in (0, 1), and no piece
+// degenerates for any l, so its sign is the one at l = 1/2. There, with the columns ordered
+// (b_1 .. b_p, a_1 .. a_q) and the rows the path's cells then a_q, subtracting each row from
+// the next leaves one unit step per path step; sorting the steps (below steps first) costs
+// (-1)^(inversions), and the two triangular blocks left have determinants 1 and (-1)^(q-1).
+// The column order costs the sign of the permutation that takes sigma's order to it.
+#include "slicer.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <stdexcept>
+
+namespace isohull::slice_detail {
+
+namespace {
+
+// The paths with p - 1 below steps among d - 2, in increasing order of their step masks.
+std::vector<Staircase> staircases(int d, int p) {
+    const int steps = d - 2, q = d - p;
+    std::vector<Staircase> out;
+    for (uint32_t mask = 0; mask < (1u << steps); ++mask) {
+        if (std::popcount(mask) != p - 1) continue;
+        Staircase s;
+        int i = 0, j = 0, inversions = 0, above_steps = 0;
+        s.cells[0] = {0, 0};
+        for (int k = 0; k < steps; ++k) {
+            if ((mask >> k) & 1) {
+                ++i;
+                inversions += above_steps;
+            } else {
+                ++j;
+                ++above_steps;
+            }
+            s.cells[k + 1] = {static_cast<uint8_t>(i), static_cast<uint8_t>(j)};
+        }
+        s.sign = (inversions + q - 1) % 2 ? -1 : 1;
+        out.push_back(s);
+    }
+    return out;
+}
+
+}  // namespace
+
+Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid, Scratch& scratch, Mesh& out)
+    : mesh_(mesh), plane_(h), d_(mesh.dim), axis_(h.aligned_axis()), frame_(slice_frame(h)), grid_(grid), s_(scratch), out_(out) {
+    if (mesh.dim < 2) throw std::invalid_argument("slicing needs a mesh of dimension 2 or more; this one is " + std::to_string(mesh.dim) + "D");
+    if (h.dim != mesh.dim) throw std::invalid_argument("a " + std::to_string(h.dim) + "D hyperplane cannot slice a " + std::to_string(mesh.dim) + "D mesh");
+    if (grid && grid->dim != mesh.dim) throw std::invalid_argument("the grid is " + std::to_string(grid->dim) + "D; the mesh is " + std::to_string(mesh.dim) + "D");
+    if (axis_ < 0) grid_.reset();
+    if (grid_) {
+        for (int j = 0; j < d_; ++j) size_div_[j] = Divisor(static_cast<uint64_t>(std::max<int64_t>(grid_->size[j], 1)));
+        dim_div_ = Divisor(static_cast<uint64_t>(d_));
+        edge_limit_ = static_cast<uint64_t>(grid_->num_vertices()) * static_cast<uint64_t>(d_);
+        // Corners in 32 bits: larger grids decode each time.
+        for (int j = 0; j < d_; ++j) small_grid_ &= grid_->size[j] < (int64_t(1) << 31);
+    }
+    // delta = det[F, m]: Gram-Schmidt keeps the sign of det[m, e_j (j != k)] = (-1)^k m_k, and
+    // moving m last costs (-1)^(d-1).
+    int k = 0;
+    for (int j = 1; j < d_; ++j)
+        if (std::abs(h.normal[j]) > std::abs(h.normal[k])) k = j;
+    const int delta = ((d_ - 1 - k) % 2 ? -1 : 1) * (h.normal[k] > 0 ? 1 : -1);
+    want_sign_ = -delta;
+    cases_.resize(size_t(1) << d_);
+    for (uint32_t mask = 1; mask + 1 < (1u << d_); ++mask) {
+        Case& c = cases_[mask];
+        int below[kMaxGridDim], above[kMaxGridDim];
+        for (int k = 0; k < d_; ++k) ((mask >> k) & 1 ? above[c.q++] : below[c.p++]) = k;
+        int inversions = 0;  // below positions then above positions, against 0 .. d-1
+        for (int i = 0; i < c.p; ++i)
+            for (int j = 0; j < c.q; ++j) inversions += below[i] > above[j];
+        c.grouping_sign = inversions % 2 ? -1 : 1;
+        for (int i = 0; i < c.p; ++i)
+            for (int j = 0; j < c.q; ++j) c.cell[i * c.q + j] = {static_cast<uint8_t>(below[i]), static_cast<uint8_t>(above[j])};
+        for (const Staircase& path : staircases(d_, c.p)) {
+            std::array<uint8_t, kMaxGridDim - 1> cells{};
+            for (int m = 0; m + 1 < d_; ++m) cells[m] = static_cast<uint8_t>(path.cells[m][0] * c.q + path.cells[m][1]);
+            c.pieces.push_back(cells);
+            c.piece_sign.push_back(static_cast<int8_t>(path.sign));
+        }
+    }
+    reset();
+}
+
+double Slicer::side(uint64_t v) const {
+    if (!s_.sides.empty()) return s_.sides[v - first_];
+    return plane_side(v);
+}
+
+double Slicer::plane_side(uint64_t v) const {
+    const float* x = mesh_.positions.data() + v * d_;
+    if (axis_ >= 0) return plane_.normal[axis_] * static_cast<double>(x[axis_]) - plane_.offset;
+    double s = 0;
+    for (int j = 0; j < d_; ++j) s += plane_.normal[j] * static_cast<double>(x[j]);
+    return s - plane_.offset;
+}
+
+void Slicer::reset() {
+    s_.crossings.clear();
+    out_.dim = d_ - 1;
+    out_.positions.clear();
+    out_.simplices.clear();
+    out_.edge_of_vertex.clear();
+    s_.welds.clear();
+    s_.at.clear();
+    s_.keys.clear();
+    s_.on_pieces.clear();
+    saw_above_ = saw_on_ = false;
+}
+
+// Whether every vertex on the plane lies on a grid edge inside it: the plane is then a grid
+// layer x_a = k of the mesh's grid and holds no other mesh vertex. By Lemma 2 the slice there is
+// that facet's own isosurface, a manifold with one vertex per bipolar facet edge: the crossings
+// at each such vertex weld into one, with no sheets to tell apart and no pinch or fold to look
+// for (which finish would otherwise do, at a cost several times the slice's).
+bool Slicer::on_grid_facet(uint64_t begin, uint64_t end) const {
+    if (!grid_) return false;
+    auto in_facet = [&](uint64_t v) {
+        const uint64_t e = mesh_.edge_of_vertex[v];
+        return e < edge_limit_ && static_cast<int>(e - dim_div_.quotient(e) * static_cast<uint64_t>(d_)) != axis_;
+    };
+    if (!s_.sides.empty()) {
+        for (uint64_t i = 0; i < s_.sides.size(); ++i)
+            if (s_.sides[i] == 0 && !in_facet(first_ + i)) return false;
+        return true;
+    }
+    for (uint64_t i = begin * d_; i < end * d_; ++i)
+        if (plane_side(mesh_.simplices[i]) == 0 && !in_facet(mesh_.simplices[i])) return false;
+    return true;
+}
+
+void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
+    uint64_t first = UINT64_MAX, last = 0;
+    for (uint64_t i = begin * d_; i < end * d_; ++i) {
+        first = std::min(first, mesh_.simplices[i]);
+        last = std::max(last, mesh_.simplices[i]);
+    }
+    // Over a range of vertices not much larger than the simplices', each vertex's side once.
+    s_.sides.clear();
+    s_.edges.clear();
+    if (s_.crossings.prepare(first, last, end - begin)) {
+        first_ = first;
+        s_.sides.resize(last - first + 1);
+        for (uint64_t v = first; v <= last; ++v) s_.sides[v - first] = plane_side(v);
+        if (grid_ && small_grid_) s_.edges.assign(last - first + 1, GridEdge{});
+    }
+    facet_ = on_grid_facet(begin, end);
+    switch (d_) {
+        case 2: return cut<2>(begin, end, on_above);
+        case 3: return cut<3>(begin, end, on_above);
+        case 4: return cut<4>(begin, end, on_above);
+        case 5: return cut<5>(begin, end, on_above);
+        default: return cut<6>(begin, end, on_above);
+    }
+}
+
+// Simplices [begin, end), D vertices each (a template: the per-simplex loops unroll). Each
+// simplex's vertices are sorted by id with their slots packed in the low bits (min and max, no
+// branches; swapping in memory stalls on store forwarding), which also counts the sorting
+// permutation's parity; the labeling of the sorted vertices picks the case.
+template <int D>
+void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
+    constexpr int n = D - 1;
+    const double* sides = s_.sides.empty() ? nullptr : s_.sides.data() - first_;
+    bool saw_above = false, saw_on = false;
+    for (uint64_t s = begin; s < end; ++s) {
+        const uint64_t* v = mesh_.simplices.data() + s * D;
+        uint64_t sorted[D];
+        for (int j = 0; j < D; ++j) sorted[j] = v[j] << 3 | static_cast<uint64_t>(j);
+        int swaps = 0;
+        for (int a = 1; a < D; ++a)
+            for (int b = a; b > 0; --b) {
+                swaps += sorted[b - 1] > sorted[b];
+                const uint64_t lo = std::min(sorted[b - 1], sorted[b]), hi = std::max(sorted[b - 1], sorted[b]);
+                sorted[b - 1] = lo;
+                sorted[b] = hi;
+            }
+        uint64_t id[D];
+        uint32_t mask = 0;
+        bool on[D], any_on = false;
+        for (int k = 0; k < D; ++k) {
+            id[k] = sorted[k] >> 3;
+            const double side_k = sides ? sides[id[k]] : plane_side(id[k]);
+            on[k] = side_k == 0;
+            any_on |= on[k];
+            saw_above |= side_k > 0;
+            mask |= static_cast<uint32_t>(side_k > 0 || (on[k] && on_above)) << k;
+        }
+        saw_on |= any_on;
+        if (mask == 0 || mask == (1u << D) - 1) continue;
+        const Case& c = cases_[mask];
+        // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
+        // crossing of all its edges (see on_grid_facet).
+        uint64_t cross[(D / 2) * (D - D / 2)], at[(D / 2) * (D - D / 2)] = {};
+        for (int k = 0; k < c.p * c.q; ++k) {
+            const int b = c.cell[k][0], a = c.cell[k][1];
+            at[k] = on[b] ? id[b] : on[a] ? id[a] : UINT64_MAX;
+            cross[k] = facet_ && at[k] != UINT64_MAX ? vertex(at[k], at[k], at[k]) : vertex(id[b], id[a], at[k]);
+        }
+        if (any_on && !facet_) weld_at_plane(c, id, on, cross);
+        const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
+        for (size_t k = 0; k < c.pieces.size(); ++k) {
+            uint64_t piece[n];
+            bool all_on = !facet_, repeated = false;
+            for (int m = 0; m < n; ++m) {
+                piece[m] = cross[c.pieces[k][m]];
+                all_on &= at[c.pieces[k][m]] != UINT64_MAX;
+                repeated |= facet_ && m > 0 && piece[m] == piece[m - 1];  // collapses stay in a row or column
+            }
+            if (repeated) continue;
+            if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
+            // Pieces whose crossings weld together are dropped in finish, unless their vertex
+            // on the plane stays apart there.
+            if (all_on) s_.on_pieces.push_back(out_.simplices.size() / n);
+            out_.simplices.insert(out_.simplices.end(), piece, piece + n);
+        }
+    }
+    saw_above_ |= saw_above;
+    saw_on_ |= saw_on;
+}
+
+// A vertex on the plane is where all its crossed edges meet: those of one simplex are one sheet
+// through it (welded in finish), whether or not a piece here uses them.
+void Slicer::weld_at_plane(const Case& c, const uint64_t* id, const bool* on, const uint64_t* cross) {
+    for (int i = 0; i < c.p; ++i)
+        for (int j = 1; j < c.q && on[c.cell[i * c.q][0]]; ++j) s_.welds.push_back({id[c.cell[i * c.q][0]], cross[i * c.q], cross[i * c.q + j]});
+    for (int j = 0; j < c.q; ++j)
+        for (int i = 1; i < c.p && on[c.cell[j][1]]; ++i) s_.welds.push_back({id[c.cell[j][1]], cross[j], cross[i * c.q + j]});
+}
+
+inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
+    bool inserted = false;
+    // The count of crossings so far, from keys: num_vertices() would divide by the dimension.
+    const uint64_t id = s_.crossings.find_or_add(std::min(a, b), std::max(a, b), s_.keys.size(), &inserted);
+    if (inserted) add_vertex(std::min(a, b), std::max(a, b), at);
+    return id;
+}
+
+// The crossing of edge (lo, hi) as a new slice vertex: its position and face.
+void Slicer::add_vertex(uint64_t lo, uint64_t hi, uint64_t at) {
+    const EdgeKey key{lo, hi};
+    const int d = d_;
+    double x[kMaxGridDim];
+    if (at != UINT64_MAX) {
+        const float* u = mesh_.positions.data() + at * d;
+        for (int j = 0; j < d; ++j) x[j] = u[j];
+    } else {
+        const float* u = mesh_.positions.data() + key.lo * d;
+        const float* w = mesh_.positions.data() + key.hi * d;
+        const double su = side(key.lo), sw = side(key.hi);
+        const double l = su / (su - sw);
+        for (int j = 0; j < d; ++j) x[j] = u[j] + l * (static_cast<double>(w[j]) - u[j]);
+    }
+    for (int i = 0; i < d - 1; ++i) {
+        double y = 0;
+        if (axis_ >= 0) {
+            y = x[i < axis_ ? i : i + 1];
+        } else {
+            for (int j = 0; j < d; ++j) y += frame_[i][j] * x[j];
+        }
+        out_.positions.push_back(static_cast<float>(y));
+    }
+    out_.edge_of_vertex.push_back(at != UINT64_MAX ? face_code(at, at) : face_code(key.lo, key.hi));
+    s_.at.push_back(at);
+    s_.keys.push_back(key);
+}
+
+// Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Kept
+// per vertex over a dense range, where most vertices are asked for by several crossings.
+GridEdge Slicer::grid_edge(uint64_t v) const {
+    if (!s_.edges.empty() && s_.edges[v - first_].axis != GridEdge::kUnknown) return s_.edges[v - first_];
+    GridEdge g;
+    const uint64_t code = mesh_.edge_of_vertex[v];
+    if (code >= edge_limit_) {
+        g.axis = -1;
+    } else {
+        uint64_t lin = dim_div_.quotient(code);
+        g.axis = static_cast<int32_t>(code - lin * static_cast<uint64_t>(d_));
+        for (int j = 0; j < d_; ++j) {
+            const uint64_t rest = size_div_[j].quotient(lin);
+            g.corner[j] = static_cast<int32_t>(lin - rest * size_div_[j].d);
+            lin = rest;
+        }
+    }
+    if (!s_.edges.empty()) s_.edges[v - first_] = g;
+    return g;
+}
+
+// The face of the sliced grid that holds the grid edges of mesh vertices lo and hi.
+uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
+    if (!grid_) return kNoGridEdge;
+    const GridShape& g = *grid_;
+    const int d = d_;
+    const GridEdge eu = grid_edge(lo_vertex), ew = grid_edge(hi_vertex);
+    if (eu.axis < 0 || ew.axis < 0) return kNoGridEdge;
+    int free_axis = -1, inside_axis = -1, along_axis = -1;
+    uint64_t lin = 0, stride = 1;
+    for (int j = 0, k = 0; j < d; ++j) {
+        if (j == axis_) continue;
+        const int64_t lo = std::min(eu.corner[j], ew.corner[j]);
+        const int64_t hi = std::max(eu.corner[j] + (j == eu.axis), ew.corner[j] + (j == ew.axis));
+        if (free_axis < 0 && hi > lo) free_axis = k;
+        if (inside_axis < 0 && lo > 0 && lo + 1 < g.size[j]) inside_axis = k;
+        if (along_axis < 0 && lo + 1 < g.size[j]) along_axis = k;
+        lin += static_cast<uint64_t>(lo) * stride;
+        stride *= static_cast<uint64_t>(g.size[j]);
+        ++k;
+    }
+    // A vertex on a grid vertex names an edge from it, along an axis where that facet is not
+    // the vertex's (validate_mesh reads a vertex on an edge as off the facets the edge crosses).
+    const int axis = free_axis >= 0 ? free_axis : inside_axis >= 0 ? inside_axis : std::max(along_axis, 0);
+    return lin * static_cast<uint64_t>(d - 1) + static_cast<uint64_t>(axis);
+}
+
+}  // namespace isohull::slice_detail
