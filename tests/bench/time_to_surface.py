@@ -70,11 +70,15 @@ def stats_of(isohull, args):
 
 
 def one_write(path, data):
-    """Seconds to write `data` into a new file with one write (the floor of a writer)."""
+    """Seconds to write `data` with one write the way isohull writes its files: into a new
+    temporary file, then renamed over the old one. (Truncating the old file first would hand
+    its just-freed pages to the write, which on this VM is several times faster than pages
+    that have been free for a while; isohull's writes do not get that.)"""
     t0 = time.perf_counter()
-    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+    fd = os.open(path + ".tmp", os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
     os.write(fd, data)
     os.close(fd)
+    os.replace(path + ".tmp", path)
     return time.perf_counter() - t0
 
 
