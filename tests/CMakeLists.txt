@@ -69,7 +69,7 @@ gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 # The NetCDF reader, on files the suite writes with libnetcdf (and the climate files of
 # tests/data/fetch.sh when they are there).
 add_executable(test_netcdf io/test_netcdf.cpp)
-target_link_libraries(test_netcdf PRIVATE isohull_test_support isohull_cpu isohull_io PkgConfig::NETCDF GTest::gtest_main)
+target_link_libraries(test_netcdf PRIVATE isohull_test_support isohull_cpu isohull_io isohull_slice PkgConfig::NETCDF GTest::gtest_main)
 gtest_discover_tests(test_netcdf DISCOVERY_TIMEOUT 60)
 
 # The Vulkan backend, on whatever device there is (lavapipe in CI), with validation on.

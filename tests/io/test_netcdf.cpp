@@ -17,8 +17,10 @@
 #include <isohull/cpu/extract.hpp>
 #include <isohull/core/axis_coordinates.hpp>
 #include <isohull/io/volume.hpp>
+#include <isohull/slice/slice.hpp>
 
 #include "support/fields.hpp"
+#include "slice/slice_support.hpp"
 #include "support/mesh_compare.hpp"
 
 namespace isohull {
@@ -518,6 +520,40 @@ TEST_F(NetcdfFiles, OceanTemperatureIn4DAndOneMonthIn3D) {
     EXPECT_TRUE(test::same_mesh(m3, extract_cpu(first_month, {.isovalue = 10})));
     EXPECT_GT(m3.num_simplices(), 0u);
     EXPECT_TRUE(test::valid_mesh(m3, j.shape, test::Boundary::pinched_holes));
+}
+
+// The paper's first application on real data: the 10 degree surface of a year of ocean
+// temperature, sliced in time. At a stored month the slice is that month's own (pure-hull)
+// extraction; mid-month it is a surface with holes where the land is.
+TEST_F(NetcdfFiles, OceanTemperatureSlicedInTime) {
+    const std::string p = climate_file("ocean_atlas_subset.nc");
+    if (p.empty()) GTEST_SKIP() << "no ocean_atlas_subset.nc (tests/data/fetch.sh fetches it)";
+    const Volume v = read_volume(p, {}, "", {.threads = 2, .variable = "TEMP"});
+    // 10.01: the file holds temperatures of exactly 10, where crossings would share a position.
+    const double iso = 10.01;
+    const Mesh m = extract_cpu(v.field(), {.isovalue = iso}, {.threads = 2});
+    const auto layers = layer_offsets(m, v.shape);
+    const GridShape space = sliced_grid(v.shape, 3);
+    // Exactly in January. Later months' times (thousands of hours) leave floats an ulp of a
+    // twentieth of a minute: a crossing a hair after a month can round onto the month's plane,
+    // and a few crossings a hair from a grid vertex share its position, which an exact
+    // comparison by position cannot take; there the counts agree to a few simplices.
+    for (int64_t month : {0, 4, 11}) {
+        const Mesh at = slice_time(m, v.shape, layers, snap_to_grid(v.shape, 3, v.shape.coordinate(3, month)));
+        const Mesh own = extract_cpu(test::facet_of(v.field(), 3, month), {.isovalue = iso, .pure_hull = true});
+        EXPECT_GT(own.num_simplices(), 0u);
+        if (month == 0) EXPECT_TRUE(test::same_oriented_set(at, own));
+        EXPECT_NEAR(static_cast<double>(at.num_simplices()), static_cast<double>(own.num_simplices()), 8) << "month " << month;
+    }
+    const double mid_may = 0.5 * (v.shape.coordinate(3, 4) + v.shape.coordinate(3, 5));
+    const Mesh may = slice_time(m, v.shape, layers, mid_may);
+    EXPECT_GT(may.num_simplices(), 10000u);
+    const MeshReport r = validate_mesh(may, space);  // the holes' boundary and pinches are the land's
+    EXPECT_TRUE(r.simplicial_complex && r.pseudo_manifold && r.oriented) << r.problem;
+    for (size_t i = 2; i < may.positions.size(); i += 3) {  // on the depth levels' range
+        EXPECT_GE(may.positions[i], 0.0f);
+        EXPECT_LE(may.positions[i], 1000.0f);
+    }
 }
 
 TEST_F(NetcdfFiles, CoadsClimatologyNeedsAVariable) {
