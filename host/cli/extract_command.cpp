@@ -17,7 +17,10 @@
 #include <isohull/io/mesh_writers.hpp>
 #include <isohull/io/volume.hpp>
 #include <isohull/slice/mesh_file.hpp>
+#include <isohull/slice/slice.hpp>
 #include <isohull/validate/mesh_checks.hpp>
+#include "frames.hpp"
+#include "parse.hpp"
 #include "progress.hpp"
 
 namespace isohull::cli {
@@ -36,6 +39,8 @@ struct ExtractArgs {
     std::string var;
     std::string iso;
     std::string out;
+    std::string at_t;    // --at-t: write the time slice at T
+    int64_t frames = 0;  // --frames: write that many time slices to the --out pattern
     bool stats = false;
     bool validate = false;
     bool quiet = false;
@@ -63,36 +68,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // whole process, its start and the release of its buffers included.
 const std::chrono::steady_clock::time_point g_process_start = std::chrono::steady_clock::now();
 
-std::vector<std::string> split(const std::string& s, char sep) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
-    return out;
-}
-
-double parse_number(const std::string& text, const std::string& what) {
-    size_t used = 0;
-    double v = 0;
-    try {
-        v = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(v)) throw std::invalid_argument(what + " '" + text + "' is not a number");
-    return v;
-}
-
-std::vector<int64_t> parse_dims(const std::string& text) {
-    std::vector<int64_t> dims;
-    for (const auto& item : split(text, ',')) {
-        const double v = parse_number(item, "--dims value");
-        if (v != std::floor(v) || v < 1 || v > 1e12) throw std::invalid_argument("--dims value '" + item + "' is not a positive integer");
-        dims.push_back(static_cast<int64_t>(v));
-    }
-    if (dims.empty() || dims.size() > 6) throw std::invalid_argument("--dims needs 1 to 6 sizes");
-    return dims;
-}
-
 // --coords AXIS=FILE: that axis's vertex coordinates, checked against the grid.
 void add_axis_coordinates(const std::string& arg, GridShape& shape) {
     const auto eq = arg.find('=');
@@ -113,13 +88,7 @@ Volume load_volume(const ExtractArgs& a) {
         if (!a.coords.empty()) throw std::invalid_argument("--coords is for input files; --expr samples evenly within --bounds");
         if (a.dims.empty()) throw std::invalid_argument("--expr needs --dims");
         if (!a.var.empty()) throw std::invalid_argument("--var is for NetCDF input, not --expr");
-        std::vector<std::pair<double, double>> bounds;
-        if (!a.bounds.empty())
-            for (const auto& range : split(a.bounds, ',')) {
-                const auto parts = split(range, ':');
-                if (parts.size() != 2) throw std::invalid_argument("--bounds range '" + range + "' is not LO:HI");
-                bounds.emplace_back(parse_number(parts[0], "--bounds value"), parse_number(parts[1], "--bounds value"));
-            }
+        const std::vector<std::pair<double, double>> bounds = parse_bounds(a.bounds);
         Progress progress("sample", a.quiet);
         return expression_volume(a.expr, parse_dims(a.dims), bounds,
                                  {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
@@ -158,13 +127,26 @@ struct RunSummary {
     int dim = 0;
     size_t vertices = 0, simplices = 0;
     std::optional<MeshReport> report;
+    std::vector<TimeSlice> slices;  // --at-t, --frames: what was written instead of the mesh
 };
 
 void print_stats(const ExtractArgs& a, const RunSummary& r) {
-    std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld,\"vertices\":%zu,\"simplices\":%zu,\"isovalue\":%.17g,"
-                "\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f,\"wall_seconds\":%.6f",
-                r.dim, static_cast<long long>(r.extract.cells), static_cast<long long>(r.extract.active_cells), r.vertices, r.simplices, r.iso,
+    const bool sliced = !r.slices.empty();
+    std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld", sliced ? r.dim - 1 : r.dim, static_cast<long long>(r.extract.cells),
+                static_cast<long long>(r.extract.active_cells));
+    // A slice's counts are the output's; the extracted mesh's are beside them.
+    if (!sliced) std::printf(",\"vertices\":%zu,\"simplices\":%zu", r.vertices, r.simplices);
+    else std::printf(",\"mesh_dim\":%d,\"mesh_vertices\":%zu,\"mesh_simplices\":%zu", r.dim, r.vertices, r.simplices);
+    std::printf(",\"isovalue\":%.17g,\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f,\"wall_seconds\":%.6f", r.iso,
                 a.threads, r.seconds, r.read_seconds, r.write_seconds, seconds_since(g_process_start));
+    if (!a.at_t.empty() && sliced) std::printf(",%s", slice_json(r.slices[0]).c_str());
+    if (a.frames && sliced) {
+        double slice_seconds = 0;
+        for (const TimeSlice& s : r.slices) slice_seconds += s.seconds;
+        std::printf(",\"slice_seconds\":%.6f,\"frames\":[", slice_seconds);
+        for (size_t k = 0; k < r.slices.size(); ++k) std::printf("%s{%s}", k ? "," : "", slice_json(r.slices[k]).c_str());
+        std::printf("]");
+    }
     const MeshReport* report = r.report ? &*r.report : nullptr;
     std::printf(",\"backend\":\"%s\"", r.backend.c_str());
     if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
@@ -180,12 +162,45 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
     std::printf("}\n");
 }
 
+std::string shortest(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+double at_time(const ExtractArgs& a) { return parse_number(a.at_t, "--at-t"); }
+
+// The time axis is the last: refuse a volume without one, or a time outside it, before the
+// extraction rather than after.
+void check_time_axis(const ExtractArgs& a, const GridShape& grid) {
+    const int d = grid.dim;
+    if (d < 2) throw std::invalid_argument(std::string(a.frames ? "--frames" : "--at-t") + ": a " + std::to_string(d) + "D volume has no time axis (the last axis, of 2D or more)");
+    if (a.at_t.empty()) return;
+    const double t = snap_to_grid(grid, d - 1, at_time(a)), t0 = grid.coordinate(d - 1, 0), t1 = grid.coordinate(d - 1, grid.size[d - 1] - 1);
+    if (t < std::min(t0, t1) || t > std::max(t0, t1))
+        throw std::invalid_argument("--at-t " + a.at_t + " is outside the time range, " + shortest(t0) + " to " + shortest(t1));
+}
+
+// --at-t, --frames: the mesh's time slices written in its place.
+void write_slices(const ExtractArgs& a, const GridShape& grid, const Mesh& mesh, RunSummary& r) {
+    const TimeSliceOptions options{.validate = a.validate, .quiet = a.quiet, .threads = a.threads};
+    if (a.frames) {
+        r.slices = write_frames(mesh, grid, a.frames, FramePattern(a.out), options);
+    } else {
+        const double t = at_time(a);
+        r.slices = write_time_slices(mesh, grid, std::span(&t, 1), std::span(&a.out, 1), options);
+    }
+    r.write_seconds = 0;  // the writes alone; slice_seconds has the slicing
+    for (const TimeSlice& s : r.slices) r.write_seconds += s.write_seconds;
+}
+
 // Reads, extracts, checks and writes; the volume and the mesh are released on return, so
 // that wall_seconds includes their release.
 void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_options, RunSummary& r) {
     const auto t_read = std::chrono::steady_clock::now();
     const Volume volume = load_volume(a);
     r.read_seconds = seconds_since(t_read);
+    if (!a.at_t.empty() || a.frames) check_time_axis(a, volume.shape);
 
     Progress progress("extract", a.quiet);
     ExtractorOptions options = backend_options;
@@ -201,7 +216,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     r.dim = mesh.dim;
     r.vertices = mesh.num_vertices();
     r.simplices = mesh.num_simplices();
-    if (a.validate) {
+    if (a.validate && a.at_t.empty() && !a.frames) {  // a slice is validated instead, as it is written
         const auto t_validate = std::chrono::steady_clock::now();
         r.report = validate_mesh(mesh, volume.shape);
         r.validate_seconds = seconds_since(t_validate);
@@ -213,6 +228,10 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     // A mapped input that shrank during the run read as zeros past its new end: nothing of
     // this run can be trusted, so nothing is written.
     if (!volume.data.intact()) throw std::runtime_error(a.input + ": the file shrank while it was read; no output written");
+    if (!a.at_t.empty() || a.frames) {
+        write_slices(a, volume.shape, mesh, r);  // write_seconds: its writes alone
+        return;
+    }
     if (is_sliceable(a.out)) {
         // The sliceable format keeps the grid and the time layers beside the mesh (isohull slice).
         if (a.normals) throw std::runtime_error(a.out + ": normals are written to .ply and .obj only");
@@ -221,6 +240,19 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
         write_mesh(a.out, mesh, normals, {.threads = a.threads});
     }
     r.write_seconds = seconds_since(t_write);
+}
+
+// --at-t and --frames: the options they need and those they exclude, checked before any work.
+void check_slicing(const ExtractArgs& a) {
+    if (a.at_t.empty() && !a.frames) return;
+    const std::string opt = a.frames ? "--frames" : "--at-t";
+    if (!a.at_t.empty() && a.frames) throw std::invalid_argument("give --at-t or --frames, not both");
+    if (a.frames < 0) throw std::invalid_argument("--frames " + std::to_string(a.frames) + ": give 1 or more");
+    if (a.out.empty()) throw std::invalid_argument(opt + " needs --out");
+    if (a.normals) throw std::invalid_argument("--normals is for the extracted mesh, not " + opt + "'s slices");
+    if (!a.at_t.empty()) at_time(a);
+    if (a.frames) check_slice_output(FramePattern(a.out).file(0));
+    else check_slice_output(a.out);
 }
 
 void run_extract(const ExtractArgs& a) {
@@ -235,11 +267,19 @@ void run_extract(const ExtractArgs& a) {
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--") + e.what());
     }
+    check_slicing(a);
     extract_and_write(a, backend_options, r);
 
     if (a.stats) print_stats(a, r);
     if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + r.report->problem);
-    if (!a.quiet && !a.stats)
+    if (const std::string failed = first_failure(r.slices); !failed.empty()) throw std::runtime_error("validation failed: " + failed);
+    if (!a.quiet && !a.stats && a.frames)
+        std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s, %lld slices -> %s\n", r.vertices, r.simplices, r.dim, r.seconds,
+                     static_cast<long long>(a.frames), FramePattern(a.out).collection().c_str());
+    else if (!a.quiet && !a.stats && !a.at_t.empty())
+        std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) at t = %s -> %s\n", r.slices[0].vertices, r.slices[0].simplices, r.dim - 1,
+                     a.at_t.c_str(), a.out.c_str());
+    else if (!a.quiet && !a.stats)
         std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s%s%s\n", r.vertices, r.simplices, r.dim, r.seconds,
                      a.out.empty() ? "" : " -> ", a.out.c_str());
 }
@@ -265,10 +305,18 @@ void add_extract_command(CLI::App& app) {
         "ISOHULL_VULKAN_DEVICE variable, else the first discrete GPU, else any, lavapipe included;\n"
         "ISOHULL_VULKAN_VALIDATION=1 turns on the Khronos validation layer); auto: vulkan on a real\n"
         "GPU, the CPU otherwise (also when no Vulkan device is there).\n"
+        "--at-t T writes the time slice at T of the (d-1)-dimensional isosurface of the d-dimensional\n"
+        "input (time the last axis, T snapped to a stored step within float rounding, as isohull slice\n"
+        "--t does) instead of the mesh; --frames N writes N slices, evenly spaced from the first to the\n"
+        "last time, to the --out pattern (one %d or %0Nd) and a ParaView collection beside them, named\n"
+        "by the pattern's prefix without trailing '_' or '-' (frame_%04d.vtu -> frame.pvd). --validate\n"
+        "and --stats then check and count the slices.\n"
         "Examples:\n"
         "  isohull extract --expr 'x^2+y^2+z^2' --dims 64,64,64 --iso 0.5 --out sphere.ply --stats\n"
         "  isohull extract ct_head.nhdr --iso 226 --out bone.ply --validate --stats\n"
-        "  isohull extract --expr 'x^2+y^2+z^2+t^2' --dims 24,24,24,24 --iso 0.5 --out s3.off");
+        "  isohull extract --expr 'x^2+y^2+z^2+t^2' --dims 24,24,24,24 --iso 0.5 --out s3.off\n"
+        "  isohull extract --expr '(x-0.5*t)^2+y^2+z^2' --dims 32,32,32,16 --bounds -1:1,-1:1,-1:1,0:1 --iso 0.2 --at-t 0.37 --out at.ply\n"
+        "  isohull extract --time-series 'frames/*.nrrd' --iso 100 --frames 60 --out frame_%04d.vtu");
     cmd->add_option("INPUT", args->input, "volume file (.nrrd, .nhdr, .npy, .nc, or raw with --dims and --type)");
     cmd->add_option("--expr", args->expr, "analytic field instead of a file, e.g. 'x^2+y^2+z^2'");
     cmd->add_option("--dims", args->dims, "grid sizes, axis 0 first (for --expr and raw input), e.g. 64,64,64");
@@ -280,7 +328,9 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
     cmd->add_option("--var", args->var, "NetCDF input: the variable to read (needed when the file has several)");
     cmd->add_option("--iso", args->iso, "isovalue")->required();
-    cmd->add_option("--out", args->out, "output mesh; the format follows the extension");
+    cmd->add_option("--out", args->out, "output mesh; the format follows the extension; with --frames a pattern such as frame_%04d.ply");
+    cmd->add_option("--at-t", args->at_t, "write the time slice at T (the last axis's coordinate) instead: a (d-1)-D mesh");
+    cmd->add_option("--frames", args->frames, "write N time slices evenly spaced over the last axis, first to last, to the --out pattern, and a .pvd collection");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, and seconds for reading (read_seconds), extraction (seconds), normals and writing (write_seconds) and the whole process (wall_seconds)");
     cmd->add_flag("--validate", args->validate, "check the mesh (simplicial complex, manifold, orientation, boundary); exit 1 if it fails");
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();

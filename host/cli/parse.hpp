@@ -1,0 +1,57 @@
+// Parsing of the options the commands share: numbers, --dims and --bounds, one-line errors
+// naming the option.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace isohull::cli {
+
+inline std::vector<std::string> split(const std::string& s, char sep) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
+    return out;
+}
+
+inline double parse_number(const std::string& text, const std::string& what) {
+    size_t used = 0;
+    double v = 0;
+    try {
+        v = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(v)) throw std::invalid_argument(what + " '" + text + "' is not a number");
+    return v;
+}
+
+inline std::vector<int64_t> parse_dims(const std::string& text) {
+    std::vector<int64_t> dims;
+    for (const auto& item : split(text, ',')) {
+        const double v = parse_number(item, "--dims value");
+        if (v != std::floor(v) || v < 1 || v > 1e12) throw std::invalid_argument("--dims value '" + item + "' is not a positive integer");
+        dims.push_back(static_cast<int64_t>(v));
+    }
+    if (dims.empty() || dims.size() > 6) throw std::invalid_argument("--dims needs 1 to 6 sizes");
+    return dims;
+}
+
+// --bounds LO:HI,LO:HI,...; empty for none.
+inline std::vector<std::pair<double, double>> parse_bounds(const std::string& text) {
+    std::vector<std::pair<double, double>> bounds;
+    if (!text.empty())
+        for (const auto& range : split(text, ',')) {
+            const auto parts = split(range, ':');
+            if (parts.size() != 2) throw std::invalid_argument("--bounds range '" + range + "' is not LO:HI");
+            bounds.emplace_back(parse_number(parts[0], "--bounds value"), parse_number(parts[1], "--bounds value"));
+        }
+    return bounds;
+}
+
+}  // namespace isohull::cli
