@@ -40,7 +40,7 @@ struct ExtractArgs {
     std::string iso;
     std::string out;
     std::string at_t;    // --at-t: write the time slice at T
-    int64_t frames = 0;  // --frames: write that many time slices to the --out pattern
+    std::optional<int64_t> frames;  // --frames: write that many time slices to the --out pattern
     bool stats = false;
     bool validate = false;
     bool quiet = false;
@@ -185,7 +185,7 @@ void check_time_axis(const ExtractArgs& a, const GridShape& grid) {
 void write_slices(const ExtractArgs& a, const GridShape& grid, const Mesh& mesh, RunSummary& r) {
     const TimeSliceOptions options{.validate = a.validate, .quiet = a.quiet, .threads = a.threads};
     if (a.frames) {
-        r.slices = write_frames(mesh, grid, a.frames, FramePattern(a.out), options);
+        r.slices = write_frames(mesh, grid, *a.frames, FramePattern(a.out), options);
     } else {
         const double t = at_time(a);
         r.slices = write_time_slices(mesh, grid, std::span(&t, 1), std::span(&a.out, 1), options);
@@ -247,7 +247,7 @@ void check_slicing(const ExtractArgs& a) {
     if (a.at_t.empty() && !a.frames) return;
     const std::string opt = a.frames ? "--frames" : "--at-t";
     if (!a.at_t.empty() && a.frames) throw std::invalid_argument("give --at-t or --frames, not both");
-    if (a.frames < 0) throw std::invalid_argument("--frames " + std::to_string(a.frames) + ": give 1 or more");
+    if (a.frames && *a.frames < 1) throw std::invalid_argument("--frames " + std::to_string(*a.frames) + ": give 1 or more");
     if (a.out.empty()) throw std::invalid_argument(opt + " needs --out");
     if (a.normals) throw std::invalid_argument("--normals is for the extracted mesh, not " + opt + "'s slices");
     if (!a.at_t.empty()) at_time(a);
@@ -275,7 +275,7 @@ void run_extract(const ExtractArgs& a) {
     if (const std::string failed = first_failure(r.slices); !failed.empty()) throw std::runtime_error("validation failed: " + failed);
     if (!a.quiet && !a.stats && a.frames)
         std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s, %lld slices -> %s\n", r.vertices, r.simplices, r.dim, r.seconds,
-                     static_cast<long long>(a.frames), FramePattern(a.out).collection().c_str());
+                     static_cast<long long>(*a.frames), FramePattern(a.out).collection().c_str());
     else if (!a.quiet && !a.stats && !a.at_t.empty())
         std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) at t = %s -> %s\n", r.slices[0].vertices, r.slices[0].simplices, r.dim - 1,
                      a.at_t.c_str(), a.out.c_str());

@@ -88,6 +88,17 @@ add_test(NAME cli.slice_frame COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slice_frame.sh
 add_test(NAME cli.slice_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slice_errors.sh ${cli} ${work}/slice_errors)
 cli_test(extract_ihmesh_normals 1 "n.ihmesh: normals are written to .ply and .obj only" --one-line -- ${cli} extract --expr "x^2+y^2+z^2" --dims 8,8,8 --iso 0.5 --normals --out ${work}/n.ihmesh)
 
+# extract --at-t and --frames: the time slices of the extracted mesh; isohull morph.
+cli_test(extract_at_t 0 "\"dim\":3,.*\"mesh_dim\":4,.*\"t\":0.37,.*\"manifold\":true,\"oriented\":true,\"boundary_on_grid_boundary\":true,\"boundary_ridges\":0,\"euler_characteristic\":2" --
+  ${cli} extract --expr "(x-0.5*t)^2+y^2+z^2" --dims 32,32,32,16 --bounds -1:1,-1:1,-1:1,0:1 --iso 0.2 --at-t 0.37 --validate --stats --out ${work}/at_t.ply)
+cli_test(extract_at_t_range 1 "--at-t 2 is outside the time range, 0 to 1" --one-line --
+  ${cli} extract --expr "x^2+y^2+t" --dims 5,5,3 --bounds -1:1,-1:1,0:1 --iso 0.5 --at-t 2 --out ${work}/never.off)
+cli_test(extract_frames_zero 1 "--frames 0: give 1 or more" --one-line -- ${cli} extract --expr "x+t" --dims 5,3 --iso 0 --frames 0 --out ${work}/f%d.off)
+add_test(NAME cli.extract_at_t_frame COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/at_t.sh ${cli} ${work}/at_t)
+add_test(NAME cli.extract_frames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/frames.sh ${cli} ${work}/frames)
+cli_test(morph_help 0 "--expr-b" -- ${cli} morph --help)
+add_test(NAME cli.morph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/morph.sh ${cli} ${work}/morph)
+
 # The Vulkan backend (lavapipe in CI) writes the CPU's bytes; clear errors where it cannot run.
 if(TARGET isohull_vulkan)
   add_test(NAME cli.extract_backends_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_backend_output.sh ${cli} ${work}/backends)
