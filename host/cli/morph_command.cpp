@@ -166,8 +166,8 @@ void add_morph_command(CLI::App& app) {
         "--expr-b on --dims within --bounds. --iso A0,A1 (A alone for both). The frames go to the --out\n"
         "pattern (one %d or %0Nd), with a ParaView collection beside them as for extract --frames.\n"
         "Example (a sphere, a torus, two spheres: see README):\n"
-        "  isohull morph --expr-a '(sqrt(x^2+y^2)-0.6)^2+z^2' --expr-b '0.64*(x^2+y^2+(abs(z)-0.6)^2)' \\\n"
-        "    --dims 53,53,53 --bounds -1.3:1.3,-1.3:1.3,-1.3:1.3 --iso 0.43,0.0064 --frames 5 --out morph_%04d.vtu");
+        "  isohull morph --expr-a '(sqrt(x^2+y^2)-0.8)^2+z^2' --expr-b '0.85*(x^2+y^2+(abs(z)-0.7)^2)' \\\n"
+        "    --dims 73,73,49 --bounds -1.8:1.8,-1.8:1.8,-1.2:1.2 --iso 0.73,0.053125 --frames 9 --out morph_%04d.vtu");
     cmd->add_option("A", args->a, "the first field (t = 0): a volume file");
     cmd->add_option("B", args->b, "the second field (t = 1), of A's shape");
     cmd->add_option("--expr-a", args->expr_a, "the first field as an expression (variables x, y, z, t, u, v)");
