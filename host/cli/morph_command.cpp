@@ -132,8 +132,12 @@ void run_morph(const MorphArgs& m) {
     check_slice_output(pattern.file(0));
 
     const auto t_read = std::chrono::steady_clock::now();
-    const auto [fa, fb] = load_fields(m);
-    const Volume volume = morph_volume(fa.field(), fb.field(), a0, a1, m.steps);
+    const Volume volume = [&] {  // the two fields are read into the blend and released
+        const auto [fa, fb] = load_fields(m);
+        Volume blend = morph_volume(fa.field(), fb.field(), a0, a1, m.steps);
+        if (!fa.data.intact() || !fb.data.intact()) throw std::runtime_error("an input file shrank while it was read; no output written");
+        return blend;
+    }();
     const double read_seconds = seconds_since(t_read);
 
     Progress progress("extract", m.quiet);
@@ -142,7 +146,6 @@ void run_morph(const MorphArgs& m) {
     const auto t_extract = std::chrono::steady_clock::now();
     extractor.extract(volume.field(), {.isovalue = 0}, mesh);
     const double seconds = seconds_since(t_extract);
-    if (!fa.data.intact() || !fb.data.intact()) throw std::runtime_error("an input file shrank while it was read; no output written");
 
     const std::vector<TimeSlice> slices = write_frames(mesh, volume.shape, m.frames, pattern, {.validate = m.validate, .quiet = m.quiet, .threads = m.threads});
     if (m.stats) print_stats(m, mesh, seconds, read_seconds, slices);
