@@ -95,12 +95,14 @@ std::string npy_base(const std::string& path) { return path.substr(0, path.size(
 constexpr size_t point_chars(int n) { return static_cast<size_t>(n) * (io_detail::kMaxFloatChars + 1); }
 constexpr size_t index_chars(int n) { return static_cast<size_t>(n) * (io_detail::kMaxUintChars + 1); }
 
-// The first n coordinates of vertex v, space-separated; 0 past the mesh's dimension (for the
-// formats that always hold three).
-char* put_point(char* p, const Mesh& m, size_t v, int n) {
+// The first n coordinates of a vertex, space-separated, from its dim coordinates at x; 0 past
+// them (for the formats that always hold three). The loops copy the mesh's pointers and
+// dimension into locals first: the char stores could alias them, so that they would be loaded
+// again after every number.
+char* put_point(char* p, const float* x, int dim, int n) {
     for (int j = 0; j < n; ++j) {
         if (j) *p++ = ' ';
-        p = put_float(p, j < m.dim ? m.positions[v * m.dim + j] : 0.0f);
+        p = put_float(p, j < dim ? x[j] : 0.0f);
     }
     return p;
 }
@@ -135,26 +137,30 @@ void write_ply(ChunkedOutput& out, const Mesh& m, const std::vector<float>& norm
 
 void write_obj(ChunkedOutput& out, const Mesh& m, const std::vector<float>& normals) {
     out.stream() << "# isohull\n";
-    out.records(m.num_vertices(), 3 + point_chars(3), each([&](char* p, size_t v) {
+    const float* positions = m.positions.data();
+    const int dim = m.dim;
+    out.records(m.num_vertices(), 3 + point_chars(3), each([positions, dim](char* p, size_t v) {
                     p[0] = 'v', p[1] = ' ';
-                    p = put_point(p + 2, m, v, 3);
+                    p = put_point(p + 2, positions + v * dim, dim, 3);
                     *p = '\n';
                     return p + 1;
                 }));
-    out.records(normals.size() / 3, 3 + point_chars(3), each([&](char* p, size_t v) {
+    const float* normal = normals.data();
+    out.records(normals.size() / 3, 3 + point_chars(3), each([normal](char* p, size_t v) {
                     p[0] = 'v', p[1] = 'n';
                     p += 2;
-                    for (int j = 0; j < 3; ++j) *p++ = ' ', p = put_float(p, normals[v * 3 + j]);
+                    for (int j = 0; j < 3; ++j) *p++ = ' ', p = put_float(p, normal[v * 3 + j]);
                     *p = '\n';
                     return p + 1;
                 }));
     const char kind = m.dim == 2 ? 'l' : 'f';
     const bool with_normals = !normals.empty();
     const size_t face_chars = 2 + static_cast<size_t>(m.dim) * (3 + 2 * io_detail::kMaxUintChars);  // "f", " i//i" each, "\n"
-    out.records(m.num_simplices(), face_chars, each([&](char* p, size_t s) {
+    const uint64_t* simplices = m.simplices.data();
+    out.records(m.num_simplices(), face_chars, each([kind, with_normals, simplices, dim](char* p, size_t s) {
                     *p++ = kind;
-                    for (int j = 0; j < m.dim; ++j) {
-                        const uint64_t i = m.simplices[s * m.dim + j] + 1;
+                    for (int j = 0; j < dim; ++j) {
+                        const uint64_t i = simplices[s * dim + j] + 1;
                         *p++ = ' ';
                         p = put_uint(p, i);
                         if (with_normals) p[0] = '/', p[1] = '/', p = put_uint(p + 2, i);
@@ -169,14 +175,17 @@ void write_off(ChunkedOutput& out, const Mesh& m) {
     else if (m.dim == 4) out.stream() << "4OFF\n";
     else out.stream() << "nOFF\n" << m.dim << '\n';
     out.stream() << m.num_vertices() << ' ' << m.num_simplices() << " 0\n";
-    out.records(m.num_vertices(), point_chars(m.dim), each([&](char* p, size_t v) {
-                    p = put_point(p, m, v, m.dim);
+    const float* positions = m.positions.data();
+    const uint64_t* simplices = m.simplices.data();
+    const int dim = m.dim;
+    out.records(m.num_vertices(), point_chars(dim), each([positions, dim](char* p, size_t v) {
+                    p = put_point(p, positions + v * dim, dim, dim);
                     *p = '\n';
                     return p + 1;
                 }));
-    out.records(m.num_simplices(), 3 + index_chars(m.dim), each([&](char* p, size_t s) {
-                    p = put_uint(p, static_cast<uint64_t>(m.dim));
-                    for (int j = 0; j < m.dim; ++j) *p++ = ' ', p = put_uint(p, m.simplices[s * m.dim + j]);
+    out.records(m.num_simplices(), 3 + index_chars(dim), each([simplices, dim](char* p, size_t s) {
+                    p = put_uint(p, static_cast<uint64_t>(dim));
+                    for (int j = 0; j < dim; ++j) *p++ = ' ', p = put_uint(p, simplices[s * dim + j]);
                     *p = '\n';
                     return p + 1;
                 }));
