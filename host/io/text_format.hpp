@@ -155,19 +155,49 @@ inline char* put_float(char* out, float x) {
     return out + 4;
 }
 
-// v in decimal, as printf("%llu") writes it.
+namespace text_detail {
+
+inline constexpr char kPairs[201] = "0001020304050607080910111213141516171819202122232425262728293031323334353637383940414243444546474849"
+                                    "5051525354555657585960616263646566676869707172737475767778798081828384858687888990919293949596979899";
+
+// u < 100^(N + 1) < 2^27: its leading one or two digits, then N pairs, two digits a step
+// (fmt's and jeaiii's way) from u / 100^N in fixed point with 57 bits after the point. The
+// scale is rounded up, by less than one: the error, below u, grows by 100 a step and stays
+// below 2^57 / 100 (10^8 * 100^3 < 2^57 / 100), too little to make any digit one too high
+// (every u below 10^8 was compared with printf once). The leading group is one digit or two,
+// copied from the pair table either way: one digit writes a byte too many, which the next
+// pair overwrites or the caller ignores.
+template <int N>
+inline char* put_pairs(char* out, uint32_t u) {
+    constexpr uint64_t one = uint64_t(1) << 57, mask = one - 1;
+    constexpr uint64_t scale = [] {
+        uint64_t p = 1;
+        for (int i = 0; i < N; ++i) p *= 100;
+        return one / p + (one % p != 0);
+    }();
+    uint64_t t = u * scale;
+    const auto lead = static_cast<uint32_t>(t >> 57);
+    const bool two = lead >= 10;
+    std::memcpy(out, kPairs + 2 * lead + !two, 2);
+    out += 1 + two;
+    for (int i = 0; i < N; ++i) {
+        t = (t & mask) * 100;
+        std::memcpy(out, kPairs + 2 * (t >> 57), 2);
+        out += 2;
+    }
+    return out;
+}
+
+}  // namespace text_detail
+
+// v in decimal, as printf("%llu") writes it. A mesh's indices mostly have as many digits as
+// the ones beside them, so that the branches on the length are predicted.
 inline char* put_uint(char* out, uint64_t v) {
     using namespace text_detail;
     if (v >= 100000000) return std::to_chars(out, out + kMaxUintChars, v).ptr;  // beyond any mesh's indices
-    if (v == 0) {
-        *out = '0';
-        return out + 1;
-    }
-    const uint64_t d = eight_digits(static_cast<uint32_t>(v));
-    const int zeros = std::countr_zero(d) / 8;  // leading zero digits, in the low bytes
-    const uint64_t text = (d + kZeros) >> (8 * zeros);
-    std::memcpy(out, &text, 8);
-    return out + 8 - zeros;
+    const auto u = static_cast<uint32_t>(v);
+    if (u < 10000) return u < 100 ? put_pairs<0>(out, u) : put_pairs<1>(out, u);
+    return u < 1000000 ? put_pairs<2>(out, u) : put_pairs<3>(out, u);
 }
 
 }  // namespace isohull::io_detail
