@@ -56,7 +56,7 @@ inline Scaled shift_wide(u128 hi, uint64_t lo, int s) {
     return rest_of(static_cast<uint64_t>(hi >> (s - 64)), r == 0 && lo == 0, r < half ? -1 : r == half && lo == 0 ? 0 : 1);
 }
 
-// Exactly, for the whole parts below 10^10 that put_float asks for.
+// Exactly, for the whole parts below 10^9 that put_float asks for.
 inline Scaled scale(uint32_t m, int e, int q) {
     if (q >= 0 && q <= 17) {  // 5^17 < 2^40: m * 5^q in 64 bits, every float from 1e-9 up to 1e9
         const uint64_t p = m * static_cast<uint64_t>(kPow5[q]);
@@ -92,21 +92,38 @@ struct Decimal {
     int exponent;
 };
 
-// The nine significant digits of x = m * 2^e > 0 rounded as printf rounds them, and x's decimal
-// exponent.
-inline Decimal decimal(uint32_t m, int e) {
-    // k is x's decimal exponent or one less; x * 10^(8 - k) has nine or ten digits.
-    int k = (e + 31 - std::countl_zero(m)) * 78913 >> 18;  // floor(log10(2^floor(log2 x)))
+// The bits of the least float at or above 10^j, for -44 <= j <= 39 (at index j + 44; for
+// 10^39, above every float, infinity's): a float x >= 0 is at least 10^j exactly when its bits
+// are at least these. Made exactly with rational arithmetic (Python's fractions), by a binary
+// search over the bit patterns.
+inline constexpr uint32_t kPow10Floor[84] = {
+    0x00000008, 0x00000048, 0x000002ca, 0x00001be1, 0x000116c3, 0x000ae398, 0x006ce3ef, 0x02081ceb,
+    0x03aa2425, 0x0554ad2e, 0x0704ec3d, 0x08a6274c, 0x0a4fb11f, 0x0c01ceb4, 0x0da24260, 0x0f4ad2f8,
+    0x10fd87b6, 0x129e74d2, 0x14461207, 0x15f79688, 0x179abe15, 0x19416d9b, 0x1af1c901, 0x1c971da1,
+    0x1e3ce509, 0x1fec1e4b, 0x219392ef, 0x233877ab, 0x24e69595, 0x26901d7d, 0x283424dd, 0x29e12e14,
+    0x2b8cbccd, 0x2d2fec00, 0x2edbe6ff, 0x30897060, 0x322bcc78, 0x33d6bf95, 0x358637be, 0x3727c5ad,
+    0x38d1b718, 0x3a83126f, 0x3c23d70b, 0x3dcccccd, 0x3f800000, 0x41200000, 0x42c80000, 0x447a0000,
+    0x461c4000, 0x47c35000, 0x49742400, 0x4b189680, 0x4cbebc20, 0x4e6e6b28, 0x501502f9, 0x51ba43b8,
+    0x5368d4a6, 0x551184e8, 0x56b5e621, 0x58635faa, 0x5a0e1bca, 0x5bb1a2bd, 0x5d5e0b6c, 0x5f0ac724,
+    0x60ad78ec, 0x6258d727, 0x64078679, 0x65a96817, 0x6753c21c, 0x69045952, 0x6aa56fa6, 0x6c4ecb90,
+    0x6e013f3a, 0x6fa18f08, 0x7149f2ca, 0x72fc6f7d, 0x749dc5ae, 0x7645371a, 0x77f684e0, 0x799a130c,
+    0x7b4097cf, 0x7cf0bdc3, 0x7e96769a, 0x7f800000};
+
+// The nine significant digits of x = m * 2^e > 0 (of bits |x|) rounded as printf rounds them,
+// and x's decimal exponent.
+inline Decimal decimal(uint32_t magnitude, uint32_t m, int e) {
+    // floor(log10(2^floor(log2 x))): x's decimal exponent or one less, which the bits of
+    // 10^(k + 1) settle; then x * 10^(8 - k) has nine digits before the point, never ten (which
+    // cost a division and a branch as random as the data).
+    int k = (e + 31 - std::countl_zero(m)) * 78913 >> 18;
+    k += magnitude >= kPow10Floor[k + 45];
     const Scaled s = scale(m, e, 8 - k);
-    // Ten digits: one more to drop, whose value joins the rest. Without branches: which case
-    // comes is as random as the data.
-    const bool ten = s.whole >= 1000000000;
-    uint64_t n = ten ? s.whole / 10 : s.whole;
-    const uint64_t dropped = s.whole - n * (ten ? 10 : 1), half = ten ? 10 * s.half : s.half;
-    const bool up = 2 * s.half * dropped + s.rest + (n & 1) > half;  // above half, or half and odd
-    k += ten;
-    if (up && ++n == 1000000000) n = 100000000, ++k;
-    return {static_cast<uint32_t>(n), k};
+    // Up when the rest is above half, or half and the digits odd (printf rounds ties to even);
+    // without branches: which case comes is as random as the data.
+    uint64_t n = s.whole + (s.rest + (s.whole & 1) > s.half);
+    const bool carry = n == 1000000000;  // 999999999.5 and above: 10^9, one digit more
+    n = carry ? 100000000 : n;
+    return {static_cast<uint32_t>(n), k + carry};
 }
 
 }  // namespace text_detail
@@ -123,7 +140,7 @@ inline char* put_float(char* out, float x) {
         *out = '0';
         return out + 1;
     }
-    const auto [n, k] = decimal(biased ? fraction | (uint32_t(1) << 23) : fraction, (biased ? static_cast<int>(biased) : 1) - 150);
+    const auto [n, k] = decimal(bits & 0x7fffffff, biased ? fraction | (uint32_t(1) << 23) : fraction, (biased ? static_cast<int>(biased) : 1) - 150);
     const char first = static_cast<char>('0' + n / 100000000);
     const uint64_t rest = eight_digits(n % 100000000);
     const int digits = 9 - std::countl_zero(rest) / 8;  // without the trailing zeros, which %g drops
