@@ -117,10 +117,19 @@ inline Decimal decimal(uint32_t magnitude, uint32_t m, int e) {
     // cost a division and a branch as random as the data).
     int k = (e + 31 - std::countl_zero(m)) * 78913 >> 18;
     k += magnitude >= kPow10Floor[k + 45];
-    const Scaled s = scale(m, e, 8 - k);
     // Up when the rest is above half, or half and the digits odd (printf rounds ties to even);
     // without branches: which case comes is as random as the data.
-    uint64_t n = s.whole + (s.rest + (s.whole & 1) > s.half);
+    const int q = 8 - k;
+    uint64_t n;
+    if (q >= 0 && q <= 17 && e + q < 0) {  // most coordinates: scale's first case, below 2^-(e + q)
+        const uint64_t p = m * static_cast<uint64_t>(kPow5[q]);
+        const int sh = -(e + q);                                        // 0 < sh < 64, as n >= 10^8
+        const uint64_t whole = p >> sh, rest = p << (64 - sh);          // the rest's bits on top
+        n = whole + (rest + (whole & 1) > (uint64_t(1) << 63));         // no overflow: sh < 64
+    } else {
+        const Scaled s = scale(m, e, q);
+        n = s.whole + (s.rest + (s.whole & 1) > s.half);
+    }
     const bool carry = n == 1000000000;  // 999999999.5 and above: 10^9, one digit more
     n = carry ? 100000000 : n;
     return {static_cast<uint32_t>(n), k + carry};
@@ -143,7 +152,7 @@ inline char* put_float(char* out, float x) {
     const auto [n, k] = decimal(bits & 0x7fffffff, biased ? fraction | (uint32_t(1) << 23) : fraction, (biased ? static_cast<int>(biased) : 1) - 150);
     const char first = static_cast<char>('0' + n / 100000000);
     const uint64_t rest = eight_digits(n % 100000000);
-    const int digits = 9 - std::countl_zero(rest) / 8;  // without the trailing zeros, which %g drops
+    const int digits = 9 - static_cast<int>(static_cast<unsigned>(std::countl_zero(rest)) / 8);  // without the trailing zeros, which %g drops
     const uint64_t text = rest + kZeros;
     if (k >= 0 && k < 9) {  // %f style: k + 1 digits, then the point and the rest if any
         out[0] = first;
