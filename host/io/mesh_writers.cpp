@@ -183,8 +183,12 @@ void write_off(ChunkedOutput& out, const Mesh& m) {
                     *p = '\n';
                     return p + 1;
                 }));
-    out.records(m.num_simplices(), 3 + index_chars(dim), each([simplices, dim](char* p, size_t s) {
-                    p = put_uint(p, static_cast<uint64_t>(dim));
+    // Each face starts with its vertex count, the same for all: its text once, copied.
+    char count[io_detail::kMaxUintChars + io_detail::kScratch];
+    const auto count_chars = static_cast<size_t>(put_uint(count, static_cast<uint64_t>(dim)) - count);
+    out.records(m.num_simplices(), 3 + index_chars(dim), each([simplices, dim, &count, count_chars](char* p, size_t s) {
+                    std::memcpy(p, count, io_detail::kMaxUintChars);  // a fixed size: no call (the record has room)
+                    p += count_chars;
                     for (int j = 0; j < dim; ++j) *p++ = ' ', p = put_uint(p, simplices[s * dim + j]);
                     *p = '\n';
                     return p + 1;
