@@ -123,9 +123,9 @@ inline Decimal decimal(uint32_t magnitude, uint32_t m, int e) {
     uint64_t n;
     if (q >= 0 && q <= 17 && e + q < 0) {  // most coordinates: scale's first case, below 2^-(e + q)
         const uint64_t p = m * static_cast<uint64_t>(kPow5[q]);
-        const int sh = -(e + q);                                        // 0 < sh < 64, as n >= 10^8
+        const int sh = -(e + q);                                        // 0 < sh < 38: whole >= 10^8, p < 2^64
         const uint64_t whole = p >> sh, rest = p << (64 - sh);          // the rest's bits on top
-        n = whole + (rest + (whole & 1) > (uint64_t(1) << 63));         // no overflow: sh < 64
+        n = whole + (rest + (whole & 1) > (uint64_t(1) << 63));         // no overflow: rest <= 2^64 - 2^(64 - sh)
     } else {
         const Scaled s = scale(m, e, q);
         n = s.whole + (s.rest + (s.whole & 1) > s.half);
