@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include <isohull/support/atomic_write.hpp>
@@ -157,17 +158,23 @@ void write_obj(ChunkedOutput& out, const Mesh& m, const std::vector<float>& norm
     const bool with_normals = !normals.empty();
     const size_t face_chars = 2 + static_cast<size_t>(m.dim) * (3 + 2 * io_detail::kMaxUintChars);  // "f", " i//i" each, "\n"
     const uint64_t* simplices = m.simplices.data();
-    out.records(m.num_simplices(), face_chars, each([kind, with_normals, simplices, dim](char* p, size_t s) {
-                    *p++ = kind;
-                    for (int j = 0; j < dim; ++j) {
-                        const uint64_t i = simplices[s * dim + j] + 1;
-                        *p++ = ' ';
-                        p = put_uint(p, i);
-                        if (with_normals) p[0] = '/', p[1] = '/', p = put_uint(p + 2, i);
-                    }
-                    *p = '\n';
-                    return p + 1;
-                }));
+    // With the normals' indices or without, chosen once: the branch a number cost more than it
+    // looks, as it doubled the loop's code.
+    auto faces = [&](auto normal_indices) {
+        out.records(m.num_simplices(), face_chars, each([kind, simplices, dim](char* p, size_t s) {
+                        *p++ = kind;
+                        for (int j = 0; j < dim; ++j) {
+                            const uint64_t i = simplices[s * dim + j] + 1;
+                            *p++ = ' ';
+                            p = put_uint(p, i);
+                            if constexpr (decltype(normal_indices)::value) p[0] = '/', p[1] = '/', p = put_uint(p + 2, i);
+                        }
+                        *p = '\n';
+                        return p + 1;
+                    }));
+    };
+    if (with_normals) faces(std::true_type{});
+    else faces(std::false_type{});
 }
 
 void write_off(ChunkedOutput& out, const Mesh& m) {
