@@ -18,20 +18,22 @@ uint64_t mix(EdgeKey k) {
 
 bool EdgeMap::prepare(uint64_t first, uint64_t last, uint64_t simplices) {
     clear();
-    slots_.assign(size_t(1) << 12, Slot{});
+    slots_.assign(size_t(1) << 8, Slot{});
     // Buckets hold 32-bit ids and offsets: at most 9 crossings a simplex (d = 6).
     const bool dense = first <= last && last - first < 8 * simplices + (uint64_t(1) << 16) && last - first < (uint64_t(1) << 31) &&
                        simplices < (uint64_t(1) << 28);
     if (dense) {
         first_ = first;
-        buckets_.resize(last - first + 1);
-        for (Bucket& b : buckets_) b.count = 0;
+        dense_ = true;
+        head_.assign(last - first + 1, 0);
     }
     return dense;
 }
 
 void EdgeMap::clear() {
     recent_.fill(Recent{});
+    dense_ = false;
+    head_.clear();
     buckets_.clear();
     slots_.clear();
     used_ = 0;

@@ -151,11 +151,12 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
     // Over a range of vertices not much larger than the simplices', each vertex's side once.
     s_.sides.clear();
     s_.edges.clear();
+    s_.edge_slot.clear();
     if (s_.crossings.prepare(first, last, end - begin)) {
         first_ = first;
         s_.sides.resize(last - first + 1);
         for (uint64_t v = first; v <= last; ++v) s_.sides[v - first] = plane_side(v);
-        if (grid_ && small_grid_) s_.edges.assign(last - first + 1, GridEdge{});
+        if (grid_ && small_grid_) s_.edge_slot.assign(last - first + 1, 0);
     }
     facet_ = on_grid_facet(begin, end);
     switch (d_) {
@@ -281,7 +282,8 @@ void Slicer::add_vertex(uint64_t lo, uint64_t hi, uint64_t at) {
 // Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Kept
 // per vertex over a dense range, where most vertices are asked for by several crossings.
 GridEdge Slicer::grid_edge(uint64_t v) const {
-    if (!s_.edges.empty() && s_.edges[v - first_].axis != GridEdge::kUnknown) return s_.edges[v - first_];
+    const bool cached = !s_.edge_slot.empty();
+    if (cached && s_.edge_slot[v - first_] != 0) return s_.edges[s_.edge_slot[v - first_] - 1];
     GridEdge g;
     const uint64_t code = mesh_.edge_of_vertex[v];
     if (code >= edge_limit_) {
@@ -295,7 +297,10 @@ GridEdge Slicer::grid_edge(uint64_t v) const {
             lin = rest;
         }
     }
-    if (!s_.edges.empty()) s_.edges[v - first_] = g;
+    if (cached) {
+        s_.edges.push_back(g);
+        s_.edge_slot[v - first_] = static_cast<uint32_t>(s_.edges.size());
+    }
     return g;
 }
 

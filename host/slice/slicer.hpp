@@ -52,7 +52,8 @@ struct Scratch {
     std::vector<EdgeKey> keys;        // per crossing: its mesh edge
     std::vector<uint64_t> on_pieces;  // pieces with every vertex on the plane
     std::vector<double> sides;        // over a dense range of vertices: each one's side
-    std::vector<GridEdge> edges;      // over it too: each one's grid edge, once asked for
+    std::vector<uint32_t> edge_slot;  // over it too: 1 + the vertex's entry in edges, or 0
+    std::vector<GridEdge> edges;      // the grid edges asked for, in that order
     Mesh kept;                        // the welded slice, before it is swapped into the output
 };
 
