@@ -69,6 +69,7 @@ private:
 
 // Hot: one call per crossed edge of every simplex, inlined into the simplex loop.
 inline uint64_t EdgeMap::find_or_add(uint64_t lo, uint64_t hi, uint64_t next, bool* inserted) {
+    if (dense_) return find_or_add_bucket(lo, hi, next, inserted);
     Recent& r = recent_[(lo * 0x9E3779B1u + hi) & (kRecent - 1)];
     if (r.lo == lo && r.hi == hi) {
         *inserted = false;

@@ -155,7 +155,12 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
     if (s_.crossings.prepare(first, last, end - begin)) {
         first_ = first;
         s_.sides.resize(last - first + 1);
-        for (uint64_t v = first; v <= last; ++v) s_.sides[v - first] = plane_side(v);
+        s_.classes.resize(last - first + 1);
+        for (uint64_t v = first; v <= last; ++v) {
+            const double side = plane_side(v);
+            s_.sides[v - first] = side;
+            s_.classes[v - first] = static_cast<uint8_t>((side > 0 ? kAbove : 0) | (side == 0 ? kOn : 0));
+        }
         if (grid_ && small_grid_) s_.edge_slot.assign(last - first + 1, 0);
     }
     facet_ = on_grid_facet(begin, end);
@@ -175,8 +180,9 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
 template <int D>
 void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     constexpr int n = D - 1;
-    const double* sides = s_.sides.empty() ? nullptr : s_.sides.data() - first_;
-    bool saw_above = false, saw_on = false;
+    const uint8_t* classes = s_.sides.empty() ? nullptr : s_.classes.data() - first_;
+    const uint32_t on_shift = on_above ? 1 : 8;  // kOn >> 1 is kAbove; kOn >> 8 is 0
+    uint32_t seen = 0;  // the classes met, or-ed
     for (uint64_t s = begin; s < end; ++s) {
         const uint64_t* v = mesh_.simplices.data() + s * D;
         uint64_t sorted[D];
@@ -192,15 +198,22 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
         uint64_t id[D];
         uint32_t mask = 0;
         bool on[D], any_on = false;
+        uint32_t any = 0;
         for (int k = 0; k < D; ++k) {
             id[k] = sorted[k] >> 3;
-            const double side_k = sides ? sides[id[k]] : plane_side(id[k]);
-            on[k] = side_k == 0;
-            any_on |= on[k];
-            saw_above |= side_k > 0;
-            mask |= static_cast<uint32_t>(side_k > 0 || (on[k] && on_above)) << k;
+            uint32_t cls;
+            if (classes) {
+                cls = classes[id[k]];
+            } else {
+                const double side_k = plane_side(id[k]);
+                cls = (side_k > 0 ? kAbove : 0) | (side_k == 0 ? kOn : 0);
+            }
+            on[k] = cls & kOn;
+            any |= cls;
+            mask |= ((cls | cls >> on_shift) & kAbove) << k;
         }
-        saw_on |= any_on;
+        any_on = any & kOn;
+        seen |= any;
         if (mask == 0 || mask == (1u << D) - 1) continue;
         const Case& c = cases_[mask];
         // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
@@ -229,8 +242,8 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
             out_.simplices.insert(out_.simplices.end(), piece, piece + n);
         }
     }
-    saw_above_ |= saw_above;
-    saw_on_ |= saw_on;
+    saw_above_ |= (seen & kAbove) != 0;
+    saw_on_ |= (seen & kOn) != 0;
 }
 
 // A vertex on the plane is where all its crossed edges meet: those of one simplex are one sheet

@@ -40,6 +40,10 @@ struct GridEdge {
     int32_t axis = kUnknown;  // -1: no edge of the grid
 };
 
+// A vertex's side as bits: it counts as above when kAbove, or kOn with the vertices on the
+// plane taken as above.
+inline constexpr uint8_t kAbove = 1, kOn = 2;
+
 struct Weld {
     uint64_t at, a, b;  // crossings a and b meet at mesh vertex `at` on the plane, in one simplex
 };
@@ -52,6 +56,7 @@ struct Scratch {
     std::vector<EdgeKey> keys;        // per crossing: its mesh edge
     std::vector<uint64_t> on_pieces;  // pieces with every vertex on the plane
     std::vector<double> sides;        // over a dense range of vertices: each one's side
+    std::vector<uint8_t> classes;     // over it too: kAbove, kOn or 0 (below)
     std::vector<uint32_t> edge_slot;  // over it too: 1 + the vertex's entry in edges, or 0
     std::vector<GridEdge> edges;      // the grid edges asked for, in that order
     Mesh kept;                        // the welded slice, before it is swapped into the output
