@@ -43,7 +43,7 @@ private:
         EdgeKey key{UINT64_MAX, UINT64_MAX};  // empty
         uint64_t id = 0;
     };
-    // hi[k] (hi - first, never 0 as hi > lo >= first) for k < count, 0 past it; hi[7] the count.
+    // hi[k] (hi - first + 1, never 0) for k < count, 0 past it; hi[7] the count.
     struct alignas(64) Bucket {
         uint32_t hi[8];
         uint32_t id[7];
@@ -83,7 +83,7 @@ inline uint64_t EdgeMap::find_or_add(uint64_t lo, uint64_t hi, uint64_t next, bo
 inline uint64_t EdgeMap::find_or_add_bucket(uint64_t lo, uint64_t hi, uint64_t next, bool* inserted) {
     if (dense_) {
         uint32_t& head = head_[lo - first_];
-        const auto h = static_cast<uint32_t>(hi - first_);
+        const auto h = static_cast<uint32_t>(hi - first_ + 1);
         if (head == 0) {
             buckets_.emplace_back();  // zeroed
             head = static_cast<uint32_t>(buckets_.size());

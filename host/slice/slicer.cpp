@@ -117,6 +117,7 @@ void Slicer::reset() {
     s_.welds.clear();
     s_.at.clear();
     s_.keys.clear();
+    count_ = 0;
     s_.on_pieces.clear();
     saw_above_ = saw_on_ = false;
 }
@@ -164,13 +165,15 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
         if (grid_ && small_grid_) s_.edge_slot.assign(last - first + 1, 0);
     }
     facet_ = on_grid_facet(begin, end);
+    const uint64_t made = count_;
     switch (d_) {
-        case 2: return cut<2>(begin, end, on_above);
-        case 3: return cut<3>(begin, end, on_above);
-        case 4: return cut<4>(begin, end, on_above);
-        case 5: return cut<5>(begin, end, on_above);
-        default: return cut<6>(begin, end, on_above);
+        case 2: cut<2>(begin, end, on_above); break;
+        case 3: cut<3>(begin, end, on_above); break;
+        case 4: cut<4>(begin, end, on_above); break;
+        case 5: cut<5>(begin, end, on_above); break;
+        default: cut<6>(begin, end, on_above); break;
     }
+    make_vertices(made);
 }
 
 // Simplices [begin, end), D vertices each (a template: the per-simplex loops unroll). Each
@@ -216,6 +219,7 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
         seen |= any;
         if (mask == 0 || mask == (1u << D) - 1) continue;
         const Case& c = cases_[mask];
+        make_room();
         // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
         // crossing of all its edges (see on_grid_facet).
         uint64_t cross[(D / 2) * (D - D / 2)], at[(D / 2) * (D - D / 2)] = {};
@@ -255,41 +259,60 @@ void Slicer::weld_at_plane(const Case& c, const uint64_t* id, const bool* on, co
         for (int i = 1; i < c.p && on[c.cell[j][1]]; ++i) s_.welds.push_back({id[c.cell[j][1]], cross[j], cross[i * c.q + j]});
 }
 
+// The crossing's id; a new one's key and end on the plane go to keys[count_], at[count_] (the
+// arrays kept longer than the count: written whether new or not, no branch), and its position
+// and face are made after the simplex loop (make_vertices), in the same order.
 inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
     bool inserted = false;
-    // The count of crossings so far, from keys: num_vertices() would divide by the dimension.
-    const uint64_t id = s_.crossings.find_or_add(std::min(a, b), std::max(a, b), s_.keys.size(), &inserted);
-    if (inserted) add_vertex(std::min(a, b), std::max(a, b), at);
+    const uint64_t lo = std::min(a, b), hi = std::max(a, b), next = count_;
+    const uint64_t id = s_.crossings.find_or_add(lo, hi, next, &inserted);
+    s_.keys[next] = {lo, hi};
+    s_.at[next] = at;
+    count_ += inserted;
     return id;
 }
 
-// The crossing of edge (lo, hi) as a new slice vertex: its position and face.
-void Slicer::add_vertex(uint64_t lo, uint64_t hi, uint64_t at) {
-    const EdgeKey key{lo, hi};
+// Room for the crossings of one more simplex at keys[count_ ..], at[count_ ..].
+inline void Slicer::make_room() {
+    if (count_ + kMaxGridDim * kMaxGridDim / 4 <= s_.keys.size()) return;
+    const size_t size = std::max<size_t>(2 * s_.keys.size(), 1024);
+    s_.keys.resize(size);
+    s_.at.resize(size);
+}
+
+// The crossings [made, count_) as slice vertices: their positions and faces.
+void Slicer::make_vertices(uint64_t made) {
+    s_.keys.resize(count_);
+    s_.at.resize(count_);
     const int d = d_;
-    double x[kMaxGridDim];
-    if (at != UINT64_MAX) {
-        const float* u = mesh_.positions.data() + at * d;
-        for (int j = 0; j < d; ++j) x[j] = u[j];
-    } else {
-        const float* u = mesh_.positions.data() + key.lo * d;
-        const float* w = mesh_.positions.data() + key.hi * d;
-        const double su = side(key.lo), sw = side(key.hi);
-        const double l = su / (su - sw);
-        for (int j = 0; j < d; ++j) x[j] = u[j] + l * (static_cast<double>(w[j]) - u[j]);
-    }
-    for (int i = 0; i < d - 1; ++i) {
-        double y = 0;
-        if (axis_ >= 0) {
-            y = x[i < axis_ ? i : i + 1];
+    out_.positions.resize(count_ * static_cast<uint64_t>(d - 1));
+    out_.edge_of_vertex.resize(count_);
+    float* y_out = out_.positions.data();
+    for (uint64_t k = made; k < count_; ++k) {
+        const EdgeKey key = s_.keys[k];
+        const uint64_t at = s_.at[k];
+        double x[kMaxGridDim];
+        if (at != UINT64_MAX) {
+            const float* u = mesh_.positions.data() + at * d;
+            for (int j = 0; j < d; ++j) x[j] = u[j];
         } else {
-            for (int j = 0; j < d; ++j) y += frame_[i][j] * x[j];
+            const float* u = mesh_.positions.data() + key.lo * d;
+            const float* w = mesh_.positions.data() + key.hi * d;
+            const double su = side(key.lo), sw = side(key.hi);
+            const double l = su / (su - sw);
+            for (int j = 0; j < d; ++j) x[j] = u[j] + l * (static_cast<double>(w[j]) - u[j]);
         }
-        out_.positions.push_back(static_cast<float>(y));
+        for (int i = 0; i < d - 1; ++i) {
+            double y = 0;
+            if (axis_ >= 0) {
+                y = x[i < axis_ ? i : i + 1];
+            } else {
+                for (int j = 0; j < d; ++j) y += frame_[i][j] * x[j];
+            }
+            y_out[k * (d - 1) + i] = static_cast<float>(y);
+        }
+        out_.edge_of_vertex[k] = at != UINT64_MAX ? face_code(at, at) : face_code(key.lo, key.hi);
     }
-    out_.edge_of_vertex.push_back(at != UINT64_MAX ? face_code(at, at) : face_code(key.lo, key.hi));
-    s_.at.push_back(at);
-    s_.keys.push_back(key);
 }
 
 // Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Kept

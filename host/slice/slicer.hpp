@@ -53,7 +53,7 @@ struct Scratch {
     EdgeMap crossings;
     std::vector<Weld> welds;
     std::vector<uint64_t> at;         // per crossing: its end on the plane, or UINT64_MAX
-    std::vector<EdgeKey> keys;        // per crossing: its mesh edge
+    std::vector<EdgeKey> keys;        // per crossing: its mesh edge (both longer during a run)
     std::vector<uint64_t> on_pieces;  // pieces with every vertex on the plane
     std::vector<double> sides;        // over a dense range of vertices: each one's side
     std::vector<uint8_t> classes;     // over it too: kAbove, kOn or 0 (below)
@@ -105,6 +105,7 @@ private:
     bool saw_above_ = false, saw_on_ = false;
     bool facet_ = false;  // the plane is a grid layer (on_grid_facet)
     uint64_t first_ = 0;  // the first vertex of s_.sides
+    uint64_t count_ = 0;  // crossings so far
 
     double plane_side(uint64_t v) const;  // normal . x - offset
     bool on_grid_facet(uint64_t begin, uint64_t end) const;
@@ -114,7 +115,8 @@ private:
     void weld_at_plane(const Case& c, const uint64_t* id, const bool* on, const uint64_t* cross);
     // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
-    void add_vertex(uint64_t lo, uint64_t hi, uint64_t at);
+    void make_room();
+    void make_vertices(uint64_t made);
     GridEdge grid_edge(uint64_t v) const;
     uint64_t face_code(uint64_t lo, uint64_t hi) const;
     std::vector<uint64_t> welded(const std::vector<uint64_t>& loose) const;
