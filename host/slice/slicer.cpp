@@ -152,7 +152,6 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
     // Over a range of vertices not much larger than the simplices', each vertex's side once.
     s_.sides.clear();
     s_.edges.clear();
-    s_.edge_slot.clear();
     if (s_.crossings.prepare(first, last, end - begin)) {
         first_ = first;
         s_.sides.resize(last - first + 1);
@@ -162,7 +161,10 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
             s_.sides[v - first] = side;
             s_.classes[v - first] = static_cast<uint8_t>((side > 0 ? kAbove : 0) | (side == 0 ? kOn : 0));
         }
-        if (grid_ && small_grid_) s_.edge_slot.assign(last - first + 1, 0);
+        if (grid_ && small_grid_) {
+            s_.edges.resize(last - first + 1);
+            for (uint64_t v = first; v <= last; ++v) s_.edges[v - first] = decode_edge(v);
+        }
     }
     facet_ = on_grid_facet(begin, end);
     const uint64_t made = count_;
@@ -315,11 +317,10 @@ void Slicer::make_vertices(uint64_t made) {
     }
 }
 
-// Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Kept
-// per vertex over a dense range, where most vertices are asked for by several crossings.
-GridEdge Slicer::grid_edge(uint64_t v) const {
-    const bool cached = !s_.edge_slot.empty();
-    if (cached && s_.edge_slot[v - first_] != 0) return s_.edges[s_.edge_slot[v - first_] - 1];
+// Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Decoded
+// once per vertex over a dense range (see run), where most vertices are asked for by several
+// crossings.
+GridEdge Slicer::decode_edge(uint64_t v) const {
     GridEdge g;
     const uint64_t code = mesh_.edge_of_vertex[v];
     if (code >= edge_limit_) {
@@ -333,12 +334,10 @@ GridEdge Slicer::grid_edge(uint64_t v) const {
             lin = rest;
         }
     }
-    if (cached) {
-        s_.edges.push_back(g);
-        s_.edge_slot[v - first_] = static_cast<uint32_t>(s_.edges.size());
-    }
     return g;
 }
+
+inline GridEdge Slicer::grid_edge(uint64_t v) const { return s_.edges.empty() ? decode_edge(v) : s_.edges[v - first_]; }
 
 // The face of the sliced grid that holds the grid edges of mesh vertices lo and hi.
 uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {

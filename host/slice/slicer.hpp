@@ -57,8 +57,7 @@ struct Scratch {
     std::vector<uint64_t> on_pieces;  // pieces with every vertex on the plane
     std::vector<double> sides;        // over a dense range of vertices: each one's side
     std::vector<uint8_t> classes;     // over it too: kAbove, kOn or 0 (below)
-    std::vector<uint32_t> edge_slot;  // over it too: 1 + the vertex's entry in edges, or 0
-    std::vector<GridEdge> edges;      // the grid edges asked for, in that order
+    std::vector<GridEdge> edges;      // over it too, with a grid: each one's grid edge
     Mesh kept;                        // the welded slice, before it is swapped into the output
 };
 
@@ -118,6 +117,7 @@ private:
     void make_room();
     void make_vertices(uint64_t made);
     GridEdge grid_edge(uint64_t v) const;
+    GridEdge decode_edge(uint64_t v) const;
     uint64_t face_code(uint64_t lo, uint64_t hi) const;
     std::vector<uint64_t> welded(const std::vector<uint64_t>& loose) const;
     std::vector<bool> collapsed(const std::vector<uint64_t>& root) const;
