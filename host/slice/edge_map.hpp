@@ -16,7 +16,7 @@ namespace isohull::slice_detail {
 
 // A crossed mesh edge (lo < hi): one slice vertex before the vertices on the plane are welded.
 struct EdgeKey {
-    uint64_t lo = 0, hi = 0;
+    uint64_t lo, hi;  // no initializers: arrays of keys grow without a fill
     bool operator==(const EdgeKey&) const = default;
 };
 

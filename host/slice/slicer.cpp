@@ -88,8 +88,8 @@ Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridSh
         for (const Staircase& path : staircases(d_, c.p)) {
             std::array<uint8_t, kMaxGridDim - 1> cells{};
             for (int m = 0; m + 1 < d_; ++m) cells[m] = static_cast<uint8_t>(path.cells[m][0] * c.q + path.cells[m][1]);
-            c.pieces.push_back(cells);
-            c.piece_sign.push_back(static_cast<int8_t>(path.sign));
+            c.pieces[c.num_pieces] = cells;
+            c.piece_sign[c.num_pieces++] = static_cast<int8_t>(path.sign);
         }
     }
     reset();
@@ -188,6 +188,14 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     const uint8_t* classes = s_.sides.empty() ? nullptr : s_.classes.data() - first_;
     const uint32_t on_shift = on_above ? 1 : 8;  // kOn >> 1 is kAbove; kOn >> 8 is 0
     uint32_t seen = 0;  // the classes met, or-ed
+    // Room for every simplex's most crossings and pieces (allocated, not filled: the arrays
+    // leave elements uninitialized), cut back after the loop.
+    constexpr uint64_t most_cells = (D / 2) * (D - D / 2), most_pieces = D == 6 ? 6 : D == 5 ? 3 : D == 4 ? 2 : 1;
+    s_.keys.resize(count_ + (end - begin) * most_cells);
+    s_.at.resize(count_ + (end - begin) * most_cells);
+    uint64_t used = out_.simplices.size();
+    out_.simplices.resize(used + (end - begin) * most_pieces * n);
+    uint64_t* const pieces = out_.simplices.data();
     for (uint64_t s = begin; s < end; ++s) {
         const uint64_t* v = mesh_.simplices.data() + s * D;
         uint64_t sorted[D];
@@ -221,7 +229,6 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
         seen |= any;
         if (mask == 0 || mask == (1u << D) - 1) continue;
         const Case& c = cases_[mask];
-        make_room();
         // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
         // crossing of all its edges (see on_grid_facet).
         uint64_t cross[(D / 2) * (D - D / 2)], at[(D / 2) * (D - D / 2)] = {};
@@ -232,7 +239,16 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
         }
         if (any_on && !facet_) weld_at_plane(c, id, on, cross);
         const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
-        for (size_t k = 0; k < c.pieces.size(); ++k) {
+        if (!any_on) {  // the common case: no vertex on the plane, nothing to weld or drop
+            for (int k = 0; k < c.num_pieces; ++k) {
+                uint64_t* piece = pieces + used;
+                for (int m = 0; m < n; ++m) piece[m] = cross[c.pieces[k][m]];
+                if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
+                used += n;
+            }
+            continue;
+        }
+        for (int k = 0; k < c.num_pieces; ++k) {
             uint64_t piece[n];
             bool all_on = !facet_, repeated = false;
             for (int m = 0; m < n; ++m) {
@@ -244,10 +260,12 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
             if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
             // Pieces whose crossings weld together are dropped in finish, unless their vertex
             // on the plane stays apart there.
-            if (all_on) s_.on_pieces.push_back(out_.simplices.size() / n);
-            out_.simplices.insert(out_.simplices.end(), piece, piece + n);
+            if (all_on) s_.on_pieces.push_back(used / n);
+            std::copy(piece, piece + n, pieces + used);
+            used += n;
         }
     }
+    out_.simplices.resize(used);
     saw_above_ |= (seen & kAbove) != 0;
     saw_on_ |= (seen & kOn) != 0;
 }
@@ -272,14 +290,6 @@ inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
     s_.at[next] = at;
     count_ += inserted;
     return id;
-}
-
-// Room for the crossings of one more simplex at keys[count_ ..], at[count_ ..].
-inline void Slicer::make_room() {
-    if (count_ + kMaxGridDim * kMaxGridDim / 4 <= s_.keys.size()) return;
-    const size_t size = std::max<size_t>(2 * s_.keys.size(), 1024);
-    s_.keys.resize(size);
-    s_.at.resize(size);
 }
 
 // The crossings [made, count_) as slice vertices: their positions and faces.

@@ -52,8 +52,8 @@ struct Weld {
 struct Scratch {
     EdgeMap crossings;
     std::vector<Weld> welds;
-    std::vector<uint64_t> at;         // per crossing: its end on the plane, or UINT64_MAX
-    std::vector<EdgeKey> keys;        // per crossing: its mesh edge (both longer during a run)
+    OutputVector<uint64_t> at;        // per crossing: its end on the plane, or UINT64_MAX
+    OutputVector<EdgeKey> keys;       // per crossing: its mesh edge (both longer during a run)
     std::vector<uint64_t> on_pieces;  // pieces with every vertex on the plane
     std::vector<double> sides;        // over a dense range of vertices: each one's side
     std::vector<uint8_t> classes;     // over it too: kAbove, kOn or 0 (below)
@@ -95,8 +95,9 @@ private:
         int p = 0, q = 0;
         int grouping_sign = 1;  // of the sorted order -> (below vertices, above vertices)
         std::array<std::array<uint8_t, 2>, 9> cell{};  // cell i * q + j: sorted positions of below i, above j
-        std::vector<std::array<uint8_t, kMaxGridDim - 1>> pieces;  // their cells, in path order
-        std::vector<int8_t> piece_sign;                          // the path's (-1)^(inversions + q - 1)
+        int num_pieces = 0;                                        // at most C(4, 2) = 6 (d = 6)
+        std::array<std::array<uint8_t, kMaxGridDim - 1>, 6> pieces{};  // their cells, in path order
+        std::array<int8_t, 6> piece_sign{};                            // the path's (-1)^(inversions + q - 1)
     };
     std::vector<Case> cases_;  // by mask
     Scratch& s_;
@@ -114,7 +115,6 @@ private:
     void weld_at_plane(const Case& c, const uint64_t* id, const bool* on, const uint64_t* cross);
     // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
-    void make_room();
     void make_vertices(uint64_t made);
     GridEdge grid_edge(uint64_t v) const;
     GridEdge decode_edge(uint64_t v) const;
