@@ -169,13 +169,12 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
     facet_ = on_grid_facet(begin, end);
     const uint64_t made = count_;
     switch (d_) {
-        case 2: cut<2>(begin, end, on_above); break;
-        case 3: cut<3>(begin, end, on_above); break;
-        case 4: cut<4>(begin, end, on_above); break;
-        case 5: cut<5>(begin, end, on_above); break;
-        default: cut<6>(begin, end, on_above); break;
+        case 2: cut<2>(begin, end, on_above), make_vertices<2>(made); break;
+        case 3: cut<3>(begin, end, on_above), make_vertices<3>(made); break;
+        case 4: cut<4>(begin, end, on_above), make_vertices<4>(made); break;
+        case 5: cut<5>(begin, end, on_above), make_vertices<5>(made); break;
+        default: cut<6>(begin, end, on_above), make_vertices<6>(made); break;
     }
-    make_vertices(made);
 }
 
 // Simplices [begin, end), D vertices each (a template: the per-simplex loops unroll). Each
@@ -293,10 +292,11 @@ inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
 }
 
 // The crossings [made, count_) as slice vertices: their positions and faces.
+template <int D>
 void Slicer::make_vertices(uint64_t made) {
     s_.keys.resize(count_);
     s_.at.resize(count_);
-    const int d = d_;
+    constexpr int d = D;
     out_.positions.resize(count_ * static_cast<uint64_t>(d - 1));
     out_.edge_of_vertex.resize(count_);
     float* y_out = out_.positions.data();
@@ -323,7 +323,7 @@ void Slicer::make_vertices(uint64_t made) {
             }
             y_out[k * (d - 1) + i] = static_cast<float>(y);
         }
-        out_.edge_of_vertex[k] = at != UINT64_MAX ? face_code(at, at) : face_code(key.lo, key.hi);
+        out_.edge_of_vertex[k] = at != UINT64_MAX ? face_code<D>(at, at) : face_code<D>(key.lo, key.hi);
     }
 }
 
@@ -351,9 +351,20 @@ inline GridEdge Slicer::grid_edge(uint64_t v) const { return s_.edges.empty() ? 
 
 // The face of the sliced grid that holds the grid edges of mesh vertices lo and hi.
 uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
+    switch (d_) {
+        case 2: return face_code<2>(lo_vertex, hi_vertex);
+        case 3: return face_code<3>(lo_vertex, hi_vertex);
+        case 4: return face_code<4>(lo_vertex, hi_vertex);
+        case 5: return face_code<5>(lo_vertex, hi_vertex);
+        default: return face_code<6>(lo_vertex, hi_vertex);
+    }
+}
+
+template <int D>
+inline uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
     if (!grid_) return kNoGridEdge;
     const GridShape& g = *grid_;
-    const int d = d_;
+    constexpr int d = D;
     const GridEdge eu = grid_edge(lo_vertex), ew = grid_edge(hi_vertex);
     if (eu.axis < 0 || ew.axis < 0) return kNoGridEdge;
     int free_axis = -1, inside_axis = -1, along_axis = -1;

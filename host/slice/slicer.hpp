@@ -115,9 +115,12 @@ private:
     void weld_at_plane(const Case& c, const uint64_t* id, const bool* on, const uint64_t* cross);
     // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
+    template <int D>
     void make_vertices(uint64_t made);
     GridEdge grid_edge(uint64_t v) const;
     GridEdge decode_edge(uint64_t v) const;
+    uint64_t face_code(uint64_t lo, uint64_t hi) const;
+    template <int D>
     uint64_t face_code(uint64_t lo, uint64_t hi) const;
     std::vector<uint64_t> welded(const std::vector<uint64_t>& loose) const;
     std::vector<bool> collapsed(const std::vector<uint64_t>& root) const;
