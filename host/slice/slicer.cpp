@@ -144,11 +144,21 @@ bool Slicer::on_grid_facet(uint64_t begin, uint64_t end) const {
 }
 
 void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
-    uint64_t first = UINT64_MAX, last = 0;
-    for (uint64_t i = begin * d_; i < end * d_; ++i) {
-        first = std::min(first, mesh_.simplices[i]);
-        last = std::max(last, mesh_.simplices[i]);
+    // The range of the simplices' vertices, in four independent chains.
+    uint64_t lo4[4] = {UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX}, hi4[4] = {};
+    const uint64_t* ids = mesh_.simplices.data();
+    uint64_t i = begin * d_;
+    for (; i + 4 <= end * d_; i += 4)
+        for (int k = 0; k < 4; ++k) {
+            lo4[k] = std::min(lo4[k], ids[i + k]);
+            hi4[k] = std::max(hi4[k], ids[i + k]);
+        }
+    for (; i < end * d_; ++i) {
+        lo4[0] = std::min(lo4[0], ids[i]);
+        hi4[0] = std::max(hi4[0], ids[i]);
     }
+    const uint64_t first = std::min(std::min(lo4[0], lo4[1]), std::min(lo4[2], lo4[3]));
+    const uint64_t last = std::max(std::max(hi4[0], hi4[1]), std::max(hi4[2], hi4[3]));
     // Over a range of vertices not much larger than the simplices', each vertex's side once.
     s_.sides.clear();
     s_.edges.clear();
