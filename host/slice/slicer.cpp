@@ -88,8 +88,8 @@ Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridSh
         for (const Staircase& path : staircases(d_, c.p)) {
             std::array<uint8_t, kMaxGridDim - 1> cells{};
             for (int m = 0; m + 1 < d_; ++m) cells[m] = static_cast<uint8_t>(path.cells[m][0] * c.q + path.cells[m][1]);
-            c.pieces.push_back(cells);
-            c.piece_sign.push_back(static_cast<int8_t>(path.sign));
+            c.pieces[c.num_pieces] = cells;
+            c.piece_sign[c.num_pieces++] = static_cast<int8_t>(path.sign);
         }
     }
     reset();
@@ -117,6 +117,7 @@ void Slicer::reset() {
     s_.welds.clear();
     s_.at.clear();
     s_.keys.clear();
+    count_ = 0;
     s_.on_pieces.clear();
     saw_above_ = saw_on_ = false;
 }
@@ -143,27 +144,46 @@ bool Slicer::on_grid_facet(uint64_t begin, uint64_t end) const {
 }
 
 void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
-    uint64_t first = UINT64_MAX, last = 0;
-    for (uint64_t i = begin * d_; i < end * d_; ++i) {
-        first = std::min(first, mesh_.simplices[i]);
-        last = std::max(last, mesh_.simplices[i]);
+    // The range of the simplices' vertices, in four independent chains.
+    uint64_t lo4[4] = {UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX}, hi4[4] = {};
+    const uint64_t* ids = mesh_.simplices.data();
+    uint64_t i = begin * d_;
+    for (; i + 4 <= end * d_; i += 4)
+        for (int k = 0; k < 4; ++k) {
+            lo4[k] = std::min(lo4[k], ids[i + k]);
+            hi4[k] = std::max(hi4[k], ids[i + k]);
+        }
+    for (; i < end * d_; ++i) {
+        lo4[0] = std::min(lo4[0], ids[i]);
+        hi4[0] = std::max(hi4[0], ids[i]);
     }
+    const uint64_t first = std::min(std::min(lo4[0], lo4[1]), std::min(lo4[2], lo4[3]));
+    const uint64_t last = std::max(std::max(hi4[0], hi4[1]), std::max(hi4[2], hi4[3]));
     // Over a range of vertices not much larger than the simplices', each vertex's side once.
     s_.sides.clear();
     s_.edges.clear();
     if (s_.crossings.prepare(first, last, end - begin)) {
         first_ = first;
         s_.sides.resize(last - first + 1);
-        for (uint64_t v = first; v <= last; ++v) s_.sides[v - first] = plane_side(v);
-        if (grid_ && small_grid_) s_.edges.assign(last - first + 1, GridEdge{});
+        s_.classes.resize(last - first + 1);
+        for (uint64_t v = first; v <= last; ++v) {
+            const double side = plane_side(v);
+            s_.sides[v - first] = side;
+            s_.classes[v - first] = static_cast<uint8_t>((side > 0 ? kAbove : 0) | (side == 0 ? kOn : 0));
+        }
+        if (grid_ && small_grid_) {
+            s_.edges.resize(last - first + 1);
+            for (uint64_t v = first; v <= last; ++v) s_.edges[v - first] = decode_edge(v);
+        }
     }
     facet_ = on_grid_facet(begin, end);
+    const uint64_t made = count_;
     switch (d_) {
-        case 2: return cut<2>(begin, end, on_above);
-        case 3: return cut<3>(begin, end, on_above);
-        case 4: return cut<4>(begin, end, on_above);
-        case 5: return cut<5>(begin, end, on_above);
-        default: return cut<6>(begin, end, on_above);
+        case 2: cut<2>(begin, end, on_above), make_vertices<2>(made); break;
+        case 3: cut<3>(begin, end, on_above), make_vertices<3>(made); break;
+        case 4: cut<4>(begin, end, on_above), make_vertices<4>(made); break;
+        case 5: cut<5>(begin, end, on_above), make_vertices<5>(made); break;
+        default: cut<6>(begin, end, on_above), make_vertices<6>(made); break;
     }
 }
 
@@ -174,8 +194,17 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
 template <int D>
 void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     constexpr int n = D - 1;
-    const double* sides = s_.sides.empty() ? nullptr : s_.sides.data() - first_;
-    bool saw_above = false, saw_on = false;
+    const uint8_t* classes = s_.sides.empty() ? nullptr : s_.classes.data() - first_;
+    const uint32_t on_shift = on_above ? 1 : 8;  // kOn >> 1 is kAbove; kOn >> 8 is 0
+    uint32_t seen = 0;  // the classes met, or-ed
+    // Room for every simplex's most crossings and pieces (allocated, not filled: the arrays
+    // leave elements uninitialized), cut back after the loop.
+    constexpr uint64_t most_cells = (D / 2) * (D - D / 2), most_pieces = D == 6 ? 6 : D == 5 ? 3 : D == 4 ? 2 : 1;
+    s_.keys.resize(count_ + (end - begin) * most_cells);
+    s_.at.resize(count_ + (end - begin) * most_cells);
+    uint64_t used = out_.simplices.size();
+    out_.simplices.resize(used + (end - begin) * most_pieces * n);
+    uint64_t* const pieces = out_.simplices.data();
     for (uint64_t s = begin; s < end; ++s) {
         const uint64_t* v = mesh_.simplices.data() + s * D;
         uint64_t sorted[D];
@@ -191,15 +220,22 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
         uint64_t id[D];
         uint32_t mask = 0;
         bool on[D], any_on = false;
+        uint32_t any = 0;
         for (int k = 0; k < D; ++k) {
             id[k] = sorted[k] >> 3;
-            const double side_k = sides ? sides[id[k]] : plane_side(id[k]);
-            on[k] = side_k == 0;
-            any_on |= on[k];
-            saw_above |= side_k > 0;
-            mask |= static_cast<uint32_t>(side_k > 0 || (on[k] && on_above)) << k;
+            uint32_t cls;
+            if (classes) {
+                cls = classes[id[k]];
+            } else {
+                const double side_k = plane_side(id[k]);
+                cls = (side_k > 0 ? kAbove : 0) | (side_k == 0 ? kOn : 0);
+            }
+            on[k] = cls & kOn;
+            any |= cls;
+            mask |= ((cls | cls >> on_shift) & kAbove) << k;
         }
-        saw_on |= any_on;
+        any_on = any & kOn;
+        seen |= any;
         if (mask == 0 || mask == (1u << D) - 1) continue;
         const Case& c = cases_[mask];
         // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
@@ -212,7 +248,16 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
         }
         if (any_on && !facet_) weld_at_plane(c, id, on, cross);
         const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
-        for (size_t k = 0; k < c.pieces.size(); ++k) {
+        if (!any_on) {  // the common case: no vertex on the plane, nothing to weld or drop
+            for (int k = 0; k < c.num_pieces; ++k) {
+                uint64_t* piece = pieces + used;
+                for (int m = 0; m < n; ++m) piece[m] = cross[c.pieces[k][m]];
+                if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
+                used += n;
+            }
+            continue;
+        }
+        for (int k = 0; k < c.num_pieces; ++k) {
             uint64_t piece[n];
             bool all_on = !facet_, repeated = false;
             for (int m = 0; m < n; ++m) {
@@ -224,12 +269,14 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
             if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
             // Pieces whose crossings weld together are dropped in finish, unless their vertex
             // on the plane stays apart there.
-            if (all_on) s_.on_pieces.push_back(out_.simplices.size() / n);
-            out_.simplices.insert(out_.simplices.end(), piece, piece + n);
+            if (all_on) s_.on_pieces.push_back(used / n);
+            std::copy(piece, piece + n, pieces + used);
+            used += n;
         }
     }
-    saw_above_ |= saw_above;
-    saw_on_ |= saw_on;
+    out_.simplices.resize(used);
+    saw_above_ |= (seen & kAbove) != 0;
+    saw_on_ |= (seen & kOn) != 0;
 }
 
 // A vertex on the plane is where all its crossed edges meet: those of one simplex are one sheet
@@ -241,47 +288,59 @@ void Slicer::weld_at_plane(const Case& c, const uint64_t* id, const bool* on, co
         for (int i = 1; i < c.p && on[c.cell[j][1]]; ++i) s_.welds.push_back({id[c.cell[j][1]], cross[j], cross[i * c.q + j]});
 }
 
+// The crossing's id; a new one's key and end on the plane go to keys[count_], at[count_] (the
+// arrays kept longer than the count: written whether new or not, no branch), and its position
+// and face are made after the simplex loop (make_vertices), in the same order.
 inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
     bool inserted = false;
-    // The count of crossings so far, from keys: num_vertices() would divide by the dimension.
-    const uint64_t id = s_.crossings.find_or_add(std::min(a, b), std::max(a, b), s_.keys.size(), &inserted);
-    if (inserted) add_vertex(std::min(a, b), std::max(a, b), at);
+    const uint64_t lo = std::min(a, b), hi = std::max(a, b), next = count_;
+    const uint64_t id = s_.crossings.find_or_add(lo, hi, next, &inserted);
+    s_.keys[next] = {lo, hi};
+    s_.at[next] = at;
+    count_ += inserted;
     return id;
 }
 
-// The crossing of edge (lo, hi) as a new slice vertex: its position and face.
-void Slicer::add_vertex(uint64_t lo, uint64_t hi, uint64_t at) {
-    const EdgeKey key{lo, hi};
-    const int d = d_;
-    double x[kMaxGridDim];
-    if (at != UINT64_MAX) {
-        const float* u = mesh_.positions.data() + at * d;
-        for (int j = 0; j < d; ++j) x[j] = u[j];
-    } else {
-        const float* u = mesh_.positions.data() + key.lo * d;
-        const float* w = mesh_.positions.data() + key.hi * d;
-        const double su = side(key.lo), sw = side(key.hi);
-        const double l = su / (su - sw);
-        for (int j = 0; j < d; ++j) x[j] = u[j] + l * (static_cast<double>(w[j]) - u[j]);
-    }
-    for (int i = 0; i < d - 1; ++i) {
-        double y = 0;
-        if (axis_ >= 0) {
-            y = x[i < axis_ ? i : i + 1];
+// The crossings [made, count_) as slice vertices: their positions and faces.
+template <int D>
+void Slicer::make_vertices(uint64_t made) {
+    s_.keys.resize(count_);
+    s_.at.resize(count_);
+    constexpr int d = D;
+    out_.positions.resize(count_ * static_cast<uint64_t>(d - 1));
+    out_.edge_of_vertex.resize(count_);
+    float* y_out = out_.positions.data();
+    for (uint64_t k = made; k < count_; ++k) {
+        const EdgeKey key = s_.keys[k];
+        const uint64_t at = s_.at[k];
+        double x[kMaxGridDim];
+        if (at != UINT64_MAX) {
+            const float* u = mesh_.positions.data() + at * d;
+            for (int j = 0; j < d; ++j) x[j] = u[j];
         } else {
-            for (int j = 0; j < d; ++j) y += frame_[i][j] * x[j];
+            const float* u = mesh_.positions.data() + key.lo * d;
+            const float* w = mesh_.positions.data() + key.hi * d;
+            const double su = side(key.lo), sw = side(key.hi);
+            const double l = su / (su - sw);
+            for (int j = 0; j < d; ++j) x[j] = u[j] + l * (static_cast<double>(w[j]) - u[j]);
         }
-        out_.positions.push_back(static_cast<float>(y));
+        for (int i = 0; i < d - 1; ++i) {
+            double y = 0;
+            if (axis_ >= 0) {
+                y = x[i < axis_ ? i : i + 1];
+            } else {
+                for (int j = 0; j < d; ++j) y += frame_[i][j] * x[j];
+            }
+            y_out[k * (d - 1) + i] = static_cast<float>(y);
+        }
+        out_.edge_of_vertex[k] = at != UINT64_MAX ? face_code<D>(at, at) : face_code<D>(key.lo, key.hi);
     }
-    out_.edge_of_vertex.push_back(at != UINT64_MAX ? face_code(at, at) : face_code(key.lo, key.hi));
-    s_.at.push_back(at);
-    s_.keys.push_back(key);
 }
 
-// Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Kept
-// per vertex over a dense range, where most vertices are asked for by several crossings.
-GridEdge Slicer::grid_edge(uint64_t v) const {
-    if (!s_.edges.empty() && s_.edges[v - first_].axis != GridEdge::kUnknown) return s_.edges[v - first_];
+// Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Decoded
+// once per vertex over a dense range (see run), where most vertices are asked for by several
+// crossings.
+GridEdge Slicer::decode_edge(uint64_t v) const {
     GridEdge g;
     const uint64_t code = mesh_.edge_of_vertex[v];
     if (code >= edge_limit_) {
@@ -295,15 +354,27 @@ GridEdge Slicer::grid_edge(uint64_t v) const {
             lin = rest;
         }
     }
-    if (!s_.edges.empty()) s_.edges[v - first_] = g;
     return g;
 }
 
+inline GridEdge Slicer::grid_edge(uint64_t v) const { return s_.edges.empty() ? decode_edge(v) : s_.edges[v - first_]; }
+
 // The face of the sliced grid that holds the grid edges of mesh vertices lo and hi.
 uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
+    switch (d_) {
+        case 2: return face_code<2>(lo_vertex, hi_vertex);
+        case 3: return face_code<3>(lo_vertex, hi_vertex);
+        case 4: return face_code<4>(lo_vertex, hi_vertex);
+        case 5: return face_code<5>(lo_vertex, hi_vertex);
+        default: return face_code<6>(lo_vertex, hi_vertex);
+    }
+}
+
+template <int D>
+inline uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
     if (!grid_) return kNoGridEdge;
     const GridShape& g = *grid_;
-    const int d = d_;
+    constexpr int d = D;
     const GridEdge eu = grid_edge(lo_vertex), ew = grid_edge(hi_vertex);
     if (eu.axis < 0 || ew.axis < 0) return kNoGridEdge;
     int free_axis = -1, inside_axis = -1, along_axis = -1;

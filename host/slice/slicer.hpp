@@ -40,6 +40,10 @@ struct GridEdge {
     int32_t axis = kUnknown;  // -1: no edge of the grid
 };
 
+// A vertex's side as bits: it counts as above when kAbove, or kOn with the vertices on the
+// plane taken as above.
+inline constexpr uint8_t kAbove = 1, kOn = 2;
+
 struct Weld {
     uint64_t at, a, b;  // crossings a and b meet at mesh vertex `at` on the plane, in one simplex
 };
@@ -48,11 +52,12 @@ struct Weld {
 struct Scratch {
     EdgeMap crossings;
     std::vector<Weld> welds;
-    std::vector<uint64_t> at;         // per crossing: its end on the plane, or UINT64_MAX
-    std::vector<EdgeKey> keys;        // per crossing: its mesh edge
+    OutputVector<uint64_t> at;        // per crossing: its end on the plane, or UINT64_MAX
+    OutputVector<EdgeKey> keys;       // per crossing: its mesh edge (both longer during a run)
     std::vector<uint64_t> on_pieces;  // pieces with every vertex on the plane
     std::vector<double> sides;        // over a dense range of vertices: each one's side
-    std::vector<GridEdge> edges;      // over it too: each one's grid edge, once asked for
+    std::vector<uint8_t> classes;     // over it too: kAbove, kOn or 0 (below)
+    std::vector<GridEdge> edges;      // over it too, with a grid: each one's grid edge
     Mesh kept;                        // the welded slice, before it is swapped into the output
 };
 
@@ -90,8 +95,9 @@ private:
         int p = 0, q = 0;
         int grouping_sign = 1;  // of the sorted order -> (below vertices, above vertices)
         std::array<std::array<uint8_t, 2>, 9> cell{};  // cell i * q + j: sorted positions of below i, above j
-        std::vector<std::array<uint8_t, kMaxGridDim - 1>> pieces;  // their cells, in path order
-        std::vector<int8_t> piece_sign;                          // the path's (-1)^(inversions + q - 1)
+        int num_pieces = 0;                                        // at most C(4, 2) = 6 (d = 6)
+        std::array<std::array<uint8_t, kMaxGridDim - 1>, 6> pieces{};  // their cells, in path order
+        std::array<int8_t, 6> piece_sign{};                            // the path's (-1)^(inversions + q - 1)
     };
     std::vector<Case> cases_;  // by mask
     Scratch& s_;
@@ -99,6 +105,7 @@ private:
     bool saw_above_ = false, saw_on_ = false;
     bool facet_ = false;  // the plane is a grid layer (on_grid_facet)
     uint64_t first_ = 0;  // the first vertex of s_.sides
+    uint64_t count_ = 0;  // crossings so far
 
     double plane_side(uint64_t v) const;  // normal . x - offset
     bool on_grid_facet(uint64_t begin, uint64_t end) const;
@@ -108,8 +115,12 @@ private:
     void weld_at_plane(const Case& c, const uint64_t* id, const bool* on, const uint64_t* cross);
     // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
-    void add_vertex(uint64_t lo, uint64_t hi, uint64_t at);
+    template <int D>
+    void make_vertices(uint64_t made);
     GridEdge grid_edge(uint64_t v) const;
+    GridEdge decode_edge(uint64_t v) const;
+    uint64_t face_code(uint64_t lo, uint64_t hi) const;
+    template <int D>
     uint64_t face_code(uint64_t lo, uint64_t hi) const;
     std::vector<uint64_t> welded(const std::vector<uint64_t>& loose) const;
     std::vector<bool> collapsed(const std::vector<uint64_t>& root) const;
