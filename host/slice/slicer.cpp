@@ -191,6 +191,22 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
 // simplex's vertices are sorted by id with their slots packed in the low bits (min and max, no
 // branches; swapping in memory stalls on store forwarding), which also counts the sorting
 // permutation's parity; the labeling of the sorted vertices picks the case.
+// The simplex's vertices sorted by id, each packed with its slot (id << 3 | slot), by a
+// branch-free insertion sort; returns the number of swaps, whose parity is the permutation's.
+template <int D>
+inline int sort_by_id(const uint64_t* v, uint64_t* sorted) {
+    for (int j = 0; j < D; ++j) sorted[j] = v[j] << 3 | static_cast<uint64_t>(j);
+    int swaps = 0;
+    for (int a = 1; a < D; ++a)
+        for (int b = a; b > 0; --b) {
+            swaps += sorted[b - 1] > sorted[b];
+            const uint64_t lo = std::min(sorted[b - 1], sorted[b]), hi = std::max(sorted[b - 1], sorted[b]);
+            sorted[b - 1] = lo;
+            sorted[b] = hi;
+        }
+    return swaps;
+}
+
 template <int D>
 void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     constexpr int n = D - 1;
@@ -208,15 +224,7 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     for (uint64_t s = begin; s < end; ++s) {
         const uint64_t* v = mesh_.simplices.data() + s * D;
         uint64_t sorted[D];
-        for (int j = 0; j < D; ++j) sorted[j] = v[j] << 3 | static_cast<uint64_t>(j);
-        int swaps = 0;
-        for (int a = 1; a < D; ++a)
-            for (int b = a; b > 0; --b) {
-                swaps += sorted[b - 1] > sorted[b];
-                const uint64_t lo = std::min(sorted[b - 1], sorted[b]), hi = std::max(sorted[b - 1], sorted[b]);
-                sorted[b - 1] = lo;
-                sorted[b] = hi;
-            }
+        const int swaps = sort_by_id<D>(v, sorted);
         uint64_t id[D];
         uint32_t mask = 0;
         bool on[D], any_on = false;
