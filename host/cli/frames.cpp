@@ -8,6 +8,7 @@
 #include <isohull/io/mesh_writers.hpp>
 #include <isohull/slice/slice.hpp>
 #include <isohull/support/atomic_write.hpp>
+#include "parse.hpp"
 #include "progress.hpp"
 
 namespace isohull::cli {
@@ -26,15 +27,6 @@ std::string xml_escape(const std::string& s) {
         else if (c == '>') out += "&gt;";
         else if (c == '"') out += "&quot;";
         else out += c;
-    }
-    return out;
-}
-
-std::string json_escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        if (c == '"' || c == '\\') out += '\\';
-        if (static_cast<unsigned char>(c) >= 0x20) out += c;
     }
     return out;
 }

@@ -1,5 +1,5 @@
 // Parsing of the options the commands share: numbers, --dims and --bounds, one-line errors
-// naming the option.
+// naming the option; and the escaping of strings in their --stats JSON.
 #pragma once
 
 #include <cmath>
@@ -11,6 +11,17 @@
 #include <vector>
 
 namespace isohull::cli {
+
+// A string for a JSON value between quotes: quotes and backslashes escaped, control
+// characters dropped.
+inline std::string json_escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        if (static_cast<unsigned char>(c) >= 0x20) out += c;
+    }
+    return out;
+}
 
 inline std::vector<std::string> split(const std::string& s, char sep) {
     std::vector<std::string> out;
