@@ -22,6 +22,7 @@
 #include "frames.hpp"
 #include "parse.hpp"
 #include "progress.hpp"
+#include "timing.hpp"
 
 namespace isohull::cli {
 
@@ -50,14 +51,6 @@ struct ExtractArgs {
     std::string device;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Taken while the program's statics are set up, before main: wall_seconds covers nearly the
-// whole process, its start and the release of its buffers included.
-const std::chrono::steady_clock::time_point g_process_start = std::chrono::steady_clock::now();
 
 // --coords AXIS=FILE: that axis's vertex coordinates, checked against the grid.
 void add_axis_coordinates(const std::string& arg, GridShape& shape) {

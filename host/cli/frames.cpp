@@ -10,14 +10,11 @@
 #include <isohull/support/atomic_write.hpp>
 #include "parse.hpp"
 #include "progress.hpp"
+#include "timing.hpp"
 
 namespace isohull::cli {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string xml_escape(const std::string& s) {
     std::string out;

@@ -14,6 +14,7 @@
 #include "frames.hpp"
 #include "parse.hpp"
 #include "progress.hpp"
+#include "timing.hpp"
 
 namespace isohull::cli {
 
@@ -32,10 +33,6 @@ struct MorphArgs {
     bool quiet = false;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // --iso A or A0,A1: the isovalues of the two fields (A alone is both).
 std::pair<double, double> parse_isovalues(const std::string& text) {

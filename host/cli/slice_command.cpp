@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,6 +13,9 @@
 #include <isohull/slice/mesh_file.hpp>
 #include <isohull/slice/slice.hpp>
 #include <isohull/validate/mesh_checks.hpp>
+
+#include "parse.hpp"
+#include "timing.hpp"
 
 namespace isohull::cli {
 
@@ -31,32 +33,13 @@ struct SliceArgs {
     bool quiet = false;
 };
 
-const std::chrono::steady_clock::time_point g_process_start = std::chrono::steady_clock::now();
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double number(const std::string& text, const std::string& what) {
-    size_t used = 0;
-    double v = 0;
-    try {
-        v = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(v)) throw std::invalid_argument(what + " '" + text + "' is not a number");
-    return v;
-}
-
 // "n0,n1,...:c" as a plane of the mesh's dimension.
 Hyperplane parse_hyperplane(const std::string& text, int dim) {
     const size_t colon = text.rfind(':');
     if (colon == std::string::npos) throw std::invalid_argument("--hyperplane '" + text + "' is not N0,N1,...:C");
     std::vector<double> normal;
-    std::stringstream ss(text.substr(0, colon));
-    for (std::string item; std::getline(ss, item, ',');) normal.push_back(number(item, "--hyperplane component"));
-    const double offset = number(text.substr(colon + 1), "--hyperplane offset");
+    for (const std::string& item : split(text.substr(0, colon), ',')) normal.push_back(parse_number(item, "--hyperplane component"));
+    const double offset = parse_number(text.substr(colon + 1), "--hyperplane offset");
     if (static_cast<int>(normal.size()) != dim)
         throw std::invalid_argument("--hyperplane has " + std::to_string(normal.size()) + " normal components; the mesh is " + std::to_string(dim) + "D");
     try {
@@ -73,10 +56,10 @@ Hyperplane plane_of(const SliceArgs& a, const GridShape& grid) {
     if (given != 1) throw std::invalid_argument("give one plane: --t T, --axis A --at V or --hyperplane N0,N1,...:C");
     if (a.axis.has_value() != !a.at.empty()) throw std::invalid_argument("--axis and --at go together");
     const int d = grid.dim;
-    if (!a.t.empty()) return Hyperplane::axis(d, d - 1, snap_to_grid(grid, d - 1, number(a.t, "--t")));
+    if (!a.t.empty()) return Hyperplane::axis(d, d - 1, snap_to_grid(grid, d - 1, parse_number(a.t, "--t")));
     if (a.axis) {
         if (*a.axis < 0 || *a.axis >= d) throw std::invalid_argument("--axis " + std::to_string(*a.axis) + " out of range for a " + std::to_string(d) + "D mesh (0 to " + std::to_string(d - 1) + ")");
-        return Hyperplane::axis(d, *a.axis, snap_to_grid(grid, *a.axis, number(a.at, "--at")));
+        return Hyperplane::axis(d, *a.axis, snap_to_grid(grid, *a.axis, parse_number(a.at, "--at")));
     }
     return parse_hyperplane(a.hyperplane, d);
 }

@@ -1,0 +1,16 @@
+// The clocks of the commands' --stats: seconds since a moment, and the process's start.
+#pragma once
+
+#include <chrono>
+
+namespace isohull::cli {
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Taken while the program's statics are set up, before main: wall_seconds covers nearly the
+// whole process, its start and the release of its buffers included.
+inline const std::chrono::steady_clock::time_point g_process_start = std::chrono::steady_clock::now();
+
+}  // namespace isohull::cli
