@@ -16,30 +16,13 @@
 #include <isohull/io/volume.hpp>
 
 #include "support/mesh_compare.hpp"
+#include "support/npy_bytes.hpp"
+#include "support/temp_files.hpp"
 
 namespace isohull {
 namespace {
 
-class IoFiles : public ::testing::Test {
-protected:
-    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("isohull-io-" + std::to_string(::getpid()));
-    void SetUp() override { std::filesystem::create_directories(dir); }
-    void TearDown() override { std::filesystem::remove_all(dir); }
-    std::string write(const std::string& name, const std::string& bytes) {
-        const auto p = (dir / name).string();
-        std::ofstream(p, std::ios::binary) << bytes;
-        return p;
-    }
-    template <class F>
-    static std::string error_of(F&& f) {
-        try {
-            f();
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "";
-    }
-};
+class IoFiles : public test::TempFiles {};
 
 std::string bytes_of(const void* p, size_t n) { return std::string(static_cast<const char*>(p), n); }
 
@@ -112,13 +95,6 @@ TEST_F(IoFiles, NrrdAttachedDetachedGzipAndBigEndian) {
     }
 }
 
-std::string npy(const std::string& descr, const std::string& shape, bool fortran, const std::string& data) {
-    std::string h = "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': (" + shape + "), }";
-    h.append((64 - (10 + h.size() + 1) % 64) % 64, ' ');
-    h += '\n';
-    const auto len = static_cast<uint16_t>(h.size());
-    return std::string("\x93NUMPY\x01\x00", 8) + bytes_of(&len, 2) + h + data;
-}
 
 TEST_F(IoFiles, NpyCAndFortranOrder) {
     // A 3 x 4 x 5 array A[i][j][k] = 100 i + 10 j + k, saved in both orders.
@@ -129,8 +105,8 @@ TEST_F(IoFiles, NpyCAndFortranOrder) {
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 4; ++j)
             for (int k = 0; k < 5; ++k) f_order[i + 3 * (j + 4 * k)] = 100.0f * i + 10.0f * j + k;
-    const Volume c = read_npy(write("c.npy", npy("<f4", "3, 4, 5", false, bytes_of(c_order.data(), 240))));
-    const Volume f = read_npy(write("f.npy", npy("<f4", "3, 4, 5", true, bytes_of(f_order.data(), 240))));
+    const Volume c = read_npy(write("c.npy", test::npy_bytes("<f4", "3, 4, 5", false, bytes_of(c_order.data(), 240))));
+    const Volume f = read_npy(write("f.npy", test::npy_bytes("<f4", "3, 4, 5", true, bytes_of(f_order.data(), 240))));
     ASSERT_EQ(c.shape.dim, 3);
     EXPECT_EQ(c.shape.size[0], 5);  // axis 0 is NumPy's last axis
     EXPECT_EQ(c.shape.size[2], 3);
@@ -143,13 +119,13 @@ TEST_F(IoFiles, NpyCAndFortranOrder) {
             }
     std::vector<uint16_t> u(6, 0x0102);
     std::string be = bytes_of(u.data(), 12);
-    const Volume b = read_npy(write("be.npy", npy(">u2", "6,", false, be)));
+    const Volume b = read_npy(write("be.npy", test::npy_bytes(">u2", "6,", false, be)));
     EXPECT_EQ(b.field().value({0}), 0x0201);
 
-    EXPECT_NE(error_of([&] { read_npy(write("t.npy", npy("<f4", "3, 4, 5", false, bytes_of(c_order.data(), 100)))); }).find("truncated"), std::string::npos);
-    EXPECT_NE(error_of([&] { read_npy(write("x.npy", npy("<c8", "2,", false, std::string(16, '\0')))); }).find("unsupported .npy dtype"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_npy(write("t.npy", test::npy_bytes("<f4", "3, 4, 5", false, bytes_of(c_order.data(), 100)))); }).find("truncated"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_npy(write("x.npy", test::npy_bytes("<c8", "2,", false, std::string(16, '\0')))); }).find("unsupported .npy dtype"), std::string::npos);
     EXPECT_NE(error_of([&] { read_npy(write("m.npy", "not numpy at all")); }).find("bad magic"), std::string::npos);
-    EXPECT_NE(error_of([&] { read_npy(write("h.npy", npy("<f4", "100000, 100000, 100000", false, ""))); }).find("2^40"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_npy(write("h.npy", test::npy_bytes("<f4", "100000, 100000, 100000", false, ""))); }).find("2^40"), std::string::npos);
 }
 
 TEST_F(IoFiles, RawAndExpressions) {

@@ -17,28 +17,15 @@
 
 #include <isohull/io/volume.hpp>
 
+#include "support/npy_bytes.hpp"
+#include "support/temp_files.hpp"
+
 namespace isohull {
 namespace {
 
-class MappedInput : public ::testing::Test {
-protected:
-    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("isohull-map-" + std::to_string(::getpid()));
-    void SetUp() override { std::filesystem::create_directories(dir); }
-    void TearDown() override { std::filesystem::remove_all(dir); }
-    std::string write(const std::string& name, const std::string& bytes) {
-        const auto p = (dir / name).string();
-        std::ofstream(p, std::ios::binary) << bytes;
-        return p;
-    }
-};
+class MappedInput : public test::TempFiles {};
 
-std::string npy_file(const std::string& descr, size_t n, const std::string& data) {
-    std::string header = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': (" + std::to_string(n) + ",), }";
-    header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
-    header += '\n';
-    const auto len = static_cast<uint16_t>(header.size());
-    return std::string("\x93NUMPY\x01\x00", 8) + std::string(reinterpret_cast<const char*>(&len), 2) + header + data;
-}
+std::string npy_file(const std::string& descr, size_t n, const std::string& data) { return test::npy_bytes(descr, std::to_string(n) + ",", false, data); }
 
 // n distinct 16-bit words, and the same words with their bytes swapped.
 std::vector<uint16_t> words(size_t n) {

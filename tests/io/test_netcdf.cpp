@@ -22,6 +22,8 @@
 #include "support/fields.hpp"
 #include "slice/slice_support.hpp"
 #include "support/mesh_compare.hpp"
+#include "support/npy_bytes.hpp"
+#include "support/temp_files.hpp"
 
 namespace isohull {
 namespace {
@@ -66,22 +68,8 @@ private:
     int id_ = -1;
 };
 
-class NetcdfFiles : public ::testing::Test {
+class NetcdfFiles : public test::TempFiles {
 protected:
-    fs::path dir = fs::temp_directory_path() / ("isohull-netcdf-" + std::to_string(::getpid()));
-    void SetUp() override { fs::create_directories(dir); }
-    void TearDown() override { fs::remove_all(dir); }
-    std::string path(const std::string& name) const { return (dir / name).string(); }
-
-    template <class F>
-    static std::string error_of(F&& f) {
-        try {
-            f();
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "";
-    }
     // An error of one line that names the file and says `what`.
     static ::testing::AssertionResult fails_with(const std::string& error, const std::string& file, const std::string& what) {
         if (error.empty()) return ::testing::AssertionFailure() << "no error";
@@ -94,17 +82,7 @@ protected:
 
 // A C-order .npy of float32 with NumPy shape `shape`.
 void write_npy(const std::string& path, const std::vector<size_t>& shape, const std::vector<float>& values) {
-    std::string dims;
-    for (size_t n : shape) dims += std::to_string(n) + ", ";
-    std::string h = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + dims + "), }";
-    h.append((64 - (10 + h.size() + 1) % 64) % 64, ' ');
-    h += '\n';
-    const auto len = static_cast<uint16_t>(h.size());
-    std::ofstream out(path, std::ios::binary);
-    out.write("\x93NUMPY\x01\x00", 8);
-    out.write(reinterpret_cast<const char*>(&len), 2);
-    out << h;
-    out.write(reinterpret_cast<const char*>(values.data()), static_cast<std::streamsize>(values.size() * sizeof(float)));
+    std::ofstream(path, std::ios::binary) << test::npy_bytes("<f4", test::npy_shape(shape), false, test::float_bytes(values));
 }
 
 // A sphere-ish field on a NumPy-shaped (Z, Y, X) grid, in C order.

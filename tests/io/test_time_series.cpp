@@ -11,38 +11,17 @@
 #include <isohull/io/volume.hpp>
 
 #include "support/mesh_compare.hpp"
+#include "support/npy_bytes.hpp"
+#include "support/temp_files.hpp"
 
 namespace isohull {
 namespace {
 
-class TimeSeries : public ::testing::Test {
+class TimeSeries : public test::TempFiles {
 protected:
-    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("isohull-series-" + std::to_string(::getpid()));
-    void SetUp() override { std::filesystem::create_directories(dir); }
-    void TearDown() override { std::filesystem::remove_all(dir); }
-
     // A float .npy of the given numpy shape (C order) or of its transpose stored in Fortran order.
     std::string npy(const std::string& name, const std::vector<int64_t>& shape, const std::vector<float>& values, bool fortran = false) {
-        std::string dims;
-        for (int64_t n : shape) dims += std::to_string(n) + ", ";
-        std::string header = "{'descr': '<f4', 'fortran_order': " + std::string(fortran ? "True" : "False") + ", 'shape': (" + dims + "), }";
-        header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
-        header += '\n';
-        const auto len = static_cast<uint16_t>(header.size());
-        const auto p = (dir / name).string();
-        std::ofstream out(p, std::ios::binary);
-        out << std::string("\x93NUMPY\x01\x00", 8) << std::string(reinterpret_cast<const char*>(&len), 2) << header;
-        out.write(reinterpret_cast<const char*>(values.data()), static_cast<std::streamsize>(values.size() * 4));
-        return p;
-    }
-    template <class F>
-    static std::string error_of(F&& f) {
-        try {
-            f();
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "";
+        return write(name, test::npy_bytes("<f4", test::npy_shape(shape), fortran, test::float_bytes(values)));
     }
 };
 

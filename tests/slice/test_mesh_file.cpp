@@ -14,32 +14,16 @@
 
 #include "support/fields.hpp"
 #include "support/mesh_compare.hpp"
+#include "support/temp_files.hpp"
 
 namespace isohull {
 namespace {
 
-class MeshFile : public ::testing::Test {
+class MeshFile : public test::TempFiles {
 protected:
-    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("isohull-ihmesh-" + std::to_string(::getpid()));
-    void SetUp() override { std::filesystem::create_directories(dir); }
-    void TearDown() override { std::filesystem::remove_all(dir); }
-    std::string path(const std::string& name) const { return (dir / name).string(); }
-
     static std::string bytes_of(const std::string& p) {
         std::ifstream in(p, std::ios::binary);
         return std::string(std::istreambuf_iterator<char>(in), {});
-    }
-    std::string write(const std::string& name, const std::string& bytes) const {
-        std::ofstream(path(name), std::ios::binary) << bytes;
-        return path(name);
-    }
-    static std::string error_of(const std::function<void()>& f) {
-        try {
-            f();
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "";
     }
 };
 
