@@ -33,6 +33,18 @@ GridShape checked_shape(const std::string& path, const std::vector<int64_t>& dim
 void dense_strides(Volume& v);
 uint64_t byte_count(const Volume& v);
 
+// A file open for reading, closed however the read ends; "cannot open file: <reason>" fails.
+struct FileDescriptor {
+    int fd;
+    explicit FileDescriptor(const std::string& path);
+    ~FileDescriptor();
+    FileDescriptor(const FileDescriptor&) = delete;
+    FileDescriptor& operator=(const FileDescriptor&) = delete;
+};
+
+// Reads exactly n bytes at offset; a file that ends first "shrank while it was read".
+void pread_exact(const std::string& path, int fd, std::byte* out, uint64_t n, uint64_t offset);
+
 // Fails with "cannot open file: <reason>" when the file cannot be sized.
 uint64_t file_size(const std::string& path);
 

@@ -39,23 +39,6 @@ void swap_piece(std::byte* p, size_t bytes, size_t width) {
     else if (width == 8) swap_words<uint64_t, swap64>(p, bytes);
 }
 
-// Closes the file however the read ends.
-struct FileDescriptor {
-    int fd;
-    ~FileDescriptor() {
-        if (fd >= 0) ::close(fd);
-    }
-};
-
-void pread_exact(const std::string& path, int fd, std::byte* out, uint64_t n, uint64_t offset) {
-    for (uint64_t done = 0; done < n;) {
-        const ssize_t got = ::pread(fd, out + done, n - done, static_cast<off_t>(offset + done));
-        if (got == 0) fail(path, "file shrank while it was read");
-        if (got < 0 && errno != EINTR) fail(path, std::string("read failed: ") + std::strerror(errno));
-        if (got > 0) done += static_cast<uint64_t>(got);
-    }
-}
-
 // Runs piece(begin, bytes) over [0, n) in kPieceBytes pieces on options.threads threads;
 // progress is reported from the calling thread only.
 template <class Piece>
@@ -75,14 +58,28 @@ void for_each_piece(uint64_t n, const ReadOptions& options, const Piece& piece) 
 
 }  // namespace
 
+FileDescriptor::FileDescriptor(const std::string& path) : fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+    if (fd < 0) fail(path, std::string("cannot open file: ") + std::strerror(errno));
+}
+
+FileDescriptor::~FileDescriptor() { ::close(fd); }
+
+void pread_exact(const std::string& path, int fd, std::byte* out, uint64_t n, uint64_t offset) {
+    for (uint64_t done = 0; done < n;) {
+        const ssize_t got = ::pread(fd, out + done, n - done, static_cast<off_t>(offset + done));
+        if (got == 0) fail(path, "file shrank while it was read");
+        if (got < 0 && errno != EINTR) fail(path, std::string("read failed: ") + std::strerror(errno));
+        if (got > 0) done += static_cast<uint64_t>(got);
+    }
+}
+
 VolumeData read_samples(const std::string& path, uint64_t offset, uint64_t n, size_t width, bool swap, const ReadOptions& options) {
     swap = swap && width > 1;
     if (options.map && !swap && offset % width == 0) {
         return VolumeData::map_file(path, offset, n, options.progress);
     }
     VolumeData data = VolumeData::allocate(n);
-    const FileDescriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
-    if (file.fd < 0) fail(path, std::string("cannot open file: ") + std::strerror(errno));
+    const FileDescriptor file(path);
     ::posix_fadvise(file.fd, static_cast<off_t>(offset), static_cast<off_t>(n), POSIX_FADV_SEQUENTIAL);
     std::byte* out = data.writable();
     for_each_piece(n, options, [&](uint64_t at, uint64_t bytes) {

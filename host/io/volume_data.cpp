@@ -1,6 +1,5 @@
 #include <isohull/io/volume_data.hpp>
 
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -14,6 +13,8 @@
 #include <stdexcept>
 
 #include <isohull/core/large_buffer.hpp>
+
+#include "io_support.hpp"
 
 namespace isohull {
 
@@ -101,8 +102,6 @@ void unregister_mapping(int slot) {
     g_slots[slot].begin.store(0, std::memory_order_release);
 }
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) { throw std::runtime_error(path + ": " + what); }
-
 // Maps the file's pages into memory ahead of use, in pieces so that a large cold file shows
 // progress; a file that shrank in the meantime reads as zeros past its end (see on_sigbus).
 // The first `prefix` bytes (up to the requested offset) are not counted in the progress.
@@ -155,42 +154,31 @@ namespace {
 
 VolumeData copied(const std::string& path, uint64_t offset, uint64_t bytes) {
     VolumeData d = VolumeData::allocate(bytes);
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) fail(path, std::string("cannot open file: ") + std::strerror(errno));
-    for (uint64_t done = 0; done < bytes;) {
-        const ssize_t n = ::pread(fd, d.writable() + done, bytes - done, static_cast<off_t>(offset + done));
-        if (n <= 0) {
-            const std::string why = n == 0 ? "file shrank while it was read" : std::string("read failed: ") + std::strerror(errno);
-            ::close(fd);
-            fail(path, why);
-        }
-        done += static_cast<uint64_t>(n);
-    }
-    ::close(fd);
+    const io_detail::FileDescriptor file(path);
+    io_detail::pread_exact(path, file.fd, d.writable(), bytes, offset);
     return d;
 }
 
 }  // namespace
 
 VolumeData VolumeData::map_file(const std::string& path, uint64_t offset, uint64_t bytes, const std::function<void(int64_t, int64_t)>& progress) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) fail(path, std::string("cannot open file: ") + std::strerror(errno));
-    struct stat st {};
-    const bool sized = ::fstat(fd, &st) == 0;
-    const uint64_t file_bytes = sized ? static_cast<uint64_t>(st.st_size) : 0;
-    if (!sized || offset > file_bytes || bytes > file_bytes - offset) {
-        ::close(fd);
-        fail(path, "truncated data: " + std::to_string(file_bytes > offset ? file_bytes - offset : 0) + " bytes, expected " + std::to_string(bytes));
+    void* base = MAP_FAILED;
+    size_t length = 0;
+    uint64_t start = 0;
+    {
+        const io_detail::FileDescriptor file(path);  // closed once mapped: the mapping keeps the file
+        struct stat st {};
+        const bool sized = ::fstat(file.fd, &st) == 0;
+        const uint64_t file_bytes = sized ? static_cast<uint64_t>(st.st_size) : 0;
+        if (!sized || offset > file_bytes || bytes > file_bytes - offset)
+            io_detail::fail(path, "truncated data: " + std::to_string(file_bytes > offset ? file_bytes - offset : 0) + " bytes, expected " +
+                                      std::to_string(bytes));
+        if (bytes == 0) return allocate(0);
+        install_handler_once();
+        start = offset & ~static_cast<uint64_t>(g_page_size - 1);
+        length = static_cast<size_t>(offset - start + bytes);
+        base = ::mmap(nullptr, length, PROT_READ, MAP_PRIVATE, file.fd, static_cast<off_t>(start));
     }
-    if (bytes == 0) {
-        ::close(fd);
-        return allocate(0);
-    }
-    install_handler_once();
-    const uint64_t start = offset & ~static_cast<uint64_t>(g_page_size - 1);
-    const size_t length = static_cast<size_t>(offset - start + bytes);
-    void* base = ::mmap(nullptr, length, PROT_READ, MAP_PRIVATE, fd, static_cast<off_t>(start));
-    ::close(fd);  // the mapping keeps the file
     if (base == MAP_FAILED) return copied(path, offset, bytes);
     const auto b = reinterpret_cast<uintptr_t>(base);
     const int slot = register_mapping(b, b + length);
