@@ -122,10 +122,14 @@ int64_t grid_interval(const GridShape& grid, int a, double value) {
     return std::clamp<int64_t>((it - c.begin()) - 1, 0, n - 2);
 }
 
+double grid_tolerance(const GridShape& grid, int a) {
+    const double first = grid.coordinate(a, 0), last = grid.coordinate(a, grid.size[a] - 1);
+    return std::ldexp(std::abs(first) + std::abs(last - first), -18);
+}
+
 double snap_to_grid(const GridShape& grid, int a, double value) {
     if (a < 0 || a >= grid.dim || grid.size[a] < 1 || (grid.coordinates[a].empty() && grid.spacing[a] == 0)) return value;
-    const double first = grid.coordinate(a, 0), last = grid.coordinate(a, grid.size[a] - 1);
-    const double tol = std::ldexp(std::abs(first) + std::abs(last - first), -18);
+    const double tol = grid_tolerance(grid, a);
     const int64_t k0 = grid_interval(grid, a, value);
     for (int64_t k = k0; k <= std::min(k0 + 1, grid.size[a] - 1); ++k) {
         const double at = grid_coordinate(grid, a, k);

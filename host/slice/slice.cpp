@@ -79,7 +79,7 @@ LayerRange layers_at(const GridShape& grid, double t) {
     const int a = grid.dim - 1;
     const int64_t n = grid.size[a];
     const double first = grid.coordinate(a, 0), last = grid.coordinate(a, n - 1);
-    const double tol = std::ldexp(std::abs(first) + std::abs(last - first), -18);
+    const double tol = grid_tolerance(grid, a);
     const double lo = std::min(first, last), hi = std::max(first, last);
     if (!(t >= lo - tol && t <= hi + tol)) {
         char what[160];

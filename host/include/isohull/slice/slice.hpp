@@ -124,6 +124,10 @@ GridShape sliced_grid(const GridShape& grid, int a);
 // rectilinear axis.
 double grid_coordinate(const GridShape& grid, int a, int64_t k);
 
+// How far a value may be from a grid layer along axis a and still be that layer: float
+// rounding of the axis's coordinates (2^-18 of their magnitude and extent).
+double grid_tolerance(const GridShape& grid, int a);
+
 // The grid interval [k, k + 1] along axis a that holds value (clamped to the grid), uniform or
 // rectilinear, increasing or decreasing.
 int64_t grid_interval(const GridShape& grid, int a, double value);
