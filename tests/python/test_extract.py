@@ -105,19 +105,37 @@ def test_the_gil_is_released_while_extracting():
     k = 8 * np.pi
     x, y, z = grid((200, 200, 200))
     volume = (np.sin(k * x) * np.cos(k * y) + np.sin(k * y) * np.cos(k * z) + np.sin(k * z) * np.cos(k * x)).astype(np.float32)
-    start = time.perf_counter()
-    isohull.extract(volume, 0.0, threads=1)
-    alone = time.perf_counter() - start
-    worker = threading.Thread(target=isohull.extract, args=(volume, 0.0), kwargs={"threads": 1})
-    gaps, last = [], time.perf_counter()
-    worker.start()
-    while worker.is_alive():
-        now = time.perf_counter()
-        gaps.append(now - last)
-        last = now
-    worker.join()
-    assert alone > 0.02, "the field is too small to tell"
-    assert max(gaps) < alone / 2, f"the main thread stopped for {max(gaps):.3f} s of a {alone:.3f} s extraction"
+
+    def longest_stall():
+        """The main thread's longest pause while a worker extracts, and the extraction's own time."""
+        took = []
+
+        def work():
+            start = time.perf_counter()
+            isohull.extract(volume, 0.0, threads=1)
+            took.append(time.perf_counter() - start)
+
+        worker = threading.Thread(target=work)
+        gaps, last = [0.0], time.perf_counter()
+        worker.start()
+        while worker.is_alive():
+            now = time.perf_counter()
+            gaps.append(now - last)
+            last = now
+        worker.join()
+        return max(gaps), took[0]
+
+    # A held GIL stalls the main thread for the whole extraction, every time. A released one can
+    # still stall it when the shared machine deschedules this process (ctest runs tests side by
+    # side), so one attempt in several that runs freely is the evidence.
+    attempts = []
+    while len(attempts) < 5:
+        stall, took = longest_stall()
+        assert took > 0.02, "the field is too small to tell"
+        if stall < took / 2:
+            return
+        attempts.append(f"{stall:.3f} s of {took:.3f} s")
+    pytest.fail(f"the main thread stopped for most of each extraction: {attempts}")
 
 
 def test_threads_and_backends_give_the_same_bytes():
