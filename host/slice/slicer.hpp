@@ -10,16 +10,10 @@
 #include <isohull/core/grid.hpp>
 #include <isohull/slice/slice.hpp>
 
+#include "cut_cases.hpp"
 #include "edge_map.hpp"
 
 namespace isohull::slice_detail {
-
-// The staircase triangulation of Delta^(p-1) x Delta^(q-1): each lattice path from (0, 0) to
-// (p-1, q-1) is one simplex, its cells (i, j) the crossing of below vertex i and above vertex j.
-struct Staircase {
-    std::array<std::array<uint8_t, 2>, kMaxGridDim - 1> cells{};
-    int sign = 1;  // (-1)^(inversions + q - 1): the simplex's orientation, see slicer.cpp
-};
 
 // n / d and n % d by a multiplication for n below 2^32 (Lemire's: M = 2^64 / d + 1), by the
 // division otherwise: decoding grid edges is most of a new slice vertex's cost.
@@ -89,17 +83,7 @@ private:
     Divisor dim_div_;
     uint64_t edge_limit_ = 0;  // edge codes below it name grid edges
     bool small_grid_ = true;
-    // A simplex's vertices sorted by id, labeled: bit k of the mask set when vertex k of that
-    // order is above. Its crossed edges (cells) and pieces, from the staircase paths.
-    struct Case {
-        int p = 0, q = 0;
-        int grouping_sign = 1;  // of the sorted order -> (below vertices, above vertices)
-        std::array<std::array<uint8_t, 2>, 9> cell{};  // cell i * q + j: sorted positions of below i, above j
-        int num_pieces = 0;                                        // at most C(4, 2) = 6 (d = 6)
-        std::array<std::array<uint8_t, kMaxGridDim - 1>, 6> pieces{};  // their cells, in path order
-        std::array<int8_t, 6> piece_sign{};                            // the path's (-1)^(inversions + q - 1)
-    };
-    std::vector<Case> cases_;  // by mask
+    std::vector<CutCase> cases_;  // by mask
     Scratch& s_;
     Mesh& out_;  // one vertex per crossed edge, until finish welds them
     bool saw_above_ = false, saw_on_ = false;
@@ -112,7 +96,7 @@ private:
     double side(uint64_t v) const;
     template <int D>
     void cut(uint64_t begin, uint64_t end, bool on_above);
-    void weld_at_plane(const Case& c, const uint64_t* id, const bool* on, const uint64_t* cross);
+    void weld_at_plane(const CutCase& c, const uint64_t* id, const bool* on, const uint64_t* cross);
     // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
     template <int D>
