@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "runs.hpp"
 #include "slicer.hpp"
 
 namespace isohull {
@@ -31,7 +32,7 @@ void slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& optio
     slicer.run(0, n, false);
     // Nothing above: the plane is at the mesh's top, where offset + epsilon meets nothing, and
     // the vertices on it are sliced from below instead.
-    if (!slicer.saw_above() && slicer.saw_on()) {
+    if (slice_detail::slice_again_from_below(slicer.saw_above(), slicer.saw_on(), false)) {
         slicer.reset();
         slicer.run(0, n, true);
     }
@@ -109,6 +110,20 @@ Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_
 }
 
 void slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t, Mesh& out, SliceWorkspace& workspace) {
+    const slice_detail::TimeRun run = slice_detail::time_run(mesh, grid, offsets, t);
+    Slicer slicer(mesh, run.plane, grid, workspace.scratch(), out);
+    if (run.empty) return;
+    slicer.run(run.begin, run.end, false);
+    if (slice_detail::slice_again_from_below(slicer.saw_above(), slicer.saw_on(), run.later_above)) {
+        slicer.reset();
+        slicer.run(run.begin, run.end, true);
+    }
+    slicer.finish();
+}
+
+namespace slice_detail {
+
+TimeRun time_run(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t) {
     check_grid_shape(grid);
     const int d = grid.dim;
     if (d < 2 || mesh.dim != d) throw std::invalid_argument("slice_time needs a mesh and a grid of one dimension, 2 or more");
@@ -118,22 +133,24 @@ void slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_
     if (offsets.size() != layers + 1 || offsets.front() != 0 || offsets.back() != mesh.num_simplices())
         throw std::invalid_argument("the layer offsets do not match the mesh and grid (" + std::to_string(offsets.size()) + " offsets for " +
                                     std::to_string(layers) + " time steps)");
-    const Hyperplane plane = Hyperplane::axis(d, d - 1, t);
+    TimeRun run{.plane = Hyperplane::axis(d, d - 1, t)};
     const LayerRange r = layers_at(grid, t);
-    Slicer slicer(mesh, plane, grid, workspace.scratch(), out);
-    if (r.empty) return;
-    const uint64_t begin = offsets[r.first], end = offsets[r.last + 1];
-    if (begin > end || end > mesh.num_simplices()) throw std::invalid_argument("the layer offsets decrease");
-    slicer.run(begin, end, false);
-    // The layers beyond the range on the later side have every vertex above t: slice_mesh's
-    // test of the whole mesh for a vertex above, from the offsets alone.
+    if (r.empty) return run;
+    run.begin = offsets[r.first];
+    run.end = offsets[r.last + 1];
+    run.empty = false;
+    if (run.begin > run.end || run.end > mesh.num_simplices()) throw std::invalid_argument("the layer offsets decrease");
     const bool forward = uniform_time ? grid.spacing[d - 1] > 0 : grid.coordinate(d - 1, grid.size[d - 1] - 1) > grid.coordinate(d - 1, 0);
-    const bool later_above = forward ? end < mesh.num_simplices() : begin > 0;
-    if (!slicer.saw_above() && slicer.saw_on() && !later_above) {
-        slicer.reset();
-        slicer.run(begin, end, true);
-    }
-    slicer.finish();
+    run.later_above = forward ? run.end < mesh.num_simplices() : run.begin > 0;
+    return run;
 }
+
+void check_slice(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid) {
+    if (mesh.dim < 2) throw std::invalid_argument("slicing needs a mesh of dimension 2 or more; this one is " + std::to_string(mesh.dim) + "D");
+    if (h.dim != mesh.dim) throw std::invalid_argument("a " + std::to_string(h.dim) + "D hyperplane cannot slice a " + std::to_string(mesh.dim) + "D mesh");
+    if (grid && grid->dim != mesh.dim) throw std::invalid_argument("the grid is " + std::to_string(grid->dim) + "D; the mesh is " + std::to_string(mesh.dim) + "D");
+}
+
+}  // namespace slice_detail
 
 }  // namespace isohull

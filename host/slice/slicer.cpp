@@ -1,6 +1,8 @@
 // The pieces of a slice, simplex by simplex, by the cases of cut_cases.hpp.
 #include "slicer.hpp"
 
+#include "runs.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -10,9 +12,7 @@ namespace isohull::slice_detail {
 
 Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid, Scratch& scratch, Mesh& out)
     : mesh_(mesh), plane_(h), d_(mesh.dim), axis_(h.aligned_axis()), frame_(slice_frame(h)), grid_(grid), s_(scratch), out_(out) {
-    if (mesh.dim < 2) throw std::invalid_argument("slicing needs a mesh of dimension 2 or more; this one is " + std::to_string(mesh.dim) + "D");
-    if (h.dim != mesh.dim) throw std::invalid_argument("a " + std::to_string(h.dim) + "D hyperplane cannot slice a " + std::to_string(mesh.dim) + "D mesh");
-    if (grid && grid->dim != mesh.dim) throw std::invalid_argument("the grid is " + std::to_string(grid->dim) + "D; the mesh is " + std::to_string(mesh.dim) + "D");
+    check_slice(mesh, h, grid);
     if (axis_ < 0) grid_.reset();
     if (grid_) {
         for (int j = 0; j < d_; ++j) size_div_[j] = Divisor(static_cast<uint64_t>(std::max<int64_t>(grid_->size[j], 1)));
