@@ -30,6 +30,9 @@ target_link_libraries(isohull_cpu PUBLIC isohull_core)
 
 isohull_library(slice slice/hyperplane.cpp slice/edge_map.cpp slice/cut_cases.cpp slice/slicer.cpp slice/weld.cpp slice/slice.cpp slice/mesh_file.cpp)
 target_link_libraries(isohull_slice PUBLIC isohull_core)
+# The slice's positions are the Vulkan slicer's bit for bit (shaders/slice_place.comp): each
+# product and sum rounded on its own, where the target has fused multiply-add.
+set_source_files_properties(slice/slicer.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 
 # The Vulkan backend needs the Vulkan headers and glslangValidator (Debian: libvulkan-dev,
 # glslang-tools); without them isohull builds CPU-only.

@@ -26,6 +26,7 @@ uint64_t workgroup_index() { return uint64_t(gl_WorkGroupID.y) * gl_NumWorkGroup
 uint64_t invocation_index() { return workgroup_index() * WORKGROUP_SIZE + gl_LocalInvocationID.x; }
 #endif
 
+#ifndef NO_GRID  // the slicing passes bind their own block (slice.glsl)
 // The grid, as the host fills it (host/vulkan/slabs.hpp, struct GridParams).
 layout(std140, set = 0, binding = 0) uniform Grid {
     uint dim;
@@ -137,3 +138,4 @@ uint cell_base(uint c) {
     for (uint a = 0; a < grid.dim; ++a) base += ((c / cstride(a)) % (axis_size(a) - 1)) * vstride(a);
     return base;
 }
+#endif  // NO_GRID

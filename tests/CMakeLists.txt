@@ -80,6 +80,10 @@ if(TARGET isohull_vulkan)
   target_link_libraries(test_vulkan_extract PRIVATE isohull_test_support isohull_vulkan isohull_cpu GTest::gtest_main)
   gtest_discover_tests(test_vulkan_extract DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT")
+  add_executable(test_vulkan_slice vulkan/test_vulkan_slice.cpp)
+  target_link_libraries(test_vulkan_slice PRIVATE isohull_test_support isohull_vulkan isohull_slice isohull_cpu GTest::gtest_main)
+  gtest_discover_tests(test_vulkan_slice DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT")
   add_executable(test_vulkan_embed vulkan/test_vulkan_embed.cpp)
   target_link_libraries(test_vulkan_embed PRIVATE isohull_test_support isohull_vulkan isohull_cpu Vulkan::Headers GTest::gtest_main ${CMAKE_DL_LIBS})
   gtest_discover_tests(test_vulkan_embed DISCOVERY_TIMEOUT 60

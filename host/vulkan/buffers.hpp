@@ -26,6 +26,17 @@ enum class BufferName {
     positions,
     edge_of_vertex,
     simplices,
+    // The slicer's (slice_passes.hpp): written by the host...
+    slice_params,
+    slice_cases,
+    mesh_positions,   // the mesh sliced
+    mesh_simplices,   // its simplices as 32-bit ids
+    mesh_edge_of_vertex,
+    // ... and read by it.
+    slice_totals,     // the scans' totals and the run's flags
+    slice_positions,
+    slice_edge_of_vertex,
+    slice_pieces,
     // Only the passes touch these: device-local memory, for every name from here on.
     field_device,   // staging: the field, and the outputs, on the device
     positions_device,
@@ -46,6 +57,23 @@ enum class BufferName {
     cell_counts,    // each cell's packed simplex count and active flag, then its scan
     cell_scan,      // levels of the cell counts' scan
     active_cells,
+    // The slicer's scratch arrays, and its staging copies of the mesh and the slice.
+    mesh_positions_device,
+    mesh_simplices_device,
+    mesh_edge_of_vertex_device,
+    crossing_counts,  // each simplex's crossed edges, then their scan within blocks
+    crossing_scan,
+    piece_counts,     // each simplex's kept pieces, then their scan
+    piece_scan,
+    slice_flags,
+    crossing_keys,    // the crossing table: each slot's edge
+    crossing_first,   // and that edge's first crossing
+    crossing_slot,    // each crossing's slot
+    new_vertices,     // each crossing: 1 when first of its edge, then their scan
+    new_vertex_scan,
+    slice_positions_device,
+    slice_edge_of_vertex_device,
+    slice_pieces_device,
 };
 
 class BufferPool {

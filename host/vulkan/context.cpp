@@ -152,6 +152,10 @@ void Context::create_device() {
     chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(queue_info);
     enable_vulkan_features(chain.get<vk::PhysicalDeviceFeatures2>(), chain.get<vk::PhysicalDeviceVulkan11Features>(),
                            chain.get<vk::PhysicalDeviceVulkan12Features>());
+    // The slicer's crossing table (shaders/slice_weld.comp), where the device has them.
+    const auto supported = physical_.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan12Features>();
+    int64_atomics_ = supported.get<vk::PhysicalDeviceVulkan12Features>().shaderBufferInt64Atomics;
+    chain.get<vk::PhysicalDeviceVulkan12Features>().shaderBufferInt64Atomics = int64_atomics_;
     device_ = vk::raii::Device(physical_, chain.get<vk::DeviceCreateInfo>());
     queue_ = device_.getQueue(queue_family_, 0);
 }

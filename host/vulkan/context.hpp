@@ -55,6 +55,8 @@ public:
     // the host touches are then read and written by the device at full speed too.
     bool unified_memory() const { return host_memory_type_ == device_memory_type_; }
     bool borrowed() const { return borrowed_; }
+    // 64-bit atomics on storage buffers enabled (devices made here, where the device has them).
+    bool int64_atomics() const { return int64_atomics_; }
 
     // Validation messages (warnings and errors) since the last call.
     std::vector<std::string> take_validation_messages();
@@ -77,6 +79,7 @@ private:
     vk::PhysicalDeviceProperties properties_;
     std::string device_name_;
     bool borrowed_ = false;
+    bool int64_atomics_ = false;
     std::mutex messages_mutex_;
     std::vector<std::string> messages_;
 };

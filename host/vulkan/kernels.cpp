@@ -47,6 +47,12 @@ size_t row_shape(int64_t n) { return n > 128 ? 0 : n > 64 ? 1 : n > 32 ? 2 : 3; 
 
 }  // namespace
 
+ScanKernels::ScanKernels(const Context& context)
+    : local32(context, code(spirv_scan_local32), 2),
+      local32_packed(context, code(spirv_scan_local32_packed), 2),
+      local64(context, code(spirv_scan_local64), 2),
+      add64(context, code(spirv_scan_add64), 2) {}
+
 Kernels::Kernels(const Context& context)
     : summarize_rows(context, code(spirv_summarize_rows), 2),
       busy_rows(context, code(spirv_busy_rows), 3),
@@ -54,10 +60,7 @@ Kernels::Kernels(const Context& context)
       lookup_cells(context, code(spirv_lookup_cells), 5),
       compact_cells(context, code(spirv_compact_cells), 5),
       write_simplices(context, code(spirv_write_simplices), 11),
-      scan_local32(context, code(spirv_scan_local32), 2),
-      scan_local32_packed(context, code(spirv_scan_local32_packed), 2),
-      scan_local64(context, code(spirv_scan_local64), 2),
-      scan_add64(context, code(spirv_scan_add64), 2) {
+      scan(context) {
     const std::span<const uint32_t> classify[] = {code(spirv_classify_vertices_0), code(spirv_classify_vertices_1), code(spirv_classify_vertices_2),
                                                   code(spirv_classify_vertices_3), code(spirv_classify_vertices_4), code(spirv_classify_vertices_5),
                                                   code(spirv_classify_vertices_6), code(spirv_classify_vertices_7)};

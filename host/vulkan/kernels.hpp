@@ -12,6 +12,12 @@
 
 namespace isohull::gpu {
 
+// The scan's kernels (scan_*.comp), shared by the extraction's passes and the slicer's.
+struct ScanKernels {
+    explicit ScanKernels(const Context& context);
+    const Kernel local32, local32_packed, local64, add64;
+};
+
 class Kernels {
 public:
     explicit Kernels(const Context& context);
@@ -24,7 +30,7 @@ public:
 
     const Kernel summarize_rows, busy_rows, compact_rows;
     const Kernel lookup_cells, compact_cells, write_simplices;
-    const Kernel scan_local32, scan_local32_packed, scan_local64, scan_add64;
+    const ScanKernels scan;
 
 private:
     std::vector<Kernel> classify_vertices_, place_vertices_;  // by ScalarType

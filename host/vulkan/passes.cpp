@@ -51,7 +51,7 @@ void LookupCells::record(const PassTarget& t) const {
     t.recorder.dispatch(t.kernels.lookup_cells, t.grid, b, cells, 256, cases);
 }
 
-const Buffer& Scan::record(const PassTarget& t) const {
+const Buffer& Scan::record(Recorder& recorder, const ScanKernels& kernels, const Buffer& uniforms, BufferPool& buffers) const {
     std::vector<uint64_t> counts;  // elements per level, each with one extra for the total
     for (uint64_t m = count; counts.empty() || m > 1024;) {
         m = (m + 1023) / 1024 + 1;
@@ -60,18 +60,18 @@ const Buffer& Scan::record(const PassTarget& t) const {
     counts.push_back(1);
     std::vector<const Buffer*> level;
     for (size_t k = 0; k < counts.size(); ++k) {
-        level.push_back(&t.buffers.get(levels, counts[k] * 8, static_cast<uint32_t>(k)));
-        if (counts[k] > 1) t.recorder.fill(*level.back(), (counts[k] - 1) * 8, 8, 0);  // the extra element's count
+        level.push_back(&buffers.get(levels, counts[k] * 8, static_cast<uint32_t>(k)));
+        if (counts[k] > 1) recorder.fill(*level.back(), (counts[k] - 1) * 8, 8, 0);  // the extra element's count
     }
     const BufferRef up[] = {values, *level[0]};
-    t.recorder.dispatch(packed ? t.kernels.scan_local32_packed : t.kernels.scan_local32, t.grid, up, count, 1024);
+    recorder.dispatch(packed ? kernels.local32_packed : kernels.local32, uniforms, up, count, 1024);
     for (size_t k = 0; k + 1 < counts.size(); ++k) {
         const BufferRef b[] = {*level[k], *level[k + 1]};
-        t.recorder.dispatch(t.kernels.scan_local64, t.grid, b, counts[k], 1024);
+        recorder.dispatch(kernels.local64, uniforms, b, counts[k], 1024);
     }
     for (size_t k = counts.size() - 1; k-- > 1;) {
         const BufferRef b[] = {*level[k - 1], *level[k]};
-        t.recorder.dispatch(t.kernels.scan_add64, t.grid, b, counts[k - 1]);
+        recorder.dispatch(kernels.add64, uniforms, b, counts[k - 1]);
     }
     return *level[0];
 }

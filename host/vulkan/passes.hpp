@@ -76,7 +76,9 @@ struct Scan {
     uint64_t count;
     BufferName levels;
     bool packed;  // the cells' packed counts: block sums unpacked into two 32-bit halves
-    const Buffer& record(const PassTarget& t) const;
+    // `uniforms`: any uniform buffer as large as GridParams (the scans read none of it).
+    const Buffer& record(Recorder& recorder, const ScanKernels& kernels, const Buffer& uniforms, BufferPool& buffers) const;
+    const Buffer& record(const PassTarget& t) const { return record(t.recorder, t.kernels.scan, t.grid, t.buffers); }
 };
 // scan_vertices: each vertex's first mesh vertex. scan_simplices: each cell's first simplex
 // and its place among the active cells.
