@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <isohull/io/mesh_writers.hpp>
+#include <isohull/mesh_slicer.hpp>
 #include <isohull/slice/mesh_file.hpp>
 #include <isohull/slice/slice.hpp>
 #include <isohull/validate/mesh_checks.hpp>
@@ -28,6 +29,8 @@ struct SliceArgs {
     std::string at;
     std::string hyperplane;
     std::string out;
+    std::string backend = "auto";
+    std::string device;
     bool stats = false;
     bool validate = false;
     bool quiet = false;
@@ -71,6 +74,8 @@ struct SliceRun {
     Mesh slice;
     std::optional<MeshReport> report;
     bool grid_boundary = false;  // the slice's faces name a grid (an axis plane): boundary checked
+    std::string backend, device;
+    uint64_t cpu_slices = 0;     // on Vulkan: made on the CPU (a vertex on the plane off a grid layer)
 };
 
 // validate_mesh's checks; the boundary only where the slice's vertices name grid faces.
@@ -93,6 +98,8 @@ void print_stats(const SliceRun& r) {
     for (int j = 0; j < r.plane.dim; ++j) std::printf("%s%.17g", j ? "," : "", r.plane.normal[j]);
     std::printf("],\"offset\":%.17g,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f,\"wall_seconds\":%.6f", r.plane.offset, r.seconds,
                 r.read_seconds, r.write_seconds, seconds_since(g_process_start));
+    std::printf(",\"backend\":\"%s\"", r.backend.c_str());
+    if (!r.device.empty()) std::printf(",\"device\":\"%s\",\"cpu_slices\":%llu", json_escape(r.device).c_str(), static_cast<unsigned long long>(r.cpu_slices));
     if (r.report) {
         const MeshReport& m = *r.report;
         std::printf(",\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
@@ -103,8 +110,19 @@ void print_stats(const SliceRun& r) {
     std::printf("}\n");
 }
 
+ExtractorOptions backend_options(const SliceArgs& a) {
+    ExtractorOptions o{.vulkan = {.device = a.device}};
+    try {
+        o.backend = parse_backend(a.backend);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--") + e.what());
+    }
+    return o;
+}
+
 void run_slice(const SliceArgs& a) {
     SliceRun r;
+    MeshSlicer slicer(backend_options(a));
     const auto t_read = std::chrono::steady_clock::now();
     const SliceableMesh m = read_sliceable_mesh(a.input);
     r.read_seconds = seconds_since(t_read);
@@ -113,10 +131,18 @@ void run_slice(const SliceArgs& a) {
     r.plane = plane_of(a, grid);
     r.mesh_simplices = m.mesh.num_simplices();
     const int axis = r.plane.aligned_axis();
+    slicer.set_mesh(m.mesh, grid);
     const auto t_slice = std::chrono::steady_clock::now();
     // A time plane reads the layers at that time alone; other planes the whole mesh.
-    r.slice = !a.t.empty() ? slice_time(m.mesh, grid, m.layers, r.plane.offset) : slice_mesh(m.mesh, r.plane, {.grid = grid});
+    if (!a.t.empty()) {
+        slicer.slice_time(m.layers, r.plane.offset, r.slice);
+    } else {
+        slicer.slice(r.plane, r.slice);
+    }
     r.seconds = seconds_since(t_slice);
+    r.backend = backend_name(slicer.backend());
+    r.device = slicer.device_name();
+    r.cpu_slices = slicer.cpu_slices();
     r.grid_boundary = axis >= 0;
     if (a.validate) {
         GridShape faces;  // an oblique slice names no grid faces: its boundary is not checked
@@ -149,6 +175,8 @@ void add_slice_command(CLI::App& app) {
         "orthonormal frame of the plane (see README). A time or coordinate within float rounding of a\n"
         "stored grid layer is that layer: the slice is then exactly that layer's own isosurface (the\n"
         "--pure-hull one). Output by extension: .off, .vtu, .npy, .obj (2D, 3D), .ply (3D).\n"
+        "Backends as for extract (same bytes): on vulkan the mesh is uploaded and sliced by compute\n"
+        "passes; a slice with a mesh vertex exactly on the plane off a grid layer is made on the CPU.\n"
         "Examples:\n"
         "  isohull extract --expr '(x-0.5*t)^2+y^2+z^2' --dims 48,48,48,32 --iso 0.2 --out moving.ihmesh\n"
         "  isohull slice moving.ihmesh --t 0.37 --out at.ply --validate --stats\n"
@@ -159,6 +187,8 @@ void add_slice_command(CLI::App& app) {
     cmd->add_option("--at", args->at, "coordinate along --axis");
     cmd->add_option("--hyperplane", args->hyperplane, "N0,N1,...:C, the plane N . x = C");
     cmd->add_option("--out", args->out, "output mesh; the format follows the extension")->required();
+    cmd->add_option("--backend", args->backend, "cpu, vulkan or auto (see isohull extract --help)")->capture_default_str();
+    cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, the plane, seconds for reading, slicing, writing and the whole process");
     cmd->add_flag("--validate", args->validate, "check the slice (simplicial complex, manifold, orientation; the boundary for --t and --axis); exit 1 if it fails");
     cmd->add_flag("--quiet", args->quiet, "no summary line on stderr");

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "gpu_backend.hpp"
+
 #ifdef ISOHULL_HAVE_VULKAN
 #include <isohull/vulkan/extract_vulkan.hpp>
 #endif
@@ -45,19 +47,10 @@ struct Extractor::Impl {
 
 Extractor::Extractor(const ExtractorOptions& options) : impl_(std::make_unique<Impl>()) {
     impl_->cpu = options.cpu;
-    if (options.backend == Backend::cpu) return;
 #ifdef ISOHULL_HAVE_VULKAN
-    // auto creates no device (and compiles no pipeline) unless the loader lists a real GPU.
-    if (options.backend == Backend::automatic && !vulkan_hardware_device_present()) return;
-    try {
-        impl_->gpu = std::make_unique<VulkanExtractor>(options.vulkan);
-    } catch (const std::exception& e) {
-        if (options.backend == Backend::vulkan) throw std::runtime_error(std::string("Vulkan backend: ") + e.what());
-        return;
-    }
-    if (options.backend == Backend::automatic && impl_->gpu->software_device()) impl_->gpu.reset();
+    impl_->gpu = make_gpu_backend<VulkanExtractor>(options);
 #else
-    if (options.backend == Backend::vulkan) throw std::runtime_error("Vulkan backend: this isohull was built without it");
+    make_gpu_backend<NoGpuBackend>(options);  // throws for Backend::vulkan
 #endif
 }
 

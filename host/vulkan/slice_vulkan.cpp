@@ -297,6 +297,7 @@ bool VulkanSlicer::Impl::slice_run(const Hyperplane& h, uint64_t begin, uint64_t
 VulkanSlicer::VulkanSlicer(const VulkanOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 VulkanSlicer::~VulkanSlicer() = default;
 const std::string& VulkanSlicer::device_name() const { return impl_->context.device_name(); }
+bool VulkanSlicer::software_device() const { return impl_->context.software(); }
 uint64_t VulkanSlicer::cpu_slices() const { return impl_->cpu_slices; }
 double VulkanSlicer::last_gpu_ms() const { return impl_->last_ms; }
 

@@ -101,9 +101,9 @@ add_test(NAME cli.morph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/morph.sh ${cli} ${wo
 
 # The Vulkan backend (lavapipe in CI) writes the CPU's bytes; clear errors where it cannot run.
 if(TARGET isohull_vulkan)
-  add_test(NAME cli.extract_backends_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_backend_output.sh ${cli} ${work}/backends)
+  add_test(NAME cli.backends_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_backend_output.sh ${cli} ${work}/backends)
   cli_test(vulkan_no_device 1 "no Vulkan device matches 'nosuch'" --one-line -- ${cli} extract --expr "x" --dims 4 --iso 0 --backend vulkan --device nosuch)
-  set_tests_properties(cli.extract_backends_identical cli.vulkan_no_device PROPERTIES
+  set_tests_properties(cli.backends_identical cli.vulkan_no_device PROPERTIES
     ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;ISOHULL_VULKAN_VALIDATION=1")
 endif()
 cli_test(bad_backend 1 "--backend must be cpu, vulkan or auto" --one-line -- ${cli} extract --expr "x" --dims 4 --iso 0 --backend gpu)

@@ -26,6 +26,7 @@ public:
     VulkanSlicer& operator=(const VulkanSlicer&) = delete;
 
     const std::string& device_name() const;
+    bool software_device() const;  // lavapipe and other CPU implementations
 
     // Uploads `mesh` (dimension 2 to 6, ids and every binding within the device's limits) for
     // the slices below; `grid`, the grid it was extracted from, gives axis slices their grid
