@@ -1,5 +1,7 @@
 #include "morph_command.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -76,19 +78,37 @@ std::pair<Volume, Volume> load_fields(const MorphArgs& m) {
     return v;
 }
 
+// fn(begin, end) over [0, n) in `threads` contiguous pieces at once. Each element is computed
+// alone, so the result does not depend on the split.
+template <class Fn>
+void for_pieces(int64_t n, int threads, const Fn& fn) {
+    const int64_t pieces = std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, n / 65536));
+    std::vector<std::thread> workers;
+    for (int64_t p = 1; p < pieces; ++p) workers.emplace_back([&, p] { fn(n * p / pieces, n * (p + 1) / pieces); });
+    fn(0, n / pieces);
+    for (std::thread& w : workers) w.join();
+}
+
 // F(x, t) = (1 - t)(f0(x) - a0) + t(f1(x) - a1) at `steps` times t = k / (steps - 1), in float,
 // dense, t the last (slowest) axis: its isosurface at 0 sweeps from f0's at a0 to f1's at a1.
-Volume morph_volume(const ScalarField& f0, const ScalarField& f1, double a0, double a1, int64_t steps) {
+Volume morph_volume(const ScalarField& f0, const ScalarField& f1, double a0, double a1, int64_t steps, int threads) {
     GridShape shape = f0.shape;
     const int d = shape.dim;
     const int64_t n = shape.num_vertices();
     std::vector<float> g0(n), g1(n);  // the fields less their isovalues, read once
-    std::array<int64_t, kMaxGridDim> index{};
-    for (int64_t i = 0; i < n; ++i) {
-        g0[i] = static_cast<float>(f0.value(index) - a0);
-        g1[i] = static_cast<float>(f1.value(index) - a1);
-        for (int a = 0; a < d && ++index[a] == shape.size[a]; ++a) index[a] = 0;
-    }
+    for_pieces(n, threads, [&](int64_t begin, int64_t end) {
+        std::array<int64_t, kMaxGridDim> index{};
+        int64_t rest = begin;
+        for (int a = 0; a < d; ++a) {
+            index[a] = rest % shape.size[a];
+            rest /= shape.size[a];
+        }
+        for (int64_t i = begin; i < end; ++i) {
+            g0[i] = static_cast<float>(f0.value(index) - a0);
+            g1[i] = static_cast<float>(f1.value(index) - a1);
+            for (int a = 0; a < d && ++index[a] == shape.size[a]; ++a) index[a] = 0;
+        }
+    });
     shape.dim = d + 1;
     shape.size[d] = steps;
     shape.origin[d] = 0;
@@ -102,7 +122,9 @@ Volume morph_volume(const ScalarField& f0, const ScalarField& f1, double a0, dou
     float* out = reinterpret_cast<float*>(v.data.writable());
     for (int64_t k = 0; k < steps; ++k) {
         const float t = static_cast<float>(double(k) / double(steps - 1));
-        for (int64_t i = 0; i < n; ++i) out[k * n + i] = (1 - t) * g0[i] + t * g1[i];
+        for_pieces(n, threads, [&](int64_t begin, int64_t end) {
+            for (int64_t i = begin; i < end; ++i) out[k * n + i] = (1 - t) * g0[i] + t * g1[i];
+        });
     }
     int64_t stride = 1;
     for (int a = 0; a <= d; ++a) {
@@ -131,7 +153,7 @@ void run_morph(const MorphArgs& m) {
     const auto t_read = std::chrono::steady_clock::now();
     const Volume volume = [&] {  // the two fields are read into the blend and released
         const auto [fa, fb] = load_fields(m);
-        Volume blend = morph_volume(fa.field(), fb.field(), a0, a1, m.steps);
+        Volume blend = morph_volume(fa.field(), fb.field(), a0, a1, m.steps, m.threads);
         if (!fa.data.intact() || !fb.data.intact()) throw std::runtime_error("an input file shrank while it was read; no output written");
         return blend;
     }();

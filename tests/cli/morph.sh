@@ -3,7 +3,8 @@
 # morph's blend of two fields; Euler characteristics 2, 0 and 4 at t = 0, 0.5 and 1. Fields
 # and isovalues as README.md derives them: every level set of the blend is a surface of
 # revolution about the z axis whose profile is two mirrored disks, on the axis at t = 0, off
-# it at t = 0.5, apart at t = 1. Then: files in, the same frames; one-line errors.
+# it at t = 0.5, apart at t = 1. Then: the same bytes for 1 and 2 threads; files in, the same
+# frames; one-line errors.
 set -eu
 isohull=$1 dir=$2
 rm -rf "$dir" && mkdir -p "$dir"
@@ -20,6 +21,12 @@ assert (chi[0], chi[2], chi[4]) == (2, 0, 4), chi
 assert all(f["manifold"] and f["oriented"] and f["boundary_ridges"] == 0 for f in frames), frames
 PY
 grep -c '<DataSet' "$dir/morph.pvd" | grep -qx 5
+# The blend on 1 and 2 threads (the field has several of its 64 Ki-vertex pieces): the same bytes.
+for threads in 1 2; do
+  mkdir "$dir/threads$threads"
+  "$isohull" morph "${fields[@]}" --iso 0.73,0.053125 --frames 3 --threads $threads --quiet --out "$dir/threads$threads/m_%d.vtu"
+done
+diff -r "$dir/threads1" "$dir/threads2"
 # A torus (A) into two spheres (B) from .npy files: --iso A alone is both isovalues.
 /usr/bin/python3 - "$dir" <<'PY'
 import struct, sys
