@@ -191,8 +191,11 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
     Extractor extractor(options);
     Mesh mesh;
+    const bool slicing = !a.at_t.empty() || a.frames;
+    ScalarField field = volume.field();
+    if (slicing) field.shape = slicing_grid(field.shape, a.frames ? frames_over(field.shape, *a.frames) : std::vector<double>{at_time(a)});
     const auto t_extract = std::chrono::steady_clock::now();
-    extractor.extract(volume.field(), {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+    extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
     r.seconds = seconds_since(t_extract);
     r.backend = backend_name(extractor.backend());
     r.device = extractor.device_name();
@@ -200,7 +203,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     r.dim = mesh.dim;
     r.vertices = mesh.num_vertices();
     r.simplices = mesh.num_simplices();
-    if (a.validate && a.at_t.empty() && !a.frames) {  // a slice is validated instead, as it is written
+    if (a.validate && !slicing) {  // a slice is validated instead, as it is written
         const auto t_validate = std::chrono::steady_clock::now();
         r.report = validate_mesh(mesh, volume.shape);
         r.validate_seconds = seconds_since(t_validate);
@@ -212,7 +215,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     // A mapped input that shrank during the run read as zeros past its new end: nothing of
     // this run can be trusted, so nothing is written.
     if (!volume.data.intact()) throw std::runtime_error(a.input + ": the file shrank while it was read; no output written");
-    if (!a.at_t.empty() || a.frames) {
+    if (slicing) {
         write_slices(a, volume.shape, mesh, r);  // write_seconds: its writes alone
         return;
     }
@@ -235,8 +238,13 @@ void check_slicing(const ExtractArgs& a) {
     if (a.out.empty()) throw std::invalid_argument(opt + " needs --out");
     if (a.normals) throw std::invalid_argument("--normals is for the extracted mesh, not " + opt + "'s slices");
     if (!a.at_t.empty()) at_time(a);
-    if (a.frames) check_slice_output(FramePattern(a.out).file(0));
-    else check_slice_output(a.out);
+    if (a.frames) {
+        const FramePattern pattern(a.out);
+        check_slice_output(pattern.file(0));
+        check_frame_outputs(pattern, *a.frames);
+    } else {
+        check_slice_output(a.out);
+    }
 }
 
 void run_extract(const ExtractArgs& a) {
@@ -259,7 +267,7 @@ void run_extract(const ExtractArgs& a) {
     if (const std::string failed = first_failure(r.slices); !failed.empty()) throw std::runtime_error("validation failed: " + failed);
     if (!a.quiet && !a.stats && a.frames)
         std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s, %lld slices -> %s\n", r.vertices, r.simplices, r.dim, r.seconds,
-                     static_cast<long long>(*a.frames), FramePattern(a.out).collection().c_str());
+                     static_cast<long long>(*a.frames), frames_summary(FramePattern(a.out), a.out).c_str());
     else if (!a.quiet && !a.stats && !a.at_t.empty())
         std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) at t = %s -> %s\n", r.slices[0].vertices, r.slices[0].simplices, r.dim - 1,
                      a.at_t.c_str(), a.out.c_str());
@@ -292,9 +300,11 @@ void add_extract_command(CLI::App& app) {
         "--at-t T writes the time slice at T of the (d-1)-dimensional isosurface of the d-dimensional\n"
         "input (time the last axis, T snapped to a stored step within float rounding, as isohull slice\n"
         "--t does) instead of the mesh; --frames N writes N slices, evenly spaced from the first to the\n"
-        "last time, to the --out pattern (one %d or %0Nd) and a ParaView collection beside them, named\n"
-        "by the pattern's prefix without trailing '_' or '-' (frame_%04d.vtu -> frame.pvd). --validate\n"
-        "and --stats then check and count the slices.\n"
+        "last time, to the --out pattern (one %d or %0Nd), all or nothing (a failure leaves none of\n"
+        "them); for .vtu frames also a ParaView collection beside them, named by the pattern's prefix\n"
+        "without trailing '_' or '-' (frame_%04d.vtu -> frame.pvd): ParaView's .pvd reader opens XML\n"
+        "VTK only, so other formats get the numbered frames alone. --validate and --stats then check\n"
+        "and count the slices.\n"
         "Examples:\n"
         "  isohull extract --expr 'x^2+y^2+z^2' --dims 64,64,64 --iso 0.5 --out sphere.ply --stats\n"
         "  isohull extract ct_head.nhdr --iso 226 --out bone.ply --validate --stats\n"
@@ -314,7 +324,7 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--iso", args->iso, "isovalue")->required();
     cmd->add_option("--out", args->out, "output mesh; the format follows the extension; with --frames a pattern such as frame_%04d.ply");
     cmd->add_option("--at-t", args->at_t, "write the time slice at T (the last axis's coordinate) instead: a (d-1)-D mesh");
-    cmd->add_option("--frames", args->frames, "write N time slices evenly spaced over the last axis, first to last, to the --out pattern, and a .pvd collection");
+    cmd->add_option("--frames", args->frames, "write N time slices evenly spaced over the last axis, first to last, to the --out pattern (and a .pvd collection for .vtu)");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, and seconds for reading (read_seconds), extraction (seconds), normals and writing (write_seconds) and the whole process (wall_seconds)");
     cmd->add_flag("--validate", args->validate, "check the mesh (simplicial complex, manifold, orientation, boundary); exit 1 if it fails");
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();

@@ -1,8 +1,15 @@
 #include "frames.hpp"
 
+#include <stdlib.h>
+
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include <isohull/io/mesh_writers.hpp>
@@ -32,6 +39,65 @@ std::string file_name(const std::string& path) {
     const size_t slash = path.rfind('/');
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
+
+std::string lower_extension(const std::string& path) {
+    const size_t dot = file_name(path).rfind('.');
+    std::string ext = dot == std::string::npos ? "" : file_name(path).substr(dot);
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// Files written under a temporary folder beside their targets, then moved into place together,
+// so that a run failing part-way (a full disk, an unwritable frame) leaves none of them. The
+// folder is in the targets' own, so the moves are renames within one file system.
+class StagedFiles {
+public:
+    explicit StagedFiles(const std::string& folder) : folder_(folder) {
+        std::string name = folder + ".isohull-frames-XXXXXX";
+        if (!::mkdtemp(name.data()))
+            throw std::runtime_error((folder.empty() ? std::string(".") : folder) + ": cannot create a temporary folder for the frames: " + std::strerror(errno));
+        staging_ = name + "/";
+    }
+    ~StagedFiles() {
+        std::error_code ignored;
+        std::filesystem::remove_all(staging_, ignored);
+    }
+    StagedFiles(const StagedFiles&) = delete;
+    StagedFiles& operator=(const StagedFiles&) = delete;
+
+    // Where target (a file of the folder) is written first.
+    std::string path(const std::string& target) const { return staging_ + file_name(target); }
+
+    // Runs write, its errors naming the targets rather than their temporary names.
+    template <class Write>
+    auto named(Write&& write) const {
+        try {
+            return write();
+        } catch (const std::exception& e) {
+            std::string message = e.what();
+            for (size_t at; (at = message.find(staging_)) != std::string::npos;) message.replace(at, staging_.size(), folder_);
+            throw std::runtime_error(message);
+        }
+    }
+
+    // Moves the targets' files into place, in order; when one cannot be moved, those moved
+    // already are removed again (the run's files go all together or not at all).
+    void commit(std::span<const std::string> targets) {
+        std::vector<std::string> moved;
+        for (const std::string& target : targets) {
+            if (std::rename(path(target).c_str(), target.c_str()) == 0) {
+                moved.push_back(target);
+                continue;
+            }
+            const std::string why = std::strerror(errno);
+            for (const std::string& m : moved) std::remove(m.c_str());
+            throw std::runtime_error(target + ": cannot move into place: " + why + "; no frames written");
+        }
+    }
+
+private:
+    std::string folder_, staging_;
+};
 
 }  // namespace
 
@@ -75,6 +141,36 @@ std::string FramePattern::collection() const {
     return base + ".pvd";
 }
 
+std::string FramePattern::folder() const {
+    const size_t slash = prefix_.rfind('/');
+    return slash == std::string::npos ? "" : prefix_.substr(0, slash + 1);
+}
+
+double index_time(const GridShape& grid, double t) {
+    const int a = grid.dim - 1;
+    if (grid.size[a] < 2) return 0;
+    const double s = snap_to_grid(grid, a, t);
+    const int64_t k = grid_interval(grid, a, s);
+    const double t0 = grid_coordinate(grid, a, k), t1 = grid_coordinate(grid, a, k + 1);
+    if (s == t0) return double(k);
+    if (s == t1) return double(k + 1);
+    return double(k) + std::clamp((s - t0) / (t1 - t0), 0.0, 1.0);
+}
+
+GridShape slicing_grid(const GridShape& grid, std::span<const double> times) {
+    GridShape g = grid;
+    const int a = grid.dim - 1;
+    g.origin[a] = times.size() == 1 ? -std::round(index_time(grid, times[0])) : 0;
+    g.spacing[a] = 1;
+    g.coordinates[a].clear();
+    return g;
+}
+
+std::vector<double> frames_over(const GridShape& grid, int64_t n) {
+    const int a = grid.dim - 1;
+    return frame_times(grid.coordinate(a, 0), grid.coordinate(a, grid.size[a] - 1), n);
+}
+
 std::vector<double> frame_times(double first, double last, int64_t n) {
     std::vector<double> times;
     for (int64_t k = 0; k < n; ++k) times.push_back(n == 1 ? first : k == n - 1 ? last : first + (last - first) * double(k) / double(n - 1));
@@ -85,7 +181,8 @@ std::vector<TimeSlice> write_time_slices(const Mesh& mesh, const GridShape& grid
                                          std::span<const std::string> files, const TimeSliceOptions& options) {
     const int d = grid.dim;
     if (d < 2) throw std::invalid_argument("a " + std::to_string(d) + "D volume has no time axis to slice across (the last axis, of 2D or more)");
-    const std::vector<uint64_t> offsets = layer_offsets(mesh, grid);
+    const GridShape index_grid = slicing_grid(grid, times);
+    const std::vector<uint64_t> offsets = layer_offsets(mesh, index_grid);
     const GridShape faces = sliced_grid(grid, d - 1);
     SliceWorkspace workspace;
     Mesh slice;
@@ -94,7 +191,7 @@ std::vector<TimeSlice> write_time_slices(const Mesh& mesh, const GridShape& grid
     for (size_t k = 0; k < times.size(); ++k) {
         TimeSlice s{.t = times[k], .file = files[k]};
         const auto t0 = std::chrono::steady_clock::now();
-        slice_time(mesh, grid, offsets, snap_to_grid(grid, d - 1, times[k]), slice, workspace);
+        slice_time(mesh, index_grid, offsets, index_grid.origin[d - 1] + index_time(grid, times[k]), slice, workspace);
         s.seconds = seconds_since(t0);
         s.vertices = slice.num_vertices();
         s.simplices = slice.num_simplices();
@@ -119,6 +216,8 @@ void write_collection(const std::string& path, std::span<const TimeSlice> slices
         out << "  </Collection>\n</VTKFile>\n";
     });
 }
+
+bool has_collection(const FramePattern& pattern) { return lower_extension(pattern.file(0)) == ".vtu"; }
 
 std::string first_failure(std::span<const TimeSlice> slices) {
     for (const TimeSlice& s : slices)
@@ -147,11 +246,20 @@ std::vector<TimeSlice> write_frames(const Mesh& mesh, const GridShape& grid, int
                                     const TimeSliceOptions& options) {
     const int d = grid.dim;
     if (d < 2) throw std::invalid_argument("--frames: a " + std::to_string(d) + "D volume has no time axis (the last axis, of 2D or more)");
-    const std::vector<double> times = frame_times(grid.coordinate(d - 1, 0), grid.coordinate(d - 1, grid.size[d - 1] - 1), n);
-    std::vector<std::string> files;
-    for (int64_t k = 0; k < n; ++k) files.push_back(pattern.file(k));
-    const std::vector<TimeSlice> slices = write_time_slices(mesh, grid, times, files, options);
-    write_collection(pattern.collection(), slices);
+    const std::vector<double> times = frames_over(grid, n);
+    StagedFiles staged(pattern.folder());
+    std::vector<std::string> staged_frames, targets;
+    for (int64_t k = 0; k < n; ++k) {
+        staged_frames.push_back(staged.path(pattern.file(k)));
+        for (const std::string& f : mesh_output_files(pattern.file(k))) targets.push_back(f);
+    }
+    std::vector<TimeSlice> slices = staged.named([&] { return write_time_slices(mesh, grid, times, staged_frames, options); });
+    for (int64_t k = 0; k < n; ++k) slices[k].file = pattern.file(k);
+    if (has_collection(pattern)) {
+        staged.named([&] { write_collection(staged.path(pattern.collection()), slices); });
+        targets.push_back(pattern.collection());  // last: it appears once its frames are there
+    }
+    staged.commit(targets);
     return slices;
 }
 
@@ -160,5 +268,20 @@ void check_slice_output(const std::string& path) {
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (ext == ".ihmesh") throw std::invalid_argument("--out " + path + ": a time slice is written as a mesh (.ply, .off, .obj, .vtu, .npy), not .ihmesh");
 }
+
+void check_frame_outputs(const FramePattern& pattern, int64_t n) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const std::string folder = pattern.folder().empty() ? "." : pattern.folder();
+    if (!fs::is_directory(folder, ec)) throw std::invalid_argument("--out " + pattern.file(0) + ": no folder " + folder);
+    std::vector<std::string> files;
+    for (int64_t k = 0; k < n; ++k)
+        for (const std::string& f : mesh_output_files(pattern.file(k))) files.push_back(f);
+    if (has_collection(pattern)) files.push_back(pattern.collection());
+    for (const std::string& f : files)
+        if (fs::is_directory(f, ec)) throw std::invalid_argument(f + ": is a folder; a frame cannot replace it");
+}
+
+std::string frames_summary(const FramePattern& pattern, const std::string& out) { return has_collection(pattern) ? pattern.collection() : out; }
 
 }  // namespace isohull::cli

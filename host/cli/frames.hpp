@@ -26,6 +26,9 @@ public:
     // trailing '_' or '-', + ".pvd" ("frame_%04d.ply" -> "frame.pvd"); "frames.pvd" in the
     // frames' folder when that leaves no file name ("%04d.ply" -> "frames.pvd").
     std::string collection() const;
+    // The folder the frames and their collection go to ("." for none), with a trailing '/'
+    // unless it is "." alone.
+    std::string folder() const;
 
 private:
     std::string prefix_, suffix_;  // with %% already made '%'
@@ -36,8 +39,23 @@ private:
 // n evenly spaced times from first to last inclusive; n = 1 gives first alone.
 std::vector<double> frame_times(double first, double last, int64_t n);
 
+// Time t of grid's time axis (the last) as a fractional index: k at stored step k (within
+// snap_to_grid's rounding), k + (t - t_k) / (t_(k+1) - t_k) between, the affine map of each
+// layer, so a slice of a mesh extracted in index time is the slice at t of grid's mesh.
+double index_time(const GridShape& grid, double t);
+
+// The grid the direct paths (--at-t, --frames, morph) extract on and slice: grid with its time
+// axis in index units (spacing 1, no coordinates), the one time's nearest layer at 0 when
+// `times` has one, else layer 0. The mesh never leaves the process and the slices leave t out,
+// so only precision changes: float positions near a large time (hours, thousands of them)
+// cannot tell a crossing a hair from a step from the step, and near 0 they can.
+GridShape slicing_grid(const GridShape& grid, std::span<const double> times);
+
+// The times of `--frames n`: evenly spaced over grid's time axis, first to last vertex.
+std::vector<double> frames_over(const GridShape& grid, int64_t n);
+
 struct TimeSlice {
-    double t = 0;  // as asked for; the slice is at snap_to_grid of it
+    double t = 0;  // as asked for; the slice is at index_time of it, in slicing_grid
     std::string file;
     size_t vertices = 0, simplices = 0;
     double seconds = 0, write_seconds = 0;
@@ -50,7 +68,7 @@ struct TimeSliceOptions {
     int threads = 1;     // for writing
 };
 
-// Slices `mesh` (extracted from `grid`, time its last axis) at times[k] and writes it to
+// Slices `mesh` (extracted from slicing_grid(grid, times), time its last axis) at times[k] and writes it to
 // files[k] (write_mesh, by extension), one after the other; progress on stderr per frame.
 // Throws std::invalid_argument for a grid of dimension below 2 or a time outside its range.
 std::vector<TimeSlice> write_time_slices(const Mesh& mesh, const GridShape& grid, std::span<const double> times,
@@ -60,6 +78,10 @@ std::vector<TimeSlice> write_time_slices(const Mesh& mesh, const GridShape& grid
 // relative to the collection (the frames lie beside it). Written atomically.
 void write_collection(const std::string& path, std::span<const TimeSlice> slices);
 
+// Whether frames written to pattern get a collection: ParaView's .pvd reader loads XML VTK
+// datasets only, so .vtu frames do and the other formats do not.
+bool has_collection(const FramePattern& pattern);
+
 // The first failed check of the slices' reports as "FILE: problem", or empty when all pass.
 std::string first_failure(std::span<const TimeSlice> slices);
 
@@ -67,12 +89,22 @@ std::string first_failure(std::span<const TimeSlice> slices);
 // validated, the checks.
 std::string slice_json(const TimeSlice& s);
 
-// The time range of grid axis d - 1 (first and last vertex coordinates) and the frames of
-// `--frames n` over it, written with their collection; the helper both commands share.
+// The frames of `--frames n` (frames_over; the mesh extracted from slicing_grid of those),
+// written with their collection (has_collection); the helper both
+// commands share. All or nothing: the files are written to a temporary folder beside them and
+// moved into place once every one is written; on a failure none is left, and the error names
+// the file.
 std::vector<TimeSlice> write_frames(const Mesh& mesh, const GridShape& grid, int64_t n, const FramePattern& pattern,
                                     const TimeSliceOptions& options);
 
 // Refuses an output a slice cannot be written to (.ihmesh: a slice has no grid edges).
 void check_slice_output(const std::string& path);
+
+// Before any work: refuses frames whose folder is missing or whose files (or collection) would
+// replace a folder, so that the common failures cost no extraction.
+void check_frame_outputs(const FramePattern& pattern, int64_t n);
+
+// What --frames wrote, for the summary line: the collection, or the pattern without one.
+std::string frames_summary(const FramePattern& pattern, const std::string& out);
 
 }  // namespace isohull::cli

@@ -149,6 +149,7 @@ void run_morph(const MorphArgs& m) {
     if (m.frames < 1) throw std::invalid_argument("--frames " + std::to_string(m.frames) + ": give 1 or more");
     const FramePattern pattern(m.out);  // a bad pattern stops the run before any work
     check_slice_output(pattern.file(0));
+    check_frame_outputs(pattern, m.frames);
 
     const auto t_read = std::chrono::steady_clock::now();
     const Volume volume = [&] {  // the two fields are read into the blend and released
@@ -163,7 +164,9 @@ void run_morph(const MorphArgs& m) {
     Extractor extractor({.cpu = {.threads = m.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }}});
     Mesh mesh;
     const auto t_extract = std::chrono::steady_clock::now();
-    extractor.extract(volume.field(), {.isovalue = 0}, mesh);
+    ScalarField field = volume.field();
+    field.shape = slicing_grid(field.shape, frames_over(field.shape, m.frames));
+    extractor.extract(field, {.isovalue = 0}, mesh);
     const double seconds = seconds_since(t_extract);
 
     const std::vector<TimeSlice> slices = write_frames(mesh, volume.shape, m.frames, pattern, {.validate = m.validate, .quiet = m.quiet, .threads = m.threads});
@@ -171,7 +174,7 @@ void run_morph(const MorphArgs& m) {
     if (const std::string failed = first_failure(slices); !failed.empty()) throw std::runtime_error("validation failed: " + failed);
     if (!m.quiet && !m.stats)
         std::fprintf(stderr, "isohull: %zu simplices (%dD) in %.3f s, %lld frames -> %s\n", mesh.num_simplices(), mesh.dim, seconds,
-                     static_cast<long long>(m.frames), pattern.collection().c_str());
+                     static_cast<long long>(m.frames), frames_summary(pattern, m.out).c_str());
 }
 
 }  // namespace
@@ -186,7 +189,8 @@ void add_morph_command(CLI::App& app) {
         "topology wherever the blend does, as the (d+1)-dimensional surface is a manifold. f0 and f1\n"
         "are the files A and B (of the same shape; A's vertex placement is kept) or --expr-a and\n"
         "--expr-b on --dims within --bounds. --iso A0,A1 (A alone for both). The frames go to the --out\n"
-        "pattern (one %d or %0Nd), with a ParaView collection beside them as for extract --frames.\n"
+        "pattern (one %d or %0Nd), all or nothing, with a ParaView collection beside .vtu frames, as\n"
+        "for extract --frames.\n"
         "Example (a sphere, a torus, two spheres: see README):\n"
         "  isohull morph --expr-a '(sqrt(x^2+y^2)-0.8)^2+z^2' --expr-b '0.85*(x^2+y^2+(abs(z)-0.7)^2)' \\\n"
         "    --dims 73,73,49 --bounds -1.8:1.8,-1.8:1.8,-1.2:1.2 --iso 0.73,0.053125 --frames 9 --out morph_%04d.vtu");

@@ -45,7 +45,7 @@ npy(sys.argv[1] + "/small.npy", 9, lambda x, y, z: x)
 PY
 "$isohull" morph "$dir/torus.npy" "$dir/spheres.npy" --iso 0.09 --steps 5 --frames 2 --validate --stats --quiet --out "$dir/files-%d.off" >"$dir/files.json"
 grep -q '"euler_characteristic":0.*"euler_characteristic":4' "$dir/files.json"
-[ -f "$dir/files.pvd" ]
+[ -f "$dir/files-1.off" ] && [ ! -e "$dir/files.pvd" ]  # a collection for .vtu frames only
 # Errors: one line, exit 1, nothing written.
 mkdir "$dir/bad"
 fail() {  # fail PATTERN ARGS...: morph fails with one line matching PATTERN
