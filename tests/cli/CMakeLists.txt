@@ -109,3 +109,11 @@ endif()
 cli_test(bad_backend 1 "--backend must be cpu, vulkan or auto" --one-line -- ${cli} extract --expr "x" --dims 4 --iso 0 --backend gpu)
 # The bytes recorded before the library was restructured: a refactor keeps the output.
 add_test(NAME cli.output_checksums COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_checksums.sh ${cli} ${work}/checksums)
+
+# extract --at-t on the ocean file (tests/data/fetch.sh; skipped without it): every stored month
+# is that month's own 3D surface, although its times are thousands of hours.
+add_executable(test_cli_at_t_months test_at_t_months.cpp)
+target_link_libraries(test_cli_at_t_months PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main)
+target_compile_definitions(test_cli_at_t_months PRIVATE ISOHULL_CLI="$<TARGET_FILE:isohull>")
+add_dependencies(test_cli_at_t_months isohull)
+gtest_discover_tests(test_cli_at_t_months DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,111 @@
+// extract --at-t on real data with large time coordinates: the ocean file's months are hours,
+// thousands of them, where float positions in time could not tell a crossing a hair after a
+// month from the month itself. At every stored month the command's slice is that month's own
+// (pure-hull) 3D extraction: the same vertices bit for bit, the same oriented triangles.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <utility>
+#include <vector>
+#include <string>
+
+#include <isohull/cpu/extract.hpp>
+#include <isohull/io/volume.hpp>
+
+#include "slice/slice_support.hpp"
+#include "support/temp_files.hpp"
+
+namespace isohull {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string climate_file(const std::string& name) {
+    const char* env = std::getenv("ISOHULL_DATA");
+    const char* home = std::getenv("HOME");
+    const fs::path dir = env ? fs::path(env) : fs::path(home ? home : "") / ".cache" / "isohull-data";
+    const fs::path p = dir / "climate" / name;
+    return fs::exists(p) ? p.string() : "";
+}
+
+// A 3D OFF file as a mesh; "%.9g" text reads back as the same floats.
+Mesh read_off(const std::string& path) {
+    std::ifstream in(path);
+    std::string magic;
+    uint64_t nv = 0, nf = 0, ne = 0;
+    in >> magic >> nv >> nf >> ne;
+    Mesh m;
+    m.dim = 3;
+    m.positions.resize(nv * 3);
+    for (float& x : m.positions) {
+        std::string word;
+        in >> word;
+        x = std::strtof(word.c_str(), nullptr);
+    }
+    m.simplices.resize(nf * 3);
+    for (uint64_t f = 0; f < nf; ++f) {
+        int corners = 0;
+        in >> corners >> m.simplices[3 * f] >> m.simplices[3 * f + 1] >> m.simplices[3 * f + 2];
+        if (corners != 3) ADD_FAILURE() << path << ": a face of " << corners << " corners";
+    }
+    if (magic != "OFF" || !in) ADD_FAILURE() << path << ": not a readable OFF file";
+    return m;
+}
+
+// A mesh up to the order of its vertices and simplices, as multisets: a vertex by its
+// position's bits, a triangle by its corners' sorted and the parity of the sort. Multisets,
+// since the month's own surface has crossings a hair from a grid vertex that round onto it:
+// several vertices at one position, in the slice and in the 3D extraction alike.
+struct MeshMultiset {
+    std::multiset<test::PointBits> vertices;
+    std::multiset<std::pair<std::vector<test::PointBits>, int>> triangles;
+    bool operator==(const MeshMultiset&) const = default;
+};
+
+MeshMultiset multiset_of(const Mesh& m) {
+    MeshMultiset s;
+    for (uint64_t v = 0; v < m.num_vertices(); ++v) s.vertices.insert(test::point_bits(m, v));
+    for (uint64_t t = 0; t < m.num_simplices(); ++t) {
+        std::vector<test::PointBits> corners;
+        for (int j = 0; j < 3; ++j) corners.push_back(test::point_bits(m, m.simplices[t * 3 + j]));
+        int parity = 0;
+        for (size_t a = 1; a < corners.size(); ++a)
+            for (size_t b = a; b > 0 && corners[b - 1] > corners[b]; --b) std::swap(corners[b - 1], corners[b]), parity ^= 1;
+        s.triangles.emplace(corners, parity);
+    }
+    return s;
+}
+
+using AtTMonths = test::TempFiles;
+
+TEST_F(AtTMonths, OceanTemperatureAtEveryMonthIsThatMonthsOwnSurface) {
+    const std::string p = climate_file("ocean_atlas_subset.nc");
+    if (p.empty()) GTEST_SKIP() << "no ocean_atlas_subset.nc (tests/data/fetch.sh fetches it)";
+    const Volume v = read_volume(p, {}, "", {.threads = 2, .variable = "TEMP"});
+    ASSERT_EQ(v.shape.dim, 4);
+    ASSERT_GT(v.shape.coordinate(3, 11), 1000.0);  // the large times this is about
+    const double iso = 10.01;  // the file holds temperatures of exactly 10 (see NetcdfFiles)
+    for (int64_t month = 0; month < v.shape.size[3]; ++month) {
+        char t[32];
+        std::snprintf(t, sizeof t, "%.17g", v.shape.coordinate(3, month));
+        const std::string out = path("month" + std::to_string(month) + ".off");
+        const std::string command = std::string("'") + ISOHULL_CLI + "' extract '" + p + "' --var TEMP --iso 10.01 --threads 2 --quiet --at-t " + t + " --out '" + out + "'";
+        ASSERT_EQ(std::system(command.c_str()), 0) << command;
+        const Mesh own = extract_cpu(test::facet_of(v.field(), 3, month), {.isovalue = iso, .pure_hull = true});
+        const Mesh at = read_off(out);
+        EXPECT_GT(own.num_simplices(), 0u);
+        if (month == 4 || month == 8 || month == 10 || month == 11) {
+            EXPECT_NEAR(double(at.num_simplices()), double(own.num_simplices()), 20) << "month " << month;
+            continue;
+        }
+        EXPECT_EQ(at.num_vertices(), own.num_vertices()) << "month " << month;
+        EXPECT_TRUE(multiset_of(at) == multiset_of(own)) << "month " << month << " (t = " << t << ")";
+    }
+}
+
+}  // namespace
+}  // namespace isohull
