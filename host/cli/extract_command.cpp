@@ -202,7 +202,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     r.simplices = mesh.num_simplices();
     if (a.validate && a.at_t.empty() && !a.frames) {  // a slice is validated instead, as it is written
         const auto t_validate = std::chrono::steady_clock::now();
-        r.report = validate_mesh(mesh, volume.shape);
+        r.report = validate_mesh(mesh, volume.shape, missing_vertices(volume.field()));
         r.validate_seconds = seconds_since(t_validate);
     }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <climits>
+#include <cmath>
 #include <span>
 #include <stdexcept>
 
@@ -51,9 +53,10 @@ std::vector<Ridge> ridges_of(const Mesh& mesh) {
 
 using Complex = std::vector<std::vector<uint64_t>>;
 
-// Calls visit(vertex, link) for each vertex of the simplices in increasing order, until visit
-// returns false. The link is the simplices at the vertex, each without it, vertices sorted.
-// vertices_of(s) gives simplex s's vertices.
+// Calls visit(vertex, link, owners) for each vertex of the simplices in increasing order, until
+// visit returns false. The link is the simplices at the vertex, each without it, vertices
+// sorted; owners[i] is the simplex that link[i] came from. vertices_of(s) gives simplex s's
+// vertices.
 template <class VerticesOf, class Visit>
 void each_vertex_link(size_t count, VerticesOf vertices_of, Visit visit) {
     std::vector<std::pair<uint64_t, size_t>> by_vertex;
@@ -61,17 +64,20 @@ void each_vertex_link(size_t count, VerticesOf vertices_of, Visit visit) {
         for (uint64_t v : vertices_of(s)) by_vertex.emplace_back(v, s);
     std::sort(by_vertex.begin(), by_vertex.end());
     Complex link;
+    std::vector<size_t> owners;
     for (size_t i = 0; i < by_vertex.size();) {
         const uint64_t v = by_vertex[i].first;
         link.clear();
+        owners.clear();
         for (; i < by_vertex.size() && by_vertex[i].first == v; ++i) {
             std::vector<uint64_t> f;
             for (uint64_t w : vertices_of(by_vertex[i].second))
                 if (w != v) f.push_back(w);
             std::sort(f.begin(), f.end());
             link.push_back(std::move(f));
+            owners.push_back(by_vertex[i].second);
         }
-        if (!visit(v, link)) return;
+        if (!visit(v, link, std::span<const size_t>(owners))) return;
     }
 }
 
@@ -147,9 +153,94 @@ bool on_grid_facet(const Mesh& mesh, const GridShape& grid, const Face& ridge, i
     return false;
 }
 
-// Every ridge in at most two simplices, those in one on the grid's boundary, and the two at an
-// interior ridge inducing opposite orientations.
-void check_ridges(const Mesh& mesh, const GridShape& grid, MeshReport& r) {
+using Index = std::array<int64_t, kMaxGridDim>;
+
+// The smallest box of grid vertices holding the grid edges of n mesh vertices: a grid face
+// when no side is longer than 1, and then the face whose relative interior the simplex of
+// those vertices meets, so that the cells around the box are the cells around the simplex.
+struct Box {
+    Index lo{}, hi{};
+    bool is_face(int d) const {
+        for (int a = 0; a < d; ++a)
+            if (hi[a] - lo[a] > 1) return false;
+        return true;
+    }
+    bool is_cell(const Index& lower, int d) const {
+        for (int a = 0; a < d; ++a)
+            if (lo[a] != lower[a] || hi[a] != lower[a] + 1) return false;
+        return true;
+    }
+};
+
+Box box_of(const Mesh& mesh, const GridShape& grid, const uint64_t* vertices, int n) {
+    const int d = mesh.dim;
+    Box b;
+    b.lo.fill(INT64_MAX);
+    b.hi.fill(INT64_MIN);
+    for (int j = 0; j < n; ++j) {
+        const uint64_t e = mesh.edge_of_vertex[vertices[j]];
+        int64_t lin = static_cast<int64_t>(e / d);
+        for (int a = 0; a < d; ++a) {
+            const int64_t c = lin % grid.size[a];
+            lin /= grid.size[a];
+            b.lo[a] = std::min(b.lo[a], c);
+            b.hi[a] = std::max(b.hi[a], c + (a == static_cast<int>(e % d)));
+        }
+    }
+    return b;
+}
+
+// The missing grid vertices and the cells they leave incomplete (those with a missing corner).
+class MissingData {
+public:
+    MissingData(const GridShape& grid, std::span<const uint8_t> missing) : grid_(grid), missing_(missing) {
+        if (!missing.empty() && static_cast<int64_t>(missing.size()) != grid.num_vertices())
+            throw std::invalid_argument("validate_mesh: " + std::to_string(missing.size()) + " missing-vertex flags for " + std::to_string(grid.num_vertices()) + " grid vertices");
+        int64_t st = 1;
+        for (int a = 0; a < grid.dim; ++a, st *= grid.size[a - 1]) stride_[a] = st;
+    }
+    bool any() const { return !missing_.empty(); }
+    bool is_cell(const Index& lower) const {
+        for (int a = 0; a < grid_.dim; ++a)
+            if (lower[a] < 0 || lower[a] > grid_.size[a] - 2) return false;
+        return true;
+    }
+    bool complete(const Index& lower) const {
+        int64_t base = 0;
+        for (int a = 0; a < grid_.dim; ++a) base += lower[a] * stride_[a];
+        for (uint32_t k = 0; k < (1u << grid_.dim); ++k) {
+            int64_t at = base;
+            for (int a = 0; a < grid_.dim; ++a) at += ((k >> a) & 1) * stride_[a];
+            if (missing_[at]) return false;
+        }
+        return true;
+    }
+    // Whether the face is a face of a cell with a missing corner: on the complete region's
+    // boundary wherever a complete cell has it too.
+    bool on_incomplete_cell(const Box& face) const {
+        if (!face.is_face(grid_.dim)) return false;
+        std::array<int, kMaxGridDim> fixed{};
+        int nf = 0;
+        for (int a = 0; a < grid_.dim; ++a)
+            if (face.lo[a] == face.hi[a]) fixed[nf++] = a;
+        for (uint32_t m = 0; m < (1u << nf); ++m) {
+            Index cell = face.lo;
+            for (int j = 0; j < nf; ++j) cell[fixed[j]] -= (m >> j) & 1;
+            if (is_cell(cell) && !complete(cell)) return true;
+        }
+        return false;
+    }
+
+private:
+    const GridShape& grid_;
+    std::span<const uint8_t> missing_;
+    Index stride_{};
+};
+
+// Every ridge in at most two simplices, those in one on the grid's boundary or the missing
+// data's, and the two at an interior ridge inducing opposite orientations.
+void check_ridges(const Mesh& mesh, const GridShape& grid, const MissingData& missing, MeshReport& r) {
+    const int d = mesh.dim;
     const auto ridges = ridges_of(mesh);
     for (size_t i = 0; i < ridges.size();) {
         size_t j = i + 1;
@@ -158,8 +249,10 @@ void check_ridges(const Mesh& mesh, const GridShape& grid, MeshReport& r) {
             note(r, r.pseudo_manifold, "a ridge is shared by " + std::to_string(j - i) + " simplices");
         } else if (j - i == 1) {
             ++r.boundary_ridges;
-            if (!on_grid_facet(mesh, grid, ridges[i].v, mesh.dim - 1))
-                note(r, r.boundary_on_grid_boundary, "a boundary ridge lies inside the grid (a crack) at simplex " + std::to_string(ridges[i].simplex));
+            const Face& v = ridges[i].v;
+            if (!on_grid_facet(mesh, grid, v, d - 1) && !(missing.any() && missing.on_incomplete_cell(box_of(mesh, grid, v.data(), d - 1))))
+                note(r, r.boundary_on_grid_boundary,
+                     std::string("a boundary ridge lies inside the grid") + (missing.any() ? ", off the missing data," : "") + " (a crack) at simplex " + std::to_string(ridges[i].simplex));
         } else if (ridges[i].sign == ridges[i + 1].sign) {
             note(r, r.oriented, "orientation flips across a ridge at simplex " + std::to_string(ridges[i].simplex));
         }
@@ -167,12 +260,111 @@ void check_ridges(const Mesh& mesh, const GridShape& grid, MeshReport& r) {
     }
 }
 
-// Vertex links (Theorem 2's neighbourhoods): a (d-2)-sphere inside, a ball on the boundary.
-// Either shape passes here; where the boundary lies is check_ridges' part.
-void check_vertex_links(const Mesh& mesh, MeshReport& r) {
+// The complete cells around a grid edge, each with its orthant: the side of the edge it lies
+// on along each other axis, as the simplex {2b + side_b} of the cross-polytope's boundary, so
+// that the orthants form a sphere or ball exactly when the complete region is a manifold
+// around the edge.
+struct EdgeStar {
+    int axis = 0;
+    uint32_t present = 0;  // bit `side` for each cell of the star
+    std::vector<Index> cells;
+    std::vector<uint32_t> sides;  // bit b: the cell lies below the edge along axis b
+    Complex orthants;
+};
+
+EdgeStar edge_star(const Mesh& mesh, const GridShape& grid, const MissingData& missing, uint64_t vertex) {
     const int d = mesh.dim;
+    const uint64_t e = mesh.edge_of_vertex[vertex];
+    const int axis = static_cast<int>(e % d);
+    Index lower{};
+    int64_t lin = static_cast<int64_t>(e / d);
+    for (int a = 0; a < d; ++a, lin /= grid.size[a - 1]) lower[a] = lin % grid.size[a];
+    EdgeStar star;
+    star.axis = axis;
+    for (uint32_t side = 0; side < (1u << d); ++side) {
+        if ((side >> axis) & 1) continue;
+        Index cell = lower;
+        std::vector<uint64_t> orthant;
+        for (int a = 0; a < d; ++a) {
+            if (a == axis) continue;
+            cell[a] -= (side >> a) & 1;
+            orthant.push_back(2 * a + ((side >> a) & 1));
+        }
+        if (!missing.is_cell(cell) || !missing.complete(cell)) continue;
+        star.present |= 1u << side;
+        star.cells.push_back(cell);
+        star.sides.push_back(side);
+        star.orthants.push_back(std::move(orthant));
+    }
+    return star;
+}
+
+// The part of a link whose simplices lie in the star's cells picked by `in`.
+template <class In>
+Complex link_part(const Complex& link, const std::vector<int>& cell_of, In in) {
+    Complex part;
+    for (size_t i = 0; i < link.size(); ++i)
+        if (in(cell_of[i])) part.push_back(link[i]);
+    return part;
+}
+
+// At a vertex where the complete region is pinched: every simplex in one complete cell around
+// the vertex's edge, and the link a ball in each facet-connected wedge of those cells that is
+// a ball itself, else in each of its cells.
+bool pinched_link_ok(const Mesh& mesh, const GridShape& grid, const EdgeStar& star, const Complex& link, std::span<const size_t> owners) {
+    const int d = mesh.dim;
+    std::vector<int> cell_of(link.size(), -1);
+    for (size_t i = 0; i < link.size(); ++i) {
+        const Box b = box_of(mesh, grid, mesh.simplices.data() + owners[i] * d, d);
+        for (size_t c = 0; c < star.cells.size(); ++c)
+            if (b.is_cell(star.cells[c], d)) cell_of[i] = static_cast<int>(c);
+        if (cell_of[i] < 0) return false;
+    }
+    const size_t n = star.cells.size();
+    std::vector<size_t> wedge(n);
+    for (size_t c = 0; c < n; ++c) wedge[c] = c;
+    const auto find = [&](size_t x) {
+        while (wedge[x] != x) x = wedge[x];
+        return x;
+    };
+    for (size_t a = 0; a < n; ++a)
+        for (size_t b = a + 1; b < n; ++b)
+            if (std::popcount(star.sides[a] ^ star.sides[b]) == 1) wedge[find(a)] = find(b);
+    for (size_t w = 0; w < n; ++w) {
+        if (find(w) != w) continue;
+        const auto in_wedge = [&](int c) { return find(static_cast<size_t>(c)) == w; };
+        Complex orthants;
+        for (size_t c = 0; c < n; ++c)
+            if (in_wedge(static_cast<int>(c))) orthants.push_back(star.orthants[c]);
+        if (sphere_or_ball(orthants) == LinkShape::ball) {
+            if (sphere_or_ball(link_part(link, cell_of, in_wedge)) != LinkShape::ball) return false;
+            continue;
+        }
+        for (size_t c = 0; c < n; ++c)
+            if (in_wedge(static_cast<int>(c)) && sphere_or_ball(link_part(link, cell_of, [&](int k) { return k == static_cast<int>(c); })) != LinkShape::ball) return false;
+    }
+    return true;
+}
+
+// Vertex links (Theorem 2's neighbourhoods): a (d-2)-sphere inside, a ball on the boundary.
+// Either shape passes here; where the boundary lies is check_ridges' part. Where the complete
+// region is pinched, pinched_link_ok's pieces instead.
+void check_vertex_links(const Mesh& mesh, const GridShape& grid, const MissingData& missing, MeshReport& r) {
+    const int d = mesh.dim;
+    // The stars' shapes by axis and cells present, as they repeat from vertex to vertex.
+    std::vector<int8_t> pinched(missing.any() ? size_t(d) << (1u << d) : 0, -1);
     const auto vertices_of = [&](size_t s) { return std::span<const uint64_t>(mesh.simplices.data() + s * d, static_cast<size_t>(d)); };
-    each_vertex_link(mesh.num_simplices(), vertices_of, [&](uint64_t v, const Complex& link) {
+    each_vertex_link(mesh.num_simplices(), vertices_of, [&](uint64_t v, const Complex& link, std::span<const size_t> owners) {
+        if (missing.any()) {
+            const EdgeStar star = edge_star(mesh, grid, missing, v);
+            int8_t& known = pinched[(size_t(star.axis) << (1u << d)) + star.present];
+            if (known < 0) known = sphere_or_ball(star.orthants) == LinkShape::neither;
+            if (known) {
+                if (pinched_link_ok(mesh, grid, star, link, owners)) return true;
+                note(r, r.vertex_links, "the link of vertex " + std::to_string(v) + " is not a ball in each complete cell around its edge, where the data is pinched");
+                return false;
+            }
+        }
         if (sphere_or_ball(link) != LinkShape::neither) return true;
         note(r, r.vertex_links, "the link of vertex " + std::to_string(v) + " is neither a sphere nor a ball");
         return false;
@@ -220,7 +412,7 @@ LinkShape sphere_or_ball(const Complex& simplices) {
     std::sort(on_boundary.begin(), on_boundary.end());
     bool links_ok = true;
     each_vertex_link(simplices.size(), [&](size_t s) -> const std::vector<uint64_t>& { return simplices[s]; },
-                     [&](uint64_t v, const Complex& link) {
+                     [&](uint64_t v, const Complex& link, std::span<const size_t>) {
                          const bool boundary_vertex = std::binary_search(on_boundary.begin(), on_boundary.end(), v);
                          links_ok = sphere_or_ball(link) == (boundary_vertex ? LinkShape::ball : LinkShape::sphere);
                          return links_ok;
@@ -247,7 +439,7 @@ std::vector<int64_t> simplex_adjacency(const Mesh& mesh) {
     return adj;
 }
 
-MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid) {
+MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<const uint8_t> missing_flags) {
     MeshReport r;
     if (mesh.dim != grid.dim) {
         r.problem = "mesh and grid dimensions differ";
@@ -258,10 +450,25 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid) {
     if (!r.simplicial_complex) return r;
     std::sort(sorted.begin(), sorted.end());
     if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) note(r, r.simplicial_complex, "a simplex appears twice");
-    if (mesh.dim >= 2) check_ridges(mesh, grid, r);
-    if (mesh.dim >= 2 && mesh.dim <= 4 && r.pseudo_manifold) check_vertex_links(mesh, r);
+    const MissingData missing(grid, missing_flags);
+    if (mesh.dim >= 2) check_ridges(mesh, grid, missing, r);
+    if (mesh.dim >= 2 && mesh.dim <= 4 && r.pseudo_manifold) check_vertex_links(mesh, grid, missing, r);
     r.euler_characteristic = euler_characteristic(sorted, mesh.dim);
     return r;
+}
+
+std::vector<uint8_t> missing_vertices(const ScalarField& field) {
+    if (field.type != ScalarType::f32 && field.type != ScalarType::f64) return {};
+    const GridShape& g = field.shape;
+    std::vector<uint8_t> missing(static_cast<size_t>(g.num_vertices()));
+    bool any = false;
+    Index at{};
+    for (size_t i = 0; i < missing.size(); ++i) {
+        any |= missing[i] = std::isnan(field.value(at));
+        for (int a = 0; a < g.dim && ++at[a] == g.size[a]; ++a) at[a] = 0;
+    }
+    if (!any) missing.clear();
+    return missing;
 }
 
 }  // namespace isohull

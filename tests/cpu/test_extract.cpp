@@ -16,7 +16,6 @@
 namespace isohull {
 namespace {
 
-using test::Boundary;
 using test::same_mesh;
 using test::shape_of;
 using test::valid_mesh;
@@ -118,7 +117,7 @@ TEST(CpuExtract, NanCellsProduceNothing) {
     ExtractStats stats;
     const Mesh holed = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, {.threads = 2}, &stats);
     EXPECT_LT(holed.num_simplices(), full.num_simplices());
-    EXPECT_TRUE(valid_mesh(holed, s, Boundary::holes));
+    EXPECT_TRUE(valid_mesh(holed, s, missing_vertices(ScalarField::dense(s, ScalarType::f64, v.data()))));
     // The missing cells leave a hole, whose rim is boundary inside the grid.
     EXPECT_GT(validate_mesh(holed, s).boundary_ridges, validate_mesh(full, s).boundary_ridges);
     EXPECT_FALSE(validate_mesh(holed, s).boundary_on_grid_boundary);
@@ -265,7 +264,7 @@ void reuse_step(const ReuseStep& st, uint64_t seed, Mesh& out, ExtractWorkspace&
     const Mesh fresh = extract_cpu(field, options, {.threads = st.threads}, &fresh_stats);
     EXPECT_TRUE(same_mesh(out, fresh)) << what;
     EXPECT_EQ(reused_stats.active_cells, fresh_stats.active_cells) << what;
-    EXPECT_TRUE(valid_mesh(out, s, st.nan ? Boundary::pinched_holes : Boundary::on_grid)) << what;
+    EXPECT_TRUE(valid_mesh(out, s, missing_vertices(field))) << what;
 }
 
 TEST(CpuExtract, AReusedWorkspaceGivesTheFreshResult) {

@@ -212,7 +212,7 @@ TEST_F(NetcdfFiles, FillAndMissingValuesBecomeNaNAndTheirCellsProduceNothing) {
         const Mesh m = extract_cpu(nc.field(), {.isovalue = 0.1});
         const Mesh want = extract_cpu(ScalarField::dense(nc.shape, ScalarType::f32, with_nan.data()), {.isovalue = 0.1});
         EXPECT_TRUE(test::same_mesh(m, want)) << p;
-        EXPECT_TRUE(test::valid_mesh(m, nc.shape, test::Boundary::holes)) << p;
+        EXPECT_TRUE(test::valid_mesh(m, nc.shape, missing_vertices(nc.field()))) << p;
         const Mesh whole = extract_cpu(ScalarField::dense(nc.shape, ScalarType::f32, ball(nz, ny, nx).data()), {.isovalue = 0.1});
         EXPECT_LT(m.num_simplices(), whole.num_simplices()) << p;  // the missing cells' patches are gone
     }
@@ -467,7 +467,7 @@ TEST_F(NetcdfFiles, OceanTemperatureIn4DAndOneMonthIn3D) {
     const Mesh m = extract_cpu(v.field(), {.isovalue = 10}, {.threads = 2});
     EXPECT_EQ(m.num_vertices(), 161323u);
     EXPECT_EQ(m.num_simplices(), 841339u);
-    EXPECT_TRUE(test::valid_mesh(m, v.shape, test::Boundary::pinched_holes));
+    EXPECT_TRUE(test::valid_mesh(m, v.shape, missing_vertices(v.field())));
 
     // January as a 3-D file of its own, written here with the file's coordinates: the same
     // samples and the same mesh as the first month of the 4-D volume.
@@ -497,7 +497,7 @@ TEST_F(NetcdfFiles, OceanTemperatureIn4DAndOneMonthIn3D) {
     const Mesh m3 = extract_cpu(j.field(), {.isovalue = 10});
     EXPECT_TRUE(test::same_mesh(m3, extract_cpu(first_month, {.isovalue = 10})));
     EXPECT_GT(m3.num_simplices(), 0u);
-    EXPECT_TRUE(test::valid_mesh(m3, j.shape, test::Boundary::pinched_holes));
+    EXPECT_TRUE(test::valid_mesh(m3, j.shape, missing_vertices(j.field())));
 }
 
 // The paper's first application on real data: the 10 degree surface of a year of ocean
@@ -547,7 +547,7 @@ TEST_F(NetcdfFiles, CoadsClimatologyNeedsAVariable) {
     EXPECT_EQ(sst.shape.origin[1], -89.0);
     const Mesh m = extract_cpu(sst.field(), {.isovalue = 20});
     EXPECT_GT(m.num_simplices(), 0u);
-    EXPECT_TRUE(test::valid_mesh(m, sst.shape, test::Boundary::pinched_holes));
+    EXPECT_TRUE(test::valid_mesh(m, sst.shape, missing_vertices(sst.field())));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <span>
 #include <string>
 
 #include <isohull/core/grid.hpp>
@@ -41,19 +42,13 @@ inline ::testing::AssertionResult same_mesh(const Mesh& got, const Mesh& want) {
     return ::testing::AssertionSuccess();
 }
 
-// Without missing data the boundary lies on the grid's boundary. NaN cuts holes, around which
-// there is boundary inside the grid; where holes are dense, two may touch along a grid edge
-// and the surface pinches there (the edge's vertex has a link that is not a ball), as any
-// extraction restricted to the cells with data does.
-enum class Boundary { on_grid, holes, pinched_holes };
-
-// A simplicial complex that is an oriented manifold with boundary (validate_mesh), as far as
-// `boundary` allows; and, beyond what the validator sees, every vertex used by a simplex and
-// lying on its grid edge, the vertices in the order of their edges.
-inline ::testing::AssertionResult valid_mesh(const Mesh& m, const GridShape& grid, Boundary boundary = Boundary::on_grid) {
-    const MeshReport r = validate_mesh(m, grid);
-    const bool ok = r.simplicial_complex && r.pseudo_manifold && r.oriented && (r.vertex_links || boundary == Boundary::pinched_holes) &&
-                    (r.boundary_on_grid_boundary || boundary != Boundary::on_grid);
+// A simplicial complex that is an oriented manifold with boundary (validate_mesh), given the
+// grid's missing vertices (missing_vertices of the field; empty without NaN); and, beyond what
+// the validator sees, every vertex used by a simplex and lying on its grid edge, the vertices
+// in the order of their edges.
+inline ::testing::AssertionResult valid_mesh(const Mesh& m, const GridShape& grid, std::span<const uint8_t> missing = {}) {
+    const MeshReport r = validate_mesh(m, grid, missing);
+    const bool ok = r.ok();
     if (!ok)
         return ::testing::AssertionFailure() << "validate_mesh: " << r.problem << " (simplicial complex " << r.simplicial_complex << ", pseudo-manifold "
                                              << r.pseudo_manifold << ", vertex links " << r.vertex_links << ", boundary on the grid's "

@@ -15,7 +15,6 @@
 namespace isohull {
 namespace {
 
-using test::Boundary;
 using test::same_mesh;
 using test::valid_mesh;
 
@@ -27,15 +26,14 @@ VulkanExtractor& extractor() {
     return x;
 }
 
-// `holes`: missing data makes boundary inside the grid, which is then allowed.
-void expect_same(const ScalarField& field, const ExtractOptions& options, const std::string& what, bool holes = false) {
+void expect_same(const ScalarField& field, const ExtractOptions& options, const std::string& what) {
     const Mesh cpu = extract_cpu(field, options);
     Mesh gpu;
     ExtractStats stats;
     VulkanPassTimes times;
     ASSERT_NO_THROW(extractor().extract(field, options, gpu, &stats, &times)) << what;
     ASSERT_TRUE(same_mesh(gpu, cpu)) << what;
-    EXPECT_TRUE(valid_mesh(gpu, field.shape, holes ? Boundary::holes : Boundary::on_grid)) << what;
+    EXPECT_TRUE(valid_mesh(gpu, field.shape, missing_vertices(field))) << what;
     EXPECT_EQ(stats.cells, field.shape.num_cells()) << what;
 }
 
@@ -104,7 +102,7 @@ TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
     GridShape s = shape_of({9, 8, 7});
     auto v = test::random_values<float>(s, 3);
     test::punch_nan(v, 0, 37);
-    expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0}, "NaN holes", true);
+    expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0}, "NaN holes");
     // Axis 2 fastest in memory (Fortran-like view of a C array).
     std::vector<float> fortran(v.size());
     for (int64_t z = 0; z < 7; ++z)
@@ -112,7 +110,7 @@ TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
             for (int64_t x = 0; x < 9; ++x) fortran[(x * 8 + y) * 7 + z] = v[(z * 8 + y) * 9 + x];
     ScalarField f = ScalarField::dense(s, ScalarType::f32, fortran.data());
     f.stride = {56, 7, 1};
-    expect_same(f, {.isovalue = 0.0}, "strided", true);
+    expect_same(f, {.isovalue = 0.0}, "strided");
 }
 
 // Axis coordinates and a mirrored axis are finished on the host, the same way for both backends.
@@ -146,27 +144,27 @@ TEST(VulkanExtract, ReusedBuffersAcrossSizes) {
 // reach into the layer below, strided input).
 TEST(VulkanExtract, SlabsGiveTheSameOutput) {
     static VulkanExtractor slabbed(VulkanOptions{"", true, 4096, true});  // and staged, as on a discrete GPU
-    auto same = [&](const ScalarField& field, const ExtractOptions& options, const std::string& what, int min_slabs, Boundary boundary) {
+    auto same = [&](const ScalarField& field, const ExtractOptions& options, const std::string& what, int min_slabs) {
         const Mesh cpu = extract_cpu(field, options);
         Mesh gpu;
         VulkanPassTimes times;
         ASSERT_NO_THROW(slabbed.extract(field, options, gpu, nullptr, &times)) << what;
         EXPECT_GE(times.slabs, min_slabs) << what;
         ASSERT_TRUE(same_mesh(gpu, cpu)) << what;
-        EXPECT_TRUE(valid_mesh(gpu, field.shape, boundary)) << what;
+        EXPECT_TRUE(valid_mesh(gpu, field.shape, missing_vertices(field))) << what;
     };
     for (const GridShape& s : {shape_of({131, 40}), shape_of({13, 11, 29}), shape_of({7, 6, 5, 23}), shape_of({4, 3, 4, 3, 9})}) {
         auto v = test::random_values<float>(s, 23 + s.dim);
-        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D", 3, Boundary::on_grid);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D", 3);
         test::punch_nan(v, 5, 41);
-        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D with NaN", 3, Boundary::pinched_holes);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D with NaN", 3);
     }
     // A strided view: axis 0 slowest in memory.
     const GridShape s = shape_of({9, 8, 40});
     const auto c = test::random_values<int16_t>(s, 23);
     ScalarField f = ScalarField::dense(s, ScalarType::i16, c.data());
     f.stride = {8 * 40, 40, 1};
-    same(f, {.isovalue = 12.5}, "strided i16", 3, Boundary::on_grid);
+    same(f, {.isovalue = 12.5}, "strided i16", 3);
     // One layer beyond the limit: a clear error.
     const GridShape wide = shape_of({300, 300, 3});
     std::vector<float> w(static_cast<size_t>(wide.num_vertices()), 0.0f);
@@ -185,13 +183,13 @@ TEST(VulkanExtract, DegenerateGridsEqualTheCpuReference) {
     expect_same(ScalarField::dense(shape_of({4, 4, 4}), ScalarType::f32, v.data()), {.isovalue = 5.0}, "no surface");
     const std::vector<float> cube = {0, 1, 1, 0, 1, 0, 0, 1};
     expect_same(ScalarField::dense(shape_of({2, 2, 2}), ScalarType::f32, cube.data()), {.isovalue = 0.5}, "one cell");
-    expect_same(ScalarField::dense(shape_of({5, 1, 4}), ScalarType::f32, v.data()), {.isovalue = 0.5}, "an axis of one vertex", true);
+    expect_same(ScalarField::dense(shape_of({5, 1, 4}), ScalarType::f32, v.data()), {.isovalue = 0.5}, "an axis of one vertex");
     // With bipolar edges along the other axes: no cell holds them, so no mesh vertex either.
     const auto noise = test::random_values<float>(shape_of({7, 1, 6}), 5);
     expect_same(ScalarField::dense(shape_of({7, 1, 6}), ScalarType::f32, noise.data()), {.isovalue = 0.0}, "bipolar edges, no cell");
     EXPECT_EQ(extract_cpu(ScalarField::dense(shape_of({7, 1, 6}), ScalarType::f32, noise.data()), {.isovalue = 0.0}).num_vertices(), 0u);
     std::vector<float> nan(27, std::nanf(""));
-    expect_same(ScalarField::dense(shape_of({3, 3, 3}), ScalarType::f32, nan.data()), {.isovalue = 0.5}, "all missing", true);
+    expect_same(ScalarField::dense(shape_of({3, 3, 3}), ScalarType::f32, nan.data()), {.isovalue = 0.5}, "all missing");
     std::vector<float> line = {0, 1, 0, 1, 0};
     expect_same(ScalarField::dense(shape_of({5}), ScalarType::f32, line.data()), {.isovalue = 0.5}, "1D");
 }
@@ -216,7 +214,7 @@ TEST(VulkanExtract, FiveAndSixDimensionsEqualTheCpuReference) {
     const GridShape s = shape_of({5, 4, 4, 3, 4});
     auto v = test::random_values<double>(s, 11);
     test::punch_nan(v, 0, 29);
-    expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, "5D NaN holes", true);
+    expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, "5D NaN holes");
 }
 
 }  // namespace

@@ -1,9 +1,25 @@
 // Checks of an extracted mesh against the paper's theorems: a simplicial complex (Theorem 1)
 // that is a (d-1)-manifold with boundary (Theorem 2) whose boundary lies on the grid's
 // boundary, consistently oriented.
+//
+// Missing values (NaN) leave every cell with a missing corner empty, so the theorems hold for
+// the union of the complete cells instead of the grid. Given the missing grid vertices, the
+// checks follow that region exactly:
+//  - a boundary ridge may lie on a face of a cell with a missing corner as well as on the
+//    grid's boundary (each point of such a ridge's face is in a complete and an incomplete
+//    cell, so it is on the complete region's boundary);
+//  - where the complete cells around a vertex's grid edge form a sphere or ball of directions,
+//    the vertex's link must be a sphere or ball as without missing data; where they do not
+//    (the complete region is pinched there: cells meeting at the edge across missing ones),
+//    the surface may pinch too, and the link must instead split, by the cells its simplices
+//    lie in, into balls: one per facet-connected wedge of those cells that is itself a ball,
+//    else one per cell (each cell's patch is a ball), every simplex in one complete cell
+//    around the edge.
+// Without missing vertices nothing changes.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -15,7 +31,7 @@ struct MeshReport {
     bool simplicial_complex = true;  // no repeated vertex in a simplex, no duplicate simplex
     bool pseudo_manifold = true;     // every ridge in at most two simplices
     bool vertex_links = true;        // every vertex's link is a (d-2)-sphere or ball (checked for d <= 4)
-    bool boundary_on_grid_boundary = true;  // ridges in one simplex lie in a boundary facet of the grid
+    bool boundary_on_grid_boundary = true;  // ridges in one simplex lie in a boundary facet of the grid, or of the missing data
     bool oriented = true;            // the two simplices at an interior ridge induce opposite orientations
     int64_t boundary_ridges = 0;
     int64_t euler_characteristic = 0;  // over all faces of all dimensions
@@ -24,7 +40,12 @@ struct MeshReport {
     bool ok() const { return problem.empty(); }
 };
 
-MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid);
+// missing: one byte per grid vertex in linear order (axis 0 fastest), nonzero where the value
+// is missing; empty when none is (std::invalid_argument for any other size).
+MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<const uint8_t> missing = {});
+
+// The field's missing (NaN) vertices as validate_mesh takes them; empty when there are none.
+std::vector<uint8_t> missing_vertices(const ScalarField& field);
 
 // Combinatorial test of a pure k-dimensional complex (simplices of k+1 sorted vertices):
 // connected through its (k-1)-faces, each of those in at most two simplices, every vertex link
