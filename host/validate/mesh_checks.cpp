@@ -440,6 +440,7 @@ std::vector<int64_t> simplex_adjacency(const Mesh& mesh) {
 }
 
 MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<const uint8_t> missing_flags) {
+    const MissingData missing(grid, missing_flags);
     MeshReport r;
     if (mesh.dim != grid.dim) {
         r.problem = "mesh and grid dimensions differ";
@@ -450,7 +451,6 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<cons
     if (!r.simplicial_complex) return r;
     std::sort(sorted.begin(), sorted.end());
     if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) note(r, r.simplicial_complex, "a simplex appears twice");
-    const MissingData missing(grid, missing_flags);
     if (mesh.dim >= 2) check_ridges(mesh, grid, missing, r);
     if (mesh.dim >= 2 && mesh.dim <= 4 && r.pseudo_manifold) check_vertex_links(mesh, grid, missing, r);
     r.euler_characteristic = euler_characteristic(sorted, mesh.dim);

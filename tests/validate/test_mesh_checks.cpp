@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <initializer_list>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -283,6 +285,127 @@ TEST(MeshChecks, ValidatorRejectsBrokenExtractions) {
     Mesh moved = good;
     moved.edge_of_vertex[0] = edge(s, {3, 3, 2}, 0);
     EXPECT_FALSE(validate_mesh(moved, s).ok());
+}
+
+// Missing data (NaN): the surface ends on the faces of the cells with a missing corner, and
+// pinches where complete cells meet only across missing ones; the checks follow that region
+// and nothing else.
+
+// Random values with each vertex missing at the given rate.
+std::vector<double> holed_values(const GridShape& s, uint64_t seed, double rate) {
+    std::vector<double> v = test::random_values<double>(s, seed);
+    std::mt19937_64 rng(seed + 1000);
+    for (double& x : v)
+        if (std::uniform_real_distribution<double>(0, 1)(rng) < rate) x = std::nan("");
+    return v;
+}
+
+TEST(MeshChecks, RandomFieldsWithHolesValidate) {
+    int pinched = 0;
+    for (const GridShape& s : {shape_of({40, 30}), shape_of({12, 11, 10}), shape_of({7, 6, 6, 5})})
+        for (double rate : {0.02, 0.08, 0.2})
+            for (uint64_t seed = 1; seed <= 3; ++seed) {
+                const auto v = holed_values(s, seed * 7 + s.dim, rate);
+                const ScalarField field = ScalarField::dense(s, ScalarType::f64, v.data());
+                const Mesh m = extract_cpu(field, {.isovalue = 0.0});
+                const auto missing = missing_vertices(field);
+                const std::string what = std::to_string(s.dim) + "D, rate " + std::to_string(rate) + ", seed " + std::to_string(seed);
+                ASSERT_FALSE(missing.empty()) << what;
+                const MeshReport r = validate_mesh(m, s, missing);
+                EXPECT_TRUE(r.ok()) << what << ": " << r.problem;
+                EXPECT_GT(r.boundary_ridges, 0) << what;
+                // Without the missing data the rims are cracks; links that are no ball there
+                // are the pinches the missing data allows.
+                const MeshReport blind = validate_mesh(m, s);
+                EXPECT_FALSE(blind.boundary_on_grid_boundary) << what;
+                pinched += !blind.vertex_links;
+            }
+    EXPECT_GT(pinched, 3);  // the pinch rule is exercised, not only the rim rule
+}
+
+TEST(MeshChecks, AFacetDeletedNextToAHoleStillFails) {
+    for (const GridShape& s : {shape_of({12, 11, 10}), shape_of({7, 6, 6, 5})}) {
+        const auto v = holed_values(s, 3, 0.05);
+        const ScalarField field = ScalarField::dense(s, ScalarType::f64, v.data());
+        const Mesh m = extract_cpu(field, {.isovalue = 0.0});
+        const auto missing = missing_vertices(field);
+        ASSERT_TRUE(validate_mesh(m, s, missing).ok()) << s.dim << "D";
+        // A simplex on a hole's rim (a face with no neighbour, in a cell away from the grid's
+        // boundary) that also has a neighbour: deleting it leaves a crack inside the data.
+        const int d = s.dim;
+        const auto adj = simplex_adjacency(m);
+        int64_t pick = -1;
+        for (size_t t = 0; t < m.num_simplices() && pick < 0; ++t) {
+            const auto* f = &adj[t * d];
+            const bool rim = std::count(f, f + d, -1) > 0, joined = std::count(f, f + d, -1) < d;
+            bool inside = true;
+            for (int j = 0; j < d; ++j) {
+                int64_t lin = static_cast<int64_t>(m.edge_of_vertex[m.simplices[t * d + j]] / d);
+                for (int a = 0; a < d; ++a, lin /= s.size[a - 1]) inside &= lin % s.size[a] > 0 && lin % s.size[a] < s.size[a] - 2;
+            }
+            if (rim && joined && inside) pick = static_cast<int64_t>(t);
+        }
+        ASSERT_GE(pick, 0) << s.dim << "D";
+        Mesh cut = m;
+        cut.simplices.erase(cut.simplices.begin() + pick * d, cut.simplices.begin() + (pick + 1) * d);
+        const MeshReport r = validate_mesh(cut, s, missing);
+        EXPECT_FALSE(r.boundary_on_grid_boundary) << s.dim << "D";
+        EXPECT_NE(r.problem.find("crack"), std::string::npos) << r.problem;
+    }
+}
+
+// A 3x3x2 grid whose cells (0,0) and (1,1) are complete and (1,0), (0,1) are not: the two
+// square patches meet at the vertex on the middle vertical edge only.
+struct PinchedField {
+    const GridShape s = shape_of({3, 3, 2});
+    std::vector<double> v;
+    PinchedField() : v(18) {
+        for (int i = 0; i < 18; ++i) v[i] = i < 9 ? 1 : -1;
+        for (int z = 0; z < 2; ++z) v[2 + 9 * z] = v[6 + 9 * z] = std::nan("");
+    }
+    ScalarField field() const { return ScalarField::dense(s, ScalarType::f64, v.data()); }
+};
+
+TEST(MeshChecks, TheSurfaceMayPinchWhereTheDataDoes) {
+    const PinchedField p;
+    const Mesh m = extract_cpu(p.field(), {.isovalue = 0.0});
+    ASSERT_EQ(m.num_simplices(), 4u);
+    const auto missing = missing_vertices(p.field());
+    const MeshReport r = validate_mesh(m, p.s, missing);
+    EXPECT_TRUE(r.ok()) << r.problem;
+    EXPECT_FALSE(validate_mesh(m, p.s).vertex_links);
+    // A simplex at the pinch reaching into the other cell: no longer a ball in each cell.
+    const uint64_t middle = std::find(m.edge_of_vertex.begin(), m.edge_of_vertex.end(), edge(p.s, {1, 1, 0}, 2)) - m.edge_of_vertex.begin();
+    const uint64_t corner = std::find(m.edge_of_vertex.begin(), m.edge_of_vertex.end(), edge(p.s, {0, 0, 0}, 2)) - m.edge_of_vertex.begin();
+    Mesh reaching = m;
+    for (size_t t = 0; t < 4; ++t) {
+        uint64_t* f = &reaching.simplices[t * 3];
+        const bool at_middle = std::count(f, f + 3, middle) == 1;
+        uint64_t* far = std::find_if(f, f + 3, [&](uint64_t w) {
+            const uint64_t e = m.edge_of_vertex[w];
+            return e == edge(p.s, {2, 1, 0}, 2) || e == edge(p.s, {1, 2, 0}, 2) || e == edge(p.s, {2, 2, 0}, 2);
+        });
+        if (at_middle && far != f + 3) {
+            *far = corner;
+            break;
+        }
+    }
+    ASSERT_FALSE(std::equal(reaching.simplices.begin(), reaching.simplices.end(), m.simplices.begin()));
+    const MeshReport bad = validate_mesh(reaching, p.s, missing);
+    EXPECT_FALSE(bad.vertex_links) << bad.problem;
+}
+
+TEST(MeshChecks, MissingVerticesAreTheFieldsNaN) {
+    const PinchedField p;
+    const auto missing = missing_vertices(p.field());
+    ASSERT_EQ(missing.size(), 18u);
+    EXPECT_EQ(std::count(missing.begin(), missing.end(), 1), 4);
+    EXPECT_EQ(missing[2] + missing[6] + missing[11] + missing[15], 4);
+    const std::vector<double> whole(18, 1.0);
+    EXPECT_TRUE(missing_vertices(ScalarField::dense(p.s, ScalarType::f64, whole.data())).empty());
+    const std::vector<int32_t> ints(18, 1);
+    EXPECT_TRUE(missing_vertices(ScalarField::dense(p.s, ScalarType::i32, ints.data())).empty());
+    EXPECT_THROW(validate_mesh(Mesh{}, p.s, std::vector<uint8_t>(17)), std::invalid_argument);
 }
 
 }  // namespace
