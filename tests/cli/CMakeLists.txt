@@ -57,6 +57,9 @@ cli_test(netcdf_var 0 "\"dim\":3,.*\"manifold\":true,\"oriented\":true,\"boundar
          ${cli} extract ${work}/two.nc --var b --iso 0.5 --stats --validate --out ${work}/b.vtu)
 cli_test(netcdf_needs_var 1 "two.nc: 2 variables, give the one to read \\(--var, or variable= in Python\\): a, b" --one-line --
          ${cli} extract ${work}/two.nc --iso 0.5)
+# Real data with missing values validates, holes and all (skipped without the fetched file).
+add_test(NAME cli.netcdf_ocean_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ocean_validate.sh ${cli})
+set_tests_properties(cli.netcdf_ocean_validate PROPERTIES SKIP_RETURN_CODE 77)
 cli_test(netcdf_unknown_var 1 "two.nc: no variable 'c' \\(candidates: a, b\\)" --one-line -- ${cli} extract ${work}/two.nc --var c --iso 0.5)
 set_tests_properties(cli.netcdf_var cli.netcdf_needs_var cli.netcdf_unknown_var PROPERTIES FIXTURES_REQUIRED netcdf_file)
 cli_test(var_not_netcdf 1 "a variable to read is for NetCDF files only" --one-line -- ${cli} extract ${work}/two.npy --var a --iso 0.5)
