@@ -1,6 +1,8 @@
 #include <pybind11/stl.h>
 
 #include <map>
+#include <optional>
+#include <span>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -93,16 +95,23 @@ Mesh mesh_of(const py::array_t<float, py::array::c_style | py::array::forcecast>
 
 py::dict validate(const py::array_t<float, py::array::c_style | py::array::forcecast>& vertices,
                   const py::array_t<uint64_t, py::array::c_style | py::array::forcecast>& simplices,
-                  const py::array_t<uint64_t, py::array::c_style | py::array::forcecast>& edges, const std::vector<int64_t>& shape) {
+                  const py::array_t<uint64_t, py::array::c_style | py::array::forcecast>& edges, const std::vector<int64_t>& shape,
+                  const std::optional<py::array_t<uint8_t, py::array::c_style | py::array::forcecast>>& missing) {
     const GridShape grid = grid_of(shape);
     const Mesh mesh = mesh_of(vertices, simplices, edges, grid.dim);
+    // In C order the last numpy axis is fastest, as the library's axis 0 is.
+    std::span<const uint8_t> flags;
+    if (missing) {
+        if (std::vector<int64_t>(missing->shape(), missing->shape() + missing->ndim()) != shape) throw std::invalid_argument("missing must have the volume's shape");
+        flags = std::span<const uint8_t>(missing->data(), static_cast<size_t>(missing->size()));
+    }
     const uint64_t edge_count = static_cast<uint64_t>(grid.num_vertices()) * grid.dim;
     for (size_t v = 0; v < mesh.edge_of_vertex.size(); ++v)
         if (mesh.edge_of_vertex[v] >= edge_count) throw std::invalid_argument("edges[" + std::to_string(v) + "] names no edge of this grid");
     MeshReport r;
     {
         py::gil_scoped_release unlocked;
-        r = validate_mesh(mesh, grid);
+        r = validate_mesh(mesh, grid, flags);
     }
     py::dict out;
     out["ok"] = r.ok();
@@ -111,6 +120,7 @@ py::dict validate(const py::array_t<float, py::array::c_style | py::array::force
     out["vertex_links"] = r.vertex_links;
     out["boundary_on_grid_boundary"] = r.boundary_on_grid_boundary;
     out["oriented"] = r.oriented;
+    out["in_complete_cells"] = r.in_complete_cells;
     out["boundary_ridges"] = r.boundary_ridges;
     out["euler_characteristic"] = r.euler_characteristic;
     out["problem"] = r.problem;
@@ -122,7 +132,7 @@ py::dict validate(const py::array_t<float, py::array::c_style | py::array::force
 void bind_extract(py::module_& m) {
     m.def("_extract", &extract, py::arg("volume"), py::arg("level"), py::arg("spacing"), py::arg("origin"), py::arg("backend"), py::arg("threads"),
           py::arg("pure_hull"), py::arg("return_edges"), py::arg("coordinates"));
-    m.def("_validate", &validate, py::arg("vertices"), py::arg("simplices"), py::arg("edges"), py::arg("shape"));
+    m.def("_validate", &validate, py::arg("vertices"), py::arg("simplices"), py::arg("edges"), py::arg("shape"), py::arg("missing"));
     m.def("_vulkan_built", &vulkan_backend_built);
     m.def("_clear_pool", [] { pool().clear(); });
     m.def("_backend_in_use", [](const std::string& backend, const std::optional<int>& threads) {

@@ -260,6 +260,18 @@ void check_ridges(const Mesh& mesh, const GridShape& grid, const MissingData& mi
     }
 }
 
+// With missing data, every simplex in one complete cell: a mesh that reaches into a cell with a
+// missing corner was not extracted from this data (or the flags are not this data's).
+void check_cells(const Mesh& mesh, const GridShape& grid, const MissingData& missing, MeshReport& r) {
+    const int d = mesh.dim;
+    for (size_t s = 0; s < mesh.num_simplices(); ++s) {
+        const Box b = box_of(mesh, grid, mesh.simplices.data() + s * d, d);
+        if (b.is_cell(b.lo, d) && missing.is_cell(b.lo) && missing.complete(b.lo)) continue;
+        note(r, r.in_complete_cells, "simplex " + std::to_string(s) + " lies in no cell free of missing values");
+        return;
+    }
+}
+
 // The complete cells around a grid edge, each with its orthant: the side of the edge it lies
 // on along each other axis, as the simplex {2b + side_b} of the cross-polytope's boundary, so
 // that the orthants form a sphere or ball exactly when the complete region is a manifold
@@ -451,6 +463,7 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<cons
     if (!r.simplicial_complex) return r;
     std::sort(sorted.begin(), sorted.end());
     if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) note(r, r.simplicial_complex, "a simplex appears twice");
+    if (missing.any()) check_cells(mesh, grid, missing, r);
     if (mesh.dim >= 2) check_ridges(mesh, grid, missing, r);
     if (mesh.dim >= 2 && mesh.dim <= 4 && r.pseudo_manifold) check_vertex_links(mesh, grid, missing, r);
     r.euler_characteristic = euler_characteristic(sorted, mesh.dim);

@@ -6,10 +6,11 @@ import isohull
 
 def checked_extract(volume, level, **kwargs):
     """isohull.extract, with the mesh checked by the library's validator (simplicial complex,
-    manifold with boundary on the grid's boundary, oriented) and equal to the mesh extracted
-    without edges."""
+    manifold with boundary on the grid's boundary or the missing values', oriented) and equal to
+    the mesh extracted without edges."""
     vertices, simplices, edges = isohull.extract(volume, level, return_edges=True, **kwargs)
-    report = isohull.validate(vertices, simplices, edges, np.shape(volume))
+    missing = np.isnan(volume) if np.issubdtype(np.asarray(volume).dtype, np.floating) else None
+    report = isohull.validate(vertices, simplices, edges, np.shape(volume), missing)
     assert report["ok"], report["problem"]
     assert all(report[k] for k in ("simplicial_complex", "pseudo_manifold", "vertex_links", "boundary_on_grid_boundary", "oriented"))
     plain_vertices, plain_simplices = isohull.extract(volume, level, **kwargs)

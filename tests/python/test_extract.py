@@ -187,6 +187,26 @@ def test_nan_cells_produce_nothing():
     assert not report["boundary_on_grid_boundary"]
     assert 0 < len(cut_simplices) < len(simplices)
     assert cut_vertices[:, 0].min() >= 8  # column 0 is the last numpy axis
+    # Given the missing values, that rim is where the surface may end: valid.
+    report = isohull.validate(cut_vertices, cut_simplices, edges, volume.shape, np.isnan(volume))
+    assert report["ok"], report["problem"]
+    # Missing values in the wrong axis order are not the mesh's: it lies in their cells.
+    report = isohull.validate(cut_vertices, cut_simplices, edges, volume.shape, np.isnan(volume[::-1, ::-1, ::-1]))
+    assert not report["in_complete_cells"] and "free of missing values" in report["problem"]
+    with pytest.raises(ValueError, match="missing must have the volume's shape"):
+        isohull.validate(cut_vertices, cut_simplices, edges, volume.shape, np.isnan(volume)[:, :, 1:])
+
+
+def test_random_holes_validate_given_the_missing_values():
+    rng = np.random.default_rng(5)
+    for shape in [(30, 40), (10, 11, 12), (5, 6, 6, 7)]:
+        volume = rng.uniform(-1, 1, shape)
+        volume[rng.uniform(size=shape) < 0.1] = np.nan
+        vertices, simplices, edges = isohull.extract(volume, 0.0, return_edges=True)
+        assert len(simplices) > 0
+        assert not isohull.validate(vertices, simplices, edges, shape)["ok"]
+        report = isohull.validate(vertices, simplices, edges, shape, np.isnan(volume))
+        assert report["ok"], report["problem"]
 
 
 @pytest.mark.parametrize("call, message", [

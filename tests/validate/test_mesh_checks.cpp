@@ -374,6 +374,12 @@ TEST(MeshChecks, TheSurfaceMayPinchWhereTheDataDoes) {
     const MeshReport r = validate_mesh(m, p.s, missing);
     EXPECT_TRUE(r.ok()) << r.problem;
     EXPECT_FALSE(validate_mesh(m, p.s).vertex_links);
+    // Flags that are not this data's: a corner of a cell holding simplices marked missing.
+    auto wrong = missing;
+    wrong[0] = 1;
+    const MeshReport other = validate_mesh(m, p.s, wrong);
+    EXPECT_FALSE(other.in_complete_cells);
+    EXPECT_NE(other.problem.find("free of missing values"), std::string::npos) << other.problem;
     // A simplex at the pinch reaching into the other cell: no longer a ball in each cell.
     const uint64_t middle = std::find(m.edge_of_vertex.begin(), m.edge_of_vertex.end(), edge(p.s, {1, 1, 0}, 2)) - m.edge_of_vertex.begin();
     const uint64_t corner = std::find(m.edge_of_vertex.begin(), m.edge_of_vertex.end(), edge(p.s, {0, 0, 0}, 2)) - m.edge_of_vertex.begin();

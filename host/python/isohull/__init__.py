@@ -155,15 +155,20 @@ def table(polytope, dim, *, pure_hull=False, full=None, threads=None, vertices=N
     return _isohull._table(polytope, _operator.index(dim), bool(pure_hull), full if full is None else bool(full), _threads(threads), vertices)
 
 
-def validate(vertices, simplices, edges, shape):
+def validate(vertices, simplices, edges, shape, missing=None):
     """The library's checks of an extracted mesh (the paper's theorems), as a dict: ok,
     simplicial_complex, pseudo_manifold, vertex_links (checked up to 4D), boundary_on_grid_boundary,
-    oriented, boundary_ridges, euler_characteristic, problem (the first failure in words, '' if ok).
+    oriented, in_complete_cells (with missing), boundary_ridges, euler_characteristic, problem (the
+    first failure in words, '' if ok).
 
     vertices, simplices, edges: what extract(..., return_edges=True) returns; shape: the volume's
-    numpy shape.
+    numpy shape; missing: for a volume with NaN, np.isnan(volume), so that the surface may end
+    (and pinch) where the missing values begin.
     """
-    return _isohull._validate(vertices, simplices, edges, [int(n) for n in shape])
+    shape = [int(n) for n in shape]
+    if missing is not None:
+        missing = _np.asarray(missing, dtype=bool)
+    return _isohull._validate(vertices, simplices, edges, shape, missing)
 
 
 def read_volume(path, shape=None, dtype=None, variable=None, return_coordinates=False):

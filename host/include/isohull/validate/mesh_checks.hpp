@@ -14,7 +14,9 @@
 //    the surface may pinch too, and the link must instead split, by the cells its simplices
 //    lie in, into balls: one per facet-connected wedge of those cells that is itself a ball,
 //    else one per cell (each cell's patch is a ball), every simplex in one complete cell
-//    around the edge.
+//    around the edge;
+//  - every simplex lies in one complete cell, so that flags that are not the mesh's data's
+//    do not pass it.
 // Without missing vertices nothing changes.
 #pragma once
 
@@ -33,6 +35,7 @@ struct MeshReport {
     bool vertex_links = true;        // every vertex's link is a (d-2)-sphere or ball (checked for d <= 4)
     bool boundary_on_grid_boundary = true;  // ridges in one simplex lie in a boundary facet of the grid, or of the missing data
     bool oriented = true;            // the two simplices at an interior ridge induce opposite orientations
+    bool in_complete_cells = true;   // with missing data: every simplex in one cell with no missing corner
     int64_t boundary_ridges = 0;
     int64_t euler_characteristic = 0;  // over all faces of all dimensions
     std::string problem;             // the first failure, in words; empty when all hold
