@@ -320,40 +320,52 @@ Complex link_part(const Complex& link, const std::vector<int>& cell_of, In in) {
     return part;
 }
 
-// At a vertex where the complete region is pinched: every simplex in one complete cell around
-// the vertex's edge, and the link a ball in each facet-connected wedge of those cells that is
-// a ball itself, else in each of its cells.
-bool pinched_link_ok(const Mesh& mesh, const GridShape& grid, const EdgeStar& star, const Complex& link, std::span<const size_t> owners) {
+// For each link simplex, the star's cell that its simplex lies in, or -1.
+std::vector<int> cells_of_link(const Mesh& mesh, const GridShape& grid, const EdgeStar& star, std::span<const size_t> owners) {
     const int d = mesh.dim;
-    std::vector<int> cell_of(link.size(), -1);
-    for (size_t i = 0; i < link.size(); ++i) {
+    std::vector<int> cell_of(owners.size(), -1);
+    for (size_t i = 0; i < owners.size(); ++i) {
         const Box b = box_of(mesh, grid, mesh.simplices.data() + owners[i] * d, d);
         for (size_t c = 0; c < star.cells.size(); ++c)
             if (b.is_cell(star.cells[c], d)) cell_of[i] = static_cast<int>(c);
-        if (cell_of[i] < 0) return false;
     }
-    const size_t n = star.cells.size();
-    std::vector<size_t> wedge(n);
-    for (size_t c = 0; c < n; ++c) wedge[c] = c;
-    const auto find = [&](size_t x) {
-        while (wedge[x] != x) x = wedge[x];
-        return x;
-    };
-    for (size_t a = 0; a < n; ++a)
-        for (size_t b = a + 1; b < n; ++b)
-            if (std::popcount(star.sides[a] ^ star.sides[b]) == 1) wedge[find(a)] = find(b);
-    for (size_t w = 0; w < n; ++w) {
-        if (find(w) != w) continue;
-        const auto in_wedge = [&](int c) { return find(static_cast<size_t>(c)) == w; };
+    return cell_of;
+}
+
+// Each star cell's wedge (its lowest-numbered cell): cells joined through shared facets,
+// which differ in one side.
+std::vector<int> wedges_of(const EdgeStar& star) {
+    const int n = static_cast<int>(star.cells.size());
+    std::vector<int> wedge(n);
+    for (int c = 0; c < n; ++c) wedge[c] = c;
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (int a = 0; a < n; ++a)
+            for (int b = 0; b < n; ++b)
+                if (std::popcount(star.sides[a] ^ star.sides[b]) == 1 && wedge[b] < wedge[a]) wedge[a] = wedge[b], changed = true;
+    }
+    return wedge;
+}
+
+// At a vertex where the complete region is pinched: every simplex in one complete cell around
+// the vertex's edge, and the link a ball in each wedge that is a ball of orthants itself (a
+// manifold piece of the complete region), else in each of the wedge's cells.
+bool pinched_link_ok(const Mesh& mesh, const GridShape& grid, const EdgeStar& star, const Complex& link, std::span<const size_t> owners) {
+    const std::vector<int> cell_of = cells_of_link(mesh, grid, star, owners);
+    if (std::count(cell_of.begin(), cell_of.end(), -1)) return false;
+    const std::vector<int> wedge = wedges_of(star);
+    const int n = static_cast<int>(star.cells.size());
+    for (int w = 0; w < n; ++w) {
+        if (wedge[w] != w) continue;
         Complex orthants;
-        for (size_t c = 0; c < n; ++c)
-            if (in_wedge(static_cast<int>(c))) orthants.push_back(star.orthants[c]);
-        if (sphere_or_ball(orthants) == LinkShape::ball) {
-            if (sphere_or_ball(link_part(link, cell_of, in_wedge)) != LinkShape::ball) return false;
-            continue;
+        for (int c = 0; c < n; ++c)
+            if (wedge[c] == w) orthants.push_back(star.orthants[c]);
+        const bool whole = sphere_or_ball(orthants) == LinkShape::ball;
+        for (int c = 0; c < n; ++c) {
+            if (wedge[c] != w || (whole && c != w)) continue;
+            const auto in = [&](int k) { return whole ? wedge[k] == w : k == c; };
+            if (sphere_or_ball(link_part(link, cell_of, in)) != LinkShape::ball) return false;
         }
-        for (size_t c = 0; c < n; ++c)
-            if (in_wedge(static_cast<int>(c)) && sphere_or_ball(link_part(link, cell_of, [&](int k) { return k == static_cast<int>(c); })) != LinkShape::ball) return false;
     }
     return true;
 }
@@ -477,7 +489,8 @@ std::vector<uint8_t> missing_vertices(const ScalarField& field) {
     bool any = false;
     Index at{};
     for (size_t i = 0; i < missing.size(); ++i) {
-        any |= missing[i] = std::isnan(field.value(at));
+        missing[i] = std::isnan(field.value(at));
+        any |= missing[i] != 0;
         for (int a = 0; a < g.dim && ++at[a] == g.size[a]; ++a) at[a] = 0;
     }
     if (!any) missing.clear();
