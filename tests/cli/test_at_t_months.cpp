@@ -4,6 +4,8 @@
 // (pure-hull) 3D extraction: the same vertices bit for bit, the same oriented triangles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -80,6 +82,18 @@ MeshMultiset multiset_of(const Mesh& m) {
     return s;
 }
 
+// The first float at or above iso that no sample of v equals.
+double isovalue_off(const Volume& v, double iso) {
+    const auto* x = static_cast<const float*>(v.field().data);
+    std::vector<float> values;
+    for (int64_t i = 0; i < v.shape.num_vertices(); ++i)
+        if (!std::isnan(x[i])) values.push_back(x[i]);
+    std::sort(values.begin(), values.end());
+    float f = static_cast<float>(iso);
+    while (std::binary_search(values.begin(), values.end(), f)) f = std::nextafter(f, HUGE_VALF);
+    return f;
+}
+
 using AtTMonths = test::TempFiles;
 
 TEST_F(AtTMonths, OceanTemperatureAtEveryMonthIsThatMonthsOwnSurface) {
@@ -87,21 +101,25 @@ TEST_F(AtTMonths, OceanTemperatureAtEveryMonthIsThatMonthsOwnSurface) {
     if (p.empty()) GTEST_SKIP() << "no ocean_atlas_subset.nc (tests/data/fetch.sh fetches it)";
     const Volume v = read_volume(p, {}, "", {.threads = 2, .variable = "TEMP"});
     ASSERT_EQ(v.shape.dim, 4);
+    ASSERT_EQ(v.field().type, ScalarType::f32);
     ASSERT_GT(v.shape.coordinate(3, 11), 1000.0);  // the large times this is about
-    const double iso = 10.01;  // the file holds temperatures of exactly 10 (see NetcdfFiles)
+    // An isovalue whose float is no value of the file: where a value equals float(iso) the
+    // extractor's float interpolation puts a crossing on that grid vertex exactly, though the
+    // vertex is on one side of iso; on a time edge that is a mesh vertex on the plane t = t_k
+    // off its grid layer, which the slice perturbs away (slice.hpp) while the month's own
+    // extraction keeps it at the grid vertex. (10.0037 is such a value here; 10.01 is too.)
+    const double iso = isovalue_off(v, 10.0037);
     for (int64_t month = 0; month < v.shape.size[3]; ++month) {
         char t[32];
         std::snprintf(t, sizeof t, "%.17g", v.shape.coordinate(3, month));
         const std::string out = path("month" + std::to_string(month) + ".off");
-        const std::string command = std::string("'") + ISOHULL_CLI + "' extract '" + p + "' --var TEMP --iso 10.01 --threads 2 --quiet --at-t " + t + " --out '" + out + "'";
+        char iso_text[32];
+        std::snprintf(iso_text, sizeof iso_text, "%.17g", iso);
+        const std::string command = std::string("'") + ISOHULL_CLI + "' extract '" + p + "' --var TEMP --iso " + iso_text + " --threads 2 --quiet --at-t " + t + " --out '" + out + "'";
         ASSERT_EQ(std::system(command.c_str()), 0) << command;
         const Mesh own = extract_cpu(test::facet_of(v.field(), 3, month), {.isovalue = iso, .pure_hull = true});
         const Mesh at = read_off(out);
         EXPECT_GT(own.num_simplices(), 0u);
-        if (month == 4 || month == 8 || month == 10 || month == 11) {
-            EXPECT_NEAR(double(at.num_simplices()), double(own.num_simplices()), 20) << "month " << month;
-            continue;
-        }
         EXPECT_EQ(at.num_vertices(), own.num_vertices()) << "month " << month;
         EXPECT_TRUE(multiset_of(at) == multiset_of(own)) << "month " << month << " (t = " << t << ")";
     }
