@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include <isohull/io/mesh_writers.hpp>
+#include <isohull/mesh_slicer.hpp>
 #include <isohull/slice/slice.hpp>
 #include <isohull/support/atomic_write.hpp>
 #include "parse.hpp"
@@ -184,14 +185,15 @@ std::vector<TimeSlice> write_time_slices(const Mesh& mesh, const GridShape& grid
     const GridShape index_grid = slicing_grid(grid, times);
     const std::vector<uint64_t> offsets = layer_offsets(mesh, index_grid);
     const GridShape faces = sliced_grid(grid, d - 1);
-    SliceWorkspace workspace;
+    MeshSlicer slicer(options.backend);
+    slicer.set_mesh(mesh, index_grid);
     Mesh slice;
     Progress progress("frames", options.quiet);
     std::vector<TimeSlice> out;
     for (size_t k = 0; k < times.size(); ++k) {
         TimeSlice s{.t = times[k], .file = files[k]};
         const auto t0 = std::chrono::steady_clock::now();
-        slice_time(mesh, index_grid, offsets, index_grid.origin[d - 1] + index_time(grid, times[k]), slice, workspace);
+        slicer.slice_time(offsets, index_grid.origin[d - 1] + index_time(grid, times[k]), slice);
         s.seconds = seconds_since(t0);
         s.vertices = slice.num_vertices();
         s.simplices = slice.num_simplices();

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <isohull/core/grid.hpp>
+#include <isohull/extractor.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 
 namespace isohull::cli {
@@ -66,6 +67,7 @@ struct TimeSliceOptions {
     bool validate = false;
     bool quiet = false;  // no progress line
     int threads = 1;     // for writing
+    ExtractorOptions backend{.backend = Backend::cpu};  // the slicer's (MeshSlicer): the same bytes on each
 };
 
 // Slices `mesh` (extracted from slicing_grid(grid, times), time its last axis) at times[k] and writes it to
