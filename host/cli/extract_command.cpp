@@ -166,8 +166,10 @@ void check_time_axis(const ExtractArgs& a, const GridShape& grid) {
 }
 
 // --at-t, --frames: the mesh's time slices written in its place.
-void write_slices(const ExtractArgs& a, const ExtractorOptions& backend, const GridShape& grid, const Mesh& mesh, RunSummary& r) {
-    const TimeSliceOptions options{.validate = a.validate, .quiet = a.quiet, .threads = a.threads, .backend = backend};
+void write_slices(const ExtractArgs& a, const ExtractorOptions& backend, const Volume& volume, const Mesh& mesh, RunSummary& r) {
+    const GridShape& grid = volume.shape;
+    const std::vector<uint8_t> missing = a.validate ? missing_vertices(volume.field()) : std::vector<uint8_t>{};
+    const TimeSliceOptions options{.validate = a.validate, .quiet = a.quiet, .threads = a.threads, .backend = backend, .missing = missing};
     if (a.frames) {
         r.slices = write_frames(mesh, grid, *a.frames, FramePattern(a.out), options);
     } else {
@@ -216,7 +218,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     // this run can be trusted, so nothing is written.
     if (!volume.data.intact()) throw std::runtime_error(a.input + ": the file shrank while it was read; no output written");
     if (slicing) {
-        write_slices(a, backend_options, volume.shape, mesh, r);  // write_seconds: its writes alone
+        write_slices(a, backend_options, volume, mesh, r);  // write_seconds: its writes alone
         return;
     }
     if (is_sliceable(a.out)) {

@@ -158,6 +158,16 @@ double index_time(const GridShape& grid, double t) {
     return double(k) + std::clamp((s - t0) / (t1 - t0), 0.0, 1.0);
 }
 
+std::vector<uint8_t> slice_missing(std::span<const uint8_t> missing, const GridShape& grid, double index) {
+    if (missing.empty()) return {};
+    const int a = grid.dim - 1;
+    const uint64_t frame = static_cast<uint64_t>(grid.num_vertices() / grid.size[a]), steps = static_cast<uint64_t>(grid.size[a]);
+    const uint64_t below = steps < 2 ? 0 : std::min(static_cast<uint64_t>(std::floor(index)), steps - 2), above = std::min(below + 1, steps - 1);
+    std::vector<uint8_t> out(frame);
+    for (uint64_t i = 0; i < frame; ++i) out[i] = missing[below * frame + i] | missing[above * frame + i];
+    return out;
+}
+
 GridShape slicing_grid(const GridShape& grid, std::span<const double> times) {
     GridShape g = grid;
     const int a = grid.dim - 1;
@@ -197,7 +207,7 @@ std::vector<TimeSlice> write_time_slices(const Mesh& mesh, const GridShape& grid
         s.seconds = seconds_since(t0);
         s.vertices = slice.num_vertices();
         s.simplices = slice.num_simplices();
-        if (options.validate) s.report = validate_mesh(slice, faces);
+        if (options.validate) s.report = validate_mesh(slice, faces, slice_missing(options.missing, grid, index_time(grid, times[k])));
         const auto t1 = std::chrono::steady_clock::now();
         write_mesh(files[k], slice, {}, {.threads = options.threads});
         s.write_seconds = seconds_since(t1);

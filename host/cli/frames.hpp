@@ -68,7 +68,15 @@ struct TimeSliceOptions {
     bool quiet = false;  // no progress line
     int threads = 1;     // for writing
     ExtractorOptions backend{.backend = Backend::cpu};  // the slicer's (MeshSlicer): the same bytes on each
+    // With validate: the input's missing vertices (missing_vertices), empty when none are.
+    std::span<const uint8_t> missing;
 };
+
+// The missing vertices of the slice at index time `index` (slicing_grid's time, from layer 0)
+// for validate_mesh over the sliced grid: a vertex of one time step is missing where it is in
+// either step of the layer whose cells make the slice (the one above the time; at the last
+// step, the one below), since those cells are the slice's complete region.
+std::vector<uint8_t> slice_missing(std::span<const uint8_t> missing, const GridShape& grid, double index);
 
 // Slices `mesh` (extracted from slicing_grid(grid, times), time its last axis) at times[k] and writes it to
 // files[k] (write_mesh, by extension), one after the other; progress on stderr per frame.

@@ -217,7 +217,12 @@ public:
     }
     // Whether the face is a face of a cell with a missing corner: on the complete region's
     // boundary wherever a complete cell has it too.
-    bool on_incomplete_cell(const Box& face) const {
+    bool on_incomplete_cell(const Box& face) const { return any_cell_around(face, false); }
+    // Whether some cell that has the face is complete.
+    bool on_complete_cell(const Box& face) const { return any_cell_around(face, true); }
+
+private:
+    bool any_cell_around(const Box& face, bool complete_one) const {
         if (!face.is_face(grid_.dim)) return false;
         std::array<int, kMaxGridDim> fixed{};
         int nf = 0;
@@ -226,12 +231,11 @@ public:
         for (uint32_t m = 0; m < (1u << nf); ++m) {
             Index cell = face.lo;
             for (int j = 0; j < nf; ++j) cell[fixed[j]] -= (m >> j) & 1;
-            if (is_cell(cell) && !complete(cell)) return true;
+            if (is_cell(cell) && complete(cell) == complete_one) return true;
         }
         return false;
     }
 
-private:
     const GridShape& grid_;
     std::span<const uint8_t> missing_;
     Index stride_{};
@@ -261,12 +265,14 @@ void check_ridges(const Mesh& mesh, const GridShape& grid, const MissingData& mi
 }
 
 // With missing data, every simplex in one complete cell: a mesh that reaches into a cell with a
-// missing corner was not extracted from this data (or the flags are not this data's).
+// missing corner was not extracted from this data (or the flags are not this data's). An
+// extracted simplex's box is its cell; a slice's vertices name grid faces by one edge of each
+// (slice.hpp), so their box can be a face of the cell, and a complete cell around it counts.
 void check_cells(const Mesh& mesh, const GridShape& grid, const MissingData& missing, MeshReport& r) {
     const int d = mesh.dim;
     for (size_t s = 0; s < mesh.num_simplices(); ++s) {
         const Box b = box_of(mesh, grid, mesh.simplices.data() + s * d, d);
-        if (b.is_cell(b.lo, d) && missing.is_cell(b.lo) && missing.complete(b.lo)) continue;
+        if (missing.on_complete_cell(b)) continue;
         note(r, r.in_complete_cells, "simplex " + std::to_string(s) + " lies in no cell free of missing values");
         return;
     }
