@@ -1,6 +1,7 @@
 #include <isohull/vulkan/slice_vulkan.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -177,6 +178,11 @@ struct VulkanSlicer::Impl {
     };
     RunTotals classify(const gpu::SliceParams& p, uint64_t n, uint64_t end);
     uint64_t generate(const gpu::SliceParams& p, uint64_t n, uint64_t end, const RunTotals& totals);
+    const gpu::Buffer& record_weld(const gpu::SliceTarget& t, const gpu::MeshBindings& mesh_b, uint64_t n, uint64_t c, uint64_t slots);
+    void record_outputs(const gpu::SliceTarget& t, const gpu::MeshBindings& mesh_b, uint64_t n, const RunTotals& totals, const gpu::Buffer& vertex_sums);
+    void copy_outputs(gpu::Recorder& rec, uint64_t d, const RunTotals& totals);
+    static std::array<gpu::BufferName, 3> output_names(bool device);
+    static std::array<uint64_t, 3> output_bytes(uint64_t d, const RunTotals& totals);
     void read_slice(uint64_t vertices, uint64_t pieces, Mesh& out);
 };
 
@@ -214,50 +220,71 @@ VulkanSlicer::Impl::RunTotals VulkanSlicer::Impl::classify(const gpu::SliceParam
 // weld_crossings, mark_vertices and their scan, write_pieces and place_slice_vertices, submitted
 // (the slice's vertices sized by the crossings, which they are at most): the vertex count.
 uint64_t VulkanSlicer::Impl::generate(const gpu::SliceParams& params_in, uint64_t n, uint64_t end, const RunTotals& totals) {
-    using gpu::BufferName;
-    const uint64_t c = totals.crossings, d = params_in.dim;
+    const uint64_t c = totals.crossings;
     gpu::SliceParams p = params_in;
     const uint64_t slots = table_slots(c);
     p.table_mask = slots - 1;
     check_binding(slots * 8, "the crossing table's keys");
-    check_binding(c * (d - 1) * 4, "the slice's positions");
+    check_binding(c * (p.dim - 1) * 4, "the slice's positions");
     const gpu::Buffer& params = write_params(p);
     gpu::Recorder rec(context, 32, 4);
     const gpu::SliceTarget t{rec, kernels, params, buffers};
     const gpu::MeshBindings mesh_b = mesh_bindings(p, end);
+    rec.timestamp();
+    const gpu::Buffer& vertex_sums = record_weld(t, mesh_b, n, c, slots);
+    record_outputs(t, mesh_b, n, totals, vertex_sums);
+    rec.timestamp();
+    rec.copy(vertex_sums, total_offset(c), buffers.at(gpu::BufferName::slice_totals), 24, 8);
+    if (staged) copy_outputs(rec, p.dim, totals);
+    const std::vector<double> ms = rec.submit();
+    last_ms += std::accumulate(ms.begin(), ms.end(), 0.0);
+    return buffers.at(gpu::BufferName::slice_totals).as<uint64_t>()[3];
+}
+
+// The crossing table filled and each crossing's vertex id: returns the scanned first-crossing flags.
+const gpu::Buffer& VulkanSlicer::Impl::record_weld(const gpu::SliceTarget& t, const gpu::MeshBindings& mesh_b, uint64_t n, uint64_t c, uint64_t slots) {
+    using gpu::BufferName;
     const gpu::Buffer &keys = buffers.get(BufferName::crossing_keys, slots * 8), &first = buffers.get(BufferName::crossing_first, slots * 4);
     const gpu::Buffer& slot_of = buffers.get(BufferName::crossing_slot, c * 4);
     const gpu::Buffer& fresh = buffers.get(BufferName::new_vertices, c * 4);
-    const gpu::Buffer &crossing_local = buffers.at(BufferName::crossing_counts), &crossing_sums = buffers.at(BufferName::crossing_scan);
-    rec.fill(keys, 0, slots * 8, 0xffffffffu);
-    rec.fill(first, 0, slots * 4, 0xffffffffu);
-    rec.timestamp();
-    gpu::WeldCrossings{mesh_b, crossing_local, crossing_sums, keys, first, slot_of, n}.record(t);
+    t.recorder.fill(keys, 0, slots * 8, 0xffffffffu);
+    t.recorder.fill(first, 0, slots * 4, 0xffffffffu);
+    gpu::WeldCrossings{mesh_b, buffers.at(BufferName::crossing_counts), buffers.at(BufferName::crossing_scan), keys, first, slot_of, n}.record(t);
     gpu::MarkVertices{first, slot_of, fresh, c}.record(t);
-    const gpu::Buffer& vertex_sums = gpu::Scan{fresh, c, BufferName::new_vertex_scan, false}.record(rec, kernels.scan, params, buffers);
-    const BufferName out_names[3] = {staged ? BufferName::slice_positions_device : BufferName::slice_positions,
-                                     staged ? BufferName::slice_edge_of_vertex_device : BufferName::slice_edge_of_vertex,
-                                     staged ? BufferName::slice_pieces_device : BufferName::slice_pieces};
-    const uint64_t bytes[3] = {at_least(c * (d - 1) * 4), at_least(c * 8), at_least(totals.pieces * (d - 1) * 4)};
-    const gpu::Buffer &positions = buffers.get(out_names[0], bytes[0]), &edges = buffers.get(out_names[1], bytes[1]),
-                      &pieces = buffers.get(out_names[2], bytes[2]);
-    gpu::WritePieces{mesh_b, crossing_local, crossing_sums, buffers.at(BufferName::piece_counts), buffers.at(BufferName::piece_scan), first, slot_of,
-                     fresh, vertex_sums, pieces, n}
+    return gpu::Scan{fresh, c, BufferName::new_vertex_scan, false}.record(t.recorder, kernels.scan, t.params, buffers);
+}
+
+// The outputs' names: host buffers where the device writes them itself, device ones to stage.
+std::array<gpu::BufferName, 3> VulkanSlicer::Impl::output_names(bool device) {
+    using gpu::BufferName;
+    if (device) return {BufferName::slice_positions_device, BufferName::slice_edge_of_vertex_device, BufferName::slice_pieces_device};
+    return {BufferName::slice_positions, BufferName::slice_edge_of_vertex, BufferName::slice_pieces};
+}
+
+std::array<uint64_t, 3> VulkanSlicer::Impl::output_bytes(uint64_t d, const RunTotals& totals) {
+    return {at_least(totals.crossings * (d - 1) * 4), at_least(totals.crossings * 8), at_least(totals.pieces * (d - 1) * 4)};
+}
+
+void VulkanSlicer::Impl::record_outputs(const gpu::SliceTarget& t, const gpu::MeshBindings& mesh_b, uint64_t n, const RunTotals& totals,
+                                        const gpu::Buffer& vertex_sums) {
+    using gpu::BufferName;
+    const auto names = output_names(staged);
+    const auto bytes = output_bytes(t.params.as<gpu::SliceParams>()->dim, totals);
+    const gpu::Buffer &positions = buffers.get(names[0], bytes[0]), &edges = buffers.get(names[1], bytes[1]), &pieces = buffers.get(names[2], bytes[2]);
+    const gpu::Buffer &first = buffers.at(BufferName::crossing_first), &slot_of = buffers.at(BufferName::crossing_slot);
+    const gpu::Buffer& fresh = buffers.at(BufferName::new_vertices);
+    gpu::WritePieces{mesh_b, buffers.at(BufferName::crossing_counts), buffers.at(BufferName::crossing_scan), buffers.at(BufferName::piece_counts),
+                     buffers.at(BufferName::piece_scan), first, slot_of, fresh, vertex_sums, pieces, n}
         .record(t);
-    gpu::PlaceSliceVertices{mesh_b, mesh_buffer(BufferName::mesh_edge_of_vertex, BufferName::mesh_edge_of_vertex_device), keys, first, slot_of, fresh,
-                            vertex_sums, positions, edges, c}
+    gpu::PlaceSliceVertices{mesh_b, mesh_buffer(BufferName::mesh_edge_of_vertex, BufferName::mesh_edge_of_vertex_device), buffers.at(BufferName::crossing_keys),
+                            first, slot_of, fresh, vertex_sums, positions, edges, totals.crossings}
         .record(t);
-    rec.timestamp();
-    const gpu::Buffer& totals_host = buffers.at(BufferName::slice_totals);
-    rec.copy(vertex_sums, total_offset(c), totals_host, 24, 8);
-    if (staged) {
-        const BufferName host[3] = {BufferName::slice_positions, BufferName::slice_edge_of_vertex, BufferName::slice_pieces};
-        const gpu::Buffer* from[3] = {&positions, &edges, &pieces};
-        for (int k = 0; k < 3; ++k) rec.copy(*from[k], 0, buffers.get(host[k], bytes[k]), 0, bytes[k]);
-    }
-    const std::vector<double> ms = rec.submit();
-    last_ms += std::accumulate(ms.begin(), ms.end(), 0.0);
-    return totals_host.as<uint64_t>()[3];
+}
+
+void VulkanSlicer::Impl::copy_outputs(gpu::Recorder& rec, uint64_t d, const RunTotals& totals) {
+    const auto from = output_names(true), to = output_names(false);
+    const auto bytes = output_bytes(d, totals);
+    for (int k = 0; k < 3; ++k) rec.copy(buffers.at(from[k]), 0, buffers.get(to[k], bytes[k]), 0, bytes[k]);
 }
 
 void VulkanSlicer::Impl::read_slice(uint64_t vertices, uint64_t pieces, Mesh& out) {
