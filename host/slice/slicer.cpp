@@ -102,10 +102,6 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
             s_.sides[v - first] = side;
             s_.classes[v - first] = static_cast<uint8_t>((side > 0 ? kAbove : 0) | (side == 0 ? kOn : 0));
         }
-        if (grid_ && small_grid_) {
-            s_.edges.resize(last - first + 1);
-            for (uint64_t v = first; v <= last; ++v) s_.edges[v - first] = decode_edge(v);
-        }
     }
     facet_ = on_grid_facet(begin, end);
     const uint64_t made = count_;
@@ -243,6 +239,7 @@ inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
 // The crossings [made, count_) as slice vertices: their positions and faces.
 template <int D>
 void Slicer::make_vertices(uint64_t made) {
+    if (grid_ && small_grid_ && !s_.sides.empty()) decode_edges<D>(first_, first_ + s_.sides.size() - 1);
     s_.keys.resize(count_);
     s_.at.resize(count_);
     constexpr int d = D;
@@ -276,27 +273,32 @@ void Slicer::make_vertices(uint64_t made) {
     }
 }
 
-// Mesh vertex v's grid edge: its lower grid vertex and axis (axis -1: outside the grid). Decoded
-// once per vertex over a dense range (see run), where most vertices are asked for by several
-// crossings.
-GridEdge Slicer::decode_edge(uint64_t v) const {
-    GridEdge g;
+// Mesh vertex v's grid edge into g: its lower grid vertex and axis (axis -1: outside the grid).
+// In place, D axes unrolled: a GridEdge returned by value is copied out of stores just made,
+// which stalls on store forwarding.
+template <int D>
+inline void Slicer::decode_edge(uint64_t v, GridEdge& g) const {
     const uint64_t code = mesh_.edge_of_vertex[v];
     if (code >= edge_limit_) {
         g.axis = -1;
-    } else {
-        uint64_t lin = dim_div_.quotient(code);
-        g.axis = static_cast<int32_t>(code - lin * static_cast<uint64_t>(d_));
-        for (int j = 0; j < d_; ++j) {
-            const uint64_t rest = size_div_[j].quotient(lin);
-            g.corner[j] = static_cast<int32_t>(lin - rest * size_div_[j].d);
-            lin = rest;
-        }
+        return;
     }
-    return g;
+    uint64_t lin = dim_div_.quotient(code);
+    g.axis = static_cast<int32_t>(code - lin * static_cast<uint64_t>(D));
+    for (int j = 0; j < D; ++j) {
+        const uint64_t rest = size_div_[j].quotient(lin);
+        g.corner[j] = static_cast<int32_t>(lin - rest * size_div_[j].d);
+        lin = rest;
+    }
 }
 
-inline GridEdge Slicer::grid_edge(uint64_t v) const { return s_.edges.empty() ? decode_edge(v) : s_.edges[v - first_]; }
+// The grid edges of vertices [first, last], decoded once over the dense range (see run), where
+// most vertices are asked for by several crossings.
+template <int D>
+void Slicer::decode_edges(uint64_t first, uint64_t last) {
+    s_.edges.resize(last - first + 1);
+    for (uint64_t v = first; v <= last; ++v) decode_edge<D>(v, s_.edges[v - first]);
+}
 
 // The face of the sliced grid that holds the grid edges of mesh vertices lo and hi.
 uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
@@ -312,27 +314,36 @@ uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
 template <int D>
 inline uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
     if (!grid_) return kNoGridEdge;
-    const GridShape& g = *grid_;
-    constexpr int d = D;
-    const GridEdge eu = grid_edge(lo_vertex), ew = grid_edge(hi_vertex);
+    if (!s_.edges.empty()) return face_code<D>(s_.edges[lo_vertex - first_], s_.edges[hi_vertex - first_]);
+    GridEdge eu, ew;
+    decode_edge<D>(lo_vertex, eu);
+    decode_edge<D>(hi_vertex, ew);
+    return face_code<D>(eu, ew);
+}
+
+// The axes come as bit sets, the face's axis picked from them after the loop: which axis the
+// face spans varies from crossing to crossing, and a branch on it would mispredict.
+template <int D>
+inline uint64_t Slicer::face_code(const GridEdge& eu, const GridEdge& ew) const {
     if (eu.axis < 0 || ew.axis < 0) return kNoGridEdge;
-    int free_axis = -1, inside_axis = -1, along_axis = -1;
+    const GridShape& g = *grid_;
+    uint32_t spanned = 0, inside = 0, along = 0;
     uint64_t lin = 0, stride = 1;
-    for (int j = 0, k = 0; j < d; ++j) {
+    for (int j = 0, k = 0; j < D; ++j) {
         if (j == axis_) continue;
         const int64_t lo = std::min(eu.corner[j], ew.corner[j]);
         const int64_t hi = std::max(eu.corner[j] + (j == eu.axis), ew.corner[j] + (j == ew.axis));
-        if (free_axis < 0 && hi > lo) free_axis = k;
-        if (inside_axis < 0 && lo > 0 && lo + 1 < g.size[j]) inside_axis = k;
-        if (along_axis < 0 && lo + 1 < g.size[j]) along_axis = k;
+        spanned |= static_cast<uint32_t>(hi > lo) << k;
+        inside |= static_cast<uint32_t>((lo > 0) & (lo + 1 < g.size[j])) << k;
+        along |= static_cast<uint32_t>(lo + 1 < g.size[j]) << k;
         lin += static_cast<uint64_t>(lo) * stride;
         stride *= static_cast<uint64_t>(g.size[j]);
         ++k;
     }
     // A vertex on a grid vertex names an edge from it, along an axis where that facet is not
     // the vertex's (validate_mesh reads a vertex on an edge as off the facets the edge crosses).
-    const int axis = free_axis >= 0 ? free_axis : inside_axis >= 0 ? inside_axis : std::max(along_axis, 0);
-    return lin * static_cast<uint64_t>(d - 1) + static_cast<uint64_t>(axis);
+    const uint32_t axes = spanned ? spanned : inside ? inside : along ? along : 1;
+    return lin * static_cast<uint64_t>(D - 1) + static_cast<uint64_t>(std::countr_zero(axes));
 }
 
 }  // namespace isohull::slice_detail

@@ -101,11 +101,15 @@ private:
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
     template <int D>
     void make_vertices(uint64_t made);
-    GridEdge grid_edge(uint64_t v) const;
-    GridEdge decode_edge(uint64_t v) const;
+    template <int D>
+    void decode_edge(uint64_t v, GridEdge& g) const;
+    template <int D>
+    void decode_edges(uint64_t first, uint64_t last);
     uint64_t face_code(uint64_t lo, uint64_t hi) const;
     template <int D>
     uint64_t face_code(uint64_t lo, uint64_t hi) const;
+    template <int D>
+    uint64_t face_code(const GridEdge& eu, const GridEdge& ew) const;
     std::vector<uint64_t> welded(const std::vector<uint64_t>& loose) const;
     std::vector<bool> collapsed(const std::vector<uint64_t>& root) const;
     void folds(const std::vector<uint64_t>& root, std::vector<bool>& dropped) const;
