@@ -3,6 +3,7 @@
 // and for oblique planes, the time layers' slice byte for byte the whole mesh's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -285,6 +286,61 @@ TEST(Slice, TheLayersSliceIsTheWholeMeshsSlice) {
     s.spacing[3] = -0.2;
     const auto back = test::squared_distance<float>(s, {0, 0, 0, 0.6});
     expect_layers_match_whole(extract_cpu(ScalarField::dense(s, ScalarType::f32, back.data()), {.isovalue = 0.203}), s, "backwards");
+}
+
+// The mesh with vertex v at id v * spread (the ids between unused), so that no run of simplices
+// has a dense range of vertex ids: the slicer's other path (no per-vertex tables, the crossings
+// in open addressing, grid edges decoded per crossing). Multiplying keeps each simplex's sorted
+// order, and with it the slice's.
+Mesh with_sparse_ids(const Mesh& m, uint64_t spread) {
+    const int d = m.dim;
+    const uint64_t n = m.num_vertices();
+    Mesh out;
+    out.dim = d;
+    out.positions.assign(n * spread * d, 0.0f);
+    out.edge_of_vertex.assign(n * spread, 0);
+    for (uint64_t v = 0; v < n; ++v) {
+        std::copy_n(m.positions.begin() + v * d, d, out.positions.begin() + v * spread * d);
+        out.edge_of_vertex[v * spread] = m.edge_of_vertex[v];
+    }
+    out.simplices.resize(m.simplices.size());
+    std::transform(m.simplices.begin(), m.simplices.end(), out.simplices.begin(), [&](uint64_t v) { return v * spread; });
+    return out;
+}
+
+// The fewest ids between the least and the greatest vertex of a time layer's simplices.
+uint64_t narrowest_layer(const Mesh& m, const std::vector<uint64_t>& layers) {
+    uint64_t narrowest = UINT64_MAX;
+    for (size_t k = 0; k + 1 < layers.size(); ++k) {
+        if (layers[k] == layers[k + 1]) continue;
+        const auto [lo, hi] = std::minmax_element(m.simplices.begin() + layers[k] * m.dim, m.simplices.begin() + layers[k + 1] * m.dim);
+        narrowest = std::min(narrowest, *hi - *lo);
+    }
+    return narrowest;
+}
+
+// Between steps and at them, by the layers and along every axis: the same slice, bytes, whether
+// the mesh's vertex ids are dense (a layer of an extracted mesh) or not.
+TEST(Slice, SparseVertexIdsGiveTheDenseIdsSlice) {
+    const GridShape s = shape_of({6, 5, 7, 5}, test::Placement::skewed);
+    const auto v = test::random_values<float>(s, 7);
+    const Mesh dense = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = isovalue_off(v, 0.02)});
+    const auto layers = layer_offsets(dense, s);
+    // Wider than the dense range allows (EdgeMap::prepare: 8 ids a simplex and 2^16) in every run.
+    const Mesh sparse = with_sparse_ids(dense, (8 * dense.num_simplices() + (uint64_t(1) << 16)) / narrowest_layer(dense, layers) + 1);
+    ASSERT_EQ(layer_offsets(sparse, s), layers);
+    for (int a = 0; a < 4; ++a)
+        for (int64_t k = 0; k + 1 < s.size[a]; ++k) {
+            const double g = s.coordinate(a, k), next = s.coordinate(a, k + 1);
+            for (double at : {snap_to_grid(s, a, g), 0.5 * (g + next)}) {
+                const std::string what = "axis " + std::to_string(a) + " at " + std::to_string(at);
+                const Hyperplane h = Hyperplane::axis(4, a, at);
+                EXPECT_TRUE(same_mesh(slice_mesh(sparse, h, {.grid = s}), slice_mesh(dense, h, {.grid = s}))) << what;
+                if (a == 3) {
+                    EXPECT_TRUE(same_mesh(slice_time(sparse, s, layers, at), slice_time(dense, s, layers, at))) << what;
+                }
+            }
+        }
 }
 
 // Rectilinear axes (uneven time steps, a decreasing spatial axis that mirrors the grid): the
