@@ -72,9 +72,9 @@ add_test(NAME cli.extract_rectilinear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rectil
 cli_test(extract_coords_size 1 "z3.txt: grid axis 2 has 3 coordinates for 4 vertices" --one-line --
          sh -c "printf '0 1 2' > ${work}/z3.txt && head -c 120 /dev/zero > ${work}/z.raw && ${cli} extract ${work}/z.raw --type u8 --dims 6,5,4 --coords 2=${work}/z3.txt --iso 1")
 cli_test(extract_coords_monotonic 1 "not strictly monotonic" --one-line --
-         sh -c "printf '0 1 1 2' > ${work}/z4.txt && head -c 120 /dev/zero > ${work}/z.raw && ${cli} extract ${work}/z.raw --type u8 --dims 6,5,4 --coords 2=${work}/z4.txt --iso 1")
+         sh -c "printf '0 1 1 2' > ${work}/z4.txt && head -c 120 /dev/zero > ${work}/z4.raw && ${cli} extract ${work}/z4.raw --type u8 --dims 6,5,4 --coords 2=${work}/z4.txt --iso 1")
 cli_test(extract_coords_axis 1 "AXIS from 0 to 2" --one-line --
-         sh -c "head -c 120 /dev/zero > ${work}/za.raw && ${cli} extract ${work}/za.raw --type u8 --dims 6,5,4 --coords 3=${work}/z3.txt --iso 1")
+         sh -c "printf '0 1 2 3' > ${work}/za.txt && head -c 120 /dev/zero > ${work}/za.raw && ${cli} extract ${work}/za.raw --type u8 --dims 6,5,4 --coords 3=${work}/za.txt --iso 1")
 cli_test(extract_normals_4d 1 "--normals needs a 3D volume" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --normals --out ${work}/n4.off)
 
 # isohull slice: a sliceable mesh from extract, cut by a time, an axis coordinate and a plane.
@@ -86,7 +86,9 @@ cli_test(slice_axis 0 "\"boundary_on_grid_boundary\":true,\"boundary_ridges\":[1
   ${cli} slice ${work}/moving.ihmesh --axis 1 --at 0.05 --validate --stats --out ${work}/axis.vtu)
 cli_test(slice_hyperplane 0 "\"normal\":\\[1,0,0,1\\].*\"manifold\":true,\"oriented\":true,\"boundary_on_grid_boundary\":null,\"boundary_ridges\":0,\"euler_characteristic\":2" --
   ${cli} slice ${work}/moving.ihmesh --hyperplane 1,0,0,1:0.2 --validate --stats --out ${work}/tilted.off)
-set_tests_properties(cli.slice_time cli.slice_axis cli.slice_hyperplane PROPERTIES DEPENDS cli.extract_ihmesh)
+# A fixture, not DEPENDS: a run of the slice tests alone (ctest -R slice) makes the mesh first.
+set_tests_properties(cli.extract_ihmesh PROPERTIES FIXTURES_SETUP moving_ihmesh)
+set_tests_properties(cli.slice_time cli.slice_axis cli.slice_hyperplane PROPERTIES FIXTURES_REQUIRED moving_ihmesh)
 add_test(NAME cli.slice_frame COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slice_frame.sh ${cli} ${work}/slice_frame)
 add_test(NAME cli.slice_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slice_errors.sh ${cli} ${work}/slice_errors)
 cli_test(extract_ihmesh_normals 1 "n.ihmesh: normals are written to .ply and .obj only" --one-line -- ${cli} extract --expr "x^2+y^2+z^2" --dims 8,8,8 --iso 0.5 --normals --out ${work}/n.ihmesh)
