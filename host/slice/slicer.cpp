@@ -53,7 +53,8 @@ void Slicer::reset() {
     saw_above_ = saw_on_ = false;
 }
 
-// Whether every vertex on the plane lies on a grid edge inside it: the plane is then a grid
+// Whether every vertex of the simplices [begin, end) on the plane lies on a grid edge inside it
+// (vertices of no simplex there do not count): the plane is then a grid
 // layer x_a = k of the mesh's grid and holds no other mesh vertex. By Lemma 2 the slice there is
 // that facet's own isosurface, a manifold with one vertex per bipolar facet edge: the crossings
 // at each such vertex weld into one, with no sheets to tell apart and no pinch or fold to look
@@ -64,13 +65,16 @@ bool Slicer::on_grid_facet(uint64_t begin, uint64_t end) const {
         const uint64_t e = mesh_.edge_of_vertex[v];
         return e < edge_limit_ && static_cast<int>(e - dim_div_.quotient(e) * static_cast<uint64_t>(d_)) != axis_;
     };
+    // Over a dense range, a first look at every vertex of it; only a vertex on the plane off the
+    // layer sends us to the simplices, since it may be in none of them (the rule is about the
+    // simplices' vertices, as the Vulkan slicer reads it).
     if (!s_.sides.empty()) {
-        for (uint64_t i = 0; i < s_.sides.size(); ++i)
-            if (s_.sides[i] == 0 && !in_facet(first_ + i)) return false;
-        return true;
+        bool off_layer = false;
+        for (uint64_t i = 0; i < s_.sides.size() && !off_layer; ++i) off_layer = s_.sides[i] == 0 && !in_facet(first_ + i);
+        if (!off_layer) return true;
     }
     for (uint64_t i = begin * d_; i < end * d_; ++i)
-        if (plane_side(mesh_.simplices[i]) == 0 && !in_facet(mesh_.simplices[i])) return false;
+        if (side(mesh_.simplices[i]) == 0 && !in_facet(mesh_.simplices[i])) return false;
     return true;
 }
 

@@ -343,6 +343,32 @@ TEST(Slice, SparseVertexIdsGiveTheDenseIdsSlice) {
         }
 }
 
+// A mesh vertex in no simplex, on the plane t = t_k but on a time edge: the facet rule reads
+// the simplices' vertices only, so the slice is the one without that vertex (both backends
+// decide by the simplices; the CPU's dense range holds the stray vertex too).
+TEST(Slice, AVertexOfNoSimplexOnThePlaneChangesNothing) {
+    const GridShape s = shape_of({6, 5, 7, 5});
+    const auto v = test::random_values<float>(s, 12);
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = isovalue_off(v, 0.04)});
+    const auto layers = layer_offsets(m, s);
+    const int64_t k = 2;
+    const double t = snap_to_grid(s, 3, s.coordinate(3, k));
+    // Inserted in the middle of layer k's vertex ids, every id above it moved up by one.
+    uint64_t lo = UINT64_MAX, hi = 0;
+    for (uint64_t i = layers[k] * 4; i < layers[k + 1] * 4; ++i) lo = std::min(lo, m.simplices[i]), hi = std::max(hi, m.simplices[i]);
+    const uint64_t at = (lo + hi) / 2;
+    Mesh stray = m;
+    for (uint64_t& id : stray.simplices) id += id >= at;
+    const float x[4] = {0.1f, 0.2f, 0.3f, static_cast<float>(t)};
+    stray.positions.insert(stray.positions.begin() + static_cast<int64_t>(at * 4), x, x + 4);
+    const uint64_t time_edge = static_cast<uint64_t>(k * (s.num_vertices() / s.size[3])) * 4 + 3;
+    stray.edge_of_vertex.insert(stray.edge_of_vertex.begin() + static_cast<int64_t>(at), time_edge);
+    const Mesh want = slice_time(m, s, layers, t);
+    ASSERT_GT(want.num_simplices(), 0u);
+    EXPECT_TRUE(same_mesh(slice_time(stray, s, layers, t), want));
+    EXPECT_TRUE(same_mesh(slice_mesh(stray, Hyperplane::axis(4, 3, t), {.grid = s}), want));
+}
+
 // Rectilinear axes (uneven time steps, a decreasing spatial axis that mirrors the grid): the
 // layers are found by the coordinates, and the facets are still the frames' extractions.
 TEST(Slice, StoredLayersOfRectilinearGridsAreTheirFacetsExtractions) {
