@@ -5,7 +5,8 @@
 // that each layer holds the same work whatever T: the layers' slice should take the same time.
 // One thread; the meshes are extracted once, on two threads, before the first run. The last
 // argument: 1 reuses the output mesh and a SliceWorkspace between calls (an animation), 0 starts
-// each call fresh.
+// each call fresh. slice_time_sphere4_vulkan: the same slices by VulkanSlicer, the mesh uploaded
+// once (wall time per slice; gpu_ms the device timestamps' share).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -14,6 +15,9 @@
 
 #include <isohull/cpu/extract.hpp>
 #include <isohull/slice/slice.hpp>
+#ifdef ISOHULL_HAVE_VULKAN
+#include <isohull/vulkan/slice_vulkan.hpp>
+#endif
 
 namespace {
 
@@ -109,8 +113,31 @@ void slice_time_drifting(benchmark::State& state) {
     run_slice_time(state, s, -1 + (static_cast<double>(state.range(0) / 2) - 0.5) * s.shape.spacing[3], state.range(1) != 0);
 }
 
+#ifdef ISOHULL_HAVE_VULKAN
+// range(0) as slice_time_sphere4's.
+void slice_time_sphere4_vulkan(benchmark::State& state) {
+    const Sliceable& s = cached(0);
+    const double t = state.range(0) ? snap_to_grid(s.shape, 3, -1 + 32 * s.shape.spacing[3]) : -1 + 32.5 * s.shape.spacing[3];
+    static VulkanSlicer gpu;
+    gpu.set_mesh(s.mesh, s.shape);
+    Mesh slice;
+    double gpu_ms = 0;
+    for (auto _ : state) {
+        gpu.slice_time(s.layers, t, slice);
+        gpu_ms += gpu.last_gpu_ms();
+        benchmark::DoNotOptimize(slice.simplices.data());
+    }
+    count(state, s, t, slice);
+    state.counters["gpu_ms"] = gpu_ms / static_cast<double>(state.iterations());
+    state.SetLabel(gpu.device_name());
+}
+#endif
+
 }  // namespace
 
+#ifdef ISOHULL_HAVE_VULKAN
+BENCHMARK(slice_time_sphere4_vulkan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+#endif
 BENCHMARK(slice_time_sphere4)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(slice_mesh_sphere4)->Unit(benchmark::kMillisecond);
 BENCHMARK(slice_time_drifting)->ArgsProduct({{16, 64, 256}, {0, 1}})->Unit(benchmark::kMillisecond);
