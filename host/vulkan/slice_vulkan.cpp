@@ -108,6 +108,7 @@ struct VulkanSlicer::Impl {
         const uint64_t d = static_cast<uint64_t>(m.dim);
         check_binding(m.positions.size() * 4, "the mesh's positions");
         check_binding(m.edge_of_vertex.size() * 8, "the mesh's vertex edges");
+        check_binding(m.simplices.size() * 4, "the mesh's simplices");
         using gpu::BufferName;
         upload(BufferName::mesh_positions, BufferName::mesh_positions_device, m.positions.size() * 4,
                [&](void* to) { std::memcpy(to, m.positions.data(), m.positions.size() * 4); });
@@ -141,7 +142,7 @@ struct VulkanSlicer::Impl {
         p.want_sign = slice_detail::wanted_sign(h);
         p.has_grid = grid && p.axis >= 0;
         p.begin = begin;
-        const uint64_t align = context.properties().limits.minStorageBufferOffsetAlignment / 4;  // in ids
+        const uint64_t align = std::max<uint64_t>(context.properties().limits.minStorageBufferOffsetAlignment / 4, 1);  // in ids
         p.simplex_base = begin * static_cast<uint64_t>(d) / align * align;
         if (p.has_grid) {
             p.edge_limit = static_cast<uint64_t>(grid->num_vertices()) * static_cast<uint64_t>(d);
