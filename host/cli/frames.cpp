@@ -147,17 +147,6 @@ std::string FramePattern::folder() const {
     return slash == std::string::npos ? "" : prefix_.substr(0, slash + 1);
 }
 
-double index_time(const GridShape& grid, double t) {
-    const int a = grid.dim - 1;
-    if (grid.size[a] < 2) return 0;
-    const double s = snap_to_grid(grid, a, t);
-    const int64_t k = grid_interval(grid, a, s);
-    const double t0 = grid_coordinate(grid, a, k), t1 = grid_coordinate(grid, a, k + 1);
-    if (s == t0) return double(k);
-    if (s == t1) return double(k + 1);
-    return double(k) + std::clamp((s - t0) / (t1 - t0), 0.0, 1.0);
-}
-
 std::vector<uint8_t> slice_missing(std::span<const uint8_t> missing, const GridShape& grid, double index) {
     if (missing.empty()) return {};
     const int a = grid.dim - 1;
@@ -166,15 +155,6 @@ std::vector<uint8_t> slice_missing(std::span<const uint8_t> missing, const GridS
     std::vector<uint8_t> out(frame);
     for (uint64_t i = 0; i < frame; ++i) out[i] = missing[below * frame + i] | missing[above * frame + i];
     return out;
-}
-
-GridShape slicing_grid(const GridShape& grid, std::span<const double> times) {
-    GridShape g = grid;
-    const int a = grid.dim - 1;
-    g.origin[a] = times.size() == 1 ? -std::round(index_time(grid, times[0])) : 0;
-    g.spacing[a] = 1;
-    g.coordinates[a].clear();
-    return g;
 }
 
 std::vector<double> frames_over(const GridShape& grid, int64_t n) {

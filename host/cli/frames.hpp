@@ -40,18 +40,6 @@ private:
 // n evenly spaced times from first to last inclusive; n = 1 gives first alone.
 std::vector<double> frame_times(double first, double last, int64_t n);
 
-// Time t of grid's time axis (the last) as a fractional index: k at stored step k (within
-// snap_to_grid's rounding), k + (t - t_k) / (t_(k+1) - t_k) between, the affine map of each
-// layer, so a slice of a mesh extracted in index time is the slice at t of grid's mesh.
-double index_time(const GridShape& grid, double t);
-
-// The grid the direct paths (--at-t, --frames, morph) extract on and slice: grid with its time
-// axis in index units (spacing 1, no coordinates), the one time's nearest layer at 0 when
-// `times` has one, else layer 0. The mesh never leaves the process and the slices leave t out,
-// so only precision changes: float positions near a large time (hours, thousands of them)
-// cannot tell a crossing a hair from a step from the step, and near 0 they can.
-GridShape slicing_grid(const GridShape& grid, std::span<const double> times);
-
 // The times of `--frames n`: evenly spaced over grid's time axis, first to last vertex.
 std::vector<double> frames_over(const GridShape& grid, int64_t n);
 

@@ -13,6 +13,7 @@
 
 #include <isohull/extractor.hpp>
 #include <isohull/io/volume.hpp>
+#include <isohull/slice/slice.hpp>
 #include "frames.hpp"
 #include "parse.hpp"
 #include "progress.hpp"

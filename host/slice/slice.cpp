@@ -1,6 +1,7 @@
 // slice_mesh over the whole mesh; time layers and slice_time over the layers at one time.
 #include <isohull/slice/slice.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -119,6 +120,26 @@ void slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_
         slicer.run(run.begin, run.end, true);
     }
     slicer.finish();
+}
+
+double index_time(const GridShape& grid, double t) {
+    const int a = grid.dim - 1;
+    if (grid.size[a] < 2) return 0;
+    const double s = snap_to_grid(grid, a, t);
+    const int64_t k = grid_interval(grid, a, s);
+    const double t0 = grid_coordinate(grid, a, k), t1 = grid_coordinate(grid, a, k + 1);
+    if (s == t0) return double(k);
+    if (s == t1) return double(k + 1);
+    return double(k) + std::clamp((s - t0) / (t1 - t0), 0.0, 1.0);
+}
+
+GridShape slicing_grid(const GridShape& grid, std::span<const double> times) {
+    GridShape g = grid;
+    const int a = grid.dim - 1;
+    g.origin[a] = times.size() == 1 ? -std::round(index_time(grid, times[0])) : 0;
+    g.spacing[a] = 1;
+    g.coordinates[a].clear();
+    return g;
 }
 
 namespace slice_detail {

@@ -136,6 +136,18 @@ int64_t grid_interval(const GridShape& grid, int a, double value);
 // (2^-18 of the axis's extent): slicing at a stored layer hits the mesh vertices there exactly.
 double snap_to_grid(const GridShape& grid, int a, double value);
 
+// Time t of grid's time axis (the last) as a fractional index: k at stored step k (within
+// snap_to_grid's rounding), k + (t - t_k) / (t_(k+1) - t_k) between, the affine map of each
+// layer, so a slice of a mesh extracted in index time is the slice at t of grid's mesh.
+double index_time(const GridShape& grid, double t);
+
+// The grid the direct paths (isohull extract --at-t and --frames, morph, Python's slice_time) extract on and slice: grid with its time
+// axis in index units (spacing 1, no coordinates), the one time's nearest layer at 0 when
+// `times` has one, else layer 0. The mesh never leaves the process and the slices leave t out,
+// so only precision changes: float positions near a large time (hours, thousands of them)
+// cannot tell a crossing a hair from a step from the step, and near 0 they can.
+GridShape slicing_grid(const GridShape& grid, std::span<const double> times);
+
 // Time layers, t the slowest axis (d-1): simplices of layer k come from the cells between
 // t-index k and k+1. A simplex's layer is the smallest t-index of the lower grid vertices of its
 // vertices' edges. Returns grid.size[d-1] + 1 offsets: the simplices of layer k are
