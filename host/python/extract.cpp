@@ -1,12 +1,16 @@
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <map>
 #include <optional>
+#include <string>
 #include <span>
 #include <thread>
 #include <utility>
 #include <vector>
 
+#include <isohull/mesh_slicer.hpp>
+#include <isohull/slice/slice.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 
 #include "arrays.hpp"
@@ -55,8 +59,8 @@ PooledExtractor::~PooledExtractor() {
 
 namespace {
 
-py::tuple extract(const py::array& volume, double level, const Coordinates& spacing, const Coordinates& origin, const std::string& backend,
-                  const std::optional<int>& threads, bool pure_hull, bool return_edges, const AxisCoordinates& coordinates) {
+// The volume as a field, its rectilinear axes (numpy order, None for uniform ones) applied.
+ScalarField field_with(const py::array& volume, const Coordinates& spacing, const Coordinates& origin, const AxisCoordinates& coordinates) {
     ScalarField field = field_of(volume, spacing, origin);
     if (coordinates) {
         const int d = field.shape.dim;
@@ -64,6 +68,12 @@ py::tuple extract(const py::array& volume, double level, const Coordinates& spac
             if ((*coordinates)[k]) field.shape.coordinates[d - 1 - k] = *(*coordinates)[k];
         check_grid_shape(field.shape);
     }
+    return field;
+}
+
+py::tuple extract(const py::array& volume, double level, const Coordinates& spacing, const Coordinates& origin, const std::string& backend,
+                  const std::optional<int>& threads, bool pure_hull, bool return_edges, const AxisCoordinates& coordinates) {
+    const ScalarField field = field_with(volume, spacing, origin, coordinates);
     PooledExtractor extractor(backend_of(backend), threads_of(threads));
     ExtractOptions options;
     options.isovalue = level;
@@ -76,6 +86,42 @@ py::tuple extract(const py::array& volume, double level, const Coordinates& spac
     }
     check.verify();
     return mesh_arrays(std::move(mesh), return_edges);
+}
+
+// Throws std::invalid_argument for a time outside grid's time axis (beyond float rounding).
+void check_time(const GridShape& grid, double t) {
+    const int a = grid.dim - 1;
+    const double s = snap_to_grid(grid, a, t), t0 = grid.coordinate(a, 0), t1 = grid.coordinate(a, grid.size[a] - 1);
+    if (!(s >= std::min(t0, t1) && s <= std::max(t0, t1)))
+        throw std::invalid_argument("time " + std::to_string(t) + " is outside the volume's times, " + std::to_string(t0) + " to " + std::to_string(t1));
+}
+
+// The isosurface of a field over time (isohull's last axis, numpy's first) sliced at each of
+// `times`, as extract --at-t does: one extraction on the index-time grid, then its slices.
+py::list slice_time(const py::array& volume, double level, const std::vector<double>& times, const Coordinates& spacing, const Coordinates& origin,
+                    const std::string& backend, const std::optional<int>& threads, bool pure_hull, bool return_edges, const AxisCoordinates& coordinates) {
+    ScalarField field = field_with(volume, spacing, origin, coordinates);
+    const GridShape grid = field.shape;
+    const int d = grid.dim;
+    if (d < 2) throw std::invalid_argument("slice_time needs a volume of 2 or more axes, time the first");
+    for (double t : times) check_time(grid, t);
+    field.shape = slicing_grid(grid, times);
+    PooledExtractor extractor(backend_of(backend), threads_of(threads));
+    Mesh mesh;
+    std::vector<Mesh> slices(times.size());
+    const MappedInputCheck check;
+    {
+        py::gil_scoped_release unlocked;
+        extractor->extract(field, {.isovalue = level, .pure_hull = pure_hull}, mesh);
+        const std::vector<uint64_t> offsets = layer_offsets(mesh, field.shape);
+        MeshSlicer slicer({.backend = extractor->backend()});
+        slicer.set_mesh(mesh, field.shape);
+        for (size_t k = 0; k < times.size(); ++k) slicer.slice_time(offsets, field.shape.origin[d - 1] + index_time(grid, times[k]), slices[k]);
+    }
+    check.verify();
+    py::list out;
+    for (Mesh& s : slices) out.append(mesh_arrays(std::move(s), return_edges));
+    return out;
 }
 
 // The mesh as the library's validate_mesh sees it, copied out of the arrays.
@@ -132,6 +178,8 @@ py::dict validate(const py::array_t<float, py::array::c_style | py::array::force
 void bind_extract(py::module_& m) {
     m.def("_extract", &extract, py::arg("volume"), py::arg("level"), py::arg("spacing"), py::arg("origin"), py::arg("backend"), py::arg("threads"),
           py::arg("pure_hull"), py::arg("return_edges"), py::arg("coordinates"));
+    m.def("_slice_time", &slice_time, py::arg("volume"), py::arg("level"), py::arg("times"), py::arg("spacing"), py::arg("origin"), py::arg("backend"),
+          py::arg("threads"), py::arg("pure_hull"), py::arg("return_edges"), py::arg("coordinates"));
     m.def("_validate", &validate, py::arg("vertices"), py::arg("simplices"), py::arg("edges"), py::arg("shape"), py::arg("missing"));
     m.def("_vulkan_built", &vulkan_backend_built);
     m.def("_clear_pool", [] { pool().clear(); });

@@ -20,7 +20,7 @@ import numpy as _np
 
 from . import _isohull
 
-__all__ = ["extract", "marching_cubes", "table", "validate", "read_volume", "backend_in_use", "vulkan_built", "Table"]
+__all__ = ["extract", "slice_time", "marching_cubes", "table", "validate", "read_volume", "backend_in_use", "vulkan_built", "Table"]
 
 Table = _isohull.Table
 
@@ -35,6 +35,14 @@ def _axis_values(values, ndim, name):
     if len(values) != ndim:
         raise ValueError(f"{name} has {len(values)} values for a {ndim}-dimensional volume")
     return values
+
+
+def _coordinates_of(coordinates, ndim):
+    if coordinates is None:
+        return None
+    if len(coordinates) != ndim:
+        raise ValueError(f"coordinates: {len(coordinates)} entries for {ndim} axes")
+    return [None if c is None else [float(x) for x in _np.asarray(c, dtype=_np.float64).ravel()] for c in coordinates]
 
 
 def _threads(threads):
@@ -75,12 +83,33 @@ def extract(volume, level, spacing=None, origin=None, backend="auto", threads=No
     GIL is released while extracting.
     """
     volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
-    if coordinates is not None:
-        if len(coordinates) != volume.ndim:
-            raise ValueError(f"coordinates: {len(coordinates)} entries for {volume.ndim} axes")
-        coordinates = [None if c is None else [float(x) for x in _np.asarray(c, dtype=_np.float64).ravel()] for c in coordinates]
+    coordinates = _coordinates_of(coordinates, volume.ndim)
     return _isohull._extract(volume, float(level), _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
                              backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
+
+
+def slice_time(volume, level, t, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False, coordinates=None):
+    """The isosurface of a field over time at time t, between stored steps too: the paper's
+    Section 5.1, `isohull extract --at-t`. The FIRST numpy axis of volume is time; the
+    d-dimensional isosurface of the whole array is extracted once and sliced at each time.
+
+    volume, level, spacing, origin, coordinates, backend, threads, pure_hull: as for extract
+        (times are in the units of numpy axis 0's origin and spacing, or its coordinates).
+    t: a time, or a sequence of times, within the volume's (a time within float rounding of a
+        stored step is that step: its slice is then exactly that step's own pure_hull surface).
+    Returns for one time (vertices, simplices[, edges]) of the (d-1)-dimensional slice, columns
+    in isohull axis order without time (x, the last numpy axis, first), normals towards lower
+    values; edges name faces of the grid without its time axis (what validate needs, with
+    shape volume.shape[1:]). For a sequence of times, a list of those. ValueError for a time
+    outside the volume's or fewer than 2 axes. The GIL is released while extracting and slicing.
+    """
+    volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
+    coordinates = _coordinates_of(coordinates, volume.ndim)
+    one = _np.ndim(t) == 0
+    times = [float(t)] if one else [float(x) for x in t]
+    slices = _isohull._slice_time(volume, float(level), times, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
+                                  backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
+    return slices[0] if one else slices
 
 
 def marching_cubes(volume, level=None, *, spacing=(1.0, 1.0, 1.0), gradient_direction="descent", step_size=1, allow_degenerate=True,
