@@ -55,7 +55,9 @@ NpyHeader parse_header(const std::string& path, uint64_t size) {
     std::string descr = field("descr");
     descr = descr.substr(descr.find('\'') + 1);
     descr = descr.substr(0, descr.find('\''));
-    h.fortran = trim(field("fortran_order")).rfind("True", 0) == 0;
+    const std::string order = trim(field("fortran_order"));
+    if (order.rfind("True", 0) != 0 && order.rfind("False", 0) != 0) fail(path, "bad .npy fortran_order (True or False)");
+    h.fortran = order.rfind("True", 0) == 0;
     std::string shape_text = field("shape");
     shape_text = shape_text.substr(shape_text.find('(') + 1);
     shape_text = shape_text.substr(0, shape_text.find(')'));

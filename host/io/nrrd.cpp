@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstring>
+#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +29,9 @@ struct NrrdHeader {
     std::string get(const std::string& key, const std::string& otherwise) const { return has(key) ? at(key) : otherwise; }
 };
 
+// A header's text in an error: its start, so that a line of a megabyte stays a line.
+std::string clipped(const std::string& text) { return text.size() <= 60 ? text : text.substr(0, 60) + "..."; }
+
 NrrdHeader read_header(const std::string& path, uint64_t size) {
     std::ifstream in(path, std::ios::binary);
     std::string line;
@@ -39,7 +44,7 @@ NrrdHeader read_header(const std::string& path, uint64_t size) {
         const auto colon = line.find(": ");
         if (colon == std::string::npos) {
             if (line.find(":=") != std::string::npos) continue;  // key/value pairs: nothing isohull uses
-            fail(path, "bad header line '" + line + "'");
+            fail(path, "bad header line '" + clipped(line) + "'");
         }
         h.fields[lower(trim(line.substr(0, colon)))] = trim(line.substr(colon + 2));
     }
@@ -62,7 +67,7 @@ std::vector<double> numbers(const std::string& path, const std::string& key, con
             continue;
         }
         const auto x = whole_double(w);
-        if (!x) fail(path, "bad number '" + w + "' in '" + key + "'");
+        if (!x) fail(path, "bad number '" + clipped(w) + "' in '" + key + "'");
         out.push_back(*x);
     }
     return out;
@@ -93,8 +98,13 @@ void read_geometry(const std::string& path, const NrrdHeader& h, GridShape& shap
     if (h.has("spacings")) {
         const auto sp = numbers(path, "spacings", h.at("spacings"));
         if (sp.size() != d) fail(path, "'spacings' has " + std::to_string(sp.size()) + " values for " + std::to_string(d) + " axes");
-        for (size_t a = 0; a < sp.size(); ++a)
-            if (std::isfinite(sp[a])) shape.spacing[a] = sp[a];
+        for (size_t a = 0; a < sp.size(); ++a) {
+            if (std::isnan(sp[a])) continue;
+            if (!std::isfinite(sp[a]) || sp[a] == 0)
+                fail(path, "'spacings': axis " + std::to_string(a) + " has spacing " + (sp[a] == 0 ? "0" : sp[a] > 0 ? "inf" : "-inf") +
+                               "; a spacing is finite and non-zero (nan: unknown)");
+            shape.spacing[a] = sp[a];
+        }
     }
     if (h.has("space directions")) {
         // Axis-aligned directions only: the vector's length is the spacing.
@@ -105,7 +115,14 @@ void read_geometry(const std::string& path, const NrrdHeader& h, GridShape& shap
             std::string vec = w;
             while (vec.back() != ')' && ss >> w) vec += w;
             double len2 = 0;
-            for (double x : numbers(path, "space directions", unbracketed(vec))) len2 += x * x;
+            int along = 0;
+            for (double x : numbers(path, "space directions", unbracketed(vec))) {
+                if (!std::isfinite(x)) fail(path, "'space directions': axis " + std::to_string(a) + " has a non-finite component");
+                len2 += x * x;
+                along += x != 0;
+            }
+            if (along != 1)
+                fail(path, "'space directions': axis " + std::to_string(a) + (along == 0 ? " has a zero direction" : " is not along a coordinate axis (oblique grids are not supported)"));
             shape.spacing[a] = std::sqrt(len2);
         }
     }
@@ -115,13 +132,35 @@ void read_geometry(const std::string& path, const NrrdHeader& h, GridShape& shap
     }
 }
 
-// The file holding the samples, where they start and how many bytes follow the header there.
+// The file holding the samples, where they start and how many bytes follow the header there;
+// for gzip, the decoded bytes before the samples ("byte skip" counts in the decoded stream).
 struct DataSpan {
     std::string path;
     uint64_t offset = 0, size = 0, available = 0;
+    uint64_t decoded_skip = 0;
 };
 
-DataSpan locate_data(const std::string& path, const NrrdHeader& h, uint64_t want) {
+// A whole number of field `key`, at least `least`.
+int64_t whole_field(const std::string& path, const NrrdHeader& h, const std::string& key, int64_t least) {
+    if (!h.has(key)) return 0;
+    const auto x = whole_int(h.at(key));
+    if (!x || *x < least)
+        fail(path, "bad '" + key + ": " + clipped(h.at(key)) + "' (a whole number" + (least < 0 ? " of bytes, or -1)" : " of lines)"));
+    return *x;
+}
+
+// The offset past `lines` newlines from `offset` in the file.
+uint64_t past_lines(const std::string& path, uint64_t offset, int64_t lines) {
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(offset));
+    for (int64_t k = 0; k < lines; ++k) {
+        in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+        if (!in) fail(path, "'line skip: " + std::to_string(lines) + "' passes the end of the file");
+    }
+    return static_cast<uint64_t>(in.tellg());
+}
+
+DataSpan locate_data(const std::string& path, const NrrdHeader& h, uint64_t want, bool gzip) {
     DataSpan s{path, h.end};
     if (h.has("data file") || h.has("datafile")) {
         const std::string name = h.has("data file") ? h.at("data file") : h.at("datafile");
@@ -131,14 +170,36 @@ DataSpan locate_data(const std::string& path, const NrrdHeader& h, uint64_t want
     }
     s.size = file_size(s.path);
     if (s.offset > s.size) fail(s.path, "no data after the header");
-    s.available = s.size - s.offset;
-    if (h.has("byte skip")) {
-        const auto skip = numbers(path, "byte skip", h.at("byte skip"));
-        if (skip.size() != 1 || skip[0] < -1) fail(path, "bad 'byte skip'");
-        if (skip[0] == -1) s.offset = s.size - std::min(s.size, want);  // the data ends the file
-        else s.offset += static_cast<uint64_t>(skip[0]);
+    const int64_t lines = whole_field(path, h, "line skip", 0), bytes = whole_field(path, h, "byte skip", -1);
+    if (lines > 0) s.offset = past_lines(s.path, s.offset, lines);  // lines of the file, compressed or not
+    if (gzip) {
+        if (bytes == -1) fail(path, "'byte skip: -1' needs raw encoding");
+        s.decoded_skip = static_cast<uint64_t>(bytes);
+    } else if (bytes == -1) {
+        s.offset = s.size - std::min(s.size, want);  // the data ends the file
+    } else {
+        s.offset += static_cast<uint64_t>(bytes);
     }
+    s.available = s.size - std::min(s.size, s.offset);
     return s;
+}
+
+// The decoded bytes the header asks for, refused before anything is allocated when the
+// compressed bytes cannot hold them: deflate expands at most 1032 to 1.
+uint64_t checked_decoded_size(const DataSpan& data, uint64_t want) {
+    const uint64_t decoded = want + data.decoded_skip;
+    if (decoded < want || decoded / 1032 > data.available + 1)
+        fail(data.path, std::to_string(data.available) + " bytes of gzip data cannot hold the " + std::to_string(decoded) + " bytes the header claims");
+    return decoded;
+}
+
+// The decoded samples past a byte skip.
+VolumeData skipped(const std::string& path, VolumeData decoded, uint64_t skip) {
+    if (skip == 0) return decoded;
+    if (decoded.size() < skip) fail(path, "'byte skip' passes the decoded data");
+    VolumeData samples = VolumeData::allocate(decoded.size() - skip);
+    std::memcpy(samples.writable(), decoded.data() + skip, samples.size());
+    return samples;
 }
 
 }  // namespace
@@ -155,7 +216,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
     const std::string endian = lower(h.get("endian", "little"));
     if (endian != "little" && endian != "big") fail(path, "bad endian '" + endian + "'");
     const uint64_t want = byte_count(v);
-    const DataSpan data = locate_data(path, h, want);
+    const DataSpan data = locate_data(path, h, want, gzip);
     const bool swap = (endian == "big") == (std::endian::native == std::endian::little);
     const size_t width = scalar_type_size(v.type);
     if (!gzip) {
@@ -164,8 +225,8 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
                                  std::to_string(want));
         v.data = read_samples(data.path, data.offset, want, width, swap, options);
     } else {
-        const VolumeData packed = VolumeData::map_file(data.path, data.offset, data.size - std::min(data.size, data.offset));
-        v.data = gunzip(data.path, packed.data(), packed.size(), want, options.progress);
+        const VolumeData packed = VolumeData::map_file(data.path, data.offset, data.available);
+        v.data = skipped(data.path, gunzip(data.path, packed.data(), packed.size(), checked_decoded_size(data, want), options.progress), data.decoded_skip);
         if (!packed.intact()) fail(data.path, "file shrank while it was read");
         if (swap) swap_samples(v.data, width, options);
     }

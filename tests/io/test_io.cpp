@@ -33,6 +33,21 @@ std::vector<int16_t> sample_i16(size_t n) {
     return v;
 }
 
+// `raw` as one gzip member.
+std::string gzip_of(const std::string& raw) {
+    std::vector<Bytef> packed(compressBound(raw.size()) + 64);
+    z_stream z{};
+    deflateInit2(&z, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(raw.data()));
+    z.avail_in = static_cast<uInt>(raw.size());
+    z.next_out = packed.data();
+    z.avail_out = static_cast<uInt>(packed.size());
+    deflate(&z, Z_FINISH);
+    packed.resize(z.total_out);
+    deflateEnd(&z);
+    return std::string(packed.begin(), packed.end());
+}
+
 TEST_F(IoFiles, NrrdAttachedDetachedGzipAndBigEndian) {
     const auto v = sample_i16(5 * 4 * 3);
     const std::string raw = bytes_of(v.data(), v.size() * 2);
@@ -50,19 +65,19 @@ TEST_F(IoFiles, NrrdAttachedDetachedGzipAndBigEndian) {
     const Volume b = read_nrrd(write("d.nhdr", header + "endian: little\nencoding: raw\ndata file: d.raw\n"));
     EXPECT_EQ(b.data, a.data);
 
-    std::vector<Bytef> packed(compressBound(raw.size()) + 64);
-    z_stream z{};
-    deflateInit2(&z, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(raw.data()));
-    z.avail_in = static_cast<uInt>(raw.size());
-    z.next_out = packed.data();
-    z.avail_out = static_cast<uInt>(packed.size());
-    deflate(&z, Z_FINISH);
-    packed.resize(z.total_out);
-    deflateEnd(&z);
-    const std::string gz(packed.begin(), packed.end());
+    const std::string gz = gzip_of(raw);
     const Volume c = read_nrrd(write("c.nrrd", header + "endian: little\nencoding: gzip\n\n" + gz));
     EXPECT_EQ(c.data, a.data);
+
+    // line skip: lines of the data file before the samples (then byte skip); for gzip, byte
+    // skip counts decoded bytes (Teem's reading).
+    const Volume lines = read_nrrd(write("lines.nrrd", header + "endian: little\nencoding: raw\nline skip: 2\nbyte skip: 3\n\nfirst\nsecond\nxyz" + raw));
+    EXPECT_EQ(lines.data, a.data);
+    write("vtk.raw", "# vtk DataFile\nsome header\n" + raw);
+    const Volume detached = read_nrrd(write("vtk.nhdr", header + "endian: little\nencoding: raw\ndata file: vtk.raw\nline skip: 2\n"));
+    EXPECT_EQ(detached.data, a.data);
+    const Volume skipped_gz = read_nrrd(write("skip.nrrd", header + "endian: little\nencoding: gzip\nbyte skip: 7\n\n" + gzip_of("1234567" + raw)));
+    EXPECT_EQ(skipped_gz.data, a.data);
 
     std::string swapped = raw;
     for (size_t i = 0; i < swapped.size(); i += 2) std::swap(swapped[i], swapped[i + 1]);
@@ -85,6 +100,19 @@ TEST_F(IoFiles, NrrdAttachedDetachedGzipAndBigEndian) {
         {"magic.nrrd", "NRRX0004\n", "not a NRRD file"},
         {"enc.nrrd", base + "encoding: bzip2\n\n", "unsupported encoding"},
         {"nofile.nhdr", base + "encoding: raw\ndata file: missing.raw\n", "missing.raw"},
+        {"halfskip.nrrd", base + "encoding: raw\nbyte skip: 1.5\n\n" + raw, "bad 'byte skip: 1.5' (a whole number of bytes, or -1)"},
+        {"gzend.nrrd", base + "encoding: gzip\nbyte skip: -1\n\n" + gz, "'byte skip: -1' needs raw encoding"},
+        {"gzpast.nrrd", base + "encoding: gzip\nbyte skip: 10\n\n" + gz, "gzip data holds"},
+        {"linepast.nrrd", base + "encoding: raw\nline skip: 5\n\nno newline here", "'line skip: 5' passes the end of the file"},
+        {"badlines.nrrd", base + "encoding: raw\nline skip: -2\n\n" + raw, "bad 'line skip: -2' (a whole number of lines)"},
+        {"infsp.nrrd", "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nspacings: 0.5 inf 2\nencoding: raw\n\n" + raw, "axis 1 has spacing inf"},
+        {"zerosp.nrrd", "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nspacings: 0 1 2\nencoding: raw\n\n" + raw, "axis 0 has spacing 0"},
+        {"oblique.nrrd", "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nspace directions: (1,0,0) (0,1,1) (0,0,1)\nencoding: raw\n\n" + raw,
+         "axis 1 is not along a coordinate axis"},
+        {"zerodir.nrrd", "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nspace directions: (1,0,0) (0,0,0) (0,0,1)\nencoding: raw\n\n" + raw,
+         "axis 1 has a zero direction"},
+        {"claim.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 512 512 512\nencoding: gzip\n\n" + gz, "cannot hold the 536870912 bytes"},
+        {"longline.nrrd", "NRRD0004\n" + std::string(100000, 'x') + "\n\n", "bad header line 'xxxxx"},
     };
     for (const auto& k : cases) {
         const std::string path = write(k.name, k.content);
@@ -92,6 +120,7 @@ TEST_F(IoFiles, NrrdAttachedDetachedGzipAndBigEndian) {
         EXPECT_NE(e.find(k.expect), std::string::npos) << k.name << ": " << e;
         EXPECT_NE(e.find(k.name == "nofile.nhdr" ? "missing.raw" : k.name), std::string::npos) << e;
         EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+        EXPECT_LT(e.size(), 300u) << k.name;
     }
 }
 
@@ -125,6 +154,9 @@ TEST_F(IoFiles, NpyCAndFortranOrder) {
     EXPECT_NE(error_of([&] { read_npy(write("t.npy", test::npy_bytes("<f4", "3, 4, 5", false, bytes_of(c_order.data(), 100)))); }).find("truncated"), std::string::npos);
     EXPECT_NE(error_of([&] { read_npy(write("x.npy", test::npy_bytes("<c8", "2,", false, std::string(16, '\0')))); }).find("unsupported .npy dtype"), std::string::npos);
     EXPECT_NE(error_of([&] { read_npy(write("m.npy", "not numpy at all")); }).find("bad magic"), std::string::npos);
+    std::string yes = test::npy_bytes("<f4", "3, 4, 5", true, bytes_of(f_order.data(), 240));
+    yes.replace(yes.find("True"), 4, "Yes ");
+    EXPECT_NE(error_of([&] { read_npy(write("yes.npy", yes)); }).find("bad .npy fortran_order (True or False)"), std::string::npos);
     EXPECT_NE(error_of([&] { read_npy(write("h.npy", test::npy_bytes("<f4", "100000, 100000, 100000", false, ""))); }).find("2^40"), std::string::npos);
 }
 
