@@ -324,7 +324,7 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
     cmd->add_option("--var", args->var, "NetCDF input: the variable to read (needed when the file has several)");
     cmd->add_option("--iso", args->iso, "isovalue")->required();
-    cmd->add_option("--out", args->out, "output mesh; the format follows the extension; with --frames a pattern such as frame_%04d.ply");
+    cmd->add_option("--out", args->out, "output mesh; the format follows the extension; with --frames a pattern such as frame_%04d.ply")->check(file_name_given());
     cmd->add_option("--at-t", args->at_t, "write the time slice at T (the last axis's coordinate) instead: a (d-1)-D mesh");
     cmd->add_option("--frames", args->frames, "write N time slices evenly spaced over the last axis, first to last, to the --out pattern (and a .pvd collection for .vtu)");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, and seconds for reading (read_seconds), extraction (seconds), normals and writing (write_seconds) and the whole process (wall_seconds)");

@@ -3,11 +3,27 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "extract_command.hpp"
 #include "morph_command.hpp"
 #include "slice_command.hpp"
 #include "table_command.hpp"
+
+namespace {
+
+// CLI11 reads an unknown first word as a missing command; the error names it instead.
+void check_command(const CLI::App& app, int argc, char** argv) {
+    if (argc < 2 || argv[1][0] == '-') return;
+    std::string names;
+    for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; })) {
+        if (c->get_name() == argv[1]) return;
+        names += (names.empty() ? "" : ", ") + c->get_name();
+    }
+    throw CLI::ParseError("unknown command '" + std::string(argv[1]) + "' (commands: " + names + ")", CLI::ExitCodes::ExtrasError);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{
@@ -20,6 +36,7 @@ int main(int argc, char** argv) {
     isohull::cli::add_slice_command(app);
     isohull::cli::add_table_commands(app);
     try {
+        check_command(app, argc, argv);
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);

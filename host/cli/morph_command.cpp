@@ -204,7 +204,7 @@ void add_morph_command(CLI::App& app) {
     cmd->add_option("--iso", args->iso, "ALPHA0,ALPHA1: the isovalues of A and B (ALPHA alone for both)")->required();
     cmd->add_option("--steps", args->steps, "time samples of the blend over [0, 1]")->capture_default_str();
     cmd->add_option("--frames", args->frames, "slices written, evenly spaced over [0, 1]")->required();
-    cmd->add_option("--out", args->out, "file pattern with one %d or %0Nd, e.g. morph_%04d.vtu; the format follows the extension")->required();
+    cmd->add_option("--out", args->out, "file pattern with one %d or %0Nd, e.g. morph_%04d.vtu; the format follows the extension")->required()->check(file_name_given());
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: the extracted mesh, and per frame its time, file, counts and checks");
     cmd->add_flag("--validate", args->validate, "check each frame (simplicial complex, manifold, orientation, boundary on the grid's); exit 1 if one fails");
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();

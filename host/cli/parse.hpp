@@ -2,6 +2,8 @@
 // naming the option; and the escaping of strings in their --stats JSON.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -21,6 +23,12 @@ inline std::string json_escape(const std::string& s) {
         if (static_cast<unsigned char>(c) >= 0x20) out += c;
     }
     return out;
+}
+
+// For file options: an empty name is refused (it would write nothing, or a file named "").
+inline const CLI::Validator& file_name_given() {
+    static const CLI::Validator v([](std::string& name) { return name.empty() ? std::string("an empty file name") : std::string(); }, "FILE");
+    return v;
 }
 
 inline std::vector<std::string> split(const std::string& s, char sep) {

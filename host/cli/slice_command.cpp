@@ -186,7 +186,7 @@ void add_slice_command(CLI::App& app) {
     cmd->add_option("--axis", args->axis, "axis to slice across (0 first), with --at");
     cmd->add_option("--at", args->at, "coordinate along --axis");
     cmd->add_option("--hyperplane", args->hyperplane, "N0,N1,...:C, the plane N . x = C");
-    cmd->add_option("--out", args->out, "output mesh; the format follows the extension")->required();
+    cmd->add_option("--out", args->out, "output mesh; the format follows the extension")->required()->check(file_name_given());
     cmd->add_option("--backend", args->backend, "cpu, vulkan or auto (see isohull extract --help)")->capture_default_str();
     cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, the plane, seconds for reading, slicing, writing and the whole process");

@@ -19,6 +19,8 @@
 #include <isohull/tables/table.hpp>
 #include "progress.hpp"
 
+#include "parse.hpp"
+
 namespace isohull::cli {
 
 using namespace isohull::tables;
@@ -290,8 +292,8 @@ void add_table_commands(CLI::App& app) {
     table->add_option("POLYTOPE", args->polytope, "cube | simplex | pyramid | prism | custom")->required();
     table->add_option("DIM", args->dim, "dimension (1 to 16; cube 1 to 12)")->required();
     table->add_option("--vertices", args->vertices, "custom polytope's integer vertices, 'x,y,..;x,y,..;...' (at most 64)");
-    table->add_option("--out", args->out, "write the full table in isohull's binary format (.ihtb)");
-    table->add_option("--json", args->json, "write the table (or the chosen entries) as JSON");
+    table->add_option("--out", args->out, "write the full table in isohull's binary format (.ihtb)")->check(file_name_given());
+    table->add_option("--json", args->json, "write the table (or the chosen entries) as JSON")->check(file_name_given());
     table->add_flag("--stats", args->stats, "print a JSON summary on stdout (with the generation time in seconds)");
     table->add_option("--sample", args->sample, "evaluate N random labelings instead of the full table (the way for cube 5 and up)")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 32));
@@ -308,7 +310,7 @@ void add_table_commands(CLI::App& app) {
     auto json = std::make_shared<std::string>();
     CLI::App* info = app.add_subcommand("table-info", "Check a binary table file and print its summary as JSON");
     info->add_option("FILE", *file, "table written by 'isohull table --out'")->required();
-    info->add_option("--json", *json, "also write the table as JSON");
+    info->add_option("--json", *json, "also write the table as JSON")->check(file_name_given());
     info->callback([file, json] { run_table_info(*file, *json); });
 }
 
