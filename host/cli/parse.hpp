@@ -50,6 +50,37 @@ inline double parse_number(const std::string& text, const std::string& what) {
     return v;
 }
 
+// For count options: a whole number from lo to hi (at most 2^53), written as any number (1e3);
+// the text is rewritten as the integer for CLI11 to store (so a transform, not a check).
+inline CLI::Validator whole_number(uint64_t lo, uint64_t hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& text) {
+            const std::string range = "a whole number from " + std::to_string(lo) + " to " + std::to_string(hi);
+            double v = 0;
+            try {
+                v = parse_number(text, "");
+            } catch (const std::invalid_argument&) {
+                return "'" + text + "' is not " + range;
+            }
+            if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi)) return text + " is not " + range;
+            text = std::to_string(static_cast<uint64_t>(v));
+            return std::string();
+        },
+        "N");
+}
+
+// For seeds: digits only, any 64-bit value (a minus sign would wrap).
+inline const CLI::Validator& unsigned_digits() {
+    static const CLI::Validator v(
+        [](std::string& text) {
+            const bool digits = !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
+            if (digits && (text.size() < 20 || text <= "18446744073709551615")) return std::string();
+            return "'" + text + "' is not a whole number from 0 to 18446744073709551615";
+        },
+        "N");
+    return v;
+}
+
 inline std::vector<int64_t> parse_dims(const std::string& text) {
     std::vector<int64_t> dims;
     for (const auto& item : split(text, ',')) {

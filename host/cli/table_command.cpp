@@ -296,8 +296,8 @@ void add_table_commands(CLI::App& app) {
     table->add_option("--json", args->json, "write the table (or the chosen entries) as JSON")->check(file_name_given());
     table->add_flag("--stats", args->stats, "print a JSON summary on stdout (with the generation time in seconds)");
     table->add_option("--sample", args->sample, "evaluate N random labelings instead of the full table (the way for cube 5 and up)")
-        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 32));
-    table->add_option("--seed", args->seed, "random seed for --sample")->capture_default_str();
+        ->transform(whole_number(1, uint64_t(1) << 32));
+    table->add_option("--seed", args->seed, "random seed for --sample")->capture_default_str()->check(unsigned_digits());
     table->add_option("--entries", args->entries, "evaluate only these labelings (decimal, comma separated); JSON keyed by labeling");
     table->add_flag("--pure-hull", args->pure_hull, "no exception for the cube's opposite-corner labelings (see README)");
     table->add_option("--threads", args->threads, "threads for a full table (the output does not depend on it)")

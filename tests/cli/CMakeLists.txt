@@ -77,6 +77,8 @@ cli_test(extract_coords_axis 1 "AXIS from 0 to 2" --one-line --
          sh -c "printf '0 1 2 3' > ${work}/za.txt && head -c 120 /dev/zero > ${work}/za.raw && ${cli} extract ${work}/za.raw --type u8 --dims 6,5,4 --coords 3=${work}/za.txt --iso 1")
 cli_test(extract_normals_4d 1 "--normals needs a 3D volume" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --normals --out ${work}/n4.off)
 
+cli_test(sample_exponent 0 "\"entries\":1000," -- ${cli} table cube 3 --stats --sample 1e3)
+cli_test(seed_negative 2 "--seed: '-1' is not a whole number from 0 to 18446744073709551615" --one-line -- ${cli} table cube 3 --stats --sample 5 --seed -1)
 cli_test(unknown_command 2 "unknown command 'frobnicate' .commands: extract, morph, slice, table, table-info." --one-line -- ${cli} frobnicate)
 cli_test(empty_out 2 "--out: an empty file name" --one-line -- sh -c "${cli} extract --expr x --dims 4 --iso 0 --out ''")
 
