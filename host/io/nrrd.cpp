@@ -32,12 +32,28 @@ struct NrrdHeader {
 // A header's text in an error: its start, so that a line of a megabyte stays a line.
 std::string clipped(const std::string& text) { return text.size() <= 60 ? text : text.substr(0, 60) + "..."; }
 
+// The next line of the header, without its newline; false at the end of the file. A header
+// line is short: one past 1 MiB (a data file given as a header, say) is an error, not a read
+// of the whole file.
+bool header_line(const std::string& path, std::istream& in, std::string& line) {
+    constexpr size_t kLongest = 1 << 20;
+    line.clear();
+    for (int c; (c = in.get()) != std::char_traits<char>::eof();) {
+        if (c == '\n') return true;
+        if (line.size() == kLongest) fail(path, "a header line longer than 1 MiB (not a NRRD header?)");
+        line += static_cast<char>(c);
+    }
+    return !line.empty();
+}
+
 NrrdHeader read_header(const std::string& path, uint64_t size) {
     std::ifstream in(path, std::ios::binary);
+    char magic[7] = {};
+    in.read(magic, sizeof magic);
     std::string line;
-    if (!std::getline(in, line) || line.rfind("NRRD000", 0) != 0) fail(path, "not a NRRD file (no NRRD000x magic)");
+    if (!in || std::memcmp(magic, "NRRD000", sizeof magic) != 0 || !header_line(path, in, line)) fail(path, "not a NRRD file (no NRRD000x magic)");
     NrrdHeader h;
-    while (std::getline(in, line)) {
+    while (header_line(path, in, line)) {
         if (!line.empty() && line.back() == '\r') line.pop_back();
         if (line.empty()) break;
         if (line[0] == '#') continue;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include <isohull/support/atomic_write.hpp>
@@ -124,6 +125,9 @@ Table Table::from_bytes(std::vector<std::byte> bytes) {
 Table Table::view(std::span<const std::byte> bytes) { return parse(nullptr, bytes); }
 
 Table Table::load(const std::string& path) {
+    // A directory opens and a FIFO blocks: only a regular file has the size read below.
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) throw TableError(path + ": not a regular file");
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw TableError(path + ": cannot open file");
     const auto size = static_cast<std::streamoff>(in.tellg());
@@ -137,8 +141,9 @@ Table Table::load(const std::string& path) {
             TableHeader h;
             std::memcpy(&h, bytes.data(), kTableHeaderBytes);
             Layout l;
-            if (std::memcmp(h.magic, kMagic, 8) == 0 && h.version == kTableFormatVersion && layout(h, l) &&
-                static_cast<uint64_t>(size) > kTableHeaderBytes + l.end)
+            // Not a table, or one of another version: said from the header, before the body is read.
+            if (std::memcmp(h.magic, kMagic, 8) != 0 || h.version != kTableFormatVersion) return from_bytes(std::move(bytes));
+            if (layout(h, l) && static_cast<uint64_t>(size) > kTableHeaderBytes + l.end)
                 throw TableError("table has " + std::to_string(size - kTableHeaderBytes) + " body bytes, expected " + std::to_string(l.end));
             bytes.resize(static_cast<size_t>(size));
             in.read(reinterpret_cast<char*>(bytes.data()) + kTableHeaderBytes, size - static_cast<std::streamoff>(kTableHeaderBytes));

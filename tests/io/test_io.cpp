@@ -113,6 +113,7 @@ TEST_F(IoFiles, NrrdAttachedDetachedGzipAndBigEndian) {
          "axis 1 has a zero direction"},
         {"claim.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 512 512 512\nencoding: gzip\n\n" + gz, "cannot hold the 536870912 bytes"},
         {"longline.nrrd", "NRRD0004\n" + std::string(100000, 'x') + "\n\n", "bad header line 'xxxxx"},
+        {"noheader.nrrd", "NRRD0004\n" + std::string(1100000, 'x'), "a header line longer than 1 MiB"},
     };
     for (const auto& k : cases) {
         const std::string path = write(k.name, k.content);
