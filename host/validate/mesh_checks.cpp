@@ -477,6 +477,13 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<cons
         r.simplicial_complex = false;
         return r;
     }
+    // Points first: a NaN or infinite coordinate (an interpolation between infinities) makes
+    // no geometric complex, whatever the combinatorics say.
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        if (!std::isfinite(mesh.positions[i])) {
+            note(r, r.simplicial_complex, "vertex " + std::to_string(i / static_cast<size_t>(mesh.dim)) + " has a non-finite coordinate");
+            return r;
+        }
     std::vector<Face> sorted = sorted_simplices(mesh, r);
     if (!r.simplicial_complex) return r;
     std::sort(sorted.begin(), sorted.end());

@@ -1,12 +1,13 @@
 // The mesh checks (validate/mesh_checks.hpp) on meshes built by hand: for every check of
 // MeshReport, a mesh that must fail it and one that must pass, so that a check that stopped
-// looking would be noticed. Positions do not matter to the checks; the grid edges of the
-// vertices do (the boundary check reads them).
+// looking would be noticed. Positions do not matter to the checks (only that they are finite);
+// the grid edges of the vertices do (the boundary check reads them).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -81,6 +82,17 @@ TEST(MeshChecks, ARepeatedVertexIsNoSimplex) {
     const MeshReport missing = validate_mesh(hand_mesh(3, {1, 2, 3, 0, 3, 2, 0, 1, 3, 0, 2, 4}, inner_edges(4)), kGrid3);
     EXPECT_FALSE(missing.simplicial_complex);
     EXPECT_NE(missing.problem.find("missing vertex"), std::string::npos) << missing.problem;
+}
+
+// Infinite neighbours interpolate to NaN: no geometric complex, whatever the combinatorics.
+TEST(MeshChecks, ANonFiniteCoordinateIsNoComplex) {
+    for (float bad : {std::nanf(""), std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()}) {
+        Mesh m = hand_mesh(3, kTetrahedron, inner_edges(4));
+        m.positions[7] = bad;
+        const MeshReport r = validate_mesh(m, kGrid3);
+        EXPECT_FALSE(r.simplicial_complex);
+        EXPECT_NE(r.problem.find("vertex 2 has a non-finite coordinate"), std::string::npos) << r.problem;
+    }
 }
 
 TEST(MeshChecks, ADuplicateSimplexIsNoComplex) {
