@@ -87,4 +87,23 @@ struct Mesh {
     size_t num_simplices() const { return dim ? simplices.size() / dim : 0; }
 };
 
+// A full-dimensional simplicial mesh: d-simplices in R^d (an interval volume: triangles in the
+// plane, tetrahedra in space). Vertex i has coordinates positions[i * dim .. i * dim + dim);
+// simplex s has the dim + 1 vertex indices simplices[s * (dim + 1) ..], positively oriented:
+// det[v1 - v0, ..., v_dim - v0] >= 0 (zero only where the producer says why). `band` holds one
+// label per simplex (an interval volume's band index), written as cell data "band"; empty for
+// none. `edge_of_vertex` is the producer's (for interval_volume, the edge of the lifted grid
+// each vertex lies on). Mesh keeps dim vertices a simplex for surfaces; this is the one type
+// with dim + 1, so that no function takes one for the other.
+struct SolidMesh {
+    int dim = 0;
+    OutputVector<float> positions;
+    OutputVector<uint64_t> simplices;
+    OutputVector<uint64_t> edge_of_vertex;
+    std::vector<int32_t> band;
+
+    size_t num_vertices() const { return dim ? positions.size() / dim : 0; }
+    size_t num_simplices() const { return dim ? simplices.size() / (dim + 1) : 0; }
+};
+
 }  // namespace isohull

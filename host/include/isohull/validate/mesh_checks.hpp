@@ -50,6 +50,37 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<cons
 // The field's missing (NaN) vertices as validate_mesh takes them; empty when there are none.
 std::vector<uint8_t> missing_vertices(const ScalarField& field);
 
+// Checks of a full-dimensional mesh in R^d that is the projection of an isosurface of `lifted`
+// (d + 1 dimensions) dropping its last axis: an interval volume (isohull/interval), whose
+// edge_of_vertex names lifted edges. The combinatorial checks are validate_mesh's of the same
+// simplices as the lifted isosurface (a simplicial complex, every ridge in at most two
+// simplices, vertex links for d <= 3, opposite orientations at every interior ridge, each
+// boundary ridge in a boundary facet of the lifted grid or of the missing data: the first or
+// last layer, which are the isosurfaces at the first and last level, or the grid's boundary);
+// the geometric one, that every simplex has positive volume after projection (zero counted
+// apart: a grid value equal to a level; "zero" is within what rounding the positions to float
+// can change, a bound from the simplex's edges and coordinates). missing: one byte per vertex of the d-dimensional
+// grid (lifted without its last axis), as missing_vertices gives it for f; the same at every
+// layer.
+struct SolidMeshReport {
+    MeshReport lifted;              // validate_mesh of the lifted isosurface
+    int64_t negative_volume = 0;    // simplices of negative volume beyond float rounding: a failure
+    int64_t zero_volume = 0;        // of zero volume within the rounding of float positions: reported, not a failure
+    int64_t first_layer_ridges = 0; // boundary ridges on the first level's isosurface
+    int64_t last_layer_ridges = 0;  // on the last level's
+    int64_t other_boundary_ridges = 0;  // on the grid's boundary or the missing data's
+    double volume = 0;              // the sum of the simplices' volumes
+    std::string problem;            // the first failure, in words; empty when all hold
+
+    bool ok() const { return problem.empty(); }
+};
+
+SolidMeshReport validate_solid_mesh(const SolidMesh& mesh, const GridShape& lifted, std::span<const uint8_t> missing = {});
+
+// The signed d-dimensional volume of simplex s: det[v1 - v0, ..., vd - v0] / d!, in double
+// from the float positions (exactly 0 where two vertices coincide).
+double simplex_volume(const SolidMesh& mesh, size_t s);
+
 // Combinatorial test of a pure k-dimensional complex (simplices of k+1 sorted vertices):
 // connected through its (k-1)-faces, each of those in at most two simplices, every vertex link
 // a (k-1)-sphere or ball (recursively), and Euler characteristic 1 + (-1)^k without boundary
