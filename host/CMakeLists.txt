@@ -7,6 +7,7 @@
 #   isohull::extractor  the backend chosen at run time (cpu, vulkan, auto)
 #   isohull::io         volume readers and mesh writers (needs zlib, libdeflate, muparser and libnetcdf)
 #   isohull::slice      slices of a mesh by a hyperplane, time layers, the sliceable mesh file
+#   isohull::interval   interval volumes: bands between levels as one d-simplicial mesh
 # and the programs on top: the command line, the examples, the Python module.
 set(public_include $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set(ISOHULL_EXPORTED_TARGETS isohull_tables)
@@ -52,6 +53,9 @@ target_link_libraries(isohull_extractor PUBLIC isohull_cpu isohull_slice)
 if(TARGET isohull_vulkan)
   target_link_libraries(isohull_extractor PRIVATE isohull_vulkan)
 endif()
+
+isohull_library(interval interval/interval_volume.cpp)
+target_link_libraries(isohull_interval PUBLIC isohull_extractor PRIVATE isohull_slice)
 
 find_package(ZLIB GLOBAL)
 pkg_check_modules(MUPARSER IMPORTED_TARGET GLOBAL muparser)

@@ -5,7 +5,7 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/tables/include/isohull DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(host_include ${PROJECT_SOURCE_DIR}/host/include/isohull)
 install(FILES ${host_include}/extractor.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isohull)
-install(DIRECTORY ${host_include}/core ${host_include}/cpu ${host_include}/validate ${host_include}/slice DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isohull)
+install(DIRECTORY ${host_include}/core ${host_include}/cpu ${host_include}/validate ${host_include}/slice ${host_include}/interval DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isohull)
 # The Vulkan options are plain data that isohull/extractor.hpp needs in every build.
 install(FILES ${host_include}/vulkan/options.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isohull/vulkan)
 set(ISOHULL_PACKAGE_HAS_VULKAN OFF)

@@ -23,7 +23,7 @@ else()
 endif()
 
 add_executable(consumer consumer.cpp)
-target_link_libraries(consumer PRIVATE isohull::extractor isohull::validate isohull::tables)
+target_link_libraries(consumer PRIVATE isohull::extractor isohull::interval isohull::validate isohull::tables)
 if(CONSUMER_VULKAN)
   target_link_libraries(consumer PRIVATE isohull::vulkan)
   target_compile_definitions(consumer PRIVATE CONSUMER_VULKAN=1)

@@ -1,11 +1,13 @@
 // Extracts a sphere through the installed headers and libraries and checks what came out:
-// exact counts, a closed oriented surface, and (with Vulkan) the same mesh from the GPU path.
+// exact counts, a closed oriented surface, an interval volume (isohull::interval) and (with
+// Vulkan) the same mesh from the GPU path.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include <isohull/extractor.hpp>
+#include <isohull/interval/interval_volume.hpp>
 #include <isohull/tables/builtin.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 #ifdef CONSUMER_VULKAN
@@ -46,6 +48,17 @@ int main() {
     check(mesh.num_vertices() == 2808 && mesh.num_simplices() == 5612, "the sphere's counts: one vertex per bipolar edge (2,808, counted by numpy), V - E + F = 2");
     const isohull::MeshReport report = isohull::validate_mesh(mesh, shape);
     check(report.ok() && report.boundary_ridges == 0 && report.euler_characteristic == 2, "a closed oriented surface of genus 0");
+
+    // The shell 10 <= r <= 12: its tetrahedra positive, bounded by the two spheres alone, of
+    // about the ball's volume difference.
+    const std::vector<double> levels{10, 12};
+    const isohull::SolidMesh shell = isohull::interval_volume(cpu, field, levels);
+    const isohull::SolidMeshReport solid = isohull::validate_solid_mesh(shell, isohull::interval_grid(shape, 2));
+    const double exact = 4 * M_PI / 3 * (12 * 12 * 12 - 10 * 10 * 10);
+    std::printf("%zu tetrahedra, volume %.3f (exact %.3f)\n", shell.num_simplices(), solid.volume, exact);
+    check(solid.ok() && solid.zero_volume == 0 && solid.other_boundary_ridges == 0 && solid.first_layer_ridges > 0 && solid.last_layer_ridges > 0,
+          "the interval volume is a positively oriented shell bounded by its two spheres");
+    check(std::abs(solid.volume - exact) < 0.02 * exact, "the shell's volume within 2% of 4 pi / 3 (12^3 - 10^3)");
 
 #ifdef CONSUMER_VULKAN
     isohull::VulkanExtractor gpu;

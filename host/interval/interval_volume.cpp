@@ -1,0 +1,153 @@
+#include <isohull/interval/interval_volume.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <isohull/slice/slice.hpp>
+#include <isohull/support/piece_pool.hpp>
+
+namespace isohull {
+
+namespace {
+
+using Index = std::array<int64_t, kMaxGridDim>;
+
+// The lifted field would be n floats a grid vertex: refused past this, as the readers refuse a
+// volume past it.
+constexpr uint64_t kMaxLiftedBytes = uint64_t(64) << 30;
+
+Index grid_index(const GridShape& g, uint64_t linear) {
+    Index index{};
+    for (int a = 0; a < g.dim; ++a) {
+        index[a] = static_cast<int64_t>(linear % static_cast<uint64_t>(g.size[a]));
+        linear /= static_cast<uint64_t>(g.size[a]);
+    }
+    return index;
+}
+
+// The signs of F(x, k) = f(x) - l_k as the extractor labels them: +1 where double(f) >= l_k,
+// -1 below, NaN where f is missing; `below` the other way round (+1 where f < l_k). Layer k is
+// the k-th block of the grid's vertices.
+std::vector<float> lifted_signs(const ScalarField& f, std::span<const double> levels, bool below, PiecePool& pool) {
+    const int64_t n = f.shape.num_vertices();
+    const auto layers = static_cast<int64_t>(levels.size());
+    std::vector<float> signs(static_cast<size_t>(n * layers));
+    pool.run(n, [&](int64_t begin, int64_t end, bool) {
+        Index index = grid_index(f.shape, static_cast<uint64_t>(begin));
+        for (int64_t i = begin; i < end; ++i) {
+            const double v = f.value(index);
+            for (int64_t k = 0; k < layers; ++k) signs[k * n + i] = std::isnan(v) ? NAN : (v >= levels[k]) != below ? 1.0f : -1.0f;
+            for (int a = 0; a < f.shape.dim && ++index[a] == f.shape.size[a]; ++a) index[a] = 0;
+        }
+    });
+    return signs;
+}
+
+// Where the extractor puts f's vertices, per axis, as floats (cpu/extract.cpp's place_vertices,
+// core/axis_coordinates.cpp for rectilinear axes): origin + spacing * (index + t), or the axis's
+// own coordinates.
+struct Placement {
+    const ScalarField& f;
+    std::array<float, kMaxGridDim> origin{}, spacing{};
+    std::array<std::vector<float>, kMaxGridDim> c;  // rectilinear axes' coordinates as floats
+
+    explicit Placement(const ScalarField& field) : f(field) {
+        for (int a = 0; a < f.shape.dim; ++a) {
+            origin[a] = static_cast<float>(f.shape.origin[a]);
+            spacing[a] = static_cast<float>(f.shape.spacing[a]);
+            c[a].assign(f.shape.coordinates[a].begin(), f.shape.coordinates[a].end());
+        }
+    }
+
+    // The coordinate along axis a of a point at index[a] + t (t = 0 off the edge's axis).
+    float at(int a, int64_t i, float t, bool on_edge) const {
+        if (c[a].empty()) return origin[a] + spacing[a] * (static_cast<float>(i) + (on_edge ? t : 0.0f));
+        const float lo = c[a][static_cast<size_t>(i)];
+        if (!on_edge) return lo;
+        const float hi = c[a][static_cast<size_t>(i + 1)];
+        return lo + (hi - lo) * t;
+    }
+
+    // Vertex on lifted edge `edge`: f's crossing of level l on a spatial edge of layer k, or
+    // the grid vertex itself on a last-axis edge.
+    void place(uint64_t edge, std::span<const double> levels, float* pos) const {
+        const int d = f.shape.dim;
+        const int axis = static_cast<int>(edge % static_cast<uint64_t>(d + 1));
+        const uint64_t lower = edge / static_cast<uint64_t>(d + 1), frame = static_cast<uint64_t>(f.shape.num_vertices());
+        const Index index = grid_index(f.shape, lower % frame);
+        float t = 0;
+        if (axis < d) {
+            const auto iso = static_cast<float>(levels[lower / frame]);
+            Index upper = index;
+            ++upper[axis];
+            const auto a_val = static_cast<float>(f.value(index)), b_val = static_cast<float>(f.value(upper));
+            t = (iso - a_val) / (b_val - a_val);
+        }
+        for (int a = 0; a < d; ++a) pos[a] = at(a, index[a], t, a == axis);
+    }
+};
+
+}  // namespace
+
+GridShape interval_grid(const GridShape& grid, int64_t levels) {
+    check_grid_shape(grid);
+    if (grid.dim >= kMaxGridDim)
+        throw std::invalid_argument("an interval volume adds an axis: give a field of 1 to " + std::to_string(kMaxGridDim - 1) + " dimensions, not " + std::to_string(grid.dim));
+    if (levels < 2) throw std::invalid_argument("an interval volume needs two levels or more, not " + std::to_string(levels));
+    GridShape lifted = grid;
+    const int d = grid.dim;
+    lifted.dim = d + 1;
+    lifted.size[d] = levels;
+    lifted.origin[d] = 0;
+    lifted.spacing[d] = 1;
+    lifted.coordinates[d].clear();
+    return lifted;
+}
+
+void check_levels(std::span<const double> levels) {
+    if (levels.size() < 2) throw std::invalid_argument("an interval volume needs two levels or more, not " + std::to_string(levels.size()));
+    for (size_t k = 0; k < levels.size(); ++k) {
+        if (!std::isfinite(levels[k])) throw std::invalid_argument("level " + std::to_string(k) + " is not finite");
+        if (k && !(levels[k - 1] < levels[k]))
+            throw std::invalid_argument("levels must increase strictly: level " + std::to_string(k - 1) + " (" + std::to_string(levels[k - 1]) + ") is not below level " +
+                                        std::to_string(k) + " (" + std::to_string(levels[k]) + ")");
+    }
+}
+
+SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::span<const double> levels, const IntervalOptions& options, ExtractStats* stats) {
+    check_levels(levels);
+    const GridShape lifted = interval_grid(field.shape, static_cast<int64_t>(levels.size()));
+    const auto vertices = static_cast<uint64_t>(field.shape.num_vertices());
+    if (vertices > kMaxLiftedBytes / sizeof(float) / levels.size())
+        throw std::invalid_argument(std::to_string(levels.size()) + " levels over " + std::to_string(vertices) + " grid vertices: the lifted field would exceed 64 GiB");
+    PiecePool pool(options.threads);
+    Mesh mesh;
+    {
+        const std::vector<float> signs = lifted_signs(field, levels, options.hull_below, pool);
+        extractor.extract(ScalarField::dense(lifted, ScalarType::f32, signs.data()), {.isovalue = 0, .pure_hull = options.pure_hull}, mesh, stats);
+    }
+    const int d = field.shape.dim;
+    SolidMesh out;
+    out.dim = d;
+    const size_t nv = mesh.num_vertices(), ns = mesh.num_simplices();
+    out.positions.resize(nv * static_cast<size_t>(d));
+    const Placement placement(field);
+    pool.run(static_cast<int64_t>(nv), [&](int64_t begin, int64_t end, bool) {
+        for (auto v = static_cast<size_t>(begin); v < static_cast<size_t>(end); ++v) placement.place(mesh.edge_of_vertex[v], levels, out.positions.data() + v * d);
+    });
+    // Band k is lifted layer k: the simplices come in cell order, layer by layer.
+    const std::vector<uint64_t> offsets = layer_offsets(mesh, lifted);
+    out.band.resize(ns);
+    for (size_t k = 0; k + 1 < offsets.size(); ++k)
+        for (uint64_t s = offsets[k]; s < offsets[k + 1]; ++s) out.band[s] = static_cast<int32_t>(k);
+    // The hull below: F increases along the last axis, the lifted normals point down.
+    if (options.hull_below)
+        for (size_t s = 0; s < ns; ++s) std::swap(mesh.simplices[s * (d + 1)], mesh.simplices[s * (d + 1) + 1]);
+    out.simplices = std::move(mesh.simplices);
+    out.edge_of_vertex = std::move(mesh.edge_of_vertex);
+    return out;
+}
+
+}  // namespace isohull
