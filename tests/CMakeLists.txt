@@ -61,6 +61,11 @@ add_executable(test_slice slice/test_slice.cpp slice/test_mesh_file.cpp)
 target_link_libraries(test_slice PRIVATE isohull_test_support isohull_slice isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_slice DISCOVERY_TIMEOUT 60)
 
+# Interval volumes; the Vulkan backend's bytes on whatever device there is (lavapipe in CI).
+add_executable(test_interval interval/test_interval.cpp)
+target_link_libraries(test_interval PRIVATE isohull_test_support isohull_interval isohull_cpu GTest::gtest_main)
+gtest_discover_tests(test_interval DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+
 add_executable(test_io io/test_io.cpp io/test_mapped_input.cpp io/test_time_series.cpp io/test_expression_sampler.cpp io/test_text_format.cpp)
 target_link_libraries(test_io PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB PkgConfig::MUPARSER)
 # The expression sampler's and the number formatting's tests include private headers of
