@@ -108,6 +108,22 @@ char* put_point(char* p, const float* x, int dim, int n) {
     return p;
 }
 
+// What the OFF, VTU and .npy writers read of a mesh: a surface (Mesh, dim vertices a simplex)
+// or a full-dimensional one (SolidMesh, dim + 1, with its band labels).
+struct MeshView {
+    int dim = 0, corners = 0;  // coordinates per vertex, vertices per simplex
+    const float* positions = nullptr;
+    const uint64_t* simplices = nullptr;
+    size_t nv = 0, ns = 0;
+    const int32_t* band = nullptr;  // one per simplex, or none
+
+    explicit MeshView(const Mesh& m)
+        : dim(m.dim), corners(m.dim), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()) {}
+    explicit MeshView(const SolidMesh& m)
+        : dim(m.dim), corners(m.dim + 1), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()),
+          band(m.band.empty() ? nullptr : m.band.data()) {}
+};
+
 void write_ply(ChunkedOutput& out, const Mesh& m, const std::vector<float>& normals) {
     out.stream() << "ply\nformat binary_little_endian 1.0\ncomment isohull\nelement vertex " << m.num_vertices()
                  << "\nproperty float x\nproperty float y\nproperty float z\n";
@@ -177,26 +193,27 @@ void write_obj(ChunkedOutput& out, const Mesh& m, const std::vector<float>& norm
     else faces(std::false_type{});
 }
 
-void write_off(ChunkedOutput& out, const Mesh& m) {
+// OFF by coordinates: OFF in 3D, 4OFF in 4D, nOFF otherwise; faces of `corners` vertices.
+void write_off(ChunkedOutput& out, const MeshView& m) {
     if (m.dim == 3) out.stream() << "OFF\n";
     else if (m.dim == 4) out.stream() << "4OFF\n";
     else out.stream() << "nOFF\n" << m.dim << '\n';
-    out.stream() << m.num_vertices() << ' ' << m.num_simplices() << " 0\n";
-    const float* positions = m.positions.data();
-    const uint64_t* simplices = m.simplices.data();
-    const int dim = m.dim;
-    out.records(m.num_vertices(), point_chars(dim), each([positions, dim](char* p, size_t v) {
+    out.stream() << m.nv << ' ' << m.ns << " 0\n";
+    const float* positions = m.positions;
+    const uint64_t* simplices = m.simplices;
+    const int dim = m.dim, corners = m.corners;
+    out.records(m.nv, point_chars(dim), each([positions, dim](char* p, size_t v) {
                     p = put_point(p, positions + v * dim, dim, dim);
                     *p = '\n';
                     return p + 1;
                 }));
     // Each face starts with its vertex count, the same for all: its text once, copied.
     char count[io_detail::kMaxUintChars + io_detail::kScratch];
-    const auto count_chars = static_cast<size_t>(put_uint(count, static_cast<uint64_t>(dim)) - count);
-    out.records(m.num_simplices(), 3 + index_chars(dim), each([simplices, dim, &count, count_chars](char* p, size_t s) {
+    const auto count_chars = static_cast<size_t>(put_uint(count, static_cast<uint64_t>(corners)) - count);
+    out.records(m.ns, 3 + index_chars(corners), each([simplices, corners, &count, count_chars](char* p, size_t s) {
                     std::memcpy(p, count, io_detail::kMaxUintChars);  // a fixed size: no call (the record has room)
                     p += count_chars;
-                    for (int j = 0; j < dim; ++j) *p++ = ' ', p = put_uint(p, simplices[s * dim + j]);
+                    for (int j = 0; j < corners; ++j) *p++ = ' ', p = put_uint(p, simplices[s * corners + j]);
                     *p = '\n';
                     return p + 1;
                 }));
@@ -211,8 +228,8 @@ struct VtuArray {
 };
 
 // The XML, up to the '_' that starts the appended data: the arrays past the third coordinate
-// as point data, then the points and the cells' three arrays.
-void write_vtu_xml(std::ostream& out, const Mesh& m, const std::vector<VtuArray>& arrays) {
+// as point data, the band as cell data, then the points and the cells' three arrays.
+void write_vtu_xml(std::ostream& out, const MeshView& m, const std::vector<VtuArray>& arrays) {
     uint64_t offset = 0;  // from the byte after the '_'
     size_t next = 0;
     auto elements = [&](size_t count) {
@@ -222,11 +239,16 @@ void write_vtu_xml(std::ostream& out, const Mesh& m, const std::vector<VtuArray>
         }
     };
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-        << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << m.num_vertices() << "\" NumberOfCells=\"" << m.num_simplices() << "\">\n";
+        << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << m.nv << "\" NumberOfCells=\"" << m.ns << "\">\n";
     if (m.dim > 3) {
         out << "<PointData>\n";
         elements(static_cast<size_t>(m.dim - 3));
         out << "</PointData>\n";
+    }
+    if (m.band) {
+        out << "<CellData Scalars=\"band\">\n";
+        elements(1);
+        out << "</CellData>\n";
     }
     out << "<Points>\n";
     elements(1);
@@ -239,11 +261,11 @@ void write_vtu_xml(std::ostream& out, const Mesh& m, const std::vector<VtuArray>
 // parsing numbers, and it is a quarter smaller than the text for a triangle mesh (the indices
 // take eight bytes each). The arrays that are the mesh's own bytes (3D points, the indices as
 // Int64) are written straight from it.
-void write_vtu(ChunkedOutput& out, const Mesh& m) {
+void write_vtu(ChunkedOutput& out, const MeshView& m) {
     // VTK cells by vertex count: vertex, line, triangle, tetrahedron; larger simplices as
     // poly-vertex cells (VTK has no 4-simplex).
-    const char cell_type = m.dim == 1 ? 1 : m.dim == 2 ? 3 : m.dim == 3 ? 5 : m.dim == 4 ? 10 : 2;
-    const size_t nv = m.num_vertices(), ns = m.num_simplices(), d = static_cast<size_t>(m.dim);
+    const char cell_type = m.corners == 1 ? 1 : m.corners == 2 ? 3 : m.corners == 3 ? 5 : m.corners == 4 ? 10 : 2;
+    const size_t nv = m.nv, ns = m.ns, d = static_cast<size_t>(m.dim), c = static_cast<size_t>(m.corners);
     std::vector<VtuArray> arrays;
     for (size_t j = 3; j < d; ++j) {
         arrays.push_back({"type=\"Float32\" Name=\"coordinate" + std::to_string(j) + "\"", nv * 4, [&, j](ChunkedOutput& o) {
@@ -253,9 +275,10 @@ void write_vtu(ChunkedOutput& out, const Mesh& m) {
                               });
                           }});
     }
+    if (m.band) arrays.push_back({"type=\"Int32\" Name=\"band\"", ns * 4, [&](ChunkedOutput& o) { o.bytes(m.band, ns * 4); }});
     arrays.push_back({"type=\"Float32\" NumberOfComponents=\"3\"", nv * 12, [&](ChunkedOutput& o) {
                           if (d == 3) {
-                              o.bytes(m.positions.data(), nv * 12);
+                              o.bytes(m.positions, nv * 12);
                               return;
                           }
                           o.records(nv, 12, [&](char* p, size_t begin, size_t end) {
@@ -267,11 +290,11 @@ void write_vtu(ChunkedOutput& out, const Mesh& m) {
                           });
                       }});
     // Indices below 2^63: the same bytes as Int64.
-    arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", ns * d * 8, [&](ChunkedOutput& o) { o.bytes(m.simplices.data(), ns * d * 8); }});
+    arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", ns * c * 8, [&](ChunkedOutput& o) { o.bytes(m.simplices, ns * c * 8); }});
     arrays.push_back({"type=\"Int64\" Name=\"offsets\"", ns * 8, [&](ChunkedOutput& o) {
                           o.records(ns, 8, [&](char* p, size_t begin, size_t end) {
                               for (size_t s = begin; s < end; ++s, p += 8) {
-                                  const auto offset = static_cast<int64_t>((s + 1) * d);
+                                  const auto offset = static_cast<int64_t>((s + 1) * c);
                                   std::memcpy(p, &offset, 8);
                               }
                               return p;
@@ -288,9 +311,10 @@ void write_vtu(ChunkedOutput& out, const Mesh& m) {
     out.stream() << "\n</AppendedData>\n</VTKFile>\n";
 }
 
+// cols 0: a one-dimensional array of `rows`.
 void write_npy(std::ostream& out, const char* descr, size_t rows, int cols, const void* data, size_t bytes) {
-    std::string header = "{'descr': '" + std::string(descr) + "', 'fortran_order': False, 'shape': (" + std::to_string(rows) + ", " +
-                         std::to_string(cols) + "), }";
+    const std::string shape = cols ? std::to_string(rows) + ", " + std::to_string(cols) : std::to_string(rows) + ",";
+    std::string header = "{'descr': '" + std::string(descr) + "', 'fortran_order': False, 'shape': (" + shape + "), }";
     const size_t total = 10 + header.size() + 1;
     header.append((64 - total % 64) % 64, ' ');
     header += '\n';
@@ -299,6 +323,20 @@ void write_npy(std::ostream& out, const char* descr, size_t rows, int cols, cons
     out.write(reinterpret_cast<const char*>(&len), 2);
     out << header;
     out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
+}
+
+// A thread for every 64 Ki vertices and simplices at most: a small file is written before
+// more threads would have started.
+int writer_threads(size_t vertices, size_t simplices, int threads) {
+    const auto work = static_cast<int64_t>((vertices + simplices) >> 16);
+    return static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(work, 1)));
+}
+
+void write_chunked(const std::string& path, int threads, const std::function<void(ChunkedOutput&)>& write) {
+    write_file_atomically(path, [&](std::ostream& out) {
+        ChunkedOutput chunks(out, threads);
+        write(chunks);
+    });
 }
 
 }  // namespace
@@ -312,16 +350,8 @@ void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>
     const std::string ext = lower_extension(path);
     if (!normals.empty() && (m.dim != 3 || normals.size() != m.num_vertices() * 3)) throw std::invalid_argument("normals need a 3D mesh, 3 per vertex");
     if (!normals.empty() && ext != ".ply" && ext != ".obj") throw std::runtime_error(path + ": normals are written to .ply and .obj only");
-    // A thread for every 64 Ki vertices and simplices at most: a small file is written before
-    // more threads would have started.
-    const auto work = static_cast<int64_t>((m.num_vertices() + m.num_simplices()) >> 16);
-    const int threads = static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(work, 1)));
-    auto chunked = [&](const auto& write) {
-        write_file_atomically(path, [&](std::ostream& out) {
-            ChunkedOutput chunks(out, threads);
-            write(chunks);
-        });
-    };
+    const int threads = writer_threads(m.num_vertices(), m.num_simplices(), options.threads);
+    auto chunked = [&](const std::function<void(ChunkedOutput&)>& write) { write_chunked(path, threads, write); };
     if (ext == ".ply") {
         if (m.dim != 3) throw std::runtime_error(path + ": .ply holds 3D triangle meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
         if (m.num_vertices() > UINT32_MAX) throw std::runtime_error(path + ": more than 2^32 vertices for .ply's 32-bit indices");
@@ -330,9 +360,9 @@ void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>
         if (m.dim != 2 && m.dim != 3) throw std::runtime_error(path + ": .obj holds 2D or 3D meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
         chunked([&](ChunkedOutput& out) { write_obj(out, m, normals); });
     } else if (ext == ".off") {
-        chunked([&](ChunkedOutput& out) { write_off(out, m); });
+        chunked([&](ChunkedOutput& out) { write_off(out, MeshView(m)); });
     } else if (ext == ".vtu") {
-        chunked([&](ChunkedOutput& out) { write_vtu(out, m); });
+        chunked([&](ChunkedOutput& out) { write_vtu(out, MeshView(m)); });
     } else if (ext == ".npy") {
         const auto files = mesh_output_files(path);
         write_file_atomically(files[0], [&](std::ostream& out) {
@@ -343,6 +373,48 @@ void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>
         });
     } else {
         throw std::runtime_error(path + ": unknown output format '" + ext + "' (.ply, .obj, .off, .vtu, .npy)");
+    }
+}
+
+std::vector<std::string> solid_mesh_output_files(const std::string& path) {
+    if (lower_extension(path) == ".npy") return {npy_base(path) + ".vertices.npy", npy_base(path) + ".simplices.npy", npy_base(path) + ".band.npy"};
+    return {path};
+}
+
+void check_solid_mesh_output(const std::string& path, int dim) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".vtu" || ext == ".npy") return;
+    if (ext == ".off") {
+        if (dim == 2) return;
+        throw std::runtime_error(path + ": .off holds polygons, the triangles of a 2D interval volume; this one is " + std::to_string(dim) + "D (use .vtu or .npy)");
+    }
+    if (ext == ".ply" || ext == ".obj")
+        throw std::runtime_error(path + ": " + ext + " holds surfaces, not " + std::to_string(dim) + "-simplices (use .vtu, .npy, or .off in 2D)");
+    throw std::runtime_error(path + ": unknown output format '" + ext + "' (.vtu, .npy, .off)");
+}
+
+void write_solid_mesh(const std::string& path, const SolidMesh& m, const MeshWriteOptions& options) {
+    check_solid_mesh_output(path, m.dim);
+    if (!m.band.empty() && m.band.size() != m.num_simplices()) throw std::invalid_argument("a band per simplex: " + std::to_string(m.band.size()) + " for " + std::to_string(m.num_simplices()));
+    const std::string ext = lower_extension(path);
+    const int threads = writer_threads(m.num_vertices(), m.num_simplices(), options.threads);
+    const MeshView view(m);
+    if (ext == ".off") {
+        write_chunked(path, threads, [&](ChunkedOutput& out) { write_off(out, view); });
+    } else if (ext == ".vtu") {
+        write_chunked(path, threads, [&](ChunkedOutput& out) { write_vtu(out, view); });
+    } else {
+        const auto files = solid_mesh_output_files(path);
+        write_file_atomically(files[0], [&](std::ostream& out) {
+            write_npy(out, "<f4", m.num_vertices(), m.dim, m.positions.data(), m.positions.size() * sizeof(float));
+        });
+        write_file_atomically(files[1], [&](std::ostream& out) {
+            write_npy(out, "<u8", m.num_simplices(), m.dim + 1, m.simplices.data(), m.simplices.size() * sizeof(uint64_t));
+        });
+        // Without bands, every simplex in band 0: the three files always go together.
+        const std::vector<int32_t> zeros(m.band.empty() ? m.num_simplices() : 0, 0);
+        const std::vector<int32_t>& band = m.band.empty() ? zeros : m.band;
+        write_file_atomically(files[2], [&](std::ostream& out) { write_npy(out, "<i4", band.size(), 0, band.data(), band.size() * sizeof(int32_t)); });
     }
 }
 

@@ -26,4 +26,16 @@ void write_mesh(const std::string& path, const Mesh& mesh, const std::vector<flo
 // The file names write_mesh produces for path (two for .npy).
 std::vector<std::string> mesh_output_files(const std::string& path);
 
+// A full-dimensional mesh (an interval volume) by extension: .vtu (VTK cells: triangles,
+// tetrahedra, poly-vertices from 4-simplices on; the band as Int32 cell data "band"), .npy
+// (NAME.vertices.npy float32 (V, dim), NAME.simplices.npy uint64 (S, dim + 1) and
+// NAME.band.npy int32 (S,)), .off for dim 2 alone (nOFF 2 with triangle faces: OFF faces
+// are polygons, so tetrahedra have no meaning there). Throws std::runtime_error naming the
+// file for another extension or dimension, before writing anything.
+void write_solid_mesh(const std::string& path, const SolidMesh& mesh, const MeshWriteOptions& options = {});
+// The same check alone, to refuse a bad --out before any work.
+void check_solid_mesh_output(const std::string& path, int dim);
+// The file names write_solid_mesh produces for path (three for .npy).
+std::vector<std::string> solid_mesh_output_files(const std::string& path);
+
 }  // namespace isohull
