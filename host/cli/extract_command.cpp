@@ -20,6 +20,7 @@
 #include <isohull/slice/slice.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 #include "frames.hpp"
+#include "input.hpp"
 #include "parse.hpp"
 #include "progress.hpp"
 #include "timing.hpp"
@@ -29,15 +30,7 @@ namespace isohull::cli {
 namespace {
 
 struct ExtractArgs {
-    std::string input;
-    std::string expr;
-    std::string dims;
-    std::string bounds;
-    std::string type;
-    std::vector<std::string> coords;
-    std::string time_series;
-    std::string times;
-    std::string var;
+    InputArgs in;
     std::string iso;
     std::string out;
     std::string at_t;    // --at-t: write the time slice at T
@@ -51,49 +44,6 @@ struct ExtractArgs {
     std::string device;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
-
-// --coords AXIS=FILE: that axis's vertex coordinates, checked against the grid.
-void add_axis_coordinates(const std::string& arg, GridShape& shape) {
-    const auto eq = arg.find('=');
-    const std::string axis_text = arg.substr(0, eq == std::string::npos ? 0 : eq), file = eq == std::string::npos ? "" : arg.substr(eq + 1);
-    const double axis = axis_text.empty() ? -1 : parse_number(axis_text, "--coords axis");
-    if (file.empty() || axis != std::floor(axis) || axis < 0 || axis >= shape.dim)
-        throw std::invalid_argument("--coords '" + arg + "' is not AXIS=FILE with AXIS from 0 to " + std::to_string(shape.dim - 1));
-    shape.coordinates[static_cast<int>(axis)] = read_axis_coordinates(file);
-    try {
-        check_grid_shape(shape);
-    } catch (const std::invalid_argument& e) {
-        throw std::runtime_error(file + ": " + e.what());
-    }
-}
-
-Volume load_volume(const ExtractArgs& a) {
-    if (!a.expr.empty()) {
-        if (!a.coords.empty()) throw std::invalid_argument("--coords is for input files; --expr samples evenly within --bounds");
-        if (a.dims.empty()) throw std::invalid_argument("--expr needs --dims");
-        if (!a.var.empty()) throw std::invalid_argument("--var is for NetCDF input, not --expr");
-        const std::vector<std::pair<double, double>> bounds = parse_bounds(a.bounds);
-        Progress progress("sample", a.quiet);
-        return expression_volume(a.expr, parse_dims(a.dims), bounds,
-                                 {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
-    }
-    if (!a.time_series.empty()) {
-        std::vector<double> times;
-        if (!a.times.empty())
-            for (const auto& t : split(a.times, ',')) times.push_back(parse_number(t, "--times value"));
-        Progress progress("frames", a.quiet);
-        Volume v = read_time_series(time_series_files(a.time_series), times,
-                                    {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
-        for (const std::string& c : a.coords) add_axis_coordinates(c, v.shape);
-        return v;
-    }
-    if (!a.times.empty()) throw std::invalid_argument("--times goes with --time-series");
-    Progress progress("read", a.quiet);
-    Volume v = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
-                           {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }, .variable = a.var});
-    for (const std::string& c : a.coords) add_axis_coordinates(c, v.shape);
-    return v;
-}
 
 bool is_sliceable(const std::string& path) {
     const size_t dot = path.rfind('.');
@@ -184,7 +134,7 @@ void write_slices(const ExtractArgs& a, const ExtractorOptions& backend, const V
 // that wall_seconds includes their release.
 void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_options, RunSummary& r) {
     const auto t_read = std::chrono::steady_clock::now();
-    const Volume volume = load_volume(a);
+    const Volume volume = load_volume(a.in, a.threads, a.quiet);
     r.read_seconds = seconds_since(t_read);
     if (!a.at_t.empty() || a.frames) check_time_axis(a, volume.shape);
 
@@ -216,7 +166,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), mesh, r.iso, a.threads) : std::vector<float>{};
     // A mapped input that shrank during the run read as zeros past its new end: nothing of
     // this run can be trusted, so nothing is written.
-    if (!volume.data.intact()) throw std::runtime_error(a.input + ": the file shrank while it was read; no output written");
+    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no output written");
     if (slicing) {
         write_slices(a, backend_options, volume, mesh, r);  // write_seconds: its writes alone
         return;
@@ -253,8 +203,7 @@ void run_extract(const ExtractArgs& a) {
     if (a.iso.empty()) throw std::invalid_argument("--iso is required");
     RunSummary r;
     r.iso = parse_number(a.iso, "isovalue");
-    if (!a.input.empty() + !a.expr.empty() + !a.time_series.empty() != 1)
-        throw std::invalid_argument("give an INPUT file, --time-series or --expr (one of them)");
+    check_one_input(a.in);
     ExtractorOptions backend_options{.vulkan = {.device = a.device}};
     try {
         backend_options.backend = parse_backend(a.backend);
@@ -313,16 +262,7 @@ void add_extract_command(CLI::App& app) {
         "  isohull extract --expr 'x^2+y^2+z^2+t^2' --dims 24,24,24,24 --iso 0.5 --out s3.off\n"
         "  isohull extract --expr '(x-0.5*t)^2+y^2+z^2' --dims 32,32,32,16 --bounds -1:1,-1:1,-1:1,0:1 --iso 0.2 --at-t 0.37 --out at.ply\n"
         "  isohull extract --time-series 'frames/*.nrrd' --iso 100 --frames 60 --out frame_%04d.vtu");
-    cmd->add_option("INPUT", args->input, "volume file (.nrrd, .nhdr, .npy, .nc, or raw with --dims and --type)");
-    cmd->add_option("--expr", args->expr, "analytic field instead of a file, e.g. 'x^2+y^2+z^2'");
-    cmd->add_option("--dims", args->dims, "grid sizes, axis 0 first (for --expr and raw input), e.g. 64,64,64");
-    cmd->add_option("--bounds", args->bounds, "for --expr: LO:HI per axis (default -1:1), e.g. -2:2,-2:2,0:1");
-    cmd->add_option("--time-series", args->time_series,
-                    "PATTERN: files of equal size (e.g. 'frames/*.nrrd', quoted), sorted by name, stacked as a last, time axis");
-    cmd->add_option("--times", args->times, "with --time-series: the frames' times T0,T1,... (strictly monotonic; default 0,1,2,...)");
-    cmd->add_option("--coords", args->coords, "AXIS=FILE: a rectilinear axis, its vertex coordinates from FILE (text or 1-D .npy; strictly monotonic, uneven allowed); repeatable");
-    cmd->add_option("--type", args->type, "raw input's scalar type: u8, i8, u16, i16, u32, i32, f32, f64 (little endian)");
-    cmd->add_option("--var", args->var, "NetCDF input: the variable to read (needed when the file has several)");
+    add_input_options(*cmd, args->in);
     cmd->add_option("--iso", args->iso, "isovalue")->required();
     cmd->add_option("--out", args->out, "output mesh; the format follows the extension; with --frames a pattern such as frame_%04d.ply");
     cmd->add_option("--at-t", args->at_t, "write the time slice at T (the last axis's coordinate) instead: a (d-1)-D mesh");

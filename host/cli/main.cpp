@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "extract_command.hpp"
+#include "interval_command.hpp"
 #include "morph_command.hpp"
 #include "slice_command.hpp"
 #include "table_command.hpp"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
     app.name("isohull");
     app.require_subcommand(1);
     isohull::cli::add_extract_command(app);
+    isohull::cli::add_interval_command(app);
     isohull::cli::add_morph_command(app);
     isohull::cli::add_slice_command(app);
     isohull::cli::add_table_commands(app);

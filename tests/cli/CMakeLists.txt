@@ -48,6 +48,18 @@ cli_test(extract_bad_expr 1 "--expr:" --one-line -- ${cli} extract --expr "x+*y"
 cli_test(extract_no_input 1 "INPUT file, --time-series or --expr" --one-line -- ${cli} extract --iso 1)
 cli_test(extract_ply_4d 1 ".ply holds 3D" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --out ${work}/x.ply)
 cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --dims 100000,100000,100 --iso 0)
+# isohull interval: the paper's §5.2 example (its counts with the hull below the levels; 4184
+# tetrahedra on the extractor's side), and the outputs, errors and backends (interval.sh).
+set(paper_sphere --expr "(x-.5)^2+(y-.5)^2+(z-.5)^2" --dims 14,14,14 --bounds 0:1,0:1,0:1 --range .35:.37)
+cli_test(interval_help 0 "--hull-below" -- ${cli} interval --help)
+cli_test(interval_paper 0 "\"vertices\":1496,\"simplices\":4204,.*\"negative_volume\":0" -- ${cli} interval ${paper_sphere} --hull-below --stats --validate)
+cli_test(interval_paper_own_side 0 "\"vertices\":1496,\"simplices\":4184,.*\"negative_volume\":0" -- ${cli} interval ${paper_sphere} --stats --validate)
+if(TARGET isohull_vulkan)
+  add_test(NAME cli.interval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interval.sh ${cli} ${work}/interval vulkan)
+  set_tests_properties(cli.interval PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+else()
+  add_test(NAME cli.interval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interval.sh ${cli} ${work}/interval)
+endif()
 # NetCDF input: a file of two variables (written first, by make_netcdf.cpp) needs --var.
 add_executable(isohull-test-make-netcdf make_netcdf.cpp)
 target_link_libraries(isohull-test-make-netcdf PRIVATE PkgConfig::NETCDF)

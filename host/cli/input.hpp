@@ -1,0 +1,35 @@
+// The input options every command that reads one volume takes (extract, interval): a file, a
+// time series or an expression, with their shape options; parsed once, loaded once.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <isohull/io/volume.hpp>
+
+namespace isohull::cli {
+
+struct InputArgs {
+    std::string input;
+    std::string expr;
+    std::string dims;
+    std::string bounds;
+    std::string type;
+    std::vector<std::string> coords;
+    std::string time_series;
+    std::string times;
+    std::string var;
+};
+
+// INPUT, --expr, --dims, --bounds, --time-series, --times, --coords, --type, --var.
+void add_input_options(CLI::App& cmd, InputArgs& in);
+
+// Throws std::invalid_argument unless exactly one of INPUT, --expr and --time-series is given.
+void check_one_input(const InputArgs& in);
+
+// Reads the file or series, or samples the expression, with progress on stderr unless quiet.
+Volume load_volume(const InputArgs& in, int threads, bool quiet);
+
+}  // namespace isohull::cli

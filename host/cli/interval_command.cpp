@@ -1,0 +1,185 @@
+#include "interval_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <isohull/extractor.hpp>
+#include <isohull/interval/interval_volume.hpp>
+#include <isohull/io/mesh_writers.hpp>
+#include <isohull/validate/mesh_checks.hpp>
+#include "input.hpp"
+#include "parse.hpp"
+#include "progress.hpp"
+#include "timing.hpp"
+
+namespace isohull::cli {
+
+namespace {
+
+struct IntervalArgs {
+    InputArgs in;
+    std::string range;   // A:B
+    std::string levels;  // L1,L2,...
+    std::string out;
+    bool stats = false;
+    bool validate = false;
+    bool quiet = false;
+    bool pure_hull = false;
+    bool hull_below = false;
+    std::string backend = "auto";
+    std::string device;
+    int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+};
+
+// --range A:B or --levels L1,...,Ln (one of them), strictly increasing.
+std::vector<double> parse_levels(const IntervalArgs& a) {
+    if (a.range.empty() == a.levels.empty()) throw std::invalid_argument("give --range A:B or --levels L1,L2,... (one of them)");
+    std::vector<double> levels;
+    if (!a.range.empty()) {
+        const std::vector<std::string> ends = split(a.range, ':');
+        if (ends.size() != 2) throw std::invalid_argument("--range '" + a.range + "' is not A:B");
+        levels = {parse_number(ends[0], "--range end"), parse_number(ends[1], "--range end")};
+        if (!(levels[0] < levels[1])) throw std::invalid_argument("--range " + a.range + ": A must be below B");
+        return levels;
+    }
+    for (const std::string& l : split(a.levels, ',')) levels.push_back(parse_number(l, "--levels value"));
+    try {
+        check_levels(levels);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--levels ") + a.levels + ": " + e.what());
+    }
+    return levels;
+}
+
+struct Summary {
+    std::vector<double> levels;
+    ExtractStats extract;
+    double read_seconds = 0, seconds = 0, validate_seconds = 0, write_seconds = 0, volume = 0;
+    std::vector<int64_t> band_simplices;
+    std::vector<double> band_volume;
+    std::string backend, device;
+    std::optional<SolidMeshReport> report;
+};
+
+void measure(const SolidMesh& m, Summary& r) {
+    r.band_simplices.assign(r.levels.size() - 1, 0);
+    r.band_volume.assign(r.levels.size() - 1, 0);
+    for (size_t s = 0; s < m.num_simplices(); ++s) {
+        const double v = simplex_volume(m, s);
+        ++r.band_simplices[static_cast<size_t>(m.band[s])];
+        r.band_volume[static_cast<size_t>(m.band[s])] += v;
+        r.volume += v;
+    }
+}
+
+void print_stats(const IntervalArgs& a, const SolidMesh& m, const Summary& r) {
+    std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld,\"vertices\":%zu,\"simplices\":%zu,\"volume\":%.17g,\"levels\":[", m.dim,
+                static_cast<long long>(r.extract.cells), static_cast<long long>(r.extract.active_cells), m.num_vertices(), m.num_simplices(), r.volume);
+    for (size_t k = 0; k < r.levels.size(); ++k) std::printf("%s%.17g", k ? "," : "", r.levels[k]);
+    std::printf("],\"bands\":[");
+    for (size_t k = 0; k < r.band_simplices.size(); ++k)
+        std::printf("%s{\"simplices\":%lld,\"volume\":%.17g}", k ? "," : "", static_cast<long long>(r.band_simplices[k]), r.band_volume[k]);
+    std::printf("],\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f,\"wall_seconds\":%.6f,\"backend\":\"%s\"", a.threads, r.seconds,
+                r.read_seconds, r.write_seconds, seconds_since(g_process_start), r.backend.c_str());
+    if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
+    if (const SolidMeshReport* v = r.report ? &*r.report : nullptr) {
+        const MeshReport& l = v->lifted;
+        std::printf(",\"validate_seconds\":%.6f,\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
+                    "\"negative_volume\":%lld,\"zero_volume\":%lld,\"first_level_ridges\":%lld,\"last_level_ridges\":%lld,\"grid_boundary_ridges\":%lld",
+                    r.validate_seconds, l.simplicial_complex ? "true" : "false", l.pseudo_manifold && l.vertex_links ? "true" : "false",
+                    l.oriented ? "true" : "false", l.boundary_on_grid_boundary ? "true" : "false", static_cast<long long>(v->negative_volume),
+                    static_cast<long long>(v->zero_volume), static_cast<long long>(v->first_layer_ridges), static_cast<long long>(v->last_layer_ridges),
+                    static_cast<long long>(v->other_boundary_ridges));
+    }
+    std::printf("}\n");
+}
+
+void run_interval(const IntervalArgs& a) {
+    check_one_input(a.in);
+    Summary r;
+    r.levels = parse_levels(a);
+    ExtractorOptions options{.vulkan = {.device = a.device}};
+    try {
+        options.backend = parse_backend(a.backend);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--") + e.what());
+    }
+    if (!a.out.empty()) check_solid_mesh_output(a.out, 2);  // the format, before any work; its dimension below
+
+    const auto t_read = std::chrono::steady_clock::now();
+    const Volume volume = load_volume(a.in, a.threads, a.quiet);
+    r.read_seconds = seconds_since(t_read);
+    if (!a.out.empty()) check_solid_mesh_output(a.out, volume.shape.dim);
+
+    Progress progress("extract", a.quiet);
+    options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
+    Extractor extractor(options);
+    const auto t_extract = std::chrono::steady_clock::now();
+    const SolidMesh mesh = interval_volume(extractor, volume.field(), r.levels, {.pure_hull = a.pure_hull, .hull_below = a.hull_below, .threads = a.threads}, &r.extract);
+    r.seconds = seconds_since(t_extract);
+    r.backend = backend_name(extractor.backend());
+    r.device = extractor.device_name();
+    measure(mesh, r);
+    if (a.validate) {
+        const auto t_validate = std::chrono::steady_clock::now();
+        r.report = validate_solid_mesh(mesh, interval_grid(volume.shape, static_cast<int64_t>(r.levels.size())), missing_vertices(volume.field()));
+        r.validate_seconds = seconds_since(t_validate);
+    }
+    // A mapped input that shrank during the run read as zeros past its new end: nothing of
+    // this run can be trusted, so nothing is written.
+    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no output written");
+    const auto t_write = std::chrono::steady_clock::now();
+    if (!a.out.empty()) write_solid_mesh(a.out, mesh, {.threads = a.threads});
+    r.write_seconds = seconds_since(t_write);
+
+    if (a.stats) print_stats(a, mesh, r);
+    if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + r.report->problem);
+    if (!a.quiet && mesh.num_simplices() == 0)
+        std::fprintf(stderr, "isohull: note: no cell meets the levels %.9g to %.9g: the interval volume is empty\n", r.levels.front(), r.levels.back());
+    else if (!a.quiet && !a.stats)
+        std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD, %zu bands), volume %.9g, in %.3f s%s%s\n", mesh.num_vertices(), mesh.num_simplices(),
+                     mesh.dim, r.levels.size() - 1, r.volume, r.seconds, a.out.empty() ? "" : " -> ", a.out.c_str());
+}
+
+}  // namespace
+
+void add_interval_command(CLI::App& app) {
+    auto args = std::make_shared<IntervalArgs>();
+    CLI::App* cmd = app.add_subcommand("interval", "Interval volume of a d-dimensional volume (d = 1 to 5) between levels: a d-simplicial mesh, banded");
+    cmd->footer(
+        "\nThe paper's §5.2: the region A <= f <= B (--range A:B), or the bands between --levels\n"
+        "L1 < L2 < ... < Ln as one conforming mesh, as the isosurface of F(x, k) = f(x) - L_k over a\n"
+        "last axis k, extracted in d+1 dimensions on --backend (the same bytes on every backend) and\n"
+        "projected to R^d: triangles in 2D, tetrahedra in 3D, 4-simplices in 4D, each with its band\n"
+        "(0 for the first). Its boundary on the first and last levels is f's isosurface there, vertex\n"
+        "for vertex (the --pure-hull one). Input as for extract (files, --expr, --time-series).\n"
+        "Output by extension: .vtu (cell data 'band'), .npy (NAME.vertices.npy, NAME.simplices.npy with\n"
+        "d+1 columns, NAME.band.npy int32), .off (2D only). --hull-below builds the lifted hull around\n"
+        "the values below each level, as the paper's counts were made. --stats prints vertices,\n"
+        "simplices, the total volume and each band's simplices and volume; --validate checks the mesh\n"
+        "(the lifted surface's manifold checks, positive volumes) and exits 1 if it fails.\n"
+        "Examples:\n"
+        "  isohull interval --expr '(x-.5)^2+(y-.5)^2+(z-.5)^2' --dims 14,14,14 --bounds 0:1,0:1,0:1 --range .35:.37 --hull-below --stats\n"
+        "  isohull interval ct_head.nhdr --levels 500,900,1200 --out bands.vtu --validate\n"
+        "  isohull interval --expr 'x^2+y^2' --dims 64,64 --range 0.2:0.5 --out ring.off");
+    add_input_options(*cmd, args->in);
+    cmd->add_option("--range", args->range, "A:B, A < B: the interval volume A <= f <= B (one band)");
+    cmd->add_option("--levels", args->levels, "L1,L2,...,Ln, strictly increasing: n-1 bands in one mesh");
+    cmd->add_option("--out", args->out, "output mesh: .vtu, .npy or (2D) .off");
+    cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, volume, bands, seconds");
+    cmd->add_flag("--validate", args->validate, "check the mesh (simplicial complex, manifold, orientation, positive volumes, boundary); exit 1 if it fails");
+    cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();
+    cmd->add_flag("--pure-hull", args->pure_hull, "tables without the opposite-corner exception (the same mesh: no lifted cube has it)");
+    cmd->add_flag("--hull-below", args->hull_below, "the lifted hull around the values below each level (the paper's side)");
+    cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
+    cmd->add_option("--backend", args->backend, "cpu, vulkan or auto")->capture_default_str();
+    cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name");
+    cmd->callback([args] { run_interval(*args); });
+}
+
+}  // namespace isohull::cli
