@@ -35,9 +35,10 @@
 //   simplices are vertical (zero projected volume). Moving the vertices to their interpolated
 //   positions tilts those either way: in 3D and 4D, on rough fields, some slivers come out
 //   with negative volume (the lifted surface is then not a graph over R^d there, and the
-//   projection folds; 2% of the tetrahedra of a random 13^3 field between -0.2 and 0.1, none
-//   for the paper's sphere). The signed volumes still add up to the volume between the two
-//   boundary surfaces; validate_solid_mesh reports the inverted simplices.
+//   projection folds): 311 of 18,864 tetrahedra for a random 13^3 field between -0.2 and 0.1,
+//   2 of 31,644 for the distance from the centre of a 40 x 36 x 32 grid between 10 and 12,
+//   none for the squared distance in the tests. The signed volumes still add up to the volume
+//   between the two boundary surfaces; validate_solid_mesh reports the inverted simplices.
 // - Memory: the lifted sign field is built densely, n floats per grid vertex, besides the
 //   lifted mesh (d + 1 coordinates a vertex) that is projected in place.
 #pragma once
