@@ -55,7 +55,7 @@ if(TARGET isohull_vulkan)
 endif()
 
 isohull_library(interval interval/interval_volume.cpp)
-target_link_libraries(isohull_interval PUBLIC isohull_extractor PRIVATE isohull_slice)
+target_link_libraries(isohull_interval PUBLIC isohull_extractor)
 
 find_package(ZLIB GLOBAL)
 pkg_check_modules(MUPARSER IMPORTED_TARGET GLOBAL muparser)

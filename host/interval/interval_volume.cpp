@@ -1,11 +1,12 @@
 #include <isohull/interval/interval_volume.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
-#include <isohull/slice/slice.hpp>
 #include <isohull/support/piece_pool.hpp>
 
 namespace isohull {
@@ -29,20 +30,61 @@ Index grid_index(const GridShape& g, uint64_t linear) {
 
 // The signs of F(x, k) = f(x) - l_k as the extractor labels them: +1 where double(f) >= l_k,
 // -1 below, NaN where f is missing; `below` the other way round (+1 where f < l_k). Layer k is
-// the k-th block of the grid's vertices.
+// the k-th block of the grid's vertices. Row by row along axis 0, in f's own type.
+template <class T>
+void fill_signs(const ScalarField& f, std::span<const double> levels, bool below, int64_t rows_begin, int64_t rows_end, float* signs) {
+    const GridShape& g = f.shape;
+    const int64_t n = g.num_vertices(), row = g.size[0], layers = static_cast<int64_t>(levels.size());
+    const auto* data = static_cast<const unsigned char*>(f.data);
+    for (int64_t r = rows_begin; r < rows_end; ++r) {
+        int64_t offset = 0, rest = r;
+        for (int a = 1; a < g.dim; ++a) {
+            offset += (rest % g.size[a]) * f.stride[a];
+            rest /= g.size[a];
+        }
+        for (int64_t i = 0; i < row; ++i) {
+            T value;
+            std::memcpy(&value, data + (offset + i * f.stride[0]) * static_cast<int64_t>(sizeof(T)), sizeof value);
+            const auto v = static_cast<double>(value);
+            for (int64_t k = 0; k < layers; ++k) signs[k * n + r * row + i] = std::isnan(v) ? NAN : (v >= levels[k]) != below ? 1.0f : -1.0f;
+        }
+    }
+}
+
 std::vector<float> lifted_signs(const ScalarField& f, std::span<const double> levels, bool below, PiecePool& pool) {
     const int64_t n = f.shape.num_vertices();
-    const auto layers = static_cast<int64_t>(levels.size());
-    std::vector<float> signs(static_cast<size_t>(n * layers));
-    pool.run(n, [&](int64_t begin, int64_t end, bool) {
-        Index index = grid_index(f.shape, static_cast<uint64_t>(begin));
-        for (int64_t i = begin; i < end; ++i) {
-            const double v = f.value(index);
-            for (int64_t k = 0; k < layers; ++k) signs[k * n + i] = std::isnan(v) ? NAN : (v >= levels[k]) != below ? 1.0f : -1.0f;
-            for (int a = 0; a < f.shape.dim && ++index[a] == f.shape.size[a]; ++a) index[a] = 0;
-        }
+    std::vector<float> signs(static_cast<size_t>(n) * levels.size());
+    visit_scalar_type(f.type, [&]<class T>() {
+        pool.run(n / f.shape.size[0], [&](int64_t begin, int64_t end, bool) { fill_signs<T>(f, levels, below, begin, end, signs.data()); });
     });
     return signs;
+}
+
+// Band k is lifted layer k, and the simplices come in lifted cell order, so the bands are
+// runs: each boundary found by bisection on a simplex's layer (the lowest layer of its
+// vertices' edges), not by a pass over the mesh.
+std::vector<int32_t> bands(const Mesh& lifted, const GridShape& grid, size_t layers) {
+    const int c = lifted.dim;
+    const size_t ns = lifted.num_simplices();
+    const auto frame = static_cast<uint64_t>(grid.num_vertices());
+    auto layer = [&](size_t s) {
+        uint64_t k = UINT64_MAX;
+        for (int j = 0; j < c; ++j) k = std::min(k, lifted.edge_of_vertex[lifted.simplices[s * c + j]] / static_cast<uint64_t>(c) / frame);
+        return k;
+    };
+    std::vector<int32_t> band(ns, 0);
+    size_t begin = 0;
+    for (size_t k = 1; k + 1 < layers && begin < ns; ++k) {
+        size_t lo = begin, hi = ns;  // the first simplex of layer k or above
+        while (lo < hi) {
+            const size_t mid = lo + (hi - lo) / 2;
+            if (layer(mid) < k) lo = mid + 1;
+            else hi = mid;
+        }
+        std::fill(band.begin() + static_cast<int64_t>(lo), band.end(), static_cast<int32_t>(k));
+        begin = lo;
+    }
+    return band;
 }
 
 // Where the extractor puts f's vertices, per axis, as floats (cpu/extract.cpp's place_vertices,
@@ -137,11 +179,7 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     pool.run(static_cast<int64_t>(nv), [&](int64_t begin, int64_t end, bool) {
         for (auto v = static_cast<size_t>(begin); v < static_cast<size_t>(end); ++v) placement.place(mesh.edge_of_vertex[v], levels, out.positions.data() + v * d);
     });
-    // Band k is lifted layer k: the simplices come in cell order, layer by layer.
-    const std::vector<uint64_t> offsets = layer_offsets(mesh, lifted);
-    out.band.resize(ns);
-    for (size_t k = 0; k + 1 < offsets.size(); ++k)
-        for (uint64_t s = offsets[k]; s < offsets[k + 1]; ++s) out.band[s] = static_cast<int32_t>(k);
+    out.band = bands(mesh, field.shape, levels.size());
     // The hull below: F increases along the last axis, the lifted normals point down.
     if (options.hull_below)
         for (size_t s = 0; s < ns; ++s) std::swap(mesh.simplices[s * (d + 1)], mesh.simplices[s * (d + 1) + 1]);
