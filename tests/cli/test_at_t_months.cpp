@@ -1,7 +1,7 @@
-// extract --at-t on real data with large time coordinates: the ocean file's months are hours,
-// thousands of them, where float positions in time could not tell a crossing a hair after a
-// month from the month itself. At every stored month the command's slice is that month's own
-// (pure-hull) 3D extraction: the same vertices bit for bit, the same oriented triangles.
+// extract --at-t on real data with large time coordinates (the ocean file's months are hours,
+// thousands of them; the command extracts in index time, where float positions are finest): at
+// every stored month the command's slice is that month's own (pure-hull) 3D extraction, the
+// same vertices bit for bit and the same oriented triangles.
 #include <gtest/gtest.h>
 
 #include <algorithm>

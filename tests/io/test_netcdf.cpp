@@ -507,21 +507,18 @@ TEST_F(NetcdfFiles, OceanTemperatureSlicedInTime) {
     const std::string p = climate_file("ocean_atlas_subset.nc");
     if (p.empty()) GTEST_SKIP() << "no ocean_atlas_subset.nc (tests/data/fetch.sh fetches it)";
     const Volume v = read_volume(p, {}, "", {.threads = 2, .variable = "TEMP"});
-    // 10.01: the file holds temperatures of exactly 10, where crossings would share a position.
-    const double iso = 10.01;
+    // A float that is no sample of the file (10.01 and 10.0037 are): where a sample equals
+    // float(iso) a crossing lies on its grid vertex, and on a time edge that is a mesh vertex on
+    // the month's plane off its layer, which the slice perturbs away (cli/test_at_t_months.cpp).
+    const double iso = 10.003701210021972656;
     const Mesh m = extract_cpu(v.field(), {.isovalue = iso}, {.threads = 2});
     const auto layers = layer_offsets(m, v.shape);
     const GridShape space = sliced_grid(v.shape, 3);
-    // Exactly in January. Later months' times (thousands of hours) leave floats an ulp of a
-    // twentieth of a minute: a crossing a hair after a month can round onto the month's plane,
-    // and a few crossings a hair from a grid vertex share its position, which an exact
-    // comparison by position cannot take; there the counts agree to a few simplices.
     for (int64_t month : {0, 4, 11}) {
         const Mesh at = slice_time(m, v.shape, layers, snap_to_grid(v.shape, 3, v.shape.coordinate(3, month)));
         const Mesh own = extract_cpu(test::facet_of(v.field(), 3, month), {.isovalue = iso, .pure_hull = true});
         EXPECT_GT(own.num_simplices(), 0u);
-        if (month == 0) EXPECT_TRUE(test::same_oriented_set(at, own));
-        EXPECT_NEAR(static_cast<double>(at.num_simplices()), static_cast<double>(own.num_simplices()), 8) << "month " << month;
+        EXPECT_TRUE(test::same_oriented_set(at, own)) << "month " << month;
     }
     const double mid_may = 0.5 * (v.shape.coordinate(3, 4) + v.shape.coordinate(3, 5));
     const Mesh may = slice_time(m, v.shape, layers, mid_may);
