@@ -22,7 +22,7 @@ endfunction()
 isohull_library(core core/grid.cpp core/axis_coordinates.cpp)
 target_link_libraries(isohull_core PUBLIC isohull_tables)
 
-isohull_library(validate validate/mesh_checks.cpp)
+isohull_library(validate validate/mesh_checks.cpp validate/intersections.cpp)
 target_link_libraries(isohull_validate PUBLIC isohull_core)
 
 isohull_library(cpu cpu/extract.cpp cpu/normals.cpp)

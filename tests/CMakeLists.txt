@@ -53,7 +53,7 @@ add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_sign_words.cpp cpu
 target_link_libraries(test_cpu_extract PRIVATE isohull_test_checks isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)
 
-add_executable(test_validate validate/test_mesh_checks.cpp)
+add_executable(test_validate validate/test_mesh_checks.cpp validate/test_intersections.cpp)
 target_link_libraries(test_validate PRIVATE isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_validate DISCOVERY_TIMEOUT 60)
 

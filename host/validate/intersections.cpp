@@ -1,0 +1,415 @@
+// The exact self-intersection check (validate/intersections.hpp).
+//
+// What is decided. Simplices s = conv(S u A) and t = conv(S u B), S their shared vertices (by
+// index), A and B the others, intersect illegally when s n t is more than conv(S) (when they
+// meet at all, for S empty). Both must be non-degenerate (d affinely independent vertices);
+// degenerate simplices are counted on their own and not paired, as then a point has several
+// barycentric coordinates and the test below would not be the geometric one.
+//
+// Candidate pairs. Two simplices that meet have closed bounding boxes that meet. Each simplex
+// goes into the bucket of its box's lower corner in a uniform grid whose width on axis a, w_a,
+// is a little over the largest box extent on that axis. If boxes of s and t meet, then on every
+// axis lo_s <= hi_t and lo_t <= hi_s, so |lo_s - lo_t| <= max(extents) < w_a and their buckets
+// differ by at most one on every axis: only the 3^d buckets around a bucket can hold partners
+// (w_a is 1.001 times the extent so that the rounding of (lo - origin) / w_a, monotone and
+// relatively 1e-16, cannot push two corners two buckets apart). For the extractor's meshes,
+// where every simplex lies in one grid cell (its vertices are on that cell's edges), the boxes
+// are at most a cell wide and the buckets are cells: a pair is found in the same or a
+// neighbouring cell, those sharing some face with it, which are exactly the cells that can
+// share a point with it; the boxes make the argument hold for any mesh, also one whose float
+// positions were rounded onto a grid vertex, and need no grid.
+//
+// The pair test, exact:
+//  1. Axis planes. Where s's box ends on axis a at the value c where t's box starts (they meet,
+//     so hi_s = lo_t), the plane x_a = c supports both: s n t lies in it, and s's points on it
+//     are the face of the vertices with x_a == c exactly (a supporting plane meets a simplex in
+//     the face of the vertices on it), likewise t's. So s n t equals the intersection of those
+//     faces, which still contain S (a shared vertex is in both boxes, so on the plane): drop the
+//     vertices off the plane from A and B, and repeat with the faces' boxes. If A or B becomes
+//     empty, one face is conv(S), a face of the other, and the pair is legal. This decides
+//     almost every pair of neighbouring cells: their simplices meet in the common facet.
+//  2. Each simplex's hyperplane. If B's remaining vertices are all strictly on one side of the
+//     hyperplane of s, then t's face meets that hyperplane in conv(S) alone, so s n t = conv(S):
+//     legal. The same with A and the hyperplane of t. (The first test of Möller's triangle
+//     test, in any dimension.)
+//  3. Otherwise an exact linear program (GMP rationals, a small simplex method with Bland's
+//     rule): in homogeneous coordinates p^ = (p, 1), is there nu (free), alpha >= 0, beta >= 0
+//     with sum nu_s s^ + sum alpha_a a^ - sum beta_b b^ = 0 and sum alpha + sum beta = 1? A
+//     point of s n t outside conv(S) gives one (its two barycentric representations, with
+//     positive weight on A, subtracted and scaled); conversely a solution splits into two
+//     nonnegative combinations of equal weight W > 0 (W = 0 would make alpha and beta zero),
+//     one point of both faces, with positive weight on A or on B, so outside conv(S) as the
+//     simplices are not degenerate. By Farkas' lemma infeasibility is a hyperplane through S
+//     with A strictly on one side and B strictly on the other.
+// Orientations (signs of determinants of float coordinates) are evaluated in double with a
+// forward error bound, and in GMP integers when the bound does not decide.
+#include <isohull/validate/intersections.hpp>
+
+#include <gmpxx.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace isohull {
+
+namespace {
+
+constexpr int kMaxPoints = kMaxGridDim + 1;
+using PointList = std::array<const float*, kMaxPoints>;
+
+// sign det [[p_i restricted to axes, 1]] for n + 1 points, n axes, exactly: each column of
+// coordinates scaled by a power of two (which keeps the sign) into integers, then fraction-free
+// elimination.
+int exact_orientation(const PointList& p, int n, const int* axes) {
+    const int m = n + 1;
+    std::array<mpz_class, kMaxPoints * kMaxPoints> a;
+    for (int k = 0; k < n; ++k) {
+        int low = std::numeric_limits<int>::max();
+        for (int i = 0; i < m; ++i) {
+            int e = 0;
+            std::frexp(p[i][axes[k]], &e);
+            if (p[i][axes[k]] != 0) low = std::min(low, e - 24);
+        }
+        for (int i = 0; i < m; ++i) {
+            int e = 0;
+            const float m0 = std::frexp(p[i][axes[k]], &e);
+            a[i * m + k] = static_cast<long>(std::ldexp(m0, 24));  // exact: a float has 24 bits
+            if (m0 != 0) mpz_mul_2exp(a[i * m + k].get_mpz_t(), a[i * m + k].get_mpz_t(), e - 24 - low);
+        }
+    }
+    for (int i = 0; i < m; ++i) a[i * m + n] = 1;
+    int sign = 1;
+    mpz_class prev = 1;
+    for (int k = 0; k < m - 1; ++k) {
+        int pivot = k;
+        while (pivot < m && a[pivot * m + k] == 0) ++pivot;
+        if (pivot == m) return 0;
+        if (pivot != k) {
+            for (int j = 0; j < m; ++j) std::swap(a[k * m + j], a[pivot * m + j]);
+            sign = -sign;
+        }
+        for (int i = k + 1; i < m; ++i) {
+            for (int j = k + 1; j < m; ++j) {
+                a[i * m + j] = a[k * m + k] * a[i * m + j] - a[i * m + k] * a[k * m + j];
+                mpz_divexact(a[i * m + j].get_mpz_t(), a[i * m + j].get_mpz_t(), prev.get_mpz_t());
+            }
+        }
+        prev = a[k * m + k];
+    }
+    return sign * sgn(a[m * m - 1]);
+}
+
+// The same sign, from the n x n matrix of differences p_i - p_0 in double. Its determinant is
+// expanded along the rows over column subsets (minor[mask]: rows 0..popcount-1, the columns in
+// mask), and so is the permanent of the absolute values, P. With u = 2^-53, the differences
+// carry a relative error u and the expansion, a sum of k products at level k, adds
+// gamma_k = k u / (1 - k u) of the level's permanent: in all under (n^2 + 2n + 2) u P, plus an
+// absolute 1e-300 for underflow. Outside that bound the sign is certain.
+int orientation(const PointList& p, int n, const int* axes) {
+    if (n == 0) return 1;
+    double diff[kMaxGridDim][kMaxGridDim];
+    for (int i = 0; i < n; ++i)
+        for (int k = 0; k < n; ++k) diff[i][k] = double(p[i + 1][axes[k]]) - double(p[0][axes[k]]);
+    std::array<double, 1 << kMaxGridDim> det{}, perm{};
+    det[0] = perm[0] = 1;
+    for (unsigned mask = 1; mask < (1u << n); ++mask) {
+        const int row = std::popcount(mask) - 1;
+        double d = 0, q = 0;
+        for (unsigned bits = mask; bits; bits &= bits - 1) {
+            const int j = std::countr_zero(bits);
+            const int position = std::popcount(mask & ((1u << j) - 1));
+            const double term = diff[row][j] * det[mask & ~(1u << j)];
+            d += (row + position) % 2 ? -term : term;
+            q += std::abs(diff[row][j]) * perm[mask & ~(1u << j)];
+        }
+        det[mask] = d;
+        perm[mask] = q;
+    }
+    const unsigned full = (1u << n) - 1;
+    const double bound = (n * n + 2 * n + 2) * 1.01 * std::ldexp(1.0, -53) * perm[full] + 1e-300;
+    if (det[full] > bound) return 1;
+    if (det[full] < -bound) return -1;
+    return exact_orientation(p, n, axes);
+}
+
+// Exact feasibility of { x >= 0 : M x = b } by phase one of the simplex method (an artificial
+// variable per row, Bland's rule, so it terminates), M given row-major as rows x cols.
+bool feasible(std::vector<mpq_class> m, std::vector<mpq_class> b, int rows, int cols) {
+    const int width = cols + rows + 1;  // variables, artificials, right-hand side
+    std::vector<mpq_class> t(static_cast<size_t>(rows + 1) * width);
+    auto at = [&](int i, int j) -> mpq_class& { return t[static_cast<size_t>(i) * width + j]; };
+    std::vector<int> basis(rows);
+    for (int i = 0; i < rows; ++i) {
+        const int flip = b[i] < 0 ? -1 : 1;  // right-hand sides >= 0
+        for (int j = 0; j < cols; ++j) at(i, j) = flip * m[static_cast<size_t>(i) * cols + j];
+        at(i, cols + i) = 1;
+        at(i, width - 1) = flip * b[i];
+        basis[i] = cols + i;
+    }
+    for (int i = 0; i < rows; ++i)  // cost row: minus the sum of the rows, for the artificials' sum
+        for (int j = 0; j < cols; ++j) at(rows, j) -= at(i, j);
+    for (int i = 0; i < rows; ++i) at(rows, width - 1) -= at(i, width - 1);
+    for (;;) {
+        int enter = -1;
+        for (int j = 0; j < cols + rows && enter < 0; ++j)
+            if (at(rows, j) < 0) enter = j;
+        if (enter < 0) break;
+        int leave = -1;
+        mpq_class best;
+        for (int i = 0; i < rows; ++i) {
+            if (at(i, enter) <= 0) continue;
+            const mpq_class ratio = at(i, width - 1) / at(i, enter);
+            if (leave < 0 || ratio < best || (ratio == best && basis[i] < basis[leave])) leave = i, best = ratio;
+        }
+        const mpq_class pivot = at(leave, enter);  // bounded below by 0, so some row qualifies
+        for (int j = 0; j < width; ++j) at(leave, j) /= pivot;
+        for (int i = 0; i <= rows; ++i) {
+            if (i == leave || at(i, enter) == 0) continue;
+            const mpq_class f = at(i, enter);
+            for (int j = 0; j < width; ++j) at(i, j) -= f * at(leave, j);
+        }
+        basis[leave] = enter;
+    }
+    return at(rows, width - 1) == 0;
+}
+
+class Checker {
+public:
+    explicit Checker(const Mesh& mesh) : mesh_(mesh), d_(mesh.dim) {
+        for (int a = 0; a < d_; ++a) all_axes_[a] = a;
+    }
+
+    const float* point(uint64_t v) const { return mesh_.positions.data() + v * d_; }
+    const uint64_t* simplex(uint64_t s) const { return mesh_.simplices.data() + s * d_; }
+
+    // Affinely dependent vertices: every projection that drops one axis is flat as well.
+    bool degenerate(uint64_t s) const {
+        PointList p{};
+        for (int i = 0; i < d_; ++i) p[i] = point(simplex(s)[i]);
+        for (int drop = 0; drop < d_; ++drop) {
+            int axes[kMaxGridDim];
+            for (int a = 0, k = 0; a < d_; ++a)
+                if (a != drop) axes[k++] = a;
+            if (orientation(p, d_ - 1, axes) != 0) return false;
+        }
+        return true;
+    }
+
+    bool intersect(uint64_t s, uint64_t t) const {
+        std::vector<uint64_t> shared, a, b;
+        split(s, t, shared, a, b);
+        if (a.empty() || b.empty() || !reduce_by_axis_planes(shared, a, b)) return false;
+        if (strictly_one_side(s, b) || strictly_one_side(t, a)) return false;
+        ++linear_programs;
+        return meet_beyond_shared(shared, a, b);
+    }
+
+    mutable int64_t linear_programs = 0;
+
+private:
+    void split(uint64_t s, uint64_t t, std::vector<uint64_t>& shared, std::vector<uint64_t>& a, std::vector<uint64_t>& b) const {
+        const uint64_t *vs = simplex(s), *vt = simplex(t);
+        for (int i = 0; i < d_; ++i) (std::find(vt, vt + d_, vs[i]) != vt + d_ ? shared : a).push_back(vs[i]);
+        for (int i = 0; i < d_; ++i)
+            if (std::find(vs, vs + d_, vt[i]) == vs + d_) b.push_back(vt[i]);
+    }
+
+    // Step 1 of the note: false when the faces are found legal (or apart).
+    bool reduce_by_axis_planes(const std::vector<uint64_t>& shared, std::vector<uint64_t>& a, std::vector<uint64_t>& b) const {
+        for (bool changed = true; changed;) {
+            changed = false;
+            for (int axis = 0; axis < d_; ++axis) {
+                const auto [lo_a, hi_a] = extent(shared, a, axis);
+                const auto [lo_b, hi_b] = extent(shared, b, axis);
+                if (hi_a < lo_b || hi_b < lo_a) return false;
+                const float c = hi_a == lo_b ? hi_a : hi_b == lo_a ? hi_b : NAN;
+                if (std::isnan(c)) continue;
+                changed |= keep_on_plane(a, axis, c) | keep_on_plane(b, axis, c);
+                if (a.empty() || b.empty()) return false;
+            }
+        }
+        return true;
+    }
+
+    std::pair<float, float> extent(const std::vector<uint64_t>& shared, const std::vector<uint64_t>& own, int axis) const {
+        float lo = INFINITY, hi = -INFINITY;
+        for (const auto* list : {&shared, &own})
+            for (uint64_t v : *list) lo = std::min(lo, point(v)[axis]), hi = std::max(hi, point(v)[axis]);
+        return {lo, hi};
+    }
+
+    bool keep_on_plane(std::vector<uint64_t>& vertices, int axis, float c) const {
+        const size_t before = vertices.size();
+        std::erase_if(vertices, [&](uint64_t v) { return point(v)[axis] != c; });
+        return vertices.size() != before;
+    }
+
+    // Step 2: the vertices all strictly on one side of simplex s's hyperplane.
+    bool strictly_one_side(uint64_t s, const std::vector<uint64_t>& vertices) const {
+        PointList p{};
+        for (int i = 0; i < d_; ++i) p[i] = point(simplex(s)[i]);
+        int first = 0;
+        for (uint64_t v : vertices) {
+            p[d_] = point(v);
+            const int side = orientation(p, d_, all_axes_.data());
+            if (side == 0 || (first && side != first)) return false;
+            first = side;
+        }
+        return true;
+    }
+
+    // Step 3: the linear program over nu+ - nu- (shared), alpha (a), beta (b).
+    bool meet_beyond_shared(const std::vector<uint64_t>& shared, const std::vector<uint64_t>& a, const std::vector<uint64_t>& b) const {
+        const int rows = d_ + 2, cols = static_cast<int>(2 * shared.size() + a.size() + b.size());
+        std::vector<mpq_class> m(static_cast<size_t>(rows) * cols), rhs(rows);
+        int col = 0;
+        auto column = [&](uint64_t v, int sign, bool weighted) {
+            for (int k = 0; k < d_; ++k) m[static_cast<size_t>(k) * cols + col] = sign * mpq_class(double(point(v)[k]));
+            m[static_cast<size_t>(d_) * cols + col] = sign;
+            if (weighted) m[static_cast<size_t>(d_ + 1) * cols + col] = 1;
+            ++col;
+        };
+        for (uint64_t v : shared) column(v, 1, false), column(v, -1, false);
+        for (uint64_t v : a) column(v, 1, true);
+        for (uint64_t v : b) column(v, -1, true);
+        rhs[d_ + 1] = 1;
+        return feasible(std::move(m), std::move(rhs), rows, cols);
+    }
+
+    const Mesh& mesh_;
+    int d_;
+    std::array<int, kMaxGridDim> all_axes_{};
+};
+
+void check_mesh(const Mesh& mesh) {
+    if (mesh.dim < 1 || mesh.dim > kMaxGridDim) throw std::invalid_argument("self-intersections: dimension " + std::to_string(mesh.dim) + " is not 1 to 6");
+    for (float x : mesh.positions)
+        if (!std::isfinite(x)) throw std::invalid_argument("self-intersections: a vertex position is not finite");
+    for (uint64_t v : mesh.simplices)
+        if (v >= mesh.num_vertices()) throw std::invalid_argument("self-intersections: a simplex names vertex " + std::to_string(v) + " of " + std::to_string(mesh.num_vertices()));
+}
+
+// Bounding boxes and the bucket grid of the design note.
+struct Buckets {
+    std::vector<float> lo, hi;            // per simplex and axis
+    std::vector<uint64_t> order;          // simplices sorted by bucket key
+    std::vector<int64_t> key;             // per simplex
+    std::unordered_map<int64_t, std::pair<size_t, size_t>> runs;  // key -> [begin, end) in order
+    std::array<int64_t, kMaxGridDim> stride{};
+};
+
+void make_boxes(const Mesh& mesh, Buckets& g) {
+    const int d = mesh.dim;
+    const size_t n = mesh.num_simplices();
+    g.lo.assign(n * d, INFINITY);
+    g.hi.assign(n * d, -INFINITY);
+    for (size_t s = 0; s < n; ++s)
+        for (int i = 0; i < d; ++i)
+            for (int a = 0; a < d; ++a) {
+                const float x = mesh.positions[mesh.simplices[s * d + i] * d + a];
+                g.lo[s * d + a] = std::min(g.lo[s * d + a], x);
+                g.hi[s * d + a] = std::max(g.hi[s * d + a], x);
+            }
+}
+
+void make_buckets(const Mesh& mesh, Buckets& g) {
+    const int d = mesh.dim;
+    const size_t n = mesh.num_simplices();
+    std::array<double, kMaxGridDim> origin, width, span;
+    for (int a = 0; a < d; ++a) {
+        double lo = INFINITY, hi = -INFINITY, w = 0;
+        for (size_t s = 0; s < n; ++s) lo = std::min(lo, double(g.lo[s * d + a])), hi = std::max(hi, double(g.hi[s * d + a])),
+                                       w = std::max(w, double(g.hi[s * d + a]) - g.lo[s * d + a]);
+        origin[a] = lo, span[a] = hi - lo, width[a] = w > 0 ? 1.001 * w : 1;
+    }
+    // Counts per axis with a bucket of margin on each side, so that key +- stride never wraps;
+    // wider buckets where their product would not fit.
+    for (;;) {
+        double total = 1;
+        for (int a = 0; a < d; ++a) total *= std::floor(span[a] / width[a]) + 3;
+        if (total < 0x1p62) break;
+        for (int a = 0; a < d; ++a) width[a] *= 2;
+    }
+    int64_t stride = 1;
+    for (int a = 0; a < d; ++a) g.stride[a] = stride, stride *= static_cast<int64_t>(std::floor(span[a] / width[a])) + 3;
+    g.key.resize(n);
+    for (size_t s = 0; s < n; ++s) {
+        int64_t k = 0;
+        for (int a = 0; a < d; ++a) k += (static_cast<int64_t>(std::floor((g.lo[s * d + a] - origin[a]) / width[a])) + 1) * g.stride[a];
+        g.key[s] = k;
+    }
+    g.order.resize(n);
+    for (size_t s = 0; s < n; ++s) g.order[s] = s;
+    std::stable_sort(g.order.begin(), g.order.end(), [&](uint64_t x, uint64_t y) { return g.key[x] < g.key[y]; });
+    for (size_t i = 0; i < n;) {
+        size_t j = i;
+        while (j < n && g.key[g.order[j]] == g.key[g.order[i]]) ++j;
+        g.runs.emplace(g.key[g.order[i]], std::pair{i, j});
+        i = j;
+    }
+}
+
+bool boxes_meet(const Buckets& g, int d, uint64_t s, uint64_t t) {
+    for (int a = 0; a < d; ++a)
+        if (g.hi[s * d + a] < g.lo[t * d + a] || g.hi[t * d + a] < g.lo[s * d + a]) return false;
+    return true;
+}
+
+}  // namespace
+
+bool simplices_intersect(const Mesh& mesh, uint64_t s, uint64_t t) {
+    check_mesh(mesh);
+    return Checker(mesh).intersect(s, t);
+}
+
+IntersectionReport find_self_intersections(const Mesh& mesh, size_t examples) {
+    check_mesh(mesh);
+    IntersectionReport r;
+    const int d = mesh.dim;
+    const size_t n = mesh.num_simplices();
+    const Checker checker(mesh);
+    std::vector<uint8_t> flat(n);
+    for (size_t s = 0; s < n; ++s) {
+        flat[s] = checker.degenerate(s);
+        if (flat[s] && r.degenerate.size() < examples) r.degenerate.push_back(s);
+        r.degenerate_simplices += flat[s];
+    }
+    Buckets g;
+    make_boxes(mesh, g);
+    make_buckets(mesh, g);
+    auto test = [&](uint64_t s, uint64_t t) {
+        if (!boxes_meet(g, d, s, t)) return;
+        ++r.candidate_pairs;
+        if (flat[s] || flat[t] || !checker.intersect(s, t)) return;
+        ++r.intersecting_pairs;
+        if (r.pairs.size() < examples) r.pairs.emplace_back(std::min(s, t), std::max(s, t));
+    };
+    int offsets = 1;
+    for (int a = 0; a < d; ++a) offsets *= 3;
+    // Each unordered pair of buckets once, from the one with the smaller key; buckets in key
+    // order, so that the pairs listed do not depend on the hash map.
+    for (size_t begin = 0; begin < n;) {
+        const int64_t key = g.key[g.order[begin]];
+        const auto run = g.runs.at(key);
+        begin = run.second;
+        for (int o = 0; o < offsets; ++o) {
+            int64_t other = key;
+            for (int a = 0, rest = o; a < d; ++a, rest /= 3) other += (rest % 3 - 1) * g.stride[a];
+            if (other < key) continue;
+            const auto it = g.runs.find(other);
+            if (it == g.runs.end()) continue;
+            for (size_t i = run.first; i < run.second; ++i)
+                for (size_t j = other == key ? i + 1 : it->second.first; j < it->second.second; ++j) test(g.order[i], g.order[j]);
+        }
+    }
+    r.linear_programs = checker.linear_programs;
+    return r;
+}
+
+}  // namespace isohull
