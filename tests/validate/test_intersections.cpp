@@ -118,9 +118,11 @@ TEST(SelfIntersections, DegenerateSimplicesAreCounted) {
     EXPECT_EQ(r.degenerate[0], 0u);
     EXPECT_EQ(r.intersecting_pairs, 0);
     EXPECT_FALSE(r.ok());
-    // A nearly flat one is not: one unit off the line at 2^23, which the double filter leaves to GMP.
-    const float big = 16777216.0f;
-    const Mesh thin = point_mesh({{0, 0, 0}, {big, big, big}, {big / 2, big / 2, big / 2 + 1}}, {0, 1, 2});
+    // Nearly flat ones are not: a tetrahedron in R^4 whose four 3x3 minors (about 2^23) are
+    // all within the double filter's bound (the products reach 2^70), so that GMP decides.
+    const Mesh thin = point_mesh({{0, 0, 0, 0}, {10384798, 9482673, 11492016, 12365257}, {10384798, 9482672, 11492017, 12365258},
+                                  {10384798, 9482673, 11492017, 12365258}},
+                                 {0, 1, 2, 3});
     EXPECT_EQ(find_self_intersections(thin).degenerate_simplices, 0);
     EXPECT_THROW(find_self_intersections(point_mesh({{0, NAN}, {1, 1}}, {0, 1})), std::invalid_argument);
     EXPECT_THROW(find_self_intersections(point_mesh({{0, 0}, {1, 1}}, {0, 2})), std::invalid_argument);
