@@ -46,7 +46,10 @@ if(ISOHULL_BUILD_BENCHMARKS)
   target_link_libraries(isohull-bench-writers PRIVATE isohull_cpu isohull_io)
   add_executable(isohull-bench-slice bench/bench_slice.cpp)
   target_link_libraries(isohull-bench-slice PRIVATE isohull_slice isohull_cpu benchmark::benchmark)
-  set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
+  # The §2.2 self-intersection experiment (tests/README.md): a program run by hand, not a test.
+  add_executable(isohull-intersection-experiment bench/intersection_experiment.cpp)
+  target_link_libraries(isohull-intersection-experiment PRIVATE isohull_cpu isohull_validate)
+  set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers isohull-intersection-experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
 endif()
 
 add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp cpu/test_rectilinear.cpp)

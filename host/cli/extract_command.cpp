@@ -18,6 +18,7 @@
 #include <isohull/io/volume.hpp>
 #include <isohull/slice/mesh_file.hpp>
 #include <isohull/slice/slice.hpp>
+#include <isohull/validate/intersections.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 #include "frames.hpp"
 #include "parse.hpp"
@@ -44,6 +45,7 @@ struct ExtractArgs {
     std::optional<int64_t> frames;  // --frames: write that many time slices to the --out pattern
     bool stats = false;
     bool validate = false;
+    bool check_intersections = false;
     bool quiet = false;
     bool pure_hull = false;
     bool normals = false;
@@ -104,13 +106,14 @@ bool is_sliceable(const std::string& path) {
 
 // What --stats prints besides the mesh's counts.
 struct RunSummary {
-    double iso = 0, read_seconds = 0, seconds = 0, validate_seconds = 0, write_seconds = 0;
+    double iso = 0, read_seconds = 0, seconds = 0, validate_seconds = 0, intersection_seconds = 0, write_seconds = 0;
     std::string backend, device;
     std::optional<VulkanPassTimes> gpu;
     ExtractStats extract;
     int dim = 0;
     size_t vertices = 0, simplices = 0;
     std::optional<MeshReport> report;
+    std::optional<IntersectionReport> intersections;  // --check-intersections, of the extracted mesh
     std::vector<TimeSlice> slices;  // --at-t, --frames: what was written instead of the mesh
 };
 
@@ -143,6 +146,9 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
                     r.validate_seconds, report->simplicial_complex ? "true" : "false", report->pseudo_manifold && report->vertex_links ? "true" : "false",
                     report->oriented ? "true" : "false", report->boundary_on_grid_boundary ? "true" : "false",
                     static_cast<long long>(report->boundary_ridges), static_cast<long long>(report->euler_characteristic));
+    if (const auto& x = r.intersections)
+        std::printf(",\"intersection_seconds\":%.6f,\"intersecting_pairs\":%lld,\"degenerate_simplices\":%lld", r.intersection_seconds,
+                    static_cast<long long>(x->intersecting_pairs), static_cast<long long>(x->degenerate_simplices));
     std::printf("}\n");
 }
 
@@ -210,6 +216,11 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
         r.report = validate_mesh(mesh, volume.shape, missing_vertices(volume.field()));
         r.validate_seconds = seconds_since(t_validate);
     }
+    if (a.check_intersections) {
+        const auto t_check = std::chrono::steady_clock::now();
+        r.intersections = find_self_intersections(mesh, 1);
+        r.intersection_seconds = seconds_since(t_check);
+    }
 
     const auto t_write = std::chrono::steady_clock::now();
     if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
@@ -249,6 +260,20 @@ void check_slicing(const ExtractArgs& a) {
     }
 }
 
+// --check-intersections: the counts on stderr, and a failure (exit 1) naming the first pair.
+void report_intersections(const IntersectionReport& x, bool quiet) {
+    if (!quiet)
+        std::fprintf(stderr, "isohull: %lld self-intersecting pairs of simplices, %lld degenerate simplices (%lld pairs tested)\n",
+                     static_cast<long long>(x.intersecting_pairs), static_cast<long long>(x.degenerate_simplices),
+                     static_cast<long long>(x.candidate_pairs));
+    if (!x.pairs.empty())
+        throw std::runtime_error("self-intersections: " + std::to_string(x.intersecting_pairs) + " pairs of simplices meet beyond their shared face (first: " +
+                                 std::to_string(x.pairs[0].first) + " and " + std::to_string(x.pairs[0].second) + ")");
+    if (!x.degenerate.empty())
+        throw std::runtime_error("self-intersections: " + std::to_string(x.degenerate_simplices) + " degenerate simplices (first: " +
+                                 std::to_string(x.degenerate[0]) + ")");
+}
+
 void run_extract(const ExtractArgs& a) {
     if (a.iso.empty()) throw std::invalid_argument("--iso is required");
     RunSummary r;
@@ -267,6 +292,7 @@ void run_extract(const ExtractArgs& a) {
     if (a.stats) print_stats(a, r);
     if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + r.report->problem);
     if (const std::string failed = first_failure(r.slices); !failed.empty()) throw std::runtime_error("validation failed: " + failed);
+    if (r.intersections) report_intersections(*r.intersections, a.quiet || a.stats);
     if (!a.quiet && !a.stats && a.frames)
         std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s, %lld slices -> %s\n", r.vertices, r.simplices, r.dim, r.seconds,
                      static_cast<long long>(*a.frames), frames_summary(FramePattern(a.out), a.out).c_str());
@@ -329,6 +355,8 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--frames", args->frames, "write N time slices evenly spaced over the last axis, first to last, to the --out pattern (and a .pvd collection for .vtu)");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, and seconds for reading (read_seconds), extraction (seconds), normals and writing (write_seconds) and the whole process (wall_seconds)");
     cmd->add_flag("--validate", args->validate, "check the mesh (simplicial complex, manifold, orientation, boundary); exit 1 if it fails");
+    cmd->add_flag("--check-intersections", args->check_intersections,
+                  "check exactly that no two simplices of the mesh meet beyond their shared face (nor is any flat); print the count, exit 1 if any");
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();
     cmd->add_flag("--normals", args->normals, "3D: per-vertex normals (negated gradient) in .ply and .obj output");
     cmd->add_flag("--pure-hull", args->pure_hull, "tables without the opposite-corner exception (see README)");

@@ -63,6 +63,24 @@ namespace {
 constexpr int kMaxPoints = kMaxGridDim + 1;
 using PointList = std::array<const float*, kMaxPoints>;
 
+// A few vertex indices, without the heap: a pair is tested in well under a microsecond.
+struct Vertices {
+    std::array<uint64_t, kMaxGridDim> v{};
+    int n = 0;
+    void push_back(uint64_t x) { v[n++] = x; }
+    bool empty() const { return n == 0; }
+    int size() const { return n; }
+    const uint64_t* begin() const { return v.data(); }
+    const uint64_t* end() const { return v.data() + n; }
+};
+
+// A float as an integer times 2^exponent (24 bits of mantissa); 0 for 0.
+std::pair<long, int> split_float(float x) {
+    int e = 0;
+    const float m = std::frexp(x, &e);
+    return {static_cast<long>(std::ldexp(m, 24)), e - 24};
+}
+
 // sign det [[p_i restricted to axes, 1]] for n + 1 points, n axes, exactly: each column of
 // coordinates scaled by a power of two (which keeps the sign) into integers, then fraction-free
 // elimination.
@@ -71,16 +89,12 @@ int exact_orientation(const PointList& p, int n, const int* axes) {
     std::array<mpz_class, kMaxPoints * kMaxPoints> a;
     for (int k = 0; k < n; ++k) {
         int low = std::numeric_limits<int>::max();
+        for (int i = 0; i < m; ++i)
+            if (p[i][axes[k]] != 0) low = std::min(low, split_float(p[i][axes[k]]).second);
         for (int i = 0; i < m; ++i) {
-            int e = 0;
-            std::frexp(p[i][axes[k]], &e);
-            if (p[i][axes[k]] != 0) low = std::min(low, e - 24);
-        }
-        for (int i = 0; i < m; ++i) {
-            int e = 0;
-            const float m0 = std::frexp(p[i][axes[k]], &e);
-            a[i * m + k] = static_cast<long>(std::ldexp(m0, 24));  // exact: a float has 24 bits
-            if (m0 != 0) mpz_mul_2exp(a[i * m + k].get_mpz_t(), a[i * m + k].get_mpz_t(), e - 24 - low);
+            const auto [mantissa, e] = split_float(p[i][axes[k]]);
+            a[i * m + k] = mantissa;
+            if (mantissa != 0) mpz_mul_2exp(a[i * m + k].get_mpz_t(), a[i * m + k].get_mpz_t(), e - low);
         }
     }
     for (int i = 0; i < m; ++i) a[i * m + n] = 1;
@@ -116,14 +130,19 @@ int orientation(const PointList& p, int n, const int* axes) {
     double diff[kMaxGridDim][kMaxGridDim];
     for (int i = 0; i < n; ++i)
         for (int k = 0; k < n; ++k) diff[i][k] = double(p[i + 1][axes[k]]) - double(p[0][axes[k]]);
+    static constexpr auto popcount = [] {
+        std::array<uint8_t, 1 << kMaxGridDim> b{};
+        for (unsigned i = 0; i < b.size(); ++i) b[i] = static_cast<uint8_t>(std::popcount(i));
+        return b;
+    }();
     std::array<double, 1 << kMaxGridDim> det{}, perm{};
     det[0] = perm[0] = 1;
     for (unsigned mask = 1; mask < (1u << n); ++mask) {
-        const int row = std::popcount(mask) - 1;
+        const int row = popcount[mask] - 1;
         double d = 0, q = 0;
         for (unsigned bits = mask; bits; bits &= bits - 1) {
             const int j = std::countr_zero(bits);
-            const int position = std::popcount(mask & ((1u << j) - 1));
+            const int position = popcount[mask & ((1u << j) - 1)];
             const double term = diff[row][j] * det[mask & ~(1u << j)];
             d += (row + position) % 2 ? -term : term;
             q += std::abs(diff[row][j]) * perm[mask & ~(1u << j)];
@@ -138,45 +157,55 @@ int orientation(const PointList& p, int n, const int* axes) {
     return exact_orientation(p, n, axes);
 }
 
-// Exact feasibility of { x >= 0 : M x = b } by phase one of the simplex method (an artificial
-// variable per row, Bland's rule, so it terminates), M given row-major as rows x cols.
-bool feasible(std::vector<mpq_class> m, std::vector<mpq_class> b, int rows, int cols) {
+// Exact feasibility of { x >= 0 : M x = b } for integer M and b >= 0 (row-major, rows x cols):
+// phase one of the simplex method, an artificial variable per row, Bland's rule (so it
+// terminates), in Edmonds' integer-preserving form: the tableau is kept as D times the true
+// one, D the last pivot (positive, as the ratio test pivots on positive entries), each update
+// (p T_ij - T_ic T_rj) / D_old an exact division. No fractions, no gcds.
+bool feasible(const std::vector<mpz_class>& m, const std::vector<mpz_class>& b, int rows, int cols) {
     const int width = cols + rows + 1;  // variables, artificials, right-hand side
-    std::vector<mpq_class> t(static_cast<size_t>(rows + 1) * width);
-    auto at = [&](int i, int j) -> mpq_class& { return t[static_cast<size_t>(i) * width + j]; };
+    std::vector<mpz_class> t(static_cast<size_t>(rows + 1) * width);
+    auto at = [&](int i, int j) -> mpz_class& { return t[static_cast<size_t>(i) * width + j]; };
     std::vector<int> basis(rows);
     for (int i = 0; i < rows; ++i) {
-        const int flip = b[i] < 0 ? -1 : 1;  // right-hand sides >= 0
-        for (int j = 0; j < cols; ++j) at(i, j) = flip * m[static_cast<size_t>(i) * cols + j];
+        for (int j = 0; j < cols; ++j) at(i, j) = m[static_cast<size_t>(i) * cols + j];
         at(i, cols + i) = 1;
-        at(i, width - 1) = flip * b[i];
+        at(i, width - 1) = b[i];
         basis[i] = cols + i;
     }
     for (int i = 0; i < rows; ++i)  // cost row: minus the sum of the rows, for the artificials' sum
         for (int j = 0; j < cols; ++j) at(rows, j) -= at(i, j);
     for (int i = 0; i < rows; ++i) at(rows, width - 1) -= at(i, width - 1);
+    mpz_class scale = 1, product;
     for (;;) {
         int enter = -1;
         for (int j = 0; j < cols + rows && enter < 0; ++j)
-            if (at(rows, j) < 0) enter = j;
+            if (sgn(at(rows, j)) < 0) enter = j;
         if (enter < 0) break;
         int leave = -1;
-        mpq_class best;
         for (int i = 0; i < rows; ++i) {
-            if (at(i, enter) <= 0) continue;
-            const mpq_class ratio = at(i, width - 1) / at(i, enter);
-            if (leave < 0 || ratio < best || (ratio == best && basis[i] < basis[leave])) leave = i, best = ratio;
+            if (sgn(at(i, enter)) <= 0) continue;
+            if (leave < 0) {
+                leave = i;
+                continue;
+            }
+            // ratio_i < ratio_leave, both denominators positive
+            const int c = cmp(at(i, width - 1) * at(leave, enter), at(leave, width - 1) * at(i, enter));
+            if (c < 0 || (c == 0 && basis[i] < basis[leave])) leave = i;
         }
-        const mpq_class pivot = at(leave, enter);  // bounded below by 0, so some row qualifies
-        for (int j = 0; j < width; ++j) at(leave, j) /= pivot;
+        const mpz_class pivot = at(leave, enter);  // bounded below by 0, so some row qualifies
         for (int i = 0; i <= rows; ++i) {
-            if (i == leave || at(i, enter) == 0) continue;
-            const mpq_class f = at(i, enter);
-            for (int j = 0; j < width; ++j) at(i, j) -= f * at(leave, j);
+            if (i == leave) continue;
+            const mpz_class f = at(i, enter);
+            for (int j = 0; j < width; ++j) {
+                product = pivot * at(i, j) - f * at(leave, j);
+                mpz_divexact(at(i, j).get_mpz_t(), product.get_mpz_t(), scale.get_mpz_t());
+            }
         }
+        scale = pivot;
         basis[leave] = enter;
     }
-    return at(rows, width - 1) == 0;
+    return sgn(at(rows, width - 1)) == 0;
 }
 
 class Checker {
@@ -202,7 +231,7 @@ public:
     }
 
     bool intersect(uint64_t s, uint64_t t) const {
-        std::vector<uint64_t> shared, a, b;
+        Vertices shared, a, b;
         split(s, t, shared, a, b);
         if (a.empty() || b.empty() || !reduce_by_axis_planes(shared, a, b)) return false;
         if (strictly_one_side(s, b) || strictly_one_side(t, a)) return false;
@@ -213,7 +242,7 @@ public:
     mutable int64_t linear_programs = 0;
 
 private:
-    void split(uint64_t s, uint64_t t, std::vector<uint64_t>& shared, std::vector<uint64_t>& a, std::vector<uint64_t>& b) const {
+    void split(uint64_t s, uint64_t t, Vertices& shared, Vertices& a, Vertices& b) const {
         const uint64_t *vs = simplex(s), *vt = simplex(t);
         for (int i = 0; i < d_; ++i) (std::find(vt, vt + d_, vs[i]) != vt + d_ ? shared : a).push_back(vs[i]);
         for (int i = 0; i < d_; ++i)
@@ -221,7 +250,7 @@ private:
     }
 
     // Step 1 of the note: false when the faces are found legal (or apart).
-    bool reduce_by_axis_planes(const std::vector<uint64_t>& shared, std::vector<uint64_t>& a, std::vector<uint64_t>& b) const {
+    bool reduce_by_axis_planes(const Vertices& shared, Vertices& a, Vertices& b) const {
         for (bool changed = true; changed;) {
             changed = false;
             for (int axis = 0; axis < d_; ++axis) {
@@ -237,21 +266,23 @@ private:
         return true;
     }
 
-    std::pair<float, float> extent(const std::vector<uint64_t>& shared, const std::vector<uint64_t>& own, int axis) const {
+    std::pair<float, float> extent(const Vertices& shared, const Vertices& own, int axis) const {
         float lo = INFINITY, hi = -INFINITY;
         for (const auto* list : {&shared, &own})
             for (uint64_t v : *list) lo = std::min(lo, point(v)[axis]), hi = std::max(hi, point(v)[axis]);
         return {lo, hi};
     }
 
-    bool keep_on_plane(std::vector<uint64_t>& vertices, int axis, float c) const {
-        const size_t before = vertices.size();
-        std::erase_if(vertices, [&](uint64_t v) { return point(v)[axis] != c; });
-        return vertices.size() != before;
+    bool keep_on_plane(Vertices& vertices, int axis, float c) const {
+        const int before = vertices.n;
+        vertices.n = 0;
+        for (int i = 0; i < before; ++i)
+            if (point(vertices.v[i])[axis] == c) vertices.v[vertices.n++] = vertices.v[i];
+        return vertices.n != before;
     }
 
     // Step 2: the vertices all strictly on one side of simplex s's hyperplane.
-    bool strictly_one_side(uint64_t s, const std::vector<uint64_t>& vertices) const {
+    bool strictly_one_side(uint64_t s, const Vertices& vertices) const {
         PointList p{};
         for (int i = 0; i < d_; ++i) p[i] = point(simplex(s)[i]);
         int first = 0;
@@ -264,22 +295,33 @@ private:
         return true;
     }
 
-    // Step 3: the linear program over nu+ - nu- (shared), alpha (a), beta (b).
-    bool meet_beyond_shared(const std::vector<uint64_t>& shared, const std::vector<uint64_t>& a, const std::vector<uint64_t>& b) const {
-        const int rows = d_ + 2, cols = static_cast<int>(2 * shared.size() + a.size() + b.size());
-        std::vector<mpq_class> m(static_cast<size_t>(rows) * cols), rhs(rows);
-        int col = 0;
-        auto column = [&](uint64_t v, int sign, bool weighted) {
-            for (int k = 0; k < d_; ++k) m[static_cast<size_t>(k) * cols + col] = sign * mpq_class(double(point(v)[k]));
-            m[static_cast<size_t>(d_) * cols + col] = sign;
-            if (weighted) m[static_cast<size_t>(d_ + 1) * cols + col] = 1;
-            ++col;
-        };
-        for (uint64_t v : shared) column(v, 1, false), column(v, -1, false);
-        for (uint64_t v : a) column(v, 1, true);
-        for (uint64_t v : b) column(v, -1, true);
+    // Step 3: the linear program over nu+ - nu- (shared), alpha (a), beta (b). Each coordinate
+    // row is scaled by a power of two into integers, which changes no solution.
+    bool meet_beyond_shared(const Vertices& shared, const Vertices& a, const Vertices& b) const {
+        const int rows = d_ + 2, cols = 2 * shared.size() + a.size() + b.size();
+        std::vector<uint64_t> column_vertex;
+        std::vector<int> column_sign;
+        for (uint64_t v : shared) column_vertex.push_back(v), column_vertex.push_back(v), column_sign.push_back(1), column_sign.push_back(-1);
+        for (uint64_t v : a) column_vertex.push_back(v), column_sign.push_back(1);
+        for (uint64_t v : b) column_vertex.push_back(v), column_sign.push_back(-1);
+        std::vector<mpz_class> m(static_cast<size_t>(rows) * cols), rhs(rows);
+        for (int k = 0; k < d_; ++k) {
+            int low = std::numeric_limits<int>::max();
+            for (uint64_t v : column_vertex)
+                if (point(v)[k] != 0) low = std::min(low, split_float(point(v)[k]).second);
+            for (int j = 0; j < cols; ++j) {
+                const auto [mantissa, e] = split_float(point(column_vertex[j])[k]);
+                mpz_class& x = m[static_cast<size_t>(k) * cols + j];
+                x = column_sign[j] * mantissa;
+                if (mantissa != 0) mpz_mul_2exp(x.get_mpz_t(), x.get_mpz_t(), e - low);
+            }
+        }
+        for (int j = 0; j < cols; ++j) {
+            m[static_cast<size_t>(d_) * cols + j] = column_sign[j];
+            m[static_cast<size_t>(d_ + 1) * cols + j] = j >= 2 * shared.size();  // alpha and beta sum to 1
+        }
         rhs[d_ + 1] = 1;
-        return feasible(std::move(m), std::move(rhs), rows, cols);
+        return feasible(m, rhs, rows, cols);
     }
 
     const Mesh& mesh_;

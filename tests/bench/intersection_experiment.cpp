@@ -1,0 +1,113 @@
+// The experiment of the paper's §2.2 conjecture: do the table-driven isosurfaces, built on edge
+// midpoints and then moved to the interpolated positions, intersect themselves in 4D and up?
+// Many small grids of values uniform in [0, 1) at several isovalues, with the default and the
+// pure-hull tables, each mesh checked exactly (find_self_intersections). Prints one JSON object
+// per table and, for each mesh that fails, the grid's size, seed and isovalue and the first
+// pair (the cells its simplices lie in), so that it can be reproduced and shrunk.
+//
+//   isohull-intersection-experiment DIM N GRIDS [SEED] [ISO,ISO,..]
+// N vertices per axis; GRIDS grids per table (seeds SEED, SEED + 1, ...).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <isohull/cpu/extract.hpp>
+#include <isohull/validate/intersections.hpp>
+
+namespace {
+
+using namespace isohull;
+
+struct Totals {
+    int64_t meshes = 0, cells = 0, active_cells = 0, simplices = 0, candidate_pairs = 0, linear_programs = 0;
+    int64_t intersecting_pairs = 0, degenerate_simplices = 0, failing_meshes = 0;
+    double extract_seconds = 0, check_seconds = 0;
+};
+
+double since(std::chrono::steady_clock::time_point t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); }
+
+// The grid cell (lower corner) of a simplex: its vertices' edges' lower corners, least per axis.
+std::string cell_of(const Mesh& m, const GridShape& g, uint64_t s) {
+    std::vector<int64_t> lo(g.dim, INT64_MAX);
+    for (int i = 0; i < m.dim; ++i) {
+        int64_t v = static_cast<int64_t>(m.edge_of_vertex[m.simplices[s * m.dim + i]] / g.dim);
+        for (int a = 0; a < g.dim; ++a) lo[a] = std::min(lo[a], v % g.size[a]), v /= g.size[a];
+    }
+    std::string out;
+    for (int a = 0; a < g.dim; ++a) out += (a ? "," : "") + std::to_string(lo[a]);
+    return out;
+}
+
+void report_failure(const Mesh& m, const GridShape& g, const IntersectionReport& r, uint64_t seed, double iso, bool pure) {
+    std::printf("{\"failure\":true,\"seed\":%llu,\"iso\":%.9g,\"pure_hull\":%s,\"intersecting_pairs\":%lld,\"degenerate_simplices\":%lld",
+                static_cast<unsigned long long>(seed), iso, pure ? "true" : "false", static_cast<long long>(r.intersecting_pairs),
+                static_cast<long long>(r.degenerate_simplices));
+    if (!r.pairs.empty())
+        std::printf(",\"pair\":[%llu,%llu],\"cells\":[\"%s\",\"%s\"]", static_cast<unsigned long long>(r.pairs[0].first),
+                    static_cast<unsigned long long>(r.pairs[0].second), cell_of(m, g, r.pairs[0].first).c_str(), cell_of(m, g, r.pairs[0].second).c_str());
+    std::printf("}\n");
+    std::fflush(stdout);
+}
+
+void run_table(int dim, int n, int grids, uint64_t seed0, const std::vector<double>& isos, bool pure) {
+    GridShape g;
+    g.dim = dim;
+    for (int a = 0; a < dim; ++a) g.size[a] = n;
+    Totals t;
+    Mesh mesh;
+    ExtractWorkspace workspace;
+    std::vector<float> values(static_cast<size_t>(g.num_vertices()));
+    for (int k = 0; k < grids; ++k) {
+        const uint64_t seed = seed0 + k;
+        std::mt19937_64 rng(seed);
+        for (float& v : values) v = std::uniform_real_distribution<float>(0, 1)(rng);
+        for (double iso : isos) {
+            ExtractStats stats;
+            auto t0 = std::chrono::steady_clock::now();
+            extract_cpu(ScalarField::dense(g, ScalarType::f32, values.data()), {.isovalue = iso, .pure_hull = pure}, {}, mesh, workspace, &stats);
+            t.extract_seconds += since(t0);
+            t0 = std::chrono::steady_clock::now();
+            const IntersectionReport r = find_self_intersections(mesh, 1);
+            t.check_seconds += since(t0);
+            t.meshes++, t.cells += stats.cells, t.active_cells += stats.active_cells, t.simplices += static_cast<int64_t>(mesh.num_simplices());
+            t.candidate_pairs += r.candidate_pairs, t.linear_programs += r.linear_programs;
+            t.intersecting_pairs += r.intersecting_pairs, t.degenerate_simplices += r.degenerate_simplices;
+            if (!r.ok()) ++t.failing_meshes, report_failure(mesh, g, r, seed, iso, pure);
+        }
+    }
+    std::printf("{\"dim\":%d,\"n\":%d,\"grids\":%d,\"seed\":%llu,\"pure_hull\":%s,\"meshes\":%lld,\"cells\":%lld,\"active_cells\":%lld,\"simplices\":%lld,"
+                "\"candidate_pairs\":%lld,\"linear_programs\":%lld,\"intersecting_pairs\":%lld,\"degenerate_simplices\":%lld,\"failing_meshes\":%lld,"
+                "\"extract_seconds\":%.3f,\"check_seconds\":%.3f}\n",
+                dim, n, grids, static_cast<unsigned long long>(seed0), pure ? "true" : "false", static_cast<long long>(t.meshes),
+                static_cast<long long>(t.cells), static_cast<long long>(t.active_cells), static_cast<long long>(t.simplices),
+                static_cast<long long>(t.candidate_pairs), static_cast<long long>(t.linear_programs), static_cast<long long>(t.intersecting_pairs),
+                static_cast<long long>(t.degenerate_simplices), static_cast<long long>(t.failing_meshes), t.extract_seconds, t.check_seconds);
+    std::fflush(stdout);
+}
+
+std::vector<double> parse_isos(const char* text) {
+    std::vector<double> out;
+    std::stringstream in(text);
+    for (std::string item; std::getline(in, item, ',');) out.push_back(std::stod(item));
+    return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 4) {
+        std::fprintf(stderr, "usage: %s DIM N GRIDS [SEED] [ISO,ISO,..] [default|pure|both]\n", argv[0]);
+        return 2;
+    }
+    const int dim = std::atoi(argv[1]), n = std::atoi(argv[2]), grids = std::atoi(argv[3]);
+    const uint64_t seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 1;
+    const std::vector<double> isos = parse_isos(argc > 5 ? argv[5] : "0.25,0.5,0.75");
+    const std::string tables = argc > 6 ? argv[6] : "both";
+    if (tables != "pure") run_table(dim, n, grids, seed, isos, false);
+    if (tables != "default") run_table(dim, n, grids, seed, isos, true);
+    return 0;
+}
