@@ -6,7 +6,8 @@
 // pair (the cells its simplices lie in), so that it can be reproduced and shrunk.
 //
 //   isohull-intersection-experiment DIM N GRIDS [SEED] [ISO,ISO,..]
-// N vertices per axis; GRIDS grids per table (seeds SEED, SEED + 1, ...).
+// N vertices per axis; GRIDS grids per table (seeds SEED, SEED + 1, ...); `midpoints` checks
+// the meshes with their vertices at the edge midpoints instead (the control).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -38,7 +39,10 @@ std::string cell_of(const Mesh& m, const GridShape& g, uint64_t s) {
         for (int a = 0; a < g.dim; ++a) lo[a] = std::min(lo[a], v % g.size[a]), v /= g.size[a];
     }
     std::string out;
-    for (int a = 0; a < g.dim; ++a) out += (a ? "," : "") + std::to_string(lo[a]);
+    for (int a = 0; a < g.dim; ++a) {
+        if (a) out += ',';
+        out += std::to_string(lo[a]);
+    }
     return out;
 }
 
@@ -53,7 +57,18 @@ void report_failure(const Mesh& m, const GridShape& g, const IntersectionReport&
     std::fflush(stdout);
 }
 
-void run_table(int dim, int n, int grids, uint64_t seed0, const std::vector<double>& isos, bool pure) {
+// The same mesh with every vertex at its edge's midpoint, as the table was built: there the
+// patches are the convex hull construction's, which the paper proves embedded, so any pair
+// found there would be the check's error, not the surface's.
+void move_to_midpoints(Mesh& m, const GridShape& g) {
+    for (size_t v = 0; v < m.num_vertices(); ++v) {
+        int64_t lower = static_cast<int64_t>(m.edge_of_vertex[v] / g.dim);
+        const int axis = static_cast<int>(m.edge_of_vertex[v] % g.dim);
+        for (int a = 0; a < g.dim; ++a, lower /= g.size[a - 1]) m.positions[v * g.dim + a] = static_cast<float>(lower % g.size[a]) + (a == axis ? 0.5f : 0.0f);
+    }
+}
+
+void run_table(int dim, int n, int grids, uint64_t seed0, const std::vector<double>& isos, bool pure, bool midpoints) {
     GridShape g;
     g.dim = dim;
     for (int a = 0; a < dim; ++a) g.size[a] = n;
@@ -70,6 +85,7 @@ void run_table(int dim, int n, int grids, uint64_t seed0, const std::vector<doub
             auto t0 = std::chrono::steady_clock::now();
             extract_cpu(ScalarField::dense(g, ScalarType::f32, values.data()), {.isovalue = iso, .pure_hull = pure}, {}, mesh, workspace, &stats);
             t.extract_seconds += since(t0);
+            if (midpoints) move_to_midpoints(mesh, g);
             t0 = std::chrono::steady_clock::now();
             const IntersectionReport r = find_self_intersections(mesh, 1);
             t.check_seconds += since(t0);
@@ -79,10 +95,10 @@ void run_table(int dim, int n, int grids, uint64_t seed0, const std::vector<doub
             if (!r.ok()) ++t.failing_meshes, report_failure(mesh, g, r, seed, iso, pure);
         }
     }
-    std::printf("{\"dim\":%d,\"n\":%d,\"grids\":%d,\"seed\":%llu,\"pure_hull\":%s,\"meshes\":%lld,\"cells\":%lld,\"active_cells\":%lld,\"simplices\":%lld,"
+    std::printf("{\"dim\":%d,\"n\":%d,\"grids\":%d,\"seed\":%llu,\"pure_hull\":%s,\"midpoints\":%s,\"meshes\":%lld,\"cells\":%lld,\"active_cells\":%lld,\"simplices\":%lld,"
                 "\"candidate_pairs\":%lld,\"linear_programs\":%lld,\"intersecting_pairs\":%lld,\"degenerate_simplices\":%lld,\"failing_meshes\":%lld,"
                 "\"extract_seconds\":%.3f,\"check_seconds\":%.3f}\n",
-                dim, n, grids, static_cast<unsigned long long>(seed0), pure ? "true" : "false", static_cast<long long>(t.meshes),
+                dim, n, grids, static_cast<unsigned long long>(seed0), pure ? "true" : "false", midpoints ? "true" : "false", static_cast<long long>(t.meshes),
                 static_cast<long long>(t.cells), static_cast<long long>(t.active_cells), static_cast<long long>(t.simplices),
                 static_cast<long long>(t.candidate_pairs), static_cast<long long>(t.linear_programs), static_cast<long long>(t.intersecting_pairs),
                 static_cast<long long>(t.degenerate_simplices), static_cast<long long>(t.failing_meshes), t.extract_seconds, t.check_seconds);
@@ -100,14 +116,15 @@ std::vector<double> parse_isos(const char* text) {
 
 int main(int argc, char** argv) {
     if (argc < 4) {
-        std::fprintf(stderr, "usage: %s DIM N GRIDS [SEED] [ISO,ISO,..] [default|pure|both]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s DIM N GRIDS [SEED] [ISO,ISO,..] [default|pure|both] [midpoints]\n", argv[0]);
         return 2;
     }
     const int dim = std::atoi(argv[1]), n = std::atoi(argv[2]), grids = std::atoi(argv[3]);
     const uint64_t seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 1;
     const std::vector<double> isos = parse_isos(argc > 5 ? argv[5] : "0.25,0.5,0.75");
     const std::string tables = argc > 6 ? argv[6] : "both";
-    if (tables != "pure") run_table(dim, n, grids, seed, isos, false);
-    if (tables != "default") run_table(dim, n, grids, seed, isos, true);
+    const bool midpoints = argc > 7 && std::string(argv[7]) == "midpoints";
+    if (tables != "pure") run_table(dim, n, grids, seed, isos, false, midpoints);
+    if (tables != "default") run_table(dim, n, grids, seed, isos, true, midpoints);
     return 0;
 }
