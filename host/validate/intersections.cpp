@@ -82,41 +82,48 @@ std::pair<long, int> split_float(float x) {
 }
 
 // sign det [[p_i restricted to axes, 1]] for n + 1 points, n axes, exactly: each column of
-// coordinates scaled by a power of two (which keeps the sign) into integers, then fraction-free
-// elimination.
+// coordinates scaled by a power of two (which keeps the sign) into integers, the first point
+// subtracted from the others (the n x n determinant of the differences is the same), then
+// fraction-free elimination. Most pairs of a structured mesh have exactly flat quadruples
+// (vertices on one grid facet), so this runs often: in place, on scratch kept per thread.
 int exact_orientation(const PointList& p, int n, const int* axes) {
-    const int m = n + 1;
-    std::array<mpz_class, kMaxPoints * kMaxPoints> a;
+    thread_local std::array<mpz_class, kMaxGridDim * kMaxGridDim> a;
+    thread_local mpz_class prev, t, first;
     for (int k = 0; k < n; ++k) {
         int low = std::numeric_limits<int>::max();
-        for (int i = 0; i < m; ++i)
+        for (int i = 0; i <= n; ++i)
             if (p[i][axes[k]] != 0) low = std::min(low, split_float(p[i][axes[k]]).second);
-        for (int i = 0; i < m; ++i) {
+        auto scaled = [&](int i, mpz_class& out) {
             const auto [mantissa, e] = split_float(p[i][axes[k]]);
-            a[i * m + k] = mantissa;
-            if (mantissa != 0) mpz_mul_2exp(a[i * m + k].get_mpz_t(), a[i * m + k].get_mpz_t(), e - low);
+            out = mantissa;
+            if (mantissa != 0) mpz_mul_2exp(out.get_mpz_t(), out.get_mpz_t(), e - low);
+        };
+        scaled(0, first);
+        for (int i = 0; i < n; ++i) {
+            scaled(i + 1, a[i * n + k]);
+            a[i * n + k] -= first;
         }
     }
-    for (int i = 0; i < m; ++i) a[i * m + n] = 1;
     int sign = 1;
-    mpz_class prev = 1;
-    for (int k = 0; k < m - 1; ++k) {
+    prev = 1;
+    for (int k = 0; k < n - 1; ++k) {
         int pivot = k;
-        while (pivot < m && a[pivot * m + k] == 0) ++pivot;
-        if (pivot == m) return 0;
+        while (pivot < n && sgn(a[pivot * n + k]) == 0) ++pivot;
+        if (pivot == n) return 0;
         if (pivot != k) {
-            for (int j = 0; j < m; ++j) std::swap(a[k * m + j], a[pivot * m + j]);
+            for (int j = k; j < n; ++j) mpz_swap(a[k * n + j].get_mpz_t(), a[pivot * n + j].get_mpz_t());
             sign = -sign;
         }
-        for (int i = k + 1; i < m; ++i) {
-            for (int j = k + 1; j < m; ++j) {
-                a[i * m + j] = a[k * m + k] * a[i * m + j] - a[i * m + k] * a[k * m + j];
-                mpz_divexact(a[i * m + j].get_mpz_t(), a[i * m + j].get_mpz_t(), prev.get_mpz_t());
+        for (int i = k + 1; i < n; ++i) {
+            for (int j = k + 1; j < n; ++j) {
+                mpz_mul(t.get_mpz_t(), a[k * n + k].get_mpz_t(), a[i * n + j].get_mpz_t());
+                mpz_submul(t.get_mpz_t(), a[i * n + k].get_mpz_t(), a[k * n + j].get_mpz_t());
+                mpz_divexact(a[i * n + j].get_mpz_t(), t.get_mpz_t(), prev.get_mpz_t());
             }
         }
-        prev = a[k * m + k];
+        prev = a[k * n + k];
     }
-    return sign * sgn(a[m * m - 1]);
+    return sign * sgn(a[n * n - 1]);
 }
 
 // The same sign, from the n x n matrix of differences p_i - p_0 in double. Its determinant is
@@ -206,6 +213,151 @@ bool feasible(const std::vector<mpz_class>& m, const std::vector<mpz_class>& b, 
         basis[leave] = enter;
     }
     return sgn(at(rows, width - 1)) == 0;
+}
+
+// Row i's bits: the double simplex divides the row by 2^bits (rows of the linear program can be
+// 2^150 apart), which is the phase-one cost 2^-bits on its artificial in the unscaled problem.
+std::vector<int> row_bits(const std::vector<mpz_class>& m, int rows, int cols) {
+    std::vector<int> bits(rows, 0);
+    for (int i = 0; i < rows; ++i)
+        for (int j = 0; j < cols; ++j)
+            if (sgn(m[static_cast<size_t>(i) * cols + j]) != 0)
+                bits[i] = std::max(bits[i], static_cast<int>(mpz_sizeinbase(m[static_cast<size_t>(i) * cols + j].get_mpz_t(), 2)));
+    return bits;
+}
+
+// The same phase one in double on the scaled rows, for its final basis only (columns of
+// [M I], artificials last): an answer that the exact check below either proves or sends to
+// the exact simplex method. Bland's rule with a tolerance; a cap on the pivots in case
+// rounding makes it cycle.
+std::vector<int> float_basis(const std::vector<mpz_class>& m, const std::vector<mpz_class>& b, int rows, int cols, const std::vector<int>& bits) {
+    const int width = cols + rows + 1;
+    std::vector<double> t(static_cast<size_t>(rows + 1) * width);
+    auto at = [&](int i, int j) -> double& { return t[static_cast<size_t>(i) * width + j]; };
+    std::vector<int> basis(rows);
+    for (int i = 0; i < rows; ++i) {
+        const double scale = std::ldexp(1.0, -bits[i]);
+        for (int j = 0; j < cols; ++j) at(i, j) = m[static_cast<size_t>(i) * cols + j].get_d() * scale;
+        at(i, cols + i) = 1;
+        at(i, width - 1) = b[i].get_d() * scale;
+        basis[i] = cols + i;
+        for (int j = 0; j < cols; ++j) at(rows, j) -= at(i, j);
+        at(rows, width - 1) -= at(i, width - 1);
+    }
+    constexpr double eps = 1e-12;
+    for (int step = 0; step < 64; ++step) {
+        int enter = -1;
+        for (int j = 0; j < cols + rows && enter < 0; ++j)
+            if (at(rows, j) < -eps) enter = j;
+        if (enter < 0) break;
+        int leave = -1;
+        for (int i = 0; i < rows; ++i) {
+            if (at(i, enter) <= eps) continue;
+            const double ratio = at(i, width - 1) / at(i, enter), best = leave < 0 ? 0 : at(leave, width - 1) / at(leave, enter);
+            if (leave < 0 || ratio < best - eps || (ratio <= best + eps && basis[i] < basis[leave])) leave = i;
+        }
+        if (leave < 0) break;
+        const double pivot = at(leave, enter);
+        for (int j = 0; j < width; ++j) at(leave, j) /= pivot;
+        for (int i = 0; i <= rows; ++i) {
+            if (i == leave) continue;
+            const double f = at(i, enter);
+            if (f != 0)
+                for (int j = 0; j < width; ++j) at(i, j) -= f * at(leave, j);
+        }
+        basis[leave] = enter;
+    }
+    return basis;
+}
+
+// Solves a x = r exactly (a n x n row-major), x = num / den: fraction-free elimination (the
+// last pivot den is the determinant up to sign) and back substitution, whose divisions are
+// exact as den x is an integer vector (Cramer's rule). False when a is singular. In place on
+// scratch kept per thread: GMP numbers that keep their limbs allocate nothing.
+bool solve_exact(const std::vector<mpz_class>& a_in, const std::vector<mpz_class>& r_in, int n, std::vector<mpz_class>& num, mpz_class& den) {
+    thread_local std::vector<mpz_class> a, r;
+    thread_local mpz_class prev, t;
+    a.resize(a_in.size()), r.resize(r_in.size());
+    for (size_t i = 0; i < a_in.size(); ++i) a[i] = a_in[i];
+    for (size_t i = 0; i < r_in.size(); ++i) r[i] = r_in[i];
+    prev = 1;
+    for (int k = 0; k < n; ++k) {
+        int p = k;
+        while (p < n && sgn(a[p * n + k]) == 0) ++p;
+        if (p == n) return false;
+        if (p != k) {
+            for (int j = 0; j < n; ++j) mpz_swap(a[k * n + j].get_mpz_t(), a[p * n + j].get_mpz_t());
+            mpz_swap(r[k].get_mpz_t(), r[p].get_mpz_t());
+        }
+        for (int i = k + 1; i < n; ++i) {
+            for (int j = k + 1; j < n; ++j) {
+                mpz_mul(t.get_mpz_t(), a[k * n + k].get_mpz_t(), a[i * n + j].get_mpz_t());
+                mpz_submul(t.get_mpz_t(), a[i * n + k].get_mpz_t(), a[k * n + j].get_mpz_t());
+                mpz_divexact(a[i * n + j].get_mpz_t(), t.get_mpz_t(), prev.get_mpz_t());
+            }
+            mpz_mul(t.get_mpz_t(), a[k * n + k].get_mpz_t(), r[i].get_mpz_t());
+            mpz_submul(t.get_mpz_t(), a[i * n + k].get_mpz_t(), r[k].get_mpz_t());
+            mpz_divexact(r[i].get_mpz_t(), t.get_mpz_t(), prev.get_mpz_t());
+        }
+        prev = a[k * n + k];
+    }
+    den = a[n * n - 1];
+    num.resize(n);
+    for (int i = n - 1; i >= 0; --i) {
+        mpz_mul(t.get_mpz_t(), den.get_mpz_t(), r[i].get_mpz_t());
+        for (int j = i + 1; j < n; ++j) mpz_submul(t.get_mpz_t(), a[i * n + j].get_mpz_t(), num[j].get_mpz_t());
+        mpz_divexact(num[i].get_mpz_t(), t.get_mpz_t(), a[i * n + i].get_mpz_t());
+    }
+    return true;
+}
+
+// What a basis of phase one proves, exactly: 1 feasible (its basic solution is >= 0 with the
+// artificials at 0: a solution), 0 infeasible (its duals y, B^T y = c_B with the scaled
+// problem's costs on the artificials, 2^(top - bits_i) times a common 2^-top, satisfy
+// y.A_j <= c_j on every column and y.b > 0: by weak duality every solution of phase one costs
+// at least y.b > 0, so none has the artificials at 0), -1 neither.
+int prove_with_basis(const std::vector<mpz_class>& m, const std::vector<mpz_class>& b, int rows, int cols, const std::vector<int>& bits,
+                     const std::vector<int>& basis) {
+    const int top = *std::max_element(bits.begin(), bits.end());
+    auto cost = [&](int j) {
+        mpz_class c = j >= cols;
+        if (j >= cols) mpz_mul_2exp(c.get_mpz_t(), c.get_mpz_t(), top - bits[j - cols]);
+        return c;
+    };
+    auto entry = [&](int i, int j) { return j < cols ? m[static_cast<size_t>(i) * cols + j] : mpz_class(j - cols == i); };
+    thread_local std::vector<mpz_class> a, at, num, basic_cost;
+    thread_local mpz_class den, dot, bound;
+    a.resize(static_cast<size_t>(rows) * rows), at.resize(a.size()), basic_cost.resize(rows);
+    for (int i = 0; i < rows; ++i)
+        for (int k = 0; k < rows; ++k) a[i * rows + k] = entry(i, basis[k]), at[k * rows + i] = a[i * rows + k];
+    if (!solve_exact(a, b, rows, num, den)) return -1;
+    bool solution = true;
+    for (int k = 0; k < rows; ++k)
+        if (sgn(num[k]) * sgn(den) < 0 || (basis[k] >= cols && sgn(num[k]) != 0)) solution = false;
+    if (solution) return 1;
+    for (int k = 0; k < rows; ++k) basic_cost[k] = cost(basis[k]);
+    if (!solve_exact(at, basic_cost, rows, num, den)) return -1;
+    const int s = sgn(den);  // y = num / den: compare num . A_j with c_j den, flipped for den < 0
+    for (int j = 0; j < cols + rows; ++j) {
+        if (j < cols) {
+            dot = 0;
+            for (int i = 0; i < rows; ++i) mpz_addmul(dot.get_mpz_t(), num[i].get_mpz_t(), m[static_cast<size_t>(i) * cols + j].get_mpz_t());
+        } else {
+            dot = num[j - cols];
+        }
+        bound = cost(j) * den;
+        if (s * cmp(dot, bound) > 0) return -1;
+    }
+    dot = 0;
+    for (int i = 0; i < rows; ++i) mpz_addmul(dot.get_mpz_t(), num[i].get_mpz_t(), b[i].get_mpz_t());
+    return s * sgn(dot) > 0 ? 0 : -1;
+}
+
+// Feasibility: the double simplex's basis when the exact check proves it, else exact pivots.
+bool feasible_fast(const std::vector<mpz_class>& m, const std::vector<mpz_class>& b, int rows, int cols) {
+    const std::vector<int> bits = row_bits(m, rows, cols);
+    const int proved = prove_with_basis(m, b, rows, cols, bits, float_basis(m, b, rows, cols, bits));
+    return proved >= 0 ? proved == 1 : feasible(m, b, rows, cols);
 }
 
 class Checker {
@@ -321,7 +473,7 @@ private:
             m[static_cast<size_t>(d_ + 1) * cols + j] = j >= 2 * shared.size();  // alpha and beta sum to 1
         }
         rhs[d_ + 1] = 1;
-        return feasible(m, rhs, rows, cols);
+        return feasible_fast(m, rhs, rows, cols);
     }
 
     const Mesh& mesh_;

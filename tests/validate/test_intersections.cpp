@@ -167,5 +167,28 @@ TEST(SelfIntersections, NoneInExtracted3DMeshes) {
     EXPECT_GT(programs, 0);  // the hardest step ran too
 }
 
+
+// The counterexample of tests/README.md ("Self-intersections"): one 6-cube whose table patch,
+// built on edge midpoints, intersects itself once its vertices move to the interpolated
+// positions. Its values are 0 or 5 (crossings at midpoints, isovalue 2.5) but at three
+// corners, 13 (3), 35 (2) and 47 (1); with those three at 5, 0 and 0 every vertex is a
+// midpoint, and the patch is embedded, as the paper proves. Both tables give the same patch.
+TEST(SelfIntersections, SixCubeCounterexample) {
+    const std::vector<float> values = {5, 5, 0, 5, 0, 0, 5, 0, 0, 0, 0, 0, 5, 3, 0, 5, 0, 5, 5, 0, 0, 5, 0, 0, 0, 5, 5, 0, 5, 5, 0, 5,
+                                       5, 0, 5, 2, 5, 0, 5, 5, 0, 0, 0, 0, 5, 0, 5, 1, 0, 0, 5, 5, 5, 0, 0, 5, 5, 0, 0, 0, 0, 5, 0, 5};
+    const GridShape cube = test::shape_of({2, 2, 2, 2, 2, 2});
+    for (bool pure : {false, true}) {
+        const Mesh m = extract_cpu(ScalarField::dense(cube, ScalarType::f32, values.data()), {.isovalue = 2.5, .pure_hull = pure});
+        const IntersectionReport r = find_self_intersections(m);
+        EXPECT_EQ(r.intersecting_pairs, 22) << pure;
+        EXPECT_EQ(r.degenerate_simplices, 0) << pure;
+        std::vector<float> midpoints = values;
+        midpoints[13] = 5, midpoints[35] = 0, midpoints[47] = 0;
+        const Mesh table = extract_cpu(ScalarField::dense(cube, ScalarType::f32, midpoints.data()), {.isovalue = 2.5, .pure_hull = pure});
+        ASSERT_EQ(table.num_simplices(), m.num_simplices());
+        EXPECT_TRUE(find_self_intersections(table).ok()) << pure;
+    }
+}
+
 }  // namespace
 }  // namespace isohull
