@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -168,25 +169,33 @@ TEST(SelfIntersections, NoneInExtracted3DMeshes) {
 }
 
 
-// The counterexample of tests/README.md ("Self-intersections"): one 6-cube whose table patch,
-// built on edge midpoints, intersects itself once its vertices move to the interpolated
-// positions. Its values are 0 or 5 (crossings at midpoints, isovalue 2.5) but at three
-// corners, 13 (3), 35 (2) and 47 (1); with those three at 5, 0 and 0 every vertex is a
-// midpoint, and the patch is embedded, as the paper proves. Both tables give the same patch.
-TEST(SelfIntersections, SixCubeCounterexample) {
-    const std::vector<float> values = {5, 5, 0, 5, 0, 0, 5, 0, 0, 0, 0, 0, 5, 3, 0, 5, 0, 5, 5, 0, 0, 5, 0, 0, 0, 5, 5, 0, 5, 5, 0, 5,
-                                       5, 0, 5, 2, 5, 0, 5, 5, 0, 0, 0, 0, 5, 0, 5, 1, 0, 0, 5, 5, 5, 0, 0, 5, 5, 0, 0, 0, 0, 5, 0, 5};
-    const GridShape cube = test::shape_of({2, 2, 2, 2, 2, 2});
+// The counterexample of tests/README.md ("Self-intersections"): one 5-cube, values 0 but 1 at
+// corners 13, 19, 21, 26 and 29, so that every crossing is at the isovalue's fraction of its
+// edge from the negative end (exact in float: 13/16 and 5/8 are dyadic). Built on the edge
+// midpoints, as the table is, the patch is embedded (the paper's theorem); moved to 13/16 it
+// meets itself in 26 pairs of simplices (10 sharing a ridge, 13 a triangle, 3 an edge), from
+// the golden ratio's 0.618... on: at 5/8, just past it, the same pairs, at 0.6 none. Both
+// tables give the same patch.
+TEST(SelfIntersections, FiveCubeCounterexample) {
+    std::vector<float> values(32, 0.0f);
+    for (int corner : {13, 19, 21, 26, 29}) values[corner] = 1;
+    const GridShape cube = test::shape_of({2, 2, 2, 2, 2});
     for (bool pure : {false, true}) {
-        const Mesh m = extract_cpu(ScalarField::dense(cube, ScalarType::f32, values.data()), {.isovalue = 2.5, .pure_hull = pure});
-        const IntersectionReport r = find_self_intersections(m);
-        EXPECT_EQ(r.intersecting_pairs, 22) << pure;
-        EXPECT_EQ(r.degenerate_simplices, 0) << pure;
-        std::vector<float> midpoints = values;
-        midpoints[13] = 5, midpoints[35] = 0, midpoints[47] = 0;
-        const Mesh table = extract_cpu(ScalarField::dense(cube, ScalarType::f32, midpoints.data()), {.isovalue = 2.5, .pure_hull = pure});
-        ASSERT_EQ(table.num_simplices(), m.num_simplices());
-        EXPECT_TRUE(find_self_intersections(table).ok()) << pure;
+        auto pairs = [&](double iso) {  // counted by the number of vertices the two share
+            const Mesh m = extract_cpu(ScalarField::dense(cube, ScalarType::f32, values.data()), {.isovalue = iso, .pure_hull = pure});
+            const IntersectionReport r = find_self_intersections(m, 100);
+            EXPECT_EQ(r.degenerate_simplices, 0) << iso;
+            std::map<int, int> by_shared;
+            for (const auto& [s, t] : r.pairs)
+                by_shared[std::count_if(m.simplices.begin() + s * 5, m.simplices.begin() + s * 5 + 5,
+                                        [&](uint64_t v) { return std::count(m.simplices.begin() + t * 5, m.simplices.begin() + t * 5 + 5, v); })]++;
+            if (r.intersecting_pairs) EXPECT_EQ(by_shared, (std::map<int, int>{{2, 3}, {3, 13}, {4, 10}})) << iso;
+            return r.intersecting_pairs;
+        };
+        EXPECT_EQ(pairs(0.8125), 26) << pure;
+        EXPECT_EQ(pairs(0.625), 26) << pure;
+        EXPECT_EQ(pairs(0.6), 0) << pure;
+        EXPECT_EQ(pairs(0.5), 0) << pure;  // the table's own midpoints
     }
 }
 
