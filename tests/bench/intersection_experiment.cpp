@@ -8,6 +8,9 @@
 //   isohull-intersection-experiment DIM N GRIDS [SEED] [ISO,ISO,..]
 // N vertices per axis; GRIDS grids per table (seeds SEED, SEED + 1, ...); `midpoints` checks
 // the meshes with their vertices at the edge midpoints instead (the control).
+//   isohull-intersection-experiment labelings DIM [RANDOM] [ISO,ISO,..]
+// every labeling of one DIM-cube (up to 4D), binary values at each isovalue and RANDOM random
+// grids per labeling (failures name the labeling as their seed).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -105,6 +108,51 @@ void run_table(int dim, int n, int grids, uint64_t seed0, const std::vector<doub
     std::fflush(stdout);
 }
 
+// Every labeling of one d-cube (d <= 4): binary values (0, and 1 at the positive corners) at
+// each isovalue, every crossing at that fraction of its edge from the negative end; then
+// `random` more grids per labeling at isovalue 0.5, values uniform in [0, 0.5) or [0.5, 1).
+void run_labelings(int dim, int random, const std::vector<double>& isos, bool pure) {
+    GridShape g;
+    g.dim = dim;
+    for (int a = 0; a < dim; ++a) g.size[a] = 2;
+    const int corners = 1 << dim;
+    Totals t;
+    Mesh mesh;
+    ExtractWorkspace workspace;
+    std::vector<float> values(corners);
+    std::mt19937_64 rng(static_cast<uint64_t>(dim));
+    auto check = [&](uint64_t labeling, double iso) {
+        ExtractStats stats;
+        auto t0 = std::chrono::steady_clock::now();
+        extract_cpu(ScalarField::dense(g, ScalarType::f32, values.data()), {.isovalue = iso, .pure_hull = pure}, {}, mesh, workspace, &stats);
+        t.extract_seconds += since(t0);
+        t0 = std::chrono::steady_clock::now();
+        const IntersectionReport r = find_self_intersections(mesh, 1);
+        t.check_seconds += since(t0);
+        t.meshes++, t.cells += stats.cells, t.active_cells += stats.active_cells, t.simplices += static_cast<int64_t>(mesh.num_simplices());
+        t.candidate_pairs += r.candidate_pairs, t.linear_programs += r.linear_programs;
+        t.intersecting_pairs += r.intersecting_pairs, t.degenerate_simplices += r.degenerate_simplices;
+        if (!r.ok()) ++t.failing_meshes, report_failure(mesh, g, r, labeling, iso, pure);
+    };
+    for (uint64_t labeling = 0; labeling < (uint64_t(1) << corners); ++labeling) {
+        for (int k = 0; k < corners; ++k) values[k] = static_cast<float>(labeling >> k & 1);
+        for (double iso : isos) check(labeling, iso);
+        for (int k = 0; k < random; ++k) {
+            for (int c = 0; c < corners; ++c)
+                values[c] = labeling >> c & 1 ? std::uniform_real_distribution<float>(0.5f, 1)(rng) : std::uniform_real_distribution<float>(0, 0.5f)(rng);
+            check(labeling, 0.5);
+        }
+    }
+    std::printf("{\"labelings\":true,\"dim\":%d,\"random\":%d,\"pure_hull\":%s,\"meshes\":%lld,\"active_cells\":%lld,\"simplices\":%lld,\"candidate_pairs\":%lld,"
+                "\"linear_programs\":%lld,\"intersecting_pairs\":%lld,\"degenerate_simplices\":%lld,\"failing_meshes\":%lld,\"extract_seconds\":%.3f,"
+                "\"check_seconds\":%.3f}\n",
+                dim, random, pure ? "true" : "false", static_cast<long long>(t.meshes), static_cast<long long>(t.active_cells),
+                static_cast<long long>(t.simplices), static_cast<long long>(t.candidate_pairs), static_cast<long long>(t.linear_programs),
+                static_cast<long long>(t.intersecting_pairs), static_cast<long long>(t.degenerate_simplices), static_cast<long long>(t.failing_meshes),
+                t.extract_seconds, t.check_seconds);
+    std::fflush(stdout);
+}
+
 std::vector<double> parse_isos(const char* text) {
     std::vector<double> out;
     std::stringstream in(text);
@@ -115,8 +163,18 @@ std::vector<double> parse_isos(const char* text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc >= 3 && std::string(argv[1]) == "labelings") {
+        const int dim = std::atoi(argv[2]), random = argc > 3 ? std::atoi(argv[3]) : 0;
+        const std::vector<double> isos = parse_isos(argc > 4 ? argv[4] : "0.1,0.3,0.5,0.7,0.9");
+        const std::string tables = argc > 5 ? argv[5] : "both";
+        if (dim < 1 || dim > 4) return std::fprintf(stderr, "labelings: DIM 1 to 4\n"), 2;
+        if (tables != "pure") run_labelings(dim, random, isos, false);
+        if (tables != "default") run_labelings(dim, random, isos, true);
+        return 0;
+    }
     if (argc < 4) {
-        std::fprintf(stderr, "usage: %s DIM N GRIDS [SEED] [ISO,ISO,..] [default|pure|both] [midpoints]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s DIM N GRIDS [SEED] [ISO,ISO,..] [default|pure|both] [midpoints]\n"
+                             "       %s labelings DIM [RANDOM] [ISO,ISO,..] [default|pure|both]\n", argv[0], argv[0]);
         return 2;
     }
     const int dim = std::atoi(argv[1]), n = std::atoi(argv[2]), grids = std::atoi(argv[3]);
