@@ -12,12 +12,13 @@
 // axis lo_s <= hi_t and lo_t <= hi_s, so |lo_s - lo_t| <= max(extents) < w_a and their buckets
 // differ by at most one on every axis: only the 3^d buckets around a bucket can hold partners
 // (w_a is 1.001 times the extent so that the rounding of (lo - origin) / w_a, monotone and
-// relatively 1e-16, cannot push two corners two buckets apart). For the extractor's meshes,
-// where every simplex lies in one grid cell (its vertices are on that cell's edges), the boxes
-// are at most a cell wide and the buckets are cells: a pair is found in the same or a
-// neighbouring cell, those sharing some face with it, which are exactly the cells that can
-// share a point with it; the boxes make the argument hold for any mesh, also one whose float
-// positions were rounded onto a grid vertex, and need no grid.
+// relatively 1e-16, cannot push two corners two buckets apart). For the extractor's meshes
+// every simplex lies in one grid cell (its vertices lie on that cell's edges), so two of them
+// can meet only where their cells do: in the same cell or in one of the 3^d - 1 around it that
+// share a face (of any dimension) with it, and then within that face. Their boxes are at most
+// a cell wide, the buckets a little over a cell, and the candidates are those pairs less the
+// ones whose boxes are apart; the boxes make the argument hold for any mesh, rest on the float
+// positions as they are (not on the rounding keeping a vertex on its edge), and need no grid.
 //
 // The pair test, exact:
 //  1. Axis planes. Where s's box ends on axis a at the value c where t's box starts (they meet,
@@ -32,15 +33,17 @@
 //     hyperplane of s, then t's face meets that hyperplane in conv(S) alone, so s n t = conv(S):
 //     legal. The same with A and the hyperplane of t. (The first test of Möller's triangle
 //     test, in any dimension.)
-//  3. Otherwise an exact linear program (GMP rationals, a small simplex method with Bland's
-//     rule): in homogeneous coordinates p^ = (p, 1), is there nu (free), alpha >= 0, beta >= 0
-//     with sum nu_s s^ + sum alpha_a a^ - sum beta_b b^ = 0 and sum alpha + sum beta = 1? A
+//  3. Otherwise an exact linear program: in homogeneous coordinates p^ = (p, 1), is there nu
+//     (free), alpha >= 0, beta >= 0 with sum nu_s s^ + sum alpha_a a^ - sum beta_b b^ = 0 and
+//     sum alpha + sum beta = 1? A
 //     point of s n t outside conv(S) gives one (its two barycentric representations, with
 //     positive weight on A, subtracted and scaled); conversely a solution splits into two
 //     nonnegative combinations of equal weight W > 0 (W = 0 would make alpha and beta zero),
 //     one point of both faces, with positive weight on A or on B, so outside conv(S) as the
 //     simplices are not degenerate. By Farkas' lemma infeasibility is a hyperplane through S
-//     with A strictly on one side and B strictly on the other.
+//     with A strictly on one side and B strictly on the other. The program is solved in double,
+//     and its final basis proved in GMP integers (its basic solution is one, or its duals are a
+//     certificate of infeasibility); where the proof fails, exact integer-preserving pivots.
 // Orientations (signs of determinants of float coordinates) are evaluated in double with a
 // forward error bound, and in GMP integers when the bound does not decide.
 #include <isohull/validate/intersections.hpp>
