@@ -530,7 +530,7 @@ void make_buckets(const Mesh& mesh, Buckets& g) {
     for (;;) {
         double total = 1;
         for (int a = 0; a < d; ++a) total *= std::floor(span[a] / width[a]) + 3;
-        if (total < 0x1p62) break;
+        if (total < 0x1p62) break;  // finite: the caller has simplices, so the spans are
         for (int a = 0; a < d; ++a) width[a] *= 2;
     }
     int64_t stride = 1;
@@ -577,6 +577,7 @@ IntersectionReport find_self_intersections(const Mesh& mesh, size_t examples) {
         if (flat[s] && r.degenerate.size() < examples) r.degenerate.push_back(s);
         r.degenerate_simplices += flat[s];
     }
+    if (n == 0) return r;  // and no box to bucket
     Buckets g;
     make_boxes(mesh, g);
     make_buckets(mesh, g);

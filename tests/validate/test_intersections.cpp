@@ -125,6 +125,9 @@ TEST(SelfIntersections, DegenerateSimplicesAreCounted) {
                                   {10384798, 9482673, 11492017, 12365258}},
                                  {0, 1, 2, 3});
     EXPECT_EQ(find_self_intersections(thin).degenerate_simplices, 0);
+    Mesh empty;  // no simplices: nothing to bucket (the buckets' spans would be NaN)
+    empty.dim = 4;
+    EXPECT_TRUE(find_self_intersections(empty).ok());
     EXPECT_THROW(find_self_intersections(point_mesh({{0, NAN}, {1, 1}}, {0, 1})), std::invalid_argument);
     EXPECT_THROW(find_self_intersections(point_mesh({{0, 0}, {1, 1}}, {0, 2})), std::invalid_argument);
 }
