@@ -49,14 +49,17 @@ if(ISOHULL_BUILD_BENCHMARKS)
   if(TARGET isohull_vulkan)
     target_link_libraries(isohull-bench-slice PRIVATE isohull_vulkan)
   endif()
-  set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
+  # The §2.2 self-intersection experiment (tests/README.md): a program run by hand, not a test.
+  add_executable(isohull-intersection-experiment bench/intersection_experiment.cpp)
+  target_link_libraries(isohull-intersection-experiment PRIVATE isohull_cpu isohull_validate)
+  set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers isohull-intersection-experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
 endif()
 
 add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp cpu/test_rectilinear.cpp)
 target_link_libraries(test_cpu_extract PRIVATE isohull_test_checks isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)
 
-add_executable(test_validate validate/test_mesh_checks.cpp)
+add_executable(test_validate validate/test_mesh_checks.cpp validate/test_intersections.cpp)
 target_link_libraries(test_validate PRIVATE isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_validate DISCOVERY_TIMEOUT 60)
 
