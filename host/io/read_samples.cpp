@@ -40,7 +40,8 @@ void swap_piece(std::byte* p, size_t bytes, size_t width) {
 }
 
 // Runs piece(begin, bytes) over [0, n) in kPieceBytes pieces on options.threads threads;
-// progress is reported from the calling thread only.
+// progress is reported from the calling thread only, and once at the end: the other threads
+// may have taken every piece.
 template <class Piece>
 void for_each_piece(uint64_t n, const ReadOptions& options, const Piece& piece) {
     const auto pieces = static_cast<int64_t>((n + kPieceBytes - 1) / kPieceBytes);
@@ -54,6 +55,7 @@ void for_each_piece(uint64_t n, const ReadOptions& options, const Piece& piece) 
             if (calling_thread && options.progress) options.progress(static_cast<int64_t>(now), static_cast<int64_t>(n));
         }
     });
+    if (options.progress) options.progress(static_cast<int64_t>(n), static_cast<int64_t>(n));
 }
 
 }  // namespace

@@ -106,6 +106,8 @@ Volume read_time_series(const std::vector<std::string>& files, const std::vector
             if (calling_thread && options.progress) options.progress(now, static_cast<int64_t>(files.size()));
         }
     });
+    // The other threads may have read every frame: the end is reported here.
+    if (options.progress) options.progress(static_cast<int64_t>(files.size()), static_cast<int64_t>(files.size()));
     if (!first.data.intact()) fail(files[0], "the file shrank while it was read");
     try {
         check_grid_shape(v.shape);
