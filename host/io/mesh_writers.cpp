@@ -365,12 +365,12 @@ void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>
         chunked([&](ChunkedOutput& out) { write_vtu(out, MeshView(m)); });
     } else if (ext == ".npy") {
         const auto files = mesh_output_files(path);
-        write_file_atomically(files[0], [&](std::ostream& out) {
-            write_npy(out, "<f4", m.num_vertices(), m.dim, m.positions.data(), m.positions.size() * sizeof(float));
-        });
-        write_file_atomically(files[1], [&](std::ostream& out) {
-            write_npy(out, "<u8", m.num_simplices(), m.dim, m.simplices.data(), m.simplices.size() * sizeof(uint64_t));
-        });
+        write_files_atomically({{files[0], [&](std::ostream& out) {
+                                     write_npy(out, "<f4", m.num_vertices(), m.dim, m.positions.data(), m.positions.size() * sizeof(float));
+                                 }},
+                                {files[1], [&](std::ostream& out) {
+                                     write_npy(out, "<u8", m.num_simplices(), m.dim, m.simplices.data(), m.simplices.size() * sizeof(uint64_t));
+                                 }}});
     } else {
         throw std::runtime_error(path + ": unknown output format '" + ext + "' (.ply, .obj, .off, .vtu, .npy)");
     }
@@ -405,16 +405,16 @@ void write_solid_mesh(const std::string& path, const SolidMesh& m, const MeshWri
         write_chunked(path, threads, [&](ChunkedOutput& out) { write_vtu(out, view); });
     } else {
         const auto files = solid_mesh_output_files(path);
-        write_file_atomically(files[0], [&](std::ostream& out) {
-            write_npy(out, "<f4", m.num_vertices(), m.dim, m.positions.data(), m.positions.size() * sizeof(float));
-        });
-        write_file_atomically(files[1], [&](std::ostream& out) {
-            write_npy(out, "<u8", m.num_simplices(), m.dim + 1, m.simplices.data(), m.simplices.size() * sizeof(uint64_t));
-        });
         // Without bands, every simplex in band 0: the three files always go together.
         const std::vector<int32_t> zeros(m.band.empty() ? m.num_simplices() : 0, 0);
         const std::vector<int32_t>& band = m.band.empty() ? zeros : m.band;
-        write_file_atomically(files[2], [&](std::ostream& out) { write_npy(out, "<i4", band.size(), 0, band.data(), band.size() * sizeof(int32_t)); });
+        write_files_atomically({{files[0], [&](std::ostream& out) {
+                                     write_npy(out, "<f4", m.num_vertices(), m.dim, m.positions.data(), m.positions.size() * sizeof(float));
+                                 }},
+                                {files[1], [&](std::ostream& out) {
+                                     write_npy(out, "<u8", m.num_simplices(), m.dim + 1, m.simplices.data(), m.simplices.size() * sizeof(uint64_t));
+                                 }},
+                                {files[2], [&](std::ostream& out) { write_npy(out, "<i4", band.size(), 0, band.data(), band.size() * sizeof(int32_t)); }}});
     }
 }
 

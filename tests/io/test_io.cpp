@@ -245,6 +245,21 @@ TEST_F(IoFiles, MeshWriters) {
     for (const auto& f : std::filesystem::directory_iterator(dir)) EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos);
 }
 
+// A mesh as .npy arrays is one output: when the simplices cannot be written (a folder has their
+// name), the vertices are not left behind either, nor any temporary.
+TEST_F(IoFiles, NpyArraysAreWrittenTogetherOrNotAtAll) {
+    const Volume v = expression_volume("x^2+y^2+z^2", {9, 9, 9});
+    const Mesh m = extract_cpu(v.field(), {.isovalue = 0.5});
+    std::filesystem::create_directory(dir / "m.simplices.npy");
+    const std::string e = error_of([&] { write_mesh(path("m.npy"), m); });
+    EXPECT_NE(e.find("m.simplices.npy"), std::string::npos) << e;
+    EXPECT_FALSE(std::filesystem::exists(dir / "m.vertices.npy"));
+    for (const auto& f : std::filesystem::directory_iterator(dir)) EXPECT_EQ(f.path().string().find(".tmp."), std::string::npos) << f.path();
+    std::filesystem::remove(dir / "m.simplices.npy");
+    write_mesh(path("m.npy"), m);
+    EXPECT_TRUE(std::filesystem::exists(dir / "m.vertices.npy") && std::filesystem::exists(dir / "m.simplices.npy"));
+}
+
 // A reader for the .vtu files write_mesh writes (raw appended data, UInt64 headers), enough to
 // check that their arrays hold the mesh: each DataArray element's attributes, and its bytes.
 struct VtuFile {
