@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <random>
@@ -146,8 +147,9 @@ Summary summarize(const Table& t) {
     return s;
 }
 
-void write_full_json(const std::string& path, const Polytope& poly, const Table& t) {
-    write_file_atomically(path, [&](std::ostream& out) {
+// The whole table as JSON, written into a stream.
+std::function<void(std::ostream&)> full_json(const Polytope& poly, const Table& t) {
+    return [&poly, &t](std::ostream& out) {
         write_polytope_json(out, poly, t.pure_hull());
         out << "[\n";
         for (uint64_t l = 0; l < t.num_entries(); ++l) {
@@ -155,7 +157,16 @@ void write_full_json(const std::string& path, const Polytope& poly, const Table&
             write_simplices(out, t.entry(l));
         }
         out << "\n]}\n";
-    });
+    };
+}
+
+// --out and --json, either or both: both or neither are written.
+void write_table_files(const std::string& out, const std::string& json, const Polytope& poly, const Table& t) {
+    std::vector<std::pair<std::string, std::function<void(std::ostream&)>>> files;
+    if (!out.empty())
+        files.emplace_back(out, [&t](std::ostream& o) { o.write(reinterpret_cast<const char*>(t.bytes().data()), static_cast<std::streamsize>(t.bytes().size())); });
+    if (!json.empty()) files.emplace_back(json, full_json(poly, t));
+    if (!files.empty()) write_files_atomically(files);
 }
 
 Polytope requested_polytope(const TableArgs& a) {
@@ -175,8 +186,7 @@ void run_full_table(const TableArgs& a, const Polytope& poly, const PatchGenerat
     const auto t0 = std::chrono::steady_clock::now();
     Table t = build_table(gen, a.threads, [&](uint64_t done, uint64_t total) { progress(done, total); });
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!a.out.empty()) t.save(a.out);
-    if (!a.json.empty()) write_full_json(a.json, poly, t);
+    write_table_files(a.out, a.json, poly, t);
     if (a.stats) print_stats(poly, a.pure_hull, summarize(t), seconds, ",\"threads\":" + std::to_string(a.threads));
     else if (a.out.empty() && a.json.empty())
         std::fprintf(stderr, "isohull: generated %llu entries; nothing written (give --out, --json or --stats)\n",
@@ -263,7 +273,7 @@ void run_table_info(const std::string& file, const std::string& json) {
     } catch (const std::exception& e) {
         throw TableError(file + ": " + e.what());
     }
-    if (!json.empty()) write_full_json(json, poly, t);
+    write_table_files("", json, poly, t);
     std::string extra = ",\"file\":\"";
     for (char c : file) {
         if (c == '"' || c == '\\') extra += '\\';

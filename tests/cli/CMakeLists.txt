@@ -93,6 +93,8 @@ cli_test(extract_normals_4d 1 "--normals needs a 3D volume" --one-line -- ${cli}
 cli_test(sample_exponent 0 "\"entries\":1000," -- ${cli} table cube 3 --stats --sample 1e3)
 cli_test(seed_negative 2 "--seed: '-1' is not a whole number from 0 to 18446744073709551615" --one-line -- ${cli} table cube 3 --stats --sample 5 --seed -1)
 cli_test(table_info_directory 1 ": not a regular file" --one-line -- ${cli} table-info ${CMAKE_CURRENT_SOURCE_DIR})
+cli_test(table_out_with_bad_json 1 "nodir/t.json: cannot create file" --one-line --
+         sh -c "${cli} table cube 3 --out ${work}/never.ihtb --json ${work}/nodir/t.json; rc=\$?; test ! -e ${work}/never.ihtb && exit \$rc")
 cli_test(unknown_command 2 "unknown command 'frobnicate' .commands: extract, .*table-info." --one-line -- ${cli} frobnicate)
 cli_test(empty_out 2 "--out: an empty file name" --one-line -- sh -c "${cli} extract --expr x --dims 4 --iso 0 --out ''")
 
