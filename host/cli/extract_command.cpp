@@ -138,14 +138,14 @@ void write_slices(const ExtractArgs& a, const ExtractorOptions& backend, const V
 
 // Reads, extracts, checks and writes; the volume and the mesh are released on return, so
 // that wall_seconds includes their release.
-void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_options, RunSummary& r) {
+void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, RunSummary& r) {
     const auto t_read = std::chrono::steady_clock::now();
     const Volume volume = load_volume(a.in, a.threads, a.quiet);
     r.read_seconds = seconds_since(t_read);
     if (!a.at_t.empty() || a.frames) check_time_axis(a, volume.shape);
 
     Progress progress("extract", a.quiet);
-    ExtractorOptions options = backend_options;
+    ExtractorOptions options = backend;
     options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
     Extractor extractor(options);
     Mesh mesh;
@@ -179,7 +179,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend_opt
     // this run can be trusted, so nothing is written.
     if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no output written");
     if (slicing) {
-        write_slices(a, backend_options, volume, mesh, r);  // write_seconds: its writes alone
+        write_slices(a, backend, volume, mesh, r);  // write_seconds: its writes alone
         return;
     }
     if (is_sliceable(a.out)) {
@@ -229,14 +229,9 @@ void run_extract(const ExtractArgs& a) {
     RunSummary r;
     r.iso = parse_number(a.iso, "isovalue");
     check_one_input(a.in);
-    ExtractorOptions backend_options{.vulkan = {.device = a.device}};
-    try {
-        backend_options.backend = parse_backend(a.backend);
-    } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--") + e.what());
-    }
+    const ExtractorOptions backend = backend_options(a.backend, a.device);
     check_slicing(a);
-    extract_and_write(a, backend_options, r);
+    extract_and_write(a, backend, r);
 
     if (a.stats) print_stats(a, r);
     if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + r.report->problem);

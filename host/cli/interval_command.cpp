@@ -103,12 +103,7 @@ void run_interval(const IntervalArgs& a) {
     check_one_input(a.in);
     Summary r;
     r.levels = parse_levels(a);
-    ExtractorOptions options{.vulkan = {.device = a.device}};
-    try {
-        options.backend = parse_backend(a.backend);
-    } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--") + e.what());
-    }
+    ExtractorOptions options = backend_options(a.backend, a.device);
     if (!a.out.empty()) check_solid_mesh_output(a.out, 2);  // the format, before any work; its dimension below
 
     const auto t_read = std::chrono::steady_clock::now();

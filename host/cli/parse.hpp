@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <isohull/extractor.hpp>
+
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -29,6 +31,18 @@ inline std::string json_escape(const std::string& s) {
 inline const CLI::Validator& file_name_given() {
     static const CLI::Validator v([](std::string& name) { return name.empty() ? std::string("an empty file name") : std::string(); }, "FILE");
     return v;
+}
+
+// --backend NAME and --device D as the extractor's and slicer's options; a bad name is a
+// one-line error naming the option.
+inline ExtractorOptions backend_options(const std::string& backend, const std::string& device) {
+    ExtractorOptions o{.vulkan = {.device = device}};
+    try {
+        o.backend = parse_backend(backend);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--") + e.what());
+    }
+    return o;
 }
 
 inline std::vector<std::string> split(const std::string& s, char sep) {

@@ -110,19 +110,9 @@ void print_stats(const SliceRun& r) {
     std::printf("}\n");
 }
 
-ExtractorOptions backend_options(const SliceArgs& a) {
-    ExtractorOptions o{.vulkan = {.device = a.device}};
-    try {
-        o.backend = parse_backend(a.backend);
-    } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--") + e.what());
-    }
-    return o;
-}
-
 void run_slice(const SliceArgs& a) {
     SliceRun r;
-    MeshSlicer slicer(backend_options(a));
+    MeshSlicer slicer(backend_options(a.backend, a.device));
     const auto t_read = std::chrono::steady_clock::now();
     const SliceableMesh m = read_sliceable_mesh(a.input);
     r.read_seconds = seconds_since(t_read);
