@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <set>
 #include <utility>
@@ -19,20 +18,11 @@
 #include <isohull/io/volume.hpp>
 
 #include "slice/slice_support.hpp"
+#include "support/climate_files.hpp"
 #include "support/temp_files.hpp"
 
 namespace isohull {
 namespace {
-
-namespace fs = std::filesystem;
-
-std::string climate_file(const std::string& name) {
-    const char* env = std::getenv("ISOHULL_DATA");
-    const char* home = std::getenv("HOME");
-    const fs::path dir = env ? fs::path(env) : fs::path(home ? home : "") / ".cache" / "isohull-data";
-    const fs::path p = dir / "climate" / name;
-    return fs::exists(p) ? p.string() : "";
-}
 
 // A 3D OFF file as a mesh; "%.9g" text reads back as the same floats.
 Mesh read_off(const std::string& path) {
@@ -97,7 +87,7 @@ double isovalue_off(const Volume& v, double iso) {
 using AtTMonths = test::TempFiles;
 
 TEST_F(AtTMonths, OceanTemperatureAtEveryMonthIsThatMonthsOwnSurface) {
-    const std::string p = climate_file("ocean_atlas_subset.nc");
+    const std::string p = test::climate_file("ocean_atlas_subset.nc");
     if (p.empty()) GTEST_SKIP() << "no ocean_atlas_subset.nc (tests/data/fetch.sh fetches it)";
     const Volume v = read_volume(p, {}, "", {.threads = 2, .variable = "TEMP"});
     ASSERT_EQ(v.shape.dim, 4);

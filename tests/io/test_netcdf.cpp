@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -19,16 +18,15 @@
 #include <isohull/io/volume.hpp>
 #include <isohull/slice/slice.hpp>
 
-#include "support/fields.hpp"
 #include "slice/slice_support.hpp"
+#include "support/climate_files.hpp"
+#include "support/fields.hpp"
 #include "support/mesh_compare.hpp"
 #include "support/npy_bytes.hpp"
 #include "support/temp_files.hpp"
 
 namespace isohull {
 namespace {
-
-namespace fs = std::filesystem;
 
 // A NetCDF file being written; closed (and so complete) by close() or the destructor.
 class NcFile {
@@ -438,17 +436,8 @@ TEST_F(NetcdfFiles, SlabsReportProgressAndUnpackTheSameOnAnyThreadCount) {
     EXPECT_EQ(one.field().value({5, 500, 6}), 0.5 * last);
 }
 
-// The climate files of tests/data/fetch.sh, when they are there.
-std::string climate_file(const std::string& name) {
-    const char* env = std::getenv("ISOHULL_DATA");
-    const char* home = std::getenv("HOME");
-    const fs::path dir = env ? fs::path(env) : fs::path(home ? home : "") / ".cache" / "isohull-data";
-    const fs::path p = dir / "climate" / name;
-    return fs::exists(p) ? p.string() : "";
-}
-
 TEST_F(NetcdfFiles, OceanTemperatureIn4DAndOneMonthIn3D) {
-    const std::string p = climate_file("ocean_atlas_subset.nc");
+    const std::string p = test::climate_file("ocean_atlas_subset.nc");
     if (p.empty()) GTEST_SKIP() << "no ocean_atlas_subset.nc (tests/data/fetch.sh fetches it)";
     const Volume v = read_volume(p, {}, "", {.threads = 2, .variable = "TEMP"});
     ASSERT_EQ(v.shape.dim, 4);
@@ -504,7 +493,7 @@ TEST_F(NetcdfFiles, OceanTemperatureIn4DAndOneMonthIn3D) {
 // temperature, sliced in time. At a stored month the slice is that month's own (pure-hull)
 // extraction; mid-month it is a surface with holes where the land is.
 TEST_F(NetcdfFiles, OceanTemperatureSlicedInTime) {
-    const std::string p = climate_file("ocean_atlas_subset.nc");
+    const std::string p = test::climate_file("ocean_atlas_subset.nc");
     if (p.empty()) GTEST_SKIP() << "no ocean_atlas_subset.nc (tests/data/fetch.sh fetches it)";
     const Volume v = read_volume(p, {}, "", {.threads = 2, .variable = "TEMP"});
     // A float that is no sample of the file (10.01 and 10.0037 are): where a sample equals
@@ -532,7 +521,7 @@ TEST_F(NetcdfFiles, OceanTemperatureSlicedInTime) {
 }
 
 TEST_F(NetcdfFiles, CoadsClimatologyNeedsAVariable) {
-    const std::string p = climate_file("coads_climatology.cdf");
+    const std::string p = test::climate_file("coads_climatology.cdf");
     if (p.empty()) GTEST_SKIP() << "no coads_climatology.cdf (tests/data/fetch.sh fetches it)";
     EXPECT_TRUE(fails_with(error_of([&] { read_volume(p); }), p,
                            "7 variables, give the one to read (--var, or variable= in Python): SST, AIRT, SPEH, WSPD, UWND, VWND, SLP"));

@@ -13,6 +13,9 @@
 #include <vector>
 
 #include <isohull/core/grid.hpp>
+#include <isohull/cpu/extract.hpp>
+
+#include "support/fields.hpp"
 
 namespace isohull::test {
 
@@ -145,6 +148,23 @@ inline Inwardness inwardness(const Mesh& m, const std::vector<double>& center) {
         cones += ((n - 1) % 2 ? -1 : 1) * orientation(apex, s, first) / fact;
     }
     return {total > 0 ? inward / total : 0, (n % 2 ? -1 : 1) * cones};
+}
+
+// A 4D sphere whose surface's highest vertex along t is a single pole: the plane t = top meets
+// nothing above it (slice.hpp's rule for vertices on the plane then counts them as above).
+struct TopExtent {
+    GridShape shape;
+    Mesh mesh;
+    float top = 0;
+};
+
+inline TopExtent top_extent_sphere() {
+    TopExtent e{.shape = centered_cube(4, 11)};
+    const auto v = squared_distance<float>(e.shape, {0, 0, 0, -0.3});
+    e.mesh = extract_cpu(ScalarField::dense(e.shape, ScalarType::f32, v.data()), {.isovalue = 0.203});
+    e.top = -2;
+    for (uint64_t i = 0; i < e.mesh.num_vertices(); ++i) e.top = std::max(e.top, e.mesh.positions[i * 4 + 3]);
+    return e;
 }
 
 // The (n-1)-volume of simplex s of an n-dimensional mesh (Gram determinant).

@@ -391,11 +391,10 @@ TEST(Slice, StoredLayersOfRectilinearGridsAreTheirFacetsExtractions) {
 // above. The sphere's pole is a single vertex, so its slice is empty there, and just below it
 // a small closed surface.
 TEST(Slice, AtTheTopExtentVerticesOnThePlaneCountAsAbove) {
-    const GridShape s = test::centered_cube(4, 11);
-    const auto v = test::squared_distance<float>(s, {0, 0, 0, -0.3});
-    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.203});
-    float top = -2;
-    for (uint64_t i = 0; i < m.num_vertices(); ++i) top = std::max(top, m.positions[i * 4 + 3]);
+    const test::TopExtent e = test::top_extent_sphere();
+    const GridShape& s = e.shape;
+    const Mesh& m = e.mesh;
+    const float top = e.top;
     const auto layers = layer_offsets(m, s);
     const Mesh at_top = slice_time(m, s, layers, top);
     EXPECT_TRUE(same_mesh(at_top, slice_mesh(m, Hyperplane::axis(4, 3, top), {.grid = s})));

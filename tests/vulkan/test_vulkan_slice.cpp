@@ -13,6 +13,7 @@
 #include <isohull/slice/slice.hpp>
 #include <isohull/vulkan/slice_vulkan.hpp>
 
+#include "slice/slice_support.hpp"
 #include "support/fields.hpp"
 #include "support/mesh_compare.hpp"
 
@@ -98,11 +99,10 @@ TEST(VulkanSlice, ObliquePlanesInEveryDimensionEqualTheCpu) {
 // The plane through the surface's highest vertex: nothing above it, so the vertices on it
 // count as above (a second classification).
 TEST(VulkanSlice, AtTheTopExtentTheGpuSlicesFromBelowAsTheCpu) {
-    const GridShape s = test::centered_cube(4, 11);
-    const auto v = test::squared_distance<float>(s, {0, 0, 0, -0.3});
-    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.203});
-    float top = -2;
-    for (uint64_t i = 0; i < m.num_vertices(); ++i) top = std::max(top, m.positions[i * 4 + 3]);
+    const test::TopExtent e = test::top_extent_sphere();
+    const GridShape& s = e.shape;
+    const Mesh& m = e.mesh;
+    const float top = e.top;
     const auto layers = layer_offsets(m, s);
     slicer().set_mesh(m, s);
     for (double t : {static_cast<double>(top), top - 0.05}) {
