@@ -11,21 +11,12 @@
 
 namespace isohull::gpu {
 
-namespace {
-
-template <size_t N>
-std::span<const uint32_t> code(const uint32_t (&words)[N]) {
-    return {words, N};
-}
-
-}  // namespace
-
 SliceKernels::SliceKernels(const Context& context)
-    : classify_simplices(context, code(spirv_slice_count), 7),
-      weld_crossings(context, code(spirv_slice_weld), 8),
-      mark_vertices(context, code(spirv_slice_mark), 3),
-      write_pieces(context, code(spirv_slice_write), 12),
-      place_slice_vertices(context, code(spirv_slice_place), 11),
+    : classify_simplices(context, spirv_slice_count, 7),
+      weld_crossings(context, spirv_slice_weld, 8),
+      mark_vertices(context, spirv_slice_mark, 3),
+      write_pieces(context, spirv_slice_write, 12),
+      place_slice_vertices(context, spirv_slice_place, 11),
       scan(context) {}
 
 void ClassifySimplices::record(const SliceTarget& t) const {
