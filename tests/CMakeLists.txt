@@ -71,6 +71,14 @@ gtest_discover_tests(test_slice DISCOVERY_TIMEOUT 60)
 add_executable(test_interval interval/test_interval.cpp)
 target_link_libraries(test_interval PRIVATE isohull_test_support isohull_interval isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_interval DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+# The interval command's bytes as recorded before its speed work, for 1 and 3 threads (and on
+# Vulkan, where built): a faster construction keeps the output.
+if(TARGET isohull_vulkan)
+  set(interval_checksums_vulkan vulkan)
+endif()
+add_test(NAME interval.output_checksums COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interval/interval_checksums.sh $<TARGET_FILE:isohull>
+         ${CMAKE_CURRENT_BINARY_DIR}/interval_checksums ${interval_checksums_vulkan})
+set_tests_properties(interval.output_checksums PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
 
 add_executable(test_io io/test_io.cpp io/test_mapped_input.cpp io/test_time_series.cpp io/test_expression_sampler.cpp io/test_text_format.cpp)
 target_link_libraries(test_io PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB PkgConfig::MUPARSER)
