@@ -1,12 +1,15 @@
 #include <isohull/interval/interval_volume.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include <isohull/core/large_buffer.hpp>
+#include <isohull/core/threshold.hpp>
 #include <isohull/support/piece_pool.hpp>
 
 namespace isohull {
@@ -28,36 +31,67 @@ Index grid_index(const GridShape& g, uint64_t linear) {
     return index;
 }
 
-// The signs of F(x, k) = f(x) - l_k as the extractor labels them: +1 where double(f) >= l_k,
-// -1 below, NaN where f is missing; `below` the other way round (+1 where f < l_k). Layer k is
-// the k-th block of the grid's vertices. Row by row along axis 0, in f's own type.
-template <class T>
-void fill_signs(const ScalarField& f, std::span<const double> levels, bool below, int64_t rows_begin, int64_t rows_end, float* signs) {
+// The signs of F(x, k) = f(x) - l_k as the extractor labels them: +1 where double(f) >= l_k
+// (Threshold<T>, the extractor's own compare), -1 below, NaN where f is missing; `below` the
+// other way round (+1 where f < l_k). Layer k is the k-th block of the grid's vertices. Row by
+// row along axis 0, in f's own type, into S: int8_t (a quarter of the floats' memory, which is
+// most of this pass's time: fresh pages) unless f has NaN, float then. Returns whether a value
+// was NaN (for int8_t the caller then fills floats instead).
+template <class T, class S>
+bool fill_signs(const ScalarField& f, std::span<const Threshold<T>> thresholds, bool below, int64_t rows_begin, int64_t rows_end, S* signs) {
     const GridShape& g = f.shape;
-    const int64_t n = g.num_vertices(), row = g.size[0], layers = static_cast<int64_t>(levels.size());
-    const auto* data = static_cast<const unsigned char*>(f.data);
+    const int64_t n = g.num_vertices(), row = g.size[0], layers = static_cast<int64_t>(thresholds.size());
+    const T* data = static_cast<const T*>(f.data);
+    const S up = below ? S(-1) : S(1), down = below ? S(1) : S(-1);
+    bool missing = false;
     for (int64_t r = rows_begin; r < rows_end; ++r) {
         int64_t offset = 0, rest = r;
         for (int a = 1; a < g.dim; ++a) {
             offset += (rest % g.size[a]) * f.stride[a];
             rest /= g.size[a];
         }
-        for (int64_t i = 0; i < row; ++i) {
-            T value;
-            std::memcpy(&value, data + (offset + i * f.stride[0]) * static_cast<int64_t>(sizeof(T)), sizeof value);
-            const auto v = static_cast<double>(value);
-            for (int64_t k = 0; k < layers; ++k) signs[k * n + r * row + i] = std::isnan(v) ? NAN : (v >= levels[k]) != below ? 1.0f : -1.0f;
+        const T* in = data + offset;
+        for (int64_t k = 0; k < layers; ++k) {
+            const Threshold<T>& th = thresholds[static_cast<size_t>(k)];
+            S* out = signs + k * n + r * row;
+            for (int64_t i = 0; i < row; ++i) {
+                const uint8_t sign = th.sign(in[i * f.stride[0]]);
+                if constexpr (std::is_floating_point_v<S>) out[i] = sign & kMissing ? S(NAN) : sign & kPositive ? up : down;
+                else missing |= (sign & kMissing) != 0, out[i] = sign & kPositive ? up : down;
+            }
         }
     }
+    return missing;
 }
 
-std::vector<float> lifted_signs(const ScalarField& f, std::span<const double> levels, bool below, PiecePool& pool) {
-    const int64_t n = f.shape.num_vertices();
-    std::vector<float> signs(static_cast<size_t>(n) * levels.size());
+// The lifted sign field: int8 when f has no NaN (the extractor's mesh depends on the signs
+// alone, so any type that holds them gives the same bytes), float otherwise.
+struct LiftedSigns {
+    LargeBuffer<int8_t> small;
+    LargeBuffer<float> wide;
+    ScalarField field(const GridShape& lifted) const {
+        return small.size() ? ScalarField::dense(lifted, ScalarType::i8, small.data()) : ScalarField::dense(lifted, ScalarType::f32, wide.data());
+    }
+};
+
+LiftedSigns lifted_signs(const ScalarField& f, std::span<const double> levels, bool below, PiecePool& pool) {
+    const int64_t n = f.shape.num_vertices(), rows = n / f.shape.size[0];
+    const auto count = static_cast<size_t>(n) * levels.size();
+    LiftedSigns out;
     visit_scalar_type(f.type, [&]<class T>() {
-        pool.run(n / f.shape.size[0], [&](int64_t begin, int64_t end, bool) { fill_signs<T>(f, levels, below, begin, end, signs.data()); });
+        std::vector<Threshold<T>> th;
+        for (double l : levels) th.emplace_back(l);
+        out.small = LargeBuffer<int8_t>(count);
+        std::atomic<bool> missing{false};
+        pool.run(rows, [&](int64_t begin, int64_t end, bool) {
+            if (fill_signs<T, int8_t>(f, th, below, begin, end, out.small.data())) missing = true;
+        });
+        if (!missing) return;
+        out.small = {};
+        out.wide = LargeBuffer<float>(count);
+        pool.run(rows, [&](int64_t begin, int64_t end, bool) { fill_signs<T, float>(f, th, below, begin, end, out.wide.data()); });
     });
-    return signs;
+    return out;
 }
 
 // Band k is lifted layer k, and the simplices come in lifted cell order, so the bands are
@@ -112,22 +146,39 @@ struct Placement {
         return lo + (hi - lo) * t;
     }
 
-    // Vertex on lifted edge `edge`: f's crossing of level l on a spatial edge of layer k, or
-    // the grid vertex itself on a last-axis edge.
-    void place(uint64_t edge, std::span<const double> levels, float* pos) const {
+    // The vertices on lifted edges edges[0, count) (increasing, as the extraction orders them)
+    // into pos: f's crossing of level l_k on a spatial edge of layer k, or the grid vertex itself
+    // on a last-axis edge. One division a vertex: the row along axis 0 is decoded once for its
+    // run of vertices.
+    template <class T>
+    void place(const uint64_t* edges, size_t count, std::span<const double> levels, float* pos) const {
         const int d = f.shape.dim;
-        const int axis = static_cast<int>(edge % static_cast<uint64_t>(d + 1));
-        const uint64_t lower = edge / static_cast<uint64_t>(d + 1), frame = static_cast<uint64_t>(f.shape.num_vertices());
-        const Index index = grid_index(f.shape, lower % frame);
-        float t = 0;
-        if (axis < d) {
-            const auto iso = static_cast<float>(levels[lower / frame]);
-            Index upper = index;
-            ++upper[axis];
-            const auto a_val = static_cast<float>(f.value(index)), b_val = static_cast<float>(f.value(upper));
-            t = (iso - a_val) / (b_val - a_val);
+        const T* data = static_cast<const T*>(f.data);
+        const auto D = static_cast<uint64_t>(d + 1), n0 = static_cast<uint64_t>(f.shape.size[0]), frame = static_cast<uint64_t>(f.shape.num_vertices());
+        uint64_t row_lo = 1, row_hi = 0;  // lifted vertices [row_lo, row_hi): the current row
+        Index index{};
+        int64_t row_data = 0;
+        float iso = 0;
+        for (size_t v = 0; v < count; ++v, pos += d) {
+            const uint64_t edge = edges[v], lower = edge / D;
+            const int axis = static_cast<int>(edge - lower * D);
+            if (lower < row_lo || lower >= row_hi) {
+                index = grid_index(f.shape, lower % frame);
+                row_lo = lower - static_cast<uint64_t>(index[0]);
+                row_hi = row_lo + n0;
+                row_data = 0;
+                for (int a = 1; a < d; ++a) row_data += index[a] * f.stride[a];
+                iso = static_cast<float>(levels[lower / frame]);
+            }
+            index[0] = static_cast<int64_t>(lower - row_lo);
+            float t = 0;
+            if (axis < d) {
+                const int64_t at_lower = row_data + index[0] * f.stride[0];
+                const auto a_val = static_cast<float>(static_cast<double>(data[at_lower])), b_val = static_cast<float>(static_cast<double>(data[at_lower + f.stride[axis]]));
+                t = (iso - a_val) / (b_val - a_val);
+            }
+            for (int a = 0; a < d; ++a) pos[a] = at(a, index[a], t, a == axis);
         }
-        for (int a = 0; a < d; ++a) pos[a] = at(a, index[a], t, a == axis);
     }
 };
 
@@ -167,8 +218,8 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     PiecePool pool(options.threads);
     Mesh mesh;
     {
-        const std::vector<float> signs = lifted_signs(field, levels, options.hull_below, pool);
-        extractor.extract(ScalarField::dense(lifted, ScalarType::f32, signs.data()), {.isovalue = 0, .pure_hull = options.pure_hull}, mesh, stats);
+        const LiftedSigns signs = lifted_signs(field, levels, options.hull_below, pool);
+        extractor.extract(signs.field(lifted), {.isovalue = 0, .pure_hull = options.pure_hull}, mesh, stats);
     }
     const int d = field.shape.dim;
     SolidMesh out;
@@ -177,7 +228,9 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     out.positions.resize(nv * static_cast<size_t>(d));
     const Placement placement(field);
     pool.run(static_cast<int64_t>(nv), [&](int64_t begin, int64_t end, bool) {
-        for (auto v = static_cast<size_t>(begin); v < static_cast<size_t>(end); ++v) placement.place(mesh.edge_of_vertex[v], levels, out.positions.data() + v * d);
+        visit_scalar_type(field.type, [&]<class T>() {
+            placement.place<T>(mesh.edge_of_vertex.data() + begin, static_cast<size_t>(end - begin), levels, out.positions.data() + begin * d);
+        });
     });
     out.band = bands(mesh, field.shape, levels.size());
     // The hull below: F increases along the last axis, the lifted normals point down.
