@@ -8,6 +8,10 @@
 #include <string>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <isohull/core/large_buffer.hpp>
 #include <isohull/core/threshold.hpp>
 #include <isohull/support/piece_pool.hpp>
@@ -29,6 +33,41 @@ Index grid_index(const GridShape& g, uint64_t linear) {
         linear /= static_cast<uint64_t>(g.size[a]);
     }
     return index;
+}
+
+// out[i] = up where in[i * stride] >= value, down elsewhere; returns whether a value was NaN.
+// Floats at unit stride into bytes 16 at a time with SSE2 (GCC does not vectorize the
+// float-to-byte select), the rest one at a time.
+template <class T, class S>
+bool signs_at(const T* __restrict in, int64_t stride, int64_t n, const T value, const S up, const S down, S* __restrict out) {
+    bool nan = false;
+    int64_t i = 0;
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<T, float> && sizeof(S) == 1) {
+        if (stride == 1) {
+            const __m128 th = _mm_set1_ps(value);
+            const __m128i flip = _mm_set1_epi8(static_cast<char>(up ^ down)), base = _mm_set1_epi8(static_cast<char>(down));
+            __m128 unordered = _mm_setzero_ps();
+            for (; i + 16 <= n; i += 16) {
+                __m128i m[4];
+                for (int j = 0; j < 4; ++j) {
+                    const __m128 v = _mm_loadu_ps(in + i + 4 * j);
+                    m[j] = _mm_castps_si128(_mm_cmpge_ps(v, th));  // false for NaN, as v >= value
+                    unordered = _mm_or_ps(unordered, _mm_cmpunord_ps(v, v));
+                }
+                const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(m[0], m[1]), _mm_packs_epi32(m[2], m[3]));
+                _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), _mm_xor_si128(base, _mm_and_si128(bytes, flip)));
+            }
+            nan = _mm_movemask_ps(unordered) != 0;
+        }
+    }
+#endif
+    for (; i < n; ++i) {
+        const T v = in[i * stride];
+        out[i] = v >= value ? up : down;
+        if constexpr (std::is_floating_point_v<T>) nan |= v != v;
+    }
+    return nan;
 }
 
 // The signs of F(x, k) = f(x) - l_k as the extractor labels them: +1 where double(f) >= l_k
@@ -54,10 +93,20 @@ bool fill_signs(const ScalarField& f, std::span<const Threshold<T>> thresholds, 
         for (int64_t k = 0; k < layers; ++k) {
             const Threshold<T>& th = thresholds[static_cast<size_t>(k)];
             S* out = signs + k * n + r * row;
-            for (int64_t i = 0; i < row; ++i) {
-                const uint8_t sign = th.sign(in[i * f.stride[0]]);
-                if constexpr (std::is_floating_point_v<S>) out[i] = sign & kMissing ? S(NAN) : sign & kPositive ? up : down;
-                else missing |= (sign & kMissing) != 0, out[i] = sign & kPositive ? up : down;
+            if constexpr (std::is_floating_point_v<S>) {
+                for (int64_t i = 0; i < row; ++i) {
+                    const uint8_t sign = th.sign(in[i * f.stride[0]]);
+                    out[i] = sign & kMissing ? S(NAN) : sign & kPositive ? up : down;
+                }
+            } else if (th.none || th.all) {
+                std::fill(out, out + row, th.all ? up : down);
+                if constexpr (std::is_floating_point_v<T>)
+                    for (int64_t i = 0; i < row; ++i) missing |= in[i * f.stride[0]] != in[i * f.stride[0]];
+            } else {
+                // Threshold::sign's compare without its flags, in a loop the compiler vectorizes
+                // for unit stride (signs_at's restrict pointers: int8 stores alias anything).
+                const bool nan = f.stride[0] == 1 ? signs_at<T, S>(in, 1, row, th.value, up, down, out) : signs_at<T, S>(in, f.stride[0], row, th.value, up, down, out);
+                missing |= nan;
             }
         }
     }
