@@ -274,17 +274,22 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     SolidMesh out;
     out.dim = d;
     const size_t nv = mesh.num_vertices(), ns = mesh.num_simplices();
-    out.positions.resize(nv * static_cast<size_t>(d));
+    // Projected in place: vertex v's d coordinates go where its d + 1 lifted ones began, which
+    // no other vertex's placement reads (placement reads f and the edges alone).
     const Placement placement(field);
     pool.run(static_cast<int64_t>(nv), [&](int64_t begin, int64_t end, bool) {
         visit_scalar_type(field.type, [&]<class T>() {
-            placement.place<T>(mesh.edge_of_vertex.data() + begin, static_cast<size_t>(end - begin), levels, out.positions.data() + begin * d);
+            placement.place<T>(mesh.edge_of_vertex.data() + begin, static_cast<size_t>(end - begin), levels, mesh.positions.data() + begin * d);
         });
     });
+    mesh.positions.resize(nv * static_cast<size_t>(d));
+    out.positions = std::move(mesh.positions);
     out.band = bands(mesh, field.shape, levels.size());
     // The hull below: F increases along the last axis, the lifted normals point down.
     if (options.hull_below)
-        for (size_t s = 0; s < ns; ++s) std::swap(mesh.simplices[s * (d + 1)], mesh.simplices[s * (d + 1) + 1]);
+        pool.run(static_cast<int64_t>(ns), [&](int64_t begin, int64_t end, bool) {
+            for (auto s = static_cast<size_t>(begin); s < static_cast<size_t>(end); ++s) std::swap(mesh.simplices[s * (d + 1)], mesh.simplices[s * (d + 1) + 1]);
+        });
     out.simplices = std::move(mesh.simplices);
     out.edge_of_vertex = std::move(mesh.edge_of_vertex);
     return out;

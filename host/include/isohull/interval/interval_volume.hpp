@@ -9,9 +9,9 @@
 // the interval volume; layer k of the lifted mesh (cells between k and k + 1) is band k.
 //
 // - Labels: a lifted vertex (x, k) is positive when double(f(x)) >= l_k, the extractor's rule
-//   for f at l_k. The extractor sees only those signs (a float field of +1 and -1, NaN where f
-//   is NaN, so that missing data empties the cells around it as in extraction): the table
-//   depends on signs alone. As l_k increases with k, a positive (x, k + 1) has a positive
+//   for f at l_k. The extractor sees only those signs (a field of +1 and -1: int8, or float with
+//   NaN where f is NaN, so that missing data empties the cells around it as in extraction): the
+//   table depends on signs alone, so either type gives the same mesh. As l_k increases with k, a positive (x, k + 1) has a positive
 //   (x, k) below it; the cube's opposite-corner exception (two diametrically opposite corners
 //   alone positive) never arises in a lifted cube, so the default table and pure_hull give the
 //   same mesh. (A facet of the lifted cube is a cube of f's grid, which may have the
@@ -39,8 +39,9 @@
 //   2 of 31,644 for the distance from the centre of a 40 x 36 x 32 grid between 10 and 12,
 //   none for the squared distance in the tests. The signed volumes still add up to the volume
 //   between the two boundary surfaces; validate_solid_mesh reports the inverted simplices.
-// - Memory: the lifted sign field is built densely, n floats per grid vertex, besides the
-//   lifted mesh (d + 1 coordinates a vertex) that is projected in place.
+// - Memory: the lifted sign field is built densely, n bytes per grid vertex (int8 +1 and -1;
+//   n floats where f has NaN), besides the lifted mesh (d + 1 coordinates a vertex) that is
+//   projected in place.
 #pragma once
 
 #include <cstdint>
