@@ -22,8 +22,8 @@ namespace {
 
 using Index = std::array<int64_t, kMaxGridDim>;
 
-// The lifted field would be n floats a grid vertex: refused past this, as the readers refuse a
-// volume past it.
+// The lifted field is at most n floats a grid vertex (with NaN): refused past this, as the
+// readers refuse a volume past it.
 constexpr uint64_t kMaxLiftedBytes = uint64_t(64) << 30;
 
 Index grid_index(const GridShape& g, uint64_t linear) {
