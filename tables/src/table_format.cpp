@@ -76,7 +76,7 @@ uint32_t crc(std::span<const std::byte> body) {
 
 uint32_t format::index_width(size_t edges) { return edges <= 256 ? 1 : edges <= 65536 ? 2 : 4; }
 
-Table Table::parse(std::shared_ptr<const std::vector<std::byte>> owned, std::span<const std::byte> bytes) {
+Table Table::parse(std::shared_ptr<const std::vector<std::byte>> owned, std::span<const std::byte> bytes, bool check_body) {
     if (bytes.size() < kTableHeaderBytes)
         throw TableError("truncated table: " + std::to_string(bytes.size()) + " bytes, shorter than the 64-byte header");
     Table t;
@@ -98,12 +98,15 @@ Table Table::parse(std::shared_ptr<const std::vector<std::byte>> owned, std::spa
         throw TableError(body < l.end ? "truncated table: body has " + std::to_string(body) + " bytes, expected " + std::to_string(l.end)
                                       : "table has " + std::to_string(body) + " body bytes, expected " + std::to_string(l.end));
     const auto payload = bytes.subspan(kTableHeaderBytes);
-    if (crc(payload) != h.checksum) throw TableError("checksum mismatch (corrupt table)");
+    if (check_body && crc(payload) != h.checksum) throw TableError("checksum mismatch (corrupt table)");
     const std::byte* b = payload.data();
     t.coords_ = {reinterpret_cast<const int64_t*>(b + l.coords), static_cast<size_t>(h.num_vertices) * h.dim};
     t.edges_ = {reinterpret_cast<const uint32_t*>(b + l.edges), static_cast<size_t>(h.num_edges) * 2};
     t.offsets_ = {reinterpret_cast<const uint32_t*>(b + l.offsets), static_cast<size_t>(h.num_entries) + 1};
     t.indices_ = reinterpret_cast<const uint8_t*>(b + l.indices);
+    t.owned_ = std::move(owned);
+    t.bytes_ = bytes;
+    if (!check_body) return t;
     for (uint32_t e : t.edges_)
         if (e >= h.num_vertices) throw TableError("edge names vertex " + std::to_string(e) + " of " + std::to_string(h.num_vertices));
     if (t.offsets_[0] != 0 || t.offsets_.back() != h.num_simplices) throw TableError("offsets do not cover the simplices");
@@ -112,8 +115,6 @@ Table Table::parse(std::shared_ptr<const std::vector<std::byte>> owned, std::spa
     for (uint64_t s = 0; s < h.num_simplices; ++s)
         for (uint32_t j = 0; j < h.dim; ++j)
             if (t.edge(s, static_cast<int>(j)) >= h.num_edges) throw TableError("simplex " + std::to_string(s) + " names a missing edge");
-    t.owned_ = std::move(owned);
-    t.bytes_ = bytes;
     return t;
 }
 
@@ -123,6 +124,7 @@ Table Table::from_bytes(std::vector<std::byte> bytes) {
 }
 
 Table Table::view(std::span<const std::byte> bytes) { return parse(nullptr, bytes); }
+Table Table::view_prechecked(std::span<const std::byte> bytes) { return parse(nullptr, bytes, false); }
 
 Table Table::load(const std::string& path) {
     // A directory opens and a FIFO blocks: only a regular file has the size read below.

@@ -171,7 +171,7 @@ void expect_lemma2(const GridShape& g, const std::vector<float>& f, const std::v
             // The boundary's outward normal is towards lower f on the first level's surface and
             // towards higher f on the last's; the boundary of a positive d-simplex has
             // det[frame, outward] of sign (-1)^(d-1); -f's normals point the other way.
-            if ((d % 2 == 0) != (end == 1) != below) flip(boundary);
+            if (((d % 2 == 0) != (end == 1)) != below) flip(boundary);
             const Mesh want = below ? extract_cpu(negative, {.isovalue = -level, .pure_hull = true}) : extract_cpu(field, {.isovalue = level, .pure_hull = true});
             ASSERT_GT(want.num_simplices(), 0u);
             EXPECT_TRUE(same_oriented_set(boundary, want)) << d << "D, level " << level << (below ? ", hull below" : "");

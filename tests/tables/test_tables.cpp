@@ -90,6 +90,8 @@ TEST(Tables, BuiltinTablesEqualFreshGeneration) {
             ASSERT_EQ(fresh.bytes().size(), builtin.bytes().size());
             EXPECT_EQ(std::memcmp(fresh.bytes().data(), builtin.bytes().data(), fresh.bytes().size()), 0) << d << pure;
             EXPECT_EQ(builtin.pure_hull(), pure);
+            // Parsed without the body's checks (view_prechecked), which the image passes.
+            EXPECT_NO_THROW(Table::view(builtin_cube_table_image(d, pure))) << d << pure;
         }
     EXPECT_THROW(builtin_cube_table(5), std::invalid_argument);
 }

@@ -66,6 +66,10 @@ public:
     // outlives the table (the built-in tables). Throw TableError.
     static Table from_bytes(std::vector<std::byte> bytes);
     static Table view(std::span<const std::byte> bytes);
+    // `view` without the body's checks (checksum, edge and simplex indices), which cost about
+    // 4 ms for a 4D table: for images that were checked when they were made, the built-in
+    // tables (tests/tables checks each with `view`). The header and section sizes are checked.
+    static Table view_prechecked(std::span<const std::byte> bytes);
     // Errors name the file.
     static Table load(const std::string& path);
     // Written to a temporary name and renamed, so a failure never leaves a partial file.
@@ -99,7 +103,7 @@ public:
     const uint8_t* index_data() const { return indices_; }
 
 private:
-    static Table parse(std::shared_ptr<const std::vector<std::byte>> owned, std::span<const std::byte> bytes);
+    static Table parse(std::shared_ptr<const std::vector<std::byte>> owned, std::span<const std::byte> bytes, bool check_body = true);
     std::shared_ptr<const std::vector<std::byte>> owned_;
     std::span<const std::byte> bytes_;
     TableHeader header_{};
