@@ -40,9 +40,11 @@ configure_file(src/builtin_tables.S.in ${builtin_asm} @ONLY)
 set_source_files_properties(${builtin_asm} PROPERTIES OBJECT_DEPENDS "${builtin_tables}" LANGUAGE ASM)
 enable_language(ASM)
 
-add_library(isohull_tables $<TARGET_OBJECTS:isohull_table_generator> src/builtin.cpp ${builtin_asm})
+# direct_patch.cpp (the paper's basic algorithm per cell, no table) is the library's alone.
+add_library(isohull_tables $<TARGET_OBJECTS:isohull_table_generator> src/builtin.cpp src/direct_patch.cpp ${builtin_asm})
 add_library(isohull::tables ALIAS isohull_tables)
 set_target_properties(isohull_tables PROPERTIES EXPORT_NAME tables)
 target_compile_features(isohull_tables PUBLIC cxx_std_20)
 target_include_directories(isohull_tables PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(isohull_tables PRIVATE src)
 target_link_libraries(isohull_tables PUBLIC PkgConfig::GMPXX Threads::Threads)

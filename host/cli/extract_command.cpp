@@ -41,6 +41,7 @@ struct ExtractArgs {
     bool check_intersections = false;
     bool quiet = false;
     bool pure_hull = false;
+    bool direct = false;  // --direct: the paper's basic algorithm (CpuOptions::direct)
     bool normals = false;
     std::string backend = "auto";
     std::string device;
@@ -60,6 +61,7 @@ struct RunSummary {
     std::string backend, device;
     std::optional<VulkanPassTimes> gpu;
     ExtractStats extract;
+    std::optional<DirectStats> direct;  // --direct
     int dim = 0;
     size_t vertices = 0, simplices = 0;
     std::optional<MeshReport> report;
@@ -96,6 +98,10 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
                     r.validate_seconds, report->simplicial_complex ? "true" : "false", report->pseudo_manifold && report->vertex_links ? "true" : "false",
                     report->oriented ? "true" : "false", report->boundary_on_grid_boundary ? "true" : "false",
                     static_cast<long long>(report->boundary_ridges), static_cast<long long>(report->euler_characteristic));
+    if (const auto& x = r.direct)
+        std::printf(",\"direct_cells\":%lld,\"direct_differing_cells\":%lld,\"direct_count_differs\":%lld,\"direct_table_cells\":%lld",
+                    static_cast<long long>(x->cells), static_cast<long long>(x->differing_cells), static_cast<long long>(x->count_differs),
+                    static_cast<long long>(x->table_cells));
     if (const auto& x = r.intersections)
         std::printf(",\"intersection_seconds\":%.6f,\"intersecting_pairs\":%lld,\"degenerate_simplices\":%lld", r.intersection_seconds,
                     static_cast<long long>(x->intersecting_pairs), static_cast<long long>(x->degenerate_simplices));
@@ -147,6 +153,12 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
     Progress progress("extract", a.quiet);
     ExtractorOptions options = backend;
     options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
+    DirectStats direct;
+    if (a.direct) {
+        options.backend = Backend::cpu;  // run_extract refused --backend vulkan
+        options.cpu.direct = true;
+        options.cpu.direct_stats = &direct;
+    }
     Extractor extractor(options);
     Mesh mesh;
     const bool slicing = !a.at_t.empty() || a.frames;
@@ -155,6 +167,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
     const auto t_extract = std::chrono::steady_clock::now();
     extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
     r.seconds = seconds_since(t_extract);
+    if (a.direct) r.direct = direct;
     r.backend = backend_name(extractor.backend());
     r.device = extractor.device_name();
     r.gpu = extractor.last_pass_times();
@@ -230,6 +243,8 @@ void run_extract(const ExtractArgs& a) {
     r.iso = parse_number(a.iso, "isovalue");
     check_one_input(a.in);
     const ExtractorOptions backend = backend_options(a.backend, a.device);
+    if (a.direct && backend.backend == Backend::vulkan) throw std::invalid_argument("--direct runs on the CPU only; give --backend cpu or auto");
+    if (a.direct && (!a.at_t.empty() || a.frames)) throw std::invalid_argument("--direct is for the extracted mesh, not --at-t or --frames slices");
     check_slicing(a);
     extract_and_write(a, backend, r);
 
@@ -295,6 +310,9 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();
     cmd->add_flag("--normals", args->normals, "3D: per-vertex normals (negated gradient) in .ply and .obj output");
     cmd->add_flag("--pure-hull", args->pure_hull, "tables without the opposite-corner exception (see README)");
+    cmd->add_flag("--direct", args->direct,
+                  "CPU only, slow: each cell's patch from the exact hull of its positive corners and its interpolated crossings (the "
+                  "paper's basic algorithm) instead of table lookup; the same vertices, other triangulations within cells");
     cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
     cmd->add_option("--backend", args->backend, "cpu, vulkan or auto")->capture_default_str();
     cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name (see --backend)");

@@ -521,9 +521,11 @@ void extract_cpu(const ScalarField& field, const ExtractOptions& options, const 
         out.simplices.clear();
         out.edge_of_vertex.clear();
         if (stats) *stats = {};
+        if (cpu.direct && cpu.direct_stats) *cpu.direct_stats = {};
         return;
     }
     visit_scalar_type(field.type, [&]<class T>() { extract_typed<T>(field, options, cpu, out, ws, stats); });
+    if (cpu.direct) apply_direct_patches(field, options, cpu, out, cpu.direct_stats);
     finish_in_world(field, options.isovalue, out, cpu.threads);
 }
 

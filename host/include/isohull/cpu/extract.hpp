@@ -3,6 +3,7 @@
 // writes its bytes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 
@@ -12,11 +13,30 @@
 
 namespace isohull {
 
-// Settings of the CPU backend alone; none of them changes the output.
+// What the direct construction (CpuOptions::direct) counts, over the cells with a crossing.
+struct DirectStats {
+    int64_t cells = 0;              // cells with a crossing and no missing corner
+    int64_t differing_cells = 0;    // cells whose direct patch is not the table's entry
+    int64_t count_differs = 0;      // of those, cells with another number of simplices
+    int64_t table_cells = 0;        // cells kept at the table's patch (a crossing on a grid vertex, see direct_patch.hpp)
+    // The same by the cell's number of positive corners (index 0 to 64).
+    std::array<int64_t, 65> cells_by_positive{}, differing_by_positive{};
+};
+
+// Settings of the CPU backend alone; none of them changes the output, but `direct`.
 struct CpuOptions {
     int threads = 1;
-    // Called now and then on the calling thread with the rows done so far over all passes.
+    // Called now and then on the calling thread with the rows done so far over all passes
+    // (with `direct`, the cells done after them, with their own total).
     std::function<void(int64_t done, int64_t total)> progress;
+    // The paper's basic algorithm (§2.1) instead of table lookup (§2.2): each cell's patch is
+    // the exact canonical hull of its positive corners and its crossings where they are
+    // interpolated (tables/direct_patch.hpp), not on the edge midpoints. The vertices are the
+    // same, bit for bit, and so is the topology (the paper's theorems hold for any crossing
+    // inside its edge); only triangulations within cells differ. Much slower (GMP), CPU only;
+    // a cell with a crossing that rounds onto a grid vertex keeps the table's patch (counted).
+    bool direct = false;
+    DirectStats* direct_stats = nullptr;  // filled when given and `direct`
 };
 
 // Scratch arrays kept between calls: with a workspace and a reused output mesh, repeated
@@ -36,6 +56,13 @@ struct ExtractWorkspace {
 // it. Vertex positions: t = (iso - a) / (b - a) in float, position = origin + spacing *
 // (index + t) on the edge's axis. Throws std::invalid_argument for a bad shape.
 Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu = {}, ExtractStats* stats = nullptr);
+
+// The direct pass alone (what extract_cpu runs after the table passes when cpu.direct): replaces
+// the simplices of `mesh`, extracted from `field` with `options` by table lookup, by each cell's
+// direct patch, in the same order (cells by linear index, each patch in table order) on the
+// same vertices. Deterministic for any thread count.
+void apply_direct_patches(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, Mesh& mesh,
+                          DirectStats* stats = nullptr);
 
 // The same into `out`, reusing its capacity and the workspace's buffers.
 void extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out, ExtractWorkspace& workspace,
