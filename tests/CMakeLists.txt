@@ -123,3 +123,8 @@ endif()
 if(TARGET isohull_python)
   add_subdirectory(python)
 endif()
+
+# The direct construction (the paper's basic algorithm, extract --direct) against table lookup.
+add_executable(test_direct direct/test_direct.cpp)
+target_link_libraries(test_direct PRIVATE isohull_test_support isohull_cpu isohull_validate GTest::gtest_main)
+gtest_discover_tests(test_direct DISCOVERY_TIMEOUT 60)

@@ -134,7 +134,9 @@ bool DirectCubePatcher::patch(uint64_t labeling, std::span<const float> crossing
     if (crossing.size() != im.cube.edges.size()) throw std::invalid_argument("direct patch: one crossing per cube edge");
     const bool complement = im.takes_complement(labeling);
     const uint64_t side = complement ? ~labeling & all : labeling;
-    // The scale: t = f 2^e with f in [1/2, 1) of 24 bits, so t 2^(24 - e) is an integer.
+    // The scale, the least that makes every crossing an integer: t = m 2^(e - 24) with m an
+    // integer below 2^24 (frexp's e), so t 2^(24 - e - z) is one, z the trailing zeros of m.
+    // At the midpoints this is the tables' own doubling (K = 1).
     int bits = 1;
     for (size_t e = 0; e < im.cube.edges.size(); ++e) {
         auto [u, v] = im.cube.edges[e];
@@ -142,8 +144,8 @@ bool DirectCubePatcher::patch(uint64_t labeling, std::span<const float> crossing
         const float t = crossing[e];
         if (!(t > 0.0f && t < 1.0f)) return false;
         int ex = 0;
-        std::frexp(t, &ex);
-        bits = std::max(bits, 24 - ex);
+        const auto m = static_cast<uint32_t>(std::ldexp(std::frexp(t, &ex), 24));
+        bits = std::max(bits, 24 - ex - std::countr_zero(m));
     }
     if (bits > kMaxScaleBits) return false;
     const int64_t one = int64_t(1) << bits;
