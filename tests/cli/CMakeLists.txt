@@ -82,6 +82,7 @@ add_test(NAME cli.extract_time_series COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_s
 cli_test(extract_times_alone 1 "--times goes with --time-series" --one-line -- ${cli} extract ${work}/nothing.npy --iso 1 --times 0,1)
 add_test(NAME cli.extract_rectilinear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rectilinear.sh ${cli} ${work}/rectilinear)
 add_test(NAME cli.check_intersections COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_intersections.sh ${cli} ${work}/intersections ${expect})
+add_test(NAME cli.direct COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/direct.sh ${cli} ${work}/direct ${expect})
 cli_test(extract_coords_size 1 "z3.txt: grid axis 2 has 3 coordinates for 4 vertices" --one-line --
          sh -c "printf '0 1 2' > ${work}/z3.txt && head -c 120 /dev/zero > ${work}/z.raw && ${cli} extract ${work}/z.raw --type u8 --dims 6,5,4 --coords 2=${work}/z3.txt --iso 1")
 cli_test(extract_coords_monotonic 1 "not strictly monotonic" --one-line --
