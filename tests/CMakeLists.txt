@@ -52,7 +52,10 @@ if(ISOHULL_BUILD_BENCHMARKS)
   # The §2.2 self-intersection experiment (tests/README.md): a program run by hand, not a test.
   add_executable(isohull-intersection-experiment bench/intersection_experiment.cpp)
   target_link_libraries(isohull-intersection-experiment PRIVATE isohull_cpu isohull_validate)
-  set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers isohull-intersection-experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
+  # The direct construction against table lookup (tests/README.md): a program run by hand.
+  add_executable(isohull-direct-experiment bench/direct_experiment.cpp)
+  target_link_libraries(isohull-direct-experiment PRIVATE isohull_cpu isohull_validate)
+  set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers isohull-intersection-experiment isohull-direct-experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
 endif()
 
 add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp cpu/test_rectilinear.cpp)
@@ -126,5 +129,5 @@ endif()
 
 # The direct construction (the paper's basic algorithm, extract --direct) against table lookup.
 add_executable(test_direct direct/test_direct.cpp)
-target_link_libraries(test_direct PRIVATE isohull_test_support isohull_cpu isohull_validate GTest::gtest_main)
+target_link_libraries(test_direct PRIVATE isohull_test_support isohull_extractor isohull_cpu isohull_validate GTest::gtest_main)
 gtest_discover_tests(test_direct DISCOVERY_TIMEOUT 60)

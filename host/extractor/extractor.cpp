@@ -45,7 +45,12 @@ struct Extractor::Impl {
 #endif
 };
 
-Extractor::Extractor(const ExtractorOptions& options) : impl_(std::make_unique<Impl>()) {
+Extractor::Extractor(const ExtractorOptions& given) : impl_(std::make_unique<Impl>()) {
+    // The direct construction exists on the CPU alone: automatic picks it, vulkan is refused.
+    if (given.cpu.direct && given.backend == Backend::vulkan)
+        throw std::invalid_argument("CpuOptions::direct (the direct construction) runs on the CPU backend only");
+    ExtractorOptions options = given;
+    if (options.cpu.direct) options.backend = Backend::cpu;
     impl_->cpu = options.cpu;
 #ifdef ISOHULL_HAVE_VULKAN
     impl_->gpu = make_gpu_backend<VulkanExtractor>(options);

@@ -19,6 +19,7 @@
 
 #include <isohull/core/cell_table.hpp>
 #include <isohull/cpu/extract.hpp>
+#include <isohull/extractor.hpp>
 #include <isohull/tables/direct_patch.hpp>
 #include <isohull/validate/intersections.hpp>
 #include <isohull/validate/mesh_checks.hpp>
@@ -373,6 +374,18 @@ TEST(DirectExtract, CrossingOnAVertexKeepsTheTable) {
     EXPECT_GT(stats.table_cells, 0);
     EXPECT_LE(stats.table_cells, 8);
     EXPECT_TRUE(test::valid_mesh(direct, shape));
+}
+
+// The library's entry point: automatic runs the direct construction on the CPU, Vulkan refuses it.
+TEST(DirectExtract, ExtractorRunsItOnTheCpu) {
+    const GridShape shape = test::shape_of({7, 6, 5});
+    const std::vector<float> values = test::random_values<float>(shape, 5, 0, 1);
+    const ScalarField field = ScalarField::dense(shape, ScalarType::f32, values.data());
+    const CpuOptions cpu{.threads = 2, .direct = true};
+    Extractor automatic({.backend = Backend::automatic, .cpu = cpu});
+    EXPECT_EQ(automatic.backend(), Backend::cpu);
+    EXPECT_TRUE(test::same_mesh(automatic.extract(field, {.isovalue = 0.5}), extract_cpu(field, {.isovalue = 0.5}, cpu)));
+    EXPECT_THROW(Extractor({.backend = Backend::vulkan, .cpu = cpu}), std::invalid_argument);
 }
 
 }  // namespace

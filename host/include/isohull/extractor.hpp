@@ -36,6 +36,8 @@ class Extractor {
 public:
     // Creates the backend (for Vulkan: the device and its pipelines). Throws std::runtime_error
     // when Backend::vulkan was asked for and cannot be had (not built, no device, no match).
+    // With cpu.direct the backend is the CPU (Backend::automatic) or std::invalid_argument
+    // (Backend::vulkan): the direct construction has no GPU version.
     explicit Extractor(const ExtractorOptions& options = {});
     ~Extractor();
     Extractor(Extractor&&) noexcept;
