@@ -1,8 +1,9 @@
 // The direct construction (the paper's §2.1, CpuOptions::direct) against table lookup (§2.2)
 // over many random grids: values uniform in [0, 1), several isovalues. For each mesh both
-// constructions are validated (validate_mesh) and their Euler characteristics, boundary ridge
-// counts and components compared; the direct pass counts the cells whose triangulation
-// differs, by their number of positive corners. With `check`, each direct mesh also goes
+// constructions are validated (validate_mesh) and compared: Euler characteristic, components,
+// the boundary's Euler characteristic and components (its ridge count, no invariant from 5D on,
+// is only counted), positions; the direct pass counts the cells whose triangulation differs, by
+// their number of positive corners. With `check`, each direct mesh also goes
 // through the exact self-intersection check. Prints one JSON object of totals; a mesh where
 // anything differs is printed on its own line first and makes the exit status 1.
 //
@@ -11,7 +12,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <map>
 #include <numeric>
+#include <set>
+#include <span>
 #include <random>
 #include <sstream>
 #include <string>
@@ -25,18 +30,59 @@ namespace {
 
 using namespace isohull;
 
-int64_t components(const Mesh& m) {
-    std::vector<uint64_t> parent(m.num_vertices());
+// Components of the complex of `simplices` (k vertices each) over the vertices they use.
+int64_t components(std::span<const uint64_t> simplices, int k, size_t vertices) {
+    std::vector<uint64_t> parent(vertices);
     std::iota(parent.begin(), parent.end(), 0);
+    std::vector<bool> used(vertices, false);
     auto find = [&](uint64_t x) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
-    for (size_t s = 0; s < m.num_simplices(); ++s)
-        for (int j = 1; j < m.dim; ++j) parent[find(m.simplices[s * m.dim + j])] = find(m.simplices[s * m.dim]);
+    for (size_t s = 0; s + k <= simplices.size(); s += k)
+        for (int j = 0; j < k; ++j) {
+            used[simplices[s + j]] = true;
+            parent[find(simplices[s + j])] = find(simplices[s]);
+        }
     int64_t n = 0;
-    for (size_t v = 0; v < parent.size(); ++v) n += find(v) == v;
+    for (size_t v = 0; v < parent.size(); ++v) n += used[v] && find(v) == v;
     return n;
+}
+
+// The boundary (ridges in one simplex), its Euler characteristic and its components.
+struct Boundary {
+    int64_t ridges = 0, euler = 0, components = 0;
+    friend bool operator==(const Boundary&, const Boundary&) = default;
+};
+
+Boundary boundary_of(const Mesh& m) {
+    const int d = m.dim;
+    std::map<std::vector<uint64_t>, int> count;
+    for (size_t s = 0; s < m.num_simplices(); ++s)
+        for (int skip = 0; skip < d; ++skip) {
+            std::vector<uint64_t> r;
+            for (int j = 0; j < d; ++j)
+                if (j != skip) r.push_back(m.simplices[s * d + j]);
+            std::sort(r.begin(), r.end());
+            ++count[r];
+        }
+    Boundary b;
+    std::set<std::vector<uint64_t>> faces;
+    std::vector<uint64_t> flat;
+    for (const auto& [r, c] : count) {
+        if (c != 1) continue;
+        ++b.ridges;
+        flat.insert(flat.end(), r.begin(), r.end());
+        for (uint32_t mask = 1; mask < (1u << r.size()); ++mask) {
+            std::vector<uint64_t> f;
+            for (size_t j = 0; j < r.size(); ++j)
+                if ((mask >> j) & 1) f.push_back(r[j]);
+            faces.insert(f);
+        }
+    }
+    for (const auto& f : faces) b.euler += (f.size() % 2) ? 1 : -1;
+    b.components = d >= 2 ? components(flat, d - 1, m.num_vertices()) : 0;
+    return b;
 }
 
 }  // namespace
@@ -60,7 +106,7 @@ int main(int argc, char** argv) {
     shape.dim = dim;
     for (int a = 0; a < dim; ++a) shape.size[a] = n;
     DirectStats total;
-    int64_t meshes = 0, simplices_table = 0, simplices_direct = 0, mismatches = 0, pairs = 0, degenerate = 0, candidate_pairs = 0;
+    int64_t ridges_differ = 0, meshes = 0, simplices_table = 0, simplices_direct = 0, mismatches = 0, pairs = 0, degenerate = 0, candidate_pairs = 0;
     const auto start = std::chrono::steady_clock::now();
     double direct_seconds = 0;
     for (int g = 1; g <= grids; ++g) {
@@ -75,8 +121,14 @@ int main(int argc, char** argv) {
             const Mesh direct = extract_cpu(field, {.isovalue = iso}, {.threads = 2, .direct = true, .direct_stats = &s});
             direct_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             const MeshReport rt = validate_mesh(table, shape), rd = validate_mesh(direct, shape);
-            const bool same = rt.ok() && rd.ok() && rt.euler_characteristic == rd.euler_characteristic && rt.boundary_ridges == rd.boundary_ridges &&
-                              components(table) == components(direct) && table.positions == direct.positions && s.table_cells == 0;
+            const Boundary bt = boundary_of(table), bd = boundary_of(direct);
+            // The boundary's ridge count is no invariant from 5D on (its 4D patches on the grid's
+            // facets may have other numbers of simplices); its Euler characteristic is.
+            if (bt.ridges != bd.ridges) ++ridges_differ;
+            const bool same = rt.ok() && rd.ok() && rt.euler_characteristic == rd.euler_characteristic && bt.euler == bd.euler &&
+                              bt.components == bd.components &&
+                              components(table.simplices, dim, table.num_vertices()) == components(direct.simplices, dim, direct.num_vertices()) &&
+                              table.positions == direct.positions && table.edge_of_vertex == direct.edge_of_vertex && s.table_cells == 0;
             int64_t x_pairs = 0, x_degenerate = 0;
             if (check) {
                 const IntersectionReport x = find_self_intersections(direct, 1);
@@ -86,8 +138,10 @@ int main(int argc, char** argv) {
             }
             if (!same || x_pairs || x_degenerate) {
                 ++mismatches;
-                std::printf("{\"mismatch\":true,\"seed\":%d,\"iso\":%.9g,\"table\":\"%s\",\"direct\":\"%s\",\"intersecting_pairs\":%lld}\n", g, iso,
-                            rt.problem.c_str(), rd.problem.c_str(), static_cast<long long>(x_pairs));
+                std::printf("{\"mismatch\":true,\"seed\":%d,\"iso\":%.9g,\"table\":\"%s\",\"direct\":\"%s\",\"euler\":[%lld,%lld],\"boundary_euler\":[%lld,%lld],"
+                            "\"intersecting_pairs\":%lld}\n", g, iso, rt.problem.c_str(), rd.problem.c_str(), static_cast<long long>(rt.euler_characteristic),
+                            static_cast<long long>(rd.euler_characteristic), static_cast<long long>(bt.euler), static_cast<long long>(bd.euler),
+                            static_cast<long long>(x_pairs));
             }
             pairs += x_pairs;
             degenerate += x_degenerate;
@@ -105,10 +159,11 @@ int main(int argc, char** argv) {
         }
     }
     std::printf("{\"dim\":%d,\"n\":%lld,\"meshes\":%lld,\"active_cells\":%lld,\"differing_cells\":%lld,\"count_differs\":%lld,\"table_cells\":%lld,"
-                "\"simplices_table\":%lld,\"simplices_direct\":%lld,\"mismatches\":%lld",
+                "\"simplices_table\":%lld,\"simplices_direct\":%lld,\"boundary_ridges_differ\":%lld,\"mismatches\":%lld",
                 dim, static_cast<long long>(n), static_cast<long long>(meshes), static_cast<long long>(total.cells),
                 static_cast<long long>(total.differing_cells), static_cast<long long>(total.count_differs), static_cast<long long>(total.table_cells),
-                static_cast<long long>(simplices_table), static_cast<long long>(simplices_direct), static_cast<long long>(mismatches));
+                static_cast<long long>(simplices_table), static_cast<long long>(simplices_direct), static_cast<long long>(ridges_differ),
+                static_cast<long long>(mismatches));
     if (check)
         std::printf(",\"candidate_pairs\":%lld,\"intersecting_pairs\":%lld,\"degenerate_simplices\":%lld", static_cast<long long>(candidate_pairs),
                     static_cast<long long>(pairs), static_cast<long long>(degenerate));
