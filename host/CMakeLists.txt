@@ -29,7 +29,7 @@ target_link_libraries(isohull_validate PUBLIC isohull_core)
 isohull_library(cpu cpu/extract.cpp cpu/direct.cpp cpu/normals.cpp)
 target_link_libraries(isohull_cpu PUBLIC isohull_core)
 
-isohull_library(slice slice/hyperplane.cpp slice/edge_map.cpp slice/cut_cases.cpp slice/slicer.cpp slice/weld.cpp slice/slice.cpp slice/mesh_file.cpp)
+isohull_library(slice slice/hyperplane.cpp slice/edge_map.cpp slice/cut_cases.cpp slice/layer_index.cpp slice/slicer.cpp slice/weld.cpp slice/slice.cpp slice/mesh_file.cpp)
 target_link_libraries(isohull_slice PUBLIC isohull_core)
 # The slice's positions are the Vulkan slicer's bit for bit (shaders/slice_place.comp): each
 # product and sum rounded on its own, where the target has fused multiply-add.

@@ -14,6 +14,7 @@ struct MeshSlicer::Impl {
     const Mesh* mesh = nullptr;
     std::optional<GridShape> grid;
     SliceWorkspace workspace;
+    std::optional<TimeSlicer> timed;  // for the mesh and the offsets of the last slice_time
     std::string no_device;
 #ifdef ISOHULL_HAVE_VULKAN
     std::unique_ptr<VulkanSlicer> gpu;
@@ -56,6 +57,7 @@ void MeshSlicer::set_mesh(const Mesh& mesh, const std::optional<GridShape>& grid
 #endif
     impl_->mesh = &mesh;
     impl_->grid = grid;
+    impl_->timed.reset();
 }
 
 void MeshSlicer::slice(const Hyperplane& h, Mesh& out) {
@@ -72,7 +74,8 @@ void MeshSlicer::slice_time(std::span<const uint64_t> offsets, double t, Mesh& o
     if (impl_->gpu) return impl_->gpu->slice_time(offsets, t, out);
 #endif
     if (!impl_->grid) throw std::invalid_argument("slice_time needs the mesh's grid (MeshSlicer::set_mesh)");
-    isohull::slice_time(m, *impl_->grid, offsets, t, out, impl_->workspace);
+    if (!impl_->timed || !impl_->timed->has_offsets(offsets)) impl_->timed.emplace(m, *impl_->grid, offsets);
+    impl_->timed->slice(t, out);
 }
 
 uint64_t MeshSlicer::cpu_slices() const {

@@ -2,6 +2,7 @@
 #include <isohull/slice/slice.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -113,6 +114,63 @@ Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_
 void slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t, Mesh& out, SliceWorkspace& workspace) {
     const slice_detail::TimeRun run = slice_detail::time_run(mesh, grid, offsets, t);
     Slicer slicer(mesh, run.plane, grid, workspace.scratch(), out);
+    if (run.empty) return;
+    slicer.run(run.begin, run.end, false);
+    if (slice_detail::slice_again_from_below(slicer.saw_above(), slicer.saw_on(), run.later_above)) {
+        slicer.reset();
+        slicer.run(run.begin, run.end, true);
+    }
+    slicer.finish();
+}
+
+struct TimeSlicer::Impl {
+    const Mesh& mesh;
+    GridShape grid;
+    std::vector<uint64_t> offsets;
+    SliceWorkspace workspace;
+    std::array<slice_detail::LayerIndex, 2> indexes;  // the runs indexed last, [0] the latest
+    std::array<uint64_t, 2> once{UINT64_MAX, UINT64_MAX};  // the run sliced last without an index
+
+    // The index of run [begin, end), built on its second slice in a row or after one indexed:
+    // a single slice does not pay for it. Null for none.
+    slice_detail::LayerIndex* index(uint64_t begin, uint64_t end) {
+        for (int k = 0; k < 2; ++k)
+            if (indexes[k].begin == begin && indexes[k].end == end && indexes[k].dim != 0) {
+                if (k == 1) std::swap(indexes[0], indexes[1]);
+                return &indexes[0];
+            }
+        if (once != std::array<uint64_t, 2>{begin, end}) {
+            once = {begin, end};
+            return nullptr;
+        }
+        std::swap(indexes[0], indexes[1]);
+        if (!slice_detail::build_layer_index(mesh, begin, end, grid.dim - 1, workspace.scratch().crossings, indexes[0])) return nullptr;
+        return &indexes[0];
+    }
+};
+
+TimeSlicer::TimeSlicer(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets)
+    : impl_(std::make_unique<Impl>(Impl{.mesh = mesh, .grid = grid, .offsets = {offsets.begin(), offsets.end()}})) {
+    check_grid_shape(grid);
+}
+
+TimeSlicer::~TimeSlicer() = default;
+TimeSlicer::TimeSlicer(TimeSlicer&&) noexcept = default;
+TimeSlicer& TimeSlicer::operator=(TimeSlicer&&) noexcept = default;
+
+bool TimeSlicer::has_offsets(std::span<const uint64_t> offsets) const { return std::ranges::equal(offsets, impl_->offsets); }
+
+Mesh TimeSlicer::slice(double t) {
+    Mesh out;
+    slice(t, out);
+    return out;
+}
+
+void TimeSlicer::slice(double t, Mesh& out) {
+    Impl& x = *impl_;
+    const slice_detail::TimeRun run = slice_detail::time_run(x.mesh, x.grid, x.offsets, t);
+    slice_detail::LayerIndex* index = run.empty ? nullptr : x.index(run.begin, run.end);
+    Slicer slicer(x.mesh, run.plane, x.grid, x.workspace.scratch(), out, index);
     if (run.empty) return;
     slicer.run(run.begin, run.end, false);
     if (slice_detail::slice_again_from_below(slicer.saw_above(), slicer.saw_on(), run.later_above)) {

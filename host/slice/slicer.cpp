@@ -10,8 +10,8 @@
 
 namespace isohull::slice_detail {
 
-Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid, Scratch& scratch, Mesh& out)
-    : mesh_(mesh), plane_(h), d_(mesh.dim), axis_(h.aligned_axis()), frame_(slice_frame(h)), grid_(grid), s_(scratch), out_(out) {
+Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid, Scratch& scratch, Mesh& out, LayerIndex* index)
+    : mesh_(mesh), plane_(h), d_(mesh.dim), axis_(h.aligned_axis()), frame_(slice_frame(h)), grid_(grid), s_(scratch), out_(out), index_(index) {
     check_slice(mesh, h, grid);
     if (axis_ < 0) grid_.reset();
     if (grid_) {
@@ -79,25 +79,25 @@ bool Slicer::on_grid_facet(uint64_t begin, uint64_t end) const {
 }
 
 void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
-    // The range of the simplices' vertices, in four independent chains.
-    uint64_t lo4[4] = {UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX}, hi4[4] = {};
-    const uint64_t* ids = mesh_.simplices.data();
-    uint64_t i = begin * d_;
-    for (; i + 4 <= end * d_; i += 4)
-        for (int k = 0; k < 4; ++k) {
-            lo4[k] = std::min(lo4[k], ids[i + k]);
-            hi4[k] = std::max(hi4[k], ids[i + k]);
-        }
-    for (; i < end * d_; ++i) {
-        lo4[0] = std::min(lo4[0], ids[i]);
-        hi4[0] = std::max(hi4[0], ids[i]);
+    indexed_ = index_ && index_->dim == d_ && index_->begin == begin && index_->end == end && index_->axis == axis_;
+    uint64_t first = 0, last = 0;
+    bool dense = indexed_;
+    if (indexed_) {
+        first = index_->first;
+        last = index_->last;
+        std::fill(index_->crossing_of_edge.begin(), index_->crossing_of_edge.end(), 0);
+        std::fill(index_->crossing_of_vertex.begin(), index_->crossing_of_vertex.end(), 0);
+    } else {
+        const auto range = id_range(mesh_.simplices.data(), begin * d_, end * d_);
+        first = range[0];
+        last = range[1];
+        dense = s_.crossings.prepare(first, last, end - begin);
     }
-    const uint64_t first = std::min(std::min(lo4[0], lo4[1]), std::min(lo4[2], lo4[3]));
-    const uint64_t last = std::max(std::max(hi4[0], hi4[1]), std::max(hi4[2], hi4[3]));
     // Over a range of vertices not much larger than the simplices', each vertex's side once.
     s_.sides.clear();
     s_.edges.clear();
-    if (s_.crossings.prepare(first, last, end - begin)) {
+    edges_ = nullptr;
+    if (dense) {
         first_ = first;
         s_.sides.resize(last - first + 1);
         s_.classes.resize(last - first + 1);
@@ -108,37 +108,36 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
         }
     }
     facet_ = on_grid_facet(begin, end);
-    const uint64_t made = count_;
     switch (d_) {
-        case 2: cut<2>(begin, end, on_above), make_vertices<2>(made); break;
-        case 3: cut<3>(begin, end, on_above), make_vertices<3>(made); break;
-        case 4: cut<4>(begin, end, on_above), make_vertices<4>(made); break;
-        case 5: cut<5>(begin, end, on_above), make_vertices<5>(made); break;
-        default: cut<6>(begin, end, on_above), make_vertices<6>(made); break;
+        case 2: run<2>(begin, end, on_above); break;
+        case 3: run<3>(begin, end, on_above); break;
+        case 4: run<4>(begin, end, on_above); break;
+        case 5: run<5>(begin, end, on_above); break;
+        default: run<6>(begin, end, on_above); break;
     }
 }
 
-// Simplices [begin, end), D vertices each (a template: the per-simplex loops unroll). Each
-// simplex's vertices are sorted by id with their slots packed in the low bits (min and max, no
-// branches; swapping in memory stalls on store forwarding), which also counts the sorting
-// permutation's parity; the labeling of the sorted vertices picks the case.
-// The simplex's vertices sorted by id, each packed with its slot (id << 3 | slot), by a
-// branch-free insertion sort; returns the number of swaps, whose parity is the permutation's.
 template <int D>
-inline int sort_by_id(const uint64_t* v, uint64_t* sorted) {
-    for (int j = 0; j < D; ++j) sorted[j] = v[j] << 3 | static_cast<uint64_t>(j);
-    int swaps = 0;
-    for (int a = 1; a < D; ++a)
-        for (int b = a; b > 0; --b) {
-            swaps += sorted[b - 1] > sorted[b];
-            const uint64_t lo = std::min(sorted[b - 1], sorted[b]), hi = std::max(sorted[b - 1], sorted[b]);
-            sorted[b - 1] = lo;
-            sorted[b] = hi;
-        }
-    return swaps;
+void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
+    const uint64_t made = count_;
+    if (indexed_) cut<D, true>(begin, end, on_above);
+    else cut<D, false>(begin, end, on_above);
+    make_vertices<D>(made);
 }
 
+// Pair (i, j) of D sorted vertices, either order, as a slot of the index's edges.
 template <int D>
+constexpr auto kPairSlots = [] {
+    std::array<std::array<uint8_t, D>, D> slot{};
+    for (int i = 0; i < D; ++i)
+        for (int j = i + 1; j < D; ++j) slot[i][j] = slot[j][i] = static_cast<uint8_t>(pair_slot(D, i, j));
+    return slot;
+}();
+
+// Simplices [begin, end), D vertices each (a template: the per-simplex loops unroll). Each
+// simplex's vertices sorted by id (sort_by_id, or the index's) and the parity of that sort;
+// the labeling of the sorted vertices picks the case.
+template <int D, bool Indexed>
 void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     constexpr int n = D - 1;
     const uint8_t* classes = s_.sides.empty() ? nullptr : s_.classes.data() - first_;
@@ -149,19 +148,27 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     constexpr uint64_t most_cells = (D / 2) * (D - D / 2), most_pieces = D == 6 ? 6 : D == 5 ? 3 : D == 4 ? 2 : 1;
     s_.keys.resize(count_ + (end - begin) * most_cells);
     s_.at.resize(count_ + (end - begin) * most_cells);
+    if constexpr (Indexed) index_->crossed.resize(count_ + (end - begin) * most_cells);
     uint64_t used = out_.simplices.size();
     out_.simplices.resize(used + (end - begin) * most_pieces * n);
     uint64_t* const pieces = out_.simplices.data();
     for (uint64_t s = begin; s < end; ++s) {
-        const uint64_t* v = mesh_.simplices.data() + s * D;
-        uint64_t sorted[D];
-        const int swaps = sort_by_id<D>(v, sorted);
         uint64_t id[D];
+        int swaps = 0;
+        if constexpr (Indexed) {
+            const uint32_t* local = index_->vertices.data() + (s - begin) * D;
+            swaps = local[0] >> 31;
+            id[0] = first_ + (local[0] & ~LayerIndex::kOdd);
+            for (int k = 1; k < D; ++k) id[k] = first_ + local[k];
+        } else {
+            uint64_t sorted[D];
+            swaps = sort_by_id<D>(mesh_.simplices.data() + s * D, sorted);
+            for (int k = 0; k < D; ++k) id[k] = sorted[k] >> 3;
+        }
         uint32_t mask = 0;
         bool on[D], any_on = false;
         uint32_t any = 0;
         for (int k = 0; k < D; ++k) {
-            id[k] = sorted[k] >> 3;
             uint32_t cls;
             if (classes) {
                 cls = classes[id[k]];
@@ -177,13 +184,26 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
         seen |= any;
         if (mask == 0 || mask == (1u << D) - 1) continue;
         const CutCase& c = cases_[mask];
+        if constexpr (Indexed) {
+            if (!any_on) {
+                used = indexed_pieces<D>(c, index_->edges.data() + (s - begin) * (D * (D - 1) / 2), id, swaps, pieces + used) - pieces;
+                continue;
+            }
+        }
         // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
         // crossing of all its edges (see on_grid_facet).
         uint64_t cross[(D / 2) * (D - D / 2)], at[(D / 2) * (D - D / 2)] = {};
         for (int k = 0; k < c.p * c.q; ++k) {
             const int b = c.cell[k][0], a = c.cell[k][1];
             at[k] = on[b] ? id[b] : on[a] ? id[a] : UINT64_MAX;
-            cross[k] = facet_ && at[k] != UINT64_MAX ? vertex(at[k], at[k], at[k]) : vertex(id[b], id[a], at[k]);
+            if constexpr (Indexed) {
+                const uint32_t edge = index_->edges[(s - begin) * (D * (D - 1) / 2) + kPairSlots<D>[b][a]];
+                index_->crossed[count_] = edge;
+                cross[k] = facet_ && at[k] != UINT64_MAX ? vertex(index_->crossing_of_vertex[at[k] - first_], at[k], at[k], at[k])
+                                                         : vertex(index_->crossing_of_edge[edge], id[b], id[a], at[k]);
+            } else {
+                cross[k] = facet_ && at[k] != UINT64_MAX ? vertex(at[k], at[k], at[k]) : vertex(id[b], id[a], at[k]);
+            }
         }
         if (any_on && !facet_) weld_at_plane(c, id, on, cross);
         const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
@@ -218,6 +238,46 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     saw_on_ |= (seen & kOn) != 0;
 }
 
+// The common case of an indexed run, a simplex with no vertex on the plane, without a branch on
+// the case: always the most crossings and pieces a simplex can have, those past the case's
+// counted out (their crossings on the index's spare slot), and orientation by selection. The
+// case's counts vary from simplex to simplex, and a branch on them would mispredict. Returns
+// the end of the pieces written.
+template <int D>
+inline uint64_t* Slicer::indexed_pieces(const CutCase& c, const uint32_t* edges, const uint64_t* id, int swaps, uint64_t* out) {
+    constexpr int n = D - 1, most_cells = (D / 2) * (D - D / 2), most_pieces = D == 6 ? 6 : D == 5 ? 3 : D == 4 ? 2 : 1;
+    const int cells = c.p * c.q;
+    const auto spare = static_cast<uint32_t>(index_->num_edges);
+    uint64_t cross[most_cells];
+    for (int k = 0; k < most_cells; ++k) {
+        const int b = c.cell[k][0], a = c.cell[k][1];
+        const bool real = k < cells;
+        const uint32_t edge = real ? edges[kPairSlots<D>[b][a]] : spare;
+        index_->crossed[count_] = edge;
+        uint32_t& slot = index_->crossing_of_edge[edge];
+        const uint64_t next = count_;
+        const bool inserted = slot == 0;
+        const uint64_t made = inserted ? next : slot - 1;
+        slot = static_cast<uint32_t>(made + 1);
+        s_.keys[next] = {std::min(id[a], id[b]), std::max(id[a], id[b])};
+        s_.at[next] = UINT64_MAX;
+        count_ += inserted & real;
+        cross[k] = made;
+    }
+    const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
+    for (int k = 0; k < most_pieces; ++k) {
+        for (int m = 0; m < n; ++m) out[m] = cross[c.pieces[k][m]];
+        if constexpr (n >= 2) {
+            const bool flip = column_sign * c.piece_sign[k] != want_sign_;
+            const uint64_t p0 = out[0], p1 = out[1];
+            out[0] = flip ? p1 : p0;
+            out[1] = flip ? p0 : p1;
+        }
+        out += k < c.num_pieces ? n : 0;
+    }
+    return out;
+}
+
 // A vertex on the plane is where all its crossed edges meet: those of one simplex are one sheet
 // through it (welded in finish), whether or not a piece here uses them.
 void Slicer::weld_at_plane(const CutCase& c, const uint64_t* id, const bool* on, const uint64_t* cross) {
@@ -240,10 +300,25 @@ inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
     return id;
 }
 
+inline uint64_t Slicer::vertex(uint32_t& slot, uint64_t b, uint64_t a, uint64_t at) {
+    const uint64_t next = count_;
+    const bool inserted = slot == 0;
+    const uint64_t id = inserted ? next : slot - 1;
+    slot = static_cast<uint32_t>(id + 1);
+    s_.keys[next] = {std::min(a, b), std::max(a, b)};
+    s_.at[next] = at;
+    count_ += inserted;
+    return id;
+}
+
 // The crossings [made, count_) as slice vertices: their positions and faces.
 template <int D>
 void Slicer::make_vertices(uint64_t made) {
-    if (grid_ && small_grid_ && !s_.sides.empty()) decode_edges<D>(first_, first_ + s_.sides.size() - 1);
+    if (grid_ && small_grid_ && !s_.sides.empty()) {
+        std::vector<GridEdge>& edges = indexed_ ? index_->grid_edges : s_.edges;
+        if (edges.empty()) decode_edges<D>(first_, first_ + s_.sides.size() - 1, edges);
+        edges_ = edges.data();
+    }
     s_.keys.resize(count_);
     s_.at.resize(count_);
     constexpr int d = D;
@@ -273,7 +348,14 @@ void Slicer::make_vertices(uint64_t made) {
             }
             y_out[k * (d - 1) + i] = static_cast<float>(y);
         }
-        out_.edge_of_vertex[k] = at != UINT64_MAX ? face_code<D>(at, at) : face_code<D>(key.lo, key.hi);
+        if (indexed_) {
+            // A crossing at a vertex on the plane has that vertex's face, whatever its edge.
+            uint64_t& face = at != UINT64_MAX ? index_->face_of_vertex[at - first_] : index_->face_of_edge[index_->crossed[k]];
+            if (face == LayerIndex::kFaceUnknown) face = at != UINT64_MAX ? face_code<D>(at, at) : face_code<D>(key.lo, key.hi);
+            out_.edge_of_vertex[k] = face;
+        } else {
+            out_.edge_of_vertex[k] = at != UINT64_MAX ? face_code<D>(at, at) : face_code<D>(key.lo, key.hi);
+        }
     }
 }
 
@@ -299,9 +381,9 @@ inline void Slicer::decode_edge(uint64_t v, GridEdge& g) const {
 // The grid edges of vertices [first, last], decoded once over the dense range (see run), where
 // most vertices are asked for by several crossings.
 template <int D>
-void Slicer::decode_edges(uint64_t first, uint64_t last) {
-    s_.edges.resize(last - first + 1);
-    for (uint64_t v = first; v <= last; ++v) decode_edge<D>(v, s_.edges[v - first]);
+void Slicer::decode_edges(uint64_t first, uint64_t last, std::vector<GridEdge>& edges) const {
+    edges.resize(last - first + 1);
+    for (uint64_t v = first; v <= last; ++v) decode_edge<D>(v, edges[v - first]);
 }
 
 // The face of the sliced grid that holds the grid edges of mesh vertices lo and hi.
@@ -318,7 +400,7 @@ uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
 template <int D>
 inline uint64_t Slicer::face_code(uint64_t lo_vertex, uint64_t hi_vertex) const {
     if (!grid_) return kNoGridEdge;
-    if (!s_.edges.empty()) return face_code<D>(s_.edges[lo_vertex - first_], s_.edges[hi_vertex - first_]);
+    if (edges_) return face_code<D>(edges_[lo_vertex - first_], edges_[hi_vertex - first_]);
     GridEdge eu, ew;
     decode_edge<D>(lo_vertex, eu);
     decode_edge<D>(hi_vertex, ew);

@@ -12,6 +12,7 @@
 
 #include "cut_cases.hpp"
 #include "edge_map.hpp"
+#include "layer_index.hpp"
 
 namespace isohull::slice_detail {
 
@@ -25,13 +26,6 @@ struct Divisor {
         if (d == 1) return n;  // M would be 2^64
         return n >> 32 ? n / d : static_cast<uint64_t>((static_cast<unsigned __int128>(m) * n) >> 64);
     }
-};
-
-// A mesh vertex's grid edge, decoded: its lower grid vertex and axis.
-struct GridEdge {
-    static constexpr int32_t kUnknown = -2;
-    std::array<int32_t, kMaxGridDim> corner{};
-    int32_t axis = kUnknown;  // -1: no edge of the grid
 };
 
 // A vertex's side as bits: it counts as above when kAbove, or kOn with the vertices on the
@@ -57,8 +51,9 @@ struct Scratch {
 
 class Slicer {
 public:
-    // Writes into `out` (cleared here, its capacity kept).
-    Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid, Scratch& scratch, Mesh& out);
+    // Writes into `out` (cleared here, its capacity kept). With an index, a run of its
+    // simplices reads it instead of sorting and welding by map (the same bytes).
+    Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridShape>& grid, Scratch& scratch, Mesh& out, LayerIndex* index = nullptr);
 
     // Slices the simplices [begin, end), once after construction or reset; vertices on the
     // plane count as above when on_above.
@@ -86,6 +81,9 @@ private:
     std::vector<CutCase> cases_;  // by mask
     Scratch& s_;
     Mesh& out_;  // one vertex per crossed edge, until finish welds them
+    LayerIndex* index_ = nullptr;
+    bool indexed_ = false;             // this run reads index_
+    const GridEdge* edges_ = nullptr;  // the range's grid edges, decoded; null: decoded when asked
     bool saw_above_ = false, saw_on_ = false;
     bool facet_ = false;  // the plane is a grid layer (on_grid_facet)
     uint64_t first_ = 0;  // the first vertex of s_.sides
@@ -95,16 +93,22 @@ private:
     bool on_grid_facet(uint64_t begin, uint64_t end) const;
     double side(uint64_t v) const;
     template <int D>
+    void run(uint64_t begin, uint64_t end, bool on_above);
+    template <int D, bool Indexed>
     void cut(uint64_t begin, uint64_t end, bool on_above);
+    template <int D>
+    uint64_t* indexed_pieces(const CutCase& c, const uint32_t* edges, const uint64_t* id, int swaps, uint64_t* out);
     void weld_at_plane(const CutCase& c, const uint64_t* id, const bool* on, const uint64_t* cross);
     // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
+    // The same, by the index's slot for its edge (or vertex on the plane).
+    uint64_t vertex(uint32_t& slot, uint64_t b, uint64_t a, uint64_t at);
     template <int D>
     void make_vertices(uint64_t made);
     template <int D>
     void decode_edge(uint64_t v, GridEdge& g) const;
     template <int D>
-    void decode_edges(uint64_t first, uint64_t last);
+    void decode_edges(uint64_t first, uint64_t last, std::vector<GridEdge>& edges) const;
     uint64_t face_code(uint64_t lo, uint64_t hi) const;
     template <int D>
     uint64_t face_code(uint64_t lo, uint64_t hi) const;

@@ -66,7 +66,7 @@ const Sliceable& cached(int64_t steps) {
 
 // The simplices of the layers slice_time reads at t, and its output.
 void count(benchmark::State& state, const Sliceable& s, double t, const Mesh& slice) {
-    const double u = (t - s.shape.origin[3]) / s.shape.spacing[3];
+    const double u = index_time(s.shape, t);  // snapped: a step exactly
     const auto k = static_cast<size_t>(std::floor(u));
     const bool at_step = u == std::floor(u) && k > 0;
     state.counters["layer_simplices"] = static_cast<double>(s.layers[k + 1] - s.layers[at_step ? k - 1 : k]);
@@ -94,6 +94,53 @@ void slice_time_sphere4(benchmark::State& state) {
     const Sliceable& s = cached(0);
     const double t = state.range(0) ? snap_to_grid(s.shape, 3, -1 + 32 * s.shape.spacing[3]) : -1 + 32.5 * s.shape.spacing[3];
     run_slice_time(state, s, t, state.range(1) != 0);
+}
+
+// TimeSlicer at the times of slice_time_sphere4 (range(0) as its): range(1) 1 the same time
+// again and again (the layer's index built before timing); 0 the slices that build an index
+// (each time's second, its first a plain slice not timed), at that time and 1 and 2 steps on
+// in turn, so that the two indexes kept never hold the next one (an animation's steady state).
+void slice_time_sphere4_prepared(benchmark::State& state) {
+    const Sliceable& s = cached(0);
+    Mesh slice;
+    TimeSlicer kept(s.mesh, s.shape, s.layers);
+    double t[3];
+    for (int k = 0; k < 3; ++k) {
+        t[k] = state.range(0) ? snap_to_grid(s.shape, 3, -1 + (32 + k) * s.shape.spacing[3]) : -1 + (32.5 + k) * s.shape.spacing[3];
+        if (state.range(1)) break;
+    }
+    kept.slice(t[0], slice);
+    kept.slice(t[0], slice);
+    int next = 0;
+    for (auto _ : state) {
+        if (!state.range(1)) {
+            next = (next + 1) % 3;
+            state.PauseTiming();
+            kept.slice(t[next], slice);
+            state.ResumeTiming();
+        }
+        kept.slice(t[next], slice);
+        benchmark::DoNotOptimize(slice.simplices.data());
+    }
+    count(state, s, t[next], slice);
+}
+
+// An animation: TimeSlicer through range(0) times in each layer from step 16 to 48 of the 64^4
+// sphere; ms_per_slice is the CPU time a slice.
+void slice_time_sphere4_sweep(benchmark::State& state) {
+    const Sliceable& s = cached(0);
+    Mesh slice;
+    const auto per_layer = static_cast<double>(state.range(0));
+    const int64_t kSlices = 32 * state.range(0);
+    for (auto _ : state) {
+        TimeSlicer slicer(s.mesh, s.shape, s.layers);
+        for (int64_t k = 0; k < kSlices; ++k) {
+            slicer.slice(-1 + (16 + (static_cast<double>(k) + 0.5) / per_layer) * s.shape.spacing[3], slice);
+            benchmark::DoNotOptimize(slice.simplices.data());
+        }
+    }
+    state.SetItemsProcessed(state.iterations() * kSlices);
+    state.counters["ms_per_slice"] = benchmark::Counter(static_cast<double>(state.iterations() * kSlices) / 1000.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void slice_mesh_sphere4(benchmark::State& state) {
@@ -139,6 +186,8 @@ void slice_time_sphere4_vulkan(benchmark::State& state) {
 BENCHMARK(slice_time_sphere4_vulkan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 #endif
 BENCHMARK(slice_time_sphere4)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(slice_time_sphere4_prepared)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(slice_time_sphere4_sweep)->Arg(1)->Arg(4)->Arg(16)->Unit(benchmark::kMillisecond);
 BENCHMARK(slice_mesh_sphere4)->Unit(benchmark::kMillisecond);
 BENCHMARK(slice_time_drifting)->ArgsProduct({{16, 64, 256}, {0, 1}})->Unit(benchmark::kMillisecond);
 

@@ -261,12 +261,22 @@ void expect_layers_match_whole(const Mesh& m, const GridShape& s, const std::str
         const double g = s.coordinate(d - 1, k), half = k + 1 < n ? 0.5 * (s.coordinate(d - 1, k + 1) - g) : 0.0;
         times.insert(times.end(), {g, snap_to_grid(s, d - 1, g), std::nextafter(g, -1e9), std::nextafter(g, 1e9), g + half});
     }
+    const double lo = std::min(s.coordinate(d - 1, 0), s.coordinate(d - 1, n - 1));
+    const double hi = std::max(s.coordinate(d - 1, 0), s.coordinate(d - 1, n - 1));
+    std::erase_if(times, [&](double t) { return t < lo - 1e-6 || t > hi + 1e-6; });  // past the ends: refused (ErrorsAreOneLine)
+    std::vector<Mesh> wholes;
     for (double t : times) {
-        const double lo = std::min(s.coordinate(d - 1, 0), s.coordinate(d - 1, n - 1));
-        const double hi = std::max(s.coordinate(d - 1, 0), s.coordinate(d - 1, n - 1));
-        if (t < lo - 1e-6 || t > hi + 1e-6) continue;  // past the ends: refused (ErrorsAreOneLine)
-        const Mesh whole = slice_mesh(m, Hyperplane::axis(d, d - 1, t), {.grid = s});
-        EXPECT_TRUE(same_mesh(slice_time(m, s, layers, t), whole)) << what << " at t = " << t;
+        wholes.push_back(slice_mesh(m, Hyperplane::axis(d, d - 1, t), {.grid = s}));
+        EXPECT_TRUE(same_mesh(slice_time(m, s, layers, t), wholes.back())) << what << " at t = " << t;
+    }
+    // A TimeSlicer through the same times forwards (each run's index built, then read) and
+    // backwards into one output mesh (runs coming back to the index kept, or to the one before).
+    TimeSlicer slicer(m, s, layers);
+    for (size_t i = 0; i < times.size(); ++i) EXPECT_TRUE(same_mesh(slicer.slice(times[i]), wholes[i])) << what << " at t = " << times[i] << ", indexed";
+    Mesh out;
+    for (size_t i = times.size(); i-- > 0;) {
+        slicer.slice(times[i], out);
+        EXPECT_TRUE(same_mesh(out, wholes[i])) << what << " at t = " << times[i] << ", indexed, backwards";
     }
 }
 
@@ -286,6 +296,16 @@ TEST(Slice, TheLayersSliceIsTheWholeMeshsSlice) {
     s.spacing[3] = -0.2;
     const auto back = test::squared_distance<float>(s, {0, 0, 0, 0.6});
     expect_layers_match_whole(extract_cpu(ScalarField::dense(s, ScalarType::f32, back.data()), {.isovalue = 0.203}), s, "backwards");
+}
+
+// The layers' slice (and TimeSlicer's) is the whole mesh's in 2D, 3D, 5D and 6D too.
+TEST(Slice, TheLayersSliceIsTheWholeMeshsSliceInEveryDimension) {
+    for (const GridShape& s : {shape_of({5, 6}), shape_of({7, 6, 5}, test::Placement::skewed), shape_of({4, 3, 4, 3, 4}, test::Placement::skewed),
+                               shape_of({3, 3, 3, 3, 3, 4})}) {
+        const auto v = test::random_values<float>(s, 40 + s.dim);
+        expect_layers_match_whole(extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = isovalue_off(v, 0.0)}), s,
+                                  std::to_string(s.dim) + "D");
+    }
 }
 
 // The mesh with vertex v at id v * spread (the ids between unused), so that no run of simplices
@@ -338,6 +358,7 @@ TEST(Slice, SparseVertexIdsGiveTheDenseIdsSlice) {
                 EXPECT_TRUE(same_mesh(slice_mesh(sparse, h, {.grid = s}), slice_mesh(dense, h, {.grid = s}))) << what;
                 if (a == 3) {
                     EXPECT_TRUE(same_mesh(slice_time(sparse, s, layers, at), slice_time(dense, s, layers, at))) << what;
+                    EXPECT_TRUE(same_mesh(TimeSlicer(sparse, s, layers).slice(at), slice_time(dense, s, layers, at))) << what << ", indexed";
                 }
             }
         }
@@ -398,6 +419,9 @@ TEST(Slice, AtTheTopExtentVerticesOnThePlaneCountAsAbove) {
     const auto layers = layer_offsets(m, s);
     const Mesh at_top = slice_time(m, s, layers, top);
     EXPECT_TRUE(same_mesh(at_top, slice_mesh(m, Hyperplane::axis(4, 3, top), {.grid = s})));
+    TimeSlicer slicer(m, s, layers);
+    EXPECT_TRUE(same_mesh(slicer.slice(top - 0.05), slice_time(m, s, layers, top - 0.05)));
+    EXPECT_TRUE(same_mesh(slicer.slice(top), at_top));
     EXPECT_EQ(at_top.num_simplices(), 0u);
     const Mesh below = slice_time(m, s, layers, top - 0.05);
     EXPECT_GT(below.num_simplices(), 0u);

@@ -165,4 +165,29 @@ std::vector<uint64_t> layer_offsets(const Mesh& mesh, const GridShape& grid);
 Mesh slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t);
 void slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets, double t, Mesh& out, SliceWorkspace& workspace);
 
+// slice_time at many times of one mesh (an animation, a time slider), byte for byte, and about
+// twice as fast where several slices fall in one run of layers: what does not depend on t is
+// kept for the last two runs sliced more than once (each simplex's vertices sorted, its edges
+// numbered, the grid edges of its vertices decoded; about 40 bytes a tetrahedron and 4 an
+// edge), so a slice there sorts nothing and finds its crossings' vertices by edge number
+// instead of through a map. The second slice in a run builds that index (about 1.5 plain
+// slices); a lone slice is a plain one. The mesh must outlive the slicer and not change; the
+// grid and offsets are copied. Throws as slice_time does.
+class TimeSlicer {
+public:
+    TimeSlicer(const Mesh& mesh, const GridShape& grid, std::span<const uint64_t> offsets);
+    ~TimeSlicer();
+    TimeSlicer(TimeSlicer&&) noexcept;
+    TimeSlicer& operator=(TimeSlicer&&) noexcept;
+
+    void slice(double t, Mesh& out);
+    Mesh slice(double t);
+    // Whether `offsets` are the ones given at construction.
+    bool has_offsets(std::span<const uint64_t> offsets) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
 }  // namespace isohull
