@@ -24,6 +24,7 @@
 #include "input.hpp"
 #include "parse.hpp"
 #include "progress.hpp"
+#include "step.hpp"
 #include "timing.hpp"
 
 namespace isohull::cli {
@@ -165,7 +166,10 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
     ScalarField field = volume.field();
     if (slicing) field.shape = slicing_grid(field.shape, a.frames ? frames_over(field.shape, *a.frames) : std::vector<double>{at_time(a)});
     const auto t_extract = std::chrono::steady_clock::now();
-    extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+    {
+        const Step step("extracting the isosurface");
+        extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+    }
     r.seconds = seconds_since(t_extract);
     if (a.direct) r.direct = direct;
     r.backend = backend_name(extractor.backend());
@@ -186,6 +190,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
     }
 
     const auto t_write = std::chrono::steady_clock::now();
+    const Step step(slicing ? "slicing and writing " + a.out : "writing " + a.out);
     if (a.normals && mesh.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
     const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), mesh, r.iso, a.threads) : std::vector<float>{};
     // A mapped input that shrank during the run read as zeros past its new end: nothing of

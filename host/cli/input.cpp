@@ -5,6 +5,7 @@
 
 #include "parse.hpp"
 #include "progress.hpp"
+#include "step.hpp"
 
 namespace isohull::cli {
 
@@ -28,6 +29,7 @@ void add_axis_coordinates(const std::string& arg, GridShape& shape) {
 }  // namespace
 
 Volume load_volume(const InputArgs& a, int threads, bool quiet) {
+    const Step step(!a.expr.empty() ? "sampling --expr" : !a.time_series.empty() ? "reading the time series " + a.time_series : "reading " + a.input);
     if (!a.expr.empty()) {
         if (!a.coords.empty()) throw std::invalid_argument("--coords is for input files; --expr samples evenly within --bounds");
         if (a.dims.empty()) throw std::invalid_argument("--expr needs --dims");

@@ -3,12 +3,16 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
+
+#include <isohull/core/memory_budget.hpp>
 
 #include "extract_command.hpp"
 #include "interval_command.hpp"
 #include "morph_command.hpp"
 #include "slice_command.hpp"
+#include "step.hpp"
 #include "table_command.hpp"
 
 namespace {
@@ -32,11 +36,25 @@ int main(int argc, char** argv) {
         "(Bhaniramka, Wenger, Crawfis: Isosurface Construction in Any Dimension Using Convex Hulls)."};
     app.name("isohull");
     app.require_subcommand(1);
+    // The program's options (--max-memory) are read after a command's name too: the commands
+    // inherit this, so it comes before them.
+    app.fallthrough();
     isohull::cli::add_extract_command(app);
     isohull::cli::add_interval_command(app);
     isohull::cli::add_morph_command(app);
     isohull::cli::add_slice_command(app);
     isohull::cli::add_table_commands(app);
+    app.add_option_function<std::string>(
+           "--max-memory",
+           [](const std::string& size) {
+               try {
+                   isohull::set_memory_budget(isohull::parse_bytes(size));
+               } catch (const std::invalid_argument& e) {
+                   throw CLI::ValidationError("--max-memory", e.what());
+               }
+           },
+           "the memory a run may use, e.g. 8G (default: what the system has free: MemAvailable, the cgroup's limit, ulimit -v)")
+        ->type_name("SIZE");
     try {
         check_command(app, argc, argv);
         app.parse(argc, argv);
@@ -48,6 +66,16 @@ int main(int argc, char** argv) {
         // One line, like every other error: CLI11's own report adds a second.
         std::fprintf(stderr, "isohull: error: %s (see --help)\n", e.what());
         return 2;
+    } catch (const isohull::MemoryError& e) {
+        std::fprintf(stderr, "isohull: error: %s; --max-memory sets another budget\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        // An allocation that no check foresaw: named by the step, with what was left.
+        const std::string& step = isohull::cli::Step::current();
+        const isohull::MemoryAvailable m = isohull::available_memory();
+        std::fprintf(stderr, "isohull: error: out of memory%s%s (%s available, %s)\n", step.empty() ? "" : " while ", step.c_str(),
+                     isohull::format_bytes(m.bytes).c_str(), m.source.c_str());
+        return 1;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "isohull: error: %s\n", e.what());
         return 1;

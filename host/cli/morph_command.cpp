@@ -119,7 +119,7 @@ Volume morph_volume(const ScalarField& f0, const ScalarField& f1, double a0, dou
     Volume v;
     v.shape = shape;
     v.type = ScalarType::f32;
-    v.data = VolumeData::allocate(size_t(n) * size_t(steps) * sizeof(float));
+    v.data = VolumeData::allocate(size_t(n) * size_t(steps) * sizeof(float), "the morph's " + std::to_string(f0.shape.dim + 1) + "D field");
     float* out = reinterpret_cast<float*>(v.data.writable());
     for (int64_t k = 0; k < steps; ++k) {
         const float t = static_cast<float>(double(k) / double(steps - 1));

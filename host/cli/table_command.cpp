@@ -12,8 +12,10 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
+#include <isohull/core/memory_budget.hpp>
 #include <isohull/support/atomic_write.hpp>
 #include <isohull/tables/patch.hpp>
 #include <isohull/tables/polytope.hpp>
@@ -193,63 +195,79 @@ void run_full_table(const TableArgs& a, const Polytope& poly, const PatchGenerat
                      static_cast<unsigned long long>(t.num_entries()));
 }
 
-// The labelings of --entries, or --sample N random ones.
-std::vector<Labeling> requested_labelings(const TableArgs& a, uint32_t vertices) {
-    std::vector<Labeling> labelings;
-    if (!a.entries.empty()) {
+// The labelings of --entries (parsed up front: a bad one fails before any work), or --sample N
+// random ones, made one at a time: a million samples need no more memory than one.
+class RequestedLabelings {
+public:
+    RequestedLabelings(const TableArgs& a, uint32_t vertices) : a_(a), vertices_(vertices), rng_(a.seed) {
         std::stringstream list(a.entries);
         std::string item;
-        while (std::getline(list, item, ',')) labelings.push_back(parse_labeling(item, vertices));
-        return labelings;
+        while (!a.entries.empty() && std::getline(list, item, ',')) listed_.push_back(parse_labeling(item, vertices));
     }
-    std::mt19937_64 rng(a.seed);
-    const size_t words = (vertices + 63) / 64;
-    for (uint64_t i = 0; i < a.sample; ++i) {
-        Labeling l(words);
-        for (auto& w : l) w = rng();
-        if (vertices % 64) l.back() &= (uint64_t(1) << (vertices % 64)) - 1;
-        labelings.push_back(std::move(l));
-    }
-    return labelings;
-}
-
-void write_entries_json(const std::string& path, const Polytope& poly, bool pure, const std::vector<Labeling>& labelings,
-                        const std::vector<Patch>& patches) {
-    write_file_atomically(path, [&](std::ostream& out) {
-        write_polytope_json(out, poly, pure);
-        out << "{\n";
-        std::map<std::string, size_t> seen;  // a labeling sampled twice is written once
-        bool first = true;
-        for (size_t i = 0; i < labelings.size(); ++i) {
-            std::string key = decimal(labelings[i]);
-            if (!seen.emplace(key, i).second) continue;
-            out << (first ? "" : ",\n") << '"' << key << "\":";
-            first = false;
-            write_simplices(out, patches[i]);
+    uint64_t count() const { return a_.entries.empty() ? a_.sample : listed_.size(); }
+    // The next labeling into l; false after the last.
+    bool next(Labeling& l) {
+        if (done_ == count()) return false;
+        if (!a_.entries.empty()) {
+            l = listed_[done_++];
+            return true;
         }
-        out << "\n}}\n";
-    });
+        l.assign((vertices_ + 63) / 64, 0);
+        for (auto& w : l) w = rng_();
+        if (vertices_ % 64) l.back() &= (uint64_t(1) << (vertices_ % 64)) - 1;
+        ++done_;
+        return true;
+    }
+
+private:
+    const TableArgs& a_;
+    uint32_t vertices_;
+    std::mt19937_64 rng_;
+    std::vector<Labeling> listed_;
+    uint64_t done_ = 0;
+};
+
+// Each requested labeling's patch, into the summary and, with `json`, written there as it is
+// made (a labeling sampled twice is written once). Returns the seconds spent making patches.
+double make_entries(const TableArgs& a, const Polytope& poly, const PatchGenerator& gen, Summary& s, std::ostream* json) {
+    RequestedLabelings labelings(a, poly.num_vertices());
+    // The labelings written, to skip repeats: at most one per distinct labeling.
+    const uint64_t distinct = poly.num_vertices() >= 63 ? labelings.count() : std::min<uint64_t>(labelings.count(), uint64_t(1) << poly.num_vertices());
+    if (json) check_memory(distinct * 96, "--json's index of " + std::to_string(distinct) + " labelings");
+    std::unordered_set<std::string> seen;
+    Progress progress("entries of " + poly.description(), a.quiet);
+    if (json) {
+        write_polytope_json(*json, poly, a.pure_hull);
+        *json << "{\n";
+    }
+    double seconds = 0;
+    Labeling l;
+    for (uint64_t done = 0; labelings.next(l);) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Patch p = gen.patch(l);
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        s.add(p.size());
+        progress(++done, labelings.count());
+        if (!json) continue;
+        std::string key = decimal(l);
+        if (!seen.insert(key).second) continue;
+        *json << (seen.size() == 1 ? "" : ",\n") << '"' << key << "\":";
+        write_simplices(*json, p);
+    }
+    if (json) *json << "\n}}\n";
+    return seconds;
 }
 
 void run_entries(const TableArgs& a, const Polytope& poly, const PatchGenerator& gen) {
     if (!a.out.empty()) throw std::invalid_argument("--out writes a full table: not with --sample or --entries");
     if (!a.stats && a.json.empty()) throw std::invalid_argument("--sample and --entries need --stats or --json");
-    const std::vector<Labeling> labelings = requested_labelings(a, poly.num_vertices());
-    Progress progress("entries of " + poly.description(), a.quiet);
-    std::vector<Patch> patches;
-    patches.reserve(labelings.size());
-    const auto t0 = std::chrono::steady_clock::now();
-    for (const auto& l : labelings) {
-        patches.push_back(gen.patch(l));
-        progress(patches.size(), labelings.size());
-    }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!a.json.empty()) write_entries_json(a.json, poly, a.pure_hull, labelings, patches);
+    Summary s;
+    double seconds = 0;
+    if (a.json.empty()) seconds = make_entries(a, poly, gen, s, nullptr);
+    else write_file_atomically(a.json, [&](std::ostream& out) { seconds = make_entries(a, poly, gen, s, &out); });
     if (a.stats) {
-        Summary s;
-        for (const auto& p : patches) s.add(p.size());
         char extra[160];
-        std::snprintf(extra, sizeof extra, ",\"seconds_per_entry\":%.9f,\"sampled\":%s", labelings.empty() ? 0.0 : seconds / labelings.size(),
+        std::snprintf(extra, sizeof extra, ",\"seconds_per_entry\":%.9f,\"sampled\":%s", s.entries ? seconds / static_cast<double>(s.entries) : 0.0,
                       a.sample ? "true" : "false");
         std::string more = extra;
         if (a.sample) more += ",\"seed\":" + std::to_string(a.seed);

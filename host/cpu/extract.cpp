@@ -26,6 +26,7 @@
 
 #include <isohull/core/axis_coordinates.hpp>
 #include <isohull/core/large_buffer.hpp>
+#include <isohull/core/memory_budget.hpp>
 #include <isohull/core/cell_table.hpp>
 #include <isohull/support/piece_pool.hpp>
 #include "sign_words.hpp"
@@ -117,6 +118,12 @@ T* ensure(LargeBuffer<T>& b, size_t n) {
 
 // scan_simplices: the cell rows' simplex counts[0, n) into their exclusive prefix sums (each row's first
 // simplex), the total into counts[n].
+// The bytes a resize of `v` to n elements allocates.
+template <class V>
+uint64_t growth(const V& v, uint64_t n) {
+    return n > v.capacity() ? (n - v.capacity()) * sizeof(typename V::value_type) : 0;
+}
+
 uint64_t scan_simplices(uint64_t* counts, int64_t n) {
     uint64_t sum = 0;
     for (int64_t i = 0; i < n; ++i) sum += std::exchange(counts[i], sum);
@@ -434,7 +441,9 @@ int64_t generate_cells(const RowGrid& g, const Planes& p, PiecePool& pool, const
         active += count_simplices<D>(cells, table, b, e);
         progress.rows_done(e - b, calling_thread);
     });
-    mesh.simplices.resize(scan_simplices(p.cell_row_first, g.crows) * D);
+    const uint64_t simplices = scan_simplices(p.cell_row_first, g.crows);
+    check_memory(growth(mesh.simplices, simplices * D), "the isosurface's " + std::to_string(simplices) + " simplices");
+    mesh.simplices.resize(simplices * D);
     pool.run(g.crows, [&](int64_t b, int64_t e, bool calling_thread) {
         write_simplices<D>(cells, table, b, e, mesh.simplices.data());
         progress.rows_done(e - b, calling_thread);
@@ -480,6 +489,8 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
     p.vertex_words = ensure(ws.vertex_words, static_cast<size_t>(busy_rows * g.words * (d + 1)));
 
     mesh.dim = d;
+    check_memory(growth(mesh.positions, total_vertices * d) + growth(mesh.edge_of_vertex, total_vertices),
+                 "the isosurface's " + std::to_string(total_vertices) + " vertices");
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
     VertexPlacement at{static_cast<float>(options.isovalue)};

@@ -14,6 +14,7 @@
 
 #include <isohull/core/large_buffer.hpp>
 #include <isohull/core/threshold.hpp>
+#include <isohull/core/memory_budget.hpp>
 #include <isohull/support/piece_pool.hpp>
 
 namespace isohull {
@@ -130,6 +131,7 @@ LiftedSigns lifted_signs(const ScalarField& f, std::span<const double> levels, b
     visit_scalar_type(f.type, [&]<class T>() {
         std::vector<Threshold<T>> th;
         for (double l : levels) th.emplace_back(l);
+        check_memory(count, "the lifted field's signs (" + std::to_string(levels.size()) + " levels)");
         out.small = LargeBuffer<int8_t>(count);
         std::atomic<bool> missing{false};
         pool.run(rows, [&](int64_t begin, int64_t end, bool) {
@@ -137,6 +139,7 @@ LiftedSigns lifted_signs(const ScalarField& f, std::span<const double> levels, b
         });
         if (!missing) return;
         out.small = {};
+        check_memory(count * sizeof(float), "the lifted field (" + std::to_string(levels.size()) + " levels, with missing values)");
         out.wide = LargeBuffer<float>(count);
         pool.run(rows, [&](int64_t begin, int64_t end, bool) { fill_signs<T, float>(f, th, below, begin, end, out.wide.data()); });
     });

@@ -22,7 +22,7 @@ Volume expression_volume(const std::string& expression, const std::vector<int64_
         v.shape.spacing[a] = dims[a] > 1 ? (hi - lo) / static_cast<double>(dims[a] - 1) : 1.0;
     }
     dense_strides(v);
-    v.data = VolumeData::allocate(byte_count(v));
+    v.data = VolumeData::allocate(byte_count(v), "--expr's samples");
     sample_expression(expression, v.shape, reinterpret_cast<float*>(v.data.writable()), options.threads, options.progress);
     return v;
 }

@@ -82,7 +82,7 @@ void inflate_with_zlib(const std::string& path, const std::byte* in, size_t in_s
 }  // namespace
 
 VolumeData gunzip(const std::string& path, const std::byte* packed, size_t packed_size, uint64_t expected, const ReadProgress& progress) {
-    VolumeData data = VolumeData::allocate(expected);
+    VolumeData data = VolumeData::allocate(expected, path + ": the decoded data");
     if (is_gzip_member(packed, packed_size) && inflate_members(path, packed, packed_size, data.writable(), expected)) {
         if (progress) progress(static_cast<int64_t>(expected), static_cast<int64_t>(expected));
         return data;

@@ -243,7 +243,7 @@ void unpack(const std::string& path, const Variable& v, const Packing& p, const 
 template <class P, class O>
 void read_unpacked(const std::string& path, int file, const Variable& v, const std::vector<size_t>& lengths, const Packing& p,
                    const std::vector<P>& missing, const ReadOptions& options, Volume& volume) {
-    volume.data = VolumeData::allocate(byte_count(volume));
+    volume.data = VolumeData::allocate(byte_count(volume), path + ": variable " + v.name);
     std::byte* out = volume.data.writable();
     std::vector<P> staging;
     PiecePool pool(options.threads);
@@ -261,7 +261,7 @@ void read_unpacked(const std::string& path, int file, const Variable& v, const s
 // The samples as stored, straight into the volume's buffer.
 void read_stored(const std::string& path, int file, const Variable& v, const std::vector<size_t>& lengths, const ReadOptions& options,
                  Volume& volume) {
-    volume.data = VolumeData::allocate(byte_count(volume));
+    volume.data = VolumeData::allocate(byte_count(volume), path + ": variable " + v.name);
     std::byte* out = volume.data.writable();
     const size_t width = scalar_type_size(volume.type);
     for_each_slab(path, file, v, lengths, width, options, [&](const size_t* start, const size_t* count, uint64_t first, uint64_t) {

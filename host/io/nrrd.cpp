@@ -213,7 +213,7 @@ uint64_t checked_decoded_size(const DataSpan& data, uint64_t want) {
 VolumeData skipped(const std::string& path, VolumeData decoded, uint64_t skip) {
     if (skip == 0) return decoded;
     if (decoded.size() < skip) fail(path, "'byte skip' passes the decoded data");
-    VolumeData samples = VolumeData::allocate(decoded.size() - skip);
+    VolumeData samples = VolumeData::allocate(decoded.size() - skip, path + ": the data past 'byte skip'");
     std::memcpy(samples.writable(), decoded.data() + skip, samples.size());
     return samples;
 }

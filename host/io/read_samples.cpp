@@ -80,7 +80,7 @@ VolumeData read_samples(const std::string& path, uint64_t offset, uint64_t n, si
     if (options.map && !swap && offset % width == 0) {
         return VolumeData::map_file(path, offset, n, options.progress);
     }
-    VolumeData data = VolumeData::allocate(n);
+    VolumeData data = VolumeData::allocate(n, path + ": its samples");
     const FileDescriptor file(path);
     ::posix_fadvise(file.fd, static_cast<off_t>(offset), static_cast<off_t>(n), POSIX_FADV_SEQUENTIAL);
     std::byte* out = data.writable();

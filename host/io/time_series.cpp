@@ -90,7 +90,7 @@ Volume read_time_series(const std::vector<std::string>& files, const std::vector
     v.shape.coordinates[first.shape.dim] = times;
     dense_strides(v);
     const uint64_t frame_bytes = byte_count(first);
-    v.data = VolumeData::allocate(frame_bytes * files.size());
+    v.data = VolumeData::allocate(frame_bytes * files.size(), "the time series of " + std::to_string(files.size()) + " files");
     std::byte* out = v.data.writable();
     copy_dense(first, out);
     // Frames go to the threads whole: each one reads (or maps) its file and copies it in place.

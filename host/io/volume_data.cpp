@@ -1,5 +1,7 @@
 #include <isohull/io/volume_data.hpp>
 
+#include <isohull/core/memory_budget.hpp>
+
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -140,7 +142,8 @@ struct VolumeData::Storage {
     }
 };
 
-VolumeData VolumeData::allocate(size_t bytes) {
+VolumeData VolumeData::allocate(size_t bytes, const std::string& what) {
+    check_memory(bytes, what);
     VolumeData d;
     d.storage_ = std::make_shared<Storage>();
     d.storage_->base = allocate_large(bytes);
@@ -153,7 +156,7 @@ VolumeData VolumeData::allocate(size_t bytes) {
 namespace {
 
 VolumeData copied(const std::string& path, uint64_t offset, uint64_t bytes) {
-    VolumeData d = VolumeData::allocate(bytes);
+    VolumeData d = VolumeData::allocate(bytes, path + ": its samples");
     const io_detail::FileDescriptor file(path);
     io_detail::pread_exact(path, file.fd, d.writable(), bytes, offset);
     return d;

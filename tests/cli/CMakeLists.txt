@@ -33,6 +33,9 @@ cli_test(custom_degenerate 1 "do not span" --one-line -- ${cli} table custom 2 -
 cli_test(out_with_sample 1 "--out writes a full table" --one-line -- ${cli} table cube 5 --sample 3 --out ${work}/x.ihtb)
 cli_test(missing_table 1 "missing.ihtb: cannot open" --one-line -- ${cli} table-info ${work}/missing.ihtb)
 
+# The memory budget: runs that do not fit are refused before they allocate (memory_budget.sh).
+add_test(NAME cli.memory_budget COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_budget.sh ${cli} ${work}/memory_budget ${expect})
+
 # Damaged copies of a good table.
 set(damage ${CMAKE_CURRENT_SOURCE_DIR}/damage_table.sh)
 add_test(NAME cli.damaged_tables COMMAND ${damage} ${cli} ${work}/damaged ${expect})

@@ -192,7 +192,9 @@ TEST(SelfIntersections, FiveCubeCounterexample) {
             for (const auto& [s, t] : r.pairs)
                 by_shared[std::count_if(m.simplices.begin() + s * 5, m.simplices.begin() + s * 5 + 5,
                                         [&](uint64_t v) { return std::count(m.simplices.begin() + t * 5, m.simplices.begin() + t * 5 + 5, v); })]++;
-            if (r.intersecting_pairs) EXPECT_EQ(by_shared, (std::map<int, int>{{2, 3}, {3, 13}, {4, 10}})) << iso;
+            if (r.intersecting_pairs) {
+                EXPECT_EQ(by_shared, (std::map<int, int>{{2, 3}, {3, 13}, {4, 10}})) << iso;
+            }
             return r.intersecting_pairs;
         };
         EXPECT_EQ(pairs(0.8125), 26) << pure;

@@ -23,7 +23,8 @@ public:
     VolumeData() = default;
 
     // `bytes` uninitialised bytes to fill through writable().
-    static VolumeData allocate(size_t bytes);
+    // Checked first against the memory available (check_memory; `what` names the data).
+    static VolumeData allocate(size_t bytes, const std::string& what = "a volume");
     // Bytes [offset, offset + bytes) of the file, mapped read-only and read ahead (progress:
     // bytes done, total, now and then). A file that cannot be mapped (some file systems) is
     // copied instead. Throws std::runtime_error naming the file when it cannot be opened or is
