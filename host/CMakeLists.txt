@@ -54,7 +54,7 @@ if(TARGET isohull_vulkan)
   target_link_libraries(isohull_extractor PRIVATE isohull_vulkan)
 endif()
 
-isohull_library(interval interval/interval_volume.cpp)
+isohull_library(interval interval/interval_volume.cpp interval/solid_slice.cpp)
 target_link_libraries(isohull_interval PUBLIC isohull_extractor)
 
 find_package(ZLIB GLOBAL)
