@@ -5,6 +5,7 @@
 #include <bit>
 #include <climits>
 #include <cmath>
+#include <map>
 #include <span>
 #include <stdexcept>
 
@@ -382,14 +383,14 @@ bool pinched_link_ok(const Mesh& mesh, const GridShape& grid, const EdgeStar& st
 void check_vertex_links(const Mesh& mesh, const GridShape& grid, const MissingData& missing, MeshReport& r) {
     const int d = mesh.dim;
     // The stars' shapes by axis and cells present, as they repeat from vertex to vertex.
-    std::vector<int8_t> pinched(missing.any() ? size_t(d) << (1u << d) : 0, -1);
+    std::map<std::pair<int, uint32_t>, bool> pinched;
     const auto vertices_of = [&](size_t s) { return std::span<const uint64_t>(mesh.simplices.data() + s * d, static_cast<size_t>(d)); };
     each_vertex_link(mesh.num_simplices(), vertices_of, [&](uint64_t v, const Complex& link, std::span<const size_t> owners) {
         if (missing.any()) {
             const EdgeStar star = edge_star(mesh, grid, missing, v);
-            int8_t& known = pinched[(size_t(star.axis) << (1u << d)) + star.present];
-            if (known < 0) known = sphere_or_ball(star.orthants) == LinkShape::neither;
-            if (known) {
+            auto [known, fresh] = pinched.try_emplace({star.axis, star.present}, false);
+            if (fresh) known->second = sphere_or_ball(star.orthants) == LinkShape::neither;
+            if (known->second) {
                 if (pinched_link_ok(mesh, grid, star, link, owners)) return true;
                 note(r, r.vertex_links, "the link of vertex " + std::to_string(v) + " is not a ball in each complete cell around its edge, where the data is pinched");
                 return false;
@@ -490,7 +491,7 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<cons
     if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) note(r, r.simplicial_complex, "a simplex appears twice");
     if (missing.any()) check_cells(mesh, grid, missing, r);
     if (mesh.dim >= 2) check_ridges(mesh, grid, missing, r);
-    if (mesh.dim >= 2 && mesh.dim <= 4 && r.pseudo_manifold) check_vertex_links(mesh, grid, missing, r);
+    if (mesh.dim >= 2 && mesh.dim <= 5 && r.pseudo_manifold) check_vertex_links(mesh, grid, missing, r);
     r.euler_characteristic = euler_characteristic(sorted, mesh.dim);
     return r;
 }

@@ -98,23 +98,36 @@ double simplex_volume(const SolidMesh& m, size_t s) {
 }
 
 // How far simplex s's determinant may be from its exact value with float positions: each
-// coordinate off by up to 8 units in the last place of the largest (interpolation rounds a
-// few times), which moves det[e_1, ..., e_d] by at most 2 delta sqrt(d) sum_i prod_(j != i)
-// |e_j| (Hadamard). Below it a volume cannot be told from zero.
+// coordinate along axis k off by up to delta_k, 8 units in the last place of the largest
+// magnitude along that axis among the simplex's vertices (interpolation rounds a few times).
+// Scaling row k by 1 / delta_k makes every error at most 1 unit, which moves det[e_1, ..., e_d]
+// by at most 2 sqrt(d) sum_i prod_(j != i) |e'_j| (Hadamard, e'_j the scaled edges), times
+// prod_k delta_k back. Per axis, so that axes of other magnitudes (hours of time beside
+// degrees, metres) do not widen each other's bound. Below it a volume cannot be told from zero.
 double volume_tolerance(const SolidMesh& m, size_t s) {
     const int d = m.dim;
     const size_t c = static_cast<size_t>(d + 1);
-    const float* p0 = m.positions.data() + m.simplices[s * c] * d;
-    double largest = 0;
-    std::array<double, kMaxGridDim> norm{};
+    std::array<double, kMaxGridDim> delta{};
     for (size_t i = 0; i < c; ++i) {
+        const float* p = m.positions.data() + m.simplices[s * c + i] * d;
+        for (int k = 0; k < d; ++k) delta[k] = std::max(delta[k], std::abs(double(p[k])));
+    }
+    double scale = 1;
+    for (int k = 0; k < d; ++k) {
+        if (delta[k] == 0) return 0;  // a row of zeros: the determinant is exactly 0
+        delta[k] = 8 * std::ldexp(delta[k], -24);
+        scale *= delta[k];
+    }
+    const float* p0 = m.positions.data() + m.simplices[s * c] * d;
+    std::array<double, kMaxGridDim> norm{};
+    for (size_t i = 1; i < c; ++i) {
         const float* p = m.positions.data() + m.simplices[s * c + i] * d;
         double n2 = 0;
         for (int k = 0; k < d; ++k) {
-            largest = std::max(largest, std::abs(double(p[k])));
-            n2 += (double(p[k]) - p0[k]) * (double(p[k]) - p0[k]);
+            const double e = (double(p[k]) - p0[k]) / delta[k];
+            n2 += e * e;
         }
-        if (i) norm[i - 1] = std::sqrt(n2);
+        norm[i - 1] = std::sqrt(n2);
     }
     double sum = 0, factorial = 1;
     for (int i = 0; i < d; ++i) {
@@ -124,8 +137,7 @@ double volume_tolerance(const SolidMesh& m, size_t s) {
             if (j != i) product *= norm[j];
         sum += product;
     }
-    const double delta = 8 * std::ldexp(largest, -24);
-    return 2 * delta * std::sqrt(double(d)) * sum / factorial;
+    return 2 * std::sqrt(double(d)) * sum * scale / factorial;
 }
 
 SolidMeshReport validate_solid_mesh(const SolidMesh& m, const GridShape& lifted, std::span<const uint8_t> missing) {

@@ -325,6 +325,31 @@ TEST(IntervalVolume, ValidationCatchesDefects) {
     EXPECT_FALSE(validate_solid_mesh(twice, interval_grid(g, 2)).lifted.simplicial_complex);
 }
 
+// Vertex links up to d = 4 (the lifted 5D mesh): two far vertices of the first level's
+// boundary merged into one pinch the 4D interval volume there; every other combinatorial check
+// still passes, so the links alone must catch it (in 3D as well).
+TEST(IntervalVolume, ValidationCatchesAPinchedVertex) {
+    for (int d : {3, 4}) {
+        const GridShape g = unit_cube(d, d == 3 ? 12 : 9);
+        const std::vector<float> f = paper_field(g);
+        SolidMesh m = interval_cpu(ScalarField::dense(g, ScalarType::f32, f.data()), {0.1, 0.2});
+        const GridShape lifted = interval_grid(g, 2);
+        ASSERT_TRUE(validate_solid_mesh(m, lifted).lifted.ok());
+        // The first and the last vertex on a spatial edge of layer 0: far apart (grid order).
+        const auto c = static_cast<uint64_t>(d + 1), frame = static_cast<uint64_t>(g.num_vertices());
+        std::vector<uint64_t> on_first;
+        for (uint64_t v = 0; v < m.num_vertices(); ++v)
+            if (m.edge_of_vertex[v] % c != static_cast<uint64_t>(d) && m.edge_of_vertex[v] / c / frame == 0) on_first.push_back(v);
+        ASSERT_GE(on_first.size(), 2u);
+        const uint64_t keep = on_first.front(), gone = on_first.back();
+        for (auto& v : m.simplices) v = v == gone ? keep : v;
+        const SolidMeshReport r = validate_solid_mesh(m, lifted);
+        EXPECT_TRUE(r.lifted.simplicial_complex && r.lifted.pseudo_manifold && r.lifted.oriented && r.lifted.boundary_on_grid_boundary) << d << "D: " << r.lifted.problem;
+        EXPECT_FALSE(r.lifted.vertex_links) << d << "D";
+        EXPECT_FALSE(r.ok()) << d << "D";
+    }
+}
+
 // A grid value equal to a level: two vertices project to one point; the simplices there have
 // zero volume, counted, and the mesh still validates.
 TEST(IntervalVolume, LevelOnAGridValue) {

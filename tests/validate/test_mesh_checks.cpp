@@ -139,6 +139,21 @@ TEST(MeshChecks, ABowtieHasAVertexLinkThatIsNeitherSphereNorBall) {
     EXPECT_TRUE(validate_mesh(hand_mesh(4, {0, 1, 2, 3, 1, 0, 2, 4}, e4), g4).ok()) << validate_mesh(hand_mesh(4, {0, 1, 2, 3, 1, 0, 2, 4}, e4), g4).problem;
 }
 
+// In 5D (4-simplices: a 5D isosurface, or a 4D interval volume's lifted mesh): two 4-simplices
+// sharing only a vertex, on the facet v = 0, fail the links alone; sharing a tetrahedron
+// they are a 4-ball and pass.
+TEST(MeshChecks, FiveDimensionalVertexLinks) {
+    const GridShape g5 = shape_of({4, 4, 4, 4, 4});
+    std::vector<uint64_t> e5;
+    for (int i = 0; i < 9; ++i) e5.push_back(edge(g5, {i % 3, i / 3, 1, 1, 0}, i % 4));
+    const MeshReport r = validate_mesh(hand_mesh(5, {0, 1, 2, 3, 4, 0, 5, 6, 7, 8}, e5), g5);
+    EXPECT_TRUE(r.simplicial_complex && r.pseudo_manifold && r.boundary_on_grid_boundary && r.oriented) << r.problem;
+    EXPECT_FALSE(r.vertex_links);
+    EXPECT_NE(r.problem.find("link of vertex 0"), std::string::npos) << r.problem;
+    const MeshReport ball = validate_mesh(hand_mesh(5, {0, 1, 2, 3, 4, 1, 0, 2, 3, 5}, e5), g5);
+    EXPECT_TRUE(ball.ok()) << ball.problem;
+}
+
 TEST(MeshChecks, TwoClosedSurfacesPinchedAtAVertexFailTheLinks) {
     // Two tetrahedron boundaries sharing vertex 0 pass the ridge checks but not the link check.
     const std::vector<uint64_t> tris = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2, 0, 4, 5, 0, 6, 4, 0, 5, 6, 4, 6, 5};

@@ -32,7 +32,7 @@ namespace isohull {
 struct MeshReport {
     bool simplicial_complex = true;  // no repeated vertex in a simplex, no duplicate simplex
     bool pseudo_manifold = true;     // every ridge in at most two simplices
-    bool vertex_links = true;        // every vertex's link is a (d-2)-sphere or ball (checked for d <= 4)
+    bool vertex_links = true;        // every vertex's link is a (d-2)-sphere or ball (checked for d <= 5: sphere_or_ball)
     bool boundary_on_grid_boundary = true;  // ridges in one simplex lie in a boundary facet of the grid, or of the missing data
     bool oriented = true;            // the two simplices at an interior ridge induce opposite orientations
     bool in_complete_cells = true;   // with missing data: every simplex in one cell with no missing corner
@@ -54,12 +54,12 @@ std::vector<uint8_t> missing_vertices(const ScalarField& field);
 // (d + 1 dimensions) dropping its last axis: an interval volume (isohull/interval), whose
 // edge_of_vertex names lifted edges. The combinatorial checks are validate_mesh's of the same
 // simplices as the lifted isosurface (a simplicial complex, every ridge in at most two
-// simplices, vertex links for d <= 3, opposite orientations at every interior ridge, each
+// simplices, vertex links for d <= 4 (the lifted mesh's, for d + 1 <= 5), opposite orientations at every interior ridge, each
 // boundary ridge in a boundary facet of the lifted grid or of the missing data: the first or
 // last layer, which are the isosurfaces at the first and last level, or the grid's boundary);
 // the geometric one, that every simplex has positive volume after projection (zero counted
 // apart: a grid value equal to a level; "zero" is within what rounding the positions to float
-// can change, a bound from the simplex's edges and coordinates). missing: one byte per vertex of the d-dimensional
+// can change, a bound from the simplex's edges and each axis's coordinates). missing: one byte per vertex of the d-dimensional
 // grid (lifted without its last axis), as missing_vertices gives it for f; the same at every
 // layer.
 struct SolidMeshReport {
@@ -84,7 +84,8 @@ double simplex_volume(const SolidMesh& mesh, size_t s);
 // Combinatorial test of a pure k-dimensional complex (simplices of k+1 sorted vertices):
 // connected through its (k-1)-faces, each of those in at most two simplices, every vertex link
 // a (k-1)-sphere or ball (recursively), and Euler characteristic 1 + (-1)^k without boundary
-// (a sphere) or 1 with boundary (a ball). Necessary conditions, exact for k <= 2. Simplices
+// (a sphere) or 1 with boundary (a ball). Necessary conditions, exact for k <= 2 (for k = 3,
+// the links of a 5D mesh, a closed 3-manifold other than the sphere would pass). Simplices
 // of up to 6 vertices (std::invalid_argument beyond).
 enum class LinkShape { sphere, ball, neither };
 LinkShape sphere_or_ball(const std::vector<std::vector<uint64_t>>& simplices);
