@@ -10,8 +10,10 @@
 
 #include <isohull/extractor.hpp>
 #include <isohull/interval/interval_volume.hpp>
+#include <isohull/interval/solid_slice.hpp>
 #include <isohull/io/mesh_writers.hpp>
 #include <isohull/validate/mesh_checks.hpp>
+#include "frames.hpp"
 #include "input.hpp"
 #include "parse.hpp"
 #include "progress.hpp"
@@ -26,6 +28,7 @@ struct IntervalArgs {
     std::string range;   // A:B
     std::string levels;  // L1,L2,...
     std::string out;
+    std::string at_t;    // --at-t T: the slice at time T (the last axis) instead of the volume
     bool stats = false;
     bool validate = false;
     bool quiet = false;
@@ -64,6 +67,10 @@ struct Summary {
     std::vector<double> band_volume;
     std::string backend, device;
     std::optional<SolidMeshReport> report;
+    // --at-t: the sliced (d+1)-dimensional interval volume and the time
+    std::optional<double> t;
+    size_t mesh_vertices = 0, mesh_simplices = 0;
+    double slice_seconds = 0;
 };
 
 void measure(const SolidMesh& m, Summary& r) {
@@ -87,6 +94,9 @@ void print_stats(const IntervalArgs& a, const SolidMesh& m, const Summary& r) {
     std::printf("],\"threads\":%d,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f,\"wall_seconds\":%.6f,\"backend\":\"%s\"", a.threads, r.seconds,
                 r.read_seconds, r.write_seconds, seconds_since(g_process_start), r.backend.c_str());
     if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
+    if (r.t)
+        std::printf(",\"t\":%.17g,\"mesh_dim\":%d,\"mesh_vertices\":%zu,\"mesh_simplices\":%zu,\"slice_seconds\":%.6f", *r.t, m.dim + 1, r.mesh_vertices, r.mesh_simplices,
+                    r.slice_seconds);
     if (const SolidMeshReport* v = r.report ? &*r.report : nullptr) {
         const MeshReport& l = v->lifted;
         std::printf(",\"validate_seconds\":%.6f,\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
@@ -109,20 +119,49 @@ void run_interval(const IntervalArgs& a) {
     const auto t_read = std::chrono::steady_clock::now();
     const Volume volume = load_volume(a.in, a.threads, a.quiet);
     r.read_seconds = seconds_since(t_read);
-    if (!a.out.empty()) check_solid_mesh_output(a.out, volume.shape.dim);
+    const int d = volume.shape.dim;
+    const auto n = static_cast<int64_t>(r.levels.size());
+    std::optional<double> at_t;
+    if (!a.at_t.empty()) {
+        if (d < 2) throw std::invalid_argument("--at-t: a " + std::to_string(d) + "D volume has no time axis (the last axis, of 2D or more)");
+        const double t = snap_to_grid(volume.shape, d - 1, parse_number(a.at_t, "--at-t"));
+        const double t0 = volume.shape.coordinate(d - 1, 0), t1 = volume.shape.coordinate(d - 1, volume.shape.size[d - 1] - 1);
+        char range[80];
+        std::snprintf(range, sizeof range, "%.9g to %.9g", t0, t1);
+        if (!(t >= std::min(t0, t1) && t <= std::max(t0, t1))) throw std::invalid_argument("--at-t " + a.at_t + " is outside the time range, " + range);
+        at_t = t;
+    }
+    if (!a.out.empty()) check_solid_mesh_output(a.out, at_t ? d - 1 : d);
 
     Progress progress("extract", a.quiet);
     options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
     Extractor extractor(options);
+    // --at-t: in index time, as extract --at-t (float positions finest near the time), sliced at
+    // the time's index by slice_solid_mesh; at a stored step that step's own interval volume.
+    ScalarField field = volume.field();
+    if (at_t) field.shape = slicing_grid(volume.shape, std::vector<double>{*at_t});
     const auto t_extract = std::chrono::steady_clock::now();
-    const SolidMesh mesh = interval_volume(extractor, volume.field(), r.levels, {.pure_hull = a.pure_hull, .hull_below = a.hull_below, .threads = a.threads}, &r.extract);
+    SolidMesh mesh = interval_volume(extractor, field, r.levels, {.pure_hull = a.pure_hull, .hull_below = a.hull_below, .threads = a.threads}, &r.extract);
     r.seconds = seconds_since(t_extract);
     r.backend = backend_name(extractor.backend());
     r.device = extractor.device_name();
+    std::vector<uint8_t> missing = a.validate ? missing_vertices(volume.field()) : std::vector<uint8_t>{};
+    GridShape lifted = interval_grid(field.shape, n);
+    if (at_t) {
+        const auto t_slice = std::chrono::steady_clock::now();
+        const double index = index_time(volume.shape, *at_t);
+        r.mesh_vertices = mesh.num_vertices();
+        r.mesh_simplices = mesh.num_simplices();
+        mesh = slice_solid_mesh(mesh, Hyperplane::axis(d, d - 1, field.shape.origin[d - 1] + index), {.lifted_grid = lifted});
+        r.slice_seconds = seconds_since(t_slice);
+        r.t = *at_t;
+        missing = slice_missing(missing, volume.shape, index);
+        lifted = interval_grid(sliced_grid(field.shape, d - 1), n);
+    }
     measure(mesh, r);
     if (a.validate) {
         const auto t_validate = std::chrono::steady_clock::now();
-        r.report = validate_solid_mesh(mesh, interval_grid(volume.shape, static_cast<int64_t>(r.levels.size())), missing_vertices(volume.field()));
+        r.report = validate_solid_mesh(mesh, lifted, missing);
         r.validate_seconds = seconds_since(t_validate);
     }
     // A mapped input that shrank during the run read as zeros past its new end: nothing of
@@ -158,14 +197,18 @@ void add_interval_command(CLI::App& app) {
         "the values below each level, as the paper's counts were made. --stats prints vertices,\n"
         "simplices, the total volume and each band's simplices and volume; --validate checks the mesh\n"
         "(the lifted surface's manifold checks, positive volumes) and exits 1 if it fails.\n"
+        "--at-t T writes the slice at time T (the last axis) instead: the (d-1)-dimensional interval\n"
+        "volume at T, between stored steps too; at a stored step exactly that step's own.\n"
         "Examples:\n"
         "  isohull interval --expr '(x-.5)^2+(y-.5)^2+(z-.5)^2' --dims 14,14,14 --bounds 0:1,0:1,0:1 --range .35:.37 --hull-below --stats\n"
         "  isohull interval ct_head.nhdr --levels 500,900,1200 --out bands.vtu --validate\n"
-        "  isohull interval --expr 'x^2+y^2' --dims 64,64 --range 0.2:0.5 --out ring.off");
+        "  isohull interval --expr 'x^2+y^2' --dims 64,64 --range 0.2:0.5 --out ring.off\n"
+        "  isohull interval ocean_atlas_subset.nc --var TEMP --range 10:12 --at-t 4000 --out t4000.vtu --validate");
     add_input_options(*cmd, args->in);
     cmd->add_option("--range", args->range, "A:B, A < B: the interval volume A <= f <= B (one band)");
     cmd->add_option("--levels", args->levels, "L1,L2,...,Ln, strictly increasing: n-1 bands in one mesh");
     cmd->add_option("--out", args->out, "output mesh: .vtu, .npy or (2D) .off");
+    cmd->add_option("--at-t", args->at_t, "T: write the interval volume's slice at time T (the last axis): one dimension less");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, volume, bands, seconds");
     cmd->add_flag("--validate", args->validate, "check the mesh (simplicial complex, manifold, orientation, positive volumes, boundary); exit 1 if it fails");
     cmd->add_option("--threads", args->threads, "threads (the output does not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();

@@ -13,14 +13,22 @@
 //   double from the endpoint of lower id and rounded to float once, in slice_frame(h)'s
 //   coordinates (for an axis plane x_a = c: the other coordinates, exactly).
 // - Vertices on the plane (normal . x == offset in double from the float position): the plane
-//   is taken at offset + epsilon (a half-open layer [c, c + 1): they count as below), unless no
-//   vertex of the mesh lies above it (the mesh's top extent): then at offset - epsilon, and they
-//   count as above. An edge from such a vertex crosses at the vertex itself: one slice vertex
-//   per mesh vertex on the plane, and pieces that then repeat a vertex are dropped. So a plane
-//   through a grid layer of an interval volume (a stored time step, at snap_to_grid's
-//   coordinate) keeps exactly the mesh's (d-1)-faces in the plane, each from the simplex above it
-//   (below it at the top extent): that layer's own interval volume, by Lemma 2 (checked in
-//   tests/interval/test_solid_slice.cpp, bit for bit).
+//   is taken at offset + epsilon (they count as below), unless no vertex of the mesh lies above
+//   it (the mesh's top extent): then at offset - epsilon, and they count as above. An edge from
+//   such a vertex crosses at the vertex itself: one slice vertex per mesh vertex on the plane,
+//   and pieces that then repeat a vertex are dropped.
+// - A plane through a grid layer (with the lifted grid, an axis plane x_a = c, a < d, at a grid
+//   coordinate of axis a within snap_to_grid's rounding): the sides come from the grid, not
+//   from rounded positions: a vertex on a lifted edge in the layer is on the plane, one on an
+//   edge above or along axis a from the layer upwards is above, the rest below (a crossing a
+//   hair from the layer can round onto it in float, and is still off it). No simplex of a
+//   lifted cube then has vertices on both sides, and the slice is the mesh's (d-1)-faces in the
+//   layer, each once (from the first simplex in mesh order that has it, either side: the mesh
+//   is a closed set, so a face whose cell above lacks data, or at the top layer, comes from
+//   below), oriented as the face of the simplex above would be. That is the layer's own
+//   interval volume by Lemma 2, as long as every complete cell of the layer has a complete cell
+//   beside it along axis a (missing data can leave a layer's cells with no neighbour): checked
+//   in tests/interval/test_solid_slice.cpp at every stored step, bit for bit.
 // - Orientation is combinatorial, like slice_mesh's: the piece followed by an above vertex,
 //   in barycentric coordinates of its simplex with the crossings at their edges' midpoints,
 //   has the sign of an integer determinant; times det[frame; unit normal] that is the sign of
