@@ -52,6 +52,7 @@ cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --
 # tetrahedra on the extractor's side), and the outputs, errors and backends (interval.sh).
 set(paper_sphere --expr "(x-.5)^2+(y-.5)^2+(z-.5)^2" --dims 14,14,14 --bounds 0:1,0:1,0:1 --range .35:.37)
 cli_test(interval_help 0 "--hull-below" -- ${cli} interval --help)
+add_test(NAME cli.interval_at_t COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interval_at_t.sh ${cli} ${work}/interval_at_t)
 cli_test(interval_paper 0 "\"vertices\":1496,\"simplices\":4204,.*\"negative_volume\":0" -- ${cli} interval ${paper_sphere} --hull-below --stats --validate)
 cli_test(interval_paper_own_side 0 "\"vertices\":1496,\"simplices\":4184,.*\"negative_volume\":0" -- ${cli} interval ${paper_sphere} --stats --validate)
 if(TARGET isohull_vulkan)
