@@ -149,7 +149,7 @@ SolidMesh slice_solid_mesh(const SolidMesh& mesh, const Hyperplane& h, const Sol
     const auto frame = slice_frame(h);
     int frame_sign = 1;
     if (axis >= 0) {
-        frame_sign = (d - 1 - axis) % 2 ? -1 : 1;
+        frame_sign = ((d - 1 - axis) % 2 ? -1 : 1) * (h.normal[axis] > 0 ? 1 : -1);  // the frame is e_i but e_axis either way
     } else {
         std::array<std::array<double, kMaxGridDim>, kMaxGridDim> q{};
         double norm = 0;

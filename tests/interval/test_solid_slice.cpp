@@ -138,6 +138,15 @@ TEST(SolidSlice, SpatialAxesAndOtherDimensions) {
     const SolidMesh twice = slice_solid_mesh(m3, Hyperplane::through(3, scaled, 6.5));
     EXPECT_TRUE(std::equal(twice.positions.begin(), twice.positions.end(), at.positions.begin(), at.positions.end()));
     EXPECT_TRUE(std::equal(twice.simplices.begin(), twice.simplices.end(), at.simplices.begin(), at.simplices.end()));
+    // The plane with its normal reversed: the same coordinates, the sides swapped, and still
+    // every piece positive in them (the frame's sign follows the normal's).
+    const double reversed[3] = {0, 0, -1};
+    const SolidMesh back = slice_solid_mesh(m3, Hyperplane::through(3, reversed, -3.25));
+    ASSERT_EQ(back.num_simplices(), at.num_simplices());
+    double area_back = 0, area_at = 0;
+    for (size_t s = 0; s < at.num_simplices(); ++s) area_back += simplex_volume(back, s), area_at += simplex_volume(at, s);
+    EXPECT_GT(area_at, 0);
+    EXPECT_NEAR(area_back, area_at, 1e-9 * area_at);
     EXPECT_THROW(slice_solid_mesh(m3, Hyperplane::axis(4, 0, 1)), std::invalid_argument);
 }
 
