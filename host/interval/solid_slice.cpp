@@ -234,9 +234,9 @@ SolidMesh slice_solid_mesh(const SolidMesh& mesh, const Hyperplane& h, const Sol
                 for (size_t j = 0, k = 0; j < c; ++j)
                     if (static_cast<int>(j) != apex) bary[k][j] = 2, face[k++] = v[j];
                 bary[d][apex] = 2;
-                std::array<uint64_t, kMax> key = face;
-                std::sort(key.begin(), key.begin() + d);
-                if (!layer_faces.insert(std::vector<uint64_t>(key.begin(), key.begin() + d)).second) continue;
+                std::vector<uint64_t> key(face.begin(), face.begin() + d);
+                std::sort(key.begin(), key.end());
+                if (!layer_faces.insert(std::move(key)).second) continue;
                 std::array<uint64_t, kMax> piece{};
                 for (int k = 0; k < d; ++k) piece[k] = crossing({face[k], face[k]});
                 if (determinant_sign(bary, d + 1) * frame_sign * side[v[apex]] < 0) std::swap(piece[0], piece[1]);
