@@ -35,6 +35,7 @@ bool build(const Mesh& mesh, uint64_t begin, uint64_t end, int axis, EdgeMap& ma
     x.last = last;
     x.vertices.resize(n * D);
     x.edges.resize(n * pairs);
+    x.ends.clear();
     map.prepare(first, last, n);
     const float* along = mesh.positions.data() + axis;
     uint64_t count = 0;
@@ -57,6 +58,7 @@ bool build(const Mesh& mesh, uint64_t begin, uint64_t end, int axis, EdgeMap& ma
                 }
                 bool inserted = false;
                 e[p] = static_cast<uint32_t>(map.find_or_add(sorted[i] >> 3, sorted[j] >> 3, count, &inserted));
+                if (inserted) x.ends.push_back({v[i] & ~LayerIndex::kOdd, v[j]});
                 count += inserted;
             }
     }

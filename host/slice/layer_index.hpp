@@ -36,12 +36,13 @@ struct LayerIndex {
     std::vector<uint32_t> vertices;  // dim a simplex
     std::vector<uint32_t> edges;     // dim (dim - 1) / 2 a simplex
     uint64_t num_edges = 0;
+    std::vector<std::array<uint32_t, 2>> ends;  // per edge: its ends' offsets from first, lower id first
     std::vector<GridEdge> grid_edges;  // over [first, last], or empty
     // During a slice, 1 + the slice vertex made on an edge, or at a vertex on the plane (a
     // crossing of every edge there on a grid facet), by offset from first; 0 for none (cleared
     // by each run). One more edge slot than edges: the spare, written and never read.
     std::vector<uint32_t> crossing_of_edge, crossing_of_vertex;
-    // Per crossing of the run: its edge (meaningless at a vertex on the plane).
+    // Per crossing of the run: its edge, or its vertex on the plane (offset from first) | kOdd.
     OutputVector<uint32_t> crossed;
     // The slice vertex's grid face (Slicer::face_code) on each edge and at each vertex, which
     // depends on the grid and the plane's axis alone: kFaceUnknown until a slice needs it. An

@@ -26,11 +26,6 @@ Slicer::Slicer(const Mesh& mesh, const Hyperplane& h, const std::optional<GridSh
     reset();
 }
 
-double Slicer::side(uint64_t v) const {
-    if (!s_.sides.empty()) return s_.sides[v - first_];
-    return plane_side(v);
-}
-
 double Slicer::plane_side(uint64_t v) const {
     const float* x = mesh_.positions.data() + v * d_;
     if (axis_ >= 0) return plane_.normal[axis_] * static_cast<double>(x[axis_]) - plane_.offset;
@@ -104,7 +99,7 @@ void Slicer::run(uint64_t begin, uint64_t end, bool on_above) {
         for (uint64_t v = first; v <= last; ++v) {
             const double side = plane_side(v);
             s_.sides[v - first] = side;
-            s_.classes[v - first] = static_cast<uint8_t>((side > 0 ? kAbove : 0) | (side == 0 ? kOn : 0));
+            s_.classes[v - first] = side_class(side, on_above);
         }
     }
     facet_ = on_grid_facet(begin, end);
@@ -141,7 +136,6 @@ template <int D, bool Indexed>
 void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     constexpr int n = D - 1;
     const uint8_t* classes = s_.sides.empty() ? nullptr : s_.classes.data() - first_;
-    const uint32_t on_shift = on_above ? 1 : 8;  // kOn >> 1 is kAbove; kOn >> 8 is 0
     uint32_t seen = 0;  // the classes met, or-ed
     // Room for every simplex's most crossings and pieces (allocated, not filled: the arrays
     // leave elements uninitialized), cut back after the loop.
@@ -152,11 +146,17 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
     uint64_t used = out_.simplices.size();
     out_.simplices.resize(used + (end - begin) * most_pieces * n);
     uint64_t* const pieces = out_.simplices.data();
+    // The indexed common case's arrays in locals: stores through them could otherwise alias the
+    // vectors' own pointers, which the compiler then reloads at every use.
+    IndexedCut fast;
+    if constexpr (Indexed)
+        fast = {.vertices = index_->vertices.data(), .edges = index_->edges.data(), .crossing_of_edge = index_->crossing_of_edge.data(),
+                .crossed = index_->crossed.data(), .spare = static_cast<uint32_t>(index_->num_edges)};
     for (uint64_t s = begin; s < end; ++s) {
         uint64_t id[D];
         int swaps = 0;
         if constexpr (Indexed) {
-            const uint32_t* local = index_->vertices.data() + (s - begin) * D;
+            const uint32_t* local = fast.vertices + (s - begin) * D;
             swaps = local[0] >> 31;
             id[0] = first_ + (local[0] & ~LayerIndex::kOdd);
             for (int k = 1; k < D; ++k) id[k] = first_ + local[k];
@@ -165,31 +165,27 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
             swaps = sort_by_id<D>(mesh_.simplices.data() + s * D, sorted);
             for (int k = 0; k < D; ++k) id[k] = sorted[k] >> 3;
         }
-        uint32_t mask = 0;
-        bool on[D], any_on = false;
-        uint32_t any = 0;
+        uint32_t mask = 0, any = 0;
+        uint8_t cls[D];
         for (int k = 0; k < D; ++k) {
-            uint32_t cls;
-            if (classes) {
-                cls = classes[id[k]];
-            } else {
-                const double side_k = plane_side(id[k]);
-                cls = (side_k > 0 ? kAbove : 0) | (side_k == 0 ? kOn : 0);
-            }
-            on[k] = cls & kOn;
-            any |= cls;
-            mask |= ((cls | cls >> on_shift) & kAbove) << k;
+            cls[k] = classes ? classes[id[k]] : side_class(plane_side(id[k]), on_above);
+            any |= cls[k];
+            mask |= static_cast<uint32_t>(cls[k] >> 2) << k;  // kCounted
         }
-        any_on = any & kOn;
+        const bool any_on = any & kOn;
         seen |= any;
         if (mask == 0 || mask == (1u << D) - 1) continue;
         const CutCase& c = cases_[mask];
         if constexpr (Indexed) {
             if (!any_on) {
-                used = indexed_pieces<D>(c, index_->edges.data() + (s - begin) * (D * (D - 1) / 2), id, swaps, pieces + used) - pieces;
+                fast.count = count_;
+                used = indexed_pieces<D>(c, fast, fast.edges + (s - begin) * (D * (D - 1) / 2), id, swaps, pieces + used) - pieces;
+                count_ = fast.count;
                 continue;
             }
         }
+        bool on[D];
+        for (int k = 0; k < D; ++k) on[k] = cls[k] & kOn;
         // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
         // crossing of all its edges (see on_grid_facet).
         uint64_t cross[(D / 2) * (D - D / 2)], at[(D / 2) * (D - D / 2)] = {};
@@ -197,10 +193,10 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
             const int b = c.cell[k][0], a = c.cell[k][1];
             at[k] = on[b] ? id[b] : on[a] ? id[a] : UINT64_MAX;
             if constexpr (Indexed) {
-                const uint32_t edge = index_->edges[(s - begin) * (D * (D - 1) / 2) + kPairSlots<D>[b][a]];
-                index_->crossed[count_] = edge;
-                cross[k] = facet_ && at[k] != UINT64_MAX ? vertex(index_->crossing_of_vertex[at[k] - first_], at[k], at[k], at[k])
-                                                         : vertex(index_->crossing_of_edge[edge], id[b], id[a], at[k]);
+                const uint32_t edge = fast.edges[(s - begin) * (D * (D - 1) / 2) + kPairSlots<D>[b][a]];
+                const bool at_vertex = facet_ && at[k] != UINT64_MAX;
+                fast.crossed[count_] = at_vertex ? static_cast<uint32_t>(at[k] - first_) | LayerIndex::kOdd : edge;
+                cross[k] = vertex(at_vertex ? index_->crossing_of_vertex[at[k] - first_] : index_->crossing_of_edge[edge]);
             } else {
                 cross[k] = facet_ && at[k] != UINT64_MAX ? vertex(at[k], at[k], at[k]) : vertex(id[b], id[a], at[k]);
             }
@@ -244,26 +240,24 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
 // case's counts vary from simplex to simplex, and a branch on them would mispredict. Returns
 // the end of the pieces written.
 template <int D>
-inline uint64_t* Slicer::indexed_pieces(const CutCase& c, const uint32_t* edges, const uint64_t* id, int swaps, uint64_t* out) {
+inline uint64_t* Slicer::indexed_pieces(const CutCase& c, IndexedCut& x, const uint32_t* edges, const uint64_t* id, int swaps, uint64_t* out) const {
     constexpr int n = D - 1, most_cells = (D / 2) * (D - D / 2), most_pieces = D == 6 ? 6 : D == 5 ? 3 : D == 4 ? 2 : 1;
     const int cells = c.p * c.q;
-    const auto spare = static_cast<uint32_t>(index_->num_edges);
     uint64_t cross[most_cells];
+    uint64_t count = x.count;
     for (int k = 0; k < most_cells; ++k) {
         const int b = c.cell[k][0], a = c.cell[k][1];
         const bool real = k < cells;
-        const uint32_t edge = real ? edges[kPairSlots<D>[b][a]] : spare;
-        index_->crossed[count_] = edge;
-        uint32_t& slot = index_->crossing_of_edge[edge];
-        const uint64_t next = count_;
+        const uint32_t edge = real ? edges[kPairSlots<D>[b][a]] : x.spare;
+        x.crossed[count] = edge;
+        uint32_t& slot = x.crossing_of_edge[edge];
         const bool inserted = slot == 0;
-        const uint64_t made = inserted ? next : slot - 1;
+        const uint64_t made = inserted ? count : slot - 1;
         slot = static_cast<uint32_t>(made + 1);
-        s_.keys[next] = {std::min(id[a], id[b]), std::max(id[a], id[b])};
-        s_.at[next] = UINT64_MAX;
-        count_ += inserted & real;
+        count += inserted & real;
         cross[k] = made;
     }
+    x.count = count;
     const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
     for (int k = 0; k < most_pieces; ++k) {
         for (int m = 0; m < n; ++m) out[m] = cross[c.pieces[k][m]];
@@ -300,15 +294,29 @@ inline uint64_t Slicer::vertex(uint64_t b, uint64_t a, uint64_t at) {
     return id;
 }
 
-inline uint64_t Slicer::vertex(uint32_t& slot, uint64_t b, uint64_t a, uint64_t at) {
+inline uint64_t Slicer::vertex(uint32_t& slot) {
     const uint64_t next = count_;
     const bool inserted = slot == 0;
     const uint64_t id = inserted ? next : slot - 1;
     slot = static_cast<uint32_t>(id + 1);
-    s_.keys[next] = {std::min(a, b), std::max(a, b)};
-    s_.at[next] = at;
     count_ += inserted;
     return id;
+}
+
+// An indexed run's crossing k, which records only its edge (or vertex on the plane): its key,
+// and its end on the plane (at most one end of a crossed edge is on it), as vertex() records
+// them on a run with no index.
+inline void Slicer::index_key(uint64_t k) {
+    const uint32_t c = index_->crossed[k];
+    if (c & LayerIndex::kOdd) {
+        const uint64_t v = first_ + (c & ~LayerIndex::kOdd);
+        s_.keys[k] = {v, v};
+        s_.at[k] = v;
+        return;
+    }
+    const uint64_t lo = first_ + index_->ends[c][0], hi = first_ + index_->ends[c][1];
+    s_.keys[k] = {lo, hi};
+    s_.at[k] = s_.classes[lo - first_] & kOn ? lo : s_.classes[hi - first_] & kOn ? hi : UINT64_MAX;
 }
 
 // The crossings [made, count_) as slice vertices: their positions and faces.
@@ -326,6 +334,7 @@ void Slicer::make_vertices(uint64_t made) {
     out_.edge_of_vertex.resize(count_);
     float* y_out = out_.positions.data();
     for (uint64_t k = made; k < count_; ++k) {
+        if (indexed_) index_key(k);
         const EdgeKey key = s_.keys[k];
         const uint64_t at = s_.at[k];
         double x[kMaxGridDim];

@@ -28,9 +28,22 @@ struct Divisor {
     }
 };
 
-// A vertex's side as bits: it counts as above when kAbove, or kOn with the vertices on the
-// plane taken as above.
-inline constexpr uint8_t kAbove = 1, kOn = 2;
+// A vertex's side as bits: strictly above (kAbove), on the plane (kOn), and counted as above
+// (kCounted: above, or on the plane where those count as above), the bit a case's mask takes.
+inline constexpr uint8_t kAbove = 1, kOn = 2, kCounted = 4;
+inline uint8_t side_class(double side, bool on_above) {
+    return static_cast<uint8_t>((side > 0 ? kAbove | kCounted : 0) | (side == 0 ? kOn | (on_above ? kCounted : 0) : 0));
+}
+
+// An indexed run's arrays, for its common case (Slicer::indexed_pieces).
+struct IndexedCut {
+    const uint32_t* vertices = nullptr;
+    const uint32_t* edges = nullptr;
+    uint32_t* crossing_of_edge = nullptr;
+    uint32_t* crossed = nullptr;
+    uint32_t spare = 0;  // the edge slot of crossings counted out
+    uint64_t count = 0;  // crossings so far
+};
 
 struct Weld {
     uint64_t at, a, b;  // crossings a and b meet at mesh vertex `at` on the plane, in one simplex
@@ -44,7 +57,7 @@ struct Scratch {
     OutputVector<EdgeKey> keys;       // per crossing: its mesh edge (both longer during a run)
     std::vector<uint64_t> on_pieces;  // pieces with every vertex on the plane
     std::vector<double> sides;        // over a dense range of vertices: each one's side
-    std::vector<uint8_t> classes;     // over it too: kAbove, kOn or 0 (below)
+    std::vector<uint8_t> classes;     // over it too: side_class
     std::vector<GridEdge> edges;      // over it too, with a grid: each one's grid edge
     Mesh kept;                        // the welded slice, before it is swapped into the output
 };
@@ -91,18 +104,20 @@ private:
 
     double plane_side(uint64_t v) const;  // normal . x - offset
     bool on_grid_facet(uint64_t begin, uint64_t end) const;
-    double side(uint64_t v) const;
+    double side(uint64_t v) const { return s_.sides.empty() ? plane_side(v) : s_.sides[v - first_]; }
     template <int D>
     void run(uint64_t begin, uint64_t end, bool on_above);
     template <int D, bool Indexed>
     void cut(uint64_t begin, uint64_t end, bool on_above);
     template <int D>
-    uint64_t* indexed_pieces(const CutCase& c, const uint32_t* edges, const uint64_t* id, int swaps, uint64_t* out);
+    uint64_t* indexed_pieces(const CutCase& c, IndexedCut& x, const uint32_t* edges, const uint64_t* id, int swaps, uint64_t* out) const;
     void weld_at_plane(const CutCase& c, const uint64_t* id, const bool* on, const uint64_t* cross);
     // The crossing of edge (b, a); at: its end on the plane, or UINT64_MAX.
     uint64_t vertex(uint64_t b, uint64_t a, uint64_t at);
-    // The same, by the index's slot for its edge (or vertex on the plane).
-    uint64_t vertex(uint32_t& slot, uint64_t b, uint64_t a, uint64_t at);
+    // The same on an indexed run, by the index's slot for its edge (or vertex on the plane);
+    // make_vertices finds the rest (index_key).
+    uint64_t vertex(uint32_t& slot);
+    void index_key(uint64_t k);
     template <int D>
     void make_vertices(uint64_t made);
     template <int D>
