@@ -1,5 +1,5 @@
 // Slicing benchmarks: isohull-bench-slice [--benchmark_filter=REGEX]. A time slice of the 64^4
-// sphere's 4D isosurface (x^2+y^2+z^2+t^2 on [-1,1]^4, isovalue 0.5) between stored steps and at
+// sphere's 4D isosurface (x^2+y^2+z^2+t^2 on [-1,1]^4 at 0.58: 2,791,272 tetrahedra) between stored steps and at
 // one, by its layers (slice_time) and, for comparison, over the whole mesh (slice_mesh); and a
 // sphere drifting slowly through 64^3 x T grids, T = 16, 64, 256 steps of the same spacing, so
 // that each layer holds the same work whatever T: the layers' slice should take the same time.
@@ -60,7 +60,7 @@ double drifting(const double* x) {
 const Sliceable& cached(int64_t steps) {
     static std::map<int64_t, Sliceable> cache;
     auto it = cache.find(steps);
-    if (it == cache.end()) it = cache.emplace(steps, steps == 0 ? extracted(64, sphere4, 0.5) : extracted(steps, drifting, 0.5)).first;
+    if (it == cache.end()) it = cache.emplace(steps, steps == 0 ? extracted(64, sphere4, 0.58) : extracted(steps, drifting, 0.5)).first;
     return it->second;
 }
 
