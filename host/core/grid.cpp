@@ -1,6 +1,7 @@
 #include <isohull/core/grid.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -73,8 +74,18 @@ void check_grid_shape(const GridShape& shape) {
         throw std::invalid_argument("grid dimension " + std::to_string(shape.dim) + " out of range (1 to " + std::to_string(kMaxGridDim) + ")");
     for (int a = 0; a < shape.dim; ++a)
         if (shape.size[a] < 1) throw std::invalid_argument("grid axis " + std::to_string(a) + " has no vertices");
-    for (int a = 0; a < shape.dim; ++a)
-        if (!shape.coordinates[a].empty()) check_coordinates(shape, a);
+    for (int a = 0; a < shape.dim; ++a) {
+        if (!shape.coordinates[a].empty()) {
+            check_coordinates(shape, a);
+            continue;
+        }
+        if (!std::isfinite(shape.origin[a])) throw std::invalid_argument("grid axis " + std::to_string(a) + ": the origin is not finite");
+        if (shape.size[a] > 1 && (!std::isfinite(shape.spacing[a]) || shape.spacing[a] == 0)) {
+            char text[48];
+            std::snprintf(text, sizeof text, "%.9g", shape.spacing[a]);
+            throw std::invalid_argument("grid axis " + std::to_string(a) + " has spacing " + text + " (it must be finite and not zero)");
+        }
+    }
 }
 
 ScalarField ScalarField::dense(const GridShape& shape, ScalarType type, const void* data) {

@@ -51,6 +51,8 @@ cli_test(extract_bad_expr 1 "--expr:" --one-line -- ${cli} extract --expr "x+*y"
 cli_test(extract_no_input 1 "INPUT file, --time-series or --expr" --one-line -- ${cli} extract --iso 1)
 cli_test(extract_ply_4d 1 ".ply holds 3D" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --out ${work}/x.ply)
 cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --dims 100000,100000,100 --iso 0)
+# Zero extent would put every vertex at one point (issue 14, item 8).
+cli_test(extract_zero_bounds 1 "^isohull: error: --bounds: axis 0 runs from 0 to 0 \\(8 samples need two different, finite ends\\)$" --one-line -- ${cli} extract --expr "x^2+y^2+z^2" --dims 8,8,8 --bounds 0:0,-1:1,-1:1 --iso 0.5 --out ${work}/zero.ply)
 # isohull interval: the paper's §5.2 example (its counts with the hull below the levels; 4184
 # tetrahedra on the extractor's side), and the outputs, errors and backends (interval.sh).
 set(paper_sphere --expr "(x-.5)^2+(y-.5)^2+(z-.5)^2" --dims 14,14,14 --bounds 0:1,0:1,0:1 --range .35:.37)

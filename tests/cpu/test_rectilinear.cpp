@@ -34,6 +34,22 @@ TEST(Rectilinear, CoordinatesAreChecked) {
     EXPECT_NO_THROW(check_grid_shape(s));
 }
 
+// A zero or non-finite spacing on an axis of two or more vertices puts them at one point, or
+// nowhere; an axis of one vertex has no spacing to speak of.
+TEST(Rectilinear, UniformSpacingsAreChecked) {
+    GridShape s = test::shape_of({4, 3, 1});
+    for (double bad : {0.0, -0.0, double(INFINITY), double(NAN)}) {
+        s.spacing[1] = bad;
+        EXPECT_THROW(check_grid_shape(s), std::invalid_argument) << bad;
+    }
+    s.spacing[1] = -0.5;  // mirrored: allowed
+    EXPECT_NO_THROW(check_grid_shape(s));
+    s.spacing[2] = 0;
+    EXPECT_NO_THROW(check_grid_shape(s));
+    s.origin[0] = NAN;
+    EXPECT_THROW(check_grid_shape(s), std::invalid_argument);
+}
+
 // The topology is the uniform grid's (it depends on the values only); the coordinates move
 // the vertices: off its edge's axis a vertex sits on a coordinate, on it between the two.
 TEST(Rectilinear, SameTopologyVerticesOnTheCoordinates) {

@@ -54,8 +54,10 @@ struct GridShape {
 };
 
 // The checks every extractor makes of a grid: a dimension from 1 to kMaxGridDim, at least one
-// vertex on every axis, and coordinate arrays (where given) of the axis's size, finite and
-// strictly monotonic. Throws std::invalid_argument naming the problem.
+// vertex on every axis, a finite origin and a finite, nonzero spacing (on an axis of 2 or more
+// vertices: zero would put every vertex at one point), and coordinate arrays (where given) of
+// the axis's size, finite and strictly monotonic. Throws std::invalid_argument naming the
+// problem.
 void check_grid_shape(const GridShape& shape);
 
 // A read-only view of the scalars: value of grid vertex (i_0, ..., i_{d-1}) at
