@@ -21,6 +21,9 @@ option(ISOHULL_BUILD_PYTHON "Build the Python module (pybind11, numpy)" OFF)
 option(ISOHULL_BUILD_VULKAN "Build the Vulkan backend when the Vulkan headers and glslangValidator are found" ON)
 option(ISOHULL_REQUIRE_VULKAN "Fail the configuration when the Vulkan backend cannot be built" OFF)
 option(ISOHULL_INSTALL "Generate the install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
+# libFuzzer targets (tests/fuzz/README.md): clang only; the whole build is instrumented
+# (coverage, ASan, UBSan), so use a build directory of its own.
+option(ISOHULL_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; instruments everything)" OFF)
 
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
@@ -37,10 +40,21 @@ else()
   set(ISOHULL_PROGRAM_DIR ${CMAKE_CURRENT_BINARY_DIR}/bin)
 endif()
 
+if(ISOHULL_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ISOHULL_BUILD_FUZZERS needs clang (libFuzzer): CC=clang CXX=clang++ cmake ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(tables)
 add_subdirectory(host)
 
 if(ISOHULL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ISOHULL_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Runs every fuzz target of BUILD_DIR (a build with -DISOHULL_BUILD_FUZZERS=ON) for SECONDS
+# each, two at a time, from its seed corpus in corpus/<target>/ (copied: the seeds stay as they
+# are), and fails if any target finds a crash, a sanitizer report, a leak, a timeout or an
+# out-of-memory input; its reproducer is left in the work folder, which is printed.
+# Usage: tests/fuzz/run.sh BUILD_DIR SECONDS [TARGET...]
+# Environment: FUZZ_WORK (the work folder: corpora, logs, crash files; default a new temporary
+# folder), FUZZ_JOBS (targets at a time, default 2), FUZZ_FLAGS (more libFuzzer flags).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+[ $# -ge 2 ] || { echo "usage: $0 BUILD_DIR SECONDS [TARGET...]" >&2; exit 2; }
+build="$(cd "$1" && pwd)"; seconds="$2"; shift 2
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(nrrd npy table expression netcdf polytope)
+work="${FUZZ_WORK:-$(mktemp -d "${TMPDIR:-/tmp}/isohull-fuzz.XXXXXX")}"
+jobs="${FUZZ_JOBS:-2}"
+mkdir -p "$work"
+
+run_one() {
+  local t="$1" bin="$build/fuzz/fuzz_$1" dir="$work/$1"
+  [ -x "$bin" ] || { echo "fuzz $t: no $bin (configure with -DISOHULL_BUILD_FUZZERS=ON and build the fuzzers target)" >&2; return 1; }
+  mkdir -p "$dir/corpus" "$dir/artifacts"
+  local dict=()
+  [ -f "$here/$t.dict" ] && dict=(-dict="$here/$t.dict")
+  # -timeout: one input may take 10 s (an ASan build); -rss_limit_mb: also the malloc limit, so
+  # a reader allocating what a tiny input claims fails here.
+  if "$bin" "$dir/corpus" "$here/corpus/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+       -max_len=8192 -print_final_stats=1 -artifact_prefix="$dir/artifacts/" ${FUZZ_FLAGS:-} >"$dir/log" 2>&1; then
+    echo "fuzz $t: $(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "$dir/log" | tail -1), $(ls "$dir/corpus" | wc -l) inputs in the corpus"
+  else
+    echo "fuzz $t: FAILED (log $dir/log, reproducer in $dir/artifacts/):" >&2
+    grep -E 'ERROR|SUMMARY|==[0-9]+==|runtime error|Test unit written' "$dir/log" | head -20 >&2 || tail -30 "$dir/log" >&2
+    return 1
+  fi
+}
+
+status=0
+pids=()
+names=()
+for t in "${targets[@]}"; do
+  run_one "$t" & pids+=($!); names+=("$t")
+  if [ ${#pids[@]} -ge "$jobs" ]; then
+    wait "${pids[0]}" || status=1
+    pids=("${pids[@]:1}"); names=("${names[@]:1}")
+  fi
+done
+for p in "${pids[@]}"; do wait "$p" || status=1; done
+echo "fuzz: work folder $work"
+exit $status
