@@ -113,7 +113,9 @@ std::vector<uint64_t> classic_data_offsets(const std::string& path, uint64_t fil
         const uint64_t ndims = h.bounded(h.count(), static_cast<uint64_t>(h.dimension_id_bytes()));
         h.skip(ndims * static_cast<uint64_t>(h.dimension_id_bytes()));
         h.skip_attributes();
-        h.word(4);  // type
+        // libnetcdf 4.9 takes a type beyond the classic ones (12, NC_STRING, say) and divides
+        // by its size, 0, while it checks the variable's size: SIGFPE, not an error.
+        if (type_size(h.word(4)) == 0) fail(path, "corrupt NetCDF header (bad type of variable " + std::to_string(i) + ")");
         h.count();  // vsize: saturated for large variables, so the reader computes sizes itself
         begins.push_back(h.offset());
     }

@@ -398,6 +398,26 @@ TEST_F(NetcdfFiles, DamagedFilesGiveOneLineNamingTheFile) {
         EXPECT_TRUE(fails_with(e, p, ""));
         if (std::getenv("SHOW")) std::printf("%s\n", e.c_str());
     }
+    // Found by fuzzing (tests/fuzz): a classic header whose variable has type 12 (NC_STRING,
+    // not a classic type) made libnetcdf divide by its size, 0 (SIGFPE). The same header with
+    // type 5 (float) reads.
+    for (uint32_t type : {5u, 12u, 0u}) {
+        std::string h = "CDF\x01";
+        const auto be = [&](uint32_t w) { for (int s = 24; s >= 0; s -= 8) h += static_cast<char>(w >> s & 0xff); };
+        be(0);                                   // numrecs
+        be(0x0A), be(1), be(1), h += std::string("x\0\0\0", 4), be(3);  // one dimension x = 3
+        be(0), be(0);                            // no global attributes
+        be(0x0B), be(1), be(1), h += std::string("v\0\0\0", 4), be(1), be(0), be(0), be(0), be(type), be(12);  // v(x), no attributes
+        be(static_cast<uint32_t>(h.size() + 4)); // begin: just after the header
+        h += std::string(12, '\0');
+        const std::string p = path("type" + std::to_string(type) + ".nc");
+        std::ofstream(p, std::ios::binary) << h;
+        if (type == 5) {
+            EXPECT_EQ(read_netcdf(p, "").shape.size[0], 3);
+        } else {
+            EXPECT_TRUE(fails_with(error_of([&] { read_netcdf(p, ""); }), p, "corrupt NetCDF header (bad type of variable 0)"));
+        }
+    }
     std::ofstream(path("text.nc")) << "this is not a NetCDF file\n";
     EXPECT_TRUE(fails_with(error_of([&] { read_volume(path("text.nc")); }), path("text.nc"), "NetCDF: Unknown file format (opening it as NetCDF)"));
     EXPECT_TRUE(fails_with(error_of([&] { read_volume(path("none.nc")); }), path("none.nc"), "cannot open file"));
