@@ -214,10 +214,14 @@ std::string check_patch(const Polytope& poly, std::span<const uint64_t> labeling
     if (!opt.parity || n < 2) return "";
 
     // Separation by parity: a segment between points near two vertices crosses the patch an
-    // odd number of times exactly when their labels differ. The points are
-    // (3/4) v + (1/4) sum w_i m_i / K over the midpoints m_i of v's edges, with random
-    // positive weights summing to K, all scaled by 4K; degenerate crossings are retried with
-    // new weights.
+    // odd number of times exactly when their labels differ. The point near v is
+    // ((S-1)/S) v + (1/S) sum w_i m_i / K over the midpoints m_i of v's edges, with random
+    // positive weights summing to K, all scaled by S K; S starts at 4 and grows until both
+    // points are on their vertex's side of every patch hyperplane that the vertex is not on
+    // (so on its side of the patch: a vertex outside the hull side is outside one of the
+    // patch's hyperplanes). A fixed S is not enough: at a vertex with one long edge the point
+    // a quarter of the way to the midpoints can lie beyond the patch (found by
+    // tests/fuzz/fuzz_polytope). Degenerate crossings are retried with new weights.
     constexpr int64_t K = 16;
     std::mt19937_64 rng(opt.seed);
     std::vector<std::vector<uint32_t>> incident(n);
@@ -225,28 +229,58 @@ std::string check_patch(const Polytope& poly, std::span<const uint64_t> labeling
         incident[poly.edges[e].first].push_back(e);
         incident[poly.edges[e].second].push_back(e);
     }
-    auto corner = [&](uint32_t v) {
+    int64_t largest = 1;
+    for (int64_t x : c.vertex2) largest = std::max(largest, x < 0 ? -x : x);
+    const int64_t max_scale = (int64_t(1) << 60) / (4 * largest);  // keeps q - p0 * scale in int64
+    auto weights = [&](uint32_t v) {
         const size_t k = incident[v].size();
         std::vector<int64_t> w(k, 1);
         for (int64_t extra = K - static_cast<int64_t>(k); extra > 0; --extra) ++w[rng() % k];
+        return w;
+    };
+    auto corner = [&](uint32_t v, const std::vector<int64_t>& w, int64_t S) {
         std::vector<int64_t> p(d);
         for (int j = 0; j < d; ++j) {
-            p[j] = 3 * K * c.vert(v)[j];
-            for (size_t i = 0; i < k; ++i) p[j] += w[i] * c.mid(incident[v][i])[j];
+            p[j] = (S - 1) * K * c.vert(v)[j];
+            for (size_t i = 0; i < w.size(); ++i) p[j] += w[i] * c.mid(incident[v][i])[j];
         }
         return p;
     };
-    const int64_t scale = 4 * K;
+    // Each vertex's side of each patch hyperplane, and a point's (false when it is not on its
+    // vertex's side of one the vertex is not on).
+    std::vector<int> vertex_side(static_cast<size_t>(n) * patch.size());
+    for (uint32_t v = 0; v < n; ++v)
+        for (size_t s = 0; s < patch.size(); ++s) vertex_side[v * patch.size() + s] = side_of(c, planes, s, patch.simplex(s), 1, c.vert(v));
+    auto beside = [&](uint32_t v, const std::vector<int64_t>& p, int64_t scale, std::vector<int>& sides) {
+        sides.resize(patch.size());
+        for (size_t s = 0; s < patch.size(); ++s) {
+            const int at = vertex_side[v * patch.size() + s];
+            sides[s] = side_of(c, planes, s, patch.simplex(s), scale, p.data());
+            if (at != 0 && sides[s] != at) return false;
+        }
+        return true;
+    };
     for (const auto& inc : incident)
         if (static_cast<int64_t>(inc.size()) > K) return "";  // too many edges for these weights
     for (uint32_t v = 1; v < n; ++v) {
         int crossings = -1;
         for (int attempt = 0; attempt < 50 && crossings < 0; ++attempt) {
-            const auto a = corner(0), b = corner(v);
+            const std::vector<int64_t> wa = weights(0), wb = weights(v);
+            std::vector<int64_t> a, b;
+            std::vector<int> side_a, side_b;
+            int64_t scale = 0;
+            for (int64_t S = 4; S * K <= max_scale; S *= 4) {
+                a = corner(0, wa, S), b = corner(v, wb, S);
+                if (beside(0, a, S * K, side_a) && beside(v, b, S * K, side_b)) {
+                    scale = S * K;
+                    break;
+                }
+            }
+            if (scale == 0) continue;  // not near enough within int64: new weights
             crossings = 0;
             for (size_t s = 0; s < patch.size() && crossings >= 0; ++s) {
                 auto t = patch.simplex(s);
-                const int sa = side_of(c, planes, s, t, scale, a.data()), sb = side_of(c, planes, s, t, scale, b.data());
+                const int sa = side_a[s], sb = side_b[s];
                 if (sa == 0 || sb == 0) {
                     crossings = -1;
                     break;

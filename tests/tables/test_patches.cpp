@@ -78,6 +78,10 @@ TEST(Patches, CustomPolytopes) {
     check_all_entries(make_custom_polytope(2, {0, 0, 6, 0, 8, 4, 3, 7, -1, 3}), false);
     check_all_entries(make_custom_polytope(3, {2, 0, 0, -2, 0, 0, 0, 2, 0, 0, -2, 0, 0, 0, 2, 0, 0, -2}), false);
     check_all_entries(make_custom_polytope(3, {0, 0, 0, 4, 0, 0, 0, 4, 0, 1, 1, 3, 1, 1, -3}), false);
+    // Found by tests/fuzz/fuzz_polytope: vertex 6's edge to vertex 3 is eight times longer than
+    // its others, so the checker's point a quarter of the way to its edges' midpoints was in
+    // W+ for labeling 7 (the patch is right; the checker now moves its points nearer).
+    check_all_entries(make_custom_polytope(3, {0, 4, 0, 0, 0, 4, 0, 0, 0, -7, -8, -8, -8, -8, -4, -8, -7, 1, 1, 3, 1}), true);
 }
 
 // Coordinates too large for int64 orientation tests take the GMP path; scaling a polytope
