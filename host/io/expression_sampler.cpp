@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cctype>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -59,6 +60,20 @@ struct OpenMpTeamsOfOne {
 class PointByPoint {
 public:
     explicit PointByPoint(const std::string& expression) {
+        // muparser refuses an expression that ends in a sign ("x-": "Unexpected end of
+        // expression") but for one after a comma ("1,-"), which it evaluates as the sign of
+        // the previous result and a 0; the sampler's tree reads it otherwise (found by
+        // tests/fuzz/fuzz_expression). Refused here with muparser's own words.
+        // Control characters (a NUL, say, from Python) are skipped or end the text for muparser
+        // and not for the tree: refused too.
+        for (size_t i = 0; i < expression.size(); ++i) {
+            const unsigned char ch = static_cast<unsigned char>(expression[i]);
+            if ((ch < 0x20 && !std::isspace(ch)) || ch == 0x7f)
+                throw mu::Parser::exception_type("Unexpected control character " + std::to_string(ch) + " at position " + std::to_string(i + 1));
+        }
+        const size_t last = expression.find_last_not_of(" \t\n\r\f\v");
+        if (last != std::string::npos && (expression[last] == '-' || expression[last] == '+'))
+            throw mu::Parser::exception_type("Unexpected end of expression at position " + std::to_string(expression.size() + 1));
         for (int a = 0; a < kMaxGridDim; ++a) parser_.DefineVar(kVariableNames[a], &var_[a]);
         parser_.SetExpr(expression);
         parser_.Eval();  // parse errors surface here

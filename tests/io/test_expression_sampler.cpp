@@ -145,6 +145,27 @@ TEST(ExpressionSampler, ParseErrorsBeforeAnyWork) {
     }
     EXPECT_EQ(out, std::vector<float>(12, 7.0f));
     EXPECT_THROW(sample_expression("sin(w)", grid({3}), out.data(), 1, {}), std::runtime_error);
+    // A sign after a comma at the end, which muparser takes (found by tests/fuzz/fuzz_expression:
+    // the sampler's tree read "x-.1,-" as 0.1, muparser as 0), is refused as muparser refuses
+    // "x-"; with its operand it is sampled.
+    for (const std::string e : {"x-.1,-", "1,+ ", "x=1,-", "x-"}) {
+        try {
+            sample_expression(e, grid({3, 4}), out.data(), 1, {});
+            ADD_FAILURE() << e << ": no error";
+        } catch (const std::runtime_error& error) {
+            EXPECT_EQ(std::string(error.what()).rfind("--expr: Unexpected end of expression at position ", 0), 0u) << error.what();
+        }
+    }
+    expect_exact("x-.1,-y", grid({3, 4}), 1);
+    // Control characters, which muparser skips or stops at (the fuzzer's "x-.1,-\1\0\0-z").
+    for (const std::string e : {std::string("x-.1,-\1\0\0-z", 11), std::string("x+\0011"), std::string("x\x7f")}) {
+        try {
+            sample_expression(e, grid({3, 4}), out.data(), 1, {});
+            ADD_FAILURE() << e << ": no error";
+        } catch (const std::runtime_error& error) {
+            EXPECT_EQ(std::string(error.what()).rfind("--expr: Unexpected control character ", 0), 0u) << error.what();
+        }
+    }
 }
 
 // Reports come from the calling thread only, so that the callback need not be thread-safe; it
