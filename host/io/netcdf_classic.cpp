@@ -7,6 +7,7 @@
 // dimensions, the global attributes, then the variables, each with its name, dimension ids,
 // attributes, type, vsize and begin. Integers are big endian; counts and sizes take 8 bytes in
 // CDF-5, offsets 8 bytes in CDF-2 and CDF-5; names and attribute values are padded to 4 bytes.
+#include <algorithm>
 #include <fstream>
 #include <vector>
 
@@ -102,16 +103,27 @@ private:
 std::vector<uint64_t> classic_data_offsets(const std::string& path, uint64_t file_size) {
     HeaderReader h(path, file_size);
     h.count();  // numrecs
+    std::vector<uint64_t> lengths;  // 0: the record dimension
     for (uint64_t n = h.list(kDimensionTag), i = 0; i < n; ++i) {
         h.skip_name();
-        h.count();
+        lengths.push_back(h.count());
+        if (lengths.back() >> 62) fail(path, "corrupt NetCDF header (dimension " + std::to_string(i) + " of length " + std::to_string(lengths.back()) + ")");
     }
     h.skip_attributes();
     std::vector<uint64_t> begins;
     for (uint64_t n = h.list(kVariableTag), i = 0; i < n; ++i) {
         h.skip_name();
         const uint64_t ndims = h.bounded(h.count(), static_cast<uint64_t>(h.dimension_id_bytes()));
-        h.skip(ndims * static_cast<uint64_t>(h.dimension_id_bytes()));
+        // libnetcdf 4.9 multiplies the lengths in a signed 64-bit product and divides by it
+        // (NC_check_vlen): one that wraps to 0 is SIGFPE, not an error. Refused here when the
+        // variable's values would not fit in 2^62 (no file is that large).
+        unsigned __int128 values = 1;
+        for (uint64_t k = 0; k < ndims; ++k) {
+            const uint64_t id = h.word(h.dimension_id_bytes());
+            if (id >= lengths.size()) fail(path, "corrupt NetCDF header (variable " + std::to_string(i) + " names dimension " + std::to_string(id) + ")");
+            if (lengths[id] != 0) values = std::min<unsigned __int128>(values * lengths[id], uint64_t(1) << 62);
+        }
+        if (values >= uint64_t(1) << 62) fail(path, "corrupt NetCDF header (variable " + std::to_string(i) + " has more than 2^62 values)");
         h.skip_attributes();
         // libnetcdf 4.9 takes a type beyond the classic ones (12, NC_STRING, say) and divides
         // by its size, 0, while it checks the variable's size: SIGFPE, not an error.

@@ -418,6 +418,26 @@ TEST_F(NetcdfFiles, DamagedFilesGiveOneLineNamingTheFile) {
             EXPECT_TRUE(fails_with(error_of([&] { read_netcdf(p, ""); }), p, "corrupt NetCDF header (bad type of variable 0)"));
         }
     }
+    // Found by fuzzing: a CDF-5 dimension of length 2^63 made libnetcdf's size check wrap its
+    // product to 0 and divide by it (SIGFPE); lengths from 2^62 on, and variables of more than
+    // 2^62 values, are refused before libnetcdf reads the header.
+    for (uint64_t length : {uint64_t(3), uint64_t(1) << 63, uint64_t(1) << 62}) {
+        std::string h = "CDF\x05";
+        const auto be = [&](uint64_t w, int bytes = 8) { for (int s = 8 * (bytes - 1); s >= 0; s -= 8) h += static_cast<char>(w >> s & 0xff); };
+        be(0);                                                                  // numrecs
+        be(0x0A, 4), be(2), be(1), h += std::string("x\0\0\0", 4), be(length), be(1), h += std::string("y\0\0\0", 4), be(3);
+        be(0, 4), be(0);                                                        // no global attributes
+        be(0x0B, 4), be(1), be(1), h += std::string("v\0\0\0", 4), be(2), be(0), be(1), be(0, 4), be(0), be(5, 4), be(36);  // v(x, y)
+        be(h.size() + 8);                                                       // begin: just after the header
+        h += std::string(36, '\0');
+        const std::string p = path("length" + std::to_string(length) + ".nc");
+        std::ofstream(p, std::ios::binary) << h;
+        if (length == 3) {
+            EXPECT_EQ(read_netcdf(p, "").shape.size[1], 3);
+        } else {
+            EXPECT_TRUE(fails_with(error_of([&] { read_netcdf(p, ""); }), p, "corrupt NetCDF header (dimension 0 of length " + std::to_string(length) + ")"));
+        }
+    }
     std::ofstream(path("text.nc")) << "this is not a NetCDF file\n";
     EXPECT_TRUE(fails_with(error_of([&] { read_volume(path("text.nc")); }), path("text.nc"), "NetCDF: Unknown file format (opening it as NetCDF)"));
     EXPECT_TRUE(fails_with(error_of([&] { read_volume(path("none.nc")); }), path("none.nc"), "cannot open file"));
