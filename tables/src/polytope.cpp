@@ -1,6 +1,7 @@
 #include <isohull/tables/polytope.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
@@ -242,9 +243,10 @@ std::vector<Hyperplane> facets_with(int dim, std::span<const int64_t> coords) {
     return out;
 }
 
+// Saturates at INT64_MAX: -INT64_MIN does not exist (a table file's coordinates can hold it).
 int64_t max_abs(std::span<const int64_t> v) {
     int64_t m = 0;
-    for (int64_t x : v) m = std::max(m, x < 0 ? -x : x);
+    for (int64_t x : v) m = std::max(m, x == std::numeric_limits<int64_t>::min() ? std::numeric_limits<int64_t>::max() : x < 0 ? -x : x);
     return m;
 }
 

@@ -3,6 +3,7 @@
 
 #include <gmpxx.h>
 
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -55,6 +56,10 @@ TEST(Polytopes, CustomPolytopeErrors) {
     EXPECT_NE(error(0, {}).find("out of range"), std::string::npos);
     EXPECT_THROW(make_cube(17), std::invalid_argument);
     EXPECT_THROW(parse_kind("sphere"), std::invalid_argument);
+    // INT64_MIN, whose negation does not exist (a table file's coordinates, found by fuzz_table).
+    const int64_t least = std::numeric_limits<int64_t>::min();
+    EXPECT_NE(error(2, {least, 0, 4, 0, 0, 4}).find("vertex coordinates too large"), std::string::npos);
+    EXPECT_NE(error(2, {0, 0, 4, 0, 0, least}).find("vertex coordinates too large"), std::string::npos);
     // Large coordinates take the multiprecision path and still give exact facets.
     const int64_t big = int64_t(1) << 39;
     const Polytope p = make_custom_polytope(3, {0, 0, 0, big, 0, 0, 0, big, 0, 0, 0, big, big, big, big});
