@@ -158,7 +158,7 @@ TEST(ExpressionSampler, ParseErrorsBeforeAnyWork) {
     }
     expect_exact("x-.1,-y", grid({3, 4}), 1);
     // Control characters, which muparser skips or stops at (the fuzzer's "x-.1,-\1\0\0-z").
-    for (const std::string e : {std::string("x-.1,-\1\0\0-z", 11), std::string("x+\0011"), std::string("x\x7f")}) {
+    for (const std::string& e : {std::string("x-.1,-\1\0\0-z", 11), std::string("x+\0011"), std::string("x\x7f")}) {
         try {
             sample_expression(e, grid({3, 4}), out.data(), 1, {});
             ADD_FAILURE() << e << ": no error";
