@@ -284,5 +284,31 @@ TEST(LazyTables, Cube5And6EntriesAreValid) {
     EXPECT_THROW(cube3.patches(std::vector<uint64_t>{1, 512}), std::invalid_argument);
 }
 
+// The 5D and 6D cell tables' entries are filled by the extraction's threads as cells need
+// them: threads asking for the same new entries at once get one object each, equal to a serial
+// generation (the ThreadSanitizer run of .ci/sanitizers runs this).
+TEST(LazyTables, Cube5And6EntriesBuiltConcurrently) {
+    for (int d : {5, 6}) {
+        const PatchGenerator gen(make_cube(d));
+        LazyTable lazy(PatchGenerator(make_cube(d)));
+        std::mt19937_64 rng(d + 100);
+        std::vector<uint64_t> labelings(6);
+        for (auto& l : labelings) l = d == 5 ? rng() & 0xffffffffu : rng();
+        std::vector<std::vector<const Patch*>> got(3);
+        std::vector<std::thread> threads;
+        for (int t = 0; t < 3; ++t)
+            threads.emplace_back([&, t] {
+                for (size_t i = 0; i < labelings.size(); ++i) got[t].push_back(&lazy.entry(labelings[(i + t) % labelings.size()]));
+            });
+        for (auto& t : threads) t.join();
+        EXPECT_EQ(lazy.cached_entries(), labelings.size());
+        for (size_t i = 0; i < labelings.size(); ++i) {
+            const Patch* p = &lazy.entry(labelings[i]);
+            EXPECT_EQ(*p, gen.patch(labelings[i])) << d << "D " << labelings[i];
+            for (int t = 0; t < 3; ++t) EXPECT_EQ(got[t][(i + labelings.size() - t) % labelings.size()], p) << d << "D thread " << t;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace isohull::tables
