@@ -33,7 +33,9 @@
 
 // The simplex pass counts bits (std::popcount) for every vertex it writes: on x86-64 it is
 // compiled twice, the POPCNT instruction chosen at load time where the processor has it.
-#if defined(__x86_64__) && defined(__GNUC__)
+// Not under ThreadSanitizer: the clones' resolver runs while the program is relocated, before
+// the TSan runtime is set up, and its instrumented code crashes the program at load.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)
 #define ISOHULL_POPCNT_CLONES __attribute__((target_clones("popcnt", "default")))
 #else
 #define ISOHULL_POPCNT_CLONES
