@@ -16,7 +16,10 @@ const CellTable& TableUploader::cell_table(int dim, bool pure) {
 
 void TableUploader::upload(std::span<const uint32_t> offsets, std::span<const uint8_t> edges) {
     std::memcpy(buffers_.get(BufferName::table_offsets, offsets.size_bytes()).data(), offsets.data(), offsets.size_bytes());
-    std::memcpy(buffers_.get(BufferName::table_edges, edges.size_bytes()).data(), edges.data(), edges.size_bytes());
+    // A lazy table's entries may have no edges at all (an empty span's data() is null, which
+    // memcpy may not be given, even for 0 bytes: UBSan found it in VulkanExtract.SlabsGiveTheSameOutput).
+    auto& edge_bytes = buffers_.get(BufferName::table_edges, edges.size_bytes());
+    if (!edges.empty()) std::memcpy(edge_bytes.data(), edges.data(), edges.size_bytes());
 }
 
 void TableUploader::upload_full(int dim, bool pure) {
