@@ -17,24 +17,18 @@
 #include <isohull/core/memory_budget.hpp>
 #include <isohull/support/piece_pool.hpp>
 
+#include "grid_index.hpp"
+
 namespace isohull {
 
 namespace {
 
-using Index = std::array<int64_t, kMaxGridDim>;
+using interval_detail::grid_index;
+using interval_detail::Index;
 
 // The lifted field is at most n floats a grid vertex (with NaN): refused past this, as the
 // readers refuse a volume past it.
 constexpr uint64_t kMaxLiftedBytes = uint64_t(64) << 30;
-
-Index grid_index(const GridShape& g, uint64_t linear) {
-    Index index{};
-    for (int a = 0; a < g.dim; ++a) {
-        index[a] = static_cast<int64_t>(linear % static_cast<uint64_t>(g.size[a]));
-        linear /= static_cast<uint64_t>(g.size[a]);
-    }
-    return index;
-}
 
 // out[i] = up where in[i * stride] >= value, down elsewhere; returns whether a value was NaN.
 // Floats at unit stride into bytes 16 at a time with SSE2 (GCC does not vectorize the

@@ -13,12 +13,15 @@
 #include <utility>
 #include <vector>
 
+#include "grid_index.hpp"
+
 namespace isohull {
 
 namespace {
 
 constexpr int kMax = kMaxGridDim + 1;  // vertices of a d-simplex, d <= kMaxGridDim
-using Index = std::array<int64_t, kMaxGridDim>;
+using interval_detail::grid_index;
+using interval_detail::Index;
 
 // The sign of the determinant of an n x n integer matrix (Bareiss, exact: entries 0 to 2, n <= 7).
 int determinant_sign(std::array<std::array<int64_t, kMax>, kMax> m, int n) {
@@ -42,15 +45,6 @@ int determinant_sign(std::array<std::array<int64_t, kMax>, kMax> m, int n) {
 struct PairHash {
     size_t operator()(const std::pair<uint64_t, uint64_t>& p) const { return std::hash<uint64_t>()(p.first * 0x9e3779b97f4a7c15ull ^ p.second); }
 };
-
-Index grid_index(const GridShape& g, uint64_t linear) {
-    Index index{};
-    for (int a = 0; a < g.dim; ++a) {
-        index[a] = static_cast<int64_t>(linear % static_cast<uint64_t>(g.size[a]));
-        linear /= static_cast<uint64_t>(g.size[a]);
-    }
-    return index;
-}
 
 // The face of sliced_grid(lifted, a) named by the smallest lifted face holding the given lifted
 // edges, by its lowest vertex and lowest free axis (a vertex: its first axis into the grid).

@@ -17,27 +17,11 @@
 
 #include "expression_sampler.hpp"
 #include "fuzz_support.hpp"
+#include "support/muparser_reference.hpp"
 
 namespace {
 
 using namespace isohull;
-
-std::vector<float> point_by_point(const std::string& expression, const GridShape& s) {
-    double var[kMaxGridDim] = {};
-    mu::Parser parser;
-    const char* names[kMaxGridDim] = {"x", "y", "z", "t", "u", "v"};
-    for (int a = 0; a < kMaxGridDim; ++a) parser.DefineVar(names[a], &var[a]);
-    parser.SetExpr(expression);
-    parser.Eval();
-    std::vector<float> out(s.num_vertices());
-    std::array<int64_t, kMaxGridDim> i{};
-    for (size_t n = 0; n < out.size(); ++n) {
-        for (int a = 0; a < s.dim; ++a) var[a] = s.origin[a] + s.spacing[a] * static_cast<double>(i[a]);
-        out[n] = static_cast<float>(parser.Eval());
-        for (int a = 0; a < s.dim && ++i[a] == s.size[a]; ++a) i[a] = 0;
-    }
-    return out;
-}
 
 void expect_same(const std::vector<float>& want, const float* got, const std::string& expression, const char* way) {
     for (size_t n = 0; n < want.size(); ++n)
@@ -66,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     std::vector<float> want;
     try {
-        want = point_by_point(expression, v.shape);
+        want = test::point_by_point(expression, v.shape);
     } catch (const mu::Parser::exception_type& e) {
         std::fprintf(stderr, "'%s': sampled, but muparser refuses it: %s\n", expression.c_str(), e.GetMsg().c_str());
         std::abort();

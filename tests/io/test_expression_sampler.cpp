@@ -16,6 +16,7 @@
 #include "host/io/expression_plan.hpp"
 #include "host/io/expression_sampler.hpp"
 #include "host/io/expression_tree.hpp"
+#include "support/muparser_reference.hpp"
 
 namespace isohull::io_detail {
 namespace {
@@ -31,24 +32,6 @@ GridShape grid(const std::vector<int64_t>& dims, double lo = -1, double hi = 1) 
     return s;
 }
 
-// What expression_volume did before the sampler: one muparser Eval per vertex.
-std::vector<float> point_by_point(const std::string& expression, const GridShape& s) {
-    double var[kMaxGridDim] = {};
-    mu::Parser parser;
-    const char* names[kMaxGridDim] = {"x", "y", "z", "t", "u", "v"};
-    for (int a = 0; a < kMaxGridDim; ++a) parser.DefineVar(names[a], &var[a]);
-    parser.SetExpr(expression);
-    parser.Eval();
-    std::vector<float> out(s.num_vertices());
-    std::array<int64_t, kMaxGridDim> i{};
-    for (size_t n = 0; n < out.size(); ++n) {
-        for (int a = 0; a < s.dim; ++a) var[a] = s.origin[a] + s.spacing[a] * static_cast<double>(i[a]);
-        out[n] = static_cast<float>(parser.Eval());
-        for (int a = 0; a < s.dim && ++i[a] == s.size[a]; ++a) i[a] = 0;
-    }
-    return out;
-}
-
 void expect_same(const std::vector<float>& want, const std::vector<float>& got, const std::string& what) {
     size_t n = 0;
     while (n < want.size() && std::memcmp(&want[n], &got[n], sizeof(float)) == 0) ++n;
@@ -59,7 +42,7 @@ void expect_same(const std::vector<float>& want, const std::vector<float>& got, 
 // The sampler, and each of its ways alone: the check inside the sampler would otherwise hide a
 // wrong way behind the fallback.
 void expect_exact(const std::string& expression, const GridShape& s, int threads) {
-    const std::vector<float> want = point_by_point(expression, s);
+    const std::vector<float> want = test::point_by_point(expression, s);
     const std::string what = expression + " on a " + std::to_string(s.dim) + "-D grid of " + std::to_string(s.num_vertices()) +
                              " vertices, " + std::to_string(threads) + " threads";
     std::vector<float> got(want.size(), 12345.0f);
