@@ -184,54 +184,55 @@ void Slicer::cut(uint64_t begin, uint64_t end, bool on_above) {
                 continue;
             }
         }
-        bool on[D];
-        for (int k = 0; k < D; ++k) on[k] = cls[k] & kOn;
-        // Every crossed edge of the simplex, once; on a grid facet, a vertex on the plane is the
-        // crossing of all its edges (see on_grid_facet).
-        uint64_t cross[(D / 2) * (D - D / 2)], at[(D / 2) * (D - D / 2)] = {};
-        for (int k = 0; k < c.p * c.q; ++k) {
-            const int b = c.cell[k][0], a = c.cell[k][1];
-            at[k] = on[b] ? id[b] : on[a] ? id[a] : UINT64_MAX;
-            if constexpr (Indexed) {
-                const uint32_t edge = fast.edges[(s - begin) * (D * (D - 1) / 2) + kPairSlots<D>[b][a]];
-                const bool at_vertex = facet_ && at[k] != UINT64_MAX;
-                fast.crossed[count_] = at_vertex ? static_cast<uint32_t>(at[k] - first_) | LayerIndex::kOdd : edge;
-                cross[k] = vertex(at_vertex ? index_->crossing_of_vertex[at[k] - first_] : index_->crossing_of_edge[edge]);
-            } else {
-                cross[k] = facet_ && at[k] != UINT64_MAX ? vertex(at[k], at[k], at[k]) : vertex(id[b], id[a], at[k]);
-            }
-        }
-        if (any_on && !facet_) weld_at_plane(c, id, on, cross);
-        const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
-        if (!any_on) {  // the common case: no vertex on the plane, nothing to weld or drop
-            for (int k = 0; k < c.num_pieces; ++k) {
-                uint64_t* piece = pieces + used;
-                for (int m = 0; m < n; ++m) piece[m] = cross[c.pieces[k][m]];
-                if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
-                used += n;
-            }
-            continue;
-        }
-        for (int k = 0; k < c.num_pieces; ++k) {
-            uint64_t piece[n];
-            bool all_on = !facet_, repeated = false;
-            for (int m = 0; m < n; ++m) {
-                piece[m] = cross[c.pieces[k][m]];
-                all_on &= at[c.pieces[k][m]] != UINT64_MAX;
-                repeated |= facet_ && m > 0 && piece[m] == piece[m - 1];  // collapses stay in a row or column
-            }
-            if (repeated) continue;
-            if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
-            // Pieces whose crossings weld together are dropped in finish, unless their vertex
-            // on the plane stays apart there.
-            if (all_on) s_.on_pieces.push_back(used / n);
-            std::copy(piece, piece + n, pieces + used);
-            used += n;
-        }
+        const uint32_t* edges = Indexed ? fast.edges + (s - begin) * (D * (D - 1) / 2) : nullptr;
+        used = cut_simplex<D, Indexed>(c, edges, id, cls, any_on, swaps, pieces + used) - pieces;
     }
     out_.simplices.resize(used);
     saw_above_ |= (seen & kAbove) != 0;
     saw_on_ |= (seen & kOn) != 0;
+}
+
+// One simplex of case c (sorted vertex ids id, classes cls, the index's edges of it on an
+// indexed run): its crossed edges' slice vertices, each once; on a grid facet, a vertex on the
+// plane is the crossing of all its edges (see on_grid_facet). Then its pieces, oriented, those
+// at a vertex on the plane kept for finish. Returns the end of the pieces written.
+template <int D, bool Indexed>
+uint64_t* Slicer::cut_simplex(const CutCase& c, const uint32_t* edges, const uint64_t* id, const uint8_t* cls, bool any_on, int swaps, uint64_t* out) {
+    constexpr int n = D - 1;
+    bool on[D];
+    for (int k = 0; k < D; ++k) on[k] = cls[k] & kOn;
+    uint64_t cross[(D / 2) * (D - D / 2)], at[(D / 2) * (D - D / 2)] = {};
+    for (int k = 0; k < c.p * c.q; ++k) {
+        const int b = c.cell[k][0], a = c.cell[k][1];
+        at[k] = on[b] ? id[b] : on[a] ? id[a] : UINT64_MAX;
+        const bool at_vertex = facet_ && at[k] != UINT64_MAX;
+        if constexpr (Indexed) {
+            const uint32_t edge = edges[kPairSlots<D>[b][a]];
+            index_->crossed[count_] = at_vertex ? static_cast<uint32_t>(at[k] - first_) | LayerIndex::kOdd : edge;
+            cross[k] = vertex(at_vertex ? index_->crossing_of_vertex[at[k] - first_] : index_->crossing_of_edge[edge]);
+        } else {
+            cross[k] = at_vertex ? vertex(at[k], at[k], at[k]) : vertex(id[b], id[a], at[k]);
+        }
+    }
+    if (any_on && !facet_) weld_at_plane(c, id, on, cross);
+    const int column_sign = (swaps % 2 ? -1 : 1) * c.grouping_sign;
+    for (int k = 0; k < c.num_pieces; ++k) {
+        uint64_t piece[n];
+        bool all_on = any_on && !facet_, repeated = false;
+        for (int m = 0; m < n; ++m) {
+            piece[m] = cross[c.pieces[k][m]];
+            all_on &= at[c.pieces[k][m]] != UINT64_MAX;
+            repeated |= any_on && facet_ && m > 0 && piece[m] == piece[m - 1];  // collapses stay in a row or column
+        }
+        if (repeated) continue;
+        if (n >= 2 && column_sign * c.piece_sign[k] != want_sign_) std::swap(piece[0], piece[n > 1 ? 1 : 0]);
+        // Pieces whose crossings weld together are dropped in finish, unless their vertex on the
+        // plane stays apart there.
+        if (all_on) s_.on_pieces.push_back(static_cast<uint64_t>(out - out_.simplices.data()) / n);
+        std::copy(piece, piece + n, out);
+        out += n;
+    }
+    return out;
 }
 
 // The common case of an indexed run, a simplex with no vertex on the plane, without a branch on

@@ -109,6 +109,8 @@ private:
     void run(uint64_t begin, uint64_t end, bool on_above);
     template <int D, bool Indexed>
     void cut(uint64_t begin, uint64_t end, bool on_above);
+    template <int D, bool Indexed>
+    uint64_t* cut_simplex(const CutCase& c, const uint32_t* edges, const uint64_t* id, const uint8_t* cls, bool any_on, int swaps, uint64_t* out);
     template <int D>
     uint64_t* indexed_pieces(const CutCase& c, IndexedCut& x, const uint32_t* edges, const uint64_t* id, int swaps, uint64_t* out) const;
     void weld_at_plane(const CutCase& c, const uint64_t* id, const bool* on, const uint64_t* cross);
