@@ -18,6 +18,8 @@ namespace isohull::io_detail {
 
 namespace {
 
+constexpr uint64_t kMaxName = 256;  // NC_MAX_NAME
+
 constexpr uint64_t kDimensionTag = 0x0A, kVariableTag = 0x0B, kAttributeTag = 0x0C;
 
 uint64_t pad4(uint64_t n) { return (n + 3) & ~uint64_t(3); }
@@ -59,7 +61,13 @@ public:
         in_.seekg(static_cast<std::streamoff>(bytes), std::ios::cur);
         at_ += bytes;
     }
-    void skip_name() { skip(pad4(bounded(count(), 1))); }
+    // libnetcdf 4.9 copies a name into the caller's NC_MAX_NAME + 1 bytes by the name's own
+    // length (nc_inq_dimname's strncpy): a longer one overflows the buffer, so it is refused here.
+    void skip_name() {
+        const uint64_t n = count();
+        if (n > kMaxName) fail(path_, "corrupt NetCDF header (a name of " + std::to_string(n) + " bytes at byte " + std::to_string(at_) + "; at most 256)");
+        skip(pad4(bounded(n, 1)));
+    }
 
     // A list's tag and length; an absent list is two zeros.
     uint64_t list(uint64_t tag) {

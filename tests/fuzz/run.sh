@@ -5,7 +5,9 @@
 # out-of-memory input; its reproducer is left in the work folder, which is printed.
 # Usage: tests/fuzz/run.sh BUILD_DIR SECONDS [TARGET...]
 # Environment: FUZZ_WORK (the work folder: corpora, logs, crash files; default a new temporary
-# folder), FUZZ_JOBS (targets at a time, default 2), FUZZ_FLAGS (more libFuzzer flags).
+# folder), FUZZ_JOBS (targets at a time, default 2), FUZZ_FLAGS (more libFuzzer flags),
+# FUZZ_RUNS (N: a fixed seed and N inputs a target after its corpus instead of SECONDS, so that
+# a run is the same run on any machine: what CI does).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 [ $# -ge 2 ] || { echo "usage: $0 BUILD_DIR SECONDS [TARGET...]" >&2; exit 2; }
@@ -24,7 +26,9 @@ run_one() {
   [ -f "$here/$t.dict" ] && dict=(-dict="$here/$t.dict")
   # -timeout: one input may take 10 s (an ASan build); -rss_limit_mb: also the malloc limit, so
   # a reader allocating what a tiny input claims fails here.
-  if "$bin" "$dir/corpus" "$here/corpus/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  local budget=(-max_total_time="$seconds")
+  [ -n "${FUZZ_RUNS:-}" ] && budget=(-seed=1 -runs="$FUZZ_RUNS")
+  if "$bin" "$dir/corpus" "$here/corpus/$t" "${dict[@]}" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 \
        -max_len=8192 -print_final_stats=1 -artifact_prefix="$dir/artifacts/" ${FUZZ_FLAGS:-} >"$dir/log" 2>&1; then
     echo "fuzz $t: $(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "$dir/log" | tail -1), $(ls "$dir/corpus" | wc -l) inputs in the corpus"
   else

@@ -438,6 +438,26 @@ TEST_F(NetcdfFiles, DamagedFilesGiveOneLineNamingTheFile) {
             EXPECT_TRUE(fails_with(error_of([&] { read_netcdf(p, ""); }), p, "corrupt NetCDF header (dimension 0 of length " + std::to_string(length) + ")"));
         }
     }
+    // Found by fuzzing in CI: a dimension name longer than NC_MAX_NAME (256) made libnetcdf's
+    // nc_inq_dimname copy it past the caller's 257 bytes (a stack overflow under ASan). Names
+    // of up to 256 bytes read.
+    for (uint32_t length : {256u, 257u, 512u}) {
+        std::string h = "CDF\x01";
+        const auto be = [&](uint32_t w) { for (int s = 24; s >= 0; s -= 8) h += static_cast<char>(w >> s & 0xff); };
+        be(0);                                                          // numrecs
+        be(0x0A), be(1), be(length), h += std::string(length, 'x'), be(3);  // one dimension (a name of `length` x's) = 3
+        be(0), be(0);                                                   // no global attributes
+        be(0x0B), be(1), be(1), h += std::string("v\0\0\0", 4), be(1), be(0), be(0), be(0), be(5), be(12);  // v(x), float
+        be(static_cast<uint32_t>(h.size() + 4));                       // begin: just after the header
+        h += std::string(12, '\0');
+        const std::string p = path("name" + std::to_string(length) + ".nc");
+        std::ofstream(p, std::ios::binary) << h;
+        if (length == 256) {
+            EXPECT_EQ(read_netcdf(p, "").shape.size[0], 3);
+        } else {
+            EXPECT_TRUE(fails_with(error_of([&] { read_netcdf(p, ""); }), p, "corrupt NetCDF header (a name of " + std::to_string(length) + " bytes at byte 20; at most 256)"));
+        }
+    }
     std::ofstream(path("text.nc")) << "this is not a NetCDF file\n";
     EXPECT_TRUE(fails_with(error_of([&] { read_volume(path("text.nc")); }), path("text.nc"), "NetCDF: Unknown file format (opening it as NetCDF)"));
     EXPECT_TRUE(fails_with(error_of([&] { read_volume(path("none.nc")); }), path("none.nc"), "cannot open file"));
