@@ -15,6 +15,22 @@ namespace isohull {
 
 using slice_detail::Slicer;
 
+namespace {
+
+// Simplices [begin, end) by `slicer`, then finished. With nothing above the plane it is at the
+// mesh's top, where offset + epsilon meets nothing, and the vertices on it are sliced from below
+// instead (slice_again_from_below; later_above: simplices past the run have vertices above).
+void cut_run(Slicer& slicer, uint64_t begin, uint64_t end, bool later_above) {
+    slicer.run(begin, end, false);
+    if (slice_detail::slice_again_from_below(slicer.saw_above(), slicer.saw_on(), later_above)) {
+        slicer.reset();
+        slicer.run(begin, end, true);
+    }
+    slicer.finish();
+}
+
+}  // namespace
+
 SliceWorkspace::SliceWorkspace() : scratch_(std::make_unique<slice_detail::Scratch>()) {}
 SliceWorkspace::~SliceWorkspace() = default;
 SliceWorkspace::SliceWorkspace(SliceWorkspace&&) noexcept = default;
@@ -30,15 +46,7 @@ Mesh slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& optio
 void slice_mesh(const Mesh& mesh, const Hyperplane& h, const SliceOptions& options, Mesh& out, SliceWorkspace& workspace) {
     check_hyperplane(h);
     Slicer slicer(mesh, h, options.grid, workspace.scratch(), out);
-    const uint64_t n = mesh.num_simplices();
-    slicer.run(0, n, false);
-    // Nothing above: the plane is at the mesh's top, where offset + epsilon meets nothing, and
-    // the vertices on it are sliced from below instead.
-    if (slice_detail::slice_again_from_below(slicer.saw_above(), slicer.saw_on(), false)) {
-        slicer.reset();
-        slicer.run(0, n, true);
-    }
-    slicer.finish();
+    cut_run(slicer, 0, mesh.num_simplices(), false);
 }
 
 std::vector<uint64_t> layer_offsets(const Mesh& mesh, const GridShape& grid) {
@@ -115,12 +123,7 @@ void slice_time(const Mesh& mesh, const GridShape& grid, std::span<const uint64_
     const slice_detail::TimeRun run = slice_detail::time_run(mesh, grid, offsets, t);
     Slicer slicer(mesh, run.plane, grid, workspace.scratch(), out);
     if (run.empty) return;
-    slicer.run(run.begin, run.end, false);
-    if (slice_detail::slice_again_from_below(slicer.saw_above(), slicer.saw_on(), run.later_above)) {
-        slicer.reset();
-        slicer.run(run.begin, run.end, true);
-    }
-    slicer.finish();
+    cut_run(slicer, run.begin, run.end, run.later_above);
 }
 
 struct TimeSlicer::Impl {
@@ -172,12 +175,7 @@ void TimeSlicer::slice(double t, Mesh& out) {
     slice_detail::LayerIndex* index = run.empty ? nullptr : x.index(run.begin, run.end);
     Slicer slicer(x.mesh, run.plane, x.grid, x.workspace.scratch(), out, index);
     if (run.empty) return;
-    slicer.run(run.begin, run.end, false);
-    if (slice_detail::slice_again_from_below(slicer.saw_above(), slicer.saw_on(), run.later_above)) {
-        slicer.reset();
-        slicer.run(run.begin, run.end, true);
-    }
-    slicer.finish();
+    cut_run(slicer, run.begin, run.end, run.later_above);
 }
 
 double index_time(const GridShape& grid, double t) {
