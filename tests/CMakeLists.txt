@@ -55,6 +55,7 @@ if(ISOHULL_BUILD_BENCHMARKS)
   # The direct construction against table lookup (tests/README.md): a program run by hand.
   add_executable(isohull-direct-experiment bench/direct_experiment.cpp)
   target_link_libraries(isohull-direct-experiment PRIVATE isohull_cpu isohull_validate)
+  target_include_directories(isohull-direct-experiment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/ridges.hpp
   set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers isohull-intersection-experiment isohull-direct-experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
 endif()
 

@@ -26,6 +26,8 @@
 #include <isohull/validate/intersections.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 
+#include "support/ridges.hpp"
+
 namespace {
 
 using namespace isohull;
@@ -57,20 +59,10 @@ struct Boundary {
 
 Boundary boundary_of(const Mesh& m) {
     const int d = m.dim;
-    std::map<std::vector<uint64_t>, int> count;
-    for (size_t s = 0; s < m.num_simplices(); ++s)
-        for (int skip = 0; skip < d; ++skip) {
-            std::vector<uint64_t> r;
-            for (int j = 0; j < d; ++j)
-                if (j != skip) r.push_back(m.simplices[s * d + j]);
-            std::sort(r.begin(), r.end());
-            ++count[r];
-        }
     Boundary b;
     std::set<std::vector<uint64_t>> faces;
     std::vector<uint64_t> flat;
-    for (const auto& [r, c] : count) {
-        if (c != 1) continue;
+    for (const auto& r : test::boundary_ridges(m)) {
         ++b.ridges;
         flat.insert(flat.end(), r.begin(), r.end());
         for (uint32_t mask = 1; mask < (1u << r.size()); ++mask) {

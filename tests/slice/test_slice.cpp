@@ -18,6 +18,7 @@
 #include "slice/slice_support.hpp"
 #include "support/fields.hpp"
 #include "support/mesh_compare.hpp"
+#include "support/ridges.hpp"
 
 namespace isohull {
 namespace {
@@ -91,17 +92,7 @@ TEST(Slice, StoredTimesOfA4DSphereAreItsFrames) {
 // there has the facet's float coordinate exactly (interpolated between equal coordinates).
 ::testing::AssertionResult boundary_on_grid_by_position(const Mesh& m, const GridShape& g) {
     const int n = m.dim;
-    std::map<std::vector<uint64_t>, int> ridges;
-    for (uint64_t s = 0; s < m.num_simplices(); ++s)
-        for (int omit = 0; omit < n; ++omit) {
-            std::vector<uint64_t> r;
-            for (int j = 0; j < n; ++j)
-                if (j != omit) r.push_back(m.simplices[s * n + j]);
-            std::sort(r.begin(), r.end());
-            ++ridges[r];
-        }
-    for (const auto& [r, count] : ridges) {
-        if (count != 1) continue;
+    for (const auto& r : test::boundary_ridges(m)) {
         bool on = false;
         for (int b = 0; b < n && !on; ++b)
             for (int64_t k : {int64_t(0), g.size[b] - 1}) {
