@@ -71,6 +71,25 @@ void move_to_midpoints(Mesh& m, const GridShape& g) {
     }
 }
 
+// One extraction of `values` on g (its vertices moved to their edges' midpoints with
+// `midpoints`) and its exact check, counted and timed into t; the report.
+IntersectionReport extract_and_check(const GridShape& g, const std::vector<float>& values, double iso, bool pure, bool midpoints, Mesh& mesh,
+                                     ExtractWorkspace& workspace, Totals& t) {
+    ExtractStats stats;
+    auto t0 = std::chrono::steady_clock::now();
+    extract_cpu(ScalarField::dense(g, ScalarType::f32, values.data()), {.isovalue = iso, .pure_hull = pure}, {}, mesh, workspace, &stats);
+    t.extract_seconds += since(t0);
+    if (midpoints) move_to_midpoints(mesh, g);
+    t0 = std::chrono::steady_clock::now();
+    const IntersectionReport r = find_self_intersections(mesh, 1);
+    t.check_seconds += since(t0);
+    t.meshes++, t.cells += stats.cells, t.active_cells += stats.active_cells, t.simplices += static_cast<int64_t>(mesh.num_simplices());
+    t.candidate_pairs += r.candidate_pairs, t.linear_programs += r.linear_programs;
+    t.intersecting_pairs += r.intersecting_pairs, t.degenerate_simplices += r.degenerate_simplices;
+    t.failing_meshes += !r.ok();
+    return r;
+}
+
 void run_table(int dim, int n, int grids, uint64_t seed0, const std::vector<double>& isos, bool pure, bool midpoints) {
     GridShape g;
     g.dim = dim;
@@ -84,18 +103,8 @@ void run_table(int dim, int n, int grids, uint64_t seed0, const std::vector<doub
         std::mt19937_64 rng(seed);
         for (float& v : values) v = std::uniform_real_distribution<float>(0, 1)(rng);
         for (double iso : isos) {
-            ExtractStats stats;
-            auto t0 = std::chrono::steady_clock::now();
-            extract_cpu(ScalarField::dense(g, ScalarType::f32, values.data()), {.isovalue = iso, .pure_hull = pure}, {}, mesh, workspace, &stats);
-            t.extract_seconds += since(t0);
-            if (midpoints) move_to_midpoints(mesh, g);
-            t0 = std::chrono::steady_clock::now();
-            const IntersectionReport r = find_self_intersections(mesh, 1);
-            t.check_seconds += since(t0);
-            t.meshes++, t.cells += stats.cells, t.active_cells += stats.active_cells, t.simplices += static_cast<int64_t>(mesh.num_simplices());
-            t.candidate_pairs += r.candidate_pairs, t.linear_programs += r.linear_programs;
-            t.intersecting_pairs += r.intersecting_pairs, t.degenerate_simplices += r.degenerate_simplices;
-            if (!r.ok()) ++t.failing_meshes, report_failure(mesh, g, r, seed, iso, pure);
+            const IntersectionReport r = extract_and_check(g, values, iso, pure, midpoints, mesh, workspace, t);
+            if (!r.ok()) report_failure(mesh, g, r, seed, iso, pure);
         }
     }
     std::printf("{\"dim\":%d,\"n\":%d,\"grids\":%d,\"seed\":%llu,\"pure_hull\":%s,\"midpoints\":%s,\"meshes\":%lld,\"cells\":%lld,\"active_cells\":%lld,\"simplices\":%lld,"
@@ -122,17 +131,8 @@ void run_labelings(int dim, int random, const std::vector<double>& isos, bool pu
     std::vector<float> values(corners);
     std::mt19937_64 rng(static_cast<uint64_t>(dim));
     auto check = [&](uint64_t labeling, double iso) {
-        ExtractStats stats;
-        auto t0 = std::chrono::steady_clock::now();
-        extract_cpu(ScalarField::dense(g, ScalarType::f32, values.data()), {.isovalue = iso, .pure_hull = pure}, {}, mesh, workspace, &stats);
-        t.extract_seconds += since(t0);
-        t0 = std::chrono::steady_clock::now();
-        const IntersectionReport r = find_self_intersections(mesh, 1);
-        t.check_seconds += since(t0);
-        t.meshes++, t.cells += stats.cells, t.active_cells += stats.active_cells, t.simplices += static_cast<int64_t>(mesh.num_simplices());
-        t.candidate_pairs += r.candidate_pairs, t.linear_programs += r.linear_programs;
-        t.intersecting_pairs += r.intersecting_pairs, t.degenerate_simplices += r.degenerate_simplices;
-        if (!r.ok()) ++t.failing_meshes, report_failure(mesh, g, r, labeling, iso, pure);
+        const IntersectionReport r = extract_and_check(g, values, iso, pure, false, mesh, workspace, t);
+        if (!r.ok()) report_failure(mesh, g, r, labeling, iso, pure);
     };
     for (uint64_t labeling = 0; labeling < (uint64_t(1) << corners); ++labeling) {
         for (int k = 0; k < corners; ++k) values[k] = static_cast<float>(labeling >> k & 1);
