@@ -396,23 +396,31 @@ int64_t count_simplices(const CellRows<D>& cells, const CellTable& table, int64_
     return active;
 }
 
-// write_simplices over cell rows [b, e): each simplex vertex is the cube edge's mesh vertex, found as
-// its word's first vertex plus the bipolar edges before it (lower x, or the same x and a
-// lower axis).
+// write_simplices over cell rows [b, e). A mesh vertex's id is its word's first vertex plus the
+// bipolar edges before it (lower x, or the same x and a lower axis), so the edges leaving one
+// grid vertex have consecutive ids. Each cell's ids are made once, per lower corner of its
+// bipolar edges (D popcounts for up to D edges), before the table's simplices are written as
+// lookups: a 4D cell's dozen or so distinct vertices serve its 20 to 30 simplex vertices.
 template <int D>
 ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellTable& table, int64_t b, int64_t e, uint64_t* simplices) {
-    const auto& cube = table.cube();
+    constexpr uint32_t kCorners = 1u << D;
+    constexpr uint32_t kEdges = D << (D - 1), kNoEdge = kEdges;  // kNoEdge: a slot nobody reads
     const Planes& p = cells.p;
     const int64_t W = cells.g.words;
-    struct Corner {
-        uint32_t row;  // the corner row (index into CellRows::corner_row)
-        int dx, axis;
-    };
-    std::array<Corner, D * (1 << (D - 1))> edge{};
+    // edge_at[u * D + a]: the cube edge from corner u along axis a, kNoEdge where u is its upper
+    // end; lower[a]: the corners with bit a clear, as a mask over the code's corner bits.
+    std::array<uint16_t, kCorners * D> edge_at;
+    edge_at.fill(static_cast<uint16_t>(kNoEdge));
+    const auto& cube = table.cube();
     for (size_t ce = 0; ce < cube.edges.size(); ++ce) {
-        auto [u, w] = cube.edges[ce];
-        edge[ce] = {u >> 1, static_cast<int>(u & 1), std::countr_zero(u ^ w)};
+        const auto [u, w] = cube.edges[ce];
+        edge_at[std::min(u, w) * D + static_cast<uint32_t>(std::countr_zero(u ^ w))] = static_cast<uint16_t>(ce);
     }
+    std::array<uint64_t, D> lower{};
+    for (uint32_t u = 0; u < kCorners; ++u)
+        for (int a = 0; a < D; ++a)
+            if (!((u >> a) & 1)) lower[a] |= uint64_t(1) << u;
+    std::array<uint64_t, kEdges + 1> id;
     RowCursor cell(cells.g, cells.g.cell_extent, b);
     for (int64_t cr = b; cr < e; ++cr, cell.next()) {
         const int64_t r = cell.vrow;
@@ -421,15 +429,23 @@ ISOHULL_POPCNT_CLONES void write_simplices(const CellRows<D>& cells, const CellT
         std::array<const uint64_t*, CellRows<D>::kRows> words;  // of the corner rows (those with mesh vertices)
         for (uint32_t k = 0; k < words.size(); ++k) words[k] = p.vertex_words + p.row_slot[r + cells.corner_row[k]] * W * (D + 1);
         cells.for_each_cell(cr, r, [&](int64_t x, uint64_t code) __attribute__((always_inline)) {
-            table.for_each_edge(code, [&](uint32_t ce) __attribute__((always_inline)) {
-                const Corner& c = edge[ce];
-                const int64_t vx = x + c.dx;
-                const uint64_t* word = words[c.row] + (vx >> 6) * (D + 1);
-                const uint64_t before = (uint64_t(1) << (vx & 63)) - 1, through = (uint64_t(2) << (vx & 63)) - 1;
-                uint64_t id = word[0];
-                for (int a = 0; a < D; ++a) id += static_cast<uint64_t>(std::popcount(word[1 + a] & (a < c.axis ? through : before)));
-                *out++ = id;
-            });
+            uint64_t ends = 0;  // the lower corners of the cell's bipolar edges
+            for (int a = 0; a < D; ++a) ends |= (code ^ (code >> (1u << a))) & lower[a];
+            while (ends) {
+                const auto u = static_cast<uint32_t>(std::countr_zero(ends));
+                ends &= ends - 1;
+                const int64_t vx = x + (u & 1);
+                const uint64_t* word = words[u >> 1] + (vx >> 6) * (D + 1);
+                const int bit = static_cast<int>(vx & 63);
+                const uint64_t before = (uint64_t(1) << bit) - 1;
+                uint64_t next = word[0];
+                for (int a = 0; a < D; ++a) next += static_cast<uint64_t>(std::popcount(word[1 + a] & before));
+                for (int a = 0; a < D; ++a) {  // a non-bipolar or outward edge's slot is never read
+                    id[edge_at[u * D + static_cast<uint32_t>(a)]] = next;
+                    next += (word[1 + a] >> bit) & 1;
+                }
+            }
+            table.for_each_edge(code, [&](uint32_t ce) __attribute__((always_inline)) { *out++ = id[ce]; });
         });
     }
 }
