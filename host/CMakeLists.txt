@@ -48,7 +48,7 @@ elseif(ISOHULL_BUILD_VULKAN)
   message(WARNING "Vulkan headers or glslangValidator not found: building without the Vulkan backend")
 endif()
 
-isohull_library(extractor extractor/extractor.cpp extractor/mesh_slicer.cpp)
+isohull_library(extractor extractor/extractor.cpp extractor/layer_signs.cpp extractor/mesh_slicer.cpp)
 target_link_libraries(isohull_extractor PUBLIC isohull_cpu isohull_slice)
 if(TARGET isohull_vulkan)
   target_link_libraries(isohull_extractor PRIVATE isohull_vulkan)

@@ -59,7 +59,7 @@ if(ISOHULL_BUILD_BENCHMARKS)
   set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers isohull-intersection-experiment isohull-direct-experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
 endif()
 
-add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp cpu/test_rectilinear.cpp)
+add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_layers.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp cpu/test_rectilinear.cpp)
 target_link_libraries(test_cpu_extract PRIVATE isohull_test_checks isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)
 
@@ -103,7 +103,7 @@ gtest_discover_tests(test_netcdf DISCOVERY_TIMEOUT 60)
 # The Vulkan backend, on whatever device there is (lavapipe in CI), with validation on.
 if(TARGET isohull_vulkan)
   add_executable(test_vulkan_extract vulkan/test_vulkan_extract.cpp)
-  target_link_libraries(test_vulkan_extract PRIVATE isohull_test_support isohull_vulkan isohull_cpu GTest::gtest_main)
+  target_link_libraries(test_vulkan_extract PRIVATE isohull_test_support isohull_vulkan isohull_extractor isohull_cpu GTest::gtest_main)
   gtest_discover_tests(test_vulkan_extract DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT")
   add_executable(test_vulkan_slice vulkan/test_vulkan_slice.cpp)

@@ -1,6 +1,9 @@
 #include <isohull/core/axis_coordinates.hpp>
 
+#include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <isohull/support/piece_pool.hpp>
@@ -65,7 +68,88 @@ void place(const ScalarField& f, const AxisFloats& axes, float iso, Mesh& mesh, 
     }
 }
 
+// Every vertex of a layered extraction (ExtractOptions::layer_levels), vertices [begin, end):
+// the crossing of its layer's level on a spatial edge, where value - level is 0 on a last-axis
+// edge (ExtractOptions::layer_levels). The row along axis 0 is decoded once for its run of vertices
+// (they come in edge order), so that a vertex costs one division.
+template <class T>
+void place_on_layers(const ScalarField& f, const AxisFloats& axes, std::span<const double> levels, Mesh& mesh, int64_t begin, int64_t end) {
+    const int d = f.shape.dim, last = d - 1;
+    const auto D = static_cast<uint64_t>(d), n0 = static_cast<uint64_t>(f.shape.size[0]);
+    std::array<const std::vector<float>*, kMaxGridDim> coords{};
+    std::array<float, kMaxGridDim> origin{}, spacing{};
+    for (int a = 0; a < d; ++a) {
+        origin[a] = static_cast<float>(f.shape.origin[a]);
+        spacing[a] = static_cast<float>(f.shape.spacing[a]);
+    }
+    for (int k = 0; k < axes.count; ++k) coords[axes.axis[k]] = &axes.c[k];
+    const T* data = static_cast<const T*>(f.data);
+    uint64_t row_lo = 1, row_hi = 0;  // vertices [row_lo, row_hi): the current row
+    std::array<int64_t, kMaxGridDim> index{};
+    int64_t row_data = 0;
+    float iso = 0, next_iso = 0;
+    for (int64_t v = begin; v < end; ++v) {
+        const uint64_t edge = mesh.edge_of_vertex[v], lower = edge / D;
+        const int axis = static_cast<int>(edge - lower * D);
+        if (lower < row_lo || lower >= row_hi) {
+            uint64_t rest = lower;
+            for (int a = 0; a < d; ++a) {
+                index[a] = static_cast<int64_t>(rest % static_cast<uint64_t>(f.shape.size[a]));
+                rest /= static_cast<uint64_t>(f.shape.size[a]);
+            }
+            row_lo = lower - static_cast<uint64_t>(index[0]);
+            row_hi = row_lo + n0;
+            row_data = 0;
+            for (int a = 1; a < d; ++a) row_data += index[a] * f.stride[a];
+            const auto k = static_cast<size_t>(index[last]);
+            iso = static_cast<float>(levels[k]);
+            next_iso = k + 1 < levels.size() ? static_cast<float>(levels[k + 1]) : iso;
+        }
+        index[0] = static_cast<int64_t>(lower - row_lo);
+        const int64_t at = row_data + index[0] * f.stride[0];
+        const auto a_val = static_cast<float>(data[at]);
+        const auto b_val = static_cast<float>(data[at + f.stride[axis]]);
+        float t;
+        if (axis < last) {
+            t = (iso - a_val) / (b_val - a_val);
+        } else {  // where F = value - level, linear along the edge, is 0
+            const float A = a_val - iso, B = b_val - next_iso;
+            t = A != B ? A / (A - B) : 0.0f;
+        }
+        float* pos = mesh.positions.data() + v * d;
+        for (int a = 0; a < d; ++a) {
+            const float on = a == axis ? t : 0.0f;
+            if (const std::vector<float>* c = coords[a]) {
+                const float lo = (*c)[static_cast<size_t>(index[a])];
+                pos[a] = a == axis ? lo + ((*c)[static_cast<size_t>(index[a] + 1)] - lo) * t : lo;
+            } else {
+                pos[a] = origin[a] + spacing[a] * (static_cast<float>(index[a]) + on);
+            }
+        }
+    }
+}
+
 }  // namespace
+
+void place_layered_vertices(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, int threads) {
+    const AxisFloats axes(field.shape);
+    mesh.positions.resize(mesh.edge_of_vertex.size() * static_cast<size_t>(field.shape.dim));
+    PiecePool pool(threads);
+    visit_scalar_type(field.type, [&]<class T>() {
+        pool.run(static_cast<int64_t>(mesh.edge_of_vertex.size()),
+                 [&](int64_t begin, int64_t end, bool) { place_on_layers<T>(field, axes, layer_levels, mesh, begin, end); });
+    });
+}
+
+void check_layer_levels(const GridShape& shape, const ExtractOptions& options) {
+    if (options.layer_levels.empty()) return;
+    if (shape.dim < 2) throw std::invalid_argument("layer levels need a grid of two axes or more, not " + std::to_string(shape.dim));
+    const int64_t layers = shape.size[shape.dim - 1];
+    if (static_cast<int64_t>(options.layer_levels.size()) != layers)
+        throw std::invalid_argument(std::to_string(options.layer_levels.size()) + " layer levels for " + std::to_string(layers) + " layers along the last axis");
+    for (size_t k = 0; k < options.layer_levels.size(); ++k)
+        if (!std::isfinite(options.layer_levels[k])) throw std::invalid_argument("layer level " + std::to_string(k) + " is not finite");
+}
 
 bool mirrors_orientation(const GridShape& shape) {
     int decreasing = 0;
@@ -76,12 +160,14 @@ bool mirrors_orientation(const GridShape& shape) {
     return decreasing % 2 == 1;
 }
 
-void finish_in_world(const ScalarField& field, double isovalue, Mesh& mesh, int threads) {
-    if (!needs_world_finish(field.shape)) return;
+void finish_in_world(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, int threads) {
+    if (!needs_world_finish(field.shape, options)) return;
     PiecePool pool(threads);
-    if (field.shape.rectilinear() && mesh.num_vertices() > 0) {
+    if (!options.layer_levels.empty()) {
+        place_layered_vertices(field, options.layer_levels, mesh, threads);
+    } else if (field.shape.rectilinear() && mesh.num_vertices() > 0) {
         const AxisFloats axes(field.shape);
-        const auto iso = static_cast<float>(isovalue);
+        const auto iso = static_cast<float>(options.isovalue);
         visit_scalar_type(field.type, [&]<class T>() {
             pool.run(static_cast<int64_t>(mesh.num_vertices()),
                      [&](int64_t begin, int64_t end, bool) { place<T>(field, axes, iso, mesh, begin, end); });

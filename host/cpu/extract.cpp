@@ -157,19 +157,43 @@ struct Planes {
     bool has_missing;
 };
 
-// classify_vertices over vertex rows [b, e): signs into words. Returns whether a value was NaN.
+// What a vertex is labelled against: one threshold, or with layer levels one a layer of the
+// last axis, positive below it where `below` (ExtractOptions::layers_below).
 template <class T>
-bool classify_vertices(const RowGrid& g, const Planes& p, const T* data, const Threshold<T>& threshold, int64_t b, int64_t e) {
-    const int64_t W = g.words;
+struct Labels {
+    std::vector<Threshold<T>> thresholds;
+    bool layered = false, below = false;
+
+    explicit Labels(const ExtractOptions& o) : layered(!o.layer_levels.empty()), below(o.layers_below && layered) {
+        if (!layered) thresholds.emplace_back(o.isovalue);
+        for (double level : o.layer_levels) thresholds.emplace_back(level);
+    }
+};
+
+// classify_vertices over vertex rows [b, e) of the first layer (with one isovalue, the whole
+// grid) and the same rows of every later layer: signs into words. A row is labelled against
+// each level while its values (one set, where the last axis has stride 0) are in cache.
+// Returns whether a value was NaN.
+template <class T>
+bool classify_vertices(const RowGrid& g, const Planes& p, const T* data, const Labels<T>& labels, int64_t b, int64_t e) {
+    const int64_t W = g.words, layers = static_cast<int64_t>(labels.thresholds.size()), per_layer = g.vrows / layers;
     std::vector<uint8_t> bytes(static_cast<size_t>(W) * 64, 0);
     bool missing = false;
     RowCursor row(g, g.vertex_extent, b);
-    for (int64_t r = b; r < e; ++r, row.next()) {
-        const RowSigns signs = classify_row(data + row.data, g.n0, g.dstride[0], threshold, bytes.data(), p.positive + r * W,
-                                            p.missing ? p.missing + r * W : nullptr);
-        p.row_state[r] = signs.state;
-        missing |= signs.has_nan;
-    }
+    for (int64_t first = b; first < e; ++first, row.next())
+        for (int64_t k = 0; k < layers; ++k) {
+            const int64_t r = first + k * per_layer;
+            uint64_t* positive = p.positive + r * W;
+            uint64_t* nan = p.missing ? p.missing + r * W : nullptr;
+            const T* in = data + row.data + (labels.layered ? k * g.dstride[g.d - 1] : 0);
+            RowSigns signs = classify_row(in, g.n0, g.dstride[0], labels.thresholds[static_cast<size_t>(k)], bytes.data(), positive, nan);
+            if (labels.below) {  // positive where not >= the level, missing still missing
+                for (int64_t w = 0; w < W; ++w) positive[w] = ~positive[w] & ~(nan ? nan[w] : 0) & bits_below(g.n0, w);
+                if (signs.state != kRowMixed) signs.state = signs.state == kPositive ? kNegative : kPositive;
+            }
+            p.row_state[r] = signs.state;
+            missing |= signs.has_nan;
+        }
     return missing;
 }
 
@@ -256,9 +280,11 @@ std::pair<uint64_t, uint64_t> scan_vertices(const RowGrid& g, const Planes& p) {
 
 // Where a mesh vertex goes: t = (iso - a) / (b - a) in float, position = origin + spacing *
 // (index + t) on the edge's axis.
+// With layer levels, positions are finish_in_world's (core/axis_coordinates.hpp): only the edges.
 struct VertexPlacement {
     float iso;
     std::array<float, kMaxGridDim> origin{}, spacing{};
+    bool positions = true;
 };
 
 // place_vertices over vertex rows [b, e): each row's vertex words (edges and first mesh vertices), and
@@ -310,6 +336,10 @@ void place_vertices(const RowGrid& g, const Planes& p, const T* data, const Vert
                 const float a_val = static_cast<float>(data[dv]);
                 for (int a = 0; a < d; ++a) {
                     if (!((word[1 + a] >> bit) & 1)) continue;
+                    if (!at.positions) {
+                        mesh.edge_of_vertex[id++] = static_cast<uint64_t>(lin + x) * d + a;
+                        continue;
+                    }
                     const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
                     const float tt = (at.iso - a_val) / (b_val - a_val);
                     float* pos = mesh.positions.data() + id * d;
@@ -489,10 +519,11 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
     PassProgress progress{cpu.progress, 3 * g.vrows + 2 * g.crows};
 
     std::atomic<bool> has_missing{false};
-    const Threshold<T> threshold(options.isovalue);
-    pool.run(g.vrows, [&](int64_t b, int64_t e, bool calling_thread) {
-        if (classify_vertices(g, p, data, threshold, b, e)) has_missing = true;
-        progress.rows_done(e - b, calling_thread);
+    const Labels<T> labels(options);
+    const auto layers = static_cast<int64_t>(labels.thresholds.size());
+    pool.run(g.vrows / layers, [&](int64_t b, int64_t e, bool calling_thread) {
+        if (classify_vertices(g, p, data, labels, b, e)) has_missing = true;
+        progress.rows_done((e - b) * layers, calling_thread);
     });
     p.has_missing = has_missing;
     if (p.has_missing) {
@@ -511,7 +542,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
                  "the isosurface's " + std::to_string(total_vertices) + " vertices");
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
-    VertexPlacement at{static_cast<float>(options.isovalue)};
+    VertexPlacement at{.iso = static_cast<float>(options.isovalue), .positions = !labels.layered};
     for (int a = 0; a < d; ++a) {
         at.origin[a] = static_cast<float>(field.shape.origin[a]);
         at.spacing[a] = static_cast<float>(field.shape.spacing[a]);
@@ -542,6 +573,8 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
 void extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out, ExtractWorkspace& ws,
                  ExtractStats* stats) {
     check_grid_shape(field.shape);
+    check_layer_levels(field.shape, options);
+    if (cpu.direct && !options.layer_levels.empty()) throw std::invalid_argument("the direct construction takes one isovalue, not layer levels");
     if (field.shape.num_cells() == 0) {
         // No cell holds an edge (an axis of one vertex): no mesh vertex, as for an edge whose
         // cells all touch NaN.
@@ -555,7 +588,7 @@ void extract_cpu(const ScalarField& field, const ExtractOptions& options, const 
     }
     visit_scalar_type(field.type, [&]<class T>() { extract_typed<T>(field, options, cpu, out, ws, stats); });
     if (cpu.direct) apply_direct_patches(field, options, cpu, out, cpu.direct_stats);
-    finish_in_world(field, options.isovalue, out, cpu.threads);
+    finish_in_world(field, options, out, cpu.threads);
 }
 
 Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, ExtractStats* stats) {

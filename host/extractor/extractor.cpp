@@ -1,9 +1,13 @@
 #include <isohull/extractor.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
+#include <isohull/core/axis_coordinates.hpp>
+
 #include "gpu_backend.hpp"
+#include "layer_signs.hpp"
 
 #ifdef ISOHULL_HAVE_VULKAN
 #include <isohull/vulkan/extract_vulkan.hpp>
@@ -79,7 +83,17 @@ const std::string& Extractor::device_name() const {
 
 void Extractor::extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats) {
 #ifdef ISOHULL_HAVE_VULKAN
-    if (impl_->gpu) return impl_->gpu->extract(field, options, out, stats, &impl_->times);
+    if (impl_->gpu && options.layer_levels.empty()) return impl_->gpu->extract(field, options, out, stats, &impl_->times);
+    if (impl_->gpu) {
+        // The shaders label against one isovalue: they get the layered signs, at 0, and the
+        // host places the vertices as the CPU extractor's last pass does.
+        check_grid_shape(field.shape);
+        check_layer_levels(field.shape, options);
+        const int threads = std::max(1, impl_->cpu.threads);
+        const extractor_detail::LayerSigns signs = extractor_detail::layer_signs(field, options, threads);
+        impl_->gpu->extract(signs.field(field.shape), {.isovalue = 0, .pure_hull = options.pure_hull}, out, stats, &impl_->times);
+        return place_layered_vertices(field, options.layer_levels, out, threads);
+    }
 #endif
     extract_cpu(field, options, impl_->cpu, out, impl_->workspace, stats);
 }

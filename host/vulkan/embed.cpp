@@ -28,6 +28,7 @@ VulkanMeshSizes VulkanEmbeddedExtractor::prepare(const ScalarField& field, const
     impl_->prepared.reset();
     // The mesh goes straight into the caller's buffers, where the host cannot finish it
     // (core/axis_coordinates.hpp).
+    if (!options.layer_levels.empty()) throw std::invalid_argument("layer levels cannot be embedded: use Extractor or extract_cpu");
     if (needs_world_finish(field.shape))
         throw std::invalid_argument("grids with axis coordinates or decreasing axes cannot be embedded: use VulkanExtractor or extract_cpu");
     const gpu::SlabPlan plan = e.plan(field);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -51,6 +52,8 @@ struct VulkanExtractor::Impl {
     }
 
     void extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
+        // The shaders label against one isovalue; Extractor gives them a layered field's signs.
+        if (!options.layer_levels.empty()) throw std::invalid_argument("VulkanExtractor takes one isovalue, not layer levels: use Extractor");
         const gpu::SlabPlan plan = engine.plan(f);
         mesh.dim = f.shape.dim;
         mesh.positions.clear();
@@ -65,7 +68,7 @@ struct VulkanExtractor::Impl {
             active += totals.active;
             ++sum.slabs;
         }
-        finish_in_world(f, options.isovalue, mesh, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+        finish_in_world(f, options, mesh, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
         if (stats) {
             stats->cells = f.shape.num_cells();
             stats->active_cells = static_cast<int64_t>(active);

@@ -7,6 +7,7 @@
 #include <random>
 
 #include <isohull/cpu/extract.hpp>
+#include <isohull/extractor.hpp>
 #include <isohull/vulkan/extract_vulkan.hpp>
 
 #include "support/fields.hpp"
@@ -215,6 +216,49 @@ TEST(VulkanExtract, FiveAndSixDimensionsEqualTheCpuReference) {
     auto v = test::random_values<double>(s, 11);
     test::punch_nan(v, 0, 29);
     expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, "5D NaN holes");
+}
+
+// Layer levels (the interval volume's lifted field, read from f with a last axis of stride 0):
+// the shaders get the layered signs from Extractor, and the host places the vertices. Plain
+// VulkanExtractor takes one isovalue.
+TEST(VulkanExtract, LayerLevelsThroughExtractorEqualTheCpuReference) {
+    ExtractorOptions options;
+    options.backend = Backend::vulkan;
+    options.cpu.threads = 2;
+    options.vulkan.validation = true;
+    Extractor gpu(options);
+    auto lifted = [](GridShape s, const void* data, ScalarType type, int64_t layers) {
+        ScalarField f = ScalarField::dense(s, type, data);
+        const int d = s.dim;
+        f.shape.dim = d + 1;
+        f.shape.size[d] = layers;
+        f.shape.origin[d] = 0;
+        f.shape.spacing[d] = 1;
+        f.stride[d] = 0;
+        return f;
+    };
+    GridShape rect = shape_of({13, 9, 7});
+    rect.coordinates[1] = {0, 0.5, 2, 2.25, 3, 7, 7.5, 8, 12};
+    rect.spacing[2] = -rect.spacing[2];
+    auto holed = test::random_values<float>(rect, 3);
+    test::punch_nan(holed, 5, 23);
+    const double three[] = {-0.3, 0.1, 0.4}, two[] = {-0.2, 0.3};
+    for (bool below : {false, true}) {
+        const std::string what = below ? " below" : "";
+        const ScalarField f = lifted(rect, holed.data(), ScalarType::f32, 3);
+        const ExtractOptions o{.layer_levels = three, .layers_below = below};
+        Mesh got;
+        ASSERT_NO_THROW(gpu.extract(f, o, got)) << what;
+        ASSERT_TRUE(same_mesh(got, extract_cpu(f, o))) << "3D, rectilinear, mirrored, NaN" << what;
+        const GridShape s4 = shape_of({6, 5, 4, 5});
+        const auto v4 = test::random_values<double>(s4, 8);
+        const ScalarField f4 = lifted(s4, v4.data(), ScalarType::f64, 2);
+        const ExtractOptions o4{.layer_levels = two, .layers_below = below};
+        ASSERT_NO_THROW(gpu.extract(f4, o4, got)) << what;
+        ASSERT_TRUE(same_mesh(got, extract_cpu(f4, o4))) << "4D (5D lifted)" << what;
+    }
+    Mesh refused;
+    EXPECT_THROW(extractor().extract(lifted(rect, holed.data(), ScalarType::f32, 2), {.layer_levels = two}, refused), std::invalid_argument);
 }
 
 }  // namespace

@@ -11,8 +11,13 @@
 // An axis whose world coordinates decrease (negative spacing, decreasing coordinates) mirrors
 // the grid; an odd number of them would turn every normal around, so then the first two
 // vertices of each simplex are swapped.
+//
+// Layers (ExtractOptions::layer_levels). Every vertex is placed here, on every backend, from
+// its edge alone: each layer's crossings at that layer's level, the last axis's at
+// ExtractOptions' t, as above on rectilinear axes; the CPU extractor leaves them to this pass.
 #pragma once
 
+#include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
 
 namespace isohull {
@@ -20,10 +25,20 @@ namespace isohull {
 // Whether the grid's index-to-world map reverses orientation (an odd number of decreasing axes).
 bool mirrors_orientation(const GridShape& shape);
 
-// Whether finish_in_world changes anything for this grid.
-inline bool needs_world_finish(const GridShape& shape) { return shape.rectilinear() || mirrors_orientation(shape); }
+// Whether finish_in_world changes anything for this grid and these options.
+inline bool needs_world_finish(const GridShape& shape, const ExtractOptions& options = {}) {
+    return !options.layer_levels.empty() || shape.rectilinear() || mirrors_orientation(shape);
+}
 
-// Does nothing for a grid with increasing uniform axes.
-void finish_in_world(const ScalarField& field, double isovalue, Mesh& mesh, int threads = 1);
+// Does nothing for a grid with increasing uniform axes and one isovalue.
+void finish_in_world(const ScalarField& field, const ExtractOptions& options, Mesh& mesh, int threads = 1);
+
+// finish_in_world's placement with layer levels alone (no change of orientation): for a
+// backend that extracted a layered field's signs with one isovalue.
+void place_layered_vertices(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, int threads = 1);
+
+// With ExtractOptions::layer_levels: std::invalid_argument unless there is one finite level per
+// layer of the last axis of a grid of two axes or more.
+void check_layer_levels(const GridShape& shape, const ExtractOptions& options);
 
 }  // namespace isohull

@@ -9,17 +9,20 @@
 // the interval volume; layer k of the lifted mesh (cells between k and k + 1) is band k.
 //
 // - Labels: a lifted vertex (x, k) is positive when double(f(x)) >= l_k, the extractor's rule
-//   for f at l_k. The extractor sees only those signs (a field of +1 and -1: int8, or float with
-//   NaN where f is NaN, so that missing data empties the cells around it as in extraction): the
-//   table depends on signs alone, so either type gives the same mesh. As l_k increases with k, a positive (x, k + 1) has a positive
+//   for f at l_k. F is not stored: the extractor reads f through a last axis of stride 0 with
+//   a level per layer (ExtractOptions::layer_levels; NaN in f empties the cells around it in
+//   every layer, as in extraction). The Vulkan shaders, which label against one isovalue, get
+//   the signs stored (+1 and -1, int8 or float with NaN) from Extractor; the table depends on
+//   signs alone, so the mesh is the same. As l_k increases with k, a positive (x, k + 1) has a positive
 //   (x, k) below it; the cube's opposite-corner exception (two diametrically opposite corners
 //   alone positive) never arises in a lifted cube, so the default table and pure_hull give the
 //   same mesh. (A facet of the lifted cube is a cube of f's grid, which may have the
 //   exception: the boundary on the first and last layers is f's pure-hull isosurface.)
 // - Positions are then those of f's own extraction, bit for bit: a vertex on a spatial edge of
 //   layer k is placed as the extractor places f's vertex at isovalue l_k (float
-//   interpolation, rectilinear axes included); a vertex on a last-axis edge (x, k)-(x, k + 1)
-//   (where l_k <= f(x) < l_(k+1)) projects to the grid vertex x itself. So the boundary on
+//   interpolation, rectilinear axes included; core/axis_coordinates.hpp places every layered
+//   vertex, on every backend); a vertex on a last-axis edge (x, k)-(x, k + 1) (where
+//   l_k <= f(x) < l_(k+1)) projects to the grid vertex x itself. So the boundary on
 //   layer 0 and on layer n-1 is exactly f's pure-hull isosurface at l_0 and at l_(n-1) (the
 //   paper's Lemma 2: the lifted surface restricted to a facet of the lifted grid is that
 //   facet's own).
@@ -39,9 +42,9 @@
 //   2 of 31,644 for the distance from the centre of a 40 x 36 x 32 grid between 10 and 12,
 //   none for the squared distance in the tests. The signed volumes still add up to the volume
 //   between the two boundary surfaces; validate_solid_mesh reports the inverted simplices.
-// - Memory: the lifted sign field is built densely, n bytes per grid vertex (int8 +1 and -1;
-//   n floats where f has NaN), besides the lifted mesh (d + 1 coordinates a vertex) that is
-//   projected in place.
+// - Memory: on the CPU nothing beyond the extraction's own scratch (a few bits a lifted
+//   vertex) and the lifted mesh (d + 1 coordinates a vertex), projected in place; on Vulkan
+//   also the stored signs, n bytes per grid vertex (n floats where f has NaN).
 #pragma once
 
 #include <cstdint>
@@ -73,7 +76,7 @@ struct IntervalOptions {
     // last layers is then the isosurface of -f at -l (the same positions; the triangulation
     // of the other side's hull).
     bool hull_below = false;
-    int threads = 1;         // for the lifted field and the projection (not the output)
+    int threads = 1;         // for the bands and the orientation (the extractor has its own)
 };
 
 // The interval volume of `field` (1 to 5 dimensions) between the levels, band k between
