@@ -158,7 +158,7 @@ void run_interval(const IntervalArgs& a) {
         missing = slice_missing(missing, volume.shape, index);
         lifted = interval_grid(sliced_grid(field.shape, d - 1), n);
     }
-    measure(mesh, r);
+    if (a.stats || !a.quiet) measure(mesh, r);  // the volumes, for the summary line or --stats
     if (a.validate) {
         const auto t_validate = std::chrono::steady_clock::now();
         r.report = validate_solid_mesh(mesh, lifted, missing);

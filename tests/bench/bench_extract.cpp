@@ -5,6 +5,10 @@
 // mesh and scratch buffers (1) or start fresh as a one-shot process does (0). The vulkan_*
 // cases run the Vulkan backend on its default device (lavapipe without a GPU; the extractor
 // keeps its buffers between calls) with the GPU time of each pass as counters (ms).
+// interval_*: the interval volume's extraction (a 4D one over two layers of a 3D field, with a
+// level each: ExtractOptions::layer_levels) of a 128^3 sphere and gyroid, beside the one 3D
+// extraction of the same field at the band's lower level (extract/sphere128, gyroid128): the
+// issue-12 ratio without the projection and the bands (host/interval), same arguments.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -72,6 +76,13 @@ const Volume& volume(const std::string& name) {
         const std::string dir = env ? env : std::string(std::getenv("HOME") ? std::getenv("HOME") : "") + "/.cache/isohull-data";
         const std::string path = dir + "/ct-head/ct_head.nhdr";
         if (std::filesystem::exists(path)) v = read_volume(path);
+    } else if (name == "sphere128") {
+        v = sampled({128, 128, 128}, [](const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2]; });
+    } else if (name == "gyroid128") {
+        const double k = 3 * pi;
+        v = sampled({128, 128, 128}, [k](const double* x) {
+            return std::sin(k * x[0]) * std::cos(k * x[1]) + std::sin(k * x[1]) * std::cos(k * x[2]) + std::sin(k * x[2]) * std::cos(k * x[0]);
+        });
     } else if (name == "sphere4") {
         v = sampled({64, 64, 64, 64}, [](const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]; });
     } else if (name == "moving4") {
@@ -106,6 +117,36 @@ void extract(benchmark::State& state, const std::string& name, double iso) {
     }
     state.counters["simplices"] = static_cast<double>(simplices);
     state.counters["Mcells/s"] = benchmark::Counter(static_cast<double>(v.shape.num_cells()) * state.iterations() / 1e6, benchmark::Counter::kIsRate);
+}
+
+// The lifted field of the interval volume lo <= f <= hi: f viewed with a last axis of two
+// layers and stride 0, a level each.
+void interval(benchmark::State& state, const std::string& name, double lo, double hi) {
+    const Volume& v = volume(name);
+    ScalarField lifted = v.field();
+    const int d = lifted.shape.dim;
+    lifted.shape.dim = d + 1;
+    lifted.shape.size[d] = 2;
+    lifted.shape.origin[d] = 0;
+    lifted.shape.spacing[d] = 1;
+    lifted.stride[d] = 0;
+    const double levels[] = {lo, hi};
+    const int threads = static_cast<int>(state.range(0));
+    const bool reuse = state.range(1) != 0;
+    size_t simplices = 0;
+    Mesh kept;
+    ExtractWorkspace ws;
+    for (auto _ : state) {
+        if (reuse) {
+            extract_cpu(lifted, {.layer_levels = levels}, {.threads = threads}, kept, ws);
+            simplices = kept.num_simplices();
+        } else {
+            Mesh m = extract_cpu(lifted, {.layer_levels = levels}, {.threads = threads});
+            simplices = m.num_simplices();
+            benchmark::DoNotOptimize(m.simplices.data());
+        }
+    }
+    state.counters["simplices"] = static_cast<double>(simplices);
 }
 
 #ifdef ISOHULL_HAVE_VULKAN
@@ -152,5 +193,11 @@ BENCHMARK_CAPTURE(extract, marschner_lobb, std::string("marschner_lobb"), 0.5)->
 BENCHMARK_CAPTURE(extract, ct_head_bone, std::string("ct_head"), 226.0)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract, sphere4_64, std::string("sphere4"), 0.5)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract, moving_sphere4, std::string("moving4"), 0.25)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+// The squared distance over [-1, 1]^3: the band .2:.28 is the 128^3 [0, 1]^3 band .05:.07 scaled.
+BENCHMARK_CAPTURE(extract, sphere128, std::string("sphere128"), 0.2)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interval, sphere128, std::string("sphere128"), 0.2, 0.28)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract, gyroid128, std::string("gyroid128"), 0.0)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interval, gyroid128, std::string("gyroid128"), 0.0, 0.2)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
