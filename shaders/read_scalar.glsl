@@ -29,10 +29,10 @@ layout(std430, set = 0, binding = 1) readonly buffer Field { SCALAR field[]; };
 uint sign_of(uint v) {
 #if TYPE == 6
     const float x = field[v];
-    return isnan(x) ? kMissing : (x >= grid.float_threshold ? kPositive : kNegative);
+    return isnan(x) || isinf(x) ? kMissing : (x >= grid.float_threshold ? kPositive : kNegative);
 #elif TYPE == 7
     const double x = field[v];
-    return isnan(x) ? kMissing : (x >= grid.double_iso ? kPositive : kNegative);
+    return isnan(x) || isinf(x) ? kMissing : (x >= grid.double_iso ? kPositive : kNegative);
 #else
     return int64_t(field[v]) >= grid.int_threshold ? kPositive : kNegative;
 #endif

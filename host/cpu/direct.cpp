@@ -68,13 +68,13 @@ struct DirectCells {
             rest /= shape.size[a] - 1;
             base += cell[a] * vstride[a];
         }
-        // The labeling as the extractor makes it: double(value) >= isovalue; a NaN corner
-        // leaves the cell empty. Positions as place_vertices computes them.
+        // The labeling as the extractor makes it: double(value) >= isovalue; a missing corner
+        // (NaN or infinite) leaves the cell empty. Positions as place_vertices computes them.
         uint64_t labeling = 0;
         for (uint32_t v = 0; v < corners; ++v) {
             for (int a = 0; a < d; ++a) at[a] = cell[a] + ((v >> a) & 1);
             const double x = field.value(at);
-            if (std::isnan(x)) return;
+            if (!std::isfinite(x)) return;
             if (x >= options.isovalue) labeling |= uint64_t(1) << v;
             value[v] = static_cast<float>(x);
         }

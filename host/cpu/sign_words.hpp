@@ -123,11 +123,12 @@ struct FloatRowWords {
     void tail(const float* v, int from, int count, uint64_t& p, uint64_t& m) const {
         for (int i = from; i < count; ++i) {
             p |= static_cast<uint64_t>(v[i] >= threshold.value) << i;
-            m |= static_cast<uint64_t>(v[i] != v[i]) << i;
+            m |= static_cast<uint64_t>(v[i] - v[i] != 0) << i;  // NaN or infinite
         }
     }
     void store(int64_t w, int count, uint64_t p, uint64_t m) {
         if (threshold.none) p = 0;
+        p &= ~m;  // +inf compares >= the threshold, but is missing
         positive[w] = p;
         missing[w] = m;
         all &= p | ~bits_below(count, 0);
@@ -150,7 +151,8 @@ inline RowSigns classify_float_row_sse2(const float* in, int64_t n, const Thresh
         for (; i + 4 <= count; i += 4) {
             const __m128 x = _mm_loadu_ps(v + i);
             p |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(x, t))) << i;
-            m |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpunord_ps(x, x))) << i;
+            const __m128 d = _mm_sub_ps(x, x);  // NaN where x is NaN or infinite
+            m |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpunord_ps(d, d))) << i;
         }
         row.tail(v, i, count, p, m);
         row.store(w, count, p, m);
@@ -177,12 +179,13 @@ __attribute__((target("avx2"))) inline RowSigns classify_float_row_avx2(const fl
             for (int g = 0; g < 8; ++g) {
                 const __m256 x = _mm256_loadu_ps(v + 8 * g);
                 p |= static_cast<uint64_t>(static_cast<uint32_t>(_mm256_movemask_ps(_mm256_cmp_ps(x, t, _CMP_GE_OQ)))) << (8 * g);
-                unordered = _mm256_or_ps(unordered, _mm256_cmp_ps(x, x, _CMP_UNORD_Q));
+                const __m256 d = _mm256_sub_ps(x, x);  // NaN where x is NaN or infinite
+                unordered = _mm256_or_ps(unordered, _mm256_cmp_ps(d, d, _CMP_UNORD_Q));
             }
             if (_mm256_movemask_ps(unordered))
                 for (int g = 0; g < 8; ++g) {
-                    const __m256 x = _mm256_loadu_ps(v + 8 * g);
-                    m |= static_cast<uint64_t>(static_cast<uint32_t>(_mm256_movemask_ps(_mm256_cmp_ps(x, x, _CMP_UNORD_Q)))) << (8 * g);
+                    const __m256 x = _mm256_loadu_ps(v + 8 * g), d = _mm256_sub_ps(x, x);
+                    m |= static_cast<uint64_t>(static_cast<uint32_t>(_mm256_movemask_ps(_mm256_cmp_ps(d, d, _CMP_UNORD_Q)))) << (8 * g);
                 }
         } else {
             row.tail(v, 0, count, p, m);

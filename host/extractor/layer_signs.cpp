@@ -18,7 +18,8 @@ namespace isohull::extractor_detail {
 
 namespace {
 
-// out[i] = up where in[i * stride] >= value, down elsewhere; returns whether a value was NaN.
+// out[i] = up where in[i * stride] >= value, down elsewhere; returns whether a value was NaN or
+// infinite (missing: core/threshold.hpp).
 // Floats at unit stride into bytes 16 at a time with SSE2 (GCC does not vectorize the
 // float-to-byte select), the rest one at a time.
 template <class T, class S>
@@ -36,7 +37,8 @@ bool signs_at(const T* __restrict in, int64_t stride, int64_t n, const T value, 
                 for (int j = 0; j < 4; ++j) {
                     const __m128 v = _mm_loadu_ps(in + i + 4 * j);
                     m[j] = _mm_castps_si128(_mm_cmpge_ps(v, th));  // false for NaN, as v >= value
-                    unordered = _mm_or_ps(unordered, _mm_cmpunord_ps(v, v));
+                    const __m128 d = _mm_sub_ps(v, v);  // NaN where v is NaN or infinite
+                    unordered = _mm_or_ps(unordered, _mm_cmpunord_ps(d, d));
                 }
                 const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(m[0], m[1]), _mm_packs_epi32(m[2], m[3]));
                 _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), _mm_xor_si128(base, _mm_and_si128(bytes, flip)));
@@ -48,7 +50,7 @@ bool signs_at(const T* __restrict in, int64_t stride, int64_t n, const T value, 
     for (; i < n; ++i) {
         const T v = in[i * stride];
         out[i] = v >= value ? up : down;
-        if constexpr (std::is_floating_point_v<T>) nan |= v != v;
+        if constexpr (std::is_floating_point_v<T>) nan |= v - v != 0;  // NaN or infinite
     }
     return nan;
 }
@@ -82,7 +84,7 @@ bool fill_signs(const ScalarField& f, const std::vector<Threshold<T>>& threshold
             } else if (th.none || th.all) {
                 std::fill(out, out + row, th.all ? up : down);
                 if constexpr (std::is_floating_point_v<T>)
-                    for (int64_t i = 0; i < row; ++i) missing |= in[i * f.stride[0]] != in[i * f.stride[0]];
+                    for (int64_t i = 0; i < row; ++i) missing |= in[i * f.stride[0]] - in[i * f.stride[0]] != 0;
             } else {
                 // Threshold::sign's compare without its flags, in a loop the compiler vectorizes
                 // for unit stride (signs_at's restrict pointers: int8 stores alias anything).

@@ -503,7 +503,7 @@ std::vector<uint8_t> missing_vertices(const ScalarField& field) {
     bool any = false;
     Index at{};
     for (size_t i = 0; i < missing.size(); ++i) {
-        missing[i] = std::isnan(field.value(at));
+        missing[i] = !std::isfinite(field.value(at));  // core/threshold.hpp's rule
         any |= missing[i] != 0;
         for (int a = 0; a < g.dim && ++at[a] == g.size[a]; ++a) at[a] = 0;
     }

@@ -52,6 +52,11 @@ cli_test(extract_no_input 1 "INPUT file, --time-series or --expr" --one-line -- 
 cli_test(extract_ply_4d 1 ".ply holds 3D" --one-line -- ${cli} extract --expr "x^2+y^2+z^2+t^2" --dims 5,5,5,5 --iso 0.5 --out ${work}/x.ply)
 cli_test(extract_huge_dims 1 "exceed" --one-line -- ${cli} extract --expr "x" --dims 100000,100000,100 --iso 0)
 # Zero extent would put every vertex at one point (issue 14, item 8).
+# +inf and -inf are missing data, as NaN is: a band of the sphere between them, validated (no
+# non-finite coordinate), on both backends (cli.backends_identical compares the bytes).
+cli_test(extract_infinities 0 "\"vertices\":316,\"simplices\":536.*\"simplicial_complex\":true,\"manifold\":true" --
+         ${cli} extract --expr "x<0 ? 1/0 : (x>0.5 ? -1/0 : x^2+y^2+z^2)" --dims 20,20,20 --bounds -1:1,-1:1,-1:1 --iso 0.5 --validate --stats --quiet
+         --out ${work}/infinities.ply)
 cli_test(extract_zero_bounds 1 "^isohull: error: --bounds: axis 0 runs from 0 to 0 \\(8 samples need two different, finite ends\\)$" --one-line -- ${cli} extract --expr "x^2+y^2+z^2" --dims 8,8,8 --bounds 0:0,-1:1,-1:1 --iso 0.5 --out ${work}/zero.ply)
 # isohull interval: the paper's §5.2 example (its counts with the hull below the levels; 4184
 # tetrahedra on the extractor's side), and the outputs, errors and backends (interval.sh).

@@ -18,6 +18,7 @@ run circle --expr "x^2+y^2" --dims 101,89 --iso 0.3
 run gyroid --expr "sin(6*x)*cos(6*y)+sin(6*y)*cos(6*z)+sin(6*z)*cos(6*x)" --dims 45,41,37 --iso 0.1
 run sphere4 --expr "x^2+y^2+z^2+t^2" --dims 13,11,12,9 --iso 0.6
 run sphere5 --expr "x^2+y^2+z^2+t^2+u^2" --dims 7,6,5,6,5 --iso 0.7
+run infinities --expr "x<0 ? 1/0 : (x>0.5 ? -1/0 : x^2+y^2+z^2)" --dims 20,20,20 --bounds -1:1,-1:1,-1:1 --iso 0.5
 "$isohull" extract --expr "(x-0.4*t)^2+y^2+z^2" --dims 21,19,20,9 --iso 0.3 --quiet --out "$dir/moving.ihmesh"
 slice() {  # slice NAME ARGS...: both backends, compare
   local name=$1; shift

@@ -123,6 +123,34 @@ TEST(CpuExtract, NanCellsProduceNothing) {
     EXPECT_FALSE(validate_mesh(holed, s).boundary_on_grid_boundary);
 }
 
+// +inf and -inf are missing data as NaN is (core/threshold.hpp): the same mesh, byte for byte,
+// as NaN in their places, with every position finite, in 3D and 4D, float and double.
+TEST(CpuExtract, InfinitiesAreMissingAsNanIs) {
+    for (const GridShape& s : {shape_of({11, 9, 8}), shape_of({6, 5, 7, 4})}) {
+        const auto v = test::random_values<double>(s, 3);
+        std::vector<double> inf = v, nan = v;
+        for (size_t i = 2; i < v.size(); i += 13) {
+            inf[i] = (i / 13) % 2 ? HUGE_VAL : -HUGE_VAL;
+            nan[i] = std::nan("");
+        }
+        const std::vector<float> inf_f(inf.begin(), inf.end()), nan_f(nan.begin(), nan.end());
+        for (int threads : {1, 2}) {
+            const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f64, inf.data()), {.isovalue = 0.1}, {.threads = threads});
+            EXPECT_TRUE(same_mesh(m, extract_cpu(ScalarField::dense(s, ScalarType::f64, nan.data()), {.isovalue = 0.1}))) << s.dim << "D";
+            EXPECT_TRUE(same_mesh(extract_cpu(ScalarField::dense(s, ScalarType::f32, inf_f.data()), {.isovalue = 0.1}, {.threads = threads}),
+                                  extract_cpu(ScalarField::dense(s, ScalarType::f32, nan_f.data()), {.isovalue = 0.1})))
+                << s.dim << "D float";
+            EXPECT_TRUE(valid_mesh(m, s, missing_vertices(ScalarField::dense(s, ScalarType::f64, inf.data())))) << s.dim << "D";
+            for (float p : m.positions) ASSERT_TRUE(std::isfinite(p));
+        }
+    }
+    // The case: -inf beside +inf, where an interpolation would be NaN.
+    const GridShape s = shape_of({4, 4, 4});
+    std::vector<float> v(64);
+    for (size_t i = 0; i < v.size(); ++i) v[i] = i % 4 < 2 ? -HUGE_VALF : HUGE_VALF;
+    EXPECT_EQ(extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0}).num_vertices(), 0u);
+}
+
 TEST(CpuExtract, SphereNormalsPointInwardsAndAgreeWithTriangles) {
     const GridShape s = test::centered_cube(3, 21);
     const auto v = test::squared_distance<float>(s);

@@ -37,7 +37,8 @@ ScalarField layered_view(const ScalarField& f, int64_t layers) {
     return v;
 }
 
-// The signs of the layered field, stored: +1 / -1 by the documented rule, NaN where f is NaN.
+// The signs of the layered field, stored: +1 / -1 by the documented rule, NaN where f is NaN or
+// infinite (missing).
 template <class T>
 std::vector<double> stored_signs(const ScalarField& view, const std::vector<double>& levels, bool below) {
     const GridShape& s = view.shape;
@@ -52,7 +53,7 @@ std::vector<double> stored_signs(const ScalarField& view, const std::vector<doub
         }
         const auto v = static_cast<double>(static_cast<const T*>(view.data)[offset]);
         const bool positive = v >= levels[static_cast<size_t>(k)];
-        out[static_cast<size_t>(i)] = std::isnan(v) ? NAN : positive != below ? 1.0 : -1.0;
+        out[static_cast<size_t>(i)] = !std::isfinite(v) ? NAN : positive != below ? 1.0 : -1.0;
     }
     return out;
 }
@@ -133,7 +134,8 @@ TEST(LayerLevels, EqualTheExtractionOfTheirStoredSigns) {
                 expect_layers_match_stored_signs(s, test::random_values<float>(s, seed), levels, below, what + ", f32");
                 auto holed = test::random_values<float>(s, seed);
                 test::punch_nan(holed, 3, 17);
-                expect_layers_match_stored_signs(s, holed, levels, below, what + ", f32 with NaN");
+                for (size_t i = 7; i < holed.size(); i += 19) holed[i] = i % 2 ? HUGE_VALF : -HUGE_VALF;
+                expect_layers_match_stored_signs(s, holed, levels, below, what + ", f32 with NaN and infinities");
                 std::vector<int16_t> ints;
                 for (double v : test::random_values<double>(s, seed)) ints.push_back(static_cast<int16_t>(std::lround(v * 100)));
                 std::vector<double> int_levels;

@@ -1,5 +1,5 @@
-// The sign words of the CPU extractor against the definition: a value is positive when
-// double(value) >= iso, missing when it is NaN; each path (vectorized float rows, bytes packed
+// The sign words of the CPU extractor against the definition: a value is missing when it is
+// NaN or infinite, else positive when double(value) >= iso; each path (vectorized float rows, bytes packed
 // into words, any stride) on lengths around the word size.
 #include <gtest/gtest.h>
 
@@ -80,8 +80,8 @@ void check_rows(double iso) {
                         continue;
                     }
                     const T v = data[x * stride];
-                    const bool nan = std::isnan(static_cast<double>(v));
-                    EXPECT_EQ(p, static_cast<double>(v) >= iso) << "n " << n << " stride " << stride << " x " << x << " value " << +v;
+                    const bool nan = !std::isfinite(static_cast<double>(v));
+                    EXPECT_EQ(p, !nan && static_cast<double>(v) >= iso) << "n " << n << " stride " << stride << " x " << x << " value " << +v;
                     if constexpr (std::is_floating_point_v<T>) {
                         EXPECT_EQ(((missing[x / 64] >> (x % 64)) & 1) != 0, nan);
                     }
@@ -117,7 +117,7 @@ TEST(SignWords, NanIsovalueMakesNothingPositive) {
     uint64_t positive = ~uint64_t(0), missing = 0;
     const RowSigns s = classify_row(v.data(), 5, 1, Threshold<float>(std::nan("")), bytes.data(), &positive, &missing);
     EXPECT_EQ(positive, 0u);
-    EXPECT_EQ(missing, 1u << 4);
+    EXPECT_EQ(missing, 3u << 3);  // infinity and NaN
     EXPECT_EQ(s.state, kRowMixed);
 }
 

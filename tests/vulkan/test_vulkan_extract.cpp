@@ -104,6 +104,12 @@ TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
     auto v = test::random_values<float>(s, 3);
     test::punch_nan(v, 0, 37);
     expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.0}, "NaN holes");
+    // Infinities are missing as NaN is (core/threshold.hpp), in float and double.
+    auto inf = v;
+    for (size_t i = 5; i < inf.size(); i += 29) inf[i] = i % 2 ? HUGE_VALF : -HUGE_VALF;
+    expect_same(ScalarField::dense(s, ScalarType::f32, inf.data()), {.isovalue = 0.0}, "infinite holes");
+    const std::vector<double> inf_d(inf.begin(), inf.end());
+    expect_same(ScalarField::dense(s, ScalarType::f64, inf_d.data()), {.isovalue = 0.0}, "infinite holes, double");
     // Axis 2 fastest in memory (Fortran-like view of a C array).
     std::vector<float> fortran(v.size());
     for (int64_t z = 0; z < 7; ++z)

@@ -1,6 +1,8 @@
 // The labeling rule, written once for every backend: a grid vertex is positive when
 // double(value) >= isovalue (the paper's perturbation: no vertex lies on the surface), and a
-// NaN value is missing. Each backend compares values in their own type against a threshold
+// value that is not finite (NaN, +inf, -inf) is missing: an infinite value has no place to
+// interpolate to (between -inf and +inf every crossing would be NaN), and in data it marks an
+// overflow or a fill as often as NaN does. Each backend compares values in their own type against a threshold
 // derived here, so that one compare gives exactly that rule.
 #pragma once
 
@@ -11,7 +13,7 @@
 
 namespace isohull {
 
-// A vertex's sign: negative, positive, and missing (NaN) or-ed in.
+// A vertex's sign: negative or positive, or missing (NaN or infinite; never positive then).
 inline constexpr uint8_t kNegative = 0, kPositive = 1, kMissing = 2;
 
 // The isovalue as a threshold of the values' own type: for floats the smallest float >= iso
@@ -39,8 +41,10 @@ struct Threshold {
     }
     uint8_t sign(T v) const {
         if constexpr (std::is_floating_point_v<T>) {
-            // NaN: not >= anything, and v != v: kMissing. A NaN isovalue: nothing positive.
-            return static_cast<uint8_t>((!none && v >= value ? kPositive : kNegative) | (v != v ? kMissing : 0));
+            // v - v is NaN for NaN and for either infinity, 0 for every finite v. A NaN
+            // isovalue: nothing positive.
+            if (v - v != 0) return kMissing;
+            return !none && v >= value ? kPositive : kNegative;
         } else {
             return static_cast<uint8_t>(all || (!none && v >= value) ? kPositive : kNegative);
         }

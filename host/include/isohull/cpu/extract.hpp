@@ -52,8 +52,8 @@ struct ExtractWorkspace {
 };
 
 // A grid vertex is positive when double(value) >= isovalue (core/threshold.hpp). A cell with a
-// NaN vertex produces nothing, and an edge is a mesh vertex only if some NaN-free cell contains
-// it. Vertex positions: t = (iso - a) / (b - a) in float, position = origin + spacing *
+// missing vertex (NaN, +inf or -inf) produces nothing, and an edge is a mesh vertex only if some
+// cell with no missing vertex contains it. Vertex positions: t = (iso - a) / (b - a) in float, position = origin + spacing *
 // (index + t) on the edge's axis. Throws std::invalid_argument for a bad shape.
 Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu = {}, ExtractStats* stats = nullptr);
 

@@ -2,8 +2,8 @@
 // that is a (d-1)-manifold with boundary (Theorem 2) whose boundary lies on the grid's
 // boundary, consistently oriented.
 //
-// Missing values (NaN) leave every cell with a missing corner empty, so the theorems hold for
-// the union of the complete cells instead of the grid. Given the missing grid vertices, the
+// Missing values (NaN, +inf and -inf: core/threshold.hpp) leave every cell with a missing
+// corner empty, so the theorems hold for the union of the complete cells instead of the grid. Given the missing grid vertices, the
 // checks follow that region exactly:
 //  - a boundary ridge may lie on a face of a cell with a missing corner as well as on the
 //    grid's boundary (each point of such a ridge's face is in a complete and an incomplete
@@ -47,7 +47,7 @@ struct MeshReport {
 // is missing; empty when none is (std::invalid_argument for any other size).
 MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<const uint8_t> missing = {});
 
-// The field's missing (NaN) vertices as validate_mesh takes them; empty when there are none.
+// The field's missing (NaN or infinite) vertices as validate_mesh takes them; empty when there are none.
 std::vector<uint8_t> missing_vertices(const ScalarField& field);
 
 // Checks of a full-dimensional mesh in R^d that is the projection of an isosurface of `lifted`
