@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include <isohull/io/mesh_writers.hpp>
@@ -58,6 +59,7 @@ public:
         if (!::mkdtemp(name.data()))
             throw std::runtime_error((folder.empty() ? std::string(".") : folder) + ": cannot create a temporary folder for the frames: " + std::strerror(errno));
         staging_ = name + "/";
+        held_.push_back(std::make_unique<RemovedOnSignal>(name, true));
     }
     ~StagedFiles() {
         std::error_code ignored;
@@ -68,6 +70,8 @@ public:
 
     // Where target (a file of the folder) is written first.
     std::string path(const std::string& target) const { return staging_ + file_name(target); }
+    // Target's staged file goes (with the folder) if the run is interrupted before commit.
+    void hold(const std::string& target) { held_.push_back(std::make_unique<RemovedOnSignal>(path(target))); }
 
     // Runs write, its errors naming the targets rather than their temporary names.
     template <class Write>
@@ -98,6 +102,7 @@ public:
 
 private:
     std::string folder_, staging_;
+    std::vector<std::unique_ptr<RemovedOnSignal>> held_;
 };
 
 }  // namespace
@@ -245,11 +250,12 @@ std::vector<TimeSlice> write_frames(const Mesh& mesh, const GridShape& grid, int
         staged_frames.push_back(staged.path(pattern.file(k)));
         for (const std::string& f : mesh_output_files(pattern.file(k))) targets.push_back(f);
     }
+    if (has_collection(pattern)) targets.push_back(pattern.collection());  // last: it appears once its frames are there
+    for (const std::string& t : targets) staged.hold(t);
     std::vector<TimeSlice> slices = staged.named([&] { return write_time_slices(mesh, grid, times, staged_frames, options); });
     for (int64_t k = 0; k < n; ++k) slices[k].file = pattern.file(k);
     if (has_collection(pattern)) {
         staged.named([&] { write_collection(staged.path(pattern.collection()), slices); });
-        targets.push_back(pattern.collection());  // last: it appears once its frames are there
     }
     staged.commit(targets);
     return slices;

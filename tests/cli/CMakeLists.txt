@@ -83,6 +83,9 @@ cli_test(netcdf_needs_var 1 "two.nc: 2 variables, give the one to read \\(--var,
 # Real data with missing values validates, holes and all (skipped without the fetched file).
 add_test(NAME cli.netcdf_ocean_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ocean_validate.sh ${cli})
 set_tests_properties(cli.netcdf_ocean_validate PROPERTIES SKIP_RETURN_CODE 77)
+# SIGINT, SIGTERM and SIGHUP while writing leave nothing behind; 255-byte output names work.
+add_test(NAME cli.signals_leave_nothing COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh ${cli} ${work}/signals)
+set_tests_properties(cli.signals_leave_nothing PROPERTIES SKIP_RETURN_CODE 77)
 cli_test(netcdf_unknown_var 1 "two.nc: no variable 'c' \\(candidates: a, b\\)" --one-line -- ${cli} extract ${work}/two.nc --var c --iso 0.5)
 set_tests_properties(cli.netcdf_var cli.netcdf_needs_var cli.netcdf_unknown_var PROPERTIES FIXTURES_REQUIRED netcdf_file)
 cli_test(var_not_netcdf 1 "a variable to read is for NetCDF files only" --one-line -- ${cli} extract ${work}/two.npy --var a --iso 0.5)
