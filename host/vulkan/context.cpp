@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstdio>
 #include <stdexcept>
 
 namespace isohull::gpu {
@@ -105,7 +106,20 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(VkDebugUtilsMessageSeverityFl
     return VK_FALSE;
 }
 
+InjectedFaults InjectedFaults::from_environment() {
+    InjectedFaults f;
+    const char* v = std::getenv("ISOHULL_VULKAN_FAULT");
+    const std::string s = v ? v : "";
+    if (s.rfind("oom-above=", 0) == 0) f.oom_above = std::strtoull(s.c_str() + 10, nullptr, 10);
+    f.device_lost = s == "device-lost";
+    f.hang = s == "hang";
+    return f;
+}
+
 Context::Context(const ContextOptions& options) {
+    double timeout = options.timeout_seconds;
+    if (const char* env = std::getenv("ISOHULL_VULKAN_TIMEOUT")) timeout = std::strtod(env, nullptr);
+    if (timeout > 0) timeout_ns_ = timeout < 1e9 ? static_cast<uint64_t>(timeout * 1e9) : UINT64_MAX;
     create_instance(options.validation);
     auto devices = instance_.enumeratePhysicalDevices();
     if (devices.empty()) throw std::runtime_error("no Vulkan device");
@@ -215,7 +229,15 @@ Buffer::Buffer(const Context& context, vk::DeviceSize bytes, Memory memory)
     const auto req = buffer_.getMemoryRequirements();
     const uint32_t type = memory == Memory::host ? context.host_memory_type() : context.device_memory_type();
     if (!(req.memoryTypeBits & (1u << type))) throw std::runtime_error("Vulkan device " + context.device_name() + ": no memory type for a buffer");
-    memory_ = vk::raii::DeviceMemory(context.device(), vk::MemoryAllocateInfo(req.size, type));
+    const std::string oom = "Vulkan device " + context.device_name() + ": out of memory for a buffer of " + std::to_string(req.size) + " bytes";
+    if (context.faults().oom_above && req.size > context.faults().oom_above) throw OutOfDeviceMemory(oom + " (injected)");
+    try {
+        memory_ = vk::raii::DeviceMemory(context.device(), vk::MemoryAllocateInfo(req.size, type));
+    } catch (const vk::OutOfDeviceMemoryError&) {
+        throw OutOfDeviceMemory(oom);
+    } catch (const vk::OutOfHostMemoryError&) {
+        throw OutOfDeviceMemory(oom + " (host memory)");
+    }
     buffer_.bindMemory(*memory_, 0);
     if (memory == Memory::host || context.unified_memory()) mapped_ = memory_.mapMemory(0, VK_WHOLE_SIZE);
 }
@@ -362,9 +384,22 @@ std::vector<double> Recorder::submit() {
     cmd.end();
     vk::raii::Fence fence(context_.device(), vk::FenceCreateInfo());
     const vk::CommandBuffer handle = *cmd;
-    context_.queue().submit(vk::SubmitInfo({}, {}, handle), *fence);
-    if (context_.device().waitForFences(*fence, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
-        throw std::runtime_error("vulkan: waiting for the device failed");
+    const std::string device = "Vulkan device " + context_.device_name();
+    // A lost device or one that does not finish is an error naming it, never a wait without end.
+    vk::Result waited = vk::Result::eSuccess;
+    try {
+        if (context_.faults().device_lost) throw vk::DeviceLostError("injected");
+        if (!context_.faults().hang) context_.queue().submit(vk::SubmitInfo({}, {}, handle), *fence);  // hang: the fence never signals
+        waited = context_.device().waitForFences(*fence, VK_TRUE, context_.timeout_ns());
+    } catch (const vk::DeviceLostError&) {
+        throw std::runtime_error(device + " was lost (VK_ERROR_DEVICE_LOST); --backend cpu gives the same output");
+    }
+    if (waited == vk::Result::eTimeout) {
+        char s[32];
+        std::snprintf(s, sizeof s, "%.9g", static_cast<double>(context_.timeout_ns()) * 1e-9);
+        throw std::runtime_error(device + " did not finish its work in " + s + " s, taken as hung (VulkanOptions::timeout_seconds); --backend cpu gives the same output");
+    }
+    if (waited != vk::Result::eSuccess) throw std::runtime_error(device + ": waiting for the device failed (" + vk::to_string(waited) + ")");
     std::vector<double> ms;
     if (timestamps_ > 1) {
         const auto [result, ticks] = queries_.getResults<uint64_t>(0, timestamps_, timestamps_ * sizeof(uint64_t), sizeof(uint64_t),

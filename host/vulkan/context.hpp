@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <mutex>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,23 @@ namespace isohull::gpu {
 struct ContextOptions {
     std::string device;       // name substring or index; empty: ISOHULL_VULKAN_DEVICE, else the best
     bool validation = false;  // Khronos validation with synchronization validation
+    double timeout_seconds = 300;  // VulkanOptions::timeout_seconds
+};
+
+// A buffer the device could not allocate (VK_ERROR_OUT_OF_DEVICE_MEMORY or _HOST_MEMORY): a
+// type of its own, so that the extractor can retry in smaller slabs.
+struct OutOfDeviceMemory : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Faults injected for the tests of their handling, from ISOHULL_VULKAN_FAULT: "oom-above=N"
+// (buffers of more than N bytes fail to allocate), "device-lost" (every submission reports
+// the device lost), "hang" (submissions never finish: nothing is submitted, the fence is
+// waited for, with ISOHULL_VULKAN_TIMEOUT seconds if set).
+struct InjectedFaults {
+    uint64_t oom_above = 0;
+    bool device_lost = false, hang = false;
+    static InjectedFaults from_environment();
 };
 
 // The physical devices the loader lists (name, whether it is a software rasterizer such as
@@ -60,6 +78,9 @@ public:
 
     // Validation messages (warnings and errors) since the last call.
     std::vector<std::string> take_validation_messages();
+    const InjectedFaults& faults() const { return faults_; }
+    // How long a submission may take (UINT64_MAX: no limit), in nanoseconds.
+    uint64_t timeout_ns() const { return timeout_ns_; }
 
 private:
     void create_instance(bool validation);
@@ -80,6 +101,8 @@ private:
     std::string device_name_;
     bool borrowed_ = false;
     bool int64_atomics_ = false;
+    InjectedFaults faults_ = InjectedFaults::from_environment();
+    uint64_t timeout_ns_ = UINT64_MAX;
     std::mutex messages_mutex_;
     std::vector<std::string> messages_;
 };

@@ -28,6 +28,20 @@ SlabPlan Engine::plan(const ScalarField& f) const {
     return SlabPlan::of(f.shape, scalar_type_size(f.type), binding_limit(), context_.device_name());
 }
 
+bool Engine::shrink_slabs(const ScalarField& f) {
+    const uint64_t half = binding_limit() / 2;
+    if (half < 4096) return false;
+    const uint64_t before = max_binding_bytes_;
+    max_binding_bytes_ = half;
+    try {
+        plan(f);
+    } catch (const std::runtime_error&) {  // a layer no longer fits
+        max_binding_bytes_ = before;
+        return false;
+    }
+    return true;
+}
+
 void Engine::throw_validation_messages() {
     if (auto messages = context_.take_validation_messages(); !messages.empty())
         throw std::runtime_error("Vulkan validation: " + messages.front() +

@@ -45,6 +45,10 @@ public:
 
     // The grid's checks (check_grid_shape, 32-bit vertex indices) and its slabs.
     SlabPlan plan(const ScalarField& field) const;
+    // Halves the largest binding the slabs are planned for, after an allocation failed; false
+    // once a slab would be too thin for plan() (four layers).
+    bool shrink_slabs(const ScalarField& field);
+    uint64_t slab_binding_bytes() const { return binding_limit(); }
     // classify_vertices to scan_simplices for one slab, submitted and waited for.
     SlabTotals classify(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
                         VulkanPassTimes& times);

@@ -34,7 +34,8 @@ void append(Vector& to, const gpu::Buffer& from, uint64_t count) {
 struct VulkanExtractor::Impl {
     gpu::Engine engine;
     explicit Impl(const VulkanOptions& o)
-        : engine(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}, o.max_binding_bytes, o.staging) {}
+        : engine(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION"), o.timeout_seconds}, o.max_binding_bytes,
+                 o.staging) {}
 
     // Generation for the slab of `totals`, submitted; its outputs appended to the mesh.
     void generate(const gpu::SlabTotals& totals, Mesh& mesh, VulkanPassTimes& times) {
@@ -51,9 +52,23 @@ struct VulkanExtractor::Impl {
         times.generate += ms.size() > 1 ? ms[1] : 0;
     }
 
+    // Out of device memory: the whole extraction again in slabs half as large, down to the
+    // thinnest slab, then the last failure's message and what was tried.
     void extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
         // The shaders label against one isovalue; Extractor gives them a layered field's signs.
         if (!options.layer_levels.empty()) throw std::invalid_argument("VulkanExtractor takes one isovalue, not layer levels: use Extractor");
+        for (;;) {
+            try {
+                return extract_in_slabs(f, options, mesh, stats, times);
+            } catch (const gpu::OutOfDeviceMemory& e) {
+                if (!engine.shrink_slabs(f))
+                    throw std::runtime_error(std::string(e.what()) + ", even in slabs of " + std::to_string(engine.slab_binding_bytes()) +
+                                             " bytes a binding; --backend cpu gives the same output");
+            }
+        }
+    }
+
+    void extract_in_slabs(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
         const gpu::SlabPlan plan = engine.plan(f);
         mesh.dim = f.shape.dim;
         mesh.positions.clear();

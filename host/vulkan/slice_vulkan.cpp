@@ -70,7 +70,7 @@ struct VulkanSlicer::Impl {
     double last_ms = 0;
 
     explicit Impl(const VulkanOptions& o)
-        : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")}),
+        : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION"), o.timeout_seconds}),
           kernels(checked(context)),
           buffers(context),
           staged(o.staging || !context.unified_memory()) {}

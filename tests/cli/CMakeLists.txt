@@ -147,6 +147,13 @@ add_test(NAME cli.morph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/morph.sh ${cli} ${wo
 if(TARGET isohull_vulkan)
   add_test(NAME cli.backends_identical COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_backend_output.sh ${cli} ${work}/backends)
   cli_test(vulkan_no_device 1 "no Vulkan device matches 'nosuch'" --one-line -- ${cli} extract --expr "x" --dims 4 --iso 0 --backend vulkan --device nosuch)
+  # Device faults, injected (host/README.md, "GPU faults"): one line, exit 1, nothing written.
+  cli_test(vulkan_device_lost 1 "^isohull: error: Vulkan device .* was lost \\(VK_ERROR_DEVICE_LOST\\). --backend cpu gives the same output$" --one-line --
+           env ISOHULL_VULKAN_FAULT=device-lost ${cli} extract --expr "x^2+y^2+z^2" --dims 20,20,20 --iso 0.5 --backend vulkan --out ${work}/lost.ply)
+  cli_test(vulkan_hung 1 "^isohull: error: Vulkan device .* did not finish its work in 0.5 s, taken as hung" --one-line --
+           env ISOHULL_VULKAN_FAULT=hang ISOHULL_VULKAN_TIMEOUT=0.5 ${cli} interval --expr "x^2+y^2+z^2" --dims 20,20,20 --range 0.3:0.5 --backend vulkan --out ${work}/hung.vtu)
+  cli_test(vulkan_out_of_memory 1 "out of memory for a buffer of [0-9]+ bytes \\(injected\\), even in slabs of [0-9]+ bytes a binding. --backend cpu" --one-line --
+           env ISOHULL_VULKAN_FAULT=oom-above=1024 ${cli} extract --expr "x^2+y^2+z^2" --dims 40,40,40 --iso 0.5 --backend vulkan --out ${work}/oom.ply)
   set_tests_properties(cli.backends_identical cli.vulkan_no_device PROPERTIES
     ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;ISOHULL_VULKAN_VALIDATION=1")
 endif()

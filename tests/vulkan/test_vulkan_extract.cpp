@@ -3,8 +3,11 @@
 // validation) on; any validation message fails the extraction.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <random>
+#include <string>
 
 #include <isohull/cpu/extract.hpp>
 #include <isohull/extractor.hpp>
@@ -222,6 +225,69 @@ TEST(VulkanExtract, FiveAndSixDimensionsEqualTheCpuReference) {
     auto v = test::random_values<double>(s, 11);
     test::punch_nan(v, 0, 29);
     expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, "5D NaN holes");
+}
+
+// Device faults, injected (ISOHULL_VULKAN_FAULT, read when a device is made): out of device
+// memory is retried in smaller slabs and gives the CPU's bytes, or a clear error when no slab is
+// small enough; a lost device and one that never finishes are errors naming the device, never
+// a wait without end.
+struct InjectedFault {
+    InjectedFault(const char* fault, const char* timeout = nullptr) {
+        setenv("ISOHULL_VULKAN_FAULT", fault, 1);
+        if (timeout) setenv("ISOHULL_VULKAN_TIMEOUT", timeout, 1);
+    }
+    ~InjectedFault() {
+        unsetenv("ISOHULL_VULKAN_FAULT");
+        unsetenv("ISOHULL_VULKAN_TIMEOUT");
+    }
+};
+
+std::string error_of(const ScalarField& f, Mesh& out) {
+    try {
+        VulkanExtractor x(VulkanOptions{"", true});
+        x.extract(f, {.isovalue = 0.1}, out);
+    } catch (const std::runtime_error& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+TEST(VulkanExtract, OutOfDeviceMemoryIsRetriedInSmallerSlabs) {
+    const GridShape s = test::centered_cube(3, 96);  // 3.5 MB of floats
+    const auto v = test::squared_distance<float>(s);
+    const ScalarField f = ScalarField::dense(s, ScalarType::f32, v.data());
+    const Mesh cpu = extract_cpu(f, {.isovalue = 0.1});
+    {
+        const InjectedFault fault("oom-above=2097152");  // no buffer over 2 MiB
+        VulkanExtractor x(VulkanOptions{"", true});
+        Mesh gpu;
+        VulkanPassTimes times;
+        ASSERT_NO_THROW(x.extract(f, {.isovalue = 0.1}, gpu, nullptr, &times));
+        EXPECT_TRUE(same_mesh(gpu, cpu));
+        EXPECT_GT(times.slabs, 1);
+    }
+    const InjectedFault fault("oom-above=4096");  // smaller than any slab can be
+    Mesh out;
+    const std::string e = error_of(f, out);
+    EXPECT_NE(e.find("out of memory for a buffer of"), std::string::npos) << e;
+    EXPECT_NE(e.find("even in slabs of"), std::string::npos) << e;
+}
+
+TEST(VulkanExtract, LostAndHungDevicesAreErrors) {
+    const GridShape s = shape_of({20, 18, 16});
+    const auto v = test::random_values<float>(s, 22);
+    const ScalarField f = ScalarField::dense(s, ScalarType::f32, v.data());
+    Mesh out;
+    {
+        const InjectedFault fault("device-lost");
+        const std::string e = error_of(f, out);
+        EXPECT_NE(e.find("was lost (VK_ERROR_DEVICE_LOST)"), std::string::npos) << e;
+    }
+    const InjectedFault fault("hang", "0.25");
+    const auto start = std::chrono::steady_clock::now();
+    const std::string e = error_of(f, out);
+    EXPECT_NE(e.find("did not finish its work in 0.25 s, taken as hung"), std::string::npos) << e;
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));  // not a wait without end
 }
 
 // Layer levels (the interval volume's lifted field, read from f with a last axis of stride 0):

@@ -18,6 +18,10 @@ struct VulkanOptions {
     // Copy the field into device memory and the outputs out of it even where host and device
     // share memory (they are copied anyway where they do not); for tests of that path.
     bool staging = false;
+    // A submission not finished after this long is taken as a hung device: an error, not a
+    // wait without end (0: wait as long as it takes). A slab of the largest binding on
+    // lavapipe takes seconds.
+    double timeout_seconds = 300;
 };
 
 // GPU times of the passes, in milliseconds (device timestamps).
