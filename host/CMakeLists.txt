@@ -82,6 +82,17 @@ endif()
 
 set(ISOHULL_EXPORTED_TARGETS ${ISOHULL_EXPORTED_TARGETS} PARENT_SCOPE)
 
+# Offscreen rendering (isohull render): with Vulkan, stb and GLM.
+if(TARGET isohull_vulkan)
+  pkg_check_modules(STB IMPORTED_TARGET GLOBAL stb)
+  find_package(glm CONFIG QUIET)
+  if(STB_FOUND AND glm_FOUND)
+    add_subdirectory(render)
+  else()
+    message(WARNING "stb (libstb-dev) or GLM (libglm-dev) not found: building without isohull render")
+  endif()
+endif()
+
 if(ISOHULL_BUILD_CLI)
   if(NOT TARGET isohull_io)
     message(FATAL_ERROR "the command line needs isohull::io (zlib, muparser, libdeflate, libnetcdf); or -DISOHULL_BUILD_CLI=OFF")

@@ -11,6 +11,9 @@
 #include "extract_command.hpp"
 #include "interval_command.hpp"
 #include "morph_command.hpp"
+#ifdef ISOHULL_HAVE_RENDER
+#include "render_command.hpp"
+#endif
 #include "slice_command.hpp"
 #include "step.hpp"
 #include "table_command.hpp"
@@ -42,6 +45,9 @@ int main(int argc, char** argv) {
     isohull::cli::add_extract_command(app);
     isohull::cli::add_interval_command(app);
     isohull::cli::add_morph_command(app);
+#ifdef ISOHULL_HAVE_RENDER
+    isohull::cli::add_render_command(app);
+#endif
     isohull::cli::add_slice_command(app);
     isohull::cli::add_table_commands(app);
     app.add_option_function<std::string>(

@@ -1,5 +1,7 @@
 # host/examples: a Vulkan renderer embedding isohull (offscreen, so it runs on lavapipe too).
-pkg_check_modules(STB IMPORTED_TARGET stb)
+if(NOT STB_FOUND)
+  pkg_check_modules(STB IMPORTED_TARGET stb)
+endif()
 if(STB_FOUND)
   set(shader_dir ${PROJECT_SOURCE_DIR}/shaders)
   set(spirv_dir ${CMAKE_CURRENT_BINARY_DIR}/spirv)

@@ -83,6 +83,11 @@ cli_test(netcdf_needs_var 1 "two.nc: 2 variables, give the one to read \\(--var,
 # Real data with missing values validates, holes and all (skipped without the fetched file).
 add_test(NAME cli.netcdf_ocean_validate COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ocean_validate.sh ${cli})
 set_tests_properties(cli.netcdf_ocean_validate PROPERTIES SKIP_RETURN_CODE 77)
+# isohull render: the picture checked in the PNG (coverage, shading, time), under validation.
+if(TARGET isohull_render)
+  add_test(NAME cli.render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render.sh ${cli} ${work}/render)
+  set_tests_properties(cli.render PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+endif()
 # A grid past 2^31 cells (1300^3 u8, 2.2 GB written to the work folder and removed; about 30 s
 # and 5 GB of memory), its counts worked out by hand.
 add_test(NAME cli.big_grid COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/big_grid.sh ${cli} ${work}/big_grid)

@@ -1,0 +1,162 @@
+#include "render_command.hpp"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <isohull/extractor.hpp>
+#include <isohull/render/render.hpp>
+#include <isohull/slice/slice.hpp>
+
+#include "input.hpp"
+#include "parse.hpp"
+#include "timing.hpp"
+
+namespace isohull::cli {
+
+namespace {
+
+struct RenderArgs {
+    InputArgs in;
+    std::string iso, t, png, size = "800x600", camera = "35,25,2.8", scale;
+    bool stats = false, quiet = false;
+    std::string backend = "auto", device;
+    int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+};
+
+// WxH, each 16 to 8192.
+std::pair<uint32_t, uint32_t> parse_size(const std::string& s) {
+    const size_t x = s.find('x');
+    auto side = [&](const std::string& part) {
+        const double v = parse_number(part, "--size");
+        if (!(v >= 16 && v <= 8192 && v == static_cast<double>(static_cast<int64_t>(v))))
+            throw std::invalid_argument("--size " + s + ": give WxH, each a whole number of pixels from 16 to 8192");
+        return static_cast<uint32_t>(v);
+    };
+    if (x == std::string::npos) throw std::invalid_argument("--size " + s + ": give WxH, for example 800x600");
+    return {side(s.substr(0, x)), side(s.substr(x + 1))};
+}
+
+Camera parse_camera(const std::string& s) {
+    std::vector<double> v;
+    size_t at = 0;
+    for (size_t comma; (comma = s.find(',', at)) != std::string::npos; at = comma + 1) v.push_back(parse_number(s.substr(at, comma - at), "--camera"));
+    v.push_back(parse_number(s.substr(at), "--camera"));
+    if (v.size() != 3) throw std::invalid_argument("--camera " + s + ": give AZIMUTH,ELEVATION,DISTANCE (degrees, degrees, bounding radii)");
+    if (!(v[2] > 1)) throw std::invalid_argument("--camera " + s + ": the distance is in radii of the surface's bounding sphere, more than 1");
+    return {.azimuth = v[0], .elevation = v[1], .distance = v[2]};
+}
+
+// --scale SX,SY,SZ: each axis's coordinates multiplied (depth in metres beside degrees).
+std::array<float, 3> parse_scale(const std::string& s) {
+    std::array<float, 3> k{1, 1, 1};
+    if (s.empty()) return k;
+    size_t at = 0;
+    for (int a = 0; a < 3; ++a) {
+        const size_t comma = a < 2 ? s.find(',', at) : s.size();
+        if (comma == std::string::npos) throw std::invalid_argument("--scale " + s + ": give SX,SY,SZ");
+        const double v = parse_number(s.substr(at, comma - at), "--scale");
+        if (!(v != 0 && std::isfinite(v))) throw std::invalid_argument("--scale " + s + ": each factor finite and not 0");
+        k[static_cast<size_t>(a)] = static_cast<float>(v);
+        at = comma + 1;
+    }
+    if (at <= s.size()) throw std::invalid_argument("--scale " + s + ": give SX,SY,SZ");
+    return k;
+}
+
+bool env_flag(const char* name) {
+    const char* v = std::getenv(name);
+    return v && *v && std::string(v) != "0";
+}
+
+void run_render(const RenderArgs& a) {
+    check_one_input(a.in);
+    if (a.png.empty()) throw std::invalid_argument("--png: give the image's file name");
+    if (a.iso.empty()) throw std::invalid_argument("--iso: give the isovalue");
+    const double iso = parse_number(a.iso, "--iso");
+    const auto [width, height] = parse_size(a.size);
+    const Camera camera = parse_camera(a.camera);
+    const std::array<float, 3> scale = parse_scale(a.scale);
+    const Volume volume = load_volume(a.in, a.threads, a.quiet);
+    const int d = volume.shape.dim;
+    if (d != 3 && d != 4) throw std::invalid_argument("render: a 3D volume, or a 4D one with --t, not a " + std::to_string(d) + "D one");
+    if (d == 4 && a.t.empty()) throw std::invalid_argument("render: a 4D volume is drawn at one time: give --t T (the last axis's coordinate)");
+    if (d == 3 && !a.t.empty()) throw std::invalid_argument("--t is for 4D volumes (time the last axis); this one is 3D");
+
+    ExtractorOptions options = backend_options(a.backend, a.device);
+    options.cpu.threads = a.threads;
+    Extractor extractor(options);
+    ScalarField field = volume.field();
+    double index = 0;
+    if (d == 4) {
+        const double t = snap_to_grid(volume.shape, 3, parse_number(a.t, "--t")), t0 = volume.shape.coordinate(3, 0),
+                     t1 = volume.shape.coordinate(3, volume.shape.size[3] - 1);
+        if (!(t >= std::min(t0, t1) && t <= std::max(t0, t1)))
+            throw std::invalid_argument("--t " + a.t + " is outside the time range, " + std::to_string(t0) + " to " + std::to_string(t1));
+        field.shape = slicing_grid(volume.shape, std::vector<double>{t});
+        index = field.shape.origin[3] + index_time(volume.shape, t);
+    }
+    const auto t_extract = std::chrono::steady_clock::now();
+    Mesh mesh = extractor.extract(field, {.isovalue = iso});
+    if (d == 4) mesh = slice_time(mesh, field.shape, layer_offsets(mesh, field.shape), index);
+    const double extract_seconds = seconds_since(t_extract);
+    for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] *= scale[i % 3];
+
+    const auto t_render = std::chrono::steady_clock::now();
+    const RenderedImage image =
+        render_mesh(mesh, {.width = width, .height = height, .camera = camera, .device = a.device, .validation = env_flag("ISOHULL_VULKAN_VALIDATION")});
+    const double render_seconds = seconds_since(t_render);
+    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no image written");
+    write_png(a.png, image);
+    const double fraction = static_cast<double>(image.surface_pixels) / (static_cast<double>(width) * height);
+    if (a.stats)
+        std::printf("{\"dim\":%d,\"vertices\":%zu,\"triangles\":%zu,\"width\":%u,\"height\":%u,\"surface_pixels\":%llu,\"surface_fraction\":%.6f,"
+                    "\"extract_seconds\":%.6f,\"render_seconds\":%.6f,\"backend\":\"%s\",\"png\":\"%s\"}\n",
+                    d, mesh.num_vertices(), mesh.num_simplices(), width, height, static_cast<unsigned long long>(image.surface_pixels), fraction,
+                    extract_seconds, render_seconds, backend_name(extractor.backend()).data(), a.png.c_str());
+    else if (!a.quiet)
+        std::fprintf(stderr, "isohull: %zu triangles drawn at %ux%u (%.1f%% of the image) -> %s\n", mesh.num_simplices(), width, height, 100 * fraction,
+                     a.png.c_str());
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+    auto args = std::make_shared<RenderArgs>();
+    CLI::App* cmd = app.add_subcommand("render", "Draw an isosurface offscreen to a PNG (3D, or 4D at a time), with no window or X server");
+    cmd->footer(
+        "\nThe isosurface at --iso (extracted on --backend), lit by a headlight and shaded by its\n"
+        "vertex normals, drawn with Vulkan on the first device with graphics (lavapipe included, so\n"
+        "it runs headless) and written as a PNG. The camera looks at the centre of the surface's\n"
+        "bounding box, z up, from --camera AZIMUTH,ELEVATION,DISTANCE (degrees from +x towards +y,\n"
+        "degrees above the xy plane, radii of the bounding sphere), a 35-degree perspective. A 4D\n"
+        "volume (time the last axis) is drawn at --t T, between stored steps too (its time slice).\n"
+        "ISOHULL_VULKAN_VALIDATION=1: the validation layer, any message an error.\n"
+        "Examples:\n"
+        "  isohull render --expr 'sin(6*x)*cos(6*y)+sin(6*y)*cos(6*z)+sin(6*z)*cos(6*x)' --dims 96,96,96 --iso 0 --png gyroid.png\n"
+        "  isohull render ct_head.nhdr --iso 1200 --camera -90,10,2.4 --size 1024x1024 --png bone.png\n"
+        "  isohull render --expr '(x-0.5*t)^2+y^2+z^2' --dims 40,40,40,9 --iso 0.2 --t 0.35 --png moving.png\n"
+        "  isohull render ocean_atlas_subset.nc --var TEMP --iso 10 --t 4383 --scale 1,1,-0.02 --png ocean.png");
+    add_input_options(*cmd, args->in);
+    cmd->add_option("--iso", args->iso, "isovalue");
+    cmd->add_option("--png", args->png, "the image to write (PNG)");
+    cmd->add_option("--t", args->t, "4D: the time to draw (the last axis's coordinate)");
+    cmd->add_option("--size", args->size, "WxH pixels, 16 to 8192 each")->capture_default_str();
+    cmd->add_option("--camera", args->camera, "AZIMUTH,ELEVATION,DISTANCE: degrees, degrees, bounding radii")->capture_default_str();
+    cmd->add_option("--scale", args->scale, "SX,SY,SZ: the axes' coordinates multiplied before drawing (default 1,1,1)");
+    cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, pixels covered, seconds");
+    cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
+    cmd->add_option("--threads", args->threads, "threads for reading and extracting")->check(CLI::Range(1, 256))->capture_default_str();
+    cmd->add_option("--backend", args->backend, "the extraction's: cpu, vulkan or auto")->capture_default_str();
+    cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name (extraction and drawing)");
+    cmd->callback([args] { run_render(*args); });
+}
+
+}  // namespace isohull::cli

@@ -1,0 +1,46 @@
+// Offscreen rendering of a 3D surface with Vulkan: no window and no X server, so it runs on
+// lavapipe in CI as on a GPU (`isohull render`). Its own instance and device, apart from the
+// extractor's: the renderer needs a graphics queue, the extractor a compute one, and either
+// can be had without the other.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <isohull/core/grid.hpp>
+
+namespace isohull {
+
+// Where the camera looks from: about the centre of the mesh's bounding box, z up, azimuth from
+// +x towards +y and elevation above the xy plane (degrees), `distance` in radii of the
+// bounding sphere; a perspective of `fov` degrees (vertical).
+struct Camera {
+    double azimuth = 35, elevation = 25, distance = 2.8, fov = 35;
+};
+
+struct RenderOptions {
+    uint32_t width = 800, height = 600;  // 16 to 8192 each
+    Camera camera;
+    std::string device;       // name substring or index, as VulkanOptions::device; empty: the first
+    bool validation = false;  // the Khronos layer with synchronization validation; a message fails the render
+};
+
+// RGBA, 8 bits a channel, rows from the top.
+struct RenderedImage {
+    uint32_t width = 0, height = 0;
+    std::vector<uint8_t> rgba;
+    uint64_t surface_pixels = 0;  // pixels the surface covers
+};
+
+// The mesh (3D triangles) lit by a headlight, shaded by per-vertex normals (the triangles'
+// area-weighted normals, both sides lit alike) on a dark background. Throws
+// std::invalid_argument for a mesh that is not 3D or bad options, std::runtime_error for
+// Vulkan (no device, validation messages).
+RenderedImage render_mesh(const Mesh& mesh, const RenderOptions& options = {});
+
+// The image as a PNG (RGB), written to a temporary name and renamed.
+void write_png(const std::string& path, const RenderedImage& image);
+
+}  // namespace isohull

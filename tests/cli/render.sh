@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# render.sh ISOHULL WORKDIR: isohull render draws what it should, checked in the PNG itself
+# (decoded here): a sphere covers the disk its silhouette cone predicts, is shaded brightest at
+# its centre (the headlight) and darker towards its rim; a 4D volume drawn at two times gives two
+# different pictures; the same run gives the same bytes; bad options are one-line errors that
+# write nothing. Under the validation layer (ISOHULL_VULKAN_VALIDATION=1), any message failing.
+set -eu
+isohull=$1 dir=$2
+rm -rf "$dir" && mkdir -p "$dir"
+export ISOHULL_VULKAN_VALIDATION=1
+sphere=(--expr "x^2+y^2+z^2" --dims 81,81,81 --bounds -1:1,-1:1,-1:1 --iso 0.36)
+"$isohull" render "${sphere[@]}" --size 400x300 --camera 30,20,2.8 --png "$dir/sphere.png" --stats --quiet >"$dir/sphere.json"
+"$isohull" render "${sphere[@]}" --size 400x300 --camera 30,20,2.8 --png "$dir/again.png" --quiet
+cmp "$dir/sphere.png" "$dir/again.png"
+moving=(--expr "x^2+y^2+z^2+0.6*t*x*y" --dims 40,40,40,5 --bounds -1:1,-1:1,-1:1,0:1 --iso 0.3)
+"$isohull" render "${moving[@]}" --t 0 --size 200x200 --png "$dir/t0.png" --quiet
+"$isohull" render "${moving[@]}" --t 0.85 --size 200x200 --png "$dir/t085.png" --quiet
+/usr/bin/python3 - "$dir" <<'PY'
+import json, math, struct, sys, zlib
+import numpy as np
+
+def read_png(path):  # 8-bit RGB, not interlaced, as stb writes it
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    at, idat = 8, b""
+    while at < len(data):
+        n, kind = struct.unpack(">I4s", data[at:at + 8])
+        body = data[at + 8:at + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, colour = struct.unpack(">IIBB", body[:10])
+            assert depth == 8 and colour == 2, (depth, colour)
+        elif kind == b"IDAT":
+            idat += body
+        at += 12 + n
+    raw, bpp, stride = zlib.decompress(idat), 3, 3 * w
+    out, prev = np.zeros((h, stride), np.int32), np.zeros(stride, np.int32)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], np.frombuffer(raw, np.uint8, stride, y * (stride + 1) + 1).astype(np.int32)
+        cur = np.zeros(stride, np.int32)
+        for x in range(stride):
+            a = cur[x - bpp] if x >= bpp else 0
+            b, c = prev[x], prev[x - bpp] if x >= bpp else 0
+            p = a + b - c
+            pred = [0, a, b, (a + b) // 2, a if abs(p - a) <= abs(p - b) and abs(p - a) <= abs(p - c) else b if abs(p - b) <= abs(p - c) else c][f]
+            cur[x] = (line[x] + pred) & 255
+        out[y], prev = cur, cur
+    return out.reshape(h, w, 3)
+
+d = sys.argv[1]
+img = read_png(d + "/sphere.png")
+h, w, _ = img.shape
+background = img[0, 0]
+covered = np.any(img != background, axis=2)
+stats = json.load(open(d + "/sphere.json"))
+assert abs(covered.sum() - stats["surface_pixels"]) <= stats["surface_pixels"] * 0.01, (covered.sum(), stats)
+# The silhouette of a sphere of radius r seen from distance D is a disk of radius tan(asin(r/D)),
+# over tan(fov/2) of half the image's height. The camera's distance is 2.8 bounding radii (the
+# mesh's box: about the sphere's cube).
+r = 0.6
+bounding = 0.5 * math.sqrt(3) * 2 * r
+D = 2.8 * bounding
+disk = math.tan(math.asin(r / D)) / math.tan(math.radians(35) / 2) * h / 2
+want = math.pi * disk * disk
+assert abs(covered.sum() - want) < 0.04 * want, (covered.sum(), want)
+ys, xs = np.nonzero(covered)
+assert abs(xs.mean() - (w - 1) / 2) < 2 and abs(ys.mean() - (h - 1) / 2) < 2, (xs.mean(), ys.mean())
+# Shading: brightest towards the centre, darker towards the rim.
+lum = img.sum(axis=2)
+radius = np.hypot(xs - xs.mean(), ys - ys.mean()) / disk
+inner, outer = lum[ys[radius < 0.3], xs[radius < 0.3]].mean(), lum[ys[radius > 0.85], xs[radius > 0.85]].mean()
+assert inner > 1.5 * outer, (inner, outer)
+assert lum[covered].std() > 20, lum[covered].std()
+a, b = read_png(d + "/t0.png"), read_png(d + "/t085.png")
+for im in (a, b):
+    assert np.any(im != im[0, 0], axis=2).mean() > 0.05
+assert np.abs(a - b).sum(axis=2).astype(bool).mean() > 0.02, "the two times look alike"
+print("render: sphere covers %d pixels (%d predicted), centre %.0f rim %.0f; two times differ" % (covered.sum(), want, inner, outer))
+PY
+# Bad options: one line, exit 1, no image.
+bad() {  # bad PATTERN ARGS...
+  local pattern=$1 rc=0
+  shift
+  "$isohull" render "$@" --png "$dir/bad.png" 2>"$dir/err" || rc=$?
+  [ "$rc" = 1 ] && [ "$(wc -l <"$dir/err")" = 1 ] && grep -Eq -- "$pattern" "$dir/err" && [ ! -e "$dir/bad.png" ] ||
+    { echo "render $*: exit $rc, $(cat "$dir/err")" >&2; exit 1; }
+}
+bad "a 3D volume, or a 4D one with --t, not a 2D one" --expr "x^2+y^2" --dims 20,20 --iso 0.3
+bad "a 4D volume is drawn at one time: give --t" "${moving[@]}"
+bad "--t is for 4D volumes" "${sphere[@]}" --t 0.5
+bad "--t 3 is outside the time range" "${moving[@]}" --t 3
+bad "--size 8x8: give WxH, each a whole number of pixels from 16 to 8192" "${sphere[@]}" --size 8x8
+bad "--size 400: give WxH" "${sphere[@]}" --size 400
+bad "--camera 0,0,1: the distance is in radii" "${sphere[@]}" --camera 0,0,1
+bad "--camera 0,0: give AZIMUTH,ELEVATION,DISTANCE" "${sphere[@]}" --camera 0,0
+bad "--iso: give the isovalue" --expr "x^2+y^2+z^2" --dims 8,8,8
+bad "--scale 1,0,1: each factor finite and not 0" "${sphere[@]}" --scale 1,0,1
+bad "--scale 1,2: give SX,SY,SZ" "${sphere[@]}" --scale 1,2
+echo "render: bad options refused"
