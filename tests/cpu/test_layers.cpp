@@ -21,21 +21,10 @@
 namespace isohull {
 namespace {
 
+using test::layered_view;
 using test::same_mesh;
 using test::shape_of;
 using test::valid_mesh;
-
-// f's grid with one more axis of `layers` (origin 0, spacing 1) and stride 0 along it.
-ScalarField layered_view(const ScalarField& f, int64_t layers) {
-    ScalarField v = f;
-    const int d = f.shape.dim;
-    v.shape.dim = d + 1;
-    v.shape.size[d] = layers;
-    v.shape.origin[d] = 0;
-    v.shape.spacing[d] = 1;
-    v.stride[d] = 0;
-    return v;
-}
 
 // The signs of the layered field, stored: +1 / -1 by the documented rule, NaN where f is NaN or
 // infinite (missing).

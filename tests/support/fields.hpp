@@ -93,4 +93,17 @@ std::vector<T> squared_distance(const GridShape& s, const std::vector<double>& c
     return v;
 }
 
+// f read as the lifted field of an interval volume (ExtractOptions::layer_levels): its grid
+// with one more axis of `layers` (origin 0, spacing 1) and stride 0 along it.
+inline ScalarField layered_view(const ScalarField& f, int64_t layers) {
+    ScalarField v = f;
+    const int d = f.shape.dim;
+    v.shape.dim = d + 1;
+    v.shape.size[d] = layers;
+    v.shape.origin[d] = 0;
+    v.shape.spacing[d] = 1;
+    v.stride[d] = 0;
+    return v;
+}
+
 }  // namespace isohull::test

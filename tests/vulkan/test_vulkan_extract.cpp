@@ -299,16 +299,7 @@ TEST(VulkanExtract, LayerLevelsThroughExtractorEqualTheCpuReference) {
     options.cpu.threads = 2;
     options.vulkan.validation = true;
     Extractor gpu(options);
-    auto lifted = [](GridShape s, const void* data, ScalarType type, int64_t layers) {
-        ScalarField f = ScalarField::dense(s, type, data);
-        const int d = s.dim;
-        f.shape.dim = d + 1;
-        f.shape.size[d] = layers;
-        f.shape.origin[d] = 0;
-        f.shape.spacing[d] = 1;
-        f.stride[d] = 0;
-        return f;
-    };
+    auto lifted = [](GridShape s, const void* data, ScalarType type, int64_t layers) { return test::layered_view(ScalarField::dense(s, type, data), layers); };
     GridShape rect = shape_of({13, 9, 7});
     rect.coordinates[1] = {0, 0.5, 2, 2.25, 3, 7, 7.5, 8, 12};
     rect.spacing[2] = -rect.spacing[2];
