@@ -39,6 +39,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT
 }
 
 struct Gpu {
+    Messages messages;  // first: the messenger writes here until it is destroyed, after the device
     vk::raii::Context loader;
     vk::raii::Instance instance{nullptr};
     vk::raii::DebugUtilsMessengerEXT messenger{nullptr};
@@ -46,7 +47,6 @@ struct Gpu {
     uint32_t family = 0;
     vk::raii::Device device{nullptr};
     vk::raii::Queue queue{nullptr};
-    Messages messages;
 
     Gpu(const std::string& wanted, bool validate) {
         vk::ApplicationInfo app("isohull-render", 1, "isohull", 1, VK_API_VERSION_1_2);
