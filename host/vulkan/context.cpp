@@ -185,7 +185,14 @@ Context::Context(const Borrowed& h) : borrowed_(true) {
 }
 
 Context::~Context() {
-    if (!borrowed_) return;
+    if (!borrowed_) {
+        // The validation layer may report while the device and the instance go: they go while
+        // the messages it writes to (members declared after them) are still here.
+        device_.clear();
+        messenger_.clear();
+        instance_.clear();
+        return;
+    }
     // The caller's handles: let go of them without destroying them.
     (void)queue_.release();
     (void)device_.release();
