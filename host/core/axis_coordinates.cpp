@@ -129,16 +129,20 @@ void place_on_layers(const ScalarField& f, const AxisFloats& axes, std::span<con
     }
 }
 
-}  // namespace
-
-void place_layered_vertices(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, int threads) {
+void place_layered(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, PiecePool& pool) {
     const AxisFloats axes(field.shape);
     mesh.positions.resize(mesh.edge_of_vertex.size() * static_cast<size_t>(field.shape.dim));
-    PiecePool pool(threads);
     visit_scalar_type(field.type, [&]<class T>() {
         pool.run(static_cast<int64_t>(mesh.edge_of_vertex.size()),
                  [&](int64_t begin, int64_t end, bool) { place_on_layers<T>(field, axes, layer_levels, mesh, begin, end); });
     });
+}
+
+}  // namespace
+
+void place_layered_vertices(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, int threads) {
+    PiecePool pool(threads);
+    place_layered(field, layer_levels, mesh, pool);
 }
 
 void check_layer_levels(const GridShape& shape, const ExtractOptions& options) {
@@ -164,7 +168,7 @@ void finish_in_world(const ScalarField& field, const ExtractOptions& options, Me
     if (!needs_world_finish(field.shape, options)) return;
     PiecePool pool(threads);
     if (!options.layer_levels.empty()) {
-        place_layered_vertices(field, options.layer_levels, mesh, threads);
+        place_layered(field, options.layer_levels, mesh, pool);
     } else if (field.shape.rectilinear() && mesh.num_vertices() > 0) {
         const AxisFloats axes(field.shape);
         const auto iso = static_cast<float>(options.isovalue);
