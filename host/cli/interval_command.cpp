@@ -40,24 +40,6 @@ struct IntervalArgs {
 };
 
 // --range A:B or --levels L1,...,Ln (one of them), strictly increasing.
-std::vector<double> parse_levels(const IntervalArgs& a) {
-    if (a.range.empty() == a.levels.empty()) throw std::invalid_argument("give --range A:B or --levels L1,L2,... (one of them)");
-    std::vector<double> levels;
-    if (!a.range.empty()) {
-        const std::vector<std::string> ends = split(a.range, ':');
-        if (ends.size() != 2) throw std::invalid_argument("--range '" + a.range + "' is not A:B");
-        levels = {parse_number(ends[0], "--range end"), parse_number(ends[1], "--range end")};
-        if (!(levels[0] < levels[1])) throw std::invalid_argument("--range " + a.range + ": A must be below B");
-        return levels;
-    }
-    for (const std::string& l : split(a.levels, ',')) levels.push_back(parse_number(l, "--levels value"));
-    try {
-        check_levels(levels);
-    } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--levels ") + a.levels + ": " + e.what());
-    }
-    return levels;
-}
 
 struct Summary {
     std::vector<double> levels;
@@ -112,7 +94,7 @@ void print_stats(const IntervalArgs& a, const SolidMesh& m, const Summary& r) {
 void run_interval(const IntervalArgs& a) {
     check_one_input(a.in);
     Summary r;
-    r.levels = parse_levels(a);
+    r.levels = parse_levels(a.range, a.levels);
     ExtractorOptions options = backend_options(a.backend, a.device);
     if (!a.out.empty()) check_solid_mesh_output(a.out, 2);  // the format, before any work; its dimension below
 
@@ -181,6 +163,25 @@ void run_interval(const IntervalArgs& a) {
 }
 
 }  // namespace
+
+std::vector<double> parse_levels(const std::string& range, const std::string& list) {
+    if (range.empty() == list.empty()) throw std::invalid_argument("give --range A:B or --levels L1,L2,... (one of them)");
+    std::vector<double> levels;
+    if (!range.empty()) {
+        const std::vector<std::string> ends = split(range, ':');
+        if (ends.size() != 2) throw std::invalid_argument("--range '" + range + "' is not A:B");
+        levels = {parse_number(ends[0], "--range end"), parse_number(ends[1], "--range end")};
+        if (!(levels[0] < levels[1])) throw std::invalid_argument("--range " + range + ": A must be below B");
+        return levels;
+    }
+    for (const std::string& l : split(list, ',')) levels.push_back(parse_number(l, "--levels value"));
+    try {
+        check_levels(levels);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--levels ") + list + ": " + e.what());
+    }
+    return levels;
+}
 
 void add_interval_command(CLI::App& app) {
     auto args = std::make_shared<IntervalArgs>();

@@ -12,10 +12,12 @@
 #include <vector>
 
 #include <isohull/extractor.hpp>
+#include <isohull/interval/interval_volume.hpp>
 #include <isohull/render/render.hpp>
 #include <isohull/slice/slice.hpp>
 
 #include "input.hpp"
+#include "interval_command.hpp"
 #include "parse.hpp"
 #include "timing.hpp"
 
@@ -25,7 +27,8 @@ namespace {
 
 struct RenderArgs {
     InputArgs in;
-    std::string iso, t, png, size = "800x600", camera = "35,25,2.8", scale;
+    std::string iso, t, png, size = "800x600", camera = "35,25,2.8", scale, range, levels;
+    double density = 4;
     bool stats = false, quiet = false;
     std::string backend = "auto", device;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -76,9 +79,44 @@ bool env_flag(const char* name) {
     return v && *v && std::string(v) != "0";
 }
 
+// --range / --levels: the 3D volume's interval volume, drawn as a volume.
+void render_interval(const RenderArgs& a, const RenderOptions& options, const std::array<float, 3>& scale) {
+    const std::vector<double> levels = parse_levels(a.range, a.levels);
+    if (!(a.density > 0) || !std::isfinite(a.density)) throw std::invalid_argument("--density: a positive number");
+    if (!a.iso.empty() || !a.t.empty()) throw std::invalid_argument("render: --range or --levels draws an interval volume; --iso and --t are for surfaces");
+    const Volume volume = load_volume(a.in, a.threads, a.quiet);
+    if (volume.shape.dim != 3) throw std::invalid_argument("render: interval volumes of 3D volumes are drawn, not of a " + std::to_string(volume.shape.dim) + "D one");
+    ExtractorOptions eo = backend_options(a.backend, a.device);
+    eo.cpu.threads = a.threads;
+    Extractor extractor(eo);
+    const auto t_extract = std::chrono::steady_clock::now();
+    SolidMesh mesh = interval_volume(extractor, volume.field(), levels, {.threads = a.threads});
+    const double extract_seconds = seconds_since(t_extract);
+    for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] *= scale[i % 3];
+    const auto t_render = std::chrono::steady_clock::now();
+    const RenderedImage image = render_volume(mesh, static_cast<int>(levels.size()) - 1, {.density = a.density}, options);
+    const double render_seconds = seconds_since(t_render);
+    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no image written");
+    write_png(a.png, image);
+    const double fraction = static_cast<double>(image.surface_pixels) / (static_cast<double>(options.width) * options.height);
+    if (a.stats)
+        std::printf("{\"dim\":3,\"vertices\":%zu,\"tetrahedra\":%zu,\"bands\":%zu,\"width\":%u,\"height\":%u,\"covered_pixels\":%llu,\"covered_fraction\":%.6f,"
+                    "\"extract_seconds\":%.6f,\"render_seconds\":%.6f,\"backend\":\"%s\",\"png\":\"%s\"}\n",
+                    mesh.num_vertices(), mesh.num_simplices(), levels.size() - 1, options.width, options.height, static_cast<unsigned long long>(image.surface_pixels),
+                    fraction, extract_seconds, render_seconds, backend_name(extractor.backend()).data(), a.png.c_str());
+    else if (!a.quiet)
+        std::fprintf(stderr, "isohull: %zu tetrahedra in %zu bands drawn at %ux%u -> %s\n", mesh.num_simplices(), levels.size() - 1, options.width, options.height,
+                     a.png.c_str());
+}
+
 void run_render(const RenderArgs& a) {
     check_one_input(a.in);
     if (a.png.empty()) throw std::invalid_argument("--png: give the image's file name");
+    if (!a.range.empty() || !a.levels.empty()) {
+        const auto [width, height] = parse_size(a.size);
+        return render_interval(a, {.width = width, .height = height, .camera = parse_camera(a.camera), .device = a.device, .validation = env_flag("ISOHULL_VULKAN_VALIDATION")},
+                               parse_scale(a.scale));
+    }
     if (a.iso.empty()) throw std::invalid_argument("--iso: give the isovalue");
     const double iso = parse_number(a.iso, "--iso");
     const auto [width, height] = parse_size(a.size);
@@ -138,14 +176,21 @@ void add_render_command(CLI::App& app) {
         "bounding box, z up, from --camera AZIMUTH,ELEVATION,DISTANCE (degrees from +x towards +y,\n"
         "degrees above the xy plane, radii of the bounding sphere), a 35-degree perspective. A 4D\n"
         "volume (time the last axis) is drawn at --t T, between stored steps too (its time slice).\n"
+        "With --range A:B or --levels L1,..,Ln a 3D volume's interval volume is drawn as a volume\n"
+        "instead: its tetrahedra sorted back to front, each integrating the ray through it, each\n"
+        "band a colour (blue, green, yellow, red over the bands), --density its opacity.\n"
         "ISOHULL_VULKAN_VALIDATION=1: the validation layer, any message an error.\n"
         "Examples:\n"
         "  isohull render --expr 'sin(6*x)*cos(6*y)+sin(6*y)*cos(6*z)+sin(6*z)*cos(6*x)' --dims 96,96,96 --iso 0 --png gyroid.png\n"
         "  isohull render ct_head.nhdr --iso 1200 --camera -90,10,2.4 --size 1024x1024 --png bone.png\n"
         "  isohull render --expr '(x-0.5*t)^2+y^2+z^2' --dims 40,40,40,9 --iso 0.2 --t 0.35 --png moving.png\n"
-        "  isohull render ocean_atlas_subset.nc --var TEMP --iso 10 --t 4383 --scale 1,1,-0.02 --png ocean.png");
+        "  isohull render ocean_atlas_subset.nc --var TEMP --iso 10 --t 4383 --scale 1,1,-0.02 --png ocean.png\n"
+        "  isohull render ct_head.nhdr --levels 300,700,1200,2000 --density 3 --png bands.png");
     add_input_options(*cmd, args->in);
     cmd->add_option("--iso", args->iso, "isovalue");
+    cmd->add_option("--range", args->range, "A:B: draw the interval volume A <= f <= B (3D) as a volume instead");
+    cmd->add_option("--levels", args->levels, "L1,L2,...,Ln: the interval volume's n-1 bands, each its colour");
+    cmd->add_option("--density", args->density, "interval volumes: light through this many bounding radii is dimmed by 1/e")->capture_default_str();
     cmd->add_option("--png", args->png, "the image to write (PNG)");
     cmd->add_option("--t", args->t, "4D: the time to draw (the last axis's coordinate)");
     cmd->add_option("--size", args->size, "WxH pixels, 16 to 8192 each")->capture_default_str();

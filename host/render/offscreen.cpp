@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <ostream>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +22,8 @@
 
 #include "spirv/render_surface_frag.h"
 #include "spirv/render_surface_vert.h"
+#include "spirv/render_volume_frag.h"
+#include "spirv/render_volume_vert.h"
 
 namespace isohull {
 
@@ -152,32 +155,42 @@ vk::raii::RenderPass make_render_pass(const Gpu& g) {
     return vk::raii::RenderPass(g.device, vk::RenderPassCreateInfo({}, attachments, subpass, after));
 }
 
+// The fixed-function state both pipelines share, and what differs: vertex input, culling,
+// depth, blending.
+struct PipelineState {
+    vk::PipelineVertexInputStateCreateInfo input;
+    vk::CullModeFlags cull = vk::CullModeFlagBits::eNone;
+    bool depth = true, blend = false;
+};
+
 struct Pipeline {
     vk::raii::PipelineLayout layout{nullptr};
     vk::raii::Pipeline pipeline{nullptr};
-    Pipeline(const Gpu& g, const vk::raii::RenderPass& pass, uint32_t w, uint32_t h) {
-        vk::raii::ShaderModule vert(g.device, vk::ShaderModuleCreateInfo({}, sizeof spirv_render_surface_vert, spirv_render_surface_vert));
-        vk::raii::ShaderModule frag(g.device, vk::ShaderModuleCreateInfo({}, sizeof spirv_render_surface_frag, spirv_render_surface_frag));
+    Pipeline(const Gpu& g, const vk::raii::RenderPass& pass, uint32_t w, uint32_t h, std::span<const uint32_t> vert_spirv, std::span<const uint32_t> frag_spirv,
+             const PipelineState& st) {
+        vk::raii::ShaderModule vert(g.device, vk::ShaderModuleCreateInfo({}, vert_spirv.size_bytes(), vert_spirv.data()));
+        vk::raii::ShaderModule frag(g.device, vk::ShaderModuleCreateInfo({}, frag_spirv.size_bytes(), frag_spirv.data()));
         const std::array<vk::PipelineShaderStageCreateInfo, 2> stages = {vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vert, "main"),
                                                                          vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *frag, "main")};
-        const vk::VertexInputBindingDescription binding(0, 6 * sizeof(float));
-        const std::array<vk::VertexInputAttributeDescription, 2> attributes = {vk::VertexInputAttributeDescription(0, 0, vk::Format::eR32G32B32Sfloat, 0),
-                                                                               vk::VertexInputAttributeDescription(1, 0, vk::Format::eR32G32B32Sfloat, 12)};
-        const vk::PipelineVertexInputStateCreateInfo input({}, binding, attributes);
         const vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
         const vk::Viewport viewport(0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1);
         const vk::Rect2D scissor({0, 0}, {w, h});
         const vk::PipelineViewportStateCreateInfo viewport_state({}, viewport, scissor);
-        vk::PipelineRasterizationStateCreateInfo raster({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone);
+        vk::PipelineRasterizationStateCreateInfo raster({}, false, false, vk::PolygonMode::eFill, st.cull);
         raster.lineWidth = 1;
         const vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
-        const vk::PipelineDepthStencilStateCreateInfo depth({}, true, true, vk::CompareOp::eLess);
+        const vk::PipelineDepthStencilStateCreateInfo depth({}, st.depth, st.depth, vk::CompareOp::eLess);
         vk::PipelineColorBlendAttachmentState blend;
         blend.colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA;
+        if (st.blend) {  // premultiplied "over", back to front
+            blend.blendEnable = true;
+            blend.srcColorBlendFactor = blend.srcAlphaBlendFactor = vk::BlendFactor::eOne;
+            blend.dstColorBlendFactor = blend.dstAlphaBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha;
+        }
         const vk::PipelineColorBlendStateCreateInfo blend_state({}, false, vk::LogicOp::eCopy, blend);
         const vk::PushConstantRange push(vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, 80);
         layout = vk::raii::PipelineLayout(g.device, vk::PipelineLayoutCreateInfo({}, {}, push));
-        pipeline = vk::raii::Pipeline(g.device, nullptr, vk::GraphicsPipelineCreateInfo({}, stages, &input, &assembly, nullptr, &viewport_state, &raster,
+        pipeline = vk::raii::Pipeline(g.device, nullptr, vk::GraphicsPipelineCreateInfo({}, stages, &st.input, &assembly, nullptr, &viewport_state, &raster,
                                                                                          &multisample, &depth, &blend_state, nullptr, *layout, *pass, 0));
     }
 };
@@ -201,97 +214,198 @@ std::vector<float> vertex_data(const Mesh& m) {
     return out;
 }
 
-// The view-projection matrix (Vulkan clip space: y down, depth 0 to 1) and the eye.
-std::pair<glm::mat4, glm::vec3> view_of(const Mesh& m, const Camera& c, uint32_t w, uint32_t h) {
+// The camera (Vulkan clip space: y down, depth 0 to 1) for points of 3 floats.
+struct View {
+    glm::mat4 view_projection;
+    glm::vec3 eye;
+    float radius;  // of the bounding sphere
+};
+
+View view_of(std::span<const float> positions, const Camera& c, uint32_t w, uint32_t h) {
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-    for (size_t v = 0; v < m.num_vertices(); ++v) {
-        lo = glm::min(lo, glm::make_vec3(&m.positions[v * 3]));
-        hi = glm::max(hi, glm::make_vec3(&m.positions[v * 3]));
+    for (size_t v = 0; v + 2 < positions.size(); v += 3) {
+        lo = glm::min(lo, glm::make_vec3(&positions[v]));
+        hi = glm::max(hi, glm::make_vec3(&positions[v]));
     }
-    if (m.num_vertices() == 0) lo = hi = glm::vec3(0);
+    if (positions.empty()) lo = hi = glm::vec3(0);
     const glm::vec3 centre = 0.5f * (lo + hi);
     const float radius = std::max(0.5f * glm::length(hi - lo), 1e-6f);
     const double az = glm::radians(c.azimuth), el = glm::radians(c.elevation);
     const glm::vec3 dir(static_cast<float>(std::cos(el) * std::cos(az)), static_cast<float>(std::cos(el) * std::sin(az)), static_cast<float>(std::sin(el)));
-    const glm::vec3 eye = centre + static_cast<float>(c.distance) * radius * dir;
-    const glm::vec3 up = std::abs(dir.z) > 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
     const float dist = static_cast<float>(c.distance) * radius;
+    const glm::vec3 eye = centre + dist * dir;
+    const glm::vec3 up = std::abs(dir.z) > 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
     glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(static_cast<float>(c.fov)), static_cast<float>(w) / static_cast<float>(h), std::max(dist - 1.05f * radius, dist * 1e-3f),
                                            dist + 1.05f * radius);
     proj[1][1] *= -1;
-    return {proj * glm::lookAtRH(eye, centre, up), eye};
+    return {proj * glm::lookAtRH(eye, centre, up), eye, radius};
 }
 
-void check_options(const Mesh& mesh, const RenderOptions& o) {
-    if (mesh.dim != 3) throw std::invalid_argument("render: a 3D surface is drawn, not a " + std::to_string(mesh.dim) + "D mesh");
+void check_options(int dim, size_t vertices, const RenderOptions& o) {
+    if (dim != 3) throw std::invalid_argument("render: a 3D mesh is drawn, not a " + std::to_string(dim) + "D one");
     if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
         throw std::invalid_argument("render: the image is 16 to 8192 pixels a side, not " + std::to_string(o.width) + "x" + std::to_string(o.height));
     const Camera& c = o.camera;
     if (!(c.distance > 1) || !std::isfinite(c.distance)) throw std::invalid_argument("render: the camera's distance is in bounding radii, more than 1");
     if (!(c.fov > 1 && c.fov < 170)) throw std::invalid_argument("render: the field of view is 1 to 170 degrees");
     if (!std::isfinite(c.azimuth) || !std::isfinite(c.elevation)) throw std::invalid_argument("render: the camera's angles must be finite");
-    if (mesh.num_vertices() > std::numeric_limits<uint32_t>::max()) throw std::invalid_argument("render: more than 2^32 vertices");
+    if (vertices > std::numeric_limits<uint32_t>::max()) throw std::invalid_argument("render: more than 2^32 vertices");
+}
+
+// One frame: the device, the colour and depth images, the render pass, and a command buffer
+// begun inside it; finish() copies the image out and waits for it (with a timeout).
+class Offscreen {
+public:
+    explicit Offscreen(const RenderOptions& o)
+        : g_(o.device, o.validation),
+          w_(o.width),
+          h_(o.height),
+          readback_(g_, static_cast<vk::DeviceSize>(w_) * h_ * 4, vk::BufferUsageFlagBits::eTransferDst),
+          color_(g_, w_, h_, kColor, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc, vk::ImageAspectFlagBits::eColor),
+          depth_(g_, w_, h_, kDepth, vk::ImageUsageFlagBits::eDepthStencilAttachment, vk::ImageAspectFlagBits::eDepth),
+          pass_(make_render_pass(g_)) {
+        const std::array<vk::ImageView, 2> views = {*color_.view, *depth_.view};
+        framebuffer_ = vk::raii::Framebuffer(g_.device, vk::FramebufferCreateInfo({}, *pass_, views, w_, h_, 1));
+        pool_ = vk::raii::CommandPool(g_.device, vk::CommandPoolCreateInfo({}, g_.family));
+        commands_ = vk::raii::CommandBuffers(g_.device, vk::CommandBufferAllocateInfo(*pool_, vk::CommandBufferLevel::ePrimary, 1));
+    }
+    const Gpu& gpu() const { return g_; }
+    const vk::raii::RenderPass& pass() const { return pass_; }
+
+    const vk::raii::CommandBuffer& begin() {
+        const auto& cmd = commands_[0];
+        cmd.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+        const std::array<vk::ClearValue, 2> clear = {vk::ClearColorValue(kBackground), vk::ClearDepthStencilValue(1.0f, 0)};
+        cmd.beginRenderPass(vk::RenderPassBeginInfo(*pass_, *framebuffer_, vk::Rect2D({0, 0}, {w_, h_}), clear), vk::SubpassContents::eInline);
+        return cmd;
+    }
+
+    // Alpha at least `covered` counts as drawn.
+    RenderedImage finish(uint8_t covered) {
+        const auto& cmd = commands_[0];
+        cmd.endRenderPass();
+        cmd.copyImageToBuffer(*color_.image, vk::ImageLayout::eTransferSrcOptimal, *readback_.buffer,
+                              vk::BufferImageCopy(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0}, {w_, h_, 1}));
+        const vk::MemoryBarrier to_host(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
+        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, to_host, nullptr, nullptr);
+        cmd.end();
+        vk::raii::Fence fence(g_.device, vk::FenceCreateInfo());
+        const vk::CommandBuffer handle = *cmd;
+        g_.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
+        constexpr uint64_t kTimeout = uint64_t(300) * 1000000000;  // as the extractor's (VulkanOptions::timeout_seconds)
+        if (g_.device.waitForFences(*fence, VK_TRUE, kTimeout) != vk::Result::eSuccess)
+            throw std::runtime_error("Vulkan device " + std::string(g_.physical.getProperties().deviceName.data()) + " did not finish the render in 300 s");
+        RenderedImage image{w_, h_, std::vector<uint8_t>(static_cast<size_t>(w_) * h_ * 4), 0};
+        const auto* pixels = static_cast<const uint8_t*>(readback_.memory.mapMemory(0, VK_WHOLE_SIZE));
+        std::memcpy(image.rgba.data(), pixels, image.rgba.size());
+        readback_.memory.unmapMemory();
+        for (size_t i = 3; i < image.rgba.size(); i += 4) image.surface_pixels += image.rgba[i] >= covered;
+        if (!g_.messages.list.empty())
+            throw std::runtime_error("Vulkan validation: " + g_.messages.list.front() +
+                                     (g_.messages.list.size() > 1 ? " (and " + std::to_string(g_.messages.list.size() - 1) + " more)" : ""));
+        return image;
+    }
+
+private:
+    Gpu g_;
+    uint32_t w_, h_;
+    HostBuffer readback_;
+    Attachment color_, depth_;
+    vk::raii::RenderPass pass_;
+    vk::raii::Framebuffer framebuffer_{nullptr};
+    vk::raii::CommandPool pool_{nullptr};
+    vk::raii::CommandBuffers commands_{nullptr};
+};
+
+void push_camera(const vk::raii::CommandBuffer& cmd, const Pipeline& p, const View& view) {
+    std::array<float, 20> push{};
+    std::memcpy(push.data(), glm::value_ptr(view.view_projection), 16 * sizeof(float));
+    push[16] = view.eye.x, push[17] = view.eye.y, push[18] = view.eye.z;
+    cmd.pushConstants<float>(*p.layout, vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, push);
+}
+
+// Band k's colour, a ramp from blue through green and yellow to red over the bands.
+glm::vec3 band_colour(int32_t k, int bands) {
+    static const std::array<glm::vec3, 4> stops = {glm::vec3(0.25f, 0.5f, 1.0f), glm::vec3(0.3f, 0.85f, 0.4f), glm::vec3(1.0f, 0.85f, 0.2f), glm::vec3(1.0f, 0.3f, 0.2f)};
+    const float x = bands > 1 ? 3.0f * static_cast<float>(k) / static_cast<float>(bands - 1) : 0.0f;
+    const int i = std::min(static_cast<int>(x), 2);
+    return glm::mix(stops[static_cast<size_t>(i)], stops[static_cast<size_t>(i) + 1], x - static_cast<float>(i));
 }
 
 }  // namespace
 
 RenderedImage render_mesh(const Mesh& mesh, const RenderOptions& o) {
-    check_options(mesh, o);
-    Gpu g(o.device, o.validation);
-    const uint32_t w = o.width, h = o.height;
+    check_options(mesh.dim, mesh.num_vertices(), o);
+    Offscreen frame(o);
+    const Gpu& g = frame.gpu();
     const std::vector<float> vertices = vertex_data(mesh);
-    std::vector<uint32_t> indices(mesh.simplices.begin(), mesh.simplices.end());
+    const std::vector<uint32_t> indices(mesh.simplices.begin(), mesh.simplices.end());
     const HostBuffer vbuf(g, vertices.size() * sizeof(float), vk::BufferUsageFlagBits::eVertexBuffer);
     const HostBuffer ibuf(g, indices.size() * sizeof(uint32_t), vk::BufferUsageFlagBits::eIndexBuffer);
     vbuf.write(vertices.data(), vertices.size() * sizeof(float));
     ibuf.write(indices.data(), indices.size() * sizeof(uint32_t));
-    const HostBuffer readback(g, static_cast<vk::DeviceSize>(w) * h * 4, vk::BufferUsageFlagBits::eTransferDst);
-    const Attachment color(g, w, h, kColor, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc, vk::ImageAspectFlagBits::eColor);
-    const Attachment depth(g, w, h, kDepth, vk::ImageUsageFlagBits::eDepthStencilAttachment, vk::ImageAspectFlagBits::eDepth);
-    const vk::raii::RenderPass pass = make_render_pass(g);
-    const std::array<vk::ImageView, 2> views = {*color.view, *depth.view};
-    const vk::raii::Framebuffer framebuffer(g.device, vk::FramebufferCreateInfo({}, *pass, views, w, h, 1));
-    const Pipeline pipeline(g, pass, w, h);
-
-    vk::raii::CommandPool pool(g.device, vk::CommandPoolCreateInfo({}, g.family));
-    vk::raii::CommandBuffers commands(g.device, vk::CommandBufferAllocateInfo(*pool, vk::CommandBufferLevel::ePrimary, 1));
-    const auto& cmd = commands[0];
-    cmd.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
-    const std::array<vk::ClearValue, 2> clear = {vk::ClearColorValue(kBackground), vk::ClearDepthStencilValue(1.0f, 0)};
-    cmd.beginRenderPass(vk::RenderPassBeginInfo(*pass, *framebuffer, vk::Rect2D({0, 0}, {w, h}), clear), vk::SubpassContents::eInline);
+    const vk::VertexInputBindingDescription binding(0, 6 * sizeof(float));
+    const std::array<vk::VertexInputAttributeDescription, 2> attributes = {vk::VertexInputAttributeDescription(0, 0, vk::Format::eR32G32B32Sfloat, 0),
+                                                                           vk::VertexInputAttributeDescription(1, 0, vk::Format::eR32G32B32Sfloat, 12)};
+    const Pipeline pipeline(g, frame.pass(), o.width, o.height, spirv_render_surface_vert, spirv_render_surface_frag,
+                            {.input = vk::PipelineVertexInputStateCreateInfo({}, binding, attributes)});
+    const auto& cmd = frame.begin();
     cmd.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline.pipeline);
-    const auto [view_projection, eye] = view_of(mesh, o.camera, w, h);
-    std::array<float, 20> push{};
-    std::memcpy(push.data(), glm::value_ptr(view_projection), 16 * sizeof(float));
-    push[16] = eye.x, push[17] = eye.y, push[18] = eye.z;
-    cmd.pushConstants<float>(*pipeline.layout, vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, push);
+    push_camera(cmd, pipeline, view_of(mesh.positions, o.camera, o.width, o.height));
     if (!indices.empty()) {
         cmd.bindVertexBuffers(0, *vbuf.buffer, vk::DeviceSize(0));
         cmd.bindIndexBuffer(*ibuf.buffer, 0, vk::IndexType::eUint32);
         cmd.drawIndexed(static_cast<uint32_t>(indices.size()), 1, 0, 0, 0);
     }
-    cmd.endRenderPass();
-    cmd.copyImageToBuffer(*color.image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer,
-                          vk::BufferImageCopy(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0}, {w, h, 1}));
-    const vk::MemoryBarrier to_host(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, to_host, nullptr, nullptr);
-    cmd.end();
-    vk::raii::Fence fence(g.device, vk::FenceCreateInfo());
-    const vk::CommandBuffer handle = *cmd;
-    g.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
-    constexpr uint64_t kTimeout = uint64_t(300) * 1000000000;  // as the extractor's (VulkanOptions::timeout_seconds)
-    if (g.device.waitForFences(*fence, VK_TRUE, kTimeout) != vk::Result::eSuccess)
-        throw std::runtime_error("Vulkan device " + std::string(g.physical.getProperties().deviceName.data()) + " did not finish the render in 300 s");
+    return frame.finish(255);
+}
 
-    RenderedImage image{w, h, std::vector<uint8_t>(static_cast<size_t>(w) * h * 4), 0};
-    const auto* pixels = static_cast<const uint8_t*>(readback.memory.mapMemory(0, VK_WHOLE_SIZE));
-    std::memcpy(image.rgba.data(), pixels, image.rgba.size());
-    readback.memory.unmapMemory();
-    for (size_t i = 3; i < image.rgba.size(); i += 4) image.surface_pixels += image.rgba[i] == 255;
-    if (!g.messages.list.empty())
-        throw std::runtime_error("Vulkan validation: " + g.messages.list.front() +
-                                 (g.messages.list.size() > 1 ? " (and " + std::to_string(g.messages.list.size() - 1) + " more)" : ""));
-    return image;
+RenderedImage render_volume(const SolidMesh& mesh, int bands, const VolumeStyle& style, const RenderOptions& o) {
+    check_options(mesh.dim, mesh.num_vertices(), o);
+    if (bands < 1) throw std::invalid_argument("render: an interval volume has one band or more");
+    if (!(style.density > 0) || !std::isfinite(style.density)) throw std::invalid_argument("render: the density must be positive");
+    const View view = view_of(mesh.positions, o.camera, o.width, o.height);
+    // Back to front by the distance of each cell's centroid (ties by index: the same picture on
+    // every run). Exact for cells that do not overlap in depth order otherwise, as the slivers
+    // of one band rarely do; Shirley-Tuchman needs the same order.
+    const size_t ns = mesh.num_simplices();
+    std::vector<float> distance(ns);
+    for (size_t s = 0; s < ns; ++s) {
+        glm::vec3 c(0);
+        for (int k = 0; k < 4; ++k) c += glm::make_vec3(&mesh.positions[mesh.simplices[s * 4 + k] * 3]);
+        distance[s] = glm::length(0.25f * c - view.eye);
+    }
+    std::vector<uint32_t> order(ns);
+    for (size_t s = 0; s < ns; ++s) order[s] = static_cast<uint32_t>(s);
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
+    const float extinction = static_cast<float>(style.density) / view.radius;  // density: optical depth through a bounding radius
+    std::vector<float> cells(ns * 16);
+    for (size_t i = 0; i < ns; ++i) {
+        const size_t s = order[i];
+        for (int k = 0; k < 4; ++k) std::memcpy(&cells[i * 16 + 3 * k], &mesh.positions[mesh.simplices[s * 4 + k] * 3], 3 * sizeof(float));
+        const glm::vec3 rgb = band_colour(mesh.band.empty() ? 0 : mesh.band[s], bands);
+        cells[i * 16 + 12] = rgb.r, cells[i * 16 + 13] = rgb.g, cells[i * 16 + 14] = rgb.b, cells[i * 16 + 15] = extinction;
+    }
+    Offscreen frame(o);
+    const Gpu& g = frame.gpu();
+    const HostBuffer buf(g, cells.size() * sizeof(float), vk::BufferUsageFlagBits::eVertexBuffer);
+    buf.write(cells.data(), cells.size() * sizeof(float));
+    const vk::VertexInputBindingDescription binding(0, 16 * sizeof(float), vk::VertexInputRate::eInstance);
+    std::array<vk::VertexInputAttributeDescription, 5> attributes;
+    for (uint32_t k = 0; k < 4; ++k) attributes[k] = vk::VertexInputAttributeDescription(k, 0, vk::Format::eR32G32B32Sfloat, 12 * k);
+    attributes[4] = vk::VertexInputAttributeDescription(4, 0, vk::Format::eR32G32B32A32Sfloat, 48);
+    // One face a cell a pixel: the back faces go (which side is "back" does not matter: the
+    // fragment integrates the whole chord through the cell either way).
+    const Pipeline pipeline(g, frame.pass(), o.width, o.height, spirv_render_volume_vert, spirv_render_volume_frag,
+                            {.input = vk::PipelineVertexInputStateCreateInfo({}, binding, attributes), .cull = vk::CullModeFlagBits::eBack, .depth = false, .blend = true});
+    const auto& cmd = frame.begin();
+    cmd.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline.pipeline);
+    push_camera(cmd, pipeline, view);
+    if (ns > 0) {
+        cmd.bindVertexBuffers(0, *buf.buffer, vk::DeviceSize(0));
+        cmd.draw(12, static_cast<uint32_t>(ns), 0, 0);
+    }
+    return frame.finish(1);
 }
 
 void write_png(const std::string& path, const RenderedImage& image) {

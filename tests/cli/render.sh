@@ -12,9 +12,15 @@ sphere=(--expr "x^2+y^2+z^2" --dims 81,81,81 --bounds -1:1,-1:1,-1:1 --iso 0.36)
 "$isohull" render "${sphere[@]}" --size 400x300 --camera 30,20,2.8 --png "$dir/sphere.png" --stats --quiet >"$dir/sphere.json"
 "$isohull" render "${sphere[@]}" --size 400x300 --camera 30,20,2.8 --png "$dir/again.png" --quiet
 cmp "$dir/sphere.png" "$dir/again.png"
-moving=(--expr "x^2+y^2+z^2+0.6*t*x*y" --dims 40,40,40,5 --bounds -1:1,-1:1,-1:1,0:1 --iso 0.3)
+moving_field=(--expr "x^2+y^2+z^2+0.6*t*x*y" --dims 40,40,40,5 --bounds -1:1,-1:1,-1:1,0:1)
+moving=("${moving_field[@]}" --iso 0.3)
 "$isohull" render "${moving[@]}" --t 0 --size 200x200 --png "$dir/t0.png" --quiet
 "$isohull" render "${moving[@]}" --t 0.85 --size 200x200 --png "$dir/t085.png" --quiet
+# An interval volume drawn as a volume: two bands of a spherical shell (blue inside, red outside).
+shell_field=(--expr "x^2+y^2+z^2" --dims 48,48,48 --bounds -1:1,-1:1,-1:1)
+shell=("${shell_field[@]}" --levels 0.02,0.05,0.12)
+"$isohull" render "${shell[@]}" --size 240x200 --camera 30,20,2.8 --png "$dir/bands.png" --stats --quiet >"$dir/bands.json"
+"$isohull" render "${shell[@]}" --size 240x200 --camera 30,20,2.8 --density 0.5 --png "$dir/thin.png" --quiet
 /usr/bin/python3 - "$dir" <<'PY'
 import json, math, struct, sys, zlib
 import numpy as np
@@ -74,7 +80,29 @@ a, b = read_png(d + "/t0.png"), read_png(d + "/t085.png")
 for im in (a, b):
     assert np.any(im != im[0, 0], axis=2).mean() > 0.05
 assert np.abs(a - b).sum(axis=2).astype(bool).mean() > 0.02, "the two times look alike"
-print("render: sphere covers %d pixels (%d predicted), centre %.0f rim %.0f; two times differ" % (covered.sum(), want, inner, outer))
+# The shell: covers the outer sphere's disk; red (the outer band) at the rim, where the ray grazes
+# it alone, more blue towards the centre, where it crosses the inner band too; a lower density
+# lets more of the background through.
+sphere_pixels = covered.sum()
+img, thin = read_png(d + "/bands.png"), read_png(d + "/thin.png")
+h, w, _ = img.shape
+covered = np.any(img != background, axis=2)
+stats = json.load(open(d + "/bands.json"))
+assert stats["bands"] == 2 and stats["tetrahedra"] > 0 and abs(covered.sum() - stats["covered_pixels"]) <= 0.01 * stats["covered_pixels"], stats
+r = math.sqrt(0.12)
+D = 2.8 * math.sqrt(3) * r
+disk = math.tan(math.asin(r / D)) / math.tan(math.radians(35) / 2) * h / 2
+assert abs(covered.sum() - math.pi * disk * disk) < 0.06 * math.pi * disk * disk, (covered.sum(), math.pi * disk * disk)
+ys, xs = np.nonzero(covered)
+radius = np.hypot(xs - xs.mean(), ys - ys.mean()) / disk
+def mean_colour(im, sel): return im[ys[sel], xs[sel]].astype(float).mean(axis=0)
+rim, centre = mean_colour(img, (radius > 0.8) & (radius < 0.95)), mean_colour(img, radius < 0.25)
+assert rim[0] > 1.5 * rim[2], rim  # red
+assert centre[2] / centre[0] > 1.3 * rim[2] / rim[0], (centre, rim)  # more blue inside
+def strength(im): return np.abs(im[covered].astype(float) - background).sum(axis=1).mean()
+assert strength(thin) < 0.8 * strength(img), (strength(thin), strength(img))
+print("render: sphere covers %d pixels (%d predicted), centre %.0f rim %.0f; two times differ; bands: rim %s centre %s" %
+      (sphere_pixels, want, inner, outer, rim.round(), centre.round()))
 PY
 # Bad options: one line, exit 1, no image.
 bad() {  # bad PATTERN ARGS...
@@ -95,4 +123,9 @@ bad "--camera 0,0: give AZIMUTH,ELEVATION,DISTANCE" "${sphere[@]}" --camera 0,0
 bad "--iso: give the isovalue" --expr "x^2+y^2+z^2" --dims 8,8,8
 bad "--scale 1,0,1: each factor finite and not 0" "${sphere[@]}" --scale 1,0,1
 bad "--scale 1,2: give SX,SY,SZ" "${sphere[@]}" --scale 1,2
+bad "--iso and --t are for surfaces" "${shell[@]}" --iso 0.1
+bad "interval volumes of 3D volumes are drawn, not of a 4D one" "${moving_field[@]}" --range 0.2:0.4
+bad "--density: a positive number" "${shell[@]}" --density 0
+bad "--range 0.4:0.2: A must be below B" "${shell_field[@]}" --range 0.4:0.2
+bad "give --range A:B or --levels L1,L2,... \(one of them\)" "${shell[@]}" --range 0.1:0.2
 echo "render: bad options refused"

@@ -40,6 +40,18 @@ struct RenderedImage {
 // Vulkan (no device, validation messages).
 RenderedImage render_mesh(const Mesh& mesh, const RenderOptions& options = {});
 
+// How a volume is drawn: each band a colour of one ramp (blue, green, yellow, red over the
+// bands), and light through `density` bounding radii of it dimmed by e^-1 (emission and
+// absorption in each cell, integrated along each pixel's ray).
+struct VolumeStyle {
+    double density = 4;
+};
+
+// A 3D interval volume (tetrahedra, bands 0 .. bands-1) as a volume: its cells sorted back to
+// front by the distance of their centroids, each integrating the pixel's ray through it, over
+// a dark background. surface_pixels counts the pixels it touches at all. Throws as render_mesh.
+RenderedImage render_volume(const SolidMesh& mesh, int bands, const VolumeStyle& style, const RenderOptions& options = {});
+
 // The image as a PNG (RGB), written to a temporary name and renamed.
 void write_png(const std::string& path, const RenderedImage& image);
 
