@@ -74,11 +74,6 @@ std::array<float, 3> parse_scale(const std::string& s) {
     return k;
 }
 
-bool env_flag(const char* name) {
-    const char* v = std::getenv(name);
-    return v && *v && std::string(v) != "0";
-}
-
 // --range / --levels: the 3D volume's interval volume, drawn as a volume.
 void render_interval(const RenderArgs& a, const RenderOptions& options, const std::array<float, 3>& scale) {
     const std::vector<double> levels = parse_levels(a.range, a.levels);
@@ -114,7 +109,7 @@ void run_render(const RenderArgs& a) {
     if (a.png.empty()) throw std::invalid_argument("--png: give the image's file name");
     if (!a.range.empty() || !a.levels.empty()) {
         const auto [width, height] = parse_size(a.size);
-        return render_interval(a, {.width = width, .height = height, .camera = parse_camera(a.camera), .device = a.device, .validation = env_flag("ISOHULL_VULKAN_VALIDATION")},
+        return render_interval(a, {.width = width, .height = height, .camera = parse_camera(a.camera), .device = a.device},
                                parse_scale(a.scale));
     }
     if (a.iso.empty()) throw std::invalid_argument("--iso: give the isovalue");
@@ -149,7 +144,7 @@ void run_render(const RenderArgs& a) {
 
     const auto t_render = std::chrono::steady_clock::now();
     const RenderedImage image =
-        render_mesh(mesh, {.width = width, .height = height, .camera = camera, .device = a.device, .validation = env_flag("ISOHULL_VULKAN_VALIDATION")});
+        render_mesh(mesh, {.width = width, .height = height, .camera = camera, .device = a.device});
     const double render_seconds = seconds_since(t_render);
     if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no image written");
     write_png(a.png, image);
@@ -196,7 +191,9 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--size", args->size, "WxH pixels, 16 to 8192 each")->capture_default_str();
     cmd->add_option("--camera", args->camera, "AZIMUTH,ELEVATION,DISTANCE: degrees, degrees, bounding radii")->capture_default_str();
     cmd->add_option("--scale", args->scale, "SX,SY,SZ: the axes' coordinates multiplied before drawing (default 1,1,1)");
-    cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, pixels covered, seconds");
+    cmd->add_flag("--stats", args->stats,
+                  "print a JSON summary on stdout: dim, vertices, triangles (tetrahedra, bands), width, height, surface_pixels (covered_pixels) and "
+                  "their fraction, extract_seconds, render_seconds, backend, png");
     cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
     cmd->add_option("--threads", args->threads, "threads for reading and extracting")->check(CLI::Range(1, 256))->capture_default_str();
     cmd->add_option("--backend", args->backend, "the extraction's: cpu, vulkan or auto")->capture_default_str();

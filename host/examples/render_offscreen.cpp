@@ -18,6 +18,7 @@
 #include <stb_image_write.h>
 #include <vulkan/vulkan_raii.hpp>
 
+#include <isohull/support/environment.hpp>
 #include <isohull/vulkan/embed.hpp>
 #include "spirv/render_mesh_frag.h"
 #include "spirv/render_mesh_vert.h"
@@ -290,7 +291,7 @@ uint64_t write_png(const BufferWithMemory& readback, uint32_t size, const std::s
 }
 
 int run(const std::string& out, uint32_t size) {
-    const bool validate = std::getenv("ISOHULL_VULKAN_VALIDATION") && std::string(std::getenv("ISOHULL_VULKAN_VALIDATION")) != "0";
+    const bool validate = isohull::env_flag("ISOHULL_VULKAN_VALIDATION");
     const Instance instance(validate);
     const Device d(instance.instance);
 

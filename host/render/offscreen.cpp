@@ -19,6 +19,7 @@
 #include <vulkan/vulkan_raii.hpp>
 
 #include <isohull/support/atomic_write.hpp>
+#include <isohull/support/environment.hpp>
 
 #include "spirv/render_surface_frag.h"
 #include "spirv/render_surface_vert.h"
@@ -257,7 +258,7 @@ void check_options(int dim, size_t vertices, const RenderOptions& o) {
 class Offscreen {
 public:
     explicit Offscreen(const RenderOptions& o)
-        : g_(o.device, o.validation),
+        : g_(o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")),
           w_(o.width),
           h_(o.height),
           readback_(g_, static_cast<vk::DeviceSize>(w_) * h_ * 4, vk::BufferUsageFlagBits::eTransferDst),

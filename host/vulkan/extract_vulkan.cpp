@@ -9,17 +9,13 @@
 #include <vector>
 
 #include <isohull/core/axis_coordinates.hpp>
+#include <isohull/support/environment.hpp>
 
 #include "engine.hpp"
 
 namespace isohull {
 
 namespace {
-
-bool env_flag(const char* name) {
-    const char* v = std::getenv(name);
-    return v && *v && std::string(v) != "0";
-}
 
 // `count` values of type From (the shaders' 32-bit indices) appended to a mesh array.
 template <class From, class Vector>

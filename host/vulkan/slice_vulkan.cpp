@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <isohull/support/environment.hpp>
+
 #include "../slice/cut_cases.hpp"
 #include "../slice/runs.hpp"
 #include "passes.hpp"
@@ -19,11 +21,6 @@
 namespace isohull {
 
 namespace {
-
-bool env_flag(const char* name) {
-    const char* v = std::getenv(name);
-    return v && *v && std::string(v) != "0";
-}
 
 // cut_cases(d) in the 64-byte records shaders/slice.glsl reads.
 std::vector<uint8_t> packed_cases(int d) {

@@ -24,7 +24,7 @@ struct RenderOptions {
     uint32_t width = 800, height = 600;  // 16 to 8192 each
     Camera camera;
     std::string device;       // name substring or index, as VulkanOptions::device; empty: the first
-    bool validation = false;  // the Khronos layer with synchronization validation; a message fails the render
+    bool validation = false;  // the Khronos layer with synchronization validation (also with ISOHULL_VULKAN_VALIDATION=1); a message fails the render
 };
 
 // RGBA, 8 bits a channel, rows from the top.
