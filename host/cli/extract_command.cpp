@@ -109,12 +109,6 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
     std::printf("}\n");
 }
 
-std::string shortest(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
-}
-
 double at_time(const ExtractArgs& a) { return parse_number(a.at_t, "--at-t"); }
 
 // The time axis is the last: refuse a volume without one, or a time outside it, before the
@@ -122,10 +116,7 @@ double at_time(const ExtractArgs& a) { return parse_number(a.at_t, "--at-t"); }
 void check_time_axis(const ExtractArgs& a, const GridShape& grid) {
     const int d = grid.dim;
     if (d < 2) throw std::invalid_argument(std::string(a.frames ? "--frames" : "--at-t") + ": a " + std::to_string(d) + "D volume has no time axis (the last axis, of 2D or more)");
-    if (a.at_t.empty()) return;
-    const double t = snap_to_grid(grid, d - 1, at_time(a)), t0 = grid.coordinate(d - 1, 0), t1 = grid.coordinate(d - 1, grid.size[d - 1] - 1);
-    if (t < std::min(t0, t1) || t > std::max(t0, t1))
-        throw std::invalid_argument("--at-t " + a.at_t + " is outside the time range, " + shortest(t0) + " to " + shortest(t1));
+    if (!a.at_t.empty()) time_on_axis(grid, a.at_t, "--at-t");
 }
 
 // --at-t, --frames: the mesh's time slices written in its place.

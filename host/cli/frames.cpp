@@ -107,6 +107,18 @@ private:
 
 }  // namespace
 
+double time_on_axis(const GridShape& grid, const std::string& text, const std::string& option) {
+    const int d = grid.dim;
+    if (d < 2) throw std::invalid_argument(option + ": a " + std::to_string(d) + "D volume has no time axis (the last axis, of 2D or more)");
+    const double t = snap_to_grid(grid, d - 1, parse_number(text, option)), t0 = grid.coordinate(d - 1, 0), t1 = grid.coordinate(d - 1, grid.size[d - 1] - 1);
+    if (!(t >= std::min(t0, t1) && t <= std::max(t0, t1))) {
+        char range[80];
+        std::snprintf(range, sizeof range, "%.9g to %.9g", t0, t1);
+        throw std::invalid_argument(option + " " + text + " is outside the time range, " + range);
+    }
+    return t;
+}
+
 FramePattern::FramePattern(const std::string& pattern) {
     auto bad = [&](const std::string& why) { return std::invalid_argument("--out '" + pattern + "': " + why); };
     int conversions = 0;

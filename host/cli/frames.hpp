@@ -43,6 +43,11 @@ std::vector<double> frame_times(double first, double last, int64_t n);
 // The times of `--frames n`: evenly spaced over grid's time axis, first to last vertex.
 std::vector<double> frames_over(const GridShape& grid, int64_t n);
 
+// The time `text` of option `option` (--at-t, --t) on grid's last axis, snapped to a stored step
+// within float rounding (snap_to_grid). std::invalid_argument when the grid has no time axis
+// (fewer than 2 axes) or the time is outside it: "OPTION TEXT is outside the time range, T0 to T1".
+double time_on_axis(const GridShape& grid, const std::string& text, const std::string& option);
+
 struct TimeSlice {
     double t = 0;  // as asked for; the slice is at index_time of it, in slicing_grid
     std::string file;

@@ -105,13 +105,7 @@ void run_interval(const IntervalArgs& a) {
     const auto n = static_cast<int64_t>(r.levels.size());
     std::optional<double> at_t;
     if (!a.at_t.empty()) {
-        if (d < 2) throw std::invalid_argument("--at-t: a " + std::to_string(d) + "D volume has no time axis (the last axis, of 2D or more)");
-        const double t = snap_to_grid(volume.shape, d - 1, parse_number(a.at_t, "--at-t"));
-        const double t0 = volume.shape.coordinate(d - 1, 0), t1 = volume.shape.coordinate(d - 1, volume.shape.size[d - 1] - 1);
-        char range[80];
-        std::snprintf(range, sizeof range, "%.9g to %.9g", t0, t1);
-        if (!(t >= std::min(t0, t1) && t <= std::max(t0, t1))) throw std::invalid_argument("--at-t " + a.at_t + " is outside the time range, " + range);
-        at_t = t;
+        at_t = time_on_axis(volume.shape, a.at_t, "--at-t");
     }
     if (!a.out.empty()) check_solid_mesh_output(a.out, at_t ? d - 1 : d);
 

@@ -16,6 +16,7 @@
 #include <isohull/render/render.hpp>
 #include <isohull/slice/slice.hpp>
 
+#include "frames.hpp"
 #include "input.hpp"
 #include "interval_command.hpp"
 #include "parse.hpp"
@@ -129,10 +130,7 @@ void run_render(const RenderArgs& a) {
     ScalarField field = volume.field();
     double index = 0;
     if (d == 4) {
-        const double t = snap_to_grid(volume.shape, 3, parse_number(a.t, "--t")), t0 = volume.shape.coordinate(3, 0),
-                     t1 = volume.shape.coordinate(3, volume.shape.size[3] - 1);
-        if (!(t >= std::min(t0, t1) && t <= std::max(t0, t1)))
-            throw std::invalid_argument("--t " + a.t + " is outside the time range, " + std::to_string(t0) + " to " + std::to_string(t1));
+        const double t = time_on_axis(volume.shape, a.t, "--t");
         field.shape = slicing_grid(volume.shape, std::vector<double>{t});
         index = field.shape.origin[3] + index_time(volume.shape, t);
     }
