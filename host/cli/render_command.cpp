@@ -75,6 +75,24 @@ std::array<float, 3> parse_scale(const std::string& s) {
     return k;
 }
 
+// What both kinds of picture share: the extractor, the axes' scale, and the image written only
+// if the input stayed whole.
+Extractor make_extractor(const RenderArgs& a) {
+    ExtractorOptions options = backend_options(a.backend, a.device);
+    options.cpu.threads = a.threads;
+    return Extractor(options);
+}
+
+template <class Positions>
+void scale_axes(Positions& positions, const std::array<float, 3>& scale) {
+    for (size_t i = 0; i < positions.size(); ++i) positions[i] *= scale[i % 3];
+}
+
+void write_image(const RenderArgs& a, const Volume& volume, const RenderedImage& image) {
+    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no image written");
+    write_png(a.png, image);
+}
+
 // --range / --levels: the 3D volume's interval volume, drawn as a volume.
 void render_interval(const RenderArgs& a, const RenderOptions& options, const std::array<float, 3>& scale) {
     const std::vector<double> levels = parse_levels(a.range, a.levels);
@@ -82,18 +100,15 @@ void render_interval(const RenderArgs& a, const RenderOptions& options, const st
     if (!a.iso.empty() || !a.t.empty()) throw std::invalid_argument("render: --range or --levels draws an interval volume; --iso and --t are for surfaces");
     const Volume volume = load_volume(a.in, a.threads, a.quiet);
     if (volume.shape.dim != 3) throw std::invalid_argument("render: interval volumes of 3D volumes are drawn, not of a " + std::to_string(volume.shape.dim) + "D one");
-    ExtractorOptions eo = backend_options(a.backend, a.device);
-    eo.cpu.threads = a.threads;
-    Extractor extractor(eo);
+    Extractor extractor = make_extractor(a);
     const auto t_extract = std::chrono::steady_clock::now();
     SolidMesh mesh = interval_volume(extractor, volume.field(), levels, {.threads = a.threads});
     const double extract_seconds = seconds_since(t_extract);
-    for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] *= scale[i % 3];
+    scale_axes(mesh.positions, scale);
     const auto t_render = std::chrono::steady_clock::now();
     const RenderedImage image = render_volume(mesh, static_cast<int>(levels.size()) - 1, {.density = a.density}, options);
     const double render_seconds = seconds_since(t_render);
-    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no image written");
-    write_png(a.png, image);
+    write_image(a, volume, image);
     const double fraction = static_cast<double>(image.surface_pixels) / (static_cast<double>(options.width) * options.height);
     if (a.stats)
         std::printf("{\"dim\":3,\"vertices\":%zu,\"tetrahedra\":%zu,\"bands\":%zu,\"width\":%u,\"height\":%u,\"covered_pixels\":%llu,\"covered_fraction\":%.6f,"
@@ -105,28 +120,18 @@ void render_interval(const RenderArgs& a, const RenderOptions& options, const st
                      a.png.c_str());
 }
 
-void run_render(const RenderArgs& a) {
-    check_one_input(a.in);
-    if (a.png.empty()) throw std::invalid_argument("--png: give the image's file name");
-    if (!a.range.empty() || !a.levels.empty()) {
-        const auto [width, height] = parse_size(a.size);
-        return render_interval(a, {.width = width, .height = height, .camera = parse_camera(a.camera), .device = a.device},
-                               parse_scale(a.scale));
-    }
+// --iso: the isosurface, of a 3D volume or of a 4D one at --t.
+void render_surface(const RenderArgs& a, const RenderOptions& options, const std::array<float, 3>& scale) {
     if (a.iso.empty()) throw std::invalid_argument("--iso: give the isovalue");
     const double iso = parse_number(a.iso, "--iso");
-    const auto [width, height] = parse_size(a.size);
-    const Camera camera = parse_camera(a.camera);
-    const std::array<float, 3> scale = parse_scale(a.scale);
+    const uint32_t width = options.width, height = options.height;
     const Volume volume = load_volume(a.in, a.threads, a.quiet);
     const int d = volume.shape.dim;
     if (d != 3 && d != 4) throw std::invalid_argument("render: a 3D volume, or a 4D one with --t, not a " + std::to_string(d) + "D one");
     if (d == 4 && a.t.empty()) throw std::invalid_argument("render: a 4D volume is drawn at one time: give --t T (the last axis's coordinate)");
     if (d == 3 && !a.t.empty()) throw std::invalid_argument("--t is for 4D volumes (time the last axis); this one is 3D");
 
-    ExtractorOptions options = backend_options(a.backend, a.device);
-    options.cpu.threads = a.threads;
-    Extractor extractor(options);
+    Extractor extractor = make_extractor(a);
     ScalarField field = volume.field();
     double index = 0;
     if (d == 4) {
@@ -138,14 +143,11 @@ void run_render(const RenderArgs& a) {
     Mesh mesh = extractor.extract(field, {.isovalue = iso});
     if (d == 4) mesh = slice_time(mesh, field.shape, layer_offsets(mesh, field.shape), index);
     const double extract_seconds = seconds_since(t_extract);
-    for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] *= scale[i % 3];
-
+    scale_axes(mesh.positions, scale);
     const auto t_render = std::chrono::steady_clock::now();
-    const RenderedImage image =
-        render_mesh(mesh, {.width = width, .height = height, .camera = camera, .device = a.device});
+    const RenderedImage image = render_mesh(mesh, options);
     const double render_seconds = seconds_since(t_render);
-    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no image written");
-    write_png(a.png, image);
+    write_image(a, volume, image);
     const double fraction = static_cast<double>(image.surface_pixels) / (static_cast<double>(width) * height);
     if (a.stats)
         std::printf("{\"dim\":%d,\"vertices\":%zu,\"triangles\":%zu,\"width\":%u,\"height\":%u,\"surface_pixels\":%llu,\"surface_fraction\":%.6f,"
@@ -155,6 +157,16 @@ void run_render(const RenderArgs& a) {
     else if (!a.quiet)
         std::fprintf(stderr, "isohull: %zu triangles drawn at %ux%u (%.1f%% of the image) -> %s\n", mesh.num_simplices(), width, height, 100 * fraction,
                      a.png.c_str());
+}
+
+void run_render(const RenderArgs& a) {
+    check_one_input(a.in);
+    if (a.png.empty()) throw std::invalid_argument("--png: give the image's file name");
+    const auto [width, height] = parse_size(a.size);
+    const RenderOptions options{.width = width, .height = height, .camera = parse_camera(a.camera), .device = a.device};
+    const std::array<float, 3> scale = parse_scale(a.scale);
+    if (!a.range.empty() || !a.levels.empty()) render_interval(a, options, scale);
+    else render_surface(a, options, scale);
 }
 
 }  // namespace
