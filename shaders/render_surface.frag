@@ -11,7 +11,8 @@ layout(location = 0) out vec4 color;
 
 void main() {
     const vec3 to_eye = normalize(camera.eye.xyz - world);
-    vec3 n = normalize(world_normal);
+    // A vertex of degenerate triangles only has no normal: it faces the camera.
+    vec3 n = dot(world_normal, world_normal) > 0.0 ? normalize(world_normal) : to_eye;
     if (dot(n, to_eye) < 0.0) n = -n;
     const float diffuse = max(dot(n, to_eye), 0.0);
     const float specular = pow(diffuse, 40.0);

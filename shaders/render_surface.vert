@@ -1,7 +1,8 @@
 #version 450
-// host/render/offscreen.cpp: a surface with per-vertex normals, seen by one camera.
+// host/render/scene.cpp: a surface with per-vertex normals (render_normals.comp's fixed-point
+// sums), seen by one camera.
 layout(location = 0) in vec3 position;
-layout(location = 1) in vec3 normal;
+layout(location = 1) in ivec3 normal;
 layout(push_constant) uniform Camera {
     mat4 view_projection;
     vec4 eye;  // xyz: the camera's position (the headlight)
@@ -11,6 +12,6 @@ layout(location = 1) out vec3 world_normal;
 
 void main() {
     world = position;
-    world_normal = normal;
+    world_normal = vec3(normal);
     gl_Position = camera.view_projection * vec4(position, 1.0);
 }

@@ -1,5 +1,5 @@
 #version 450
-// host/render/offscreen.cpp, volumes: one instance a tetrahedron (its corners and its band's
+// host/render/scene.cpp (volume_pipeline): one instance a tetrahedron (its corners and its band's
 // colour and extinction), drawn as its 4 faces, each wound outwards so that the front faces
 // alone are kept (one fragment a tetrahedron a pixel, which integrates the ray through it).
 layout(location = 0) in vec3 c0;

@@ -6,7 +6,7 @@ add_executable(isohull main.cpp input.cpp extract_command.cpp frames.cpp interva
 target_link_libraries(isohull PRIVATE isohull_extractor isohull_interval isohull_io isohull_slice isohull_validate CLI11::CLI11)
 set_target_properties(isohull PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
 if(TARGET isohull_render)
-  target_sources(isohull PRIVATE render_command.cpp)
+  target_sources(isohull PRIVATE render_command.cpp picture_options.cpp)
   target_link_libraries(isohull PRIVATE isohull_render)
   target_compile_definitions(isohull PRIVATE ISOHULL_HAVE_RENDER=1)
 endif()

@@ -20,6 +20,7 @@
 #include "input.hpp"
 #include "interval_command.hpp"
 #include "parse.hpp"
+#include "picture_options.hpp"
 #include "timing.hpp"
 
 namespace isohull::cli {
@@ -28,52 +29,12 @@ namespace {
 
 struct RenderArgs {
     InputArgs in;
-    std::string iso, t, png, size = "800x600", camera = "35,25,2.8", scale, range, levels;
+    std::string iso, t, png, size = "800x600", camera = "35,25,2.8", scale, range, levels, frame = "surface";
     double density = 4;
     bool stats = false, quiet = false;
     std::string backend = "auto", device;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
-
-// WxH, each 16 to 8192.
-std::pair<uint32_t, uint32_t> parse_size(const std::string& s) {
-    const size_t x = s.find('x');
-    auto side = [&](const std::string& part) {
-        const double v = parse_number(part, "--size");
-        if (!(v >= 16 && v <= 8192 && v == static_cast<double>(static_cast<int64_t>(v))))
-            throw std::invalid_argument("--size " + s + ": give WxH, each a whole number of pixels from 16 to 8192");
-        return static_cast<uint32_t>(v);
-    };
-    if (x == std::string::npos) throw std::invalid_argument("--size " + s + ": give WxH, for example 800x600");
-    return {side(s.substr(0, x)), side(s.substr(x + 1))};
-}
-
-Camera parse_camera(const std::string& s) {
-    std::vector<double> v;
-    size_t at = 0;
-    for (size_t comma; (comma = s.find(',', at)) != std::string::npos; at = comma + 1) v.push_back(parse_number(s.substr(at, comma - at), "--camera"));
-    v.push_back(parse_number(s.substr(at), "--camera"));
-    if (v.size() != 3) throw std::invalid_argument("--camera " + s + ": give AZIMUTH,ELEVATION,DISTANCE (degrees, degrees, bounding radii)");
-    if (!(v[2] > 1)) throw std::invalid_argument("--camera " + s + ": the distance is in radii of the surface's bounding sphere, more than 1");
-    return {.azimuth = v[0], .elevation = v[1], .distance = v[2]};
-}
-
-// --scale SX,SY,SZ: each axis's coordinates multiplied (depth in metres beside degrees).
-std::array<float, 3> parse_scale(const std::string& s) {
-    std::array<float, 3> k{1, 1, 1};
-    if (s.empty()) return k;
-    size_t at = 0;
-    for (int a = 0; a < 3; ++a) {
-        const size_t comma = a < 2 ? s.find(',', at) : s.size();
-        if (comma == std::string::npos) throw std::invalid_argument("--scale " + s + ": give SX,SY,SZ");
-        const double v = parse_number(s.substr(at, comma - at), "--scale");
-        if (!(v != 0 && std::isfinite(v))) throw std::invalid_argument("--scale " + s + ": each factor finite and not 0");
-        k[static_cast<size_t>(a)] = static_cast<float>(v);
-        at = comma + 1;
-    }
-    if (at <= s.size()) throw std::invalid_argument("--scale " + s + ": give SX,SY,SZ");
-    return k;
-}
 
 // What both kinds of picture share: the extractor, the axes' scale, and the image written only
 // if the input stayed whole.
@@ -93,6 +54,13 @@ void write_image(const RenderArgs& a, const Volume& volume, const RenderedImage&
     write_png(a.png, image);
 }
 
+// --frame grid: the camera frames the grid's box, as the viewer does.
+RenderOptions framed(const RenderArgs& a, const RenderOptions& options, const GridShape& grid, const std::array<float, 3>& scale) {
+    RenderOptions o = options;
+    if (a.frame == "grid") o.frame = grid_frame(grid, scale);
+    return o;
+}
+
 // --range / --levels: the 3D volume's interval volume, drawn as a volume.
 void render_interval(const RenderArgs& a, const RenderOptions& options, const std::array<float, 3>& scale) {
     const std::vector<double> levels = parse_levels(a.range, a.levels);
@@ -106,7 +74,7 @@ void render_interval(const RenderArgs& a, const RenderOptions& options, const st
     const double extract_seconds = seconds_since(t_extract);
     scale_axes(mesh.positions, scale);
     const auto t_render = std::chrono::steady_clock::now();
-    const RenderedImage image = render_volume(mesh, static_cast<int>(levels.size()) - 1, {.density = a.density}, options);
+    const RenderedImage image = render_volume(mesh, static_cast<int>(levels.size()) - 1, {.density = a.density}, framed(a, options, volume.shape, scale));
     const double render_seconds = seconds_since(t_render);
     write_image(a, volume, image);
     const double fraction = static_cast<double>(image.surface_pixels) / (static_cast<double>(options.width) * options.height);
@@ -145,7 +113,9 @@ void render_surface(const RenderArgs& a, const RenderOptions& options, const std
     const double extract_seconds = seconds_since(t_extract);
     scale_axes(mesh.positions, scale);
     const auto t_render = std::chrono::steady_clock::now();
-    const RenderedImage image = render_mesh(mesh, options);
+    RenderOptions o = framed(a, options, volume.shape, scale);
+    o.cell_diagonal = cell_diagonal(volume.shape, scale);  // as the viewer's: the same normals
+    const RenderedImage image = render_mesh(mesh, o);
     const double render_seconds = seconds_since(t_render);
     write_image(a, volume, image);
     const double fraction = static_cast<double>(image.surface_pixels) / (static_cast<double>(width) * height);
@@ -162,6 +132,7 @@ void render_surface(const RenderArgs& a, const RenderOptions& options, const std
 void run_render(const RenderArgs& a) {
     check_one_input(a.in);
     if (a.png.empty()) throw std::invalid_argument("--png: give the image's file name");
+    if (a.frame != "surface" && a.frame != "grid") throw std::invalid_argument("--frame " + a.frame + ": surface or grid");
     const auto [width, height] = parse_size(a.size);
     const RenderOptions options{.width = width, .height = height, .camera = parse_camera(a.camera), .device = a.device};
     const std::array<float, 3> scale = parse_scale(a.scale);
@@ -178,8 +149,9 @@ void add_render_command(CLI::App& app) {
         "\nThe isosurface at --iso (extracted on --backend), lit by a headlight and shaded by its\n"
         "vertex normals, drawn with Vulkan on the first device with graphics (lavapipe included, so\n"
         "it runs headless) and written as a PNG. The camera looks at the centre of the surface's\n"
-        "bounding box, z up, from --camera AZIMUTH,ELEVATION,DISTANCE (degrees from +x towards +y,\n"
-        "degrees above the xy plane, radii of the bounding sphere), a 35-degree perspective. A 4D\n"
+        "bounding box (--frame grid: the grid's, as isohull view does), z up, from --camera\n"
+        "AZIMUTH,ELEVATION,DISTANCE (degrees from +x towards +y, degrees above the xy plane, radii\n"
+        "of the bounding sphere), a 35-degree perspective. A 4D\n"
         "volume (time the last axis) is drawn at --t T, between stored steps too (its time slice).\n"
         "With --range A:B or --levels L1,..,Ln a 3D volume's interval volume is drawn as a volume\n"
         "instead: its tetrahedra sorted back to front, each integrating the ray through it, each\n"
@@ -200,6 +172,7 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--t", args->t, "4D: the time to draw (the last axis's coordinate)");
     cmd->add_option("--size", args->size, "WxH pixels, 16 to 8192 each")->capture_default_str();
     cmd->add_option("--camera", args->camera, "AZIMUTH,ELEVATION,DISTANCE: degrees, degrees, bounding radii")->capture_default_str();
+    cmd->add_option("--frame", args->frame, "what the camera frames: surface (its bounding box) or grid (the grid's box, as isohull view)")->capture_default_str();
     cmd->add_option("--scale", args->scale, "SX,SY,SZ: the axes' coordinates multiplied before drawing (default 1,1,1)");
     cmd->add_flag("--stats", args->stats,
                   "print a JSON summary on stdout: dim, vertices, triangles (tetrahedra, bands), width, height, surface_pixels (covered_pixels) and "

@@ -9,7 +9,9 @@ isohull_shader(render_surface_vert render_surface.vert)
 isohull_shader(render_surface_frag render_surface.frag)
 isohull_shader(render_volume_vert render_volume.vert)
 isohull_shader(render_volume_frag render_volume.frag)
-add_library(isohull_render STATIC offscreen.cpp ${spirv_dir}/render_surface_vert.h ${spirv_dir}/render_surface_frag.h ${spirv_dir}/render_volume_vert.h
+isohull_shader(render_normals_comp render_normals.comp)
+add_library(isohull_render STATIC offscreen.cpp scene.cpp ${spirv_dir}/render_normals_comp.h ${spirv_dir}/render_surface_vert.h ${spirv_dir}/render_surface_frag.h ${spirv_dir}/render_volume_vert.h
                                   ${spirv_dir}/render_volume_frag.h)
-target_include_directories(isohull_render PUBLIC ${public_include} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(isohull_render PUBLIC isohull_core PRIVATE Vulkan::Headers PkgConfig::STB glm::glm ${CMAKE_DL_LIBS})
+# The viewer (host/view) draws through scene.hpp: it sees this folder and its SPIR-V.
+target_include_directories(isohull_render PUBLIC ${public_include} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(isohull_render PUBLIC isohull_core Vulkan::Headers glm::glm PRIVATE PkgConfig::STB ${CMAKE_DL_LIBS})

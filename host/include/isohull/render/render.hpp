@@ -4,7 +4,9 @@
 // can be had without the other.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -25,6 +27,13 @@ struct RenderOptions {
     Camera camera;
     std::string device;       // name substring or index, as VulkanOptions::device; empty: the first
     bool validation = false;  // the Khronos layer with synchronization validation (also with ISOHULL_VULKAN_VALIDATION=1); a message fails the render
+    // The box the camera frames, {lo x, y, z, hi x, y, z}; none: the mesh's bounding box. The
+    // viewer frames the grid's box, which stays put while the isovalue changes.
+    std::optional<std::array<double, 6>> frame;
+    // Surfaces: an upper bound of the triangles' edges, the unit of the normals' fixed-point
+    // weights (the grid cell's diagonal; 0: the mesh's longest edge). The viewer gives the
+    // cell's, so that both draw the same normals.
+    double cell_diagonal = 0;
 };
 
 // RGBA, 8 bits a channel, rows from the top.
@@ -35,7 +44,7 @@ struct RenderedImage {
 };
 
 // The mesh (3D triangles) lit by a headlight, shaded by per-vertex normals (the triangles'
-// area-weighted normals, both sides lit alike) on a dark background. Throws
+// area-weighted normals, summed on the GPU; both sides lit alike) on a dark background. Throws
 // std::invalid_argument for a mesh that is not 3D or bad options, std::runtime_error for
 // Vulkan (no device, validation messages).
 RenderedImage render_mesh(const Mesh& mesh, const RenderOptions& options = {});
@@ -51,6 +60,12 @@ struct VolumeStyle {
 // front by the distance of their centroids, each integrating the pixel's ray through it, over
 // a dark background. surface_pixels counts the pixels it touches at all. Throws as render_mesh.
 RenderedImage render_volume(const SolidMesh& mesh, int bands, const VolumeStyle& style, const RenderOptions& options = {});
+
+// The first three axes of a grid as the renderers see them, each axis's coordinates multiplied
+// by its scale: the box of its vertices (RenderOptions::frame) and its cells' longest diagonal
+// (RenderOptions::cell_diagonal).
+std::array<double, 6> grid_frame(const GridShape& grid, const std::array<float, 3>& scale = {1, 1, 1});
+double cell_diagonal(const GridShape& grid, const std::array<float, 3>& scale = {1, 1, 1});
 
 // The image as a PNG (RGB), written to a temporary name and renamed.
 void write_png(const std::string& path, const RenderedImage& image);
