@@ -17,6 +17,9 @@
 #include "slice_command.hpp"
 #include "step.hpp"
 #include "table_command.hpp"
+#ifdef ISOHULL_HAVE_VIEW
+#include "view_command.hpp"
+#endif
 
 namespace {
 
@@ -50,6 +53,9 @@ int main(int argc, char** argv) {
 #endif
     isohull::cli::add_slice_command(app);
     isohull::cli::add_table_commands(app);
+#ifdef ISOHULL_HAVE_VIEW
+    isohull::cli::add_view_command(app);
+#endif
     app.add_option_function<std::string>(
            "--max-memory",
            [](const std::string& size) {

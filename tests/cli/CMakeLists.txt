@@ -88,6 +88,14 @@ if(TARGET isohull_render)
   add_test(NAME cli.render COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render.sh ${cli} ${work}/render)
   set_tests_properties(cli.render PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
 endif()
+# isohull view in a window on Xvfb (Debian's xvfb; xdotool for real input), under validation.
+find_program(XVFB_RUN xvfb-run)
+if(TARGET isohull_view AND XVFB_RUN)
+  add_test(NAME cli.view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view.sh ${cli} ${work}/view)
+  set_tests_properties(cli.view PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+elseif(TARGET isohull_view)
+  message(WARNING "xvfb-run not found (Debian: xvfb): cli.view is not registered")
+endif()
 # A grid past 2^31 cells (1300^3 u8, 2.2 GB written to the work folder and removed; about 30 s
 # and 5 GB of memory), its counts worked out by hand.
 add_test(NAME cli.big_grid COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/big_grid.sh ${cli} ${work}/big_grid)
