@@ -21,7 +21,7 @@ struct ViewArgs {
     InputArgs in;
     std::string iso, t, size = "960x720", camera = "35,25,2.8", scale, range, levels, script, screenshots = "isohull-view-";
     double density = 4;
-    bool stats = false, quiet = false;
+    bool stats = false, quiet = false, headless = false;
     std::string backend = "auto", device;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
@@ -49,6 +49,7 @@ void run_view(const ViewArgs& a) {
     o.script = a.script;
     o.screenshot_prefix = a.screenshots;
     o.stats = a.stats;
+    o.headless = a.headless;
     o.quiet = a.quiet;
     view::parse_script(o.script);  // a bad script is an error before anything is read
     const Volume volume_data = load_volume(a.in, a.threads, a.quiet);
@@ -64,9 +65,11 @@ void add_view_command(CLI::App& app) {
     cmd->footer(
         "\nA window (GLFW, an X display) drawing the isosurface with Vulkan as isohull render draws\n"
         "it. A 3D surface is re-extracted on the window's GPU for each isovalue, straight into the\n"
-        "buffers drawn; a 4D volume (time the last axis) is extracted once an isovalue and sliced at\n"
-        "the time shown, between stored steps too; --range or --levels shows a 3D volume's interval\n"
-        "volume as a volume, each band a colour, with its levels, density and bands in the panel.\n"
+        "buffers drawn (on lavapipe only with --backend vulkan: its CPU extractor is faster); a 4D\n"
+        "volume (time the last axis) is extracted once an isovalue and sliced at the time shown,\n"
+        "between stored steps too; --range or --levels shows a 3D volume's interval volume as a\n"
+        "volume, each band a colour, with its levels, density and bands in the panel. --headless\n"
+        "draws offscreen with no display, the script its input and its screenshots its output.\n"
         "Mouse: drag to orbit, right or middle drag to pan, the wheel to zoom. Keys: Up/Down the\n"
         "isovalue by 1/200 of the data's range (Page Up/Down by 1/20), Left/Right the time, Space\n"
         "play/pause, S a screenshot (PREFIX0001.png, without the panel: the picture isohull render\n"
@@ -93,10 +96,14 @@ void add_view_command(CLI::App& app) {
     cmd->add_option("--scale", args->scale, "SX,SY,SZ: the axes' coordinates multiplied before drawing (default 1,1,1)");
     cmd->add_option("--script", args->script, "commands run one a frame (above)");
     cmd->add_option("--screenshots", args->screenshots, "key S writes PREFIX0001.png, PREFIX0002.png, ...")->capture_default_str();
+    cmd->add_flag("--headless", args->headless,
+                  "no window or display: frames drawn offscreen, --script all the input (its screenshots the output), its end the close");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout at the end: frames, seconds, fps, extractions, last_extract_ms, device, final (the state)");
     cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
     cmd->add_option("--threads", args->threads, "threads for reading and extracting")->check(CLI::Range(1, 256))->capture_default_str();
-    cmd->add_option("--backend", args->backend, "the extraction's: auto or vulkan (3D surfaces on the window's GPU), cpu")->capture_default_str();
+    cmd->add_option("--backend", args->backend,
+                    "the extraction's: vulkan (3D surfaces on the window's GPU, into the buffers drawn), cpu, or auto (vulkan on a GPU, cpu on lavapipe)")
+        ->capture_default_str();
     cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name (extraction and drawing)");
     cmd->callback([args] { run_view(*args); });
 }

@@ -38,8 +38,9 @@ bool has_embedding_features(const vk::raii::PhysicalDevice& physical) {
 
 }  // namespace
 
-Gpu::Gpu(const Window& window, const std::string& wanted, bool validate) : vulkan("isohull-view", validate, Window::instance_extensions()) {
-    surface = window.surface(vulkan.instance);
+Gpu::Gpu(const Window* window, const std::string& wanted, bool validate)
+    : vulkan("isohull-view", validate, window ? Window::instance_extensions() : std::vector<const char*>{}) {
+    if (window) surface = window->surface(vulkan.instance);
     vk::raii::PhysicalDevices devices(vulkan.instance);
     std::string names;
     for (size_t i = 0; i < devices.size() && !*physical; ++i) {
@@ -49,7 +50,7 @@ Gpu::Gpu(const Window& window, const std::string& wanted, bool validate) : vulka
         const auto families = devices[i].getQueueFamilyProperties();
         for (uint32_t f = 0; f < families.size(); ++f) {
             const vk::QueueFlags flags = families[f].queueFlags;
-            if ((flags & vk::QueueFlagBits::eGraphics) && (flags & vk::QueueFlagBits::eCompute) && devices[i].getSurfaceSupportKHR(f, *surface)) {
+            if ((flags & vk::QueueFlagBits::eGraphics) && (flags & vk::QueueFlagBits::eCompute) && (!window || devices[i].getSurfaceSupportKHR(f, *surface))) {
                 physical = std::move(devices[i]);
                 family = f;
                 name = n;
@@ -58,9 +59,11 @@ Gpu::Gpu(const Window& window, const std::string& wanted, bool validate) : vulka
         }
     }
     if (!*physical)
-        throw std::runtime_error("no Vulkan device that can draw into the window" + (wanted.empty() ? "" : " matches '" + wanted + "'") + " (devices: " + names + ")");
-    format = pick_surface_format(physical, surface);
+        throw std::runtime_error(std::string(window ? "no Vulkan device that can draw into the window" : "no Vulkan device with graphics") +
+                                 (wanted.empty() ? "" : " matches '" + wanted + "'") + " (devices: " + names + ")");
+    format = window ? pick_surface_format(physical, surface) : vk::Format::eR8G8B8A8Unorm;
     can_embed = has_embedding_features(physical);
+    is_cpu = physical.getProperties().deviceType == vk::PhysicalDeviceType::eCpu;
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     VkPhysicalDeviceVulkan11Features features11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES};
     VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
@@ -72,7 +75,8 @@ Gpu::Gpu(const Window& window, const std::string& wanted, bool validate) : vulka
     const float priority = 1;
     const vk::DeviceQueueCreateInfo queue_info({}, family, 1, &priority);
     const char* swapchain = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
-    vk::DeviceCreateInfo info({}, queue_info, {}, swapchain);
+    vk::DeviceCreateInfo info({}, queue_info, {}, {});
+    if (window) info.setPEnabledExtensionNames(swapchain);
     info.pNext = can_embed ? &features : nullptr;
     device = vk::raii::Device(physical, info);
     queue = device.getQueue(family, 0);

@@ -20,13 +20,15 @@ struct Gpu {
     uint32_t family = 0;
     vk::raii::Device device{nullptr};
     vk::raii::Queue queue{nullptr};
-    vk::Format format = vk::Format::eUndefined;  // the swapchain's
+    vk::Format format = vk::Format::eUndefined;  // the swapchain's (headless: R8G8B8A8, the offscreen renderer's)
     bool can_embed = false;                      // the features VulkanEmbeddedExtractor needs are on
+    bool is_cpu = false;                         // a CPU implementation (lavapipe): the CPU extracts faster
     std::string name;
 
     // The first device (or the one named: index or name substring) that can present to the
-    // window. Throws std::runtime_error naming the devices when none can.
-    Gpu(const Window& window, const std::string& wanted, bool validate);
+    // window (no window: with graphics and compute). Throws std::runtime_error naming the
+    // devices when none can.
+    Gpu(const Window* window, const std::string& wanted, bool validate);
 
     render::Buffer host_buffer(vk::DeviceSize bytes, vk::BufferUsageFlags usage) const;
     render::Buffer device_buffer(vk::DeviceSize bytes, vk::BufferUsageFlags usage) const;

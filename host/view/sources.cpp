@@ -26,7 +26,9 @@ Sources::Sources(const ScalarField& field, const ViewOptions& o, const Gpu& gpu)
     if (!o.levels.empty() && d != 3) throw std::invalid_argument("view: interval volumes of 3D fields are drawn, not of a " + std::to_string(d) + "D one");
     if (d != 3 && d != 4) throw std::invalid_argument("view: a 3D field, or a 4D one with time its last axis, not a " + std::to_string(d) + "D one");
     const bool unscaled = o.scale == std::array<float, 3>{1, 1, 1};
-    if (d == 3 && o.levels.empty() && gpu.can_embed && o.extractor.backend != Backend::cpu && unscaled && !needs_world_finish(field.shape)) {
+    // Backend::automatic as the Extractor reads it: the GPU where it is one, not lavapipe.
+    const bool gpu_wanted = o.extractor.backend == Backend::vulkan || (o.extractor.backend == Backend::automatic && !gpu.is_cpu);
+    if (d == 3 && o.levels.empty() && gpu.can_embed && gpu_wanted && unscaled && !needs_world_finish(field.shape)) {
         embedded_ = std::make_unique<VulkanEmbeddedExtractor>(
             VulkanDeviceHandles{*gpu.vulkan.instance, *gpu.physical, *gpu.device, gpu.family, *gpu.queue});
         try {  // the first isovalue's classification: whether the grid fits one pass

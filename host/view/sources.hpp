@@ -1,12 +1,12 @@
 // Where the viewer's geometry comes from, remade when the controls change it:
-//  - a 3D surface on a grid the embedding API takes: VulkanEmbeddedExtractor on the viewer's
-//    device, classifying between frames and generating inside the frame's command buffer,
+//  - a 3D surface on a grid the embedding API takes, on a GPU (or lavapipe with --backend
+//    vulkan): VulkanEmbeddedExtractor on the viewer's device, classifying between frames and generating inside the frame's command buffer,
 //    straight into the buffers drawn (no copy through the host);
 //  - a 4D field: extracted once an isovalue (the Extractor's backend), sliced at t by a
 //    TimeSlicer for each time shown, the slice uploaded;
 //  - an interval volume (levels): interval_volume, drawn as a volume;
 //  - any other 3D surface (axis coordinates, a --scale, a grid too large for one pass,
-//    --backend cpu): the Extractor's mesh, uploaded.
+//    --backend cpu, lavapipe): the Extractor's mesh, uploaded.
 #pragma once
 
 #include <cstdint>

@@ -97,22 +97,26 @@ public:
         : o_(o),
           script_(parse_script(o.script)),
           c_(initial_controls(field, o)),
-          window_(o.width, o.height, "isohull view"),
-          gpu_(window_, o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")),
-          pass_(make_render_pass(gpu_.device, gpu_.format, vk::ImageLayout::ePresentSrcKHR)),
+          window_(o.headless ? std::nullopt : std::make_optional<Window>(o.width, o.height, "isohull view")),
+          gpu_(window_ ? &*window_ : nullptr, o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION")),
+          final_layout_(window_ ? vk::ImageLayout::ePresentSrcKHR : vk::ImageLayout::eTransferSrcOptimal),
+          pass_(make_render_pass(gpu_.device, gpu_.format, final_layout_)),
           surface_pipeline_(surface_pipeline(gpu_.device, pass_)),
           volume_pipeline_(volume_pipeline(gpu_.device, pass_)),
           normals_(gpu_.device),
           frame_(frame_box(RenderOptions{.frame = grid_frame(field.shape, o.scale)}, {})),
           diagonal_(cell_diagonal(field.shape, o.scale)),
-          swapchain_(make_swapchain(gpu_.physical, gpu_.device, gpu_.surface, gpu_.format, window_.framebuffer_size(), pass_, nullptr)),
+          size_(o.width, o.height),
+          swapchain_(make_target(nullptr)),
           pool_(gpu_.device, vk::CommandPoolCreateInfo(vk::CommandPoolCreateFlagBits::eResetCommandBuffer, gpu_.family)),
           commands_(gpu_.device, vk::CommandBufferAllocateInfo(*pool_, vk::CommandBufferLevel::ePrimary, 1)),
           acquired_(gpu_.device, vk::SemaphoreCreateInfo()),
           fence_(gpu_.device, vk::FenceCreateInfo()),
           sources_(field, o_, gpu_) {
-        install_input();
-        panel_ = std::make_unique<Panel>(window_, gpu_, pass_, static_cast<uint32_t>(swapchain_.images.size()));
+        if (window_) {
+            install_input();
+            panel_ = std::make_unique<Panel>(*window_, gpu_, pass_, static_cast<uint32_t>(swapchain_.images.size()));
+        }
         if (!o.quiet) std::fprintf(stderr, "isohull view: %s\n", sources_.description().c_str());
     }
     ~Viewer() {
@@ -131,6 +135,16 @@ private:
     void record(const vk::raii::CommandBuffer& cmd, uint32_t image, bool screenshot, bool panel);
     void write_screenshot(const std::string& path);
     std::string state_json() const;
+    // What a frame shows, to tell a frame that would draw the last one again.
+    std::vector<double> scene_state() const {
+        std::vector<double> v = {c_.iso, c_.t, c_.camera.azimuth, c_.camera.elevation, c_.camera.distance, c_.pan.x, c_.pan.y, c_.density,
+                                 double(c_.overlay), double(swapchain_.extent.width), double(swapchain_.extent.height)};
+        v.insert(v.end(), c_.levels.begin(), c_.levels.end());
+        v.insert(v.end(), c_.band_visible.begin(), c_.band_visible.end());
+        return v;
+    }
+    Swapchain make_target(Swapchain* old);
+    vk::Extent2D wanted_size() const { return window_ ? window_->framebuffer_size() : size_; }
 
     static Viewer& of(GLFWwindow* w) { return *static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
 
@@ -144,13 +158,15 @@ private:
     uint64_t numbered_ = 0;                 // key S's screenshots so far
     Controls c_;
 
-    Window window_;
+    std::optional<Window> window_;  // none: headless
     Gpu gpu_;
+    vk::ImageLayout final_layout_;  // the frame's image after the render pass: to present, or to copy out (headless)
     vk::raii::RenderPass pass_;
     Pipeline surface_pipeline_, volume_pipeline_;
     VertexNormals normals_;
     Box frame_;
     double diagonal_;
+    vk::Extent2D size_;  // headless: the image's
     Swapchain swapchain_;
     vk::raii::CommandPool pool_;
     vk::raii::CommandBuffers commands_;
@@ -166,13 +182,14 @@ private:
     std::optional<std::tuple<glm::mat4, std::vector<char>, double>> cells_key_;
 
     uint64_t frames_ = 0;
-    Clock::time_point started_ = Clock::now(), last_frame_ = Clock::now();
+    Clock::time_point started_ = Clock::now(), last_frame_ = Clock::now(), first_frame_;
     double frame_ms_ = 0;
+    std::vector<double> drawn_state_;
     glm::dvec2 cursor_{0};
 };
 
 void Viewer::install_input() {
-    GLFWwindow* w = window_.handle();
+    GLFWwindow* w = window_->handle();
     glfwSetWindowUserPointer(w, this);
     glfwSetKeyCallback(w, [](GLFWwindow* w, int key, int, int action, int) {
         Viewer& v = of(w);
@@ -224,19 +241,21 @@ void Viewer::step_script() {
         char x = 0;
         if (std::sscanf(cmd.args[0].c_str(), "%u%c%u", &w, &x, &h) != 3 || x != 'x' || w < 16 || h < 16 || w > 8192 || h > 8192)
             throw std::invalid_argument("--script: resize " + cmd.args[0] + ": give WxH, 16 to 8192 each");
-        glfwSetWindowSize(window_.handle(), static_cast<int>(w), static_cast<int>(h));
-        wait_size_ = vk::Extent2D(w, h);
+        if (window_) glfwSetWindowSize(window_->handle(), static_cast<int>(w), static_cast<int>(h));
+        size_ = vk::Extent2D(w, h);
+        wait_size_ = size_;
     }
 }
 
 std::string Viewer::state_json() const {
-    char line[512];
+    char line[640];
     std::snprintf(line, sizeof line,
                   "{\"frame\":%llu,\"iso\":%.17g,\"t\":%.17g,\"playing\":%s,\"vertices\":%llu,\"simplices\":%llu,\"width\":%u,\"height\":%u,\"extractions\":%llu,"
-                  "\"azimuth\":%.6g,\"elevation\":%.6g,\"distance\":%.6g}",
+                  "\"azimuth\":%.6g,\"elevation\":%.6g,\"distance\":%.6g,\"seconds\":%.6f}",
                   static_cast<unsigned long long>(frames_), c_.iso, c_.t, c_.playing ? "true" : "false", static_cast<unsigned long long>(sources_.vertices()),
                   static_cast<unsigned long long>(sources_.simplices()), swapchain_.extent.width, swapchain_.extent.height,
-                  static_cast<unsigned long long>(sources_.extractions()), c_.camera.azimuth, c_.camera.elevation, c_.camera.distance);
+                  static_cast<unsigned long long>(sources_.extractions()), c_.camera.azimuth, c_.camera.elevation, c_.camera.distance,
+                  frames_ ? ms_since(first_frame_) / 1000 : 0.0);
     return line;
 }
 
@@ -290,13 +309,13 @@ void Viewer::record(const vk::raii::CommandBuffer& cmd, uint32_t image, bool scr
         const vk::DeviceSize bytes = vk::DeviceSize(e.width) * e.height * 4;
         if (readback_.bytes < bytes) readback_ = gpu_.host_buffer(bytes, vk::BufferUsageFlagBits::eTransferDst);
         cmd.pipelineBarrier(vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eTransfer, {}, nullptr, nullptr,
-                            vk::ImageMemoryBarrier(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead, vk::ImageLayout::ePresentSrcKHR,
+                            vk::ImageMemoryBarrier(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead, final_layout_,
                                                    vk::ImageLayout::eTransferSrcOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, target, whole));
         cmd.copyImageToBuffer(target, vk::ImageLayout::eTransferSrcOptimal, *readback_.buffer,
                               vk::BufferImageCopy(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0}, {e.width, e.height, 1}));
         cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eBottomOfPipe | vk::PipelineStageFlagBits::eHost, {},
                             vk::MemoryBarrier(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead), nullptr,
-                            vk::ImageMemoryBarrier(vk::AccessFlagBits::eTransferRead, {}, vk::ImageLayout::eTransferSrcOptimal, vk::ImageLayout::ePresentSrcKHR,
+                            vk::ImageMemoryBarrier(vk::AccessFlagBits::eTransferRead, {}, vk::ImageLayout::eTransferSrcOptimal, final_layout_,
                                                    VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, target, whole));
     }
     cmd.end();
@@ -324,6 +343,17 @@ void Viewer::write_screenshot(const std::string& path) {
 // Draws, presents and waits for one frame. not_drawn: the swapchain no longer fits the window;
 // stale: drawn (and copied for a screenshot), but the swapchain is to be remade.
 Viewer::Drawn Viewer::draw_frame(bool screenshot, bool panel) {
+    const auto& cmd = commands_[0];
+    if (!window_) {  // headless: one image, nothing to acquire or present
+        cmd.reset();
+        record(cmd, 0, screenshot, panel);
+        const vk::CommandBuffer handle = *cmd;
+        gpu_.queue.submit(vk::SubmitInfo({}, {}, handle), *fence_);
+        gpu_.wait(fence_, "a frame");
+        gpu_.device.resetFences(*fence_);
+        gpu_.vulkan.throw_on_messages();
+        return Drawn::drawn;
+    }
     vk::Result acquired = vk::Result::eSuccess;
     uint32_t image = 0;
     try {
@@ -332,7 +362,6 @@ Viewer::Drawn Viewer::draw_frame(bool screenshot, bool panel) {
         return Drawn::not_drawn;
     }
     if (acquired == vk::Result::eTimeout || acquired == vk::Result::eNotReady) throw std::runtime_error("the window gave no image to draw into in 300 s");
-    const auto& cmd = commands_[0];
     cmd.reset();
     record(cmd, image, screenshot, panel);
     const vk::PipelineStageFlags wait_stage = vk::PipelineStageFlagBits::eColorAttachmentOutput;
@@ -351,10 +380,19 @@ Viewer::Drawn Viewer::draw_frame(bool screenshot, bool panel) {
     return presented == vk::Result::eSuccess ? Drawn::drawn : Drawn::stale;
 }
 
+Swapchain Viewer::make_target(Swapchain* old) {
+    if (window_) return make_swapchain(gpu_.physical, gpu_.device, gpu_.surface, gpu_.format, window_->framebuffer_size(), pass_, old);
+    return make_offscreen_target(gpu_.physical, gpu_.device, gpu_.format, size_, pass_);
+}
+
 void Viewer::run() {
-    while (!glfwWindowShouldClose(window_.handle()) && !c_.close) {
-        glfwPollEvents();
-        const vk::Extent2D size = window_.framebuffer_size();
+    while (!(window_ && glfwWindowShouldClose(window_->handle())) && !c_.close) {
+        // Nothing moving and nothing scripted: sleep until the next event (a still window costs
+        // nothing); else take the events there are and draw on.
+        const bool still = next_command_ >= script_.size() && wait_frames_ == 0 && !c_.playing && drawn_state_ == scene_state();
+        if (window_ && still) glfwWaitEventsTimeout(1.0);
+        else if (window_) glfwPollEvents();
+        const vk::Extent2D size = wanted_size();
         if (size.width == 0 || size.height == 0) {  // minimised
             glfwWaitEvents();
             continue;
@@ -362,26 +400,29 @@ void Viewer::run() {
         if (size.width != swapchain_.extent.width || size.height != swapchain_.extent.height) {
             gpu_.device.waitIdle();
             Swapchain old = std::move(swapchain_);
-            swapchain_ = make_swapchain(gpu_.physical, gpu_.device, gpu_.surface, gpu_.format, size, pass_, &old);
+            swapchain_ = make_target(&old);
         }
+        // Headless, the script is all the input: its end closes the viewer.
+        if (!window_ && next_command_ >= script_.size() && wait_frames_ == 0 && !wait_size_) break;
         step_script();
         advance(c_, ms_since(last_frame_) / 1000);
         last_frame_ = Clock::now();
         update();
-        panel_->build(c_, {sources_.description(), sources_.vertices(), sources_.simplices(), sources_.extract_ms(), frame_ms_});
+        if (panel_) panel_->build(c_, {sources_.description(), sources_.vertices(), sources_.simplices(), sources_.extract_ms(), frame_ms_});
         const bool numbered = c_.screenshot;
         const bool screenshot = numbered || !screenshots_.empty() || !capture_.empty();
-        const bool panel = c_.overlay && (!capture_.empty() || !(numbered || !screenshots_.empty()));
+        const bool panel = panel_ && c_.overlay && (!capture_.empty() || !(numbered || !screenshots_.empty()));
         const auto frame_started = Clock::now();
         const Drawn drawn = draw_frame(screenshot, panel);
         if (drawn != Drawn::drawn) {
             gpu_.device.waitIdle();
             Swapchain old = std::move(swapchain_);
-            swapchain_ = make_swapchain(gpu_.physical, gpu_.device, gpu_.surface, gpu_.format, window_.framebuffer_size(), pass_, &old);
+            swapchain_ = make_target(&old);
             if (drawn == Drawn::not_drawn) continue;  // the same frame again, screenshot and all
         }
         frame_ms_ = ms_since(frame_started);
-        ++frames_;
+        drawn_state_ = scene_state();
+        if (frames_++ == 0) first_frame_ = Clock::now();
         if (numbered) {
             char name[32];
             std::snprintf(name, sizeof name, "%04llu.png", static_cast<unsigned long long>(++numbered_));

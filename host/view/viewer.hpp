@@ -26,13 +26,15 @@ struct ViewOptions {
     Camera camera;
     std::array<float, 3> scale{1, 1, 1};  // the axes' coordinates multiplied before drawing
     // The host path's extractor (4D fields, interval volumes, grids that cannot be embedded,
-    // Backend::cpu). A 3D surface with Backend::automatic or vulkan is extracted by the embedded
-    // extractor on the viewer's own device, into the buffers it draws.
+    // Backend::cpu). A 3D surface with Backend::vulkan, or automatic on a GPU that is not a CPU
+    // implementation, is extracted by the embedded extractor on the viewer's own device, into
+    // the buffers it draws.
     ExtractorOptions extractor;
     std::string device;             // as RenderOptions::device
     bool validation = false;        // as RenderOptions::validation: any message fails the run
     std::string script;             // commands (controls.hpp), run one a frame
     std::string screenshot_prefix = "isohull-view-";  // key S: PREFIX0001.png, PREFIX0002.png, ...
+    bool headless = false;          // no window: frames drawn into an image of --size, the script all the input, its end the close
     bool stats = false;             // a JSON summary on stdout at the end
     bool quiet = false;             // nothing on stderr but errors
 };

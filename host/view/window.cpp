@@ -99,4 +99,19 @@ Swapchain make_swapchain(const vk::raii::PhysicalDevice& physical, const vk::rai
     return s;
 }
 
+Swapchain make_offscreen_target(const vk::raii::PhysicalDevice& physical, const vk::raii::Device& device, vk::Format format, vk::Extent2D extent,
+                                const vk::raii::RenderPass& pass) {
+    Swapchain s;
+    s.format = format;
+    s.extent = extent;
+    s.own = render::Image(physical, device, extent.width, extent.height, format, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc,
+                          vk::ImageAspectFlagBits::eColor);
+    s.images.push_back(*s.own.image);
+    s.depth = render::Image(physical, device, extent.width, extent.height, render::kDepth, vk::ImageUsageFlagBits::eDepthStencilAttachment,
+                            vk::ImageAspectFlagBits::eDepth);
+    const std::array<vk::ImageView, 2> attachments = {*s.own.view, *s.depth.view};
+    s.framebuffers.emplace_back(device, vk::FramebufferCreateInfo({}, *pass, attachments, extent.width, extent.height, 1));
+    return s;
+}
+
 }  // namespace isohull::view

@@ -33,6 +33,7 @@ private:
     GLFWwindow* window_ = nullptr;
 };
 
+// The images frames are drawn into: a swapchain's, or one image of the viewer's own (headless).
 struct Swapchain {
     vk::Format format = vk::Format::eUndefined;
     vk::Extent2D extent;
@@ -42,6 +43,7 @@ struct Swapchain {
     render::Image depth;
     std::vector<vk::raii::Framebuffer> framebuffers;
     std::vector<vk::raii::Semaphore> rendered;  // one an image: presentation waits on its own
+    render::Image own;                          // headless: the image
 };
 
 // The UNORM colour format the offscreen renderer uses (B8G8R8A8 or R8G8B8A8), so that a
@@ -52,5 +54,10 @@ vk::Format pick_surface_format(const vk::raii::PhysicalDevice& physical, const v
 // attachments and copy sources (screenshots), FIFO presentation; `old` is retired.
 Swapchain make_swapchain(const vk::raii::PhysicalDevice& physical, const vk::raii::Device& device, const vk::raii::SurfaceKHR& surface, vk::Format format,
                          vk::Extent2D extent, const vk::raii::RenderPass& pass, Swapchain* old);
+
+// Headless: one colour image of `extent` (a colour attachment and copy source) with its depth
+// image and framebuffer, in the same struct.
+Swapchain make_offscreen_target(const vk::raii::PhysicalDevice& physical, const vk::raii::Device& device, vk::Format format, vk::Extent2D extent,
+                                const vk::raii::RenderPass& pass);
 
 }  // namespace isohull::view

@@ -5,7 +5,8 @@
 # (pixel for pixel) for a surface, a 4D field at a time and an interval volume; the isovalue
 # key, the time and playing change what is drawn; resizing gives screenshots of the new size;
 # closing exits 0. Real input (xdotool through the X server): keys and a drag change the state,
-# Q quits. No display: a one-line error and exit 1. Bad scripts: one-line errors.
+# Q quits. Headless (no display) the same picture. No display without --headless: a one-line
+# error and exit 1. Bad scripts: one-line errors.
 set -eu
 isohull=$1 dir=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -41,8 +42,10 @@ bad "--t is for 4D volumes" "${sphere[@]}" --iso 0.3 --t 0.5
 
 in_x() { xvfb-run -a -s "-screen 0 1280x1024x24" "$@"; }
 
-# A surface: screenshots before and after the isovalue key, after a resize, after an orbit.
-in_x "$isohull" view "${sphere[@]}" --iso 0.36 --size 400x300 --quiet --stats \
+# A surface, extracted by the embedded extractor on the window's device (--backend vulkan; the
+# default on lavapipe is the CPU, as below): screenshots before and after an orbit, the
+# isovalue key, a resize.
+in_x "$isohull" view "${sphere[@]}" --iso 0.36 --size 400x300 --quiet --stats --backend vulkan \
   --script "frames 2; screenshot a.png; drag 60 -20; screenshot turned.png; key r; key up; screenshot up.png; resize 320x240; screenshot small.png; print; close" >surface.json
 "$isohull" render "${sphere[@]}" --iso 0.36 --size 400x300 --frame grid --png a_render.png --quiet
 # The drag of 60, -20 pixels turns the camera by 0.3 degrees a pixel (controls.cpp).
@@ -51,6 +54,8 @@ in_x "$isohull" view "${sphere[@]}" --iso 0.36 --size 400x300 --quiet --stats \
 in_x "$isohull" view "${moving[@]}" --t 0.35 --size 200x200 --quiet --stats \
   --script "screenshot t035.png; t 0.85; screenshot t085.png; key space; frames 5; print; close" >moving.json
 "$isohull" render "${moving[@]}" --t 0.35 --size 200x200 --frame grid --png t035_render.png --quiet
+# Headless (no display), the CPU's extraction uploaded: the same picture.
+env -u DISPLAY "$isohull" view "${sphere[@]}" --iso 0.36 --size 400x300 --headless --script "screenshot headless.png" >headless.json
 # An interval volume.
 in_x "$isohull" view "${shell[@]}" --size 240x200 --quiet --script "screenshot bands.png; close" >bands.json
 "$isohull" render "${shell[@]}" --size 240x200 --frame grid --png bands_render.png --quiet
@@ -89,6 +94,8 @@ assert shots["up.png"]["state"]["azimuth"] == 35, "R puts the camera back"
 final = surface[-1]
 assert final["frames"] >= 8 and final["final"]["width"] == 320, final
 
+same("headless.png", "a_render.png")
+
 moving = lines("moving.json")
 shots = {s["screenshot"]: s for s in moving if "screenshot" in s}
 t035 = same("t035.png", "t035_render.png")
@@ -98,7 +105,7 @@ printed = [s for s in moving if "frame" in s and "screenshot" not in s and "fram
 assert printed["playing"] and printed["t"] != 0.85, printed  # played on from 0.85 (and wrapped, maybe)
 
 bands = same("bands.png", "bands_render.png")
-print("view: screenshots equal isohull render's images (surface, 4D at t, interval volume); the isovalue key, time, play, resize and orbit change the picture")
+print("view: screenshots equal isohull render's images (surface embedded and headless, 4D at t, interval volume); the isovalue key, time, play, resize and orbit change the picture")
 PY
 # Real input through the X server: the isovalue keys, a drag, then Q.
 if command -v xdotool >/dev/null; then
