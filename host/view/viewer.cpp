@@ -144,6 +144,8 @@ private:
         return v;
     }
     Swapchain make_target(Swapchain* old);
+    void remake_target();
+    void write_screenshots(bool numbered);
     vk::Extent2D wanted_size() const { return window_ ? window_->framebuffer_size() : size_; }
 
     static Viewer& of(GLFWwindow* w) { return *static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
@@ -397,11 +399,7 @@ void Viewer::run() {
             glfwWaitEvents();
             continue;
         }
-        if (size.width != swapchain_.extent.width || size.height != swapchain_.extent.height) {
-            gpu_.device.waitIdle();
-            Swapchain old = std::move(swapchain_);
-            swapchain_ = make_target(&old);
-        }
+        if (size.width != swapchain_.extent.width || size.height != swapchain_.extent.height) remake_target();
         // Headless, the script is all the input: its end closes the viewer.
         if (!window_ && next_command_ >= script_.size() && wait_frames_ == 0 && !wait_size_) break;
         step_script();
@@ -415,23 +413,13 @@ void Viewer::run() {
         const auto frame_started = Clock::now();
         const Drawn drawn = draw_frame(screenshot, panel);
         if (drawn != Drawn::drawn) {
-            gpu_.device.waitIdle();
-            Swapchain old = std::move(swapchain_);
-            swapchain_ = make_target(&old);
+            remake_target();
             if (drawn == Drawn::not_drawn) continue;  // the same frame again, screenshot and all
         }
         frame_ms_ = ms_since(frame_started);
         drawn_state_ = scene_state();
         if (frames_++ == 0) first_frame_ = Clock::now();
-        if (numbered) {
-            char name[32];
-            std::snprintf(name, sizeof name, "%04llu.png", static_cast<unsigned long long>(++numbered_));
-            write_screenshot(o_.screenshot_prefix + name);
-            c_.screenshot = false;
-        }
-        for (const std::string& path : screenshots_) write_screenshot(path);
-        screenshots_.clear();
-        if (!capture_.empty()) write_screenshot(capture_), capture_.clear();
+        write_screenshots(numbered);
     }
     gpu_.device.waitIdle();
     if (o_.stats) {
@@ -440,6 +428,25 @@ void Viewer::run() {
                     static_cast<unsigned long long>(frames_), seconds, static_cast<double>(frames_) / seconds, static_cast<unsigned long long>(sources_.extractions()),
                     sources_.extract_ms(), gpu_.name.c_str(), state_json().c_str());
     }
+}
+
+void Viewer::remake_target() {
+    gpu_.device.waitIdle();
+    Swapchain old = std::move(swapchain_);
+    swapchain_ = make_target(&old);
+}
+
+// The frame just drawn, copied out: key S's numbered file, the script's screenshots and capture.
+void Viewer::write_screenshots(bool numbered) {
+    if (numbered) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%04llu.png", static_cast<unsigned long long>(++numbered_));
+        write_screenshot(o_.screenshot_prefix + name);
+        c_.screenshot = false;
+    }
+    for (const std::string& path : screenshots_) write_screenshot(path);
+    screenshots_.clear();
+    if (!capture_.empty()) write_screenshot(capture_), capture_.clear();
 }
 
 }  // namespace

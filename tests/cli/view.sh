@@ -46,13 +46,13 @@ in_x() { xvfb-run -a -s "-screen 0 1280x1024x24" "$@"; }
 # default on lavapipe is the CPU, as below): screenshots before and after an orbit, the
 # isovalue key, a resize.
 in_x "$isohull" view "${sphere[@]}" --iso 0.36 --size 400x300 --quiet --stats --backend vulkan \
-  --script "frames 2; screenshot a.png; drag 60 -20; screenshot turned.png; key r; key up; screenshot up.png; resize 320x240; screenshot small.png; print; close" >surface.json
+  --screenshots shot- --script "frames 2; screenshot a.png; key s; drag 60 -20; screenshot turned.png; key r; key up; screenshot up.png; resize 320x240; screenshot small.png; print; close" >surface.json
 "$isohull" render "${sphere[@]}" --iso 0.36 --size 400x300 --frame grid --png a_render.png --quiet
 # The drag of 60, -20 pixels turns the camera by 0.3 degrees a pixel (controls.cpp).
 "$isohull" render "${sphere[@]}" --iso 0.36 --size 400x300 --frame grid --camera 17,19,2.8 --png turned_render.png --quiet
 # A 4D field at t = 0.35 (between stored steps), and played on.
 in_x "$isohull" view "${moving[@]}" --t 0.35 --size 200x200 --quiet --stats \
-  --script "screenshot t035.png; t 0.85; screenshot t085.png; key space; frames 5; print; close" >moving.json
+  --script "screenshot t035.png; capture panel.png; key h; capture nopanel.png; t 0.85; screenshot t085.png; key space; frames 5; print; close" >moving.json
 "$isohull" render "${moving[@]}" --t 0.35 --size 200x200 --frame grid --png t035_render.png --quiet
 # Headless (no display), the CPU's extraction uploaded: the same picture.
 env -u DISPLAY "$isohull" view "${sphere[@]}" --iso 0.36 --size 400x300 --headless --script "screenshot headless.png" >headless.json
@@ -78,6 +78,7 @@ def same(a, b):  # the viewer's screenshot against isohull render's image
 surface = lines("surface.json")
 shots = {s["screenshot"]: s for s in surface if "screenshot" in s}
 a = same("a.png", "a_render.png")
+assert open("shot-0001.png", "rb").read() == open("a.png", "rb").read(), "key S: the same picture, numbered"
 background = a[0, 0]
 covered = np.any(a != background, axis=2)
 assert 0.05 < covered.mean() < 0.5 and abs(covered.sum() - shots["a.png"]["covered_pixels"]) <= 0.01 * covered.sum(), covered.mean()
@@ -100,6 +101,12 @@ moving = lines("moving.json")
 shots = {s["screenshot"]: s for s in moving if "screenshot" in s}
 t035 = same("t035.png", "t035_render.png")
 t085 = read_png("t085.png")
+# capture: the window as shown, the panel drawn over the top left (dark and light text pixels);
+# H hides it.
+panel, nopanel = read_png("panel.png"), read_png("nopanel.png")
+corner = (slice(0, 40), slice(0, 120))
+assert np.abs(panel[corner] - t035[corner]).sum(axis=2).astype(bool).mean() > 0.3, "no panel drawn"
+assert np.array_equal(nopanel, t035), "H: no panel"
 assert np.abs(t035 - t085).sum(axis=2).astype(bool).mean() > 0.02, "two times look alike"
 printed = [s for s in moving if "frame" in s and "screenshot" not in s and "frames" not in s][-1]
 assert printed["playing"] and printed["t"] != 0.85, printed  # played on from 0.85 (and wrapped, maybe)
