@@ -26,7 +26,7 @@ target_link_libraries(isohull_core PUBLIC isohull_tables)
 isohull_library(validate validate/mesh_checks.cpp validate/solid_checks.cpp validate/intersections.cpp)
 target_link_libraries(isohull_validate PUBLIC isohull_core)
 
-isohull_library(cpu cpu/extract.cpp cpu/direct.cpp cpu/normals.cpp)
+isohull_library(cpu cpu/extract.cpp cpu/direct.cpp cpu/normals.cpp cpu/slabs.cpp)
 target_link_libraries(isohull_cpu PUBLIC isohull_core)
 
 isohull_library(slice slice/hyperplane.cpp slice/edge_map.cpp slice/cut_cases.cpp slice/layer_index.cpp slice/slicer.cpp slice/weld.cpp slice/slice.cpp slice/mesh_file.cpp)

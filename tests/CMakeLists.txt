@@ -59,7 +59,7 @@ if(ISOHULL_BUILD_BENCHMARKS)
   set_target_properties(isohull-bench-tables isohull-bench-extract isohull-bench-slice isohull-bench-writers isohull-intersection-experiment isohull-direct-experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ISOHULL_PROGRAM_DIR})
 endif()
 
-add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_layers.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp cpu/test_rectilinear.cpp)
+add_executable(test_cpu_extract cpu/test_extract.cpp cpu/test_layers.cpp cpu/test_sign_words.cpp cpu/test_piece_pool.cpp cpu/test_rectilinear.cpp cpu/test_slabs.cpp)
 target_link_libraries(test_cpu_extract PRIVATE isohull_test_checks isohull_test_support isohull_cpu GTest::gtest_main)
 gtest_discover_tests(test_cpu_extract DISCOVERY_TIMEOUT 60)
 

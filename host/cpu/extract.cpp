@@ -285,6 +285,7 @@ struct VertexPlacement {
     float iso;
     std::array<float, kMaxGridDim> origin{}, spacing{};
     bool positions = true;
+    int64_t first_layer = 0, first_vertex = 0;  // CpuOptions::first_layer, and its linear index in the larger grid
 };
 
 // place_vertices over vertex rows [b, e): each row's vertex words (edges and first mesh vertices), and
@@ -337,17 +338,17 @@ void place_vertices(const RowGrid& g, const Planes& p, const T* data, const Vert
                 for (int a = 0; a < d; ++a) {
                     if (!((word[1 + a] >> bit) & 1)) continue;
                     if (!at.positions) {
-                        mesh.edge_of_vertex[id++] = static_cast<uint64_t>(lin + x) * d + a;
+                        mesh.edge_of_vertex[id++] = static_cast<uint64_t>(lin + x + at.first_vertex) * d + a;
                         continue;
                     }
                     const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
                     const float tt = (at.iso - a_val) / (b_val - a_val);
                     float* pos = mesh.positions.data() + id * d;
                     for (int k = 0; k < d; ++k) {
-                        const float index = static_cast<float>(coord[k]) + (k == a ? tt : 0.0f);
+                        const float index = static_cast<float>(coord[k] + (k == d - 1 ? at.first_layer : 0)) + (k == a ? tt : 0.0f);
                         pos[k] = at.origin[k] + at.spacing[k] * index;
                     }
-                    mesh.edge_of_vertex[id] = static_cast<uint64_t>(lin + x) * d + a;
+                    mesh.edge_of_vertex[id] = static_cast<uint64_t>(lin + x + at.first_vertex) * d + a;
                     ++id;
                 }
             }
@@ -542,7 +543,9 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
                  "the isosurface's " + std::to_string(total_vertices) + " vertices");
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
-    VertexPlacement at{.iso = static_cast<float>(options.isovalue), .positions = !labels.layered};
+    VertexPlacement at{.iso = static_cast<float>(options.isovalue), .positions = !labels.layered, .first_layer = cpu.first_layer};
+    at.first_vertex = cpu.first_layer;
+    for (int a = 0; a + 1 < d; ++a) at.first_vertex *= field.shape.size[a];
     for (int a = 0; a < d; ++a) {
         at.origin[a] = static_cast<float>(field.shape.origin[a]);
         at.spacing[a] = static_cast<float>(field.shape.spacing[a]);
@@ -575,6 +578,8 @@ void extract_cpu(const ScalarField& field, const ExtractOptions& options, const 
     check_grid_shape(field.shape);
     check_layer_levels(field.shape, options);
     if (cpu.direct && !options.layer_levels.empty()) throw std::invalid_argument("the direct construction takes one isovalue, not layer levels");
+    if (cpu.first_layer != 0 && (cpu.first_layer < 0 || cpu.direct || needs_world_finish(field.shape, options)))
+        throw std::invalid_argument("a slab of a larger grid (first_layer) is extracted by table lookup, with one isovalue, on uniform increasing axes");
     if (field.shape.num_cells() == 0) {
         // No cell holds an edge (an axis of one vertex): no mesh vertex, as for an edge whose
         // cells all touch NaN.

@@ -37,6 +37,11 @@ struct CpuOptions {
     // a cell with a crossing that rounds onto a grid vertex keeps the table's patch (counted).
     bool direct = false;
     DirectStats* direct_stats = nullptr;  // filled when given and `direct`
+    // The field is a slab of a larger grid (cpu/slabs.hpp): its last axis's vertex 0 is the
+    // larger grid's vertex `first_layer`, and field.shape.origin is the larger grid's. Positions
+    // and edge_of_vertex are then the larger grid's, bit for bit; the mesh is the slab's cells'.
+    // Uniform increasing axes, one isovalue, table lookup only (std::invalid_argument else).
+    int64_t first_layer = 0;
 };
 
 // Scratch arrays kept between calls: with a workspace and a reused output mesh, repeated

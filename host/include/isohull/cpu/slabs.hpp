@@ -1,0 +1,54 @@
+// Extraction in slabs of the last (slowest) axis, each extracted on its own (a rank of an MPI
+// job: host/mpi/), whose meshes joined in slab order are extract_cpu's mesh of the whole grid,
+// byte for byte: the seams are right by construction, with no merging of vertices after.
+//
+// Slab k holds the cells of layers [first_cell, end_cell) of the last axis, and owns the mesh
+// vertices whose grid edges start in vertex layers [first_cell, end_cell) (the last slab: up
+// to the top layer). It reads vertex layers first_cell - 1 to end_cell + 1 where the grid has
+// them, one more on each side than its cells: with missing values an edge is a mesh vertex only
+// if a complete cell holds it, and the edges on a slab's first and last layers lie in the cells
+// of both neighbours. The whole mesh numbers vertices by grid edge and simplices by cell, so a
+// slab's owned vertices and its simplices are runs of the whole mesh's, and the vertices its
+// top cells share with the next slab are that slab's first ones.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <isohull/core/extract_options.hpp>
+#include <isohull/core/grid.hpp>
+#include <isohull/cpu/extract.hpp>
+
+namespace isohull {
+
+// `parts` slabs of as even a number of cell layers as can be (parts - 1 boundaries and the two
+// ends: cell layers [b[k], b[k + 1])). A slab of no cells where there are fewer layers than
+// parts. Throws std::invalid_argument for parts < 1 or a grid of no cells.
+std::vector<int64_t> split_layers(const GridShape& grid, int parts);
+
+// The vertex layers a slab reads: [first, last] (inclusive), and the field restricted to them.
+struct SlabReach {
+    int64_t first = 0, last = 0;
+};
+SlabReach slab_reach(const GridShape& grid, int64_t first_cell, int64_t end_cell);
+ScalarField slab_field(const ScalarField& whole, const SlabReach& reach);  // a view: no copy
+
+struct SlabMesh {
+    // The owned vertices (positions, edge_of_vertex: the whole grid's) and the slab's simplices,
+    // whose vertex ids count from the slab's first owned vertex: ids from owned_vertices on are
+    // the next slab's first vertices.
+    Mesh mesh;
+    uint64_t owned_vertices = 0;
+};
+
+// Slab [first_cell, end_cell) of `whole`'s mesh, reading only slab_reach's layers of `whole`.
+// The options as extract_cpu's, with CpuOptions::first_layer set here: uniform increasing
+// axes, one isovalue, table lookup (std::invalid_argument else).
+void extract_slab(const ScalarField& whole, const ExtractOptions& options, const CpuOptions& cpu, int64_t first_cell, int64_t end_cell, SlabMesh& out,
+                  ExtractWorkspace& ws);
+
+// Appends the next slab's mesh to the whole mesh joined so far (its ids offset by the vertices
+// before it).
+void append_slab(Mesh& whole, const SlabMesh& slab);
+
+}  // namespace isohull

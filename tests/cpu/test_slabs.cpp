@@ -1,0 +1,88 @@
+// Slabs of the last axis extracted apart and joined (cpu/slabs.hpp, what the ranks of an MPI
+// job do): the whole grid's extract_cpu mesh, byte for byte, for every number of slabs (more
+// slabs than layers too), with missing values at the seams, in 2D to 5D; the joined mesh
+// validated.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <isohull/cpu/extract.hpp>
+#include <isohull/cpu/slabs.hpp>
+#include <isohull/validate/mesh_checks.hpp>
+
+#include "support/fields.hpp"
+#include "support/mesh_compare.hpp"
+
+namespace isohull {
+namespace {
+
+using test::random_values;
+using test::same_mesh;
+using test::shape_of;
+using test::valid_mesh;
+
+Mesh joined(const ScalarField& f, const ExtractOptions& o, int parts, int threads = 1) {
+    const std::vector<int64_t> b = split_layers(f.shape, parts);
+    Mesh whole;
+    SlabMesh slab;
+    ExtractWorkspace ws;
+    for (int k = 0; k < parts; ++k) {
+        extract_slab(f, o, {.threads = threads}, b[static_cast<size_t>(k)], b[static_cast<size_t>(k) + 1], slab, ws);
+        append_slab(whole, slab);
+    }
+    return whole;
+}
+
+void expect_slabs_join(const GridShape& s, const std::vector<float>& v, double iso, const std::vector<int>& parts) {
+    const ScalarField f = ScalarField::dense(s, ScalarType::f32, v.data());
+    const Mesh want = extract_cpu(f, {.isovalue = iso});
+    ASSERT_GT(want.num_simplices(), 0u);
+    for (const int p : parts) {
+        SCOPED_TRACE("slabs: " + std::to_string(p));
+        const Mesh got = joined(f, {.isovalue = iso}, p, 1 + p % 2);
+        EXPECT_TRUE(same_mesh(got, want));
+    }
+    EXPECT_TRUE(valid_mesh(joined(f, {.isovalue = iso}, 3), s, missing_vertices(f)));
+}
+
+TEST(Slabs, JoinToTheWholeMeshIn2DTo5D) {
+    for (const auto& s : {shape_of({23, 17}, test::Placement::skewed), shape_of({9, 8, 13}, test::Placement::skewed), shape_of({6, 5, 7, 9}), shape_of({4, 4, 5, 6})}) {
+        SCOPED_TRACE(std::to_string(s.dim) + "D");
+        expect_slabs_join(s, random_values<float>(s, 7 + s.dim), 0.05, {1, 2, 3, 4, 7, int(s.size[s.dim - 1]) - 1, int(s.size[s.dim - 1]) + 3});
+    }
+}
+
+TEST(Slabs, MissingValuesAtTheSeams) {
+    // NaN on every layer boundary of 4 slabs: an edge on a seam is a vertex only if a complete
+    // cell on one side or the other holds it.
+    const GridShape s = shape_of({11, 10, 17});
+    std::vector<float> v = random_values<float>(s, 3);
+    const int64_t layer = s.size[0] * s.size[1];
+    for (const int64_t z : {4, 8, 12})
+        for (int64_t i = 0; i < layer; i += 3) v[static_cast<size_t>(z * layer + i)] = NAN;
+    v[5] = INFINITY;
+    expect_slabs_join(s, v, 0.0, {2, 3, 4, 5, 16});
+}
+
+TEST(Slabs, LayersAndBoundariesAreChecked) {
+    const GridShape s = shape_of({4, 4, 6});
+    EXPECT_EQ(split_layers(s, 2), (std::vector<int64_t>{0, 2, 5}));
+    EXPECT_EQ(split_layers(s, 7), (std::vector<int64_t>{0, 0, 1, 2, 2, 3, 4, 5}));
+    EXPECT_THROW(split_layers(s, 0), std::invalid_argument);
+    EXPECT_EQ(slab_reach(s, 0, 2).first, 0);
+    EXPECT_EQ(slab_reach(s, 0, 2).last, 3);
+    EXPECT_EQ(slab_reach(s, 2, 5).first, 1);
+    EXPECT_EQ(slab_reach(s, 2, 5).last, 5);
+    EXPECT_THROW(slab_reach(s, 3, 6), std::invalid_argument);
+    const std::vector<float> v = random_values<float>(s, 1);
+    GridShape mirrored = s;
+    mirrored.spacing[2] = -1;
+    SlabMesh out;
+    ExtractWorkspace ws;
+    EXPECT_THROW(extract_slab(ScalarField::dense(mirrored, ScalarType::f32, v.data()), {}, {}, 1, 3, out, ws), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace isohull
