@@ -19,6 +19,7 @@ option(ISOHULL_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ${PROJ
 option(ISOHULL_BUILD_CLI "Build the isohull command line (CLI11)" ON)
 option(ISOHULL_BUILD_PYTHON "Build the Python module (pybind11, numpy)" OFF)
 option(ISOHULL_BUILD_VULKAN "Build the Vulkan backend when the Vulkan headers and glslangValidator are found" ON)
+option(ISOHULL_BUILD_MPI "Build isohull::mpi and mpirun -n P isohull extract where MPI is found" ON)
 option(ISOHULL_REQUIRE_VULKAN "Fail the configuration when the Vulkan backend cannot be built" OFF)
 option(ISOHULL_INSTALL "Generate the install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 # libFuzzer targets (tests/fuzz/README.md): clang only; the whole build is instrumented

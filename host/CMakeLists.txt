@@ -54,6 +54,16 @@ if(TARGET isohull_vulkan)
   target_link_libraries(isohull_extractor PRIVATE isohull_vulkan)
 endif()
 
+# Extraction across an MPI job's ranks: where MPI is (Debian: libopenmpi-dev).
+if(ISOHULL_BUILD_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    add_subdirectory(mpi)
+  else()
+    message(STATUS "MPI not found (Debian: libopenmpi-dev): building without isohull::mpi")
+  endif()
+endif()
+
 isohull_library(interval interval/interval_volume.cpp interval/solid_slice.cpp)
 target_link_libraries(isohull_interval PUBLIC isohull_extractor)
 

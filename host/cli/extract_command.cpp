@@ -16,6 +16,9 @@
 #include <isohull/extractor.hpp>
 #include <isohull/io/mesh_writers.hpp>
 #include <isohull/io/volume.hpp>
+#ifdef ISOHULL_HAVE_MPI
+#include <isohull/mpi/extract_mpi.hpp>
+#endif
 #include <isohull/slice/mesh_file.hpp>
 #include <isohull/slice/slice.hpp>
 #include <isohull/validate/intersections.hpp>
@@ -68,7 +71,42 @@ struct RunSummary {
     std::optional<MeshReport> report;
     std::optional<IntersectionReport> intersections;  // --check-intersections, of the extracted mesh
     std::vector<TimeSlice> slices;  // --at-t, --frames: what was written instead of the mesh
+    int ranks = 0;                  // an MPI job's, when the grid was split over them
+    std::vector<double> rank_extract_seconds, rank_gather_seconds;
+    bool follower = false;          // a rank other than 0: rank 0 writes and reports
 };
+
+#ifdef ISOHULL_HAVE_MPI
+// An MPI job of more than one rank (mpirun -n P), or null.
+mpi::Job* job_of_ranks() {
+    mpi::Job* job = mpi::Job::current();
+    return job && job->size() > 1 ? job : nullptr;
+}
+#endif
+
+// The volume, read by every rank of an MPI job; a rank that cannot read it stops them all.
+Volume load_for_ranks(const ExtractArgs& a) {
+#ifdef ISOHULL_HAVE_MPI
+    if (mpi::Job* job = job_of_ranks()) {
+        std::optional<Volume> volume;
+        std::exception_ptr failure;
+        try {
+            volume.emplace(load_volume(a.in, a.threads, a.quiet));
+        } catch (...) {
+            failure = std::current_exception();
+        }
+        mpi::agree(job->comm(), failure);
+        return std::move(*volume);
+    }
+#endif
+    return load_volume(a.in, a.threads, a.quiet);
+}
+
+std::string json_list(const std::vector<double>& v) {
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
+    return s + "]";
+}
 
 void print_stats(const ExtractArgs& a, const RunSummary& r) {
     const bool sliced = !r.slices.empty();
@@ -90,6 +128,9 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
     const MeshReport* report = r.report ? &*r.report : nullptr;
     std::printf(",\"backend\":\"%s\"", r.backend.c_str());
     if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
+    if (r.ranks)
+        std::printf(",\"ranks\":%d,\"rank_seconds\":{\"extract\":%s,\"gather\":%s}", r.ranks, json_list(r.rank_extract_seconds).c_str(),
+                    json_list(r.rank_gather_seconds).c_str());
     if (r.gpu)
         std::printf(",\"slabs\":%d,\"gpu_ms\":{\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", r.gpu->slabs,
                     r.gpu->classify, r.gpu->scan, r.gpu->compact, r.gpu->generate);
@@ -138,7 +179,7 @@ void write_slices(const ExtractArgs& a, const ExtractorOptions& backend, const V
 // that wall_seconds includes their release.
 void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, RunSummary& r) {
     const auto t_read = std::chrono::steady_clock::now();
-    const Volume volume = load_volume(a.in, a.threads, a.quiet);
+    const Volume volume = load_for_ranks(a);
     r.read_seconds = seconds_since(t_read);
     if (!a.at_t.empty() || a.frames) check_time_axis(a, volume.shape);
 
@@ -151,21 +192,37 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
         options.cpu.direct = true;
         options.cpu.direct_stats = &direct;
     }
-    Extractor extractor(options);
     Mesh mesh;
     const bool slicing = !a.at_t.empty() || a.frames;
     ScalarField field = volume.field();
     if (slicing) field.shape = slicing_grid(field.shape, a.frames ? frames_over(field.shape, *a.frames) : std::vector<double>{at_time(a)});
     const auto t_extract = std::chrono::steady_clock::now();
-    {
-        const Step step("extracting the isosurface");
-        extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+#ifdef ISOHULL_HAVE_MPI
+    if (mpi::Job* job = job_of_ranks()) {
+        // Each rank its slab of the last axis, rank 0 the whole mesh (the same bytes), and on.
+        mpi::RankTimes times;
+        const Step step("extracting the isosurface across " + std::to_string(job->size()) + " ranks");
+        mpi::extract(job->comm(), field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, options.cpu, mesh, &r.extract, &times);
+        r.seconds = seconds_since(t_extract);
+        r.backend = "cpu";
+        r.ranks = job->size();
+        r.rank_extract_seconds = times.extract, r.rank_gather_seconds = times.gather;
+        r.follower = job->rank() != 0;
+        if (r.follower) return;
     }
-    r.seconds = seconds_since(t_extract);
+#endif
+    if (!r.ranks) {
+        Extractor extractor(options);
+        {
+            const Step step("extracting the isosurface");
+            extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+        }
+        r.seconds = seconds_since(t_extract);
+        r.backend = backend_name(extractor.backend());
+        r.device = extractor.device_name();
+        r.gpu = extractor.last_pass_times();
+    }
     if (a.direct) r.direct = direct;
-    r.backend = backend_name(extractor.backend());
-    r.device = extractor.device_name();
-    r.gpu = extractor.last_pass_times();
     r.dim = mesh.dim;
     r.vertices = mesh.num_vertices();
     r.simplices = mesh.num_simplices();
@@ -242,7 +299,14 @@ void run_extract(const ExtractArgs& a) {
     if (a.direct && backend.backend == Backend::vulkan) throw std::invalid_argument("--direct runs on the CPU only; give --backend cpu or auto");
     if (a.direct && (!a.at_t.empty() || a.frames)) throw std::invalid_argument("--direct is for the extracted mesh, not --at-t or --frames slices");
     check_slicing(a);
+#ifdef ISOHULL_HAVE_MPI
+    if (job_of_ranks()) {
+        if (a.direct) throw std::invalid_argument("--direct runs in one process, not across the ranks of an MPI job");
+        if (backend.backend == Backend::vulkan) throw std::invalid_argument("--backend vulkan: across the ranks of an MPI job each rank extracts on the CPU");
+    }
+#endif
     extract_and_write(a, backend, r);
+    if (r.follower) return;
 
     if (a.stats) print_stats(a, r);
     if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + r.report->problem);

@@ -4,9 +4,13 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <optional>
 #include <string>
 
 #include <isohull/core/memory_budget.hpp>
+#ifdef ISOHULL_HAVE_MPI
+#include <isohull/mpi/extract_mpi.hpp>
+#endif
 
 #include "extract_command.hpp"
 #include "interval_command.hpp"
@@ -37,6 +41,17 @@ void check_command(const CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef ISOHULL_HAVE_MPI
+    // Under mpirun: an MPI job, in which `extract` splits the grid over the ranks and rank 0
+    // speaks for all (the others' errors reach it: isohull::mpi::agree).
+    std::optional<isohull::mpi::Job> job;
+    if (isohull::mpi::launched()) job.emplace(argc, argv);
+    if (job && job->rank() != 0 && !std::freopen("/dev/null", "w", stderr)) return 1;
+    if (job && job->size() > 1 && (argc < 2 || std::string(argv[1]) != "extract")) {
+        std::fprintf(stderr, "isohull: error: across the ranks of an MPI job isohull runs `extract` only, not '%s'\n", argc < 2 ? "" : argv[1]);
+        return 2;
+    }
+#endif
     CLI::App app{
         "isohull: isosurfaces in any dimension from canonical convex-hull lookup tables\n"
         "(Bhaniramka, Wenger, Crawfis: Isosurface Construction in Any Dimension Using Convex Hulls)."};

@@ -44,7 +44,7 @@ struct LayerOf {
 }  // namespace
 
 void extract_slab(const ScalarField& whole, const ExtractOptions& options, const CpuOptions& cpu, int64_t first_cell, int64_t end_cell, SlabMesh& out,
-                  ExtractWorkspace& ws) {
+                  ExtractWorkspace& ws, ExtractStats* stats) {
     const GridShape& g = whole.shape;
     const int d = g.dim;
     // (CpuOptions::first_layer's own check passes the first slab, whose first layer is 0.)
@@ -58,8 +58,24 @@ void extract_slab(const ScalarField& whole, const ExtractOptions& options, const
     out.mesh.dim = d;
     out.mesh.positions.clear(), out.mesh.simplices.clear(), out.mesh.edge_of_vertex.clear();
     out.owned_vertices = 0;
+    if (stats) *stats = {};
     if (first_cell == end_cell) return;
-    extract_cpu(slab_field(whole, reach), options, slab_cpu, part, ws);
+    extract_cpu(slab_field(whole, reach), options, slab_cpu, part, ws, stats);
+    if (stats) {
+        // The ghost cell layers' active cells are not the slab's (a cell's activity depends on
+        // its corners alone: one layer extracted on its own tells).
+        stats->cells = (end_cell - first_cell) * (whole.shape.num_cells() / (whole.shape.size[d - 1] - 1));
+        CpuOptions one = slab_cpu;
+        one.progress = nullptr;
+        for (const int64_t ghost : {reach.first < first_cell ? reach.first : -1, reach.last > end_cell ? end_cell : -1}) {
+            if (ghost < 0) continue;
+            ExtractStats layer;
+            one.first_layer = ghost;
+            Mesh scratch;
+            extract_cpu(slab_field(whole, {ghost, ghost + 1}), options, one, scratch, ws, &layer);
+            stats->active_cells -= layer.active_cells;
+        }
+    }
 
     int64_t layer_vertices = 1;
     for (int a = 0; a + 1 < d; ++a) layer_vertices *= g.size[a];

@@ -96,6 +96,11 @@ if(TARGET isohull_view AND XVFB_RUN)
 elseif(TARGET isohull_view)
   message(WARNING "xvfb-run not found (Debian: xvfb): cli.view is not registered")
 endif()
+# mpirun -n 1..4 isohull extract: the single process's bytes (Debian: openmpi-bin).
+find_program(MPIRUN mpirun)
+if(TARGET isohull_mpi AND MPIRUN)
+  add_test(NAME cli.mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi.sh ${cli} ${work}/mpi)
+endif()
 # A grid past 2^31 cells (1300^3 u8, 2.2 GB written to the work folder and removed; about 30 s
 # and 5 GB of memory), its counts worked out by hand.
 add_test(NAME cli.big_grid COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/big_grid.sh ${cli} ${work}/big_grid)

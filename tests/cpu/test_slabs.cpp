@@ -23,26 +23,35 @@ using test::same_mesh;
 using test::shape_of;
 using test::valid_mesh;
 
-Mesh joined(const ScalarField& f, const ExtractOptions& o, int parts, int threads = 1) {
+// The slabs' meshes joined, and their stats summed (which must be the whole grid's).
+Mesh joined(const ScalarField& f, const ExtractOptions& o, int parts, int threads = 1, ExtractStats* total = nullptr) {
     const std::vector<int64_t> b = split_layers(f.shape, parts);
     Mesh whole;
     SlabMesh slab;
     ExtractWorkspace ws;
+    ExtractStats sum;
     for (int k = 0; k < parts; ++k) {
-        extract_slab(f, o, {.threads = threads}, b[static_cast<size_t>(k)], b[static_cast<size_t>(k) + 1], slab, ws);
+        ExtractStats stats;
+        extract_slab(f, o, {.threads = threads}, b[static_cast<size_t>(k)], b[static_cast<size_t>(k) + 1], slab, ws, &stats);
         append_slab(whole, slab);
+        sum.cells += stats.cells, sum.active_cells += stats.active_cells;
     }
+    if (total) *total = sum;
     return whole;
 }
 
 void expect_slabs_join(const GridShape& s, const std::vector<float>& v, double iso, const std::vector<int>& parts) {
     const ScalarField f = ScalarField::dense(s, ScalarType::f32, v.data());
-    const Mesh want = extract_cpu(f, {.isovalue = iso});
+    ExtractStats want_stats;
+    const Mesh want = extract_cpu(f, {.isovalue = iso}, {}, &want_stats);
     ASSERT_GT(want.num_simplices(), 0u);
     for (const int p : parts) {
         SCOPED_TRACE("slabs: " + std::to_string(p));
-        const Mesh got = joined(f, {.isovalue = iso}, p, 1 + p % 2);
+        ExtractStats stats;
+        const Mesh got = joined(f, {.isovalue = iso}, p, 1 + p % 2, &stats);
         EXPECT_TRUE(same_mesh(got, want));
+        EXPECT_EQ(stats.cells, want_stats.cells);
+        EXPECT_EQ(stats.active_cells, want_stats.active_cells);
     }
     EXPECT_TRUE(valid_mesh(joined(f, {.isovalue = iso}, 3), s, missing_vertices(f)));
 }

@@ -43,9 +43,10 @@ struct SlabMesh {
 
 // Slab [first_cell, end_cell) of `whole`'s mesh, reading only slab_reach's layers of `whole`.
 // The options as extract_cpu's, with CpuOptions::first_layer set here: uniform increasing
-// axes, one isovalue, table lookup (std::invalid_argument else).
+// axes, one isovalue, table lookup (std::invalid_argument else). `stats`: the slab's cells and
+// active cells (summed over the slabs: the whole grid's).
 void extract_slab(const ScalarField& whole, const ExtractOptions& options, const CpuOptions& cpu, int64_t first_cell, int64_t end_cell, SlabMesh& out,
-                  ExtractWorkspace& ws);
+                  ExtractWorkspace& ws, ExtractStats* stats = nullptr);
 
 // Appends the next slab's mesh to the whole mesh joined so far (its ids offset by the vertices
 // before it).

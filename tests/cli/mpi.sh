@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# mpi.sh ISOHULL WORKDIR: `mpirun -n P isohull extract` (each rank its slab of the last axis,
+# rank 0 gathering and writing) writes the single process's bytes for P = 1 to 4 (more ranks
+# than cores: --oversubscribe): 3D and 4D, slabs of uneven sizes, missing values, every output
+# format, a 4D mesh sliced at a time; --stats has one summary with the ranks' times. A rank that
+# fails stops the job with one error naming it and no file; other commands are refused.
+set -eu
+isohull=$1 dir=$2
+rm -rf "$dir" && mkdir -p "$dir"
+cd "$dir"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
+export OMPI_MCA_rmaps_base_oversubscribe=1
+run() { mpirun --oversubscribe -n "$@"; }
+
+gyroid=(--expr "sin(5*x)*cos(4*y)+sin(4*y)*cos(3*z)+sin(3*z)*cos(5*x)" --dims 41,37,53 --iso 0.1)
+# 4D with missing values (NaN where x*y > 0.3) and 10 time layers: slabs of 2 and 3 layers.
+moving=(--expr "(x*y>0.3) ? 0/0 : sin(5*x)*cos(4*y)+sin(3*z)*cos(5*t)" --dims 13,11,9,10 --iso 0.1)
+"$isohull" extract "${gyroid[@]}" --out one.ply --quiet
+"$isohull" extract "${gyroid[@]}" --out one.vtu --quiet
+"$isohull" extract "${gyroid[@]}" --out one.npy --quiet
+"$isohull" extract "${gyroid[@]}" --out one.ihmesh --quiet
+"$isohull" extract "${moving[@]}" --out one4.off --quiet --stats >one4.json
+"$isohull" extract "${moving[@]}" --at-t 0.3 --out one_t.ply --quiet
+for p in 1 2 3 4; do
+  run "$p" "$isohull" extract "${gyroid[@]}" --out "p$p.ply" --quiet
+  cmp one.ply "p$p.ply"
+  run "$p" "$isohull" extract "${moving[@]}" --out "p$p.off" --stats --quiet >"p$p.json"
+  cmp one4.off "p$p.off"
+  run "$p" "$isohull" extract "${moving[@]}" --at-t 0.3 --out "p${p}_t.ply" --quiet
+  cmp one_t.ply "p${p}_t.ply"
+done
+run 3 "$isohull" extract "${gyroid[@]}" --out p.vtu --quiet && cmp one.vtu p.vtu
+run 3 "$isohull" extract "${gyroid[@]}" --out p.npy --quiet && cmp one.vertices.npy p.vertices.npy && cmp one.simplices.npy p.simplices.npy
+run 2 "$isohull" extract "${gyroid[@]}" --out p.ihmesh --quiet && cmp one.ihmesh p.ihmesh
+# More ranks than layers: some ranks have no cells.
+run 4 "$isohull" extract --expr "x^2+y^2+z^2" --dims 9,9,3 --iso 0.5 --out few.ply --quiet
+"$isohull" extract --expr "x^2+y^2+z^2" --dims 9,9,3 --iso 0.5 --out few1.ply --quiet
+cmp few.ply few1.ply
+/usr/bin/python3 - <<'PY'
+import json
+one = json.load(open("one4.json"))
+for p in (2, 3, 4):
+    s = json.load(open("p%d.json" % p))  # one line: rank 0's summary for the job
+    assert s["ranks"] == p and len(s["rank_seconds"]["extract"]) == p and len(s["rank_seconds"]["gather"]) == p, s
+    for k in ("cells", "active_cells", "vertices", "simplices"):
+        assert s[k] == one[k], (k, s[k], one[k])
+PY
+
+# Failures: one line from rank 0, exit 1, no file. Ranks 1 and 2 are given a file that is not
+# there (mpirun's ':' gives ranks their own command lines); a rectilinear grid is refused.
+rc=0
+run 1 "$isohull" extract "${gyroid[@]}" --out bad.ply : -n 2 "$isohull" extract missing.nrrd --iso 0.1 --out bad.ply 2>err || rc=$?
+[ "$rc" != 0 ] && grep -q "^isohull: error: missing.nrrd: .*(rank 1)$" err && [ "$(grep -c '^isohull: error' err)" = 1 ] && [ ! -e bad.ply ] ||
+  { echo "mpi: a failing rank: exit $rc, $(cat err)" >&2; exit 1; }
+printf '0\n0.5\n2\n' >z.txt
+/usr/bin/python3 -c "import numpy as np; np.save('f.npy', np.arange(48, dtype=np.float32).reshape(3, 4, 4))"
+rc=0
+run 2 "$isohull" extract f.npy --coords 2=z.txt --iso 20.5 --out bad.ply 2>err || rc=$?
+[ "$rc" != 0 ] && grep -q "^isohull: error: .*uniform increasing axes" err && [ ! -e bad.ply ] || { echo "mpi: rectilinear: exit $rc, $(cat err)" >&2; exit 1; }
+rc=0
+run 2 "$isohull" interval --expr x --dims 5,5,5 --range 0:1 2>err || rc=$?
+[ "$rc" != 0 ] && grep -q "isohull runs .extract. only, not 'interval'" err || { echo "mpi: interval: exit $rc, $(cat err)" >&2; exit 1; }
+echo "mpi: P = 1 to 4 ranks write the single process's bytes (3D, 4D with missing values, a time slice, .ply .off .vtu .npy .ihmesh); failures stop the job"
