@@ -28,10 +28,12 @@ check mesh_over_budget 1 "^isohull: error: the isosurface's 1228800 vertices nee
 # The address-space limit (ulimit -v) is seen without --max-memory.
 check ulimit 1 "--expr's samples needs 1.5 GiB of memory, and [0-9.]+ [MG]iB is available \(ulimit -v\)" \
   bash -c "ulimit -v 1000000 && exec \"$isohull\" extract --expr x --dims 1000,1000,400 --iso 0 --out \"$out/u.ply\""
-# An interval volume over budget, after its input (31 MiB, in use). Its lifted field is not
-# stored (the CPU reads f for every level), so the first step past the budget is the mesh's.
-check interval_over_budget 1 "the isosurface's [0-9]+ vertices needs [0-9]+ MiB of memory, and [0-9.]+ [a-zA-Z]+ is available \(a budget of 50 MiB, [0-9.]+ MiB of it in use" \
-  "$isohull" interval --expr 'x^2+y^2+z^2' --dims 200,200,200 --levels 0.1,0.2,0.3 --out "$out/i.vtu" --max-memory 50M
+# An interval volume over budget, after its input (31 MiB, in use beside the program's own
+# 20-odd MiB: its shared libraries, MPI's and GLFW's among them). Its lifted field is not
+# stored (the CPU reads f for every level), so the first step past the budget is the mesh's
+# (15 MiB, with 64 MiB in use by then).
+check interval_over_budget 1 "the isosurface's [0-9]+ vertices needs [0-9]+ MiB of memory, and [0-9.]+ [a-zA-Z]+ is available \(a budget of 72 MiB, [0-9.]+ MiB of it in use" \
+  "$isohull" interval --expr 'x^2+y^2+z^2' --dims 200,200,200 --levels 0.1,0.2,0.3 --out "$out/i.vtu" --max-memory 72M
 # --sample with --json keeps an index of the labelings written, bounded by the distinct ones.
 check sample_index 1 "^isohull: error: --json's index of 4294967296 labelings needs 384 GiB of memory" \
   "$isohull" table cube 7 --sample 4294967296 --json "$out/s.json"
