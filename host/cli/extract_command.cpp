@@ -84,14 +84,22 @@ mpi::Job* job_of_ranks() {
 }
 #endif
 
-// The volume, read by every rank of an MPI job; a rank that cannot read it stops them all.
+// The volume; in an MPI job, each rank's part (its slab's reach: Volume::held_field), but rank
+// 0's whole where --validate or --normals read it all. A rank that cannot read stops them all.
 Volume load_for_ranks(const ExtractArgs& a) {
 #ifdef ISOHULL_HAVE_MPI
     if (mpi::Job* job = job_of_ranks()) {
+        const int rank = job->rank(), size = job->size();
+        std::function<std::pair<int64_t, int64_t>(const GridShape&)> part;
+        if (rank != 0 || !(a.validate || a.normals))
+            part = [=](const GridShape& grid) {
+                const SlabReach reach = mpi::reach_of_rank(grid, rank, size);
+                return std::pair(reach.first, reach.last);
+            };
         std::optional<Volume> volume;
         std::exception_ptr failure;
         try {
-            volume.emplace(load_volume(a.in, a.threads, a.quiet));
+            volume.emplace(load_volume(a.in, a.threads, a.quiet, part));
         } catch (...) {
             failure = std::current_exception();
         }
@@ -194,15 +202,15 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
     }
     Mesh mesh;
     const bool slicing = !a.at_t.empty() || a.frames;
-    ScalarField field = volume.field();
-    if (slicing) field.shape = slicing_grid(field.shape, a.frames ? frames_over(field.shape, *a.frames) : std::vector<double>{at_time(a)});
+    const GridShape grid = slicing ? slicing_grid(volume.shape, a.frames ? frames_over(volume.shape, *a.frames) : std::vector<double>{at_time(a)}) : volume.shape;
     const auto t_extract = std::chrono::steady_clock::now();
 #ifdef ISOHULL_HAVE_MPI
     if (mpi::Job* job = job_of_ranks()) {
         // Each rank its slab of the last axis, rank 0 the whole mesh (the same bytes), and on.
         mpi::RankTimes times;
         const Step step("extracting the isosurface across " + std::to_string(job->size()) + " ranks");
-        mpi::extract(job->comm(), field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, options.cpu, mesh, &r.extract, &times);
+        mpi::extract(job->comm(), grid, {volume.held_field(), volume.first_layer}, {.isovalue = r.iso, .pure_hull = a.pure_hull}, options.cpu, mesh,
+                     &r.extract, &times);
         r.seconds = seconds_since(t_extract);
         r.backend = "cpu";
         r.ranks = job->size();
@@ -212,6 +220,8 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
     }
 #endif
     if (!r.ranks) {
+        ScalarField field = volume.field();
+        field.shape = grid;
         Extractor extractor(options);
         {
             const Step step("extracting the isosurface");

@@ -28,7 +28,7 @@ void add_axis_coordinates(const std::string& arg, GridShape& shape) {
 
 }  // namespace
 
-Volume load_volume(const InputArgs& a, int threads, bool quiet) {
+Volume load_volume(const InputArgs& a, int threads, bool quiet, const std::function<std::pair<int64_t, int64_t>(const GridShape&)>& layers) {
     const Step step(!a.expr.empty() ? "sampling --expr" : !a.time_series.empty() ? "reading the time series " + a.time_series : "reading " + a.input);
     if (!a.expr.empty()) {
         if (!a.coords.empty()) throw std::invalid_argument("--coords is for input files; --expr samples evenly within --bounds");
@@ -37,7 +37,7 @@ Volume load_volume(const InputArgs& a, int threads, bool quiet) {
         const std::vector<std::pair<double, double>> bounds = parse_bounds(a.bounds);
         Progress progress("sample", quiet);
         return expression_volume(a.expr, parse_dims(a.dims), bounds,
-                                 {.threads = threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
+                                 {.threads = threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }, .layers = layers});
     }
     if (!a.time_series.empty()) {
         std::vector<double> times;
@@ -45,14 +45,14 @@ Volume load_volume(const InputArgs& a, int threads, bool quiet) {
             for (const auto& t : split(a.times, ',')) times.push_back(parse_number(t, "--times value"));
         Progress progress("frames", quiet);
         Volume v = read_time_series(time_series_files(a.time_series), times,
-                                    {.threads = threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }});
+                                    {.threads = threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }, .layers = layers});
         for (const std::string& c : a.coords) add_axis_coordinates(c, v.shape);
         return v;
     }
     if (!a.times.empty()) throw std::invalid_argument("--times goes with --time-series");
     Progress progress("read", quiet);
     Volume v = read_volume(a.input, a.dims.empty() ? std::vector<int64_t>{} : parse_dims(a.dims), a.type,
-                           {.threads = threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }, .variable = a.var});
+                           {.threads = threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }, .variable = a.var, .layers = layers});
     for (const std::string& c : a.coords) add_axis_coordinates(c, v.shape);
     return v;
 }

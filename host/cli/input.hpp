@@ -2,7 +2,10 @@
 // time series or an expression, with their shape options; parsed once, loaded once.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -29,7 +32,8 @@ void add_input_options(CLI::App& cmd, InputArgs& in);
 // Throws std::invalid_argument unless exactly one of INPUT, --expr and --time-series is given.
 void check_one_input(const InputArgs& in);
 
-// Reads the file or series, or samples the expression, with progress on stderr unless quiet.
-Volume load_volume(const InputArgs& in, int threads, bool quiet);
+// Reads the file or series, or samples the expression, with progress on stderr unless quiet;
+// `layers`: ReadOptions::layers (an MPI rank's part).
+Volume load_volume(const InputArgs& in, int threads, bool quiet, const std::function<std::pair<int64_t, int64_t>(const GridShape&)>& layers = {});
 
 }  // namespace isohull::cli

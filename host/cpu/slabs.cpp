@@ -24,11 +24,15 @@ SlabReach slab_reach(const GridShape& grid, int64_t first_cell, int64_t end_cell
     return {std::max<int64_t>(first_cell - 1, 0), std::min(end_cell + 1, top)};
 }
 
-ScalarField slab_field(const ScalarField& whole, const SlabReach& reach) {
-    ScalarField f = whole;
-    const int last = whole.shape.dim - 1;
-    f.shape.size[last] = reach.last - reach.first + 1;
-    f.data = static_cast<const char*>(whole.data) + reach.first * whole.stride[last] * static_cast<int64_t>(scalar_type_size(whole.type));
+ScalarField layer_field(const GridShape& whole, const HeldLayers& held, int64_t first, int64_t last) {
+    const int d = whole.dim;
+    if (held.samples.shape.dim != d || first < held.first || last >= held.first + held.count() || first > last)
+        throw std::invalid_argument("slabs: layers " + std::to_string(first) + " to " + std::to_string(last) + " are not among the " +
+                                    std::to_string(held.count()) + " held from " + std::to_string(held.first));
+    ScalarField f = held.samples;
+    f.shape = whole;
+    f.shape.size[d - 1] = last - first + 1;
+    f.data = static_cast<const char*>(held.samples.data) + (first - held.first) * held.samples.stride[d - 1] * static_cast<int64_t>(scalar_type_size(f.type));
     return f;
 }
 
@@ -43,9 +47,8 @@ struct LayerOf {
 
 }  // namespace
 
-void extract_slab(const ScalarField& whole, const ExtractOptions& options, const CpuOptions& cpu, int64_t first_cell, int64_t end_cell, SlabMesh& out,
-                  ExtractWorkspace& ws, ExtractStats* stats) {
-    const GridShape& g = whole.shape;
+void extract_slab(const GridShape& g, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, int64_t first_cell,
+                  int64_t end_cell, SlabMesh& out, ExtractWorkspace& ws, ExtractStats* stats) {
     const int d = g.dim;
     // (CpuOptions::first_layer's own check passes the first slab, whose first layer is 0.)
     if (needs_world_finish(g, options) || cpu.direct)
@@ -60,11 +63,11 @@ void extract_slab(const ScalarField& whole, const ExtractOptions& options, const
     out.owned_vertices = 0;
     if (stats) *stats = {};
     if (first_cell == end_cell) return;
-    extract_cpu(slab_field(whole, reach), options, slab_cpu, part, ws, stats);
+    extract_cpu(layer_field(g, held, reach.first, reach.last), options, slab_cpu, part, ws, stats);
     if (stats) {
         // The ghost cell layers' active cells are not the slab's (a cell's activity depends on
         // its corners alone: one layer extracted on its own tells).
-        stats->cells = (end_cell - first_cell) * (whole.shape.num_cells() / (whole.shape.size[d - 1] - 1));
+        stats->cells = (end_cell - first_cell) * (g.num_cells() / (g.size[d - 1] - 1));
         CpuOptions one = slab_cpu;
         one.progress = nullptr;
         for (const int64_t ghost : {reach.first < first_cell ? reach.first : -1, reach.last > end_cell ? end_cell : -1}) {
@@ -72,7 +75,7 @@ void extract_slab(const ScalarField& whole, const ExtractOptions& options, const
             ExtractStats layer;
             one.first_layer = ghost;
             Mesh scratch;
-            extract_cpu(slab_field(whole, {ghost, ghost + 1}), options, one, scratch, ws, &layer);
+            extract_cpu(layer_field(g, held, ghost, ghost + 1), options, one, scratch, ws, &layer);
             stats->active_cells -= layer.active_cells;
         }
     }

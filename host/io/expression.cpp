@@ -37,8 +37,19 @@ Volume expression_volume(const std::string& expression, const std::vector<int64_
         v.shape.spacing[a] = dims[a] > 1 ? (hi - lo) / static_cast<double>(dims[a] - 1) : 1.0;
     }
     dense_strides(v);
-    v.data = VolumeData::allocate(byte_count(v), "--expr's samples");
-    sample_expression(expression, v.shape, reinterpret_cast<float*>(v.data.writable()), options.threads, options.progress);
+    GridShape sampled = v.shape;
+    uint64_t offset = 0, bytes = byte_count(v);
+    if (const auto layers = wanted_layers("--expr", v, options)) {
+        // Those layers alone, at the whole grid's coordinates, double for double.
+        read_layers_only(v, *layers, offset, bytes);
+        const int last = v.shape.dim - 1;
+        sampled.size[last] = v.held_layers;
+        sampled.coordinates[last].resize(static_cast<size_t>(v.held_layers));
+        for (int64_t k = 0; k < v.held_layers; ++k)
+            sampled.coordinates[last][static_cast<size_t>(k)] = v.shape.origin[last] + v.shape.spacing[last] * static_cast<double>(v.first_layer + k);
+    }
+    v.data = VolumeData::allocate(bytes, "--expr's samples");
+    sample_expression(expression, sampled, reinterpret_cast<float*>(v.data.writable()), options.threads, options.progress);
     return v;
 }
 

@@ -30,7 +30,9 @@ constexpr int64_t kMaxBulk = 65536, kMinBulk = 4096, kBulkBytes = int64_t(4) << 
 // caches (measured on the gyroid at 256^3, one thread: 8192 points 0.05 s, 65536 0.09 s).
 constexpr int64_t kColumnChunk = 8192;
 
-double coordinate(const GridShape& s, int a, int64_t i) { return s.origin[a] + s.spacing[a] * static_cast<double>(i); }
+// GridShape::coordinate: origin + spacing * i, or a listed coordinate (the layers of a larger
+// grid that expression_volume samples alone).
+double coordinate(const GridShape& s, int a, int64_t i) { return s.coordinate(a, i); }
 
 // Debian's muparser is built with OpenMP: every bulk Eval opens a team of omp_get_max_threads()
 // threads, which beside the sampler's own threads oversubscribes the cores (on 2 cores a team of

@@ -80,6 +80,31 @@ void dense_strides(Volume& v) {
 
 uint64_t byte_count(const Volume& v) { return static_cast<uint64_t>(v.shape.num_vertices()) * scalar_type_size(v.type); }
 
+std::optional<std::pair<int64_t, int64_t>> wanted_layers(const std::string& path, const Volume& v, const ReadOptions& options) {
+    if (!options.layers) return std::nullopt;
+    const auto range = options.layers(v.shape);
+    const int64_t n = v.shape.size[v.shape.dim - 1];
+    if (!(0 <= range.first && range.first <= range.second && range.second < n))
+        fail(path, "layers " + std::to_string(range.first) + " to " + std::to_string(range.second) + " asked for, of " + std::to_string(n));
+    return range;
+}
+
+void read_layers_only(Volume& v, const std::pair<int64_t, int64_t>& layers, uint64_t& offset, uint64_t& bytes) {
+    const uint64_t layer_bytes = bytes / static_cast<uint64_t>(v.shape.size[v.shape.dim - 1]);
+    offset += static_cast<uint64_t>(layers.first) * layer_bytes;
+    bytes = static_cast<uint64_t>(layers.second - layers.first + 1) * layer_bytes;
+    v.first_layer = v.data_first_layer = layers.first;
+    v.held_layers = layers.second - layers.first + 1;
+}
+
+void hold_layers(const std::string& path, Volume& v, const ReadOptions& options) {
+    if (v.held_layers || !options.layers) return;
+    const auto range = *wanted_layers(path, v, options);
+    v.first_layer = range.first;
+    v.held_layers = range.second - range.first + 1;
+    v.data_first_layer = 0;
+}
+
 uint64_t file_size(const std::string& path) {
     std::error_code ec;
     const auto n = std::filesystem::file_size(path, ec);

@@ -32,6 +32,13 @@ GridShape checked_shape(const std::string& path, const std::vector<int64_t>& dim
 // Strides of a dense volume with axis 0 fastest.
 void dense_strides(Volume& v);
 uint64_t byte_count(const Volume& v);
+// ReadOptions::layers for this volume's grid, checked (std::runtime_error naming the file), or
+// none; and what a reader of dense layers (C order) reads of them: the bytes from `offset` and
+// their count, the volume told which layers it holds.
+std::optional<std::pair<int64_t, int64_t>> wanted_layers(const std::string& path, const Volume& v, const ReadOptions& options);
+void read_layers_only(Volume& v, const std::pair<int64_t, int64_t>& layers, uint64_t& offset, uint64_t& bytes);
+// For a reader that read every layer: the view of those asked for.
+void hold_layers(const std::string& path, Volume& v, const ReadOptions& options);
 
 // A file open for reading, closed however the read ends; "cannot open file: <reason>" fails.
 struct FileDescriptor {

@@ -95,7 +95,10 @@ Volume read_npy(const std::string& path, const ReadOptions& options) {
     if (have < want) fail(path, "truncated data: " + std::to_string(have) + " bytes, expected " + std::to_string(want));
     if (have > want) fail(path, "file has " + std::to_string(have - want) + " bytes after the array");
     const bool swap = h.order == (std::endian::native == std::endian::little ? '>' : '<');
-    v.data = read_samples(path, h.data_offset, want, scalar_type_size(v.type), swap, options);
+    uint64_t offset = h.data_offset, bytes = want;
+    const auto layers = h.fortran ? std::nullopt : wanted_layers(path, v, options);  // Fortran order: a layer is not contiguous
+    if (layers) read_layers_only(v, *layers, offset, bytes);
+    v.data = read_samples(path, offset, bytes, scalar_type_size(v.type), swap, options);
     if (!h.fortran) {
         dense_strides(v);
     } else {
@@ -105,6 +108,7 @@ Volume read_npy(const std::string& path, const ReadOptions& options) {
             st *= h.shape[i];
         }
     }
+    hold_layers(path, v, options);
     return v;
 }
 

@@ -239,7 +239,9 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
         if (data.offset + want > data.size)
             fail(data.path, "truncated data: " + std::to_string(data.size > data.offset ? data.size - data.offset : 0) + " bytes, expected " +
                                  std::to_string(want));
-        v.data = read_samples(data.path, data.offset, want, width, swap, options);
+        uint64_t offset = data.offset, bytes = want;
+        if (const auto layers = wanted_layers(path, v, options)) read_layers_only(v, *layers, offset, bytes);
+        v.data = read_samples(data.path, offset, bytes, width, swap, options);
     } else {
         const VolumeData packed = VolumeData::map_file(data.path, data.offset, data.available);
         v.data = skipped(data.path, gunzip(data.path, packed.data(), packed.size(), checked_decoded_size(data, want), options.progress), data.decoded_skip);
@@ -247,6 +249,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
         if (swap) swap_samples(v.data, width, options);
     }
     dense_strides(v);
+    hold_layers(path, v, options);  // gzip: decoded whole
     return v;
 }
 

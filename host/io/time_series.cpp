@@ -74,6 +74,7 @@ Volume read_time_series(const std::vector<std::string>& files, const std::vector
     ReadOptions frame_options = options;
     frame_options.progress = {};
     frame_options.threads = 1;
+    frame_options.layers = {};  // the series' layers are its frames
     const Volume first = read_volume(files[0], {}, "", frame_options);
     if (first.shape.dim + 1 > kMaxGridDim)
         fail(files[0], std::to_string(first.shape.dim) + "-D frames: a time series of them would have more than " + std::to_string(kMaxGridDim) + " axes");
@@ -90,17 +91,27 @@ Volume read_time_series(const std::vector<std::string>& files, const std::vector
     v.shape.coordinates[first.shape.dim] = times;
     dense_strides(v);
     const uint64_t frame_bytes = byte_count(first);
-    v.data = VolumeData::allocate(frame_bytes * files.size(), "the time series of " + std::to_string(files.size()) + " files");
+    // ReadOptions::layers: those frames alone (the first is read all the same, for its shape).
+    const int64_t n = static_cast<int64_t>(files.size());
+    std::pair<int64_t, int64_t> held{0, n - 1};
+    if (const auto layers = wanted_layers(files[0] + " and the rest of the series", v, options)) {
+        held = *layers;
+        v.first_layer = v.data_first_layer = held.first;
+        v.held_layers = held.second - held.first + 1;
+    }
+    const uint64_t count = static_cast<uint64_t>(held.second - held.first + 1);
+    v.data = VolumeData::allocate(frame_bytes * count, "the time series of " + std::to_string(count) + " files");
     std::byte* out = v.data.writable();
-    copy_dense(first, out);
+    if (held.first == 0) copy_dense(first, out);
     // Frames go to the threads whole: each one reads (or maps) its file and copies it in place.
     std::atomic<int64_t> done{1};
     PiecePool pool(std::min<int>(std::max(options.threads, 1), static_cast<int>(files.size())));
-    pool.run(static_cast<int64_t>(files.size()) - 1, [&](int64_t begin, int64_t end, bool calling_thread) {
+    pool.run(n - 1, [&](int64_t begin, int64_t end, bool calling_thread) {
         for (int64_t k = begin + 1; k < end + 1; ++k) {
+            if (k < held.first || k > held.second) continue;
             const Volume frame = read_volume(files[static_cast<size_t>(k)], {}, "", frame_options);
             check_like_first(files[static_cast<size_t>(k)], frame, first, files[0]);
-            copy_dense(frame, out + static_cast<uint64_t>(k) * frame_bytes);
+            copy_dense(frame, out + static_cast<uint64_t>(k - held.first) * frame_bytes);
             if (!frame.data.intact()) fail(files[static_cast<size_t>(k)], "the file shrank while it was read");
             const int64_t now = ++done;
             if (calling_thread && options.progress) options.progress(now, static_cast<int64_t>(files.size()));

@@ -31,7 +31,11 @@ ScalarType parse_scalar_type(const std::string& name) {
 
 Volume read_volume(const std::string& path, const std::vector<int64_t>& raw_dims, const std::string& raw_type, const ReadOptions& options) {
     const std::string ext = lower_extension(path);
-    if (ext == ".nc" || ext == ".nc4" || ext == ".cdf" || ext == ".netcdf") return read_netcdf(path, options.variable, options);
+    if (ext == ".nc" || ext == ".nc4" || ext == ".cdf" || ext == ".netcdf") {
+        Volume v = read_netcdf(path, options.variable, options);
+        hold_layers(path, v, options);  // read whole
+        return v;
+    }
     if (!options.variable.empty()) fail(path, "a variable to read is for NetCDF files only (.nc, .nc4, .cdf, .netcdf)");
     if (ext == ".nrrd" || ext == ".nhdr") return read_nrrd(path, options);
     if (ext == ".npy") return read_npy(path, options);

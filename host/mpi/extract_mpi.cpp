@@ -78,21 +78,27 @@ void agree(MPI_Comm comm, std::exception_ptr failure) {
     throw std::runtime_error(size > 1 ? message + " (rank " + std::to_string(first) + ")" : message);
 }
 
-void extract(MPI_Comm comm, const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out, ExtractStats* stats, RankTimes* times) {
+SlabReach reach_of_rank(const GridShape& whole, int rank, int ranks) {
+    const std::vector<int64_t> b = split_layers(whole, ranks);
+    return slab_reach(whole, b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1]);
+}
+
+void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out,
+             ExtractStats* stats, RankTimes* times) {
     int rank = 0, size = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
-    const int d = field.shape.dim;
+    const int d = whole.dim;
     const auto started = Clock::now();
     SlabMesh slab;
     int64_t active = 0;
     std::exception_ptr failure;
     try {
-        const std::vector<int64_t> b = split_layers(field.shape, size);
+        const std::vector<int64_t> b = split_layers(whole, size);
         const int64_t first = b[static_cast<size_t>(rank)], end = b[static_cast<size_t>(rank) + 1];
         ExtractWorkspace ws;
         ExtractStats mine;
-        extract_slab(field, options, cpu, first, end, slab, ws, &mine);
+        extract_slab(whole, held, options, cpu, first, end, slab, ws, &mine);
         active = mine.active_cells;
     } catch (...) {
         failure = std::current_exception();
@@ -155,7 +161,7 @@ void extract(MPI_Comm comm, const ScalarField& field, const ExtractOptions& opti
         send_bytes(comm, slab.mesh.simplices.data(), slab.mesh.simplices.size() * sizeof(uint64_t), 0);
     }
     const double gather_seconds = seconds_since(gather_started);
-    if (stats && rank == 0) *stats = {.cells = field.shape.num_cells(), .active_cells = active_total};
+    if (stats && rank == 0) *stats = {.cells = whole.num_cells(), .active_cells = active_total};
     if (times) {
         const double mine[2] = {extract_seconds, gather_seconds};
         std::vector<double> both(rank == 0 ? 2 * static_cast<size_t>(size) : 0);

@@ -3,7 +3,9 @@
 # rank 0 gathering and writing) writes the single process's bytes for P = 1 to 4 (more ranks
 # than cores: --oversubscribe): 3D and 4D, slabs of uneven sizes, missing values, every output
 # format, a 4D mesh sliced at a time; --stats has one summary with the ranks' times. A rank that
-# fails stops the job with one error naming it and no file; other commands are refused.
+# fails stops the job with one error naming it and no file; other commands are refused. Each
+# rank reads its layers alone where the format allows (raw, C-order .npy, raw NRRD, --expr,
+# time series), the others reading all: the same bytes from each format.
 set -eu
 isohull=$1 dir=$2
 rm -rf "$dir" && mkdir -p "$dir"
@@ -36,6 +38,34 @@ run 2 "$isohull" extract "${gyroid[@]}" --out p.ihmesh --quiet && cmp one.ihmesh
 run 4 "$isohull" extract --expr "x^2+y^2+z^2" --dims 9,9,3 --iso 0.5 --out few.ply --quiet
 "$isohull" extract --expr "x^2+y^2+z^2" --dims 9,9,3 --iso 0.5 --out few1.ply --quiet
 cmp few.ply few1.ply
+# Each rank reads its slab's layers alone from raw files, C-order .npy, raw NRRD, --expr and
+# time series (the others read all and keep their part): every format the same bytes.
+/usr/bin/python3 - <<'PY'
+import gzip
+import numpy as np
+z, y, x = np.meshgrid(np.linspace(-1, 1, 23), np.linspace(-1, 1, 19), np.linspace(-1, 1, 21), indexing="ij")
+f = (np.sin(4 * x) * np.cos(3 * y) + np.sin(3 * z) * np.cos(4 * x)).astype(np.float32)
+np.save("c.npy", f)
+np.save("fortran.npy", np.asfortranarray(f))
+f.tofile("f.raw")
+header = "NRRD0004\ntype: float\ndimension: 3\nsizes: 21 19 23\nendian: little\nencoding: %s\n\n"
+open("raw.nrrd", "wb").write((header % "raw").encode() + f.tobytes())
+open("gz.nrrd", "wb").write((header % "gzip").encode() + gzip.compress(f.tobytes()))
+for k in range(7):
+    np.save("frame%d.npy" % k, (f[:, :, :] + 0.1 * k).astype(np.float32))
+PY
+same_from() {  # same_from INPUT ARGS...
+  "$isohull" extract "$@" --iso 0.05 --out one_in.off --quiet
+  run 3 "$isohull" extract "$@" --iso 0.05 --out p_in.off --quiet
+  cmp one_in.off p_in.off || { echo "mpi: $*: not the single process's bytes" >&2; exit 1; }
+}
+same_from c.npy
+same_from fortran.npy
+same_from raw.nrrd
+same_from gz.nrrd
+same_from f.raw --dims 21,19,23 --type f32
+same_from --time-series "frame*.npy"
+
 /usr/bin/python3 - <<'PY'
 import json
 one = json.load(open("one4.json"))

@@ -32,7 +32,7 @@ Mesh joined(const ScalarField& f, const ExtractOptions& o, int parts, int thread
     ExtractStats sum;
     for (int k = 0; k < parts; ++k) {
         ExtractStats stats;
-        extract_slab(f, o, {.threads = threads}, b[static_cast<size_t>(k)], b[static_cast<size_t>(k) + 1], slab, ws, &stats);
+        extract_slab(f.shape, {f, 0}, o, {.threads = threads}, b[static_cast<size_t>(k)], b[static_cast<size_t>(k) + 1], slab, ws, &stats);
         append_slab(whole, slab);
         sum.cells += stats.cells, sum.active_cells += stats.active_cells;
     }
@@ -63,6 +63,30 @@ TEST(Slabs, JoinToTheWholeMeshIn2DTo5D) {
     }
 }
 
+TEST(Slabs, EachReadsItsReachAlone) {
+    // Every slab given a copy of its reach's layers alone: the same joined mesh.
+    const GridShape s = shape_of({10, 9, 8, 15}, test::Placement::skewed);
+    const std::vector<float> v = random_values<float>(s, 11);
+    const ScalarField f = ScalarField::dense(s, ScalarType::f32, v.data());
+    const Mesh want = extract_cpu(f, {.isovalue = 0.1});
+    const int64_t layer = s.size[0] * s.size[1] * s.size[2];
+    for (const int parts : {2, 3, 5}) {
+        const std::vector<int64_t> b = split_layers(s, parts);
+        Mesh whole;
+        SlabMesh slab;
+        ExtractWorkspace ws;
+        for (int k = 0; k < parts; ++k) {
+            const SlabReach r = slab_reach(s, b[size_t(k)], b[size_t(k) + 1]);
+            std::vector<float> held(v.begin() + r.first * layer, v.begin() + (r.last + 1) * layer);
+            GridShape held_shape = s;
+            held_shape.size[3] = r.last - r.first + 1;
+            extract_slab(s, {ScalarField::dense(held_shape, ScalarType::f32, held.data()), r.first}, {.isovalue = 0.1}, {}, b[size_t(k)], b[size_t(k) + 1], slab, ws);
+            append_slab(whole, slab);
+        }
+        EXPECT_TRUE(same_mesh(whole, want)) << parts << " slabs";
+    }
+}
+
 TEST(Slabs, MissingValuesAtTheSeams) {
     // NaN on every layer boundary of 4 slabs: an edge on a seam is a vertex only if a complete
     // cell on one side or the other holds it.
@@ -90,7 +114,14 @@ TEST(Slabs, LayersAndBoundariesAreChecked) {
     mirrored.spacing[2] = -1;
     SlabMesh out;
     ExtractWorkspace ws;
-    EXPECT_THROW(extract_slab(ScalarField::dense(mirrored, ScalarType::f32, v.data()), {}, {}, 1, 3, out, ws), std::invalid_argument);
+    EXPECT_THROW(extract_slab(mirrored, {ScalarField::dense(mirrored, ScalarType::f32, v.data()), 0}, {}, {}, 1, 3, out, ws), std::invalid_argument);
+    // A slab reads its reach alone: layers 1 to 5 held are enough for cells [2, 5), not [1, 5).
+    const ScalarField f = ScalarField::dense(s, ScalarType::f32, v.data());
+    ScalarField upper = f;
+    upper.shape.size[2] = 5;
+    upper.data = v.data() + 16;
+    EXPECT_NO_THROW(extract_slab(s, {upper, 1}, {}, {}, 2, 5, out, ws));
+    EXPECT_THROW(extract_slab(s, {upper, 1}, {}, {}, 1, 5, out, ws), std::invalid_argument);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <zlib.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -176,6 +177,51 @@ TEST_F(IoFiles, RawAndExpressions) {
     EXPECT_EQ(e.shape.spacing[2], 1.0);
     EXPECT_NE(error_of([&] { expression_volume("x^^2", {3}); }).find("--expr"), std::string::npos);
     EXPECT_NE(error_of([&] { expression_volume("x", {3, 3}, {{0, 1}}); }).find("--bounds"), std::string::npos);
+}
+
+// ReadOptions::layers: each reader's held layers are the whole read's, value for value (the
+// formats that read their layers alone and those that read all and keep a view), and the
+// whole field is refused while only some layers are held.
+TEST_F(IoFiles, LayersAreTheWholeReadsLayers) {
+    std::vector<float> values(6 * 5 * 7);
+    for (size_t i = 0; i < values.size(); ++i) values[i] = std::sin(0.37f * static_cast<float>(i));
+    const std::string raw = bytes_of(values.data(), values.size() * 4);
+    const std::string nrrd = "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 7\nspacings: 0.5 1 2\nendian: little\nencoding: ";
+    std::vector<float> fortran(values.size());
+    for (int64_t z = 0; z < 7; ++z)
+        for (int64_t y = 0; y < 5; ++y)
+            for (int64_t x = 0; x < 6; ++x) fortran[static_cast<size_t>(z + 7 * (y + 5 * x))] = values[static_cast<size_t>(x + 6 * (y + 5 * z))];
+    const std::vector<std::string> files = {write("l.raw", raw), write("l.npy", test::npy_bytes("<f4", "7, 5, 6", false, raw)),
+                                            write("lf.npy", test::npy_bytes("<f4", "7, 5, 6", true, bytes_of(fortran.data(), raw.size()))),
+                                            write("l.nrrd", nrrd + "raw\n\n" + raw), write("lz.nrrd", nrrd + "gzip\n\n" + gzip_of(raw))};
+    const ReadOptions layers{.layers = [](const GridShape& g) { return std::pair<int64_t, int64_t>(2, g.size[2] - 2); }};
+    auto same_layers = [](const Volume& whole, const Volume& part) {
+        ASSERT_EQ(part.first_layer, 2);
+        ASSERT_EQ(part.held_layers, 4);
+        EXPECT_THROW(part.field(), std::logic_error);
+        const ScalarField w = whole.field(), h = part.held_field();
+        EXPECT_EQ(h.shape.size[2], 4);
+        EXPECT_EQ(h.shape.origin[2], w.shape.origin[2]);
+        for (int64_t z = 0; z < 4; ++z)
+            for (int64_t y = 0; y < 5; ++y)
+                for (int64_t x = 0; x < 6; ++x) {
+                    const double a = w.value({x, y, z + 2}), b = h.value({x, y, z});
+                    EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << x << " " << y << " " << z;
+                }
+    };
+    for (const std::string& f : files) {
+        SCOPED_TRACE(f);
+        const std::vector<int64_t> dims = f.ends_with(".raw") ? std::vector<int64_t>{6, 5, 7} : std::vector<int64_t>{};
+        const std::string type = f.ends_with(".raw") ? "f32" : "";
+        same_layers(read_volume(f, dims, type), read_volume(f, dims, type, layers));
+    }
+    // The raw readers read those layers alone: 4 layers of 6 x 5 floats.
+    EXPECT_EQ(read_volume(files[1], {}, "", layers).data.size(), 4u * 30 * 4);
+    EXPECT_EQ(read_volume(files[2], {}, "", layers).data.size(), 7u * 30 * 4);  // Fortran order: all of it
+    same_layers(expression_volume("sin(3*x)*cos(2*y)+z*z*z", {6, 5, 7}, {{0, 1}, {-1, 2}, {-0.3, 1.7}}),
+                expression_volume("sin(3*x)*cos(2*y)+z*z*z", {6, 5, 7}, {{0, 1}, {-1, 2}, {-0.3, 1.7}}, layers));
+    const ReadOptions too_many{.layers = [](const GridShape&) { return std::pair<int64_t, int64_t>(3, 9); }};
+    EXPECT_NE(error_of([&] { read_volume(files[1], {}, "", too_many); }).find("layers 3 to 9 asked for, of 7"), std::string::npos);
 }
 
 TEST_F(IoFiles, ReadingAndSamplingReportProgress) {

@@ -65,6 +65,13 @@ TEST_F(TimeSeries, FramesStackInNameOrderAsTheLastAxis) {
         GridShape uneven = whole.shape;
         uneven.coordinates[3] = {0, 0.5, 1, 2, 4};
         EXPECT_TRUE(test::same_mesh(m, extract_cpu(ScalarField::dense(uneven, ScalarType::f32, whole.data.data()), {.isovalue = 6.0})));
+        // ReadOptions::layers: frames 1 to 3 alone, the Fortran-order one among them.
+        const Volume part = read_time_series(files, {0, 0.5, 1, 2, 4},
+                                             {.threads = threads, .layers = [](const GridShape&) { return std::pair<int64_t, int64_t>(1, 3); }});
+        EXPECT_EQ(part.first_layer, 1);
+        EXPECT_EQ(part.held_layers, 3);
+        ASSERT_EQ(part.data.size(), 3 * all.size() / 5 * 4);
+        EXPECT_EQ(std::memcmp(part.data.data(), all.data() + all.size() / 5, part.data.size()), 0);
     }
 }
 

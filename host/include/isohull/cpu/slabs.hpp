@@ -26,12 +26,23 @@ namespace isohull {
 // parts. Throws std::invalid_argument for parts < 1 or a grid of no cells.
 std::vector<int64_t> split_layers(const GridShape& grid, int parts);
 
-// The vertex layers a slab reads: [first, last] (inclusive), and the field restricted to them.
+// The vertex layers a slab reads: [first, last] (inclusive).
 struct SlabReach {
     int64_t first = 0, last = 0;
 };
 SlabReach slab_reach(const GridShape& grid, int64_t first_cell, int64_t end_cell);
-ScalarField slab_field(const ScalarField& whole, const SlabReach& reach);  // a view: no copy
+
+// Vertex layers [first, first + n) of a larger grid in memory: `samples`' data, type and
+// strides (its shape's last size is n; the rest of its shape is not read). A rank of an MPI
+// job holds its slab's reach alone (ReadOptions::layers).
+struct HeldLayers {
+    ScalarField samples;
+    int64_t first = 0;
+    int64_t count() const { return samples.shape.size[samples.shape.dim - 1]; }
+};
+// Layers [first, last] of the grid `whole`, from the held ones (which must contain them): a
+// view, no copy. std::invalid_argument where they are not held.
+ScalarField layer_field(const GridShape& whole, const HeldLayers& held, int64_t first, int64_t last);
 
 struct SlabMesh {
     // The owned vertices (positions, edge_of_vertex: the whole grid's) and the slab's simplices,
@@ -41,12 +52,12 @@ struct SlabMesh {
     uint64_t owned_vertices = 0;
 };
 
-// Slab [first_cell, end_cell) of `whole`'s mesh, reading only slab_reach's layers of `whole`.
-// The options as extract_cpu's, with CpuOptions::first_layer set here: uniform increasing
-// axes, one isovalue, table lookup (std::invalid_argument else). `stats`: the slab's cells and
-// active cells (summed over the slabs: the whole grid's).
-void extract_slab(const ScalarField& whole, const ExtractOptions& options, const CpuOptions& cpu, int64_t first_cell, int64_t end_cell, SlabMesh& out,
-                  ExtractWorkspace& ws, ExtractStats* stats = nullptr);
+// Slab [first_cell, end_cell) of the mesh of the grid `whole`, reading only slab_reach's layers
+// of the held ones. The options as extract_cpu's, with CpuOptions::first_layer set here:
+// uniform increasing axes, one isovalue, table lookup (std::invalid_argument else). `stats`:
+// the slab's cells and active cells (summed over the slabs: the whole grid's).
+void extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, int64_t first_cell,
+                  int64_t end_cell, SlabMesh& out, ExtractWorkspace& ws, ExtractStats* stats = nullptr);
 
 // Appends the next slab's mesh to the whole mesh joined so far (its ids offset by the vertices
 // before it).

@@ -8,7 +8,9 @@
 
 #include <cstddef>
 #include <functional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <isohull/core/grid.hpp>
@@ -20,7 +22,7 @@ namespace isohull {
 inline constexpr uint64_t kMaxVolumeBytes = uint64_t(64) << 30;
 
 struct Volume {
-    GridShape shape;
+    GridShape shape;  // the whole grid's, also where only some layers are held (ReadOptions::layers)
     ScalarType type = ScalarType::f32;
     VolumeData data;                         // native byte order
     std::array<int64_t, kMaxGridDim> stride{};  // in elements (Fortran-order .npy keeps its layout)
@@ -28,13 +30,24 @@ struct Volume {
     // else empty. What places the vertices is the shape: origin and spacing where they are even
     // and increasing, shape.coordinates (a rectilinear axis) where they are not.
     std::array<std::vector<double>, kMaxGridDim> coordinates;
+    // ReadOptions::layers: the vertex layers of the last axis held, [first_layer, first_layer +
+    // held_layers) (held_layers 0: all of them), and the layer `data` begins at (first_layer
+    // where the reader read those layers alone, 0 where it read them all).
+    int64_t first_layer = 0, held_layers = 0, data_first_layer = 0;
 
+    // The whole grid; std::logic_error where only some layers are held.
     ScalarField field() const {
+        if (held_layers) throw std::logic_error("Volume::field: only layers of the volume were read (held_field)");
+        return held_field();
+    }
+    // The layers held: the last axis as long as they are, origin and spacing the whole grid's.
+    ScalarField held_field() const {
         ScalarField f;
         f.shape = shape;
         f.type = type;
-        f.data = data.data();
+        f.data = data.data() + (first_layer - data_first_layer) * stride[shape.dim - 1] * static_cast<int64_t>(scalar_type_size(type));
         f.stride = stride;
+        if (held_layers) f.shape.size[shape.dim - 1] = held_layers;
         return f;
     }
 };
@@ -47,6 +60,10 @@ struct ReadOptions {
     ReadProgress progress;  // on the calling thread
     bool map = true;        // map raw samples in native byte order rather than copy them
     std::string variable;   // NetCDF: the variable to read; may be empty when the file has one candidate
+    // Given the whole grid, the vertex layers [first, last] of its last axis to hold (an MPI
+    // rank's slab and its ghost layers): raw files, C-order .npy, raw NRRD and --expr read those
+    // alone; the other formats read everything and hold a view (Volume::held_field).
+    std::function<std::pair<int64_t, int64_t>(const GridShape&)> layers;
 };
 
 ScalarType parse_scalar_type(const std::string& name);  // u8, i8, u16, i16, u32, i32, f32, f64 (and NRRD/C spellings)

@@ -13,6 +13,7 @@
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
 #include <isohull/cpu/extract.hpp>
+#include <isohull/cpu/slabs.hpp>
 
 namespace isohull::mpi {
 
@@ -46,11 +47,15 @@ struct RankTimes {
     std::vector<double> extract, gather;
 };
 
-// Collective: rank r extracts slab r of split_layers(field.shape, ranks) from the whole grid's
-// `field`, of which it reads only the slab's layers (slab_reach); rank 0 receives the whole
-// mesh in `out` (the others an empty one) and, where given, the whole grid's stats and the
-// ranks' times. The options as extract_slab's. Errors as agree's.
-void extract(MPI_Comm comm, const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out, ExtractStats* stats = nullptr,
-             RankTimes* times = nullptr);
+// Rank `rank`'s slab of `ranks` (split_layers) and the vertex layers it reads (slab_reach):
+// what each rank reads of its input (ReadOptions::layers).
+SlabReach reach_of_rank(const GridShape& whole, int rank, int ranks);
+
+// Collective: each rank extracts its slab of the grid `whole` from the layers it holds (at
+// least reach_of_rank's); rank 0 receives the whole mesh in `out` (the others an empty one)
+// and, where given, the whole grid's stats and the ranks' times. The options as
+// extract_slab's. Errors as agree's.
+void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out,
+             ExtractStats* stats = nullptr, RankTimes* times = nullptr);
 
 }  // namespace isohull::mpi
