@@ -46,7 +46,7 @@ in_x() { xvfb-run -a -s "-screen 0 1280x1024x24" "$@"; }
 # default on lavapipe is the CPU, as below): screenshots before and after an orbit, the
 # isovalue key, a resize.
 in_x "$isohull" view "${sphere[@]}" --iso 0.36 --size 400x300 --quiet --stats --backend vulkan \
-  --screenshots shot- --script "frames 2; screenshot a.png; key s; drag 60 -20; screenshot turned.png; key r; key up; screenshot up.png; resize 320x240; screenshot small.png; print; close" >surface.json
+  --screenshots shot- --script "frames 2; screenshot a.png; key s; drag 60 -20; screenshot turned.png; scroll 3; pan 40 -30; screenshot moved.png; key r; key up; screenshot up.png; resize 320x240; screenshot small.png; print; close" >surface.json
 "$isohull" render "${sphere[@]}" --iso 0.36 --size 400x300 --frame grid --png a_render.png --quiet
 # The drag of 60, -20 pixels turns the camera by 0.3 degrees a pixel (controls.cpp).
 "$isohull" render "${sphere[@]}" --iso 0.36 --size 400x300 --frame grid --camera 17,19,2.8 --png turned_render.png --quiet
@@ -91,6 +91,13 @@ assert read_png("small.png").shape == (240, 320, 3) and shots["small.png"]["widt
 turned = shots["turned.png"]["state"]
 assert (turned["azimuth"], turned["elevation"]) == (17, 19), turned
 same("turned.png", "turned_render.png")
+moved = shots["moved.png"]["state"]
+assert abs(moved["distance"] - 2.8 * 0.9 ** 3) < 1e-9, moved  # the wheel: 0.9 a step closer
+moved_img, turned_img = read_png("moved.png"), read_png("turned.png")
+assert np.any(moved_img != background, axis=2).sum() > 1.2 * np.any(turned_img != background, axis=2).sum(), "closer: larger"
+ys, xs = np.nonzero(np.any(moved_img != background, axis=2))
+ty, tx = np.nonzero(np.any(turned_img != background, axis=2))
+assert xs.mean() > tx.mean() + 10 and ys.mean() < ty.mean() - 5, ((xs.mean(), ys.mean()), (tx.mean(), ty.mean()))  # panned right and up: the sphere follows the drag
 assert shots["up.png"]["state"]["azimuth"] == 35, "R puts the camera back"
 final = surface[-1]
 assert final["frames"] >= 8 and final["final"]["width"] == 320, final

@@ -53,8 +53,8 @@ SlabReach reach_of_rank(const GridShape& whole, int rank, int ranks);
 
 // Collective: each rank extracts its slab of the grid `whole` from the layers it holds (at
 // least reach_of_rank's); rank 0 receives the whole mesh in `out` (the others an empty one)
-// and, where given, the whole grid's stats and the ranks' times. The options as
-// extract_slab's. Errors as agree's.
+// and, where given (on every rank or on none: they add collectives), the whole grid's stats and
+// the ranks' times. The options as extract_slab's. Errors as agree's.
 void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out,
              ExtractStats* stats = nullptr, RankTimes* times = nullptr);
 
