@@ -185,6 +185,38 @@ void write_slices(const ExtractArgs& a, const ExtractorOptions& backend, const V
     for (const TimeSlice& s : r.slices) r.write_seconds += s.write_seconds;
 }
 
+// The isosurface of `volume` on `grid` (its own, or the slicing grid): by the Extractor, or in
+// an MPI job by every rank, rank 0 getting the mesh (the others are r.follower).
+void extract_mesh(const ExtractArgs& a, const ExtractorOptions& options, const Volume& volume, const GridShape& grid, Mesh& mesh, RunSummary& r) {
+    const auto t_extract = std::chrono::steady_clock::now();
+#ifdef ISOHULL_HAVE_MPI
+    if (mpi::Job* job = job_of_ranks()) {
+        // Each rank its slab of the last axis, rank 0 the whole mesh (the same bytes).
+        mpi::RankTimes times;
+        const Step step("extracting the isosurface across " + std::to_string(job->size()) + " ranks");
+        mpi::extract(job->comm(), grid, {volume.held_field(), volume.first_layer}, {.isovalue = r.iso, .pure_hull = a.pure_hull}, options.cpu, mesh,
+                     &r.extract, &times);
+        r.seconds = seconds_since(t_extract);
+        r.backend = "cpu";
+        r.ranks = job->size();
+        r.rank_extract_seconds = times.extract, r.rank_gather_seconds = times.gather;
+        r.follower = job->rank() != 0;
+        return;
+    }
+#endif
+    ScalarField field = volume.field();
+    field.shape = grid;
+    Extractor extractor(options);
+    {
+        const Step step("extracting the isosurface");
+        extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+    }
+    r.seconds = seconds_since(t_extract);
+    r.backend = backend_name(extractor.backend());
+    r.device = extractor.device_name();
+    r.gpu = extractor.last_pass_times();
+}
+
 // Reads, extracts, checks and writes; the volume and the mesh are released on return, so
 // that wall_seconds includes their release.
 void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, RunSummary& r) {
@@ -205,35 +237,8 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
     Mesh mesh;
     const bool slicing = !a.at_t.empty() || a.frames;
     const GridShape grid = slicing ? slicing_grid(volume.shape, a.frames ? frames_over(volume.shape, *a.frames) : std::vector<double>{at_time(a)}) : volume.shape;
-    const auto t_extract = std::chrono::steady_clock::now();
-#ifdef ISOHULL_HAVE_MPI
-    if (mpi::Job* job = job_of_ranks()) {
-        // Each rank its slab of the last axis, rank 0 the whole mesh (the same bytes), and on.
-        mpi::RankTimes times;
-        const Step step("extracting the isosurface across " + std::to_string(job->size()) + " ranks");
-        mpi::extract(job->comm(), grid, {volume.held_field(), volume.first_layer}, {.isovalue = r.iso, .pure_hull = a.pure_hull}, options.cpu, mesh,
-                     &r.extract, &times);
-        r.seconds = seconds_since(t_extract);
-        r.backend = "cpu";
-        r.ranks = job->size();
-        r.rank_extract_seconds = times.extract, r.rank_gather_seconds = times.gather;
-        r.follower = job->rank() != 0;
-        if (r.follower) return;
-    }
-#endif
-    if (!r.ranks) {
-        ScalarField field = volume.field();
-        field.shape = grid;
-        Extractor extractor(options);
-        {
-            const Step step("extracting the isosurface");
-            extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
-        }
-        r.seconds = seconds_since(t_extract);
-        r.backend = backend_name(extractor.backend());
-        r.device = extractor.device_name();
-        r.gpu = extractor.last_pass_times();
-    }
+    extract_mesh(a, options, volume, grid, mesh, r);
+    if (r.follower) return;
     if (a.direct) r.direct = direct;
     r.dim = mesh.dim;
     r.vertices = mesh.num_vertices();

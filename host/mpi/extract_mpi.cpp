@@ -83,23 +83,79 @@ SlabReach reach_of_rank(const GridShape& whole, int rank, int ranks) {
     return slab_reach(whole, b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1]);
 }
 
+namespace {
+
+// Rank 0 takes the slabs in order into `out` (the others send theirs), after making room for
+// the whole mesh or saying why not, to every rank. `counts`: on rank 0, each rank's owned
+// vertices and simplices.
+void gather_slabs(MPI_Comm comm, int rank, int size, const SlabMesh& slab, const std::vector<uint64_t>& counts, Mesh& out) {
+    const int d = slab.mesh.dim;
+    out.dim = d;
+    out.positions.clear(), out.simplices.clear(), out.edge_of_vertex.clear();
+    std::exception_ptr failure;
+    if (rank == 0) {
+        try {
+            uint64_t vertices = 0, simplices = 0;
+            for (int r = 0; r < size; ++r) vertices += counts[2 * r], simplices += counts[2 * r + 1];
+            const uint64_t dd = static_cast<uint64_t>(d);
+            check_memory((vertices * dd * 4 + vertices * 8 + simplices * dd * 8), "the gathered isosurface's " + std::to_string(vertices) + " vertices");
+            out.positions.resize(vertices * dd);
+            out.edge_of_vertex.resize(vertices);
+            out.simplices.resize(simplices * dd);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+    }
+    agree(comm, failure);
+    if (rank != 0) {
+        send_bytes(comm, slab.mesh.positions.data(), slab.mesh.positions.size() * sizeof(float), 0);
+        send_bytes(comm, slab.mesh.edge_of_vertex.data(), slab.mesh.edge_of_vertex.size() * sizeof(uint64_t), 0);
+        send_bytes(comm, slab.mesh.simplices.data(), slab.mesh.simplices.size() * sizeof(uint64_t), 0);
+        return;
+    }
+    uint64_t v_at = 0, s_at = 0;
+    for (int r = 0; r < size; ++r) {
+        const uint64_t nv = counts[2 * r], ns = counts[2 * r + 1];
+        float* positions = out.positions.data() + v_at * d;
+        uint64_t* edges = out.edge_of_vertex.data() + v_at;
+        uint64_t* simplices = out.simplices.data() + s_at * d;
+        if (r == 0) {
+            std::copy(slab.mesh.positions.begin(), slab.mesh.positions.end(), positions);
+            std::copy(slab.mesh.edge_of_vertex.begin(), slab.mesh.edge_of_vertex.end(), edges);
+            std::copy(slab.mesh.simplices.begin(), slab.mesh.simplices.end(), simplices);
+        } else {
+            receive_bytes(comm, positions, nv * d * sizeof(float), r);
+            receive_bytes(comm, edges, nv * sizeof(uint64_t), r);
+            receive_bytes(comm, simplices, ns * d * sizeof(uint64_t), r);
+        }
+        v_at += nv, s_at += ns;
+    }
+}
+
+// Each rank's two times, on rank 0.
+void gather_times(MPI_Comm comm, int rank, int size, double extract_seconds, double gather_seconds, RankTimes& times) {
+    const double mine[2] = {extract_seconds, gather_seconds};
+    std::vector<double> both(rank == 0 ? 2 * static_cast<size_t>(size) : 0);
+    MPI_Gather(mine, 2, MPI_DOUBLE, both.data(), 2, MPI_DOUBLE, 0, comm);
+    times.extract.clear(), times.gather.clear();
+    for (int r = 0; rank == 0 && r < size; ++r) times.extract.push_back(both[2 * r]), times.gather.push_back(both[2 * r + 1]);
+}
+
+}  // namespace
+
 void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out,
              ExtractStats* stats, RankTimes* times) {
     int rank = 0, size = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
-    const int d = whole.dim;
     const auto started = Clock::now();
     SlabMesh slab;
-    int64_t active = 0;
+    ExtractStats mine;
     std::exception_ptr failure;
     try {
         const std::vector<int64_t> b = split_layers(whole, size);
-        const int64_t first = b[static_cast<size_t>(rank)], end = b[static_cast<size_t>(rank) + 1];
         ExtractWorkspace ws;
-        ExtractStats mine;
-        extract_slab(whole, held, options, cpu, first, end, slab, ws, &mine);
-        active = mine.active_cells;
+        extract_slab(whole, held, options, cpu, b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1], slab, ws, &mine);
     } catch (...) {
         failure = std::current_exception();
     }
@@ -116,59 +172,11 @@ void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, cons
     std::vector<uint64_t> all(rank == 0 ? 2 * static_cast<size_t>(size) : 0);
     MPI_Gather(counts, 2, MPI_UINT64_T, all.data(), 2, MPI_UINT64_T, 0, comm);
     int64_t active_total = 0;
-    if (stats) MPI_Reduce(&active, &active_total, 1, MPI_INT64_T, MPI_SUM, 0, comm);
-
-    // Rank 0 makes room for the whole mesh (or says why not, to every rank), then takes the
-    // slabs in order.
-    out.dim = d;
-    out.positions.clear(), out.simplices.clear(), out.edge_of_vertex.clear();
-    failure = nullptr;
-    if (rank == 0) {
-        try {
-            uint64_t vertices = 0, simplices = 0;
-            for (int r = 0; r < size; ++r) vertices += all[2 * r], simplices += all[2 * r + 1];
-            const uint64_t dd = static_cast<uint64_t>(d);
-            check_memory((vertices * dd * 4 + vertices * 8 + simplices * dd * 8), "the gathered isosurface's " + std::to_string(vertices) + " vertices");
-            out.positions.resize(vertices * dd);
-            out.edge_of_vertex.resize(vertices);
-            out.simplices.resize(simplices * dd);
-        } catch (...) {
-            failure = std::current_exception();
-        }
-    }
-    agree(comm, failure);
-    if (rank == 0) {
-        uint64_t v_at = 0, s_at = 0;
-        for (int r = 0; r < size; ++r) {
-            const uint64_t nv = all[2 * r], ns = all[2 * r + 1];
-            float* positions = out.positions.data() + v_at * d;
-            uint64_t* edges = out.edge_of_vertex.data() + v_at;
-            uint64_t* simplices = out.simplices.data() + s_at * d;
-            if (r == 0) {
-                std::copy(slab.mesh.positions.begin(), slab.mesh.positions.end(), positions);
-                std::copy(slab.mesh.edge_of_vertex.begin(), slab.mesh.edge_of_vertex.end(), edges);
-                std::copy(slab.mesh.simplices.begin(), slab.mesh.simplices.end(), simplices);
-            } else {
-                receive_bytes(comm, positions, nv * d * sizeof(float), r);
-                receive_bytes(comm, edges, nv * sizeof(uint64_t), r);
-                receive_bytes(comm, simplices, ns * d * sizeof(uint64_t), r);
-            }
-            v_at += nv, s_at += ns;
-        }
-    } else {
-        send_bytes(comm, slab.mesh.positions.data(), slab.mesh.positions.size() * sizeof(float), 0);
-        send_bytes(comm, slab.mesh.edge_of_vertex.data(), slab.mesh.edge_of_vertex.size() * sizeof(uint64_t), 0);
-        send_bytes(comm, slab.mesh.simplices.data(), slab.mesh.simplices.size() * sizeof(uint64_t), 0);
-    }
-    const double gather_seconds = seconds_since(gather_started);
+    if (stats) MPI_Reduce(&mine.active_cells, &active_total, 1, MPI_INT64_T, MPI_SUM, 0, comm);
+    slab.mesh.dim = whole.dim;
+    gather_slabs(comm, rank, size, slab, all, out);
     if (stats && rank == 0) *stats = {.cells = whole.num_cells(), .active_cells = active_total};
-    if (times) {
-        const double mine[2] = {extract_seconds, gather_seconds};
-        std::vector<double> both(rank == 0 ? 2 * static_cast<size_t>(size) : 0);
-        MPI_Gather(mine, 2, MPI_DOUBLE, both.data(), 2, MPI_DOUBLE, 0, comm);
-        times->extract.clear(), times->gather.clear();
-        for (int r = 0; rank == 0 && r < size; ++r) times->extract.push_back(both[2 * r]), times->gather.push_back(both[2 * r + 1]);
-    }
+    if (times) gather_times(comm, rank, size, extract_seconds, seconds_since(gather_started), *times);
 }
 
 }  // namespace isohull::mpi
