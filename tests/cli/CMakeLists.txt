@@ -177,6 +177,10 @@ if(TARGET isohull_vulkan)
 endif()
 cli_test(bad_backend 1 "--backend must be cpu, vulkan or auto" --one-line -- ${cli} extract --expr "x" --dims 4 --iso 0 --backend gpu)
 # The bytes recorded before the library was restructured: a refactor keeps the output.
+# Every command, every dimension it takes, random fields with missing values: the same bytes on
+# 1 and 3 threads and on both backends (issue 14's rule for new commands).
+add_test(NAME cli.determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism.sh ${cli} ${work}/determinism)
+set_tests_properties(cli.determinism PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
 add_test(NAME cli.output_checksums COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_checksums.sh ${cli} ${work}/checksums)
 
 # extract --at-t on the ocean file (tests/data/fetch.sh; skipped without it): every stored month
