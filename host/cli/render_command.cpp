@@ -44,11 +44,6 @@ Extractor make_extractor(const RenderArgs& a) {
     return Extractor(options);
 }
 
-template <class Positions>
-void scale_axes(Positions& positions, const std::array<float, 3>& scale) {
-    for (size_t i = 0; i < positions.size(); ++i) positions[i] *= scale[i % 3];
-}
-
 void write_image(const RenderArgs& a, const Volume& volume, const RenderedImage& image) {
     if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no image written");
     write_png(a.png, image);
@@ -72,7 +67,7 @@ void render_interval(const RenderArgs& a, const RenderOptions& options, const st
     const auto t_extract = std::chrono::steady_clock::now();
     SolidMesh mesh = interval_volume(extractor, volume.field(), levels, {.threads = a.threads});
     const double extract_seconds = seconds_since(t_extract);
-    scale_axes(mesh.positions, scale);
+    scale_positions(mesh.positions, scale);
     const auto t_render = std::chrono::steady_clock::now();
     const RenderedImage image = render_volume(mesh, static_cast<int>(levels.size()) - 1, {.density = a.density}, framed(a, options, volume.shape, scale));
     const double render_seconds = seconds_since(t_render);
@@ -111,7 +106,7 @@ void render_surface(const RenderArgs& a, const RenderOptions& options, const std
     Mesh mesh = extractor.extract(field, {.isovalue = iso});
     if (d == 4) mesh = slice_time(mesh, field.shape, layer_offsets(mesh, field.shape), index);
     const double extract_seconds = seconds_since(t_extract);
-    scale_axes(mesh.positions, scale);
+    scale_positions(mesh.positions, scale);
     const auto t_render = std::chrono::steady_clock::now();
     RenderOptions o = framed(a, options, volume.shape, scale);
     o.cell_diagonal = cell_diagonal(volume.shape, scale);  // as the viewer's: the same normals

@@ -17,6 +17,7 @@
 
 #include <isohull/core/memory_budget.hpp>
 #include <isohull/support/atomic_write.hpp>
+#include <isohull/support/clock.hpp>
 #include <isohull/tables/patch.hpp>
 #include <isohull/tables/polytope.hpp>
 #include <isohull/tables/table.hpp>
@@ -187,7 +188,7 @@ void run_full_table(const TableArgs& a, const Polytope& poly, const PatchGenerat
     Progress progress("table " + poly.description(), a.quiet);
     const auto t0 = std::chrono::steady_clock::now();
     Table t = build_table(gen, a.threads, [&](uint64_t done, uint64_t total) { progress(done, total); });
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds = seconds_since(t0);
     write_table_files(a.out, a.json, poly, t);
     if (a.stats) print_stats(poly, a.pure_hull, summarize(t), seconds, ",\"threads\":" + std::to_string(a.threads));
     else if (a.out.empty() && a.json.empty())
@@ -245,7 +246,7 @@ double make_entries(const TableArgs& a, const Polytope& poly, const PatchGenerat
     for (uint64_t done = 0; labelings.next(l);) {
         const auto t0 = std::chrono::steady_clock::now();
         const Patch p = gen.patch(l);
-        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        seconds += seconds_since(t0);
         s.add(p.size());
         progress(++done, labelings.count());
         if (!json) continue;

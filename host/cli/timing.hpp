@@ -3,11 +3,11 @@
 
 #include <chrono>
 
+#include <isohull/support/clock.hpp>
+
 namespace isohull::cli {
 
-inline double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using isohull::seconds_since;
 
 // Taken while the program's statics are set up, before main: wall_seconds covers nearly the
 // whole process, its start and the release of its buffers included.

@@ -8,6 +8,7 @@
 
 #include <isohull/core/memory_budget.hpp>
 #include <isohull/cpu/slabs.hpp>
+#include <isohull/support/clock.hpp>
 
 namespace isohull::mpi {
 
@@ -16,7 +17,6 @@ namespace {
 Job* g_job = nullptr;
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // MPI counts are ints: large arrays go in pieces of 1 GiB.
 constexpr size_t kPiece = size_t(1) << 30;
@@ -173,7 +173,6 @@ void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, cons
     MPI_Gather(counts, 2, MPI_UINT64_T, all.data(), 2, MPI_UINT64_T, 0, comm);
     int64_t active_total = 0;
     if (stats) MPI_Reduce(&mine.active_cells, &active_total, 1, MPI_INT64_T, MPI_SUM, 0, comm);
-    slab.mesh.dim = whole.dim;
     gather_slabs(comm, rank, size, slab, all, out);
     if (stats && rank == 0) *stats = {.cells = whole.num_cells(), .active_cells = active_total};
     if (times) gather_times(comm, rank, size, extract_seconds, seconds_since(gather_started), *times);

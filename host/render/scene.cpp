@@ -316,6 +316,10 @@ void check_camera(const Camera& c) {
 
 namespace isohull {
 
+void scale_positions(std::span<float> positions, const std::array<float, 3>& scale) {
+    for (size_t i = 0; i < positions.size(); ++i) positions[i] *= scale[i % 3];
+}
+
 std::array<double, 6> grid_frame(const GridShape& grid, const std::array<float, 3>& scale) {
     std::array<double, 6> box{};
     for (int a = 0; a < std::min(grid.dim, 3); ++a) {

@@ -6,18 +6,14 @@
 
 #include <isohull/core/axis_coordinates.hpp>
 #include <isohull/interval/interval_volume.hpp>
+#include <isohull/render/render.hpp>
+#include <isohull/support/clock.hpp>
 
 namespace isohull::view {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-template <class Positions>
-void scale_axes(Positions& positions, const std::array<float, 3>& scale) {
-    for (size_t i = 0; i < positions.size(); ++i) positions[i] *= scale[i % 3];
-}
 
 }  // namespace
 
@@ -89,7 +85,7 @@ Sources::Change Sources::update(const Controls& c) {
     if (!o_.levels.empty()) {
         if (levels_ == c.levels) return change;
         volume_ = interval_volume(*host_, field_, c.levels, {.threads = o_.extractor.cpu.threads});
-        scale_axes(volume_.positions, o_.scale);
+        scale_positions(volume_.positions, o_.scale);
         levels_ = c.levels;
         change.uploaded = true;
     } else if (field_.shape.dim == 4) {
@@ -97,7 +93,7 @@ Sources::Change Sources::update(const Controls& c) {
         if (!new_iso && t_ == c.t) return change;
         if (new_iso) extract_4d(c.iso);
         slicer_->slice(grid4_.origin[3] + index_time(field_.shape, c.t), slice_);
-        scale_axes(slice_.positions, o_.scale);
+        scale_positions(slice_.positions, o_.scale);
         upload(slice_);
         iso_ = c.iso, t_ = c.t;
         change.uploaded = true;
@@ -115,13 +111,13 @@ Sources::Change Sources::update(const Controls& c) {
             change.generate = true;
         } else {
             Mesh mesh = host_->extract(field_, {.isovalue = c.iso});
-            scale_axes(mesh.positions, o_.scale);
+            scale_positions(mesh.positions, o_.scale);
             upload(mesh);
             change.uploaded = true;
         }
         iso_ = c.iso;
     }
-    extract_ms_ = ms_since(started);
+    extract_ms_ = 1000 * seconds_since(started);
     ++extractions_;
     return change;
 }

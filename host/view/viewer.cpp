@@ -17,6 +17,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <isohull/support/clock.hpp>
 #include <isohull/support/environment.hpp>
 
 #include "controls.hpp"
@@ -33,7 +34,7 @@ namespace {
 using namespace render;
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+double ms_since(Clock::time_point t) { return 1000 * seconds_since(t); }
 
 // The field's finite values' range: the isovalue slider's.
 std::pair<double, double> finite_range(const ScalarField& f) {
@@ -257,7 +258,7 @@ std::string Viewer::state_json() const {
                   static_cast<unsigned long long>(frames_), c_.iso, c_.t, c_.playing ? "true" : "false", static_cast<unsigned long long>(sources_.vertices()),
                   static_cast<unsigned long long>(sources_.simplices()), swapchain_.extent.width, swapchain_.extent.height,
                   static_cast<unsigned long long>(sources_.extractions()), c_.camera.azimuth, c_.camera.elevation, c_.camera.distance,
-                  frames_ ? ms_since(first_frame_) / 1000 : 0.0);
+                  frames_ ? seconds_since(first_frame_) : 0.0);
     return line;
 }
 
@@ -403,7 +404,7 @@ void Viewer::run() {
         // Headless, the script is all the input: its end closes the viewer.
         if (!window_ && next_command_ >= script_.size() && wait_frames_ == 0 && !wait_size_) break;
         step_script();
-        advance(c_, ms_since(last_frame_) / 1000);
+        advance(c_, seconds_since(last_frame_));
         last_frame_ = Clock::now();
         update();
         if (panel_) panel_->build(c_, {sources_.description(), sources_.vertices(), sources_.simplices(), sources_.extract_ms(), frame_ms_});
@@ -423,7 +424,7 @@ void Viewer::run() {
     }
     gpu_.device.waitIdle();
     if (o_.stats) {
-        const double seconds = ms_since(started_) / 1000;
+        const double seconds = seconds_since(started_);
         std::printf("{\"frames\":%llu,\"seconds\":%.3f,\"fps\":%.2f,\"extractions\":%llu,\"last_extract_ms\":%.3f,\"device\":\"%s\",\"final\":%s}\n",
                     static_cast<unsigned long long>(frames_), seconds, static_cast<double>(frames_) / seconds, static_cast<unsigned long long>(sources_.extractions()),
                     sources_.extract_ms(), gpu_.name.c_str(), state_json().c_str());

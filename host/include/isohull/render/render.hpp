@@ -61,6 +61,9 @@ struct VolumeStyle {
 // a dark background. surface_pixels counts the pixels it touches at all. Throws as render_mesh.
 RenderedImage render_volume(const SolidMesh& mesh, int bands, const VolumeStyle& style, const RenderOptions& options = {});
 
+// --scale: each axis's coordinates of 3D points (3 floats a point) multiplied by its factor.
+void scale_positions(std::span<float> positions, const std::array<float, 3>& scale);
+
 // The first three axes of a grid as the renderers see them, each axis's coordinates multiplied
 // by its scale: the box of its vertices (RenderOptions::frame) and its cells' longest diagonal
 // (RenderOptions::cell_diagonal).
