@@ -87,7 +87,7 @@ add_executable(test_solid_slice interval/test_solid_slice.cpp)
 target_link_libraries(test_solid_slice PRIVATE isohull_test_support isohull_interval isohull_io GTest::gtest_main)
 gtest_discover_tests(test_solid_slice DISCOVERY_TIMEOUT 60)
 
-add_executable(test_io io/test_io.cpp io/test_mapped_input.cpp io/test_time_series.cpp io/test_expression_sampler.cpp io/test_text_format.cpp)
+add_executable(test_io io/test_io.cpp io/test_mesh_parts.cpp io/test_mapped_input.cpp io/test_time_series.cpp io/test_expression_sampler.cpp io/test_text_format.cpp)
 target_link_libraries(test_io PRIVATE isohull_test_support isohull_cpu isohull_io GTest::gtest_main ZLIB::ZLIB PkgConfig::MUPARSER)
 # The expression sampler's and the number formatting's tests include private headers of
 # isohull::io from the source tree.

@@ -1,9 +1,11 @@
 #include <isohull/io/mesh_writers.hpp>
+#include <isohull/io/mesh_parts.hpp>
 
 #include <algorithm>
 #include <bit>
 #include <cstring>
 #include <functional>
+#include <sstream>
 #include <memory>
 #include <stdexcept>
 #include <type_traits>
@@ -26,28 +28,27 @@ static_assert(std::endian::native == std::endian::little, "the .ply, .vtu and .n
 
 namespace {
 
-// A mesh's records, formatted in chunks on a pool and written in chunk order, so that the bytes
-// do not depend on the thread count: one write a chunk (up to a quarter of a megabyte) instead
-// of a stream insertion a number. While the pool formats a round of chunks, one of its threads
-// writes the round before, so that the copy into the page cache overlaps the formatting. A
-// round has four chunks a thread, and two: at a round's end the threads wait for the slowest,
-// which costs less the more and the smaller the chunks are; smaller chunks would take more
-// write calls.
-class ChunkedOutput {
+static_assert(MeshSink::kFormatScratch >= io_detail::kScratch);
+
+// The whole mesh in order into a stream: records formatted in chunks on a pool and written in
+// chunk order, so that the bytes do not depend on the thread count: one write a chunk (up to a
+// quarter of a megabyte) instead of a stream insertion a number. While the pool formats a round
+// of chunks, one of its threads writes the round before, so that the copy into the page cache
+// overlaps the formatting. A round has four chunks a thread, and two: at a round's end the
+// threads wait for the slowest, which costs less the more and the smaller the chunks are;
+// smaller chunks would take more write calls.
+class StreamSink final : public MeshSink {
 public:
-    ChunkedOutput(std::ostream& out, int threads) : out_(out), pool_(threads), per_round_(4 * std::max(threads, 1) + 2) {
+    StreamSink(std::ostream& out, int threads) : out_(out), pool_(threads), per_round_(4 * std::max(threads, 1) + 2) {
         for (auto& r : rounds_) r.resize(per_round_);
     }
 
-    std::ostream& stream() { return out_; }
-    void bytes(const void* data, size_t size) { out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(size)); }
+    void common(std::string_view bytes) override { own(bytes.data(), bytes.size()); }
+    void own(const void* data, size_t size) override { out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(size)); }
 
-    // Records [0, n), at most max_bytes each: format(p, begin, end) writes records [begin, end)
-    // at p and returns their end; it may scribble up to io_detail::kScratch bytes past it.
-    template <class Format>
-    void records(size_t n, size_t max_bytes, const Format& format) {
+    void own_records(size_t n, size_t max_bytes, const Format& format) override {
         const size_t per_chunk = std::max<size_t>(1, kChunkBytes / max_bytes);
-        const size_t chunks = (n + per_chunk - 1) / per_chunk, capacity = per_chunk * max_bytes + io_detail::kScratch;
+        const size_t chunks = (n + per_chunk - 1) / per_chunk, capacity = per_chunk * max_bytes + kFormatScratch;
         for (size_t first = 0, round = 0;; first += per_round_, ++round) {
             const size_t count = first < chunks ? std::min(per_round_, chunks - first) : 0;
             auto& fill = rounds_[round % 2];
@@ -56,7 +57,7 @@ public:
             pool_.run(static_cast<int64_t>(count + 1), [&](int64_t b, int64_t e, bool) {
                 for (auto t = static_cast<size_t>(b); t < static_cast<size_t>(e); ++t) {
                     if (t == 0) {
-                        for (Chunk& c : drain) bytes(c.data.get(), std::exchange(c.size, 0));
+                        for (Chunk& c : drain) own(c.data.get(), std::exchange(c.size, 0));
                         continue;
                     }
                     Chunk& c = fill[t - 1];
@@ -81,7 +82,7 @@ private:
     std::vector<Chunk> rounds_[2];
 };
 
-// A Format for ChunkedOutput::records from one that writes record i at p.
+// A Format for MeshSink::own_records from one that writes record i at p.
 template <class One>
 auto each(const One& one) {
     return [one](char* p, size_t begin, size_t end) {
@@ -108,43 +109,49 @@ char* put_point(char* p, const float* x, int dim, int n) {
     return p;
 }
 
-// What the OFF, VTU and .npy writers read of a mesh: a surface (Mesh, dim vertices a simplex)
-// or a full-dimensional one (SolidMesh, dim + 1, with its band labels).
+// What the writers read of a mesh: a surface (Mesh, dim vertices a simplex) or a
+// full-dimensional one (SolidMesh, dim + 1, with its band labels); the part's own vertices and
+// simplices (nv, ns) and where they lie in the whole mesh.
 struct MeshView {
     int dim = 0, corners = 0;  // coordinates per vertex, vertices per simplex
     const float* positions = nullptr;
     const uint64_t* simplices = nullptr;
     size_t nv = 0, ns = 0;
     const int32_t* band = nullptr;  // one per simplex, or none
+    MeshPart part;
 
-    explicit MeshView(const Mesh& m)
-        : dim(m.dim), corners(m.dim), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()) {}
-    explicit MeshView(const SolidMesh& m)
+    MeshView(const Mesh& m, const MeshPart& p)
+        : dim(m.dim), corners(m.dim), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()), part(p) {}
+    MeshView(const SolidMesh& m, const MeshPart& p)
         : dim(m.dim), corners(m.dim + 1), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()),
-          band(m.band.empty() ? nullptr : m.band.data()) {}
+          band(m.band.empty() ? nullptr : m.band.data()), part(p) {}
 };
 
-void write_ply(ChunkedOutput& out, const Mesh& m, const std::vector<float>& normals) {
-    out.stream() << "ply\nformat binary_little_endian 1.0\ncomment isohull\nelement vertex " << m.num_vertices()
-                 << "\nproperty float x\nproperty float y\nproperty float z\n";
-    if (!normals.empty()) out.stream() << "property float nx\nproperty float ny\nproperty float nz\n";
-    out.stream() << "element face " << m.num_simplices() << "\nproperty list uchar uint vertex_indices\nend_header\n";
+void write_ply(MeshSink& out, const MeshView& m, const std::vector<float>& normals) {
+    std::ostringstream header;
+    header << "ply\nformat binary_little_endian 1.0\ncomment isohull\nelement vertex " << m.part.vertices
+           << "\nproperty float x\nproperty float y\nproperty float z\n";
+    if (!normals.empty()) header << "property float nx\nproperty float ny\nproperty float nz\n";
+    header << "element face " << m.part.simplices << "\nproperty list uchar uint vertex_indices\nend_header\n";
+    out.common(header.str());
+    const float* positions = m.positions;
     if (normals.empty()) {
-        out.bytes(m.positions.data(), m.positions.size() * sizeof(float));
+        out.own(positions, m.nv * 3 * sizeof(float));
     } else {
-        out.records(m.num_vertices(), 24, [&](char* p, size_t begin, size_t end) {
+        out.own_records(m.nv, 24, [&](char* p, size_t begin, size_t end) {
             for (size_t v = begin; v < end; ++v, p += 24) {
-                std::memcpy(p, &m.positions[v * 3], 12);
+                std::memcpy(p, &positions[v * 3], 12);
                 std::memcpy(p + 12, &normals[v * 3], 12);
             }
             return p;
         });
     }
-    out.records(m.num_simplices(), 13, [&](char* p, size_t begin, size_t end) {
+    const uint64_t* simplices = m.simplices;
+    out.own_records(m.ns, 13, [simplices](char* p, size_t begin, size_t end) {
         for (size_t s = begin; s < end; ++s, p += 13) {
             p[0] = 3;
             for (int j = 0; j < 3; ++j) {
-                const auto i = static_cast<uint32_t>(m.simplices[s * 3 + j]);
+                const auto i = static_cast<uint32_t>(simplices[s * 3 + j]);
                 std::memcpy(p + 1 + 4 * j, &i, 4);
             }
         }
@@ -152,84 +159,91 @@ void write_ply(ChunkedOutput& out, const Mesh& m, const std::vector<float>& norm
     });
 }
 
-void write_obj(ChunkedOutput& out, const Mesh& m, const std::vector<float>& normals) {
-    out.stream() << "# isohull\n";
-    const float* positions = m.positions.data();
+void write_obj(MeshSink& out, const MeshView& m, const std::vector<float>& normals) {
+    out.common("# isohull\n");
+    const float* positions = m.positions;
     const int dim = m.dim;
-    out.records(m.num_vertices(), 3 + point_chars(3), each([positions, dim](char* p, size_t v) {
-                    p[0] = 'v', p[1] = ' ';
-                    p = put_point(p + 2, positions + v * dim, dim, 3);
-                    *p = '\n';
-                    return p + 1;
-                }));
-    const float* normal = normals.data();
-    out.records(normals.size() / 3, 3 + point_chars(3), each([normal](char* p, size_t v) {
-                    p[0] = 'v', p[1] = 'n';
-                    p += 2;
-                    for (int j = 0; j < 3; ++j) *p++ = ' ', p = put_float(p, normal[v * 3 + j]);
-                    *p = '\n';
-                    return p + 1;
-                }));
-    const char kind = m.dim == 2 ? 'l' : 'f';
-    const bool with_normals = !normals.empty();
-    const size_t face_chars = 2 + static_cast<size_t>(m.dim) * (3 + 2 * io_detail::kMaxUintChars);  // "f", " i//i" each, "\n"
-    const uint64_t* simplices = m.simplices.data();
-    // With the normals' indices or without, chosen once: the branch a number cost more than it
-    // looks, as it doubled the loop's code.
-    auto faces = [&](auto normal_indices) {
-        out.records(m.num_simplices(), face_chars, each([kind, simplices, dim](char* p, size_t s) {
-                        *p++ = kind;
-                        for (int j = 0; j < dim; ++j) {
-                            const uint64_t i = simplices[s * dim + j] + 1;
-                            *p++ = ' ';
-                            p = put_uint(p, i);
-                            if constexpr (decltype(normal_indices)::value) p[0] = '/', p[1] = '/', p = put_uint(p + 2, i);
-                        }
+    out.own_records(m.nv, 3 + point_chars(3), each([positions, dim](char* p, size_t v) {
+                        p[0] = 'v', p[1] = ' ';
+                        p = put_point(p + 2, positions + v * dim, dim, 3);
                         *p = '\n';
                         return p + 1;
                     }));
+    const float* normal = normals.data();
+    out.own_records(normals.size() / 3, 3 + point_chars(3), each([normal](char* p, size_t v) {
+                        p[0] = 'v', p[1] = 'n';
+                        p += 2;
+                        for (int j = 0; j < 3; ++j) *p++ = ' ', p = put_float(p, normal[v * 3 + j]);
+                        *p = '\n';
+                        return p + 1;
+                    }));
+    const char kind = m.dim == 2 ? 'l' : 'f';
+    const bool with_normals = !normals.empty();
+    const size_t face_chars = 2 + static_cast<size_t>(m.dim) * (3 + 2 * io_detail::kMaxUintChars);  // "f", " i//i" each, "\n"
+    const uint64_t* simplices = m.simplices;
+    // With the normals' indices or without, chosen once: the branch a number cost more than it
+    // looks, as it doubled the loop's code.
+    auto faces = [&](auto normal_indices) {
+        out.own_records(m.ns, face_chars, each([kind, simplices, dim](char* p, size_t s) {
+                            *p++ = kind;
+                            for (int j = 0; j < dim; ++j) {
+                                const uint64_t i = simplices[s * dim + j] + 1;
+                                *p++ = ' ';
+                                p = put_uint(p, i);
+                                if constexpr (decltype(normal_indices)::value) p[0] = '/', p[1] = '/', p = put_uint(p + 2, i);
+                            }
+                            *p = '\n';
+                            return p + 1;
+                        }));
     };
     if (with_normals) faces(std::true_type{});
     else faces(std::false_type{});
 }
 
 // OFF by coordinates: OFF in 3D, 4OFF in 4D, nOFF otherwise; faces of `corners` vertices.
-void write_off(ChunkedOutput& out, const MeshView& m) {
-    if (m.dim == 3) out.stream() << "OFF\n";
-    else if (m.dim == 4) out.stream() << "4OFF\n";
-    else out.stream() << "nOFF\n" << m.dim << '\n';
-    out.stream() << m.nv << ' ' << m.ns << " 0\n";
+void write_off(MeshSink& out, const MeshView& m) {
+    std::ostringstream header;
+    if (m.dim == 3) header << "OFF\n";
+    else if (m.dim == 4) header << "4OFF\n";
+    else header << "nOFF\n" << m.dim << '\n';
+    header << m.part.vertices << ' ' << m.part.simplices << " 0\n";
+    out.common(header.str());
     const float* positions = m.positions;
     const uint64_t* simplices = m.simplices;
     const int dim = m.dim, corners = m.corners;
-    out.records(m.nv, point_chars(dim), each([positions, dim](char* p, size_t v) {
-                    p = put_point(p, positions + v * dim, dim, dim);
-                    *p = '\n';
-                    return p + 1;
-                }));
+    out.own_records(m.nv, point_chars(dim), each([positions, dim](char* p, size_t v) {
+                        p = put_point(p, positions + v * dim, dim, dim);
+                        *p = '\n';
+                        return p + 1;
+                    }));
     // Each face starts with its vertex count, the same for all: its text once, copied.
-    char count[io_detail::kMaxUintChars + io_detail::kScratch];
-    const auto count_chars = static_cast<size_t>(put_uint(count, static_cast<uint64_t>(corners)) - count);
-    out.records(m.ns, 3 + index_chars(corners), each([simplices, corners, &count, count_chars](char* p, size_t s) {
-                    std::memcpy(p, count, io_detail::kMaxUintChars);  // a fixed size: no call (the record has room)
-                    p += count_chars;
-                    for (int j = 0; j < corners; ++j) *p++ = ' ', p = put_uint(p, simplices[s * corners + j]);
-                    *p = '\n';
-                    return p + 1;
-                }));
+    struct Count {
+        char text[io_detail::kMaxUintChars + io_detail::kScratch];
+        size_t chars;
+    } count;
+    count.chars = static_cast<size_t>(put_uint(count.text, static_cast<uint64_t>(corners)) - count.text);
+    out.own_records(m.ns, 3 + index_chars(corners), each([simplices, corners, count](char* p, size_t s) {
+                        std::memcpy(p, count.text, io_detail::kMaxUintChars);  // a fixed size: no call (the record has room)
+                        p += count.chars;
+                        for (int j = 0; j < corners; ++j) *p++ = ' ', p = put_uint(p, simplices[s * corners + j]);
+                        *p = '\n';
+                        return p + 1;
+                    }));
 }
 
 // One array of a .vtu file: its DataArray element's attributes (type, name, components) and,
-// in the appended data, its byte count as a UInt64 before the bytes that write gives.
+// in the appended data, its byte count (the whole mesh's) as a UInt64 before the bytes that
+// write gives (the part's).
 struct VtuArray {
     std::string attributes;
     uint64_t size;
-    std::function<void(ChunkedOutput&)> write;
+    std::function<void(MeshSink&)> write;
 };
 
 // The XML, up to the '_' that starts the appended data: the arrays past the third coordinate
 // as point data, the band as cell data, then the points and the cells' three arrays.
-void write_vtu_xml(std::ostream& out, const MeshView& m, const std::vector<VtuArray>& arrays) {
+std::string vtu_xml(const MeshView& m, const std::vector<VtuArray>& arrays) {
+    std::ostringstream out;
     uint64_t offset = 0;  // from the byte after the '_'
     size_t next = 0;
     auto elements = [&](size_t count) {
@@ -239,7 +253,7 @@ void write_vtu_xml(std::ostream& out, const MeshView& m, const std::vector<VtuAr
         }
     };
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-        << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << m.nv << "\" NumberOfCells=\"" << m.ns << "\">\n";
+        << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << m.part.vertices << "\" NumberOfCells=\"" << m.part.simplices << "\">\n";
     if (m.dim > 3) {
         out << "<PointData>\n";
         elements(static_cast<size_t>(m.dim - 3));
@@ -255,74 +269,77 @@ void write_vtu_xml(std::ostream& out, const MeshView& m, const std::vector<VtuAr
     out << "</Points>\n<Cells>\n";
     elements(3);
     out << "</Cells>\n</Piece>\n</UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n_";
+    return out.str();
 }
 
 // VTK XML with its arrays in raw appended data, as ParaView writes it: VTK reads it without
 // parsing numbers, and it is a quarter smaller than the text for a triangle mesh (the indices
 // take eight bytes each). The arrays that are the mesh's own bytes (3D points, the indices as
 // Int64) are written straight from it.
-void write_vtu(ChunkedOutput& out, const MeshView& m) {
+void write_vtu(MeshSink& out, const MeshView& m) {
     // VTK cells by vertex count: vertex, line, triangle, tetrahedron; larger simplices as
     // poly-vertex cells (VTK has no 4-simplex).
     const char cell_type = m.corners == 1 ? 1 : m.corners == 2 ? 3 : m.corners == 3 ? 5 : m.corners == 4 ? 10 : 2;
     const size_t nv = m.nv, ns = m.ns, d = static_cast<size_t>(m.dim), c = static_cast<size_t>(m.corners);
+    const uint64_t all_nv = m.part.vertices, all_ns = m.part.simplices, first_simplex = m.part.first_simplex;
+    const float* positions = m.positions;
     std::vector<VtuArray> arrays;
     for (size_t j = 3; j < d; ++j) {
-        arrays.push_back({"type=\"Float32\" Name=\"coordinate" + std::to_string(j) + "\"", nv * 4, [&, j](ChunkedOutput& o) {
-                              o.records(nv, 4, [&, j](char* p, size_t begin, size_t end) {
-                                  for (size_t v = begin; v < end; ++v, p += 4) std::memcpy(p, &m.positions[v * d + j], 4);
+        arrays.push_back({"type=\"Float32\" Name=\"coordinate" + std::to_string(j) + "\"", all_nv * 4, [=](MeshSink& o) {
+                              o.own_records(nv, 4, [=](char* p, size_t begin, size_t end) {
+                                  for (size_t v = begin; v < end; ++v, p += 4) std::memcpy(p, &positions[v * d + j], 4);
                                   return p;
                               });
                           }});
     }
-    if (m.band) arrays.push_back({"type=\"Int32\" Name=\"band\"", ns * 4, [&](ChunkedOutput& o) { o.bytes(m.band, ns * 4); }});
-    arrays.push_back({"type=\"Float32\" NumberOfComponents=\"3\"", nv * 12, [&](ChunkedOutput& o) {
+    if (m.band) arrays.push_back({"type=\"Int32\" Name=\"band\"", all_ns * 4, [&](MeshSink& o) { o.own(m.band, ns * 4); }});
+    arrays.push_back({"type=\"Float32\" NumberOfComponents=\"3\"", all_nv * 12, [=](MeshSink& o) {
                           if (d == 3) {
-                              o.bytes(m.positions, nv * 12);
+                              o.own(positions, nv * 12);
                               return;
                           }
-                          o.records(nv, 12, [&](char* p, size_t begin, size_t end) {
+                          o.own_records(nv, 12, [=](char* p, size_t begin, size_t end) {
                               for (size_t v = begin; v < end; ++v, p += 12) {
-                                  const float xyz[3] = {m.positions[v * d], d > 1 ? m.positions[v * d + 1] : 0.0f, d > 2 ? m.positions[v * d + 2] : 0.0f};
+                                  const float xyz[3] = {positions[v * d], d > 1 ? positions[v * d + 1] : 0.0f, d > 2 ? positions[v * d + 2] : 0.0f};
                                   std::memcpy(p, xyz, 12);
                               }
                               return p;
                           });
                       }});
     // Indices below 2^63: the same bytes as Int64.
-    arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", ns * c * 8, [&](ChunkedOutput& o) { o.bytes(m.simplices, ns * c * 8); }});
-    arrays.push_back({"type=\"Int64\" Name=\"offsets\"", ns * 8, [&](ChunkedOutput& o) {
-                          o.records(ns, 8, [&](char* p, size_t begin, size_t end) {
+    arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", all_ns * c * 8, [&](MeshSink& o) { o.own(m.simplices, ns * c * 8); }});
+    arrays.push_back({"type=\"Int64\" Name=\"offsets\"", all_ns * 8, [=](MeshSink& o) {
+                          o.own_records(ns, 8, [=](char* p, size_t begin, size_t end) {
                               for (size_t s = begin; s < end; ++s, p += 8) {
-                                  const auto offset = static_cast<int64_t>((s + 1) * c);
+                                  const auto offset = static_cast<int64_t>((first_simplex + s + 1) * c);
                                   std::memcpy(p, &offset, 8);
                               }
                               return p;
                           });
                       }});
-    arrays.push_back({"type=\"UInt8\" Name=\"types\"", ns, [&](ChunkedOutput& o) {
-                          o.records(ns, 1, [&](char* p, size_t begin, size_t end) { return static_cast<char*>(std::memset(p, cell_type, end - begin)) + (end - begin); });
+    arrays.push_back({"type=\"UInt8\" Name=\"types\"", all_ns, [=](MeshSink& o) {
+                          o.own_records(ns, 1, [=](char* p, size_t begin, size_t end) { return static_cast<char*>(std::memset(p, cell_type, end - begin)) + (end - begin); });
                       }});
-    write_vtu_xml(out.stream(), m, arrays);
+    out.common(vtu_xml(m, arrays));
     for (const VtuArray& a : arrays) {
-        out.bytes(&a.size, sizeof a.size);
+        out.common(std::string_view(reinterpret_cast<const char*>(&a.size), sizeof a.size));
         a.write(out);
     }
-    out.stream() << "\n</AppendedData>\n</VTKFile>\n";
+    out.common("\n</AppendedData>\n</VTKFile>\n");
 }
 
-// cols 0: a one-dimensional array of `rows`.
-void write_npy(std::ostream& out, const char* descr, size_t rows, int cols, const void* data, size_t bytes) {
+// An .npy array of `rows` rows of `cols` (cols 0: one-dimensional), the part's `bytes` of them.
+void write_npy(MeshSink& out, const char* descr, uint64_t rows, int cols, const void* data, size_t bytes) {
     const std::string shape = cols ? std::to_string(rows) + ", " + std::to_string(cols) : std::to_string(rows) + ",";
     std::string header = "{'descr': '" + std::string(descr) + "', 'fortran_order': False, 'shape': (" + shape + "), }";
     const size_t total = 10 + header.size() + 1;
     header.append((64 - total % 64) % 64, ' ');
     header += '\n';
     const auto len = static_cast<uint16_t>(header.size());
-    out.write("\x93NUMPY\x01\x00", 8);
-    out.write(reinterpret_cast<const char*>(&len), 2);
-    out << header;
-    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
+    std::string start("\x93NUMPY\x01\x00", 8);
+    start.append(reinterpret_cast<const char*>(&len), 2);
+    out.common(start + header);
+    out.own(data, bytes);
 }
 
 // A thread for every 64 Ki vertices and simplices at most: a small file is written before
@@ -332,48 +349,92 @@ int writer_threads(size_t vertices, size_t simplices, int threads) {
     return static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(work, 1)));
 }
 
-void write_chunked(const std::string& path, int threads, const std::function<void(ChunkedOutput&)>& write) {
-    write_file_atomically(path, [&](std::ostream& out) {
-        ChunkedOutput chunks(out, threads);
-        write(chunks);
-    });
+// The files, each to its temporary name, then renamed together.
+void write_in_order(const std::vector<MeshFile>& files, int threads) {
+    std::vector<std::pair<std::string, std::function<void(std::ostream&)>>> streams;
+    for (const MeshFile& f : files)
+        streams.emplace_back(f.path, [&f, threads](std::ostream& out) {
+            StreamSink sink(out, threads);
+            f.write(sink);
+        });
+    write_files_atomically(streams);
+}
+
+void check_part(const MeshPart& part, size_t nv, size_t ns) {
+    if (part.first_vertex + nv > part.vertices || part.first_simplex + ns > part.simplices)
+        throw std::invalid_argument("a mesh part past the whole mesh's " + std::to_string(part.vertices) + " vertices and " + std::to_string(part.simplices) +
+                                    " simplices");
+}
+
+std::string file_name(const std::string& path) {
+    const size_t slash = path.rfind('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
 }  // namespace
 
+void write_mesh_files(const std::vector<MeshFile>& files, int threads) { write_in_order(files, threads); }
+
+std::string pvtu_piece_path(const std::string& pvtu, int piece) { return pvtu.substr(0, pvtu.size() - 5) + "_" + std::to_string(piece) + ".vtu"; }
+
+std::string pvtu_text(const std::string& pvtu, int dim, int pieces) {
+    // The arrays as write_vtu's, by type and name alone.
+    std::ostringstream out;
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        << "<PUnstructuredGrid GhostLevel=\"0\">\n";
+    if (dim > 3) {
+        out << "<PPointData>\n";
+        for (int j = 3; j < dim; ++j) out << "<PDataArray type=\"Float32\" Name=\"coordinate" << j << "\"/>\n";
+        out << "</PPointData>\n";
+    }
+    out << "<PPoints>\n<PDataArray type=\"Float32\" NumberOfComponents=\"3\"/>\n</PPoints>\n<PCells>\n"
+        << "<PDataArray type=\"Int64\" Name=\"connectivity\"/>\n<PDataArray type=\"Int64\" Name=\"offsets\"/>\n<PDataArray type=\"UInt8\" Name=\"types\"/>\n"
+        << "</PCells>\n";
+    for (int k = 0; k < pieces; ++k) out << "<Piece Source=\"" << file_name(pvtu_piece_path(pvtu, k)) << "\"/>\n";
+    out << "</PUnstructuredGrid>\n</VTKFile>\n";
+    return out.str();
+}
+
 std::vector<std::string> mesh_output_files(const std::string& path) {
     if (lower_extension(path) == ".npy") return {npy_base(path) + ".vertices.npy", npy_base(path) + ".simplices.npy"};
+    if (lower_extension(path) == ".pvtu") return {path, pvtu_piece_path(path, 0)};
     return {path};
 }
 
-void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>& normals, const MeshWriteOptions& options) {
+std::vector<MeshFile> mesh_files(const std::string& path, const Mesh& m, const MeshPart& part, const std::vector<float>& normals) {
     const std::string ext = lower_extension(path);
+    check_part(part, m.num_vertices(), m.num_simplices());
     if (!normals.empty() && (m.dim != 3 || normals.size() != m.num_vertices() * 3)) throw std::invalid_argument("normals need a 3D mesh, 3 per vertex");
     if (!normals.empty() && ext != ".ply" && ext != ".obj") throw std::runtime_error(path + ": normals are written to .ply and .obj only");
-    const int threads = writer_threads(m.num_vertices(), m.num_simplices(), options.threads);
-    auto chunked = [&](const std::function<void(ChunkedOutput&)>& write) { write_chunked(path, threads, write); };
+    if (!normals.empty() && (part.first_vertex != 0 || part.vertices != m.num_vertices())) throw std::invalid_argument("normals are written for the whole mesh only");
+    const MeshView view(m, part);
     if (ext == ".ply") {
         if (m.dim != 3) throw std::runtime_error(path + ": .ply holds 3D triangle meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
-        if (m.num_vertices() > UINT32_MAX) throw std::runtime_error(path + ": more than 2^32 vertices for .ply's 32-bit indices");
-        chunked([&](ChunkedOutput& out) { write_ply(out, m, normals); });
-    } else if (ext == ".obj") {
-        if (m.dim != 2 && m.dim != 3) throw std::runtime_error(path + ": .obj holds 2D or 3D meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
-        chunked([&](ChunkedOutput& out) { write_obj(out, m, normals); });
-    } else if (ext == ".off") {
-        chunked([&](ChunkedOutput& out) { write_off(out, MeshView(m)); });
-    } else if (ext == ".vtu") {
-        chunked([&](ChunkedOutput& out) { write_vtu(out, MeshView(m)); });
-    } else if (ext == ".npy") {
-        const auto files = mesh_output_files(path);
-        write_files_atomically({{files[0], [&](std::ostream& out) {
-                                     write_npy(out, "<f4", m.num_vertices(), m.dim, m.positions.data(), m.positions.size() * sizeof(float));
-                                 }},
-                                {files[1], [&](std::ostream& out) {
-                                     write_npy(out, "<u8", m.num_simplices(), m.dim, m.simplices.data(), m.simplices.size() * sizeof(uint64_t));
-                                 }}});
-    } else {
-        throw std::runtime_error(path + ": unknown output format '" + ext + "' (.ply, .obj, .off, .vtu, .npy)");
+        if (part.vertices > UINT32_MAX) throw std::runtime_error(path + ": more than 2^32 vertices for .ply's 32-bit indices");
+        return {{path, [view, &normals](MeshSink& out) { write_ply(out, view, normals); }}};
     }
+    if (ext == ".obj") {
+        if (m.dim != 2 && m.dim != 3) throw std::runtime_error(path + ": .obj holds 2D or 3D meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
+        return {{path, [view, &normals](MeshSink& out) { write_obj(out, view, normals); }}};
+    }
+    if (ext == ".off") return {{path, [view](MeshSink& out) { write_off(out, view); }}};
+    if (ext == ".vtu") return {{path, [view](MeshSink& out) { write_vtu(out, view); }}};
+    if (ext == ".pvtu") {  // one piece: the part as a .vtu of its own
+        if (part.first_vertex != 0 || part.first_simplex != 0 || part.vertices != m.num_vertices())
+            throw std::invalid_argument(path + ": a .pvtu's pieces are meshes of their own, not parts of one file");
+        return {{path, [path, dim = m.dim](MeshSink& out) { out.common(pvtu_text(path, dim, 1)); }},
+                {pvtu_piece_path(path, 0), [view](MeshSink& out) { write_vtu(out, view); }}};
+    }
+    if (ext == ".npy") {
+        const auto names = mesh_output_files(path);
+        return {{names[0], [view](MeshSink& out) { write_npy(out, "<f4", view.part.vertices, view.dim, view.positions, view.nv * view.dim * sizeof(float)); }},
+                {names[1], [view](MeshSink& out) { write_npy(out, "<u8", view.part.simplices, view.dim, view.simplices, view.ns * view.dim * sizeof(uint64_t)); }}};
+    }
+    throw std::runtime_error(path + ": unknown output format '" + ext + "' (.ply, .obj, .off, .vtu, .pvtu, .npy)");
+}
+
+void write_mesh(const std::string& path, const Mesh& m, const std::vector<float>& normals, const MeshWriteOptions& options) {
+    write_in_order(mesh_files(path, m, whole_mesh_part(m), normals), writer_threads(m.num_vertices(), m.num_simplices(), options.threads));
 }
 
 std::vector<std::string> solid_mesh_output_files(const std::string& path) {
@@ -393,29 +454,30 @@ void check_solid_mesh_output(const std::string& path, int dim) {
     throw std::runtime_error(path + ": unknown output format '" + ext + "' (.vtu, .npy, .off)");
 }
 
-void write_solid_mesh(const std::string& path, const SolidMesh& m, const MeshWriteOptions& options) {
+std::vector<MeshFile> solid_mesh_files(const std::string& path, const SolidMesh& m, const MeshPart& part) {
     check_solid_mesh_output(path, m.dim);
+    check_part(part, m.num_vertices(), m.num_simplices());
     if (!m.band.empty() && m.band.size() != m.num_simplices()) throw std::invalid_argument("a band per simplex: " + std::to_string(m.band.size()) + " for " + std::to_string(m.num_simplices()));
     const std::string ext = lower_extension(path);
-    const int threads = writer_threads(m.num_vertices(), m.num_simplices(), options.threads);
-    const MeshView view(m);
-    if (ext == ".off") {
-        write_chunked(path, threads, [&](ChunkedOutput& out) { write_off(out, view); });
-    } else if (ext == ".vtu") {
-        write_chunked(path, threads, [&](ChunkedOutput& out) { write_vtu(out, view); });
-    } else {
-        const auto files = solid_mesh_output_files(path);
-        // Without bands, every simplex in band 0: the three files always go together.
-        const std::vector<int32_t> zeros(m.band.empty() ? m.num_simplices() : 0, 0);
-        const std::vector<int32_t>& band = m.band.empty() ? zeros : m.band;
-        write_files_atomically({{files[0], [&](std::ostream& out) {
-                                     write_npy(out, "<f4", m.num_vertices(), m.dim, m.positions.data(), m.positions.size() * sizeof(float));
-                                 }},
-                                {files[1], [&](std::ostream& out) {
-                                     write_npy(out, "<u8", m.num_simplices(), m.dim + 1, m.simplices.data(), m.simplices.size() * sizeof(uint64_t));
-                                 }},
-                                {files[2], [&](std::ostream& out) { write_npy(out, "<i4", band.size(), 0, band.data(), band.size() * sizeof(int32_t)); }}});
-    }
+    const MeshView view(m, part);
+    if (ext == ".off") return {{path, [view](MeshSink& out) { write_off(out, view); }}};
+    if (ext == ".vtu") return {{path, [view](MeshSink& out) { write_vtu(out, view); }}};
+    const auto names = solid_mesh_output_files(path);
+    return {{names[0], [view](MeshSink& out) { write_npy(out, "<f4", view.part.vertices, view.dim, view.positions, view.nv * view.dim * sizeof(float)); }},
+            {names[1], [view](MeshSink& out) { write_npy(out, "<u8", view.part.simplices, view.corners, view.simplices, view.ns * view.corners * sizeof(uint64_t)); }},
+            // Without bands, every simplex in band 0: the three files always go together.
+            {names[2], [view](MeshSink& out) {
+                 if (view.band) {
+                     write_npy(out, "<i4", view.part.simplices, 0, view.band, view.ns * sizeof(int32_t));
+                     return;
+                 }
+                 const std::vector<int32_t> zeros(view.ns, 0);
+                 write_npy(out, "<i4", view.part.simplices, 0, zeros.data(), zeros.size() * sizeof(int32_t));
+             }}};
+}
+
+void write_solid_mesh(const std::string& path, const SolidMesh& m, const MeshWriteOptions& options) {
+    write_in_order(solid_mesh_files(path, m, whole_mesh_part(m)), writer_threads(m.num_vertices(), m.num_simplices(), options.threads));
 }
 
 }  // namespace isohull

@@ -3,7 +3,8 @@
 // unstructured grid, any dimension, its arrays in raw appended data with UInt64 sizes: Float32
 // points of three coordinates, those past the third as Float32 point data coordinate3, ...;
 // Int64 connectivity and offsets, UInt8 cell types), .npy (NAME.vertices.npy and
-// NAME.simplices.npy). Always written to a temporary name and renamed. Text coordinates are
+// NAME.simplices.npy), .pvtu (an index and one .vtu piece, NAME_0.vtu: io/mesh_parts.hpp; under
+// mpirun a piece a rank). Always written to a temporary name and renamed. Text coordinates are
 // printf's "%.9g" of each float, which reads back as the same float. The files are built in
 // large chunks, formatted on `threads` threads and written in order: the bytes do not depend on
 // the thread count.
@@ -23,7 +24,7 @@ struct MeshWriteOptions {
 // Per-vertex normals (3 per vertex, 3D only) for .ply and .obj; empty for none.
 void write_mesh(const std::string& path, const Mesh& mesh, const std::vector<float>& normals = {}, const MeshWriteOptions& options = {});
 
-// The file names write_mesh produces for path (two for .npy).
+// The file names write_mesh produces for path (two for .npy and .pvtu).
 std::vector<std::string> mesh_output_files(const std::string& path);
 
 // A full-dimensional mesh (an interval volume) by extension: .vtu (VTK cells: triangles,

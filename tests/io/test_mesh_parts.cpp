@@ -1,0 +1,144 @@
+// A mesh file made of parts (io/mesh_parts.hpp, what the ranks of an MPI job write together):
+// each part's bytes of each array, put after the parts before it, and the common bytes once,
+// are write_mesh's file, byte for byte, for every format, dimension and split, without MPI.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <isohull/cpu/extract.hpp>
+#include <isohull/io/mesh_parts.hpp>
+#include <isohull/io/mesh_writers.hpp>
+
+#include "support/fields.hpp"
+#include "support/temp_files.hpp"
+
+namespace isohull {
+namespace {
+
+// What one part gives a sink, in order: common bytes and own bytes, one string each.
+struct Segment {
+    bool common;
+    std::string bytes;
+};
+
+class RecordingSink final : public MeshSink {
+public:
+    std::vector<Segment> segments;
+    void common(std::string_view b) override { segments.push_back({true, std::string(b)}); }
+    void own(const void* data, size_t size) override { segments.push_back({false, std::string(static_cast<const char*>(data), size)}); }
+    void own_records(size_t n, size_t max_bytes, const Format& format) override {
+        // Formatted in uneven runs, as a sink may.
+        std::string bytes;
+        std::vector<char> chunk;
+        for (size_t begin = 0, run = 1; begin < n; begin += run, run = run * 3 % 7 + 1) {
+            const size_t end = std::min(n, begin + run);
+            chunk.assign((end - begin) * max_bytes + kFormatScratch, '\0');
+            const char* stop = format(chunk.data(), begin, end);
+            bytes.append(chunk.data(), static_cast<size_t>(stop - chunk.data()));
+        }
+        own(bytes.data(), bytes.size());
+    }
+};
+
+// The mesh's vertices [v0, v1) and simplices [s0, s1) as a part.
+template <class M>
+M part_of(const M& m, size_t v0, size_t v1, size_t s0, size_t s1) {
+    M p;
+    p.dim = m.dim;
+    const size_t d = static_cast<size_t>(m.dim), corners = m.num_simplices() ? m.simplices.size() / m.num_simplices() : d;
+    p.positions.assign(m.positions.begin() + static_cast<ptrdiff_t>(v0 * d), m.positions.begin() + static_cast<ptrdiff_t>(v1 * d));
+    p.simplices.assign(m.simplices.begin() + static_cast<ptrdiff_t>(s0 * corners), m.simplices.begin() + static_cast<ptrdiff_t>(s1 * corners));
+    if constexpr (requires { m.band; })
+        if (!m.band.empty()) p.band.assign(m.band.begin() + static_cast<ptrdiff_t>(s0), m.band.begin() + static_cast<ptrdiff_t>(s1));
+    return p;
+}
+
+std::string file_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+class MeshParts : public test::TempFiles {
+protected:
+    // write_mesh's (or write_solid_mesh's) files against the parts' bytes joined, for parts cut
+    // at vertex and simplex fractions that are not the same.
+    template <class M, class Files, class Write>
+    void expect_joined(const std::string& name, const M& m, const Files& files_of, const Write& write) {
+        SCOPED_TRACE(name);
+        const std::string out = path(name);
+        write(out);
+        const size_t nv = m.num_vertices(), ns = m.num_simplices();
+        const std::vector<std::pair<size_t, size_t>> cuts = {{0, 0}, {nv / 3, ns / 2}, {nv / 3, ns / 2 + 1}, {nv * 4 / 5, ns * 3 / 4}, {nv, ns}};
+        std::vector<std::vector<MeshFile>> parts_files;
+        std::vector<M> parts;
+        parts.reserve(cuts.size() - 1);
+        for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+            parts.push_back(part_of(m, cuts[k].first, cuts[k + 1].first, cuts[k].second, cuts[k + 1].second));
+            parts_files.push_back(files_of(out, parts.back(), MeshPart{cuts[k].first, cuts[k].second, nv, ns}));
+        }
+        for (size_t f = 0; f < parts_files[0].size(); ++f) {
+            std::vector<RecordingSink> sinks(parts.size());
+            for (size_t k = 0; k < parts.size(); ++k) parts_files[k][f].write(sinks[k]);
+            std::string joined;
+            for (size_t i = 0; i < sinks[0].segments.size(); ++i) {
+                for (const RecordingSink& s : sinks) ASSERT_EQ(s.segments.size(), sinks[0].segments.size());
+                if (sinks[0].segments[i].common) {
+                    for (const RecordingSink& s : sinks) ASSERT_EQ(s.segments[i].bytes, sinks[0].segments[i].bytes) << "common bytes differ";
+                    joined += sinks[0].segments[i].bytes;
+                } else {
+                    for (const RecordingSink& s : sinks) joined += s.segments[i].bytes;
+                }
+            }
+            EXPECT_TRUE(joined == file_bytes(parts_files[0][f].path)) << parts_files[0][f].path;
+        }
+    }
+};
+
+TEST_F(MeshParts, JoinedAreTheWholeFileInEveryFormat) {
+    for (const auto& shape : {test::shape_of({31, 23}), test::shape_of({13, 11, 9}), test::shape_of({7, 6, 6, 5}), test::shape_of({5, 5, 4, 4, 4})}) {
+        const std::vector<float> v = test::random_values<float>(shape, 3);
+        const Mesh m = extract_cpu(ScalarField::dense(shape, ScalarType::f32, v.data()), {.isovalue = 0.05});
+        ASSERT_GT(m.num_simplices(), 10u);
+        std::vector<std::string> formats = {".off", ".vtu", ".npy"};
+        if (shape.dim == 3) formats.push_back(".ply");
+        if (shape.dim <= 3) formats.push_back(".obj");
+        for (const std::string& ext : formats) {
+            std::string name = "m0";
+            name[1] = static_cast<char>('0' + shape.dim);
+            expect_joined(name + ext, m, [](const std::string& p, const Mesh& part, const MeshPart& at) { return mesh_files(p, part, at); },
+                          [&](const std::string& p) { write_mesh(p, m); });
+        }
+    }
+}
+
+TEST_F(MeshParts, SolidMeshesTooWithTheirBands) {
+    SolidMesh m;
+    m.dim = 3;
+    for (int i = 0; i < 40; ++i) m.positions.insert(m.positions.end(), {0.1f * i, 0.2f * (i % 7), -0.3f * (i % 5)});
+    for (uint64_t s = 0; s < 31; ++s) {
+        m.simplices.insert(m.simplices.end(), {s, s + 1, s + 5, s + 9});
+        m.band.push_back(static_cast<int32_t>(s % 3));
+    }
+    for (const std::string ext : {".vtu", ".npy"})
+        expect_joined("s" + ext, m, [](const std::string& p, const SolidMesh& part, const MeshPart& at) { return solid_mesh_files(p, part, at); },
+                      [&](const std::string& p) { write_solid_mesh(p, m); });
+}
+
+TEST_F(MeshParts, APartPastTheWholeIsRefused) {
+    Mesh m;
+    m.dim = 3;
+    m.positions.assign(9, 0.0f);
+    m.simplices = {0, 1, 2};
+    EXPECT_THROW(mesh_files(path("x.ply"), m, {.first_vertex = 1, .vertices = 3, .simplices = 1}), std::invalid_argument);
+    EXPECT_NO_THROW(mesh_files(path("x.ply"), m, {.first_vertex = 2, .first_simplex = 4, .vertices = 5, .simplices = 5}));
+    // Normals and .pvtu pieces are for a whole mesh.
+    EXPECT_THROW(mesh_files(path("x.ply"), m, {.first_vertex = 2, .vertices = 5, .simplices = 1}, std::vector<float>(9, 0.0f)), std::invalid_argument);
+    EXPECT_THROW(mesh_files(path("x.pvtu"), m, {.first_vertex = 2, .vertices = 5, .simplices = 1}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace isohull
