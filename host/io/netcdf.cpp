@@ -187,11 +187,18 @@ std::vector<P> stored_missing(const std::vector<double>& missing) {
     return out;
 }
 
-// Calls slab(start, count, first element, elements) for each slab of the variable in order:
-// k indices of the slowest dimension at a time (whole chunks of a chunked variable), then
-// reports progress in bytes of `element_bytes` each.
+// The indices of the slowest dimension read, [from, to): all of them, or the layers a rank of
+// an MPI job asked for (ReadOptions::layers: the grid's last axis is the slowest dimension).
+struct IndexRange {
+    size_t from = 0, to = 0;
+    size_t count() const { return to - from; }
+};
+
+// Calls slab(start, count, first element, elements) for each slab of the variable's range in
+// order (elements counted from the range's first): k indices of the slowest dimension at a time
+// (whole chunks of a chunked variable), then reports progress in bytes of `element_bytes` each.
 template <class Slab>
-void for_each_slab(const std::string& path, int file, const Variable& v, const std::vector<size_t>& lengths, size_t element_bytes,
+void for_each_slab(const std::string& path, int file, const Variable& v, const std::vector<size_t>& lengths, IndexRange range, size_t element_bytes,
                    const ReadOptions& options, const Slab& slab) {
     uint64_t per_index = element_bytes;
     for (size_t i = 1; i < lengths.size(); ++i) per_index *= lengths[i];
@@ -201,13 +208,19 @@ void for_each_slab(const std::string& path, int file, const Variable& v, const s
     check(path, nc_inq_var_chunking(file, v.id, &storage, chunks.data()), "reading the header");
     if (storage == NC_CHUNKED && chunks[0] > 0) k = std::max<size_t>(1, k / chunks[0]) * chunks[0];
     std::vector<size_t> start(lengths.size(), 0), count = lengths;
-    const uint64_t total = per_index * lengths[0];
-    for (size_t at = 0; at < lengths[0]; at += k) {
+    const uint64_t total = per_index * range.count();
+    for (size_t at = range.from; at < range.to; at += k) {
         start[0] = at;
-        count[0] = std::min(k, lengths[0] - at);
-        slab(start.data(), count.data(), at * (per_index / element_bytes), count[0] * (per_index / element_bytes));
-        if (options.progress) options.progress(static_cast<int64_t>((at + count[0]) * per_index), static_cast<int64_t>(total));
+        count[0] = std::min(k, range.to - at);
+        const uint64_t done = at - range.from;
+        slab(start.data(), count.data(), done * (per_index / element_bytes), count[0] * (per_index / element_bytes));
+        if (options.progress) options.progress(static_cast<int64_t>((done + count[0]) * per_index), static_cast<int64_t>(total));
     }
+}
+
+// The bytes of the range's layers of the volume.
+uint64_t range_bytes(const Volume& volume, const std::vector<size_t>& lengths, IndexRange range) {
+    return byte_count(volume) / lengths[0] * range.count();
 }
 
 // Stored values of type P to O: NaN where missing, unpacked where scaled; an unscaled 64-bit
@@ -241,13 +254,13 @@ void unpack(const std::string& path, const Variable& v, const Packing& p, const 
 // Reads the stored values (into the output itself when P and O are as wide, else through a
 // slab-sized buffer) and unpacks each slab on options.threads threads.
 template <class P, class O>
-void read_unpacked(const std::string& path, int file, const Variable& v, const std::vector<size_t>& lengths, const Packing& p,
+void read_unpacked(const std::string& path, int file, const Variable& v, const std::vector<size_t>& lengths, IndexRange range, const Packing& p,
                    const std::vector<P>& missing, const ReadOptions& options, Volume& volume) {
-    volume.data = VolumeData::allocate(byte_count(volume), path + ": variable " + v.name);
+    volume.data = VolumeData::allocate(range_bytes(volume, lengths, range), path + ": variable " + v.name);
     std::byte* out = volume.data.writable();
     std::vector<P> staging;
     PiecePool pool(options.threads);
-    for_each_slab(path, file, v, lengths, sizeof(O), options, [&](const size_t* start, const size_t* count, uint64_t first, uint64_t n) {
+    for_each_slab(path, file, v, lengths, range, sizeof(O), options, [&](const size_t* start, const size_t* count, uint64_t first, uint64_t n) {
         std::byte* o = out + first * sizeof(O);
         if constexpr (sizeof(P) != sizeof(O)) staging.resize(n);
         std::byte* in = sizeof(P) == sizeof(O) ? o : reinterpret_cast<std::byte*>(staging.data());
@@ -259,12 +272,12 @@ void read_unpacked(const std::string& path, int file, const Variable& v, const s
 }
 
 // The samples as stored, straight into the volume's buffer.
-void read_stored(const std::string& path, int file, const Variable& v, const std::vector<size_t>& lengths, const ReadOptions& options,
+void read_stored(const std::string& path, int file, const Variable& v, const std::vector<size_t>& lengths, IndexRange range, const ReadOptions& options,
                  Volume& volume) {
-    volume.data = VolumeData::allocate(byte_count(volume), path + ": variable " + v.name);
+    volume.data = VolumeData::allocate(range_bytes(volume, lengths, range), path + ": variable " + v.name);
     std::byte* out = volume.data.writable();
     const size_t width = scalar_type_size(volume.type);
-    for_each_slab(path, file, v, lengths, width, options, [&](const size_t* start, const size_t* count, uint64_t first, uint64_t) {
+    for_each_slab(path, file, v, lengths, range, width, options, [&](const size_t* start, const size_t* count, uint64_t first, uint64_t) {
         check(path, nc_get_vara(file, v.id, start, count, out + first * width), "reading variable '" + v.name + "'");
     });
 }
@@ -407,13 +420,13 @@ ScalarType volume_type(nc_type stored, const Packing& p) {
 }
 
 // The variable's samples into v (whose type and shape are set), as stored or unpacked.
-void read_values(const std::string& path, int file, const Variable& var, const std::vector<size_t>& lengths, const Packing& packing,
+void read_values(const std::string& path, int file, const Variable& var, const std::vector<size_t>& lengths, IndexRange range, const Packing& packing,
                  const ReadOptions& options, Volume& v) {
     visit_stored_type(var.type, [&]<class P>() {
         const std::vector<P> missing = stored_missing<P>(packing.missing);
-        if (!unpacks<P>(packing)) read_stored(path, file, var, lengths, options, v);
-        else if (v.type == ScalarType::f64) read_unpacked<P, double>(path, file, var, lengths, packing, missing, options, v);
-        else read_unpacked<P, float>(path, file, var, lengths, packing, missing, options, v);
+        if (!unpacks<P>(packing)) read_stored(path, file, var, lengths, range, options, v);
+        else if (v.type == ScalarType::f64) read_unpacked<P, double>(path, file, var, lengths, range, packing, missing, options, v);
+        else read_unpacked<P, float>(path, file, var, lengths, range, packing, missing, options, v);
     });
 }
 
@@ -459,7 +472,14 @@ Volume read_netcdf(const std::string& path, const std::string& variable, const R
     std::vector<Coordinates> axes(d);
     for (size_t a = 0; a < d; ++a)
         if (coordinate_vars[a]) axes[a] = coordinates_of(path, file.id, *coordinate_vars[a], lengths[d - 1 - a]);
-    read_values(path, file.id, var, lengths, packing, options, v);
+    // A hyperslab of the slowest dimension where only some layers are asked for.
+    IndexRange range{0, lengths[0]};
+    if (const auto layers = wanted_layers(path, v, options)) {
+        range = {static_cast<size_t>(layers->first), static_cast<size_t>(layers->second) + 1};
+        v.first_layer = v.data_first_layer = layers->first;
+        v.held_layers = layers->second - layers->first + 1;
+    }
+    read_values(path, file.id, var, lengths, range, packing, options, v);
     for (size_t a = 0; a < d; ++a) set_axis(std::move(axes[a]), v, static_cast<int>(a));
     return v;
 }

@@ -496,6 +496,39 @@ TEST_F(NetcdfFiles, SlabsReportProgressAndUnpackTheSameOnAnyThreadCount) {
     EXPECT_EQ(one.field().value({5, 500, 6}), 0.5 * last);
 }
 
+TEST_F(NetcdfFiles, LayersAskedForAreAHyperslabOfTheSlowestDimension) {
+    // What a rank of an MPI job reads (ReadOptions::layers): those indices of the slowest
+    // dimension alone, as stored and unpacked, contiguous and chunked: the whole file's values.
+    const size_t nz = 9, ny = 6, nx = 7;
+    std::vector<int16_t> packed(nz * ny * nx);
+    for (size_t i = 0; i < packed.size(); ++i) packed[i] = static_cast<int16_t>((i * 2654435761u) >> 16);
+    const ReadOptions layers{.layers = [](const GridShape&) { return std::pair<int64_t, int64_t>(3, 7); }};
+    for (int mode : {0, NC_NETCDF4})
+        for (bool scaled : {false, true}) {
+            const std::string p = path(std::string(mode ? "h4" : "h") + (scaled ? "s" : "") + ".nc");
+            SCOPED_TRACE(p);
+            {
+                NcFile f(p, mode);
+                const int v = f.var("p", NC_SHORT, {f.dim("z", nz), f.dim("y", ny), f.dim("x", nx)});
+                if (mode) {
+                    const size_t chunks[] = {2, ny, nx};
+                    ASSERT_EQ(nc_def_var_chunking(f.id(), v, NC_CHUNKED, chunks), NC_NOERR);
+                }
+                if (scaled) f.att(v, "scale_factor", NC_FLOAT, {0.25});
+                f.end_definitions();
+                f.put(v, packed);
+            }
+            const Volume whole = read_netcdf(p, ""), part = read_netcdf(p, "", layers);
+            ASSERT_EQ(part.first_layer, 3);
+            ASSERT_EQ(part.held_layers, 5);
+            EXPECT_EQ(part.data.size(), 5 * ny * nx * scalar_type_size(part.type));  // the layers alone
+            const ScalarField w = whole.field(), h = part.held_field();
+            for (int64_t z = 0; z < 5; ++z)
+                for (int64_t y = 0; y < int64_t(ny); ++y)
+                    for (int64_t x = 0; x < int64_t(nx); ++x) ASSERT_EQ(h.value({x, y, z}), w.value({x, y, z + 3})) << x << " " << y << " " << z;
+        }
+}
+
 TEST_F(NetcdfFiles, OceanTemperatureIn4DAndOneMonthIn3D) {
     const std::string p = test::climate_file("ocean_atlas_subset.nc");
     if (p.empty()) GTEST_SKIP() << "no ocean_atlas_subset.nc (tests/data/fetch.sh fetches it)";
