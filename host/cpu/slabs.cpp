@@ -1,10 +1,12 @@
 #include <isohull/cpu/slabs.hpp>
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string>
 
 #include <isohull/core/axis_coordinates.hpp>
+#include <isohull/core/threshold.hpp>
 
 namespace isohull {
 
@@ -38,6 +40,96 @@ ScalarField layer_field(const GridShape& whole, const HeldLayers& held, int64_t 
 
 namespace {
 
+// One bit a vertex of a layer: 1 negative, 2 positive, 4 missing (1 << Threshold::sign), the
+// layer's vertices dense with axis 0 fastest.
+template <class T>
+void layer_sign_bits(const ScalarField& f, int64_t layer, const Threshold<T>& t, std::vector<uint8_t>& out) {
+    const int d = f.shape.dim;
+    const int64_t n0 = f.shape.size[0];
+    int64_t rows = 1;
+    for (int a = 1; a + 1 < d; ++a) rows *= f.shape.size[a];
+    out.resize(static_cast<size_t>(rows * n0));
+    std::array<int64_t, kMaxGridDim> at{};  // the row's index along axes 1 to d - 2
+    const T* base = static_cast<const T*>(f.data) + layer * f.stride[d - 1];
+    for (int64_t row = 0; row < rows; ++row) {
+        int64_t offset = 0;
+        for (int a = 1; a + 1 < d; ++a) offset += at[a] * f.stride[a];
+        const T* in = base + offset;
+        uint8_t* bits = out.data() + row * n0;
+        for (int64_t x = 0; x < n0; ++x) bits[x] = static_cast<uint8_t>(1u << t.sign(in[x * f.stride[0]]));
+        for (int a = 1; a + 1 < d && ++at[a] == f.shape.size[a]; ++a) at[a] = 0;
+    }
+}
+
+// The active cells of cell layer `layer` from its two vertex layers' bits: a cell's corners'
+// bits ORed, axis by axis (each vertex takes its upper neighbour's), then the cells with a
+// negative and a positive corner and no missing one.
+int64_t count_active(const GridShape& g, std::vector<uint8_t>& bits, const std::vector<uint8_t>& upper) {
+    const int d = g.dim;
+    for (size_t i = 0; i < bits.size(); ++i) bits[i] |= upper[i];
+    int64_t stride = 1;
+    for (int a = 0; a + 1 < d; ++a) {
+        // In increasing order each vertex reads its neighbour before the neighbour is changed.
+        const int64_t n = g.size[a], block = stride * n, total = static_cast<int64_t>(bits.size());
+        for (int64_t b = 0; b < total; b += block)
+            for (int64_t i = b; i < b + stride * (n - 1); ++i) bits[static_cast<size_t>(i)] |= bits[static_cast<size_t>(i + stride)];
+        stride = block;
+    }
+    int64_t active = 0;
+    std::array<int64_t, kMaxGridDim> at{};
+    for (size_t i = 0; i < bits.size(); ++i) {
+        bool cell = true;  // not on the top of any axis
+        for (int a = 0; a + 1 < d; ++a) cell &= at[a] + 1 < g.size[a];
+        active += cell && (bits[i] & 7) == 3;
+        for (int a = 0; a + 1 < d && ++at[a] == g.size[a]; ++a) at[a] = 0;
+    }
+    return active;
+}
+
+}  // namespace
+
+std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLayers& held, double isovalue, int64_t first_cell, int64_t end_cell) {
+    const int d = whole.dim;
+    if (!(0 <= first_cell && first_cell <= end_cell && end_cell < whole.size[d - 1]))
+        throw std::invalid_argument("slabs: cell layers [" + std::to_string(first_cell) + ", " + std::to_string(end_cell) + ") of " + std::to_string(whole.size[d - 1] - 1));
+    std::vector<int64_t> active;
+    if (first_cell == end_cell) return active;
+    const ScalarField f = layer_field(whole, held, first_cell, end_cell);
+    visit_scalar_type(f.type, [&]<class T>() {
+        const Threshold<T> t(isovalue);
+        std::vector<uint8_t> lower, upper;
+        layer_sign_bits(f, 0, t, upper);
+        for (int64_t layer = 0; layer < end_cell - first_cell; ++layer) {
+            lower.swap(upper);
+            layer_sign_bits(f, layer + 1, t, upper);
+            active.push_back(count_active(f.shape, lower, upper));  // (lower's bits are spent)
+        }
+    });
+    return active;
+}
+
+std::vector<int64_t> balanced_layers(const std::vector<int64_t>& active, int64_t cells_per_layer, int parts) {
+    if (parts < 1) throw std::invalid_argument("slabs: " + std::to_string(parts) + " parts; give 1 or more");
+    const auto layers = static_cast<int64_t>(active.size());
+    if (layers == 0) throw std::invalid_argument("slabs: the grid has no cells");
+    std::vector<unsigned __int128> prefix(active.size() + 1, 0);
+    for (size_t k = 0; k < active.size(); ++k)
+        prefix[k + 1] = prefix[k] + static_cast<unsigned __int128>(cells_per_layer) + static_cast<unsigned __int128>(active[k]) * kActiveCellCost;
+    std::vector<int64_t> b(static_cast<size_t>(parts) + 1, 0);
+    b.back() = layers;
+    for (int k = 1; k < parts; ++k) {
+        // The boundary whose cost before it is nearest k / parts of the whole, not before the
+        // previous boundary.
+        const unsigned __int128 target = prefix.back() * static_cast<unsigned>(k) / static_cast<unsigned>(parts);
+        auto at = static_cast<int64_t>(std::lower_bound(prefix.begin(), prefix.end(), target) - prefix.begin());
+        if (at > 0 && target - prefix[static_cast<size_t>(at) - 1] < prefix[static_cast<size_t>(at)] - target) --at;
+        b[static_cast<size_t>(k)] = std::clamp<int64_t>(at, b[static_cast<size_t>(k) - 1], layers);
+    }
+    return b;
+}
+
+namespace {
+
 // The vertex layer an edge starts in (edge_of_vertex: lower vertex * dim + axis).
 struct LayerOf {
     int d;
@@ -61,23 +153,15 @@ void extract_slab(const GridShape& g, const HeldLayers& held, const ExtractOptio
     out.mesh.dim = d;
     out.mesh.positions.clear(), out.mesh.simplices.clear(), out.mesh.edge_of_vertex.clear();
     out.owned_vertices = 0;
+    out.shared_positions.clear();
     if (stats) *stats = {};
     if (first_cell == end_cell) return;
     extract_cpu(layer_field(g, held, reach.first, reach.last), options, slab_cpu, part, ws, stats);
     if (stats) {
-        // The ghost cell layers' active cells are not the slab's (a cell's activity depends on
-        // its corners alone: one layer extracted on its own tells).
+        // The ghost cell layers' active cells are not the slab's.
         stats->cells = (end_cell - first_cell) * (g.num_cells() / (g.size[d - 1] - 1));
-        CpuOptions one = slab_cpu;
-        one.progress = nullptr;
-        for (const int64_t ghost : {reach.first < first_cell ? reach.first : -1, reach.last > end_cell ? end_cell : -1}) {
-            if (ghost < 0) continue;
-            ExtractStats layer;
-            one.first_layer = ghost;
-            Mesh scratch;
-            extract_cpu(layer_field(g, held, ghost, ghost + 1), options, one, scratch, ws, &layer);
-            stats->active_cells -= layer.active_cells;
-        }
+        if (reach.first < first_cell) stats->active_cells -= active_cells_per_layer(g, held, options.isovalue, reach.first, first_cell)[0];
+        if (reach.last > end_cell) stats->active_cells -= active_cells_per_layer(g, held, options.isovalue, end_cell, reach.last)[0];
     }
 
     int64_t layer_vertices = 1;
@@ -99,6 +183,7 @@ void extract_slab(const GridShape& g, const HeldLayers& held, const ExtractOptio
     // A simplex's cell layer is the lowest layer its vertices' edges start in (slice/slice.hpp's
     // layer_offsets): the ghost cells' simplices, before and after the slab's, go.
     const size_t ns = part.num_simplices();
+    uint64_t named_end = owned_end;  // past the last shared vertex named
     for (size_t s = 0; s < ns; ++s) {
         const uint64_t* v = part.simplices.data() + s * static_cast<size_t>(d);
         int64_t cell_layer = INT64_MAX;
@@ -107,8 +192,10 @@ void extract_slab(const GridShape& g, const HeldLayers& held, const ExtractOptio
         for (int k = 0; k < d; ++k) {
             if (v[k] < lo || v[k] >= shared_end) throw std::logic_error("slabs: a simplex of the slab names a vertex outside it");
             out.mesh.simplices.push_back(v[k] - lo);
+            named_end = std::max<uint64_t>(named_end, v[k] + 1);
         }
     }
+    out.shared_positions.assign(part.positions.begin() + static_cast<int64_t>(owned_end) * d, part.positions.begin() + static_cast<int64_t>(named_end) * d);
 }
 
 void append_slab(Mesh& whole, const SlabMesh& slab) {

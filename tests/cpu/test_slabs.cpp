@@ -24,8 +24,9 @@ using test::shape_of;
 using test::valid_mesh;
 
 // The slabs' meshes joined, and their stats summed (which must be the whole grid's).
-Mesh joined(const ScalarField& f, const ExtractOptions& o, int parts, int threads = 1, ExtractStats* total = nullptr) {
-    const std::vector<int64_t> b = split_layers(f.shape, parts);
+// b: the slabs' boundaries (split_layers' by default).
+Mesh joined(const ScalarField& f, const ExtractOptions& o, int parts, int threads = 1, ExtractStats* total = nullptr, std::vector<int64_t> b = {}) {
+    if (b.empty()) b = split_layers(f.shape, parts);
     Mesh whole;
     SlabMesh slab;
     ExtractWorkspace ws;
@@ -54,6 +55,21 @@ void expect_slabs_join(const GridShape& s, const std::vector<float>& v, double i
         EXPECT_EQ(stats.active_cells, want_stats.active_cells);
     }
     EXPECT_TRUE(valid_mesh(joined(f, {.isovalue = iso}, 3), s, missing_vertices(f)));
+
+    // The active cells counted layer by layer are the extraction's, and slabs balanced by them
+    // join to the same mesh.
+    const int64_t layers = s.size[s.dim - 1] - 1;
+    const std::vector<int64_t> active = active_cells_per_layer(s, {f, 0}, iso, 0, layers);
+    ASSERT_EQ(active.size(), static_cast<size_t>(layers));
+    int64_t sum = 0;
+    for (const int64_t a : active) sum += a;
+    EXPECT_EQ(sum, want_stats.active_cells);
+    const std::vector<int64_t> upper = active_cells_per_layer(s, {f, 0}, iso, layers / 2, layers);
+    EXPECT_EQ(upper, std::vector<int64_t>(active.begin() + layers / 2, active.end()));
+    for (const int p : parts) {
+        const std::vector<int64_t> b = balanced_layers(active, s.num_cells() / layers, p);
+        EXPECT_TRUE(same_mesh(joined(f, {.isovalue = iso}, p, 1, nullptr, b), want)) << p << " balanced slabs";
+    }
 }
 
 TEST(Slabs, JoinToTheWholeMeshIn2DTo5D) {
@@ -97,6 +113,19 @@ TEST(Slabs, MissingValuesAtTheSeams) {
         for (int64_t i = 0; i < layer; i += 3) v[static_cast<size_t>(z * layer + i)] = NAN;
     v[5] = INFINITY;
     expect_slabs_join(s, v, 0.0, {2, 3, 4, 5, 16});
+}
+
+TEST(Slabs, BalancedByActiveCells) {
+    // Layers of no active cells cost 1 each (a cell a layer), an active cell kActiveCellCost:
+    // the active layers are spread over the slabs, the others gathered.
+    std::vector<int64_t> active(20, 0);
+    active[3] = active[4] = active[5] = active[6] = 10;
+    const std::vector<int64_t> b = balanced_layers(active, 1, 4);
+    EXPECT_EQ(b, (std::vector<int64_t>{0, 4, 5, 6, 20}));
+    EXPECT_EQ(balanced_layers(std::vector<int64_t>(6, 0), 4, 3), (std::vector<int64_t>{0, 2, 4, 6}));  // even: split_layers'
+    EXPECT_EQ(balanced_layers(std::vector<int64_t>(2, 5), 4, 4), (std::vector<int64_t>{0, 1, 1, 2, 2}));  // more slabs than layers
+    EXPECT_THROW(balanced_layers({}, 1, 2), std::invalid_argument);
+    EXPECT_THROW(balanced_layers(active, 1, 0), std::invalid_argument);
 }
 
 TEST(Slabs, LayersAndBoundariesAreChecked) {

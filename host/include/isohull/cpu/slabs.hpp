@@ -44,12 +44,30 @@ struct HeldLayers {
 // view, no copy. std::invalid_argument where they are not held.
 ScalarField layer_field(const GridShape& whole, const HeldLayers& held, int64_t first, int64_t last);
 
+// The active cells (a negative and a positive corner, no missing one: ExtractStats'
+// active_cells) of each cell layer in [first_cell, end_cell), from the held layers (which must
+// hold vertex layers first_cell to end_cell).
+std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLayers& held, double isovalue, int64_t first_cell, int64_t end_cell);
+
+// What an active cell costs to extract in units of a cell's share of the pass over all cells:
+// on one thread a 256^3 gyroid's 1.6 M active cells took about 70 ns each, a cell of rows with
+// no crossing 0.7 ns.
+inline constexpr int64_t kActiveCellCost = 100;
+
+// `parts` slabs as split_layers gives them, but of even cost rather than of even layers: a
+// layer costs cells_per_layer plus kActiveCellCost for each of its active cells (`active`, one
+// count a cell layer of the whole grid).
+std::vector<int64_t> balanced_layers(const std::vector<int64_t>& active, int64_t cells_per_layer, int parts);
+
 struct SlabMesh {
     // The owned vertices (positions, edge_of_vertex: the whole grid's) and the slab's simplices,
     // whose vertex ids count from the slab's first owned vertex: ids from owned_vertices on are
     // the next slab's first vertices.
     Mesh mesh;
     uint64_t owned_vertices = 0;
+    // The positions of the next slab's first vertices that the slab's simplices name (ids from
+    // owned_vertices on): what a piece of its own (.pvtu) holds besides the owned vertices.
+    std::vector<float> shared_positions;
 };
 
 // Slab [first_cell, end_cell) of the mesh of the grid `whole`, reading only slab_reach's layers
