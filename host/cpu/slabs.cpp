@@ -2,11 +2,16 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
 #include <isohull/core/axis_coordinates.hpp>
 #include <isohull/core/threshold.hpp>
+#include <isohull/support/piece_pool.hpp>
+
+#include "sign_words.hpp"
 
 namespace isohull {
 
@@ -40,70 +45,107 @@ ScalarField layer_field(const GridShape& whole, const HeldLayers& held, int64_t 
 
 namespace {
 
-// One bit a vertex of a layer: 1 negative, 2 positive, 4 missing (1 << Threshold::sign), the
-// layer's vertices dense with axis 0 fastest.
+// A vertex layer as sign words (sign_words.hpp): for each row along axis 0, which vertices
+// are positive, negative and missing, `words` a row.
+struct LayerWords {
+    std::vector<uint64_t> positive, negative, missing;
+    std::vector<uint8_t> scratch;  // classify_row's bytes
+};
+
 template <class T>
-void layer_sign_bits(const ScalarField& f, int64_t layer, const Threshold<T>& t, std::vector<uint8_t>& out) {
+void classify_layer(const ScalarField& f, int64_t layer, const Threshold<T>& t, int64_t rows, int64_t words, LayerWords& out) {
     const int d = f.shape.dim;
     const int64_t n0 = f.shape.size[0];
-    int64_t rows = 1;
-    for (int a = 1; a + 1 < d; ++a) rows *= f.shape.size[a];
-    out.resize(static_cast<size_t>(rows * n0));
+    const auto size = static_cast<size_t>(rows * words);
+    out.positive.assign(size, 0), out.negative.assign(size, 0), out.missing.assign(size, 0);
+    out.scratch.assign(static_cast<size_t>(words) * 64, 0);
     std::array<int64_t, kMaxGridDim> at{};  // the row's index along axes 1 to d - 2
     const T* base = static_cast<const T*>(f.data) + layer * f.stride[d - 1];
     for (int64_t row = 0; row < rows; ++row) {
         int64_t offset = 0;
         for (int a = 1; a + 1 < d; ++a) offset += at[a] * f.stride[a];
-        const T* in = base + offset;
-        uint8_t* bits = out.data() + row * n0;
-        for (int64_t x = 0; x < n0; ++x) bits[x] = static_cast<uint8_t>(1u << t.sign(in[x * f.stride[0]]));
+        uint64_t* positive = out.positive.data() + row * words;
+        uint64_t* missing = out.missing.data() + row * words;
+        classify_row(base + offset, n0, f.stride[0], t, out.scratch.data(), positive, missing);
+        for (int64_t w = 0; w < words; ++w) out.negative[static_cast<size_t>(row * words + w)] = ~positive[w] & ~missing[w] & bits_below(n0, w);
         for (int a = 1; a + 1 < d && ++at[a] == f.shape.size[a]; ++a) at[a] = 0;
     }
 }
 
-// The active cells of cell layer `layer` from its two vertex layers' bits: a cell's corners'
-// bits ORed, axis by axis (each vertex takes its upper neighbour's), then the cells with a
-// negative and a positive corner and no missing one.
-int64_t count_active(const GridShape& g, std::vector<uint8_t>& bits, const std::vector<uint8_t>& upper) {
+// The active cells between two vertex layers: for each of a cell's corner sets (positive,
+// negative, missing) the OR over its corners, made by ORing the two layers, then each row with
+// its upper neighbour along every axis past the first (in increasing order a row reads its
+// neighbour before the neighbour changes), then each vertex with the next along axis 0; a
+// cell is active with a positive and a negative corner and no missing one. `lower` is spent.
+int64_t count_active(const GridShape& g, int64_t rows, int64_t words, LayerWords& lower, const LayerWords& upper) {
     const int d = g.dim;
-    for (size_t i = 0; i < bits.size(); ++i) bits[i] |= upper[i];
-    int64_t stride = 1;
-    for (int a = 0; a + 1 < d; ++a) {
-        // In increasing order each vertex reads its neighbour before the neighbour is changed.
-        const int64_t n = g.size[a], block = stride * n, total = static_cast<int64_t>(bits.size());
-        for (int64_t b = 0; b < total; b += block)
-            for (int64_t i = b; i < b + stride * (n - 1); ++i) bits[static_cast<size_t>(i)] |= bits[static_cast<size_t>(i + stride)];
-        stride = block;
+    std::vector<uint64_t>* sets[3] = {&lower.positive, &lower.negative, &lower.missing};
+    const std::vector<uint64_t>* tops[3] = {&upper.positive, &upper.negative, &upper.missing};
+    for (int k = 0; k < 3; ++k) {
+        uint64_t* bits = sets[k]->data();
+        const uint64_t* up = tops[k]->data();
+        const int64_t total = rows * words;
+        for (int64_t i = 0; i < total; ++i) bits[i] |= up[i];
+        int64_t stride = words;  // a row's words
+        for (int a = 1; a + 1 < d; ++a) {
+            const int64_t n = g.size[a], block = stride * n, run = stride * (n - 1);
+            for (int64_t b = 0; b < total; b += block)
+                for (int64_t i = b; i < b + run; ++i) bits[i] |= bits[i + stride];
+            stride = block;
+        }
     }
+    const int64_t n0 = g.size[0];
     int64_t active = 0;
     std::array<int64_t, kMaxGridDim> at{};
-    for (size_t i = 0; i < bits.size(); ++i) {
-        bool cell = true;  // not on the top of any axis
-        for (int a = 0; a + 1 < d; ++a) cell &= at[a] + 1 < g.size[a];
-        active += cell && (bits[i] & 7) == 3;
-        for (int a = 0; a + 1 < d && ++at[a] == g.size[a]; ++a) at[a] = 0;
+    for (int64_t row = 0; row < rows; ++row) {
+        bool top = false;  // a row on the top of an axis past the first holds no cells
+        for (int a = 1; a + 1 < d; ++a) top |= at[a] + 1 == g.size[a];
+        if (!top) {
+            const uint64_t* p = lower.positive.data() + row * words;
+            const uint64_t* q = lower.negative.data() + row * words;
+            const uint64_t* m = lower.missing.data() + row * words;
+            for (int64_t w = 0; w < words; ++w) {
+                const uint64_t cells = (p[w] | next_vertex_bits(p, w, words)) & (q[w] | next_vertex_bits(q, w, words)) &
+                                       ~(m[w] | next_vertex_bits(m, w, words)) & bits_below(n0 - 1, w);
+                active += std::popcount(cells);
+            }
+        }
+        for (int a = 1; a + 1 < d && ++at[a] == g.size[a]; ++a) at[a] = 0;
     }
     return active;
 }
 
 }  // namespace
 
-std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLayers& held, double isovalue, int64_t first_cell, int64_t end_cell) {
+std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLayers& held, double isovalue, int64_t first_cell, int64_t end_cell,
+                                            int threads) {
     const int d = whole.dim;
     if (!(0 <= first_cell && first_cell <= end_cell && end_cell < whole.size[d - 1]))
         throw std::invalid_argument("slabs: cell layers [" + std::to_string(first_cell) + ", " + std::to_string(end_cell) + ") of " + std::to_string(whole.size[d - 1] - 1));
-    std::vector<int64_t> active;
+    std::vector<int64_t> active(static_cast<size_t>(end_cell - first_cell), 0);
     if (first_cell == end_cell) return active;
     const ScalarField f = layer_field(whole, held, first_cell, end_cell);
     visit_scalar_type(f.type, [&]<class T>() {
         const Threshold<T> t(isovalue);
-        std::vector<uint8_t> lower, upper;
-        layer_sign_bits(f, 0, t, upper);
-        for (int64_t layer = 0; layer < end_cell - first_cell; ++layer) {
-            lower.swap(upper);
-            layer_sign_bits(f, layer + 1, t, upper);
-            active.push_back(count_active(f.shape, lower, upper));  // (lower's bits are spent)
-        }
+        // The layers are independent: each run of them makes its own first layer's bits, which
+        // few runs (four a thread) keep a small part of the work.
+        const int64_t layers = end_cell - first_cell, runs = threads <= 1 ? 1 : std::min<int64_t>(layers, 4 * threads);
+        PiecePool pool(static_cast<int>(std::min<int64_t>(threads, runs)));
+        int64_t rows = 1;
+        for (int a = 1; a + 1 < d; ++a) rows *= whole.size[a];
+        const int64_t words = (whole.size[0] + 63) / 64;
+        pool.run(runs, [&](int64_t rb, int64_t re, bool) {
+            LayerWords lower, upper;
+            for (int64_t run = rb; run < re; ++run) {
+                const int64_t b = layers * run / runs, e = layers * (run + 1) / runs;
+                classify_layer(f, b, t, rows, words, upper);
+                for (int64_t layer = b; layer < e; ++layer) {
+                    std::swap(lower, upper);
+                    classify_layer(f, layer + 1, t, rows, words, upper);
+                    active[static_cast<size_t>(layer)] = count_active(f.shape, rows, words, lower, upper);
+                }
+            }
+        });
     });
     return active;
 }

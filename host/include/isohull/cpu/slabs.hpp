@@ -46,8 +46,9 @@ ScalarField layer_field(const GridShape& whole, const HeldLayers& held, int64_t 
 
 // The active cells (a negative and a positive corner, no missing one: ExtractStats'
 // active_cells) of each cell layer in [first_cell, end_cell), from the held layers (which must
-// hold vertex layers first_cell to end_cell).
-std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLayers& held, double isovalue, int64_t first_cell, int64_t end_cell);
+// hold vertex layers first_cell to end_cell), on `threads` threads.
+std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLayers& held, double isovalue, int64_t first_cell, int64_t end_cell,
+                                            int threads = 1);
 
 // What an active cell costs to extract in units of a cell's share of the pass over all cells:
 // on one thread a 256^3 gyroid's 1.6 M active cells took about 70 ns each, a cell of rows with
