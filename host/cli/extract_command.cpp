@@ -1,5 +1,6 @@
 #include "extract_command.hpp"
 
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -51,15 +52,19 @@ struct ExtractArgs {
     bool normals = false;
     std::string backend = "auto";
     std::string device;
+    std::string slabs = "balanced";  // in an MPI job: the ranks' slabs balanced by active cells, or even in layers
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
 
-bool is_sliceable(const std::string& path) {
+// Whether path ends in `ext` (lower case, with its dot), in any case.
+bool has_extension(const std::string& path, const std::string& ext) {
     const size_t dot = path.rfind('.');
-    std::string ext = dot == std::string::npos ? "" : path.substr(dot);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext == ".ihmesh";
+    std::string e = dot == std::string::npos ? "" : path.substr(dot);
+    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return e == ext;
 }
+
+bool is_sliceable(const std::string& path) { return has_extension(path, ".ihmesh"); }
 
 // What --stats prints besides the mesh's counts.
 struct RunSummary {
@@ -74,8 +79,12 @@ struct RunSummary {
     std::optional<IntersectionReport> intersections;  // --check-intersections, of the extracted mesh
     std::vector<TimeSlice> slices;  // --at-t, --frames: what was written instead of the mesh
     int ranks = 0;                  // an MPI job's, when the grid was split over them
-    std::vector<double> rank_extract_seconds, rank_gather_seconds;
-    bool follower = false;          // a rank other than 0: rank 0 writes and reports
+    // Each rank's seconds; the write is its part of the gather to rank 0 instead where a step
+    // needed the whole mesh (gathered).
+    std::vector<std::array<double, 5>> rank_seconds;  // read, balance, extract, scan, write
+    std::vector<int64_t> slabs;                        // the ranks' first cell layers, and the end
+    bool gathered = false;
+    bool follower = false;          // a rank other than 0: rank 0 reports
 };
 
 #ifdef ISOHULL_HAVE_MPI
@@ -86,22 +95,30 @@ mpi::Job* job_of_ranks() {
 }
 #endif
 
-// The volume; in an MPI job, each rank's part (its slab's reach: Volume::held_field), but rank
-// 0's whole where --validate or --normals read it all. A rank that cannot read stops them all.
+#ifdef ISOHULL_HAVE_MPI
+// A rank's part of the volume (its slab's reach, of `slabs` or the even ones:
+// Volume::held_field), but rank 0's whole where --validate or --normals read it all.
+Volume load_rank_part(const ExtractArgs& a, const mpi::Job& job, const std::vector<int64_t>& slabs) {
+    const int rank = job.rank(), size = job.size();
+    std::function<std::pair<int64_t, int64_t>(const GridShape&)> part;
+    if (rank != 0 || !(a.validate || a.normals))
+        part = [=](const GridShape& grid) {
+            const SlabReach reach = mpi::reach_of_rank(grid, slabs, rank, size);
+            return std::pair(reach.first, reach.last);
+        };
+    return load_volume(a.in, a.threads, a.quiet, part);
+}
+#endif
+
+// The volume; in an MPI job, each rank's part (load_rank_part, for the even slabs). A rank that
+// cannot read stops them all.
 Volume load_for_ranks(const ExtractArgs& a) {
 #ifdef ISOHULL_HAVE_MPI
     if (mpi::Job* job = job_of_ranks()) {
-        const int rank = job->rank(), size = job->size();
-        std::function<std::pair<int64_t, int64_t>(const GridShape&)> part;
-        if (rank != 0 || !(a.validate || a.normals))
-            part = [=](const GridShape& grid) {
-                const SlabReach reach = mpi::reach_of_rank(grid, rank, size);
-                return std::pair(reach.first, reach.last);
-            };
         std::optional<Volume> volume;
         std::exception_ptr failure;
         try {
-            volume.emplace(load_volume(a.in, a.threads, a.quiet, part));
+            volume.emplace(load_rank_part(a, *job, {}));
         } catch (...) {
             failure = std::current_exception();
         }
@@ -114,7 +131,10 @@ Volume load_for_ranks(const ExtractArgs& a) {
 
 std::string json_list(const std::vector<double>& v) {
     std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
+    for (size_t i = 0; i < v.size(); ++i) {
+        if (i) s += ',';
+        s += std::to_string(v[i]);
+    }
     return s + "]";
 }
 
@@ -138,9 +158,18 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
     const MeshReport* report = r.report ? &*r.report : nullptr;
     std::printf(",\"backend\":\"%s\"", r.backend.c_str());
     if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
-    if (r.ranks)
-        std::printf(",\"ranks\":%d,\"rank_seconds\":{\"extract\":%s,\"gather\":%s}", r.ranks, json_list(r.rank_extract_seconds).c_str(),
-                    json_list(r.rank_gather_seconds).c_str());
+    if (r.ranks) {
+        std::printf(",\"ranks\":%d,\"written_by\":\"%s\",\"rank_seconds\":{", r.ranks, r.gathered ? "rank 0" : "ranks");
+        const char* names[5] = {"read", "balance", "extract", "scan", r.gathered ? "gather" : "write"};
+        for (size_t k = 0; k < 5; ++k) {
+            std::vector<double> column;
+            for (const auto& rank : r.rank_seconds) column.push_back(rank[k]);
+            std::printf("%s\"%s\":%s", k ? "," : "", names[k], json_list(column).c_str());
+        }
+        std::printf("},\"rank_layers\":[");
+        for (size_t k = 0; k < r.slabs.size(); ++k) std::printf("%s%lld", k ? "," : "", static_cast<long long>(r.slabs[k]));
+        std::printf("]");
+    }
     if (r.gpu)
         std::printf(",\"slabs\":%d,\"gpu_ms\":{\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", r.gpu->slabs,
                     r.gpu->classify, r.gpu->scan, r.gpu->compact, r.gpu->generate);
@@ -185,25 +214,93 @@ void write_slices(const ExtractArgs& a, const ExtractorOptions& backend, const V
     for (const TimeSlice& s : r.slices) r.write_seconds += s.write_seconds;
 }
 
-// The isosurface of `volume` on `grid` (its own, or the slicing grid): by the Extractor, or in
-// an MPI job by every rank, rank 0 getting the mesh (the others are r.follower).
-void extract_mesh(const ExtractArgs& a, const ExtractorOptions& options, const Volume& volume, const GridShape& grid, Mesh& mesh, RunSummary& r) {
-    const auto t_extract = std::chrono::steady_clock::now();
 #ifdef ISOHULL_HAVE_MPI
-    if (mpi::Job* job = job_of_ranks()) {
-        // Each rank its slab of the last axis, rank 0 the whole mesh (the same bytes).
-        mpi::RankTimes times;
-        const Step step("extracting the isosurface across " + std::to_string(job->size()) + " ranks");
-        mpi::extract(job->comm(), grid, {volume.held_field(), volume.first_layer}, {.isovalue = r.iso, .pure_hull = a.pure_hull}, options.cpu, mesh,
-                     &r.extract, &times);
-        r.seconds = seconds_since(t_extract);
-        r.backend = "cpu";
-        r.ranks = job->size();
-        r.rank_extract_seconds = times.extract, r.rank_gather_seconds = times.gather;
-        r.follower = job->rank() != 0;
+// Whether a step needs the whole mesh in one process (rank 0) rather than the ranks' parts.
+bool needs_whole_mesh(const ExtractArgs& a) {
+    return a.validate || a.normals || a.check_intersections || !a.at_t.empty() || a.frames || is_sliceable(a.out);
+}
+
+void keep_rank_times(mpi::Job& job, const mpi::RankTimes& mine, RunSummary& r) {
+    for (const mpi::RankTimes& t : mpi::gather_times(job.comm(), mine)) r.rank_seconds.push_back({t.read, t.balance, t.extract, t.scan, t.write});
+}
+
+// Balanced slabs (--slabs balanced) for the grid as read, and the volume reread where a rank's
+// new slab reaches past the layers it holds; `volume` as read for the even slabs.
+void balance_slabs(mpi::Job& job, const ExtractArgs& a, Volume& volume, RunSummary& r, mpi::RankTimes& times) {
+    const auto started = std::chrono::steady_clock::now();
+    {
+        const Step step("balancing the ranks' slabs");
+        r.slabs = mpi::balanced_slabs(job.comm(), volume.shape, {volume.held_field(), volume.first_layer}, r.iso, a.threads);
+    }
+    const SlabReach reach = mpi::reach_of_rank(volume.shape, r.slabs, job.rank(), job.size());
+    const int64_t held = volume.held_field().shape.size[volume.shape.dim - 1];
+    times.balance = seconds_since(started);
+    // Only the ranks whose slab grew read again; then all agree on how that went.
+    std::exception_ptr failure;
+    if (reach.first < volume.first_layer || reach.last >= volume.first_layer + held) {
+        const auto t_read = std::chrono::steady_clock::now();
+        try {
+            volume = Volume();  // the even slab's layers go before the balanced slab's come
+            volume = load_rank_part(a, job, r.slabs);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+        times.read += seconds_since(t_read);
+    }
+    mpi::agree(job.comm(), failure);
+}
+
+// Every rank extracts its slab of `grid`. Where a step needs the whole mesh, rank 0 gathers it
+// into `mesh` and goes on as one process would (the others are r.follower); else the ranks
+// write --out together (MPI-IO), the same bytes, and every rank is done.
+void extract_on_ranks(mpi::Job& job, const ExtractArgs& a, const ExtractorOptions& options, const Volume& volume, const GridShape& grid, Mesh& mesh,
+                      RunSummary& r, mpi::RankTimes times) {
+    const auto started = std::chrono::steady_clock::now();
+    mpi::RankMesh part;
+    {
+        const Step step("extracting the isosurface across " + std::to_string(job.size()) + " ranks");
+        mpi::extract(job.comm(), grid, r.slabs, {volume.held_field(), volume.first_layer}, {.isovalue = r.iso, .pure_hull = a.pure_hull}, options.cpu,
+                     part, &r.extract, &times);
+    }
+    if (r.slabs.empty()) r.slabs = split_layers(grid, job.size());
+    r.seconds = seconds_since(started);
+    r.backend = "cpu";
+    r.ranks = job.size();
+    r.dim = part.mesh.dim;
+    r.vertices = part.part.vertices, r.simplices = part.part.simplices;
+    r.follower = job.rank() != 0;
+    const auto t_write = std::chrono::steady_clock::now();
+    if (needs_whole_mesh(a)) {
+        mpi::gather(job.comm(), part, mesh);
+        r.gathered = true;
+        times.write = seconds_since(t_write);
+        keep_rank_times(job, times, r);
         return;
     }
+    if (!a.out.empty()) {
+        const Step step("writing " + a.out + " from " + std::to_string(job.size()) + " ranks");
+        std::exception_ptr failure;
+        std::vector<MeshFile> files;
+        const bool pieces = has_extension(a.out, ".pvtu");
+        try {
+            // A mapped input that shrank during the run read as zeros past its new end.
+            if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no output written");
+            if (!pieces) files = mesh_files(a.out, part.mesh, part.part);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+        mpi::agree(job.comm(), failure);
+        if (pieces) mpi::write_pieces(job.comm(), a.out, part, a.threads);  // a piece a rank
+        else mpi::write_files(job.comm(), files, a.threads);               // one file, MPI-IO
+    }
+    r.write_seconds = times.write = seconds_since(t_write);
+    keep_rank_times(job, times, r);
+}
 #endif
+
+// The isosurface of `volume` on `grid` (its own, or the slicing grid), by the Extractor.
+void extract_mesh(const ExtractArgs& a, const ExtractorOptions& options, const Volume& volume, const GridShape& grid, Mesh& mesh, RunSummary& r) {
+    const auto t_extract = std::chrono::steady_clock::now();
     ScalarField field = volume.field();
     field.shape = grid;
     Extractor extractor(options);
@@ -221,9 +318,15 @@ void extract_mesh(const ExtractArgs& a, const ExtractorOptions& options, const V
 // that wall_seconds includes their release.
 void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, RunSummary& r) {
     const auto t_read = std::chrono::steady_clock::now();
-    const Volume volume = load_for_ranks(a);
+    Volume volume = load_for_ranks(a);
     r.read_seconds = seconds_since(t_read);
-    if (!a.at_t.empty() || a.frames) check_time_axis(a, volume.shape);
+    const bool slicing = !a.at_t.empty() || a.frames;
+    if (slicing) check_time_axis(a, volume.shape);
+#ifdef ISOHULL_HAVE_MPI
+    mpi::RankTimes rank_times{.read = r.read_seconds};
+    // A slicing grid's layers are not the volume's: its slabs stay even.
+    if (mpi::Job* job = job_of_ranks(); job && a.slabs == "balanced" && !slicing) balance_slabs(*job, a, volume, r, rank_times);
+#endif
 
     Progress progress("extract", a.quiet);
     ExtractorOptions options = backend;
@@ -235,10 +338,14 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
         options.cpu.direct_stats = &direct;
     }
     Mesh mesh;
-    const bool slicing = !a.at_t.empty() || a.frames;
     const GridShape grid = slicing ? slicing_grid(volume.shape, a.frames ? frames_over(volume.shape, *a.frames) : std::vector<double>{at_time(a)}) : volume.shape;
-    extract_mesh(a, options, volume, grid, mesh, r);
-    if (r.follower) return;
+#ifdef ISOHULL_HAVE_MPI
+    if (mpi::Job* job = job_of_ranks()) {
+        extract_on_ranks(*job, a, options, volume, grid, mesh, r, rank_times);
+        if (r.follower || !r.gathered) return;  // the ranks wrote --out
+    } else
+#endif
+        extract_mesh(a, options, volume, grid, mesh, r);
     if (a.direct) r.direct = direct;
     r.dim = mesh.dim;
     r.vertices = mesh.num_vertices();
@@ -393,6 +500,11 @@ void add_extract_command(CLI::App& app) {
     cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
     cmd->add_option("--backend", args->backend, "cpu, vulkan or auto")->capture_default_str();
     cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name (see --backend)");
+    cmd->add_option("--slabs", args->slabs,
+                    "under mpirun: each rank's slab of the last axis, balanced (by a first pass counting each layer's active cells) or even (in layers); "
+                    "the output is the same")
+        ->check(CLI::IsMember({"balanced", "even"}))
+        ->capture_default_str();
     cmd->callback([args] { run_extract(*args); });
 }
 

@@ -78,26 +78,70 @@ void agree(MPI_Comm comm, std::exception_ptr failure) {
     throw std::runtime_error(size > 1 ? message + " (rank " + std::to_string(first) + ")" : message);
 }
 
-SlabReach reach_of_rank(const GridShape& whole, int rank, int ranks) {
-    const std::vector<int64_t> b = split_layers(whole, ranks);
+namespace {
+
+std::vector<int64_t> slabs_or_even(const GridShape& whole, const std::vector<int64_t>& slabs, int ranks) {
+    if (slabs.empty()) return split_layers(whole, ranks);
+    if (slabs.size() != static_cast<size_t>(ranks) + 1) throw std::invalid_argument("slabs: " + std::to_string(slabs.size()) + " boundaries for " + std::to_string(ranks) + " ranks");
+    return slabs;
+}
+
+}  // namespace
+
+SlabReach reach_of_rank(const GridShape& whole, const std::vector<int64_t>& slabs, int rank, int ranks) {
+    const std::vector<int64_t> b = slabs_or_even(whole, slabs, ranks);
     return slab_reach(whole, b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1]);
 }
 
-namespace {
+std::vector<int64_t> balanced_slabs(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, double isovalue, int threads) {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    const int64_t layers = whole.size[whole.dim - 1] - 1;
+    std::vector<int64_t> mine(static_cast<size_t>(layers), 0), active(static_cast<size_t>(layers), 0);
+    std::exception_ptr failure;
+    try {
+        const std::vector<int64_t> b = split_layers(whole, size);
+        const int64_t first = b[static_cast<size_t>(rank)], end = b[static_cast<size_t>(rank) + 1];
+        const std::vector<int64_t> counted = active_cells_per_layer(whole, held, isovalue, first, end, threads);
+        std::copy(counted.begin(), counted.end(), mine.begin() + first);
+    } catch (...) {
+        failure = std::current_exception();
+    }
+    agree(comm, failure);
+    // Each layer counted by one rank, zero on the others: the sum is the whole grid's.
+    MPI_Allreduce(mine.data(), active.data(), static_cast<int>(layers), MPI_INT64_T, MPI_SUM, comm);
+    return balanced_layers(active, whole.num_cells() / layers, size);
+}
 
-// Rank 0 takes the slabs in order into `out` (the others send theirs), after making room for
-// the whole mesh or saying why not, to every rank. `counts`: on rank 0, each rank's owned
-// vertices and simplices.
-void gather_slabs(MPI_Comm comm, int rank, int size, const SlabMesh& slab, const std::vector<uint64_t>& counts, Mesh& out) {
-    const int d = slab.mesh.dim;
+std::vector<RankTimes> gather_times(MPI_Comm comm, const RankTimes& mine) {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    constexpr int kSteps = 5;
+    const double steps[kSteps] = {mine.read, mine.balance, mine.extract, mine.scan, mine.write};
+    std::vector<double> all(rank == 0 ? kSteps * static_cast<size_t>(size) : 0);
+    MPI_Gather(steps, kSteps, MPI_DOUBLE, all.data(), kSteps, MPI_DOUBLE, 0, comm);
+    std::vector<RankTimes> times;
+    for (size_t r = 0; r < all.size(); r += kSteps) times.push_back({all[r], all[r + 1], all[r + 2], all[r + 3], all[r + 4]});
+    return times;
+}
+
+void gather(MPI_Comm comm, const RankMesh& part, Mesh& out) {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    const Mesh& mine = part.mesh;
+    const int d = mine.dim;
     out.dim = d;
     out.positions.clear(), out.simplices.clear(), out.edge_of_vertex.clear();
+    const uint64_t counts[2] = {mine.num_vertices(), mine.num_simplices()};
+    std::vector<uint64_t> all(rank == 0 ? 2 * static_cast<size_t>(size) : 0);
+    MPI_Gather(counts, 2, MPI_UINT64_T, all.data(), 2, MPI_UINT64_T, 0, comm);
     std::exception_ptr failure;
     if (rank == 0) {
         try {
-            uint64_t vertices = 0, simplices = 0;
-            for (int r = 0; r < size; ++r) vertices += counts[2 * r], simplices += counts[2 * r + 1];
-            const uint64_t dd = static_cast<uint64_t>(d);
+            const uint64_t dd = static_cast<uint64_t>(d), vertices = part.part.vertices, simplices = part.part.simplices;
             check_memory((vertices * dd * 4 + vertices * 8 + simplices * dd * 8), "the gathered isosurface's " + std::to_string(vertices) + " vertices");
             out.positions.resize(vertices * dd);
             out.edge_of_vertex.resize(vertices);
@@ -108,21 +152,21 @@ void gather_slabs(MPI_Comm comm, int rank, int size, const SlabMesh& slab, const
     }
     agree(comm, failure);
     if (rank != 0) {
-        send_bytes(comm, slab.mesh.positions.data(), slab.mesh.positions.size() * sizeof(float), 0);
-        send_bytes(comm, slab.mesh.edge_of_vertex.data(), slab.mesh.edge_of_vertex.size() * sizeof(uint64_t), 0);
-        send_bytes(comm, slab.mesh.simplices.data(), slab.mesh.simplices.size() * sizeof(uint64_t), 0);
+        send_bytes(comm, mine.positions.data(), mine.positions.size() * sizeof(float), 0);
+        send_bytes(comm, mine.edge_of_vertex.data(), mine.edge_of_vertex.size() * sizeof(uint64_t), 0);
+        send_bytes(comm, mine.simplices.data(), mine.simplices.size() * sizeof(uint64_t), 0);
         return;
     }
     uint64_t v_at = 0, s_at = 0;
     for (int r = 0; r < size; ++r) {
-        const uint64_t nv = counts[2 * r], ns = counts[2 * r + 1];
+        const uint64_t nv = all[2 * r], ns = all[2 * r + 1];
         float* positions = out.positions.data() + v_at * d;
         uint64_t* edges = out.edge_of_vertex.data() + v_at;
         uint64_t* simplices = out.simplices.data() + s_at * d;
         if (r == 0) {
-            std::copy(slab.mesh.positions.begin(), slab.mesh.positions.end(), positions);
-            std::copy(slab.mesh.edge_of_vertex.begin(), slab.mesh.edge_of_vertex.end(), edges);
-            std::copy(slab.mesh.simplices.begin(), slab.mesh.simplices.end(), simplices);
+            std::copy(mine.positions.begin(), mine.positions.end(), positions);
+            std::copy(mine.edge_of_vertex.begin(), mine.edge_of_vertex.end(), edges);
+            std::copy(mine.simplices.begin(), mine.simplices.end(), simplices);
         } else {
             receive_bytes(comm, positions, nv * d * sizeof(float), r);
             receive_bytes(comm, edges, nv * sizeof(uint64_t), r);
@@ -132,19 +176,8 @@ void gather_slabs(MPI_Comm comm, int rank, int size, const SlabMesh& slab, const
     }
 }
 
-// Each rank's two times, on rank 0.
-void gather_times(MPI_Comm comm, int rank, int size, double extract_seconds, double gather_seconds, RankTimes& times) {
-    const double mine[2] = {extract_seconds, gather_seconds};
-    std::vector<double> both(rank == 0 ? 2 * static_cast<size_t>(size) : 0);
-    MPI_Gather(mine, 2, MPI_DOUBLE, both.data(), 2, MPI_DOUBLE, 0, comm);
-    times.extract.clear(), times.gather.clear();
-    for (int r = 0; rank == 0 && r < size; ++r) times.extract.push_back(both[2 * r]), times.gather.push_back(both[2 * r + 1]);
-}
-
-}  // namespace
-
-void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out,
-             ExtractStats* stats, RankTimes* times) {
+void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, const HeldLayers& held, const ExtractOptions& options,
+             const CpuOptions& cpu, RankMesh& out, ExtractStats* stats, RankTimes* times) {
     int rank = 0, size = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
@@ -153,29 +186,38 @@ void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, cons
     ExtractStats mine;
     std::exception_ptr failure;
     try {
-        const std::vector<int64_t> b = split_layers(whole, size);
+        const std::vector<int64_t> b = slabs_or_even(whole, slabs, size);
         ExtractWorkspace ws;
         extract_slab(whole, held, options, cpu, b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1], slab, ws, &mine);
     } catch (...) {
         failure = std::current_exception();
     }
+    // The slab's own time: the wait for the slowest rank is the scan's, which shows the
+    // imbalance of the slabs.
+    if (times) times->extract = seconds_since(started);
+    const auto scan_started = Clock::now();
     agree(comm, failure);
-    const double extract_seconds = seconds_since(started);
 
-    // Each slab's ids count from its first vertex: the vertices before it, by an exclusive scan.
-    const auto gather_started = Clock::now();
-    uint64_t owned = slab.owned_vertices, offset = 0;
-    MPI_Exscan(&owned, &offset, 1, MPI_UINT64_T, MPI_SUM, comm);
-    if (rank == 0) offset = 0;  // MPI_Exscan leaves rank 0's undefined
-    for (uint64_t& v : slab.mesh.simplices) v += offset;
-    const uint64_t counts[2] = {owned, slab.mesh.num_simplices()};
-    std::vector<uint64_t> all(rank == 0 ? 2 * static_cast<size_t>(size) : 0);
-    MPI_Gather(counts, 2, MPI_UINT64_T, all.data(), 2, MPI_UINT64_T, 0, comm);
-    int64_t active_total = 0;
-    if (stats) MPI_Reduce(&mine.active_cells, &active_total, 1, MPI_INT64_T, MPI_SUM, 0, comm);
-    gather_slabs(comm, rank, size, slab, all, out);
-    if (stats && rank == 0) *stats = {.cells = whole.num_cells(), .active_cells = active_total};
-    if (times) gather_times(comm, rank, size, extract_seconds, seconds_since(gather_started), *times);
+    // Each slab's ids count from its first vertex: the vertices before it, by an exclusive scan
+    // (an all-gather of the counts, which gives the totals too).
+    const uint64_t counts[2] = {slab.owned_vertices, slab.mesh.num_simplices()};
+    std::vector<uint64_t> all(2 * static_cast<size_t>(size));
+    MPI_Allgather(counts, 2, MPI_UINT64_T, all.data(), 2, MPI_UINT64_T, comm);
+    MeshPart part;
+    for (int r = 0; r < size; ++r) {
+        if (r < rank) part.first_vertex += all[2 * r], part.first_simplex += all[2 * r + 1];
+        part.vertices += all[2 * r], part.simplices += all[2 * r + 1];
+    }
+    for (uint64_t& v : slab.mesh.simplices) v += part.first_vertex;
+    if (stats) {
+        int64_t active = 0;
+        MPI_Allreduce(&mine.active_cells, &active, 1, MPI_INT64_T, MPI_SUM, comm);
+        *stats = {.cells = whole.num_cells(), .active_cells = active};
+    }
+    out.mesh = std::move(slab.mesh);
+    out.shared_positions = std::move(slab.shared_positions);
+    out.part = part;
+    if (times) times->scan = seconds_since(scan_started);
 }
 
 }  // namespace isohull::mpi

@@ -99,7 +99,7 @@ endif()
 # mpirun -n 1..4 isohull extract: the single process's bytes (Debian: openmpi-bin).
 find_program(MPIRUN mpirun)
 if(TARGET isohull_mpi AND MPIRUN)
-  add_test(NAME cli.mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi.sh ${cli} ${work}/mpi)
+  add_test(NAME cli.mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi.sh ${cli} ${work}/mpi $<TARGET_FILE:isohull-test-make-netcdf>)
 endif()
 # A grid past 2^31 cells (1300^3 u8, 2.2 GB written to the work folder and removed; about 30 s
 # and 5 GB of memory), its counts worked out by hand.

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# mpi.sh ISOHULL WORKDIR: `mpirun -n P isohull extract` (each rank its slab of the last axis,
-# rank 0 gathering and writing) writes the single process's bytes for P = 1 to 4 (more ranks
+# mpi.sh ISOHULL WORKDIR [MAKE_NETCDF]: `mpirun -n P isohull extract` (each rank its slab of the last axis,
+# the ranks writing the file together by MPI-IO, or rank 0 gathering where a step needs the
+# whole mesh) writes the single process's bytes for P = 1 to 4 (more ranks
 # than cores: --oversubscribe): 3D and 4D, slabs of uneven sizes, missing values, every output
 # format, a 4D mesh sliced at a time; --stats has one summary with the ranks' times. A rank that
 # fails stops the job with one error naming it and no file; other commands are refused. Each
-# rank reads its layers alone where the format allows (raw, C-order .npy, raw NRRD, --expr,
-# time series), the others reading all: the same bytes from each format.
+# rank reads its layers alone where the format allows (raw, C-order .npy, raw NRRD, NetCDF,
+# --expr, time series), the others reading all: the same bytes from each format.
 set -eu
-isohull=$1 dir=$2
+isohull=$1 dir=$2 make_netcdf=${3:-}
+here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$dir" && mkdir -p "$dir"
 cd "$dir"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
@@ -17,7 +19,13 @@ run() { mpirun --oversubscribe -n "$@"; }
 gyroid=(--expr "sin(5*x)*cos(4*y)+sin(4*y)*cos(3*z)+sin(3*z)*cos(5*x)" --dims 41,37,53 --iso 0.1)
 # 4D with missing values (NaN where x*y > 0.3) and 10 time layers: slabs of 2 and 3 layers.
 moving=(--expr "(x*y>0.3) ? 0/0 : sin(5*x)*cos(4*y)+sin(3*z)*cos(5*t)" --dims 13,11,9,10 --iso 0.1)
+flat=(--expr "sin(7*x)*cos(5*y)" --dims 61,45 --iso 0.2)
 "$isohull" extract "${gyroid[@]}" --out one.ply --quiet
+"$isohull" extract "${gyroid[@]}" --out one.obj --quiet
+"$isohull" extract "${flat[@]}" --out one2.obj --quiet
+"$isohull" extract "${flat[@]}" --out one2.vtu --quiet
+"$isohull" extract "${moving[@]}" --out one4.vtu --quiet
+"$isohull" extract "${moving[@]}" --out one4.npy --quiet
 "$isohull" extract "${gyroid[@]}" --out one.vtu --quiet
 "$isohull" extract "${gyroid[@]}" --out one.npy --quiet
 "$isohull" extract "${gyroid[@]}" --out one.ihmesh --quiet
@@ -31,9 +39,39 @@ for p in 1 2 3 4; do
   run "$p" "$isohull" extract "${moving[@]}" --at-t 0.3 --out "p${p}_t.ply" --quiet
   cmp one_t.ply "p${p}_t.ply"
 done
+run 2 "$isohull" extract "${gyroid[@]}" --validate --stats --out p2v.ply --quiet >p2v.json && cmp one.ply p2v.ply
+for p in 2 3; do  # every format written by the ranks together (MPI-IO), 2D too
+  run "$p" "$isohull" extract "${gyroid[@]}" --out "p$p.obj" --quiet && cmp one.obj "p$p.obj"
+  run "$p" "$isohull" extract "${flat[@]}" --out "p$p.2.obj" --quiet && cmp one2.obj "p$p.2.obj"
+  run "$p" "$isohull" extract "${flat[@]}" --out "p$p.2.vtu" --quiet && cmp one2.vtu "p$p.2.vtu"
+  run "$p" "$isohull" extract "${moving[@]}" --out "p$p.4.vtu" --quiet && cmp one4.vtu "p$p.4.vtu"
+  run "$p" "$isohull" extract "${moving[@]}" --out "p$p.4.npy" --quiet && cmp one4.vertices.npy "p$p.4.vertices.npy" && cmp one4.simplices.npy "p$p.4.simplices.npy"
+done
 run 3 "$isohull" extract "${gyroid[@]}" --out p.vtu --quiet && cmp one.vtu p.vtu
+# .pvtu: a .vtu piece a rank, ParaView's parallel format; VTK reads the pieces as the single
+# process's simplices (the seams' vertices in both pieces), in 3D and 4D.
+"$isohull" extract "${gyroid[@]}" --out one.pvtu --quiet && cmp one.vtu one_0.vtu
+run 3 "$isohull" extract "${gyroid[@]}" --out p3.pvtu --quiet
+[ "$(grep -c '<Piece Source="p3_[0-2].vtu"/>' p3.pvtu)" = 3 ] && [ ! -e p3_3.vtu ] || { echo "mpi: p3.pvtu: not 3 pieces" >&2; exit 1; }
+/usr/bin/python3 "$here/pvtu_check.py" p3.pvtu one.vtu
+run 4 "$isohull" extract "${moving[@]}" --out p4.pvtu --quiet
+/usr/bin/python3 "$here/pvtu_check.py" p4.pvtu one4.vtu 4
 run 3 "$isohull" extract "${gyroid[@]}" --out p.npy --quiet && cmp one.vertices.npy p.vertices.npy && cmp one.simplices.npy p.simplices.npy
 run 2 "$isohull" extract "${gyroid[@]}" --out p.ihmesh --quiet && cmp one.ihmesh p.ihmesh
+# Slabs balanced by active cells: a ball low in z, its layers spread over the ranks (the upper
+# ranks take the empty layers); the same bytes as even slabs and as one process.
+low=(--expr "x^2+y^2+(z+0.8)^2" --dims 33,33,48 --iso 0.09)
+"$isohull" extract "${low[@]}" --out low1.ply --quiet
+run 3 "$isohull" extract "${low[@]}" --out low3.ply --stats --quiet >low3.json && cmp low1.ply low3.ply
+run 3 "$isohull" extract "${low[@]}" --slabs even --out low3e.ply --stats --quiet >low3e.json && cmp low1.ply low3e.ply
+/usr/bin/python3 - <<'PY'
+import json
+b, e = json.load(open("low3.json")), json.load(open("low3e.json"))
+assert e["rank_layers"] == [0, 15, 31, 47], e["rank_layers"]
+# The ball's 12 layers of 47 hold half the cost (kActiveCellCost): the first two ranks share them.
+assert b["rank_layers"][0] == 0 and b["rank_layers"][3] == 47 and b["rank_layers"][1] < 10 and b["rank_layers"][2] < 20, b["rank_layers"]
+assert len(b["rank_seconds"]["balance"]) == 3 and b["vertices"] == e["vertices"], b
+PY
 # More ranks than layers: some ranks have no cells.
 run 4 "$isohull" extract --expr "x^2+y^2+z^2" --dims 9,9,3 --iso 0.5 --out few.ply --quiet
 "$isohull" extract --expr "x^2+y^2+z^2" --dims 9,9,3 --iso 0.5 --out few1.ply --quiet
@@ -65,15 +103,23 @@ same_from raw.nrrd
 same_from gz.nrrd
 same_from f.raw --dims 21,19,23 --type f32
 same_from --time-series "frame*.npy"
+if [ -n "$make_netcdf" ]; then  # a hyperslab of the slowest dimension a rank
+  "$make_netcdf" two.nc
+  same_from two.nc --var b
+fi
 
 /usr/bin/python3 - <<'PY'
 import json
 one = json.load(open("one4.json"))
 for p in (2, 3, 4):
     s = json.load(open("p%d.json" % p))  # one line: rank 0's summary for the job
-    assert s["ranks"] == p and len(s["rank_seconds"]["extract"]) == p and len(s["rank_seconds"]["gather"]) == p, s
+    assert s["ranks"] == p and s["written_by"] == "ranks", s
+    assert all(len(s["rank_seconds"][k]) == p for k in ("read", "balance", "extract", "scan", "write")), s
     for k in ("cells", "active_cells", "vertices", "simplices"):
         assert s[k] == one[k], (k, s[k], one[k])
+# Where a step needs the whole mesh (here --validate), rank 0 gathers it.
+s = json.load(open("p2v.json"))
+assert s["written_by"] == "rank 0" and len(s["rank_seconds"]["gather"]) == 2 and s["manifold"], s
 PY
 
 # Failures: one line from rank 0, exit 1, no file. Ranks 1 and 2 are given a file that is not
@@ -82,6 +128,11 @@ rc=0
 run 1 "$isohull" extract "${gyroid[@]}" --out bad.ply : -n 2 "$isohull" extract missing.nrrd --iso 0.1 --out bad.ply 2>err || rc=$?
 [ "$rc" != 0 ] && grep -q "^isohull: error: missing.nrrd: .*(rank 1)$" err && [ "$(grep -c '^isohull: error' err)" = 1 ] && [ ! -e bad.ply ] ||
   { echo "mpi: a failing rank: exit $rc, $(cat err)" >&2; exit 1; }
+# The ranks cannot create the file together: one line, exit 1, nothing left.
+rc=0
+run 3 "$isohull" extract "${gyroid[@]}" --out nodir/bad.ply 2>err || rc=$?
+[ "$rc" != 0 ] && grep -q "^isohull: error: nodir/bad.ply: cannot create file" err && [ "$(grep -c '^isohull: error' err)" = 1 ] && [ -z "$(ls -A | grep -e '^\.isohull' -e '^bad')" ] ||
+  { echo "mpi: a file the ranks cannot create: exit $rc, $(cat err)" >&2; exit 1; }
 printf '0\n0.5\n2\n' >z.txt
 /usr/bin/python3 -c "import numpy as np; np.save('f.npy', np.arange(48, dtype=np.float32).reshape(3, 4, 4))"
 rc=0
@@ -90,4 +141,4 @@ run 2 "$isohull" extract f.npy --coords 2=z.txt --iso 20.5 --out bad.ply 2>err |
 rc=0
 run 2 "$isohull" interval --expr x --dims 5,5,5 --range 0:1 2>err || rc=$?
 [ "$rc" != 0 ] && grep -q "isohull runs .extract. only, not 'interval'" err || { echo "mpi: interval: exit $rc, $(cat err)" >&2; exit 1; }
-echo "mpi: P = 1 to 4 ranks write the single process's bytes (3D, 4D with missing values, a time slice, .ply .off .vtu .npy .ihmesh); failures stop the job"
+echo "mpi: P = 1 to 4 ranks write the single process's bytes together (3D, 4D with missing values, 2D, a time slice, .ply .obj .off .vtu .npy .ihmesh; .pvtu pieces), balanced or even slabs; failures stop the job"

@@ -92,6 +92,8 @@ RemovedOnSignal::~RemovedOnSignal() {
     if (slot_ >= 0) g_slots[slot_].state.store(0, std::memory_order_release);
 }
 
+std::string temporary_path(const std::string& path) { return temporary_name(path); }
+
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) { write_files_atomically({{path, write}}); }
 
 void write_files_atomically(const std::vector<std::pair<std::string, std::function<void(std::ostream&)>>>& files) {

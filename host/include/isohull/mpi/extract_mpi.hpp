@@ -1,8 +1,9 @@
 // Extraction across the ranks of an MPI job (optional: built where MPI is, Debian's
-// libopenmpi-dev): each rank extracts one slab of the last axis (cpu/slabs.hpp) and rank 0
-// gathers the whole mesh, extract_cpu's bytes for any number of ranks, since the slabs'
-// vertices and simplices are runs of the whole mesh's and their seams are right by
-// construction.
+// libopenmpi-dev): each rank extracts one slab of the last axis (cpu/slabs.hpp), and the ranks
+// write the output file together with MPI-IO, each its part's bytes at their place
+// (io/mesh_parts.hpp), or rank 0 gathers the whole mesh: extract_cpu's bytes for any number of
+// ranks, since the slabs' vertices and simplices are runs of the whole mesh's and their seams
+// are right by construction.
 #pragma once
 
 #include <exception>
@@ -14,6 +15,7 @@
 #include <isohull/core/grid.hpp>
 #include <isohull/cpu/extract.hpp>
 #include <isohull/cpu/slabs.hpp>
+#include <isohull/io/mesh_parts.hpp>
 
 namespace isohull::mpi {
 
@@ -42,20 +44,54 @@ private:
 // on one rank never leaves the others waiting.
 void agree(MPI_Comm comm, std::exception_ptr failure);
 
-// Each rank's seconds in the job's steps, on rank 0.
+// A rank's seconds in the job's steps.
 struct RankTimes {
-    std::vector<double> extract, gather;
+    double read = 0, balance = 0, extract = 0, scan = 0, write = 0;
+};
+// Collective: every rank's times, in rank order, on rank 0 (empty on the others).
+std::vector<RankTimes> gather_times(MPI_Comm comm, const RankTimes& mine);
+
+// A rank's part of the whole mesh: its slab's owned vertices and its simplices, by the whole
+// mesh's vertex ids, and where they lie in it.
+struct RankMesh {
+    Mesh mesh;
+    MeshPart part;
+    std::vector<float> shared_positions;  // SlabMesh's: the next rank's vertices it names
 };
 
-// Rank `rank`'s slab of `ranks` (split_layers) and the vertex layers it reads (slab_reach):
-// what each rank reads of its input (ReadOptions::layers).
-SlabReach reach_of_rank(const GridShape& whole, int rank, int ranks);
+// The vertex layers rank `rank` reads (slab_reach) for its slab of `slabs` (the ranks'
+// boundaries: balanced_slabs'; empty for split_layers' even ones): what each rank reads of its
+// input (ReadOptions::layers).
+SlabReach reach_of_rank(const GridShape& whole, const std::vector<int64_t>& slabs, int rank, int ranks);
 
-// Collective: each rank extracts its slab of the grid `whole` from the layers it holds (at
-// least reach_of_rank's); rank 0 receives the whole mesh in `out` (the others an empty one)
-// and, where given (on every rank or on none: they add collectives), the whole grid's stats and
-// the ranks' times. The options as extract_slab's. Errors as agree's.
-void extract(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, Mesh& out,
-             ExtractStats* stats = nullptr, RankTimes* times = nullptr);
+// Collective: slabs balanced by cost (balanced_layers): each rank counts the active cells of
+// each layer of its even slab (split_layers') from the layers it holds, on `threads` threads,
+// and the counts are summed over the ranks. The same boundaries on every rank.
+std::vector<int64_t> balanced_slabs(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, double isovalue, int threads = 1);
+
+// Collective: each rank extracts its slab of `slabs` (as reach_of_rank's) of the grid `whole`
+// from the layers it holds (at least reach_of_rank's) and learns where its part lies in the whole mesh (an exclusive scan of
+// the ranks' counts). `stats`, where given (on every rank or on none: it adds a collective):
+// the whole grid's, on every rank. `times`: this rank's extract seconds (its slab alone) and
+// scan seconds (with the wait for the slowest slab). The options as extract_slab's. Errors as
+// agree's.
+void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, const HeldLayers& held, const ExtractOptions& options,
+             const CpuOptions& cpu, RankMesh& out, ExtractStats* stats = nullptr, RankTimes* times = nullptr);
+
+// Collective: rank 0 receives the whole mesh (the others an empty one), after making room for
+// it or saying why not, to every rank.
+void gather(MPI_Comm comm, const RankMesh& part, Mesh& out);
+
+// Collective: the ranks write `files` together (each rank's MeshFile for its part, made by
+// mesh_files or solid_mesh_files), by MPI-IO, each its bytes at their offsets and rank 0 the
+// bytes common to all: the single process's files. Each file goes to a temporary name that
+// rank 0 renames once every rank's bytes are in; a failure on any rank leaves none of them.
+void write_files(MPI_Comm comm, const std::vector<MeshFile>& files, int threads = 1);
+
+// Collective: a .pvtu of one piece a rank (pvtu_piece_path's, in rank order), each rank
+// writing its own piece (its part as a mesh of its own, with the next rank's vertices its
+// simplices name) and rank 0 the index once every piece is written; a failure on any rank
+// removes them all.
+void write_pieces(MPI_Comm comm, const std::string& pvtu, const RankMesh& part, int threads = 1);
 
 }  // namespace isohull::mpi

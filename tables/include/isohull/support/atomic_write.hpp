@@ -21,6 +21,10 @@ void write_file_atomically(const std::string& path, const std::function<void(std
 // it: a failure leaves none of them.
 void write_files_atomically(const std::vector<std::pair<std::string, std::function<void(std::ostream&)>>>& files);
 
+// A fresh temporary name beside path, as those above use: for a writer that makes the file
+// itself (the ranks of an MPI job writing one file together) and renames it when it is whole.
+std::string temporary_path(const std::string& path);
+
 // A path removed (a file, or an empty folder) if the process is ended by SIGINT, SIGTERM or
 // SIGHUP while this object lives: the signal's handler unlinks every such path, folders after
 // files, then lets the signal end the process as it would have. Handlers are installed on first
