@@ -314,6 +314,21 @@ void extract_mesh(const ExtractArgs& a, const ExtractorOptions& options, const V
     r.gpu = extractor.last_pass_times();
 }
 
+// --validate (of the mesh; a slice is validated instead, as it is written) and
+// --check-intersections.
+void check_mesh(const ExtractArgs& a, const Volume& volume, const Mesh& mesh, bool slicing, RunSummary& r) {
+    if (a.validate && !slicing) {
+        const auto t_validate = std::chrono::steady_clock::now();
+        r.report = validate_mesh(mesh, volume.shape, missing_vertices(volume.field()));
+        r.validate_seconds = seconds_since(t_validate);
+    }
+    if (a.check_intersections) {
+        const auto t_check = std::chrono::steady_clock::now();
+        r.intersections = find_self_intersections(mesh, 1);
+        r.intersection_seconds = seconds_since(t_check);
+    }
+}
+
 // Reads, extracts, checks and writes; the volume and the mesh are released on return, so
 // that wall_seconds includes their release.
 void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, RunSummary& r) {
@@ -350,16 +365,7 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
     r.dim = mesh.dim;
     r.vertices = mesh.num_vertices();
     r.simplices = mesh.num_simplices();
-    if (a.validate && !slicing) {  // a slice is validated instead, as it is written
-        const auto t_validate = std::chrono::steady_clock::now();
-        r.report = validate_mesh(mesh, volume.shape, missing_vertices(volume.field()));
-        r.validate_seconds = seconds_since(t_validate);
-    }
-    if (a.check_intersections) {
-        const auto t_check = std::chrono::steady_clock::now();
-        r.intersections = find_self_intersections(mesh, 1);
-        r.intersection_seconds = seconds_since(t_check);
-    }
+    check_mesh(a, volume, mesh, slicing, r);
 
     const auto t_write = std::chrono::steady_clock::now();
     const Step step(slicing ? "slicing and writing " + a.out : "writing " + a.out);

@@ -128,6 +128,23 @@ TEST_F(MeshParts, SolidMeshesTooWithTheirBands) {
                       [&](const std::string& p) { write_solid_mesh(p, m); });
 }
 
+TEST_F(MeshParts, APvtuIsAnIndexOfVtuPieces) {
+    const auto shape = test::shape_of({7, 6, 6, 5});
+    const std::vector<float> v = test::random_values<float>(shape, 5);
+    const Mesh m = extract_cpu(ScalarField::dense(shape, ScalarType::f32, v.data()), {.isovalue = 0.05});
+    write_mesh(path("m.pvtu"), m);
+    write_mesh(path("m.vtu"), m);
+    EXPECT_EQ(mesh_output_files(path("m.pvtu")), (std::vector<std::string>{path("m.pvtu"), path("m_0.vtu")}));
+    EXPECT_TRUE(file_bytes(path("m_0.vtu")) == file_bytes(path("m.vtu")));
+    const std::string index = file_bytes(path("m.pvtu"));
+    EXPECT_EQ(index, pvtu_text(path("m.pvtu"), 4, 1));
+    // The pieces by name beside the index, and the arrays the pieces hold (coordinate3 in 4D).
+    EXPECT_NE(index.find("<Piece Source=\"m_0.vtu\"/>"), std::string::npos) << index;
+    EXPECT_NE(index.find("<PDataArray type=\"Float32\" Name=\"coordinate3\"/>"), std::string::npos) << index;
+    EXPECT_NE(pvtu_text("out/x.pvtu", 3, 3).find("<Piece Source=\"x_2.vtu\"/>"), std::string::npos);
+    EXPECT_EQ(pvtu_piece_path("out/x.pvtu", 2), "out/x_2.vtu");
+}
+
 TEST_F(MeshParts, APartPastTheWholeIsRefused) {
     Mesh m;
     m.dim = 3;
