@@ -5,7 +5,9 @@
 #include <libdeflate.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <memory>
+#include <vector>
 
 #include "io_support.hpp"
 
@@ -80,6 +82,50 @@ void inflate_with_zlib(const std::string& path, const std::byte* in, size_t in_s
 }
 
 }  // namespace
+
+VolumeData gunzip_range(const std::string& path, const std::byte* packed, size_t packed_size, uint64_t from, uint64_t count,
+                        const ReadProgress& progress) {
+    VolumeData data = VolumeData::allocate(count, path + ": the decoded layers");
+    std::byte* out = data.writable();
+    z_stream z{};
+    if (inflateInit2(&z, 32 + MAX_WBITS) != Z_OK) fail(path, "cannot start gzip decoding");
+    std::unique_ptr<z_stream, decltype(&inflateEnd)> ending(&z, &inflateEnd);
+    std::vector<std::byte> scratch(std::min<uint64_t>(from, kProgressChunk));
+    const std::byte* in = packed;
+    size_t in_left = packed_size;
+    uint64_t produced = 0;  // decoded bytes, those dropped before `from` included
+    const uint64_t end = from + count;
+    while (produced < end) {
+        if (z.avail_in == 0 && in_left > 0) {  // avail_in is 32 bits: the input in pieces
+            const auto piece = static_cast<uInt>(std::min<size_t>(in_left, UINT32_MAX));
+            z.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(in));
+            z.avail_in = piece;
+            in += piece, in_left -= piece;
+        }
+        // Before `from`, into the scratch that is dropped; then into the layers' place.
+        std::byte* to = produced < from ? scratch.data() : out + (produced - from);
+        const uint64_t room = std::min<uint64_t>(produced < from ? std::min<uint64_t>(from - produced, scratch.size()) : end - produced, kProgressChunk);
+        z.next_out = reinterpret_cast<Bytef*>(to);
+        z.avail_out = static_cast<uInt>(room);
+        const int rc = inflate(&z, Z_NO_FLUSH);
+        produced += room - z.avail_out;
+        if (progress) progress(static_cast<int64_t>(std::min(produced, end)), static_cast<int64_t>(end));
+        if (rc == Z_STREAM_END) {
+            // Another gzip member may follow (concatenated files), as libdeflate's path takes.
+            const std::byte* next = reinterpret_cast<const std::byte*>(z.next_in);
+            const size_t left = z.avail_in + in_left;
+            if (produced < end && left >= 2 && next[0] == std::byte{0x1f} && next[1] == std::byte{0x8b}) {
+                inflateReset(&z);
+                continue;
+            }
+            break;
+        }
+        if (rc == Z_BUF_ERROR && z.avail_in == 0 && in_left == 0) break;
+        if (rc != Z_OK) fail(path, "bad gzip data (" + std::string(z.msg ? z.msg : "corrupt stream") + ")");
+    }
+    if (produced < end) fail(path, "truncated gzip data: " + std::to_string(produced) + " bytes decoded, layers up to byte " + std::to_string(end) + " asked for");
+    return data;
+}
 
 VolumeData gunzip(const std::string& path, const std::byte* packed, size_t packed_size, uint64_t expected, const ReadProgress& progress) {
     VolumeData data = VolumeData::allocate(expected, path + ": the decoded data");

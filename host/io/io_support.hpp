@@ -65,5 +65,10 @@ void swap_samples(VolumeData& data, size_t width, const ReadOptions& options);
 
 // Inflates gzip (or zlib) data that must expand to exactly `expected` bytes.
 VolumeData gunzip(const std::string& path, const std::byte* packed, size_t packed_size, uint64_t expected, const ReadProgress& progress);
+// The decoded bytes [from, from + count) alone (the layers a rank of an MPI job reads): zlib's
+// streaming decoder drops the bytes before them as it goes and stops after them, so that the
+// memory is the layers' and the time the stream's up to their end. The stream past them is
+// not read (its length is not checked).
+VolumeData gunzip_range(const std::string& path, const std::byte* packed, size_t packed_size, uint64_t from, uint64_t count, const ReadProgress& progress);
 
 }  // namespace isohull::io_detail

@@ -244,12 +244,19 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
         v.data = read_samples(data.path, offset, bytes, width, swap, options);
     } else {
         const VolumeData packed = VolumeData::map_file(data.path, data.offset, data.available);
-        v.data = skipped(data.path, gunzip(data.path, packed.data(), packed.size(), checked_decoded_size(data, want), options.progress), data.decoded_skip);
+        const uint64_t decoded = checked_decoded_size(data, want);
+        if (const auto layers = wanted_layers(path, v, options)) {  // those layers' bytes alone
+            uint64_t offset = 0, bytes = want;
+            read_layers_only(v, *layers, offset, bytes);
+            v.data = gunzip_range(data.path, packed.data(), packed.size(), data.decoded_skip + offset, bytes, options.progress);
+        } else {
+            v.data = skipped(data.path, gunzip(data.path, packed.data(), packed.size(), decoded, options.progress), data.decoded_skip);
+        }
         if (!packed.intact()) fail(data.path, "file shrank while it was read");
         if (swap) swap_samples(v.data, width, options);
     }
     dense_strides(v);
-    hold_layers(path, v, options);  // gzip: decoded whole
+    hold_layers(path, v, options);  // (a no-op where the layers alone were read)
     return v;
 }
 

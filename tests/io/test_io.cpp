@@ -215,8 +215,15 @@ TEST_F(IoFiles, LayersAreTheWholeReadsLayers) {
         const std::string type = f.ends_with(".raw") ? "f32" : "";
         same_layers(read_volume(f, dims, type), read_volume(f, dims, type, layers));
     }
-    // The raw readers read those layers alone: 4 layers of 6 x 5 floats.
+    // The raw readers read those layers alone: 4 layers of 6 x 5 floats; so does gzip, which
+    // decodes up to their end and drops the bytes before them.
     EXPECT_EQ(read_volume(files[1], {}, "", layers).data.size(), 4u * 30 * 4);
+    EXPECT_EQ(read_volume(files[4], {}, "", layers).data.size(), 4u * 30 * 4);
+    // Concatenated gzip members hold one stream; one cut short fails for the layers past its end.
+    const std::string two = write("l2z.nrrd", nrrd + "gzip\n\n" + gzip_of(raw.substr(0, 400)) + gzip_of(raw.substr(400)));
+    same_layers(read_volume(files[0], {6, 5, 7}, "f32"), read_volume(two, {}, "", layers));
+    const std::string cut = write("lcut.nrrd", nrrd + "gzip\n\n" + gzip_of(raw).substr(0, gzip_of(raw).size() / 2));
+    EXPECT_NE(error_of([&] { read_volume(cut, {}, "", layers); }).find("gzip data"), std::string::npos);
     EXPECT_EQ(read_volume(files[2], {}, "", layers).data.size(), 7u * 30 * 4);  // Fortran order: all of it
     same_layers(expression_volume("sin(3*x)*cos(2*y)+z*z*z", {6, 5, 7}, {{0, 1}, {-1, 2}, {-0.3, 1.7}}),
                 expression_volume("sin(3*x)*cos(2*y)+z*z*z", {6, 5, 7}, {{0, 1}, {-1, 2}, {-0.3, 1.7}}, layers));
