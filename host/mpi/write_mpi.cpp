@@ -12,6 +12,7 @@
 
 #include <isohull/core/memory_budget.hpp>
 #include <isohull/support/atomic_write.hpp>
+#include <isohull/support/piece_pool.hpp>
 
 namespace isohull::mpi {
 
@@ -32,7 +33,8 @@ std::string mpi_error(int code) {
 // the ranks agree on it once the file is closed.
 class MpiFileSink final : public MeshSink {
 public:
-    MpiFileSink(MPI_Comm comm, MPI_File file, const std::string& target) : comm_(comm), file_(file), target_(target) {
+    MpiFileSink(MPI_Comm comm, MPI_File file, const std::string& target, int threads)
+        : comm_(comm), file_(file), target_(target), threads_(std::max(threads, 1)), pool_(threads_) {
         MPI_Comm_rank(comm, &rank_);
         MPI_Comm_size(comm, &size_);
         sizes_.resize(static_cast<size_t>(size_));
@@ -43,37 +45,50 @@ public:
         at_ += bytes.size();
     }
 
-    void own(const void* data, size_t size) override {
-        const uint64_t mine = failure_.empty() ? size : 0;
-        MPI_Allgather(&mine, 1, MPI_UINT64_T, sizes_.data(), 1, MPI_UINT64_T, comm_);
-        uint64_t before = 0, total = 0;
-        for (int r = 0; r < size_; ++r) (r < rank_ ? before : total) += sizes_[static_cast<size_t>(r)];
-        total += before;
-        write_at(at_ + before, data, mine);
-        at_ += total;
-    }
+    void own(const void* data, size_t size) override { own_runs({std::string_view(static_cast<const char*>(data), size)}); }
 
-    // Formatted one chunk at a time into the rank's bytes of the array, which take what they
-    // need rather than the records' bound.
+    // Formatted in one run of records a thread, each a chunk at a time into the run's bytes,
+    // which take what they need rather than the records' bound.
     void own_records(size_t n, size_t max_bytes, const Format& format) override {
-        std::string bytes;
+        const auto runs = static_cast<size_t>(std::min<int64_t>(threads_, std::max<int64_t>(1, static_cast<int64_t>(n >> 16))));
+        std::vector<std::string> bytes(runs);
         try {
-            const size_t per_chunk = std::max<size_t>(1, kChunkBytes / max_bytes);
-            std::unique_ptr<char[]> chunk(new char[per_chunk * max_bytes + kFormatScratch]);
-            for (size_t begin = 0; begin < n && failure_.empty(); begin += per_chunk) {
-                const char* end = format(chunk.get(), begin, std::min(n, begin + per_chunk));
-                bytes.append(chunk.get(), static_cast<size_t>(end - chunk.get()));
-            }
+            pool_.run(static_cast<int64_t>(runs), [&](int64_t rb, int64_t re, bool) {
+                const size_t per_chunk = std::max<size_t>(1, kChunkBytes / max_bytes);
+                std::unique_ptr<char[]> chunk(new char[per_chunk * max_bytes + kFormatScratch]);
+                for (auto r = static_cast<size_t>(rb); r < static_cast<size_t>(re); ++r)
+                    for (size_t begin = n * r / runs, end = n * (r + 1) / runs; begin < end; begin += per_chunk) {
+                        const char* stop = format(chunk.get(), begin, std::min(end, begin + per_chunk));
+                        bytes[r].append(chunk.get(), static_cast<size_t>(stop - chunk.get()));
+                    }
+            });
         } catch (const std::bad_alloc&) {
             fail("no memory for this rank's " + std::to_string(n) + " records");
         }
-        own(bytes.data(), bytes.size());
+        std::vector<std::string_view> views(bytes.begin(), bytes.end());
+        own_runs(views);
     }
 
     const std::string& failure() const { return failure_; }
 
 private:
     static constexpr size_t kChunkBytes = size_t(256) << 10;
+
+    // This rank's bytes of an array, in runs that follow each other: an all-gather of the ranks'
+    // byte counts gives each its offset and the array's size.
+    void own_runs(const std::vector<std::string_view>& runs) {
+        uint64_t mine = 0;
+        for (const std::string_view r : runs) mine += r.size();
+        if (!failure_.empty()) mine = 0;
+        MPI_Allgather(&mine, 1, MPI_UINT64_T, sizes_.data(), 1, MPI_UINT64_T, comm_);
+        uint64_t before = 0, total = 0;
+        for (int r = 0; r < size_; ++r) (r < rank_ ? before : total) += sizes_[static_cast<size_t>(r)];
+        total += before;
+        uint64_t at = at_ + before;
+        for (const std::string_view r : runs)
+            if (failure_.empty()) write_at(at, r.data(), r.size()), at += r.size();
+        at_ += total;
+    }
 
     void fail(const std::string& what) {
         if (failure_.empty()) failure_ = target_ + ": " + what;
@@ -94,6 +109,8 @@ private:
     MPI_Comm comm_;
     MPI_File file_;
     std::string target_, failure_;
+    int threads_;
+    PiecePool pool_;
     int rank_ = 0, size_ = 1;
     uint64_t at_ = 0;  // where the next array starts: the same on every rank
     std::vector<uint64_t> sizes_;
@@ -114,13 +131,13 @@ std::vector<std::string> temporary_names(MPI_Comm comm, int rank, const std::vec
 }
 
 // Collective: one file written by every rank to `name`; throws (on every rank) as agree does.
-void write_one(MPI_Comm comm, const MeshFile& file, const std::string& name) {
+void write_one(MPI_Comm comm, const MeshFile& file, const std::string& name, int threads) {
     MPI_File handle;
     int code = MPI_File_open(comm, name.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &handle);
     std::exception_ptr failure;
     if (code != MPI_SUCCESS) failure = std::make_exception_ptr(std::runtime_error(file.path + ": cannot create file: " + mpi_error(code)));
     agree(comm, failure);
-    MpiFileSink sink(comm, handle, file.path);
+    MpiFileSink sink(comm, handle, file.path, threads);
     try {
         file.write(sink);
     } catch (...) {
@@ -134,7 +151,7 @@ void write_one(MPI_Comm comm, const MeshFile& file, const std::string& name) {
 
 }  // namespace
 
-void write_files(MPI_Comm comm, const std::vector<MeshFile>& files, int /*threads*/) {
+void write_files(MPI_Comm comm, const std::vector<MeshFile>& files, int threads) {
     int rank = 0;
     MPI_Comm_rank(comm, &rank);
     const std::vector<std::string> names = temporary_names(comm, rank, files);
@@ -145,7 +162,7 @@ void write_files(MPI_Comm comm, const std::vector<MeshFile>& files, int /*thread
     size_t written = 0;
     std::exception_ptr failure;
     try {
-        for (; written < files.size(); ++written) write_one(comm, files[written], names[written]);
+        for (; written < files.size(); ++written) write_one(comm, files[written], names[written], threads);
     } catch (...) {
         failure = std::current_exception();
     }

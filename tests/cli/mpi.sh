@@ -48,6 +48,10 @@ for p in 2 3; do  # every format written by the ranks together (MPI-IO), 2D too
   run "$p" "$isohull" extract "${moving[@]}" --out "p$p.4.npy" --quiet && cmp one4.vertices.npy "p$p.4.vertices.npy" && cmp one4.simplices.npy "p$p.4.simplices.npy"
 done
 run 3 "$isohull" extract "${gyroid[@]}" --out p.vtu --quiet && cmp one.vtu p.vtu
+# Text records formatted on 3 threads a rank (a run of 2^16 records or more a thread).
+big=(--expr "sin(20*x)*cos(16*y)+sin(16*y)*cos(12*z)+sin(12*z)*cos(20*x)" --dims 200,200,100 --iso 0.1)
+"$isohull" extract "${big[@]}" --out big1.obj --quiet
+run 2 "$isohull" extract "${big[@]}" --out big2.obj --threads 3 --quiet && cmp big1.obj big2.obj && rm big1.obj big2.obj
 # .pvtu: a .vtu piece a rank, ParaView's parallel format; VTK reads the pieces as the single
 # process's simplices (the seams' vertices in both pieces), in 3D and 4D.
 "$isohull" extract "${gyroid[@]}" --out one.pvtu --quiet && cmp one.vtu one_0.vtu
