@@ -7,6 +7,7 @@
 #include <functional>
 #include <sstream>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -127,7 +128,7 @@ struct MeshView {
           band(m.band.empty() ? nullptr : m.band.data()), part(p) {}
 };
 
-void write_ply(MeshSink& out, const MeshView& m, const std::vector<float>& normals) {
+void write_ply(MeshSink& out, const MeshView& m, std::span<const float> normals) {
     std::ostringstream header;
     header << "ply\nformat binary_little_endian 1.0\ncomment isohull\nelement vertex " << m.part.vertices
            << "\nproperty float x\nproperty float y\nproperty float z\n";
@@ -159,7 +160,7 @@ void write_ply(MeshSink& out, const MeshView& m, const std::vector<float>& norma
     });
 }
 
-void write_obj(MeshSink& out, const MeshView& m, const std::vector<float>& normals) {
+void write_obj(MeshSink& out, const MeshView& m, std::span<const float> normals) {
     out.common("# isohull\n");
     const float* positions = m.positions;
     const int dim = m.dim;
@@ -408,14 +409,16 @@ std::vector<MeshFile> mesh_files(const std::string& path, const Mesh& m, const M
     if (!normals.empty() && ext != ".ply" && ext != ".obj") throw std::runtime_error(path + ": normals are written to .ply and .obj only");
     if (!normals.empty() && (part.first_vertex != 0 || part.vertices != m.num_vertices())) throw std::invalid_argument("normals are written for the whole mesh only");
     const MeshView view(m, part);
+    // The normals by a view: the writers outlive this call, and an empty default argument with it.
+    const std::span<const float> normal_view = normals.empty() ? std::span<const float>() : std::span<const float>(normals);
     if (ext == ".ply") {
         if (m.dim != 3) throw std::runtime_error(path + ": .ply holds 3D triangle meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
         if (part.vertices > UINT32_MAX) throw std::runtime_error(path + ": more than 2^32 vertices for .ply's 32-bit indices");
-        return {{path, [view, &normals](MeshSink& out) { write_ply(out, view, normals); }}};
+        return {{path, [view, normal_view](MeshSink& out) { write_ply(out, view, normal_view); }}};
     }
     if (ext == ".obj") {
         if (m.dim != 2 && m.dim != 3) throw std::runtime_error(path + ": .obj holds 2D or 3D meshes; this mesh is " + std::to_string(m.dim) + "D (use .off, .vtu or .npy)");
-        return {{path, [view, &normals](MeshSink& out) { write_obj(out, view, normals); }}};
+        return {{path, [view, normal_view](MeshSink& out) { write_obj(out, view, normal_view); }}};
     }
     if (ext == ".off") return {{path, [view](MeshSink& out) { write_off(out, view); }}};
     if (ext == ".vtu") return {{path, [view](MeshSink& out) { write_vtu(out, view); }}};

@@ -59,8 +59,9 @@ struct MeshFile {
 
 // The files of `path` (two for .npy) for the part `mesh` of a whole mesh, placed at `part`:
 // `mesh` holds the part's vertices and simplices, the simplices by the whole mesh's vertex ids.
-// Normals (3D, 3 per vertex, for .ply and .obj) only for the whole mesh. The checks and
-// formats as write_mesh's; std::runtime_error naming the file before anything is written.
+// Normals (3D, 3 per vertex, for .ply and .obj) only for the whole mesh. The files' writers
+// read `mesh` and `normals` when they run: both must outlive them. The checks and formats as
+// write_mesh's; std::runtime_error naming the file before anything is written.
 std::vector<MeshFile> mesh_files(const std::string& path, const Mesh& mesh, const MeshPart& part, const std::vector<float>& normals = {});
 // The same for a full-dimensional mesh, as write_solid_mesh (three for .npy).
 std::vector<MeshFile> solid_mesh_files(const std::string& path, const SolidMesh& mesh, const MeshPart& part);
