@@ -70,11 +70,11 @@ SlabReach reach_of_rank(const GridShape& whole, const std::vector<int64_t>& slab
 std::vector<int64_t> balanced_slabs(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, double isovalue, int threads = 1);
 
 // Collective: each rank extracts its slab of `slabs` (as reach_of_rank's) of the grid `whole`
-// from the layers it holds (at least reach_of_rank's) and learns where its part lies in the whole mesh (an exclusive scan of
-// the ranks' counts). `stats`, where given (on every rank or on none: it adds a collective):
-// the whole grid's, on every rank. `times`: this rank's extract seconds (its slab alone) and
-// scan seconds (with the wait for the slowest slab). The options as extract_slab's. Errors as
-// agree's.
+// from the layers it holds (at least reach_of_rank's) and learns where its part lies in the
+// whole mesh (an exclusive scan of the ranks' counts). `stats`, where given (on every rank or
+// on none: it adds a collective): the whole grid's, on every rank. `times`: this rank's extract
+// seconds (its slab alone) and scan seconds (with the wait for the slowest slab). The options
+// as extract_slab's. Errors as agree's.
 void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, const HeldLayers& held, const ExtractOptions& options,
              const CpuOptions& cpu, RankMesh& out, ExtractStats* stats = nullptr, RankTimes* times = nullptr);
 
