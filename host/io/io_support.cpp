@@ -93,6 +93,9 @@ void read_layers_only(Volume& v, const std::pair<int64_t, int64_t>& layers, uint
     const uint64_t layer_bytes = bytes / static_cast<uint64_t>(v.shape.size[v.shape.dim - 1]);
     offset += static_cast<uint64_t>(layers.first) * layer_bytes;
     bytes = static_cast<uint64_t>(layers.second - layers.first + 1) * layer_bytes;
+    hold_read_layers(v, layers);
+}
+void hold_read_layers(Volume& v, const std::pair<int64_t, int64_t>& layers) {
     v.first_layer = v.data_first_layer = layers.first;
     v.held_layers = layers.second - layers.first + 1;
 }

@@ -37,6 +37,8 @@ uint64_t byte_count(const Volume& v);
 // their count, the volume told which layers it holds.
 std::optional<std::pair<int64_t, int64_t>> wanted_layers(const std::string& path, const Volume& v, const ReadOptions& options);
 void read_layers_only(Volume& v, const std::pair<int64_t, int64_t>& layers, uint64_t& offset, uint64_t& bytes);
+// The volume told that its data holds those layers alone (for a reader that reads them itself).
+void hold_read_layers(Volume& v, const std::pair<int64_t, int64_t>& layers);
 // For a reader that read every layer: the view of those asked for.
 void hold_layers(const std::string& path, Volume& v, const ReadOptions& options);
 

@@ -476,8 +476,7 @@ Volume read_netcdf(const std::string& path, const std::string& variable, const R
     IndexRange range{0, lengths[0]};
     if (const auto layers = wanted_layers(path, v, options)) {
         range = {static_cast<size_t>(layers->first), static_cast<size_t>(layers->second) + 1};
-        v.first_layer = v.data_first_layer = layers->first;
-        v.held_layers = layers->second - layers->first + 1;
+        hold_read_layers(v, *layers);
     }
     read_values(path, file.id, var, lengths, range, packing, options, v);
     for (size_t a = 0; a < d; ++a) set_axis(std::move(axes[a]), v, static_cast<int>(a));
