@@ -211,6 +211,9 @@ std::vector<TimeSlice> write_time_slices(const Mesh& mesh, const GridShape& grid
         out.push_back(std::move(s));
         progress(k + 1, times.size());
     }
+    if (const uint64_t n = slicer.out_of_memory_slices(); n && !options.quiet)
+        std::fprintf(stderr, "isohull: note: %s ran out of memory: %llu of %zu slices made on the CPU (the same output)\n", slicer.device_name().c_str(),
+                     static_cast<unsigned long long>(n), times.size());
     return out;
 }
 

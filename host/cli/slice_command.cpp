@@ -75,7 +75,8 @@ struct SliceRun {
     std::optional<MeshReport> report;
     bool grid_boundary = false;  // the slice's faces name a grid (an axis plane): boundary checked
     std::string backend, device;
-    uint64_t cpu_slices = 0;     // on Vulkan: made on the CPU (a vertex on the plane off a grid layer)
+    uint64_t cpu_slices = 0;     // on Vulkan: made on the CPU (a vertex on the plane off a grid layer, or no device memory)
+    uint64_t out_of_memory_slices = 0;
 };
 
 // validate_mesh's checks; the boundary only where the slice's vertices name grid faces.
@@ -99,7 +100,9 @@ void print_stats(const SliceRun& r) {
     std::printf("],\"offset\":%.17g,\"seconds\":%.6f,\"read_seconds\":%.6f,\"write_seconds\":%.6f,\"wall_seconds\":%.6f", r.plane.offset, r.seconds,
                 r.read_seconds, r.write_seconds, seconds_since(g_process_start));
     std::printf(",\"backend\":\"%s\"", r.backend.c_str());
-    if (!r.device.empty()) std::printf(",\"device\":\"%s\",\"cpu_slices\":%llu", json_escape(r.device).c_str(), static_cast<unsigned long long>(r.cpu_slices));
+    if (!r.device.empty())
+        std::printf(",\"device\":\"%s\",\"cpu_slices\":%llu,\"out_of_memory_slices\":%llu", json_escape(r.device).c_str(), static_cast<unsigned long long>(r.cpu_slices),
+                    static_cast<unsigned long long>(r.out_of_memory_slices));
     if (r.report) {
         const MeshReport& m = *r.report;
         std::printf(",\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
@@ -133,6 +136,7 @@ void run_slice(const SliceArgs& a) {
     r.backend = backend_name(slicer.backend());
     r.device = slicer.device_name();
     r.cpu_slices = slicer.cpu_slices();
+    r.out_of_memory_slices = slicer.out_of_memory_slices();
     r.grid_boundary = axis >= 0;
     if (a.validate) {
         GridShape faces;  // an oblique slice names no grid faces: its boundary is not checked
@@ -144,6 +148,8 @@ void run_slice(const SliceArgs& a) {
     r.write_seconds = seconds_since(t_write);
 
     if (a.stats) print_stats(r);
+    if (!a.quiet && r.out_of_memory_slices)
+        std::fprintf(stderr, "isohull: note: %s ran out of memory: the slice was made on the CPU (the same output)\n", r.device.c_str());
     if (r.report && !failed_checks(r).empty()) throw std::runtime_error("validation failed: " + failed_checks(r) + " (" + r.report->problem + ")");
     if (!a.quiet && !a.stats)
         std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD) in %.3f s -> %s\n", r.slice.num_vertices(), r.slice.num_simplices(), r.slice.dim,
@@ -166,7 +172,8 @@ void add_slice_command(CLI::App& app) {
         "stored grid layer is that layer: the slice is then exactly that layer's own isosurface (the\n"
         "--pure-hull one). Output by extension: .off, .vtu, .npy, .obj (2D, 3D), .ply (3D).\n"
         "Backends as for extract (same bytes): on vulkan the mesh is uploaded and sliced by compute\n"
-        "passes; a slice with a mesh vertex exactly on the plane off a grid layer is made on the CPU.\n"
+        "passes; a slice with a mesh vertex exactly on the plane off a grid layer, or one the device has\n"
+        "no memory for (a note says so), is made on the CPU.\n"
         "Examples:\n"
         "  isohull extract --expr '(x-0.5*t)^2+y^2+z^2' --dims 48,48,48,32 --iso 0.2 --out moving.ihmesh\n"
         "  isohull slice moving.ihmesh --t 0.37 --out at.ply --validate --stats\n"

@@ -85,4 +85,11 @@ uint64_t MeshSlicer::cpu_slices() const {
     return 0;
 }
 
+uint64_t MeshSlicer::out_of_memory_slices() const {
+#ifdef ISOHULL_HAVE_VULKAN
+    if (impl_->gpu) return impl_->gpu->out_of_memory_slices();
+#endif
+    return 0;
+}
+
 }  // namespace isohull

@@ -35,7 +35,16 @@ VulkanMeshSizes VulkanEmbeddedExtractor::prepare(const ScalarField& field, const
     if (plan.slabs != 1)
         throw std::runtime_error("grid too large to embed: it needs " + std::to_string(plan.slabs) + " slabs on " + e.context().device_name());
     VulkanPassTimes times;
-    impl_->prepared = e.classify(field, options, plan, plan.slab(field.shape, 0), 0, times);
+    try {
+        const gpu::SlabTotals s = e.classify(field, options, plan, plan.slab(field.shape, 0), 0, times);
+        // The scratch buffers record() binds besides the caller's, made now: recording allocates nothing.
+        e.buffers().get(gpu::BufferName::edge_of_vertex, s.vertices * 8);
+        e.buffers().get(gpu::BufferName::active_cells, s.active * 4);
+        impl_->prepared = s;
+    } catch (const gpu::OutOfDeviceMemory& oom) {
+        // One pass, into the caller's buffers: no smaller slabs to retry in.
+        throw std::runtime_error(std::string(oom.what()) + "; an embedded extraction runs in one pass: embed a smaller grid, or extract it in slabs (VulkanExtractor)");
+    }
     return {field.shape.dim, impl_->prepared->vertices, impl_->prepared->simplices};
 }
 
@@ -48,7 +57,7 @@ void VulkanEmbeddedExtractor::record(VkCommandBuffer cmd, VkBuffer vertex_buffer
         throw std::invalid_argument("buffer offsets must be multiples of minStorageBufferOffsetAlignment (" + std::to_string(align) + ")");
     const gpu::SlabTotals s = *impl_->prepared;
     const uint64_t d = static_cast<uint64_t>(s.dim), vertex_bytes = s.vertices * d * 4, index_bytes = s.simplices * d * 4;
-    const gpu::Buffer& edge_of_vertex = e.buffers().get(gpu::BufferName::edge_of_vertex, s.vertices * 8);  // not asked for: scratch
+    const gpu::Buffer& edge_of_vertex = e.buffers().at(gpu::BufferName::edge_of_vertex);  // not asked for: scratch, made by prepare()
     impl_->recording.reset();
     impl_->recording.emplace(e.context(), vk::CommandBuffer(cmd), 8);
     e.record_generation(*impl_->recording, s,

@@ -64,6 +64,10 @@ struct VulkanSlicer::Impl {
     std::optional<GridShape> grid;
     SliceWorkspace cpu_workspace;
     uint64_t cpu_slices = 0;
+    // Out of device memory, for the mesh (then every slice) or for a slice's buffers: those
+    // slices are made on the CPU, the same bytes, and counted here as well as in cpu_slices.
+    bool mesh_on_device = false;
+    uint64_t out_of_memory_slices = 0;
     double last_ms = 0;
 
     explicit Impl(const VulkanOptions& o)
@@ -98,14 +102,30 @@ struct VulkanSlicer::Impl {
     const gpu::Buffer& mesh_buffer(gpu::BufferName host, gpu::BufferName device) { return buffers.at(staged ? device : host); }
 
     void set_mesh(const Mesh& m, const std::optional<GridShape>& g) {
+        mesh = nullptr;  // until the device's copy of this one is whole
+        mesh_on_device = false;
+        cpu_slices = out_of_memory_slices = 0;
         if (m.dim < 2 || m.dim > kMaxGridDim) throw std::invalid_argument("slicing takes meshes of dimension 2 to 6; this one is " + std::to_string(m.dim) + "D");
         slice_detail::check_slice(m, Hyperplane::axis(m.dim, 0, 0), g);
         if (m.num_vertices() >= std::numeric_limits<uint32_t>::max() || m.edge_of_vertex.size() != m.num_vertices())
             throw std::runtime_error("the Vulkan slicer takes meshes of fewer than 2^32 - 1 vertices, each with its edge");
         const uint64_t d = static_cast<uint64_t>(m.dim);
+        for (size_t i = 0; i < m.simplices.size(); ++i)
+            if (m.simplices[i] >= m.num_vertices()) throw std::invalid_argument("simplex " + std::to_string(i / d) + " names a missing vertex");
         check_binding(m.positions.size() * 4, "the mesh's positions");
         check_binding(m.edge_of_vertex.size() * 8, "the mesh's vertex edges");
         check_binding(m.simplices.size() * 4, "the mesh's simplices");
+        try {
+            upload_mesh(m);
+            mesh_on_device = true;
+        } catch (const gpu::OutOfDeviceMemory&) {
+            // The buffers made so far stay in the pool, to be reused or replaced by later meshes.
+        }
+        mesh = &m;
+        grid = g;
+    }
+
+    void upload_mesh(const Mesh& m) {
         using gpu::BufferName;
         upload(BufferName::mesh_positions, BufferName::mesh_positions_device, m.positions.size() * 4,
                [&](void* to) { std::memcpy(to, m.positions.data(), m.positions.size() * 4); });
@@ -113,16 +133,10 @@ struct VulkanSlicer::Impl {
                [&](void* to) { std::memcpy(to, m.edge_of_vertex.data(), m.edge_of_vertex.size() * 8); });
         upload(BufferName::mesh_simplices, BufferName::mesh_simplices_device, m.simplices.size() * 4, [&](void* to) {
             auto* ids = static_cast<uint32_t*>(to);
-            for (size_t i = 0; i < m.simplices.size(); ++i) {
-                if (m.simplices[i] >= m.num_vertices()) throw std::invalid_argument("simplex " + std::to_string(i / d) + " names a missing vertex");
-                ids[i] = static_cast<uint32_t>(m.simplices[i]);
-            }
+            for (size_t i = 0; i < m.simplices.size(); ++i) ids[i] = static_cast<uint32_t>(m.simplices[i]);
         });
         const std::vector<uint8_t> cases = packed_cases(m.dim);
         std::memcpy(buffers.get(BufferName::slice_cases, cases.size()).data(), cases.data(), cases.size());
-        mesh = &m;
-        grid = g;
-        cpu_slices = 0;
     }
 
     const Mesh& current_mesh() const {
@@ -155,6 +169,7 @@ struct VulkanSlicer::Impl {
 
     // The slice of simplices [begin, end) on the GPU, or false where the CPU must make it.
     bool slice_run(const Hyperplane& h, uint64_t begin, uint64_t end, bool later_above, Mesh& out);
+    bool slice_run_on_device(const Hyperplane& h, uint64_t begin, uint64_t end, bool later_above, Mesh& out);
 
     const gpu::Buffer& write_params(const gpu::SliceParams& p) {
         gpu::Buffer& b = buffers.get(gpu::BufferName::slice_params, std::max(sizeof(gpu::SliceParams), sizeof(gpu::GridParams)));
@@ -296,6 +311,19 @@ void VulkanSlicer::Impl::read_slice(uint64_t vertices, uint64_t pieces, Mesh& ou
 }
 
 bool VulkanSlicer::Impl::slice_run(const Hyperplane& h, uint64_t begin, uint64_t end, bool later_above, Mesh& out) {
+    if (!mesh_on_device) {
+        ++out_of_memory_slices;
+        return false;
+    }
+    try {
+        return slice_run_on_device(h, begin, end, later_above, out);
+    } catch (const gpu::OutOfDeviceMemory&) {
+        ++out_of_memory_slices;  // this slice's buffers did not fit; the pool keeps what it made
+        return false;
+    }
+}
+
+bool VulkanSlicer::Impl::slice_run_on_device(const Hyperplane& h, uint64_t begin, uint64_t end, bool later_above, Mesh& out) {
     out.dim = mesh->dim - 1;
     out.positions.clear();
     out.simplices.clear();
@@ -324,6 +352,7 @@ VulkanSlicer::~VulkanSlicer() = default;
 const std::string& VulkanSlicer::device_name() const { return impl_->context.device_name(); }
 bool VulkanSlicer::software_device() const { return impl_->context.software(); }
 uint64_t VulkanSlicer::cpu_slices() const { return impl_->cpu_slices; }
+uint64_t VulkanSlicer::out_of_memory_slices() const { return impl_->out_of_memory_slices; }
 double VulkanSlicer::last_gpu_ms() const { return impl_->last_ms; }
 
 void VulkanSlicer::set_mesh(const Mesh& mesh, const std::optional<GridShape>& grid) { impl_->set_mesh(mesh, grid); }

@@ -172,6 +172,9 @@ if(TARGET isohull_vulkan)
            env ISOHULL_VULKAN_FAULT=hang ISOHULL_VULKAN_TIMEOUT=0.5 ${cli} interval --expr "x^2+y^2+z^2" --dims 20,20,20 --range 0.3:0.5 --backend vulkan --out ${work}/hung.vtu)
   cli_test(vulkan_out_of_memory 1 "out of memory for a buffer of [0-9]+ bytes \\(injected\\), even in slabs of [0-9]+ bytes a binding. --backend cpu" --one-line --
            env ISOHULL_VULKAN_FAULT=oom-above=1024 ${cli} extract --expr "x^2+y^2+z^2" --dims 40,40,40 --iso 0.5 --backend vulkan --out ${work}/oom.ply)
+  # A mesh the device has no memory for is sliced on the CPU, with a note, to the CPU's bytes.
+  cli_test(vulkan_slice_out_of_memory 0 "note: .* ran out of memory: the slice was made on the CPU" --
+           sh -c "${cli} extract --expr '(x-0.5*t)^2+y^2+z^2' --dims 24,24,24,6 --iso 0.2 --backend cpu --quiet --out ${work}/oom4.ihmesh && ${cli} slice ${work}/oom4.ihmesh --t 0.4 --backend cpu --quiet --out ${work}/oom_cpu.off && ISOHULL_VULKAN_FAULT=oom-above=4096 ${cli} slice ${work}/oom4.ihmesh --t 0.4 --backend vulkan --out ${work}/oom_gpu.off && cmp ${work}/oom_cpu.off ${work}/oom_gpu.off")
   set_tests_properties(cli.backends_identical cli.vulkan_no_device PROPERTIES
     ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;ISOHULL_VULKAN_VALIDATION=1")
 endif()

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include <vulkan/vulkan_raii.hpp>
 
@@ -60,33 +62,39 @@ struct CallerDevice {
     }
 };
 
+// Prepares and records `field`'s mesh into buffers of the caller's, runs it and compares
+// them with extract_cpu's.
+void expect_cpu_mesh(CallerDevice& caller, VulkanEmbeddedExtractor& extractor, const ScalarField& field) {
+    const GridShape& s = field.shape;
+    const Mesh cpu = extract_cpu(field, {.isovalue = 0.1});
+    ASSERT_TRUE(test::valid_mesh(cpu, s)) << s.dim << "D";
+    const VulkanMeshSizes sizes = extractor.prepare(field, {.isovalue = 0.1});
+    ASSERT_EQ(sizes.vertices, cpu.num_vertices());
+    ASSERT_EQ(sizes.simplices, cpu.num_simplices());
+    auto vb = caller.mapped(sizes.position_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eVertexBuffer);
+    auto ib = caller.mapped(sizes.index_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eIndexBuffer);
+    vk::raii::CommandPool pool(caller.device, vk::CommandPoolCreateInfo({}, caller.family));
+    vk::raii::CommandBuffers cmds(caller.device, vk::CommandBufferAllocateInfo(*pool, vk::CommandBufferLevel::ePrimary, 1));
+    cmds[0].begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+    extractor.record(*cmds[0], *vb.buffer, 0, *ib.buffer, 0);
+    const vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+    cmds[0].pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, to_host, nullptr, nullptr);
+    cmds[0].end();
+    vk::raii::Fence fence(caller.device, vk::FenceCreateInfo());
+    const vk::CommandBuffer handle = *cmds[0];
+    caller.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
+    ASSERT_EQ(caller.device.waitForFences(*fence, VK_TRUE, UINT64_MAX), vk::Result::eSuccess);
+    EXPECT_EQ(std::memcmp(vb.data, cpu.positions.data(), sizes.position_bytes()), 0) << s.dim << "D positions";
+    const auto* idx = static_cast<const uint32_t*>(ib.data);
+    for (size_t i = 0; i < cpu.simplices.size(); ++i) ASSERT_EQ(idx[i], cpu.simplices[i]) << s.dim << "D index " << i;
+}
+
 TEST(VulkanEmbed, CallersBuffersGetTheCpuMesh) {
     CallerDevice caller;
     VulkanEmbeddedExtractor extractor({*caller.instance, *caller.physical, *caller.device, caller.family, *caller.queue});
     for (const GridShape& s : {test::shape_of({29, 23, 17}), test::shape_of({9, 8, 7, 6}), test::shape_of({3, 3, 4, 3, 3})}) {
         const auto v = test::random_values<float>(s, 9 + s.dim);
-        const ScalarField field = ScalarField::dense(s, ScalarType::f32, v.data());
-        const Mesh cpu = extract_cpu(field, {.isovalue = 0.1});
-        ASSERT_TRUE(test::valid_mesh(cpu, s)) << s.dim << "D";
-        const VulkanMeshSizes sizes = extractor.prepare(field, {.isovalue = 0.1});
-        ASSERT_EQ(sizes.vertices, cpu.num_vertices());
-        ASSERT_EQ(sizes.simplices, cpu.num_simplices());
-        auto vb = caller.mapped(sizes.position_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eVertexBuffer);
-        auto ib = caller.mapped(sizes.index_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eIndexBuffer);
-        vk::raii::CommandPool pool(caller.device, vk::CommandPoolCreateInfo({}, caller.family));
-        vk::raii::CommandBuffers cmds(caller.device, vk::CommandBufferAllocateInfo(*pool, vk::CommandBufferLevel::ePrimary, 1));
-        cmds[0].begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
-        extractor.record(*cmds[0], *vb.buffer, 0, *ib.buffer, 0);
-        const vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
-        cmds[0].pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, to_host, nullptr, nullptr);
-        cmds[0].end();
-        vk::raii::Fence fence(caller.device, vk::FenceCreateInfo());
-        const vk::CommandBuffer handle = *cmds[0];
-        caller.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
-        ASSERT_EQ(caller.device.waitForFences(*fence, VK_TRUE, UINT64_MAX), vk::Result::eSuccess);
-        EXPECT_EQ(std::memcmp(vb.data, cpu.positions.data(), sizes.position_bytes()), 0) << s.dim << "D positions";
-        const auto* idx = static_cast<const uint32_t*>(ib.data);
-        for (size_t i = 0; i < cpu.simplices.size(); ++i) ASSERT_EQ(idx[i], cpu.simplices[i]) << s.dim << "D index " << i;
+        expect_cpu_mesh(caller, extractor, ScalarField::dense(s, ScalarType::f32, v.data()));
     }
     EXPECT_THROW(extractor.record(VK_NULL_HANDLE, VK_NULL_HANDLE, 0, VK_NULL_HANDLE, 0), std::logic_error);  // not prepared
     // What only the host can finish (core/axis_coordinates.hpp) is refused, not drawn wrong.
@@ -97,6 +105,30 @@ TEST(VulkanEmbed, CallersBuffersGetTheCpuMesh) {
     const std::vector<float> v(36, 0.0f);
     for (const GridShape& s : {rectilinear, mirrored})
         EXPECT_THROW(extractor.prepare(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}), std::invalid_argument);
+}
+
+// Out of device memory (injected, ISOHULL_VULKAN_FAULT: no buffer over 2 MiB) for a grid's one
+// pass: a clear error, with no smaller slabs to retry in, and the same extractor then embeds a
+// grid that fits.
+TEST(VulkanEmbed, OutOfDeviceMemoryIsAClearErrorAndTheExtractorStaysUsable) {
+    CallerDevice caller;
+    setenv("ISOHULL_VULKAN_FAULT", "oom-above=2097152", 1);  // read when the extractor's context is made
+    VulkanEmbeddedExtractor extractor({*caller.instance, *caller.physical, *caller.device, caller.family, *caller.queue});
+    unsetenv("ISOHULL_VULKAN_FAULT");
+    const GridShape big = test::centered_cube(3, 96);  // 3.5 MB of floats
+    const auto values = test::squared_distance<float>(big);
+    std::string error = "no error";
+    try {
+        extractor.prepare(ScalarField::dense(big, ScalarType::f32, values.data()), {.isovalue = 0.1});
+    } catch (const std::runtime_error& e) {
+        error = e.what();
+    }
+    EXPECT_NE(error.find("out of memory for a buffer of"), std::string::npos) << error;
+    EXPECT_NE(error.find("runs in one pass"), std::string::npos) << error;
+    EXPECT_THROW(extractor.record(VK_NULL_HANDLE, VK_NULL_HANDLE, 0, VK_NULL_HANDLE, 0), std::logic_error);  // nothing prepared
+    const GridShape small = test::shape_of({29, 23, 17});
+    const auto v = test::random_values<float>(small, 12);
+    expect_cpu_mesh(caller, extractor, ScalarField::dense(small, ScalarType::f32, v.data()));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -151,6 +152,57 @@ TEST(VulkanSlice, BadUseIsRefused) {
     Mesh flat;
     flat.dim = 1;
     EXPECT_THROW(fresh.set_mesh(flat), std::invalid_argument);
+    EXPECT_THROW(fresh.slice(Hyperplane::axis(3, 0, 0), out), std::logic_error);  // the refused mesh replaced the last one
+}
+
+// Out of device memory (injected, ISOHULL_VULKAN_FAULT, read when a slicer's device is made): a
+// slice whose buffers the device cannot make, or every slice of a mesh it cannot hold, is made
+// on the CPU, the same bytes, and counted.
+struct OutOfMemoryAbove {
+    explicit OutOfMemoryAbove(uint64_t bytes) { setenv("ISOHULL_VULKAN_FAULT", ("oom-above=" + std::to_string(bytes)).c_str(), 1); }
+    ~OutOfMemoryAbove() { unsetenv("ISOHULL_VULKAN_FAULT"); }
+};
+
+TEST(VulkanSlice, OutOfDeviceMemorySlicesOnTheCpu) {
+    // One layer of 4D cells: a time plane between its two steps crosses most simplices, so the
+    // slice's crossing table (16 bytes or more a crossing) outgrows the mesh's largest array.
+    GridShape s = test::centered_cube(4, 24);
+    s.size[3] = 2;
+    s.origin[3] = -0.25;
+    s.spacing[3] = 0.5;
+    const auto v = test::squared_distance<float>(s, {0.1, 0, -0.05, 0});
+    const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.4});
+    const auto layers = layer_offsets(m, s);
+    const double t = s.coordinate(3, 0) + 0.37 * s.spacing[3];
+    const Mesh want = slice_time(m, s, layers, t);
+    ASSERT_GT(want.num_simplices(), 1000u);
+    const uint64_t mesh_bytes = std::max({m.positions.size() * 4, m.edge_of_vertex.size() * 8, m.simplices.size() * 4});
+    {
+        const OutOfMemoryAbove fault(mesh_bytes + 65536);  // the mesh fits, the slice does not
+        VulkanSlicer gpu(VulkanOptions{"", true});
+        gpu.set_mesh(m, s);
+        Mesh got;
+        ASSERT_NO_THROW(gpu.slice_time(layers, t, got));
+        EXPECT_TRUE(same_mesh(got, want));
+        EXPECT_EQ(gpu.out_of_memory_slices(), 1u);
+        // A plane near the sphere's edge crosses few simplices: the GPU's.
+        const Hyperplane edge = Hyperplane::axis(4, 0, 0.58);
+        ASSERT_NO_THROW(gpu.slice(edge, got));
+        EXPECT_GT(got.num_simplices(), 0u);
+        EXPECT_TRUE(same_mesh(got, slice_mesh(m, edge, {.grid = s})));
+        EXPECT_EQ(gpu.out_of_memory_slices(), 1u);
+        EXPECT_EQ(gpu.cpu_slices(), 1u);
+    }
+    const OutOfMemoryAbove fault(4096);  // nor does the mesh
+    VulkanSlicer gpu(VulkanOptions{"", true});
+    gpu.set_mesh(m, s);
+    for (double at : {t, s.coordinate(3, 1)}) {
+        Mesh got;
+        ASSERT_NO_THROW(gpu.slice_time(layers, at, got));
+        EXPECT_TRUE(same_mesh(got, slice_time(m, s, layers, at))) << at;
+    }
+    EXPECT_EQ(gpu.out_of_memory_slices(), 2u);
+    EXPECT_EQ(gpu.cpu_slices(), 2u);
 }
 
 }  // namespace

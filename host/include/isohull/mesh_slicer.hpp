@@ -37,6 +37,8 @@ public:
     void slice_time(std::span<const uint64_t> offsets, double t, Mesh& out);
     // On Vulkan: the slices since set_mesh that the GPU left to the CPU (VulkanSlicer::cpu_slices).
     uint64_t cpu_slices() const;
+    // Of those, the ones left to the CPU because the device ran out of memory (VulkanSlicer::out_of_memory_slices).
+    uint64_t out_of_memory_slices() const;
 
 private:
     struct Impl;

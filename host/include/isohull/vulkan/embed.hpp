@@ -44,8 +44,10 @@ public:
     VulkanEmbeddedExtractor& operator=(const VulkanEmbeddedExtractor&) = delete;
 
     // Uploads the field, classifies and scans it on the caller's queue (waiting), and returns
-    // the exact output sizes. The grid must fit in one pass (no slabs: std::runtime_error) and
-    // have neither axis coordinates of its own nor decreasing axes (std::invalid_argument).
+    // the exact output sizes, after making every buffer of its own that record() binds. The
+    // grid must fit in one pass (no slabs; std::runtime_error where the binding limit or the
+    // device's memory is too small, the extractor staying usable for other grids) and have
+    // neither axis coordinates of its own nor decreasing axes (std::invalid_argument).
     VulkanMeshSizes prepare(const ScalarField& field, const ExtractOptions& options);
 
     // Records compaction and generation into `cmd` (begun, outside a render pass), writing the

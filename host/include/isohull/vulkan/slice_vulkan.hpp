@@ -45,6 +45,9 @@ public:
     // that is not on a grid edge inside it (the plane is not a grid layer of the mesh's grid),
     // whose crossings the CPU welds sheet by sheet (slice.hpp).
     uint64_t cpu_slices() const;
+    // Of those, the slices made on the CPU because the device ran out of memory, for the mesh or
+    // for the slice's own buffers: the same bytes, without the GPU's speed.
+    uint64_t out_of_memory_slices() const;
     // GPU time of the last slice made on the GPU, in milliseconds (device timestamps).
     double last_gpu_ms() const;
 
