@@ -89,14 +89,21 @@ with tempfile.TemporaryDirectory() as tmp:
         with open(out, "rb") as f:
             put("netcdf", name + ".nc", f.read())
 
-# Polytopes: byte 0 is dimension (bit 0: 3D) and variant (bit 1: pure hull), then coordinates
-# c as bytes c + 8 (fuzz_polytope.cpp).
-def poly(flags, points):
-    return bytes([flags] + [c + 8 for p in points for c in p])
-put("polytope", "square", poly(0, [(0, 0), (2, 0), (0, 2), (2, 2)]))
-put("polytope", "pentagon", poly(0, [(0, 0), (3, 0), (4, 2), (1, 4), (-1, 2)]))
-put("polytope", "hexagon_pure", poly(2, [(2, 0), (1, 2), (-1, 2), (-2, 0), (-1, -2), (1, -2)]))
-put("polytope", "cube", poly(1, [(0, 0, 0), (2, 0, 0), (0, 2, 0), (2, 2, 0), (0, 0, 2), (2, 0, 2), (0, 2, 2), (2, 2, 2)]))
-put("polytope", "octahedron", poly(1, [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]))
-put("polytope", "bipyramid", poly(3, [(0, 0, 0), (4, 0, 0), (0, 4, 0), (1, 1, 3), (1, 1, -3)]))
-put("polytope", "tetrahedron", poly(1, [(0, 0, 0), (3, 0, 0), (0, 3, 0), (0, 0, 3)]))
+# Polytopes: byte 0 is dimension (bit 0: 3D), variant (bit 1: pure hull) and points - 1 (bits
+# 2-4), then coordinates c as bytes c + 8, then labelings, a byte each, at most 16 an input
+# (fuzz_polytope.cpp): every labeling of each polytope, over as many inputs as that takes.
+def polytope(name, flags, points):
+    n = len(points)
+    head = bytes([flags | (n - 1) << 2] + [c + 8 for p in points for c in p])
+    for k in range(0, 1 << n, 16):
+        put("polytope", "%s_%d" % (name, k // 16), head + bytes(range(k, min(k + 16, 1 << n))))
+polytope("square", 0, [(0, 0), (2, 0), (0, 2), (2, 2)])
+polytope("pentagon", 0, [(0, 0), (3, 0), (4, 2), (1, 4), (-1, 2)])
+polytope("hexagon_pure", 2, [(2, 0), (1, 2), (-1, 2), (-2, 0), (-1, -2), (1, -2)])
+polytope("cube", 1, [(0, 0, 0), (2, 0, 0), (0, 2, 0), (2, 2, 0), (0, 0, 2), (2, 0, 2), (0, 2, 2), (2, 2, 2)])
+polytope("octahedron", 1, [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)])
+polytope("bipyramid", 3, [(0, 0, 0), (4, 0, 0), (0, 4, 0), (1, 1, 3), (1, 1, -3)])
+polytope("tetrahedron", 1, [(0, 0, 0), (3, 0, 0), (0, 3, 0), (0, 0, 3)])
+# The checker's parity points at a vertex with one long edge (fuzz_polytope found it; now also
+# Patches.CustomPolytopes).
+polytope("regress-long-edge", 3, [(0, 4, 0), (0, 0, 4), (0, 0, -7), (-8, -8, -8), (-4, -8, -7), (1, 1, 3), (1, 1, -3)])
