@@ -20,7 +20,7 @@ function(isohull_library name)
   set(ISOHULL_EXPORTED_TARGETS ${ISOHULL_EXPORTED_TARGETS} isohull_${name} PARENT_SCOPE)
 endfunction()
 
-isohull_library(core core/grid.cpp core/axis_coordinates.cpp core/memory_budget.cpp)
+isohull_library(core core/grid.cpp core/axis_coordinates.cpp core/memory_budget.cpp core/slabs.cpp)
 target_link_libraries(isohull_core PUBLIC isohull_tables)
 
 isohull_library(validate validate/mesh_checks.cpp validate/solid_checks.cpp validate/intersections.cpp)

@@ -14,7 +14,7 @@ layout(std430, set = 0, binding = 4) readonly buffer Sums { uint64_t vertex_sums
 layout(std430, set = 0, binding = 5) writeonly buffer Positions { float positions[]; };
 layout(std430, set = 0, binding = 6) writeonly buffer EdgeOf { uint64_t edge_of_vertex[]; };
 
-// One invocation per mesh vertex of the slab (its own vertices are numbered from 0): its grid
+// One invocation per mesh vertex of the slab (its vertices are numbered from 0): its grid
 // vertex is the last one whose first id is at most the vertex's id (a binary search over the
 // scanned counts, which grow with the vertex index), its axis the right set bit of that grid
 // vertex's mask. So the pass costs the mesh's size, not the grid's.
@@ -26,7 +26,9 @@ void main() {
     const uint64_t id = i;
     const uint d = grid.dim;
     const uint layer_vertices = vstride(d - 1);
-    uint lo = grid.owned_begin * layer_vertices, hi = grid.owned_end * layer_vertices;  // the slab's own
+    // The slab's own vertices, and those of layer owned_end where they are asked for (an MPI
+    // rank's last slab: the positions of the next rank's first vertices, which its cells name).
+    uint lo = grid.owned_begin * layer_vertices, hi = grid.counted_end * layer_vertices;
     while (hi - lo > 1) {  // at most 32 steps; invariant: first_id(lo) <= id < first_id(hi)
         const uint mid = lo + (hi - lo) / 2;
         if (first_id(mid) <= id) lo = mid;

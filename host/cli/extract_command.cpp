@@ -257,14 +257,21 @@ void extract_on_ranks(mpi::Job& job, const ExtractArgs& a, const ExtractorOption
                       RunSummary& r, mpi::RankTimes times) {
     const auto started = std::chrono::steady_clock::now();
     mpi::RankMesh part;
+    std::optional<Extractor> extractor;  // each rank's backend, made where its failure stops them all
     {
         const Step step("extracting the isosurface across " + std::to_string(job.size()) + " ranks");
-        mpi::extract(job.comm(), grid, r.slabs, {volume.held_field(), volume.first_layer}, {.isovalue = r.iso, .pure_hull = a.pure_hull}, options.cpu,
-                     part, &r.extract, &times);
+        const HeldLayers held{volume.held_field(), volume.first_layer};
+        const ExtractOptions extract{.isovalue = r.iso, .pure_hull = a.pure_hull};
+        const mpi::SlabExtraction on_backend = [&](int64_t first_cell, int64_t end_cell, SlabMesh& slab, ExtractStats& stats) {
+            extractor.emplace(options);
+            extractor->extract_slab(grid, held, extract, first_cell, end_cell, slab, &stats);
+        };
+        mpi::extract(job.comm(), grid, r.slabs, on_backend, part, &r.extract, &times);
     }
     if (r.slabs.empty()) r.slabs = split_layers(grid, job.size());
     r.seconds = seconds_since(started);
-    r.backend = "cpu";
+    r.backend = backend_name(extractor->backend());
+    r.device = extractor->device_name();
     r.ranks = job.size();
     r.dim = part.mesh.dim;
     r.vertices = part.part.vertices, r.simplices = part.part.simplices;
@@ -432,7 +439,6 @@ void run_extract(const ExtractArgs& a) {
 #ifdef ISOHULL_HAVE_MPI
     if (job_of_ranks()) {
         if (a.direct) throw std::invalid_argument("--direct runs in one process, not across the ranks of an MPI job");
-        if (backend.backend == Backend::vulkan) throw std::invalid_argument("--backend vulkan: across the ranks of an MPI job each rank extracts on the CPU");
     }
 #endif
     extract_and_write(a, backend, r);

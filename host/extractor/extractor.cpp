@@ -5,6 +5,7 @@
 #include <string>
 
 #include <isohull/core/axis_coordinates.hpp>
+#include <isohull/cpu/slabs.hpp>
 
 #include "gpu_backend.hpp"
 #include "layer_signs.hpp"
@@ -96,6 +97,14 @@ void Extractor::extract(const ScalarField& field, const ExtractOptions& options,
     }
 #endif
     extract_cpu(field, options, impl_->cpu, out, impl_->workspace, stats);
+}
+
+void Extractor::extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
+                             SlabMesh& out, ExtractStats* stats) {
+#ifdef ISOHULL_HAVE_VULKAN
+    if (impl_->gpu) return impl_->gpu->extract_slab(whole, held, options, first_cell, end_cell, out, stats);
+#endif
+    isohull::extract_slab(whole, held, options, impl_->cpu, first_cell, end_cell, out, impl_->workspace, stats);
 }
 
 Mesh Extractor::extract(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {

@@ -178,6 +178,15 @@ void gather(MPI_Comm comm, const RankMesh& part, Mesh& out) {
 
 void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, const HeldLayers& held, const ExtractOptions& options,
              const CpuOptions& cpu, RankMesh& out, ExtractStats* stats, RankTimes* times) {
+    ExtractWorkspace ws;
+    const SlabExtraction on_cpu = [&](int64_t first_cell, int64_t end_cell, SlabMesh& slab, ExtractStats& slab_stats) {
+        extract_slab(whole, held, options, cpu, first_cell, end_cell, slab, ws, &slab_stats);
+    };
+    extract(comm, whole, slabs, on_cpu, out, stats, times);
+}
+
+void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, const SlabExtraction& extract_slab, RankMesh& out,
+             ExtractStats* stats, RankTimes* times) {
     int rank = 0, size = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
@@ -187,8 +196,7 @@ void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& 
     std::exception_ptr failure;
     try {
         const std::vector<int64_t> b = slabs_or_even(whole, slabs, size);
-        ExtractWorkspace ws;
-        extract_slab(whole, held, options, cpu, b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1], slab, ws, &mine);
+        extract_slab(b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1], slab, mine);
     } catch (...) {
         failure = std::current_exception();
     }

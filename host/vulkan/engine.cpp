@@ -21,9 +21,9 @@ uint64_t Engine::binding_limit() const {
     return max_binding_bytes_ ? std::min(device, max_binding_bytes_) : device;
 }
 
-SlabPlan Engine::plan(const ScalarField& f) const {
+SlabPlan Engine::plan(const ScalarField& f, bool whole_mesh) const {
     check_grid_shape(f.shape);
-    if (static_cast<uint64_t>(f.shape.num_vertices()) > std::numeric_limits<uint32_t>::max())
+    if (whole_mesh && static_cast<uint64_t>(f.shape.num_vertices()) > std::numeric_limits<uint32_t>::max())
         throw std::runtime_error("grid too large for 32-bit vertex indices on the Vulkan backend");
     return SlabPlan::of(f.shape, scalar_type_size(f.type), binding_limit(), context_.device_name());
 }
@@ -51,21 +51,22 @@ void Engine::throw_validation_messages() {
 const Buffer& Engine::field_for_passes() { return buffers_.at(staged_ ? BufferName::field_device : BufferName::field); }
 
 // What the host writes for a slab: the uniform block, the field, the tables.
-const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base) {
+const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
+                                  int64_t data_first_layer) {
     const int d = f.shape.dim;
     const GridParams p = grid_params(f.shape, plan, slab, o.isovalue, vertex_base);
     Buffer& grid = buffers_.get(BufferName::uniforms, sizeof p);
     std::memcpy(grid.data(), &p, sizeof p);
-    copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type)).data());
+    copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type)).data(), data_first_layer);
     if (d <= CellTable::kMaxFullDim) tables_.upload_full(d, o.pure_hull);
     tables_.upload_cube_edges(d, o.pure_hull, p);
     return grid;
 }
 
 SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
-                            VulkanPassTimes& times) {
+                            VulkanPassTimes& times, int64_t data_first_layer) {
     const bool lazy = f.shape.dim > CellTable::kMaxFullDim;
-    const Buffer& grid = upload_slab(f, o, plan, slab, vertex_base);
+    const Buffer& grid = upload_slab(f, o, plan, slab, vertex_base, data_first_layer);
     const std::optional<uint64_t> busy_rows = classify_vertices(grid, f.type, slab, times);
     std::optional<Recorder> rec(std::in_place, context_, 64, 8);
     rec->timestamp();
@@ -164,9 +165,10 @@ SlabTotals Engine::read_totals(const Buffer& totals, const ScalarField& f, const
     SlabTotals s{.dim = f.shape.dim, .type = f.type, .cells = slab.cells()};
     // Without cells (an axis of one vertex; then every slab has none) no edge is a mesh vertex.
     s.vertices = slab.cells() == 0 ? 0 : shared_top ? (t[2] & 0xffffffffu) + t[3] : t[0];  // t[2]: a 32-bit count
+    s.counted = slab.cells() == 0 ? 0 : t[0];
     s.simplices = t[1] & 0xffffffffu;  // packed: see pack_cell
     s.active = t[1] >> 32;
-    if (vertex_base + s.vertices > std::numeric_limits<uint32_t>::max())
+    if (vertex_base + s.counted > std::numeric_limits<uint32_t>::max())
         throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
     return s;
 }

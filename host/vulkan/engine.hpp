@@ -25,6 +25,7 @@ struct SlabTotals {
     ScalarType type = ScalarType::f32;
     uint64_t cells = 0;  // grid cells held
     uint64_t vertices = 0, simplices = 0, active = 0;  // the slab's own mesh vertices, its simplices and active cells
+    uint64_t counted = 0;  // its vertices and those of layer owned_end, which its top cells name (the next slab's first ones)
 };
 
 // Where generation writes: the pool's buffers, or a caller's.
@@ -43,15 +44,18 @@ public:
     const Context& context() const { return context_; }
     BufferPool& buffers() { return buffers_; }
 
-    // The grid's checks (check_grid_shape, 32-bit vertex indices) and its slabs.
-    SlabPlan plan(const ScalarField& field) const;
+    // The grid's checks (check_grid_shape; 32-bit vertex indices over the whole grid unless
+    // `whole_mesh` is false: a part of a larger mesh whose ids count from its first vertex) and
+    // its slabs.
+    SlabPlan plan(const ScalarField& field, bool whole_mesh = true) const;
     // Halves the largest binding the slabs are planned for, after an allocation failed; false
     // once a slab would be too thin for plan() (four layers).
     bool shrink_slabs(const ScalarField& field);
     uint64_t slab_binding_bytes() const { return binding_limit(); }
-    // classify_vertices to scan_simplices for one slab, submitted and waited for.
+    // classify_vertices to scan_simplices for one slab, submitted and waited for. field.data
+    // holds the layers from data_first_layer on (copy_slab_values).
     SlabTotals classify(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
-                        VulkanPassTimes& times);
+                        VulkanPassTimes& times, int64_t data_first_layer = 0);
     // compact_cells, place_vertices, write_simplices into `rec`, for the slab classify() last
     // returned `totals` of: they read the buffers it left in the pool.
     void record_generation(Recorder& rec, const SlabTotals& totals, const Outputs& out);
@@ -64,7 +68,7 @@ private:
     uint64_t binding_limit() const;
     const Buffer& field_for_passes();
     const Buffer& upload_slab(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab,
-                              uint64_t vertex_base);
+                              uint64_t vertex_base, int64_t data_first_layer);
     std::optional<uint64_t> classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, VulkanPassTimes& times);
     void count_edges_and_simplices(const PassTarget& t, const Slab& slab, std::optional<uint64_t> busy_rows, bool lazy);
     void lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& options, VulkanPassTimes& times);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <isohull/core/axis_coordinates.hpp>
+#include <isohull/core/slabs.hpp>
 #include <isohull/support/environment.hpp>
 
 #include "engine.hpp"
@@ -48,20 +49,76 @@ struct VulkanExtractor::Impl {
         times.generate += ms.size() > 1 ? ms[1] : 0;
     }
 
-    // Out of device memory: the whole extraction again in slabs half as large, down to the
-    // thinnest slab, then the last failure's message and what was tried.
-    void extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
-        // The shaders label against one isovalue; Extractor gives them a layered field's signs.
-        if (!options.layer_levels.empty()) throw std::invalid_argument("VulkanExtractor takes one isovalue, not layer levels: use Extractor");
+    // Out of device memory: `run` again in slabs half as large, down to the thinnest slab, then
+    // the last failure's message and what was tried.
+    template <class Run>
+    void retrying_smaller_slabs(const ScalarField& f, Run run) {
         for (;;) {
             try {
-                return extract_in_slabs(f, options, mesh, stats, times);
+                return run();
             } catch (const gpu::OutOfDeviceMemory& e) {
                 if (!engine.shrink_slabs(f))
                     throw std::runtime_error(std::string(e.what()) + ", even in slabs of " + std::to_string(engine.slab_binding_bytes()) +
                                              " bytes a binding; --backend cpu gives the same output");
             }
         }
+    }
+
+    void extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
+        // The shaders label against one isovalue; Extractor gives them a layered field's signs.
+        if (!options.layer_levels.empty()) throw std::invalid_argument("VulkanExtractor takes one isovalue, not layer levels: use Extractor");
+        retrying_smaller_slabs(f, [&] { extract_in_slabs(f, options, mesh, stats, times); });
+    }
+
+    void extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
+                      SlabMesh& out, ExtractStats* stats) {
+        if (!options.layer_levels.empty() || needs_world_finish(whole, options))
+            throw std::invalid_argument("slabs are extracted by table lookup, with one isovalue, on uniform increasing axes");
+        check_grid_shape(whole);
+        const SlabReach reach = slab_reach(whole, first_cell, end_cell);
+        if (first_cell < end_cell) layer_field(whole, held, reach.first, reach.last);  // throws unless they are held
+        // The whole grid, its data from the held layers on (copy_slab_values reads the slabs' alone).
+        ScalarField f = held.samples;
+        f.shape = whole;
+        retrying_smaller_slabs(f, [&] { extract_rank_slab(f, held.first, options, first_cell, end_cell, out, stats); });
+    }
+
+    // Cell layers [first_cell, end_cell) in the engine's slabs (as many as its bindings take),
+    // their vertex ids counting from the first owned vertex; the last slab also places the next
+    // slab's first vertices, the positions its top cells name (SlabMesh::shared_positions).
+    void extract_rank_slab(const ScalarField& f, int64_t data_first_layer, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
+                           SlabMesh& out, ExtractStats* stats) {
+        const GridShape& whole = f.shape;
+        const int d = whole.dim;
+        const gpu::SlabPlan plan = engine.plan(f, false);
+        Mesh& mesh = out.mesh;
+        mesh.dim = d;
+        mesh.positions.clear(), mesh.edge_of_vertex.clear(), mesh.simplices.clear();
+        out.owned_vertices = 0;
+        out.shared_positions.clear();
+        // The slab at the top of the grid owns the top vertex layer, which has no cells.
+        const int64_t owned_end = end_cell == whole.size[d - 1] - 1 ? whole.size[d - 1] : end_cell;
+        uint64_t owned = 0, active = 0;
+        VulkanPassTimes sum;
+        for (int64_t z0 = first_cell; z0 < owned_end && first_cell < end_cell; z0 += plan.owned_per_slab) {
+            const gpu::Slab slab = plan.slab(whole, z0, owned_end);
+            gpu::SlabTotals totals = engine.classify(f, options, plan, slab, owned, sum, data_first_layer);
+            const uint64_t own = totals.vertices;
+            const bool last = slab.owned_end == owned_end;
+            if (last) totals.vertices = totals.counted;
+            generate(totals, mesh, sum);
+            owned += own;
+            active += totals.active;
+        }
+        out.owned_vertices = owned;
+        uint64_t named_end = owned;  // past the last of the next slab's vertices named
+        for (const uint64_t v : mesh.simplices) named_end = std::max<uint64_t>(named_end, v + 1);
+        const auto dd = static_cast<size_t>(d);
+        out.shared_positions.assign(mesh.positions.begin() + static_cast<int64_t>(owned * dd), mesh.positions.begin() + static_cast<int64_t>(named_end * dd));
+        mesh.positions.resize(owned * dd);
+        mesh.edge_of_vertex.resize(owned);
+        if (stats) *stats = {.cells = (end_cell - first_cell) * (whole.num_cells() / std::max<int64_t>(whole.size[d - 1] - 1, 1)),
+                             .active_cells = static_cast<int64_t>(active)};
     }
 
     void extract_in_slabs(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
@@ -121,6 +178,11 @@ bool VulkanExtractor::software_device() const { return impl_->engine.context().s
 
 void VulkanExtractor::extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats, VulkanPassTimes* times) {
     impl_->extract(field, options, out, stats, times);
+}
+
+void VulkanExtractor::extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
+                                   SlabMesh& out, ExtractStats* stats) {
+    impl_->extract_slab(whole, held, options, first_cell, end_cell, out, stats);
 }
 
 }  // namespace isohull

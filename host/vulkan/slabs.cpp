@@ -32,10 +32,10 @@ SlabPlan SlabPlan::of(const GridShape& shape, size_t scalar_bytes, uint64_t bind
     return plan;
 }
 
-Slab SlabPlan::slab(const GridShape& shape, int64_t owned_begin) const {
+Slab SlabPlan::slab(const GridShape& shape, int64_t owned_begin, int64_t owned_limit) const {
     Slab s;
     s.owned_begin = owned_begin;
-    s.owned_end = std::min(layers, owned_begin + owned_per_slab);
+    s.owned_end = std::min({layers, owned_begin + owned_per_slab, owned_limit});
     s.held_begin = std::max<int64_t>(owned_begin - 1, 0);
     s.held_end = std::min(layers, s.owned_end + 2);
     s.counted_end = std::min(s.owned_end + 1, layers);
@@ -48,7 +48,7 @@ uint64_t SlabPlan::owned_vertices_end(const Slab& s) const {
     return static_cast<uint64_t>(s.owned_end - s.held_begin) * static_cast<uint64_t>(layer_vertices);
 }
 
-void copy_slab_values(const ScalarField& f, const SlabPlan& plan, const Slab& slab, void* out) {
+void copy_slab_values(const ScalarField& f, const SlabPlan& plan, const Slab& slab, void* out, int64_t data_first_layer) {
     const GridShape& shape = f.shape;
     const int d = shape.dim, top = plan.top;
     const size_t scalar = scalar_type_size(f.type);
@@ -58,14 +58,14 @@ void copy_slab_values(const ScalarField& f, const SlabPlan& plan, const Slab& sl
     bool dense = true;
     for (int a = 0, st = 1; a < d; st *= static_cast<int>(shape.size[a]), ++a) dense = dense && f.stride[a] == st;
     if (dense) {
-        std::memcpy(to, from + static_cast<uint64_t>(slab.held_begin * plan.layer_vertices) * scalar, n * scalar);
+        std::memcpy(to, from + static_cast<uint64_t>((slab.held_begin - data_first_layer) * plan.layer_vertices) * scalar, n * scalar);
         return;
     }
     std::array<int64_t, kMaxGridDim> c{};
     c[top] = slab.held_begin;
     for (uint64_t v = 0; v < n; ++v) {
         int64_t off = 0;
-        for (int a = 0; a < d; ++a) off += c[a] * f.stride[a];
+        for (int a = 0; a < d; ++a) off += (a == top ? c[a] - data_first_layer : c[a]) * f.stride[a];
         std::memcpy(to + v * scalar, from + off * static_cast<int64_t>(scalar), scalar);
         for (int a = 0; a < d && ++c[a] == (a == top ? slab.held_end : shape.size[a]); ++a) c[a] = a == top ? slab.held_begin : 0;
     }

@@ -31,14 +31,16 @@ struct SlabPlan {
     // As many layers a slab as keep every grid-sized buffer within `binding_limit` bytes.
     // Throws std::runtime_error when even four layers do not fit.
     static SlabPlan of(const GridShape& shape, size_t scalar_bytes, uint64_t binding_limit, const std::string& device_name);
-    // The slab owning the layers from owned_begin on.
-    Slab slab(const GridShape& shape, int64_t owned_begin) const;
+    // The slab owning the layers from owned_begin on, up to owned_limit at most (a part of the
+    // grid: an MPI rank's layers, VulkanExtractor::extract_slab).
+    Slab slab(const GridShape& shape, int64_t owned_begin, int64_t owned_limit = INT64_MAX) const;
     // The slab's vertex where layer owned_end begins (its first vertex owned by the next slab).
     uint64_t owned_vertices_end(const Slab& s) const;
 };
 
 // The slab's values into `out`, dense with axis 0 fastest (a gather for strided views).
-void copy_slab_values(const ScalarField& field, const SlabPlan& plan, const Slab& slab, void* out);
+// field.data holds the layers from `data_first_layer` on (those the slab holds at least).
+void copy_slab_values(const ScalarField& field, const SlabPlan& plan, const Slab& slab, void* out, int64_t data_first_layer = 0);
 
 // shaders/common.glsl's uniform block Grid, std140.
 struct alignas(16) GridParams {

@@ -3,7 +3,8 @@
 # the ranks writing the file together by MPI-IO, or rank 0 gathering where a step needs the
 # whole mesh) writes the single process's bytes for P = 1 to 4 (more ranks
 # than cores: --oversubscribe): 3D and 4D, slabs of uneven sizes, missing values, every output
-# format, a 4D mesh sliced at a time; --stats has one summary with the ranks' times. A rank that
+# format, a 4D mesh sliced at a time, each rank on the CPU or on its Vulkan device; --stats has
+# one summary with the ranks' times. A rank that
 # fails stops the job with one error naming it and no file; other commands are refused. Each
 # rank reads its layers alone where the format allows (raw, C-order .npy, raw NRRD, NetCDF,
 # --expr, time series), the others reading all: the same bytes from each format.
@@ -126,6 +127,21 @@ s = json.load(open("p2v.json"))
 assert s["written_by"] == "rank 0" and len(s["rank_seconds"]["gather"]) == 2 and s["manifold"], s
 PY
 
+# Each rank on its Vulkan device (lavapipe here; skipped without one): the CPU's bytes, 3D and
+# 4D with missing values, .pvtu pieces, and with each rank's slab cut into the engine's smaller
+# slabs (out of device memory, injected, is retried in slabs half as large).
+if "$isohull" extract "${flat[@]}" --backend vulkan --quiet --out probe.off 2>/dev/null; then
+  for p in 2 3; do
+    run "$p" "$isohull" extract "${gyroid[@]}" --backend vulkan --out "v$p.ply" --quiet && cmp one.ply "v$p.ply"
+    run "$p" "$isohull" extract "${moving[@]}" --backend vulkan --out "v$p.4.vtu" --quiet && cmp one4.vtu "v$p.4.vtu"
+  done
+  run 3 -x ISOHULL_VULKAN_FAULT=oom-above=65536 "$isohull" extract "${gyroid[@]}" --backend vulkan --out v3o.ply --quiet && cmp one.ply v3o.ply
+  run 3 "$isohull" extract "${gyroid[@]}" --backend vulkan --out v3.pvtu --stats --quiet >v3.json
+  for k in 0 1 2; do cmp "p3_$k.vtu" "v3_$k.vtu"; done
+  grep -q '"backend":"vulkan"' v3.json || { echo "mpi: --backend vulkan: $(cat v3.json)" >&2; exit 1; }
+  vulkan=", on the CPU and on Vulkan"
+fi
+
 # Failures: one line from rank 0, exit 1, no file. Ranks 1 and 2 are given a file that is not
 # there (mpirun's ':' gives ranks their own command lines); a rectilinear grid is refused.
 rc=0
@@ -145,4 +161,4 @@ run 2 "$isohull" extract f.npy --coords 2=z.txt --iso 20.5 --out bad.ply 2>err |
 rc=0
 run 2 "$isohull" interval --expr x --dims 5,5,5 --range 0:1 2>err || rc=$?
 [ "$rc" != 0 ] && grep -q "isohull runs .extract. only, not 'interval'" err || { echo "mpi: interval: exit $rc, $(cat err)" >&2; exit 1; }
-echo "mpi: P = 1 to 4 ranks write the single process's bytes together (3D, 4D with missing values, 2D, a time slice, .ply .obj .off .vtu .npy .ihmesh; .pvtu pieces), balanced or even slabs; failures stop the job"
+echo "mpi: P = 1 to 4 ranks write the single process's bytes together (3D, 4D with missing values, 2D, a time slice, .ply .obj .off .vtu .npy .ihmesh; .pvtu pieces), balanced or even slabs${vulkan:-}; failures stop the job"

@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <random>
 #include <string>
 
 #include <isohull/cpu/extract.hpp>
+#include <isohull/cpu/slabs.hpp>
 #include <isohull/extractor.hpp>
 #include <isohull/vulkan/extract_vulkan.hpp>
 
@@ -185,6 +187,56 @@ TEST(VulkanExtract, SlabsGiveTheSameOutput) {
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("does not fit in a binding"), std::string::npos) << e.what();
     }
+}
+
+// Slabs of a larger grid (an MPI rank's part, core/slabs.hpp): each slab given a copy of its
+// reach's layers alone, extracted in the engine's own slabs (a few layers a binding, staged),
+// gives the CPU's SlabMesh byte for byte: its owned vertices, its simplices by ids counting
+// from its first vertex, and the positions of the next slab's vertices that they name.
+TEST(VulkanExtract, SlabsOfALargerGridEqualTheCpuSlabs) {
+    static VulkanExtractor slabbed(VulkanOptions{"", true, 4096, true});
+    VulkanExtractor whole_binding(VulkanOptions{"", true});
+    for (const GridShape& s : {shape_of({131, 13}), shape_of({13, 11, 19}), shape_of({7, 6, 5, 14}), shape_of({4, 3, 4, 3, 9})}) {
+        auto v = test::random_values<float>(s, 31 + s.dim);
+        test::punch_nan(v, 3, 37);
+        const int d = s.dim;
+        int64_t layer = 1;
+        for (int a = 0; a + 1 < d; ++a) layer *= s.size[a];
+        for (const int parts : {1, 2, 3, 5, int(s.size[d - 1]) + 2}) {
+            const std::vector<int64_t> b = split_layers(s, parts);
+            ExtractWorkspace ws;
+            for (int k = 0; k < parts; ++k) {
+                const std::string what = std::to_string(d) + "D, slab " + std::to_string(k) + " of " + std::to_string(parts);
+                const int64_t first = b[size_t(k)], end = b[size_t(k) + 1];
+                const SlabReach r = slab_reach(s, first, end);
+                std::vector<float> held(v.begin() + r.first * layer, v.begin() + (r.last + 1) * layer);
+                GridShape held_shape = s;
+                held_shape.size[d - 1] = r.last - r.first + 1;
+                const HeldLayers layers{ScalarField::dense(held_shape, ScalarType::f32, held.data()), r.first};
+                SlabMesh want;
+                ExtractStats want_stats;
+                extract_slab(s, layers, {.isovalue = 0.1}, {}, first, end, want, ws, &want_stats);
+                for (VulkanExtractor* x : {&slabbed, &whole_binding}) {
+                    SlabMesh got;
+                    ExtractStats stats;
+                    ASSERT_NO_THROW(x->extract_slab(s, layers, {.isovalue = 0.1}, first, end, got, &stats)) << what;
+                    ASSERT_TRUE(same_mesh(got.mesh, want.mesh)) << what;
+                    EXPECT_EQ(got.owned_vertices, want.owned_vertices) << what;
+                    ASSERT_EQ(got.shared_positions.size(), want.shared_positions.size()) << what;
+                    EXPECT_EQ(std::memcmp(got.shared_positions.data(), want.shared_positions.data(), want.shared_positions.size() * 4), 0) << what;
+                    EXPECT_EQ(stats.cells, want_stats.cells) << what;
+                    EXPECT_EQ(stats.active_cells, want_stats.active_cells) << what;
+                }
+            }
+        }
+    }
+    // Layers not held, and slabs outside the grid, are refused.
+    const GridShape s = shape_of({5, 4, 9});
+    const std::vector<float> v(static_cast<size_t>(s.num_vertices()), 0.5f);
+    SlabMesh out;
+    EXPECT_THROW(slabbed.extract_slab(s, {ScalarField::dense(shape_of({5, 4, 3}), ScalarType::f32, v.data()), 0}, {.isovalue = 0.1}, 3, 5, out),
+                 std::invalid_argument);
+    EXPECT_THROW(slabbed.extract_slab(s, {ScalarField::dense(s, ScalarType::f32, v.data()), 0}, {.isovalue = 0.1}, 3, 9, out), std::invalid_argument);
 }
 
 // Degenerate grids: no surface, a single cell, an axis of one vertex, all missing.

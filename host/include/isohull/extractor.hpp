@@ -11,6 +11,7 @@
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
 #include <isohull/cpu/extract.hpp>
+#include <isohull/core/slabs.hpp>
 #include <isohull/vulkan/options.hpp>
 
 namespace isohull {
@@ -50,6 +51,12 @@ public:
     // buffers and lazy table entries) are kept for the next call; `out` is reused.
     void extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats = nullptr);
     Mesh extract(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats = nullptr);
+
+    // Cell layers [first_cell, end_cell) of the grid `whole`, from the held layers, as
+    // extract_slab (cpu/slabs.hpp) gives them, on the backend in use: an MPI rank's part of the
+    // mesh (host/mpi/). Uniform increasing axes, one isovalue, table lookup.
+    void extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
+                      SlabMesh& out, ExtractStats* stats = nullptr);
 
     // The GPU pass times of the last extraction on the Vulkan backend; empty on the CPU.
     std::optional<VulkanPassTimes> last_pass_times() const;

@@ -1,15 +1,5 @@
-// Extraction in slabs of the last (slowest) axis, each extracted on its own (a rank of an MPI
-// job: host/mpi/), whose meshes joined in slab order are extract_cpu's mesh of the whole grid,
-// byte for byte: the seams are right by construction, with no merging of vertices after.
-//
-// Slab k holds the cells of layers [first_cell, end_cell) of the last axis, and owns the mesh
-// vertices whose grid edges start in vertex layers [first_cell, end_cell) (the last slab: up
-// to the top layer). It reads vertex layers first_cell - 1 to end_cell + 1 where the grid has
-// them, one more on each side than its cells: with missing values an edge is a mesh vertex only
-// if a complete cell holds it, and the edges on a slab's first and last layers lie in the cells
-// of both neighbours. The whole mesh numbers vertices by grid edge and simplices by cell, so a
-// slab's owned vertices and its simplices are runs of the whole mesh's, and the vertices its
-// top cells share with the next slab are that slab's first ones.
+// Slabs (core/slabs.hpp) on the CPU: each extracted by extract_cpu over the layers it reads,
+// and their active cells counted layer by layer for balancing.
 #pragma once
 
 #include <cstdint>
@@ -17,32 +7,10 @@
 
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
+#include <isohull/core/slabs.hpp>
 #include <isohull/cpu/extract.hpp>
 
 namespace isohull {
-
-// `parts` slabs of as even a number of cell layers as can be (parts - 1 boundaries and the two
-// ends: cell layers [b[k], b[k + 1])). A slab of no cells where there are fewer layers than
-// parts. Throws std::invalid_argument for parts < 1 or a grid of no cells.
-std::vector<int64_t> split_layers(const GridShape& grid, int parts);
-
-// The vertex layers a slab reads: [first, last] (inclusive).
-struct SlabReach {
-    int64_t first = 0, last = 0;
-};
-SlabReach slab_reach(const GridShape& grid, int64_t first_cell, int64_t end_cell);
-
-// Vertex layers [first, first + n) of a larger grid in memory: `samples`' data, type and
-// strides (its shape's last size is n; the rest of its shape is not read). A rank of an MPI
-// job holds its slab's reach alone (ReadOptions::layers).
-struct HeldLayers {
-    ScalarField samples;
-    int64_t first = 0;
-    int64_t count() const { return samples.shape.size[samples.shape.dim - 1]; }
-};
-// Layers [first, last] of the grid `whole`, from the held ones (which must contain them): a
-// view, no copy. std::invalid_argument where they are not held.
-ScalarField layer_field(const GridShape& whole, const HeldLayers& held, int64_t first, int64_t last);
 
 // The active cells (a negative and a positive corner, no missing one: ExtractStats'
 // active_cells) of each cell layer in [first_cell, end_cell), from the held layers (which must
@@ -50,36 +18,11 @@ ScalarField layer_field(const GridShape& whole, const HeldLayers& held, int64_t 
 std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLayers& held, double isovalue, int64_t first_cell, int64_t end_cell,
                                             int threads = 1);
 
-// What an active cell costs to extract in units of a cell's share of the pass over all cells:
-// on one thread a 256^3 gyroid's 1.6 M active cells took about 70 ns each, a cell of rows with
-// no crossing 0.7 ns.
-inline constexpr int64_t kActiveCellCost = 100;
-
-// `parts` slabs as split_layers gives them, but of even cost rather than of even layers: a
-// layer costs cells_per_layer plus kActiveCellCost for each of its active cells (`active`, one
-// count a cell layer of the whole grid).
-std::vector<int64_t> balanced_layers(const std::vector<int64_t>& active, int64_t cells_per_layer, int parts);
-
-struct SlabMesh {
-    // The owned vertices (positions, edge_of_vertex: the whole grid's) and the slab's simplices,
-    // whose vertex ids count from the slab's first owned vertex: ids from owned_vertices on are
-    // the next slab's first vertices.
-    Mesh mesh;
-    uint64_t owned_vertices = 0;
-    // The positions of the next slab's first vertices that the slab's simplices name (ids from
-    // owned_vertices on): what a piece of its own (.pvtu) holds besides the owned vertices.
-    std::vector<float> shared_positions;
-};
-
 // Slab [first_cell, end_cell) of the mesh of the grid `whole`, reading only slab_reach's layers
 // of the held ones. The options as extract_cpu's, with CpuOptions::first_layer set here:
 // uniform increasing axes, one isovalue, table lookup (std::invalid_argument else). `stats`:
 // the slab's cells and active cells (summed over the slabs: the whole grid's).
 void extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, const CpuOptions& cpu, int64_t first_cell,
                   int64_t end_cell, SlabMesh& out, ExtractWorkspace& ws, ExtractStats* stats = nullptr);
-
-// Appends the next slab's mesh to the whole mesh joined so far (its ids offset by the vertices
-// before it).
-void append_slab(Mesh& whole, const SlabMesh& slab);
 
 }  // namespace isohull

@@ -1,20 +1,21 @@
 // Extraction across the ranks of an MPI job (optional: built where MPI is, Debian's
-// libopenmpi-dev): each rank extracts one slab of the last axis (cpu/slabs.hpp), and the ranks
-// write the output file together with MPI-IO, each its part's bytes at their place
-// (io/mesh_parts.hpp), or rank 0 gathers the whole mesh: extract_cpu's bytes for any number of
-// ranks, since the slabs' vertices and simplices are runs of the whole mesh's and their seams
-// are right by construction.
+// libopenmpi-dev): each rank extracts one slab of the last axis (core/slabs.hpp), on the CPU or
+// its Vulkan device, and the ranks write the output file together with MPI-IO, each its part's
+// bytes at their place (io/mesh_parts.hpp), or rank 0 gathers the whole mesh: extract_cpu's
+// bytes for any number of ranks, since the slabs' vertices and simplices are runs of the whole
+// mesh's and their seams are right by construction.
 #pragma once
 
 #include <exception>
+#include <functional>
 #include <vector>
 
 #include <mpi.h>
 
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
+#include <isohull/core/slabs.hpp>
 #include <isohull/cpu/extract.hpp>
-#include <isohull/cpu/slabs.hpp>
 #include <isohull/io/mesh_parts.hpp>
 
 namespace isohull::mpi {
@@ -69,12 +70,20 @@ SlabReach reach_of_rank(const GridShape& whole, const std::vector<int64_t>& slab
 // and the counts are summed over the ranks. The same boundaries on every rank.
 std::vector<int64_t> balanced_slabs(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, double isovalue, int threads = 1);
 
+// How a rank extracts cell layers [first_cell, end_cell) of the grid into `out` with their
+// stats, as cpu/slabs.hpp's extract_slab does: on the CPU, or on the rank's device
+// (Extractor::extract_slab, VulkanExtractor::extract_slab), the same bytes.
+using SlabExtraction = std::function<void(int64_t first_cell, int64_t end_cell, SlabMesh& out, ExtractStats& stats)>;
+
 // Collective: each rank extracts its slab of `slabs` (as reach_of_rank's) of the grid `whole`
-// from the layers it holds (at least reach_of_rank's) and learns where its part lies in the
-// whole mesh (an exclusive scan of the ranks' counts). `stats`, where given (on every rank or
-// on none: it adds a collective): the whole grid's, on every rank. `times`: this rank's extract
-// seconds (its slab alone) and scan seconds (with the wait for the slowest slab). The options
-// as extract_slab's. Errors as agree's.
+// with `slab` (from the layers it holds: at least reach_of_rank's) and learns where its part
+// lies in the whole mesh (an exclusive scan of the ranks' counts). `stats`, where given (on
+// every rank or on none: it adds a collective): the whole grid's, on every rank. `times`: this
+// rank's extract seconds (its slab alone) and scan seconds (with the wait for the slowest
+// slab). Errors as agree's.
+void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, const SlabExtraction& slab, RankMesh& out,
+             ExtractStats* stats = nullptr, RankTimes* times = nullptr);
+// The same on the CPU: extract_slab from the held layers with these options.
 void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, const HeldLayers& held, const ExtractOptions& options,
              const CpuOptions& cpu, RankMesh& out, ExtractStats* stats = nullptr, RankTimes* times = nullptr);
 

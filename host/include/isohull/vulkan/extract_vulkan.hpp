@@ -9,6 +9,7 @@
 
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
+#include <isohull/core/slabs.hpp>
 #include <isohull/vulkan/options.hpp>
 
 namespace isohull {
@@ -36,6 +37,14 @@ public:
     // validation layer reported anything.
     void extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats = nullptr,
                  VulkanPassTimes* times = nullptr);
+
+    // extract_slab (cpu/slabs.hpp) on this device, the same SlabMesh byte for byte: cell layers
+    // [first_cell, end_cell) of the grid `whole` from the held layers (slab_reach's at least),
+    // in as many of the engine's slabs as its bindings take, retried smaller when the device
+    // runs out of memory. Vertex ids count from the slab's first owned vertex (so a slab of a
+    // grid past 2^32 vertices may be extracted here, each slab's mesh within 32-bit ids).
+    void extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
+                      SlabMesh& out, ExtractStats* stats = nullptr);
 
 private:
     struct Impl;
