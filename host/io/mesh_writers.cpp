@@ -110,9 +110,34 @@ char* put_point(char* p, const float* x, int dim, int n) {
     return p;
 }
 
+// A run of a part's records (vertices or simplices): where it starts among them, its length,
+// and its first record's index in the whole mesh's array.
+struct Run {
+    size_t local = 0, count = 0;
+    uint64_t first = 0;
+};
+std::vector<Run> runs_of(const std::vector<MeshRun>& runs, size_t n, uint64_t first) {
+    if (runs.empty()) return {{0, n, first}};
+    std::vector<Run> out;
+    size_t at = 0;
+    for (const MeshRun& r : runs) out.push_back({at, r.count, r.first}), at += r.count;
+    return out;
+}
+
+// The part's bytes of an array of `record`-byte records, a run at a time (each at its place).
+void own_runs(MeshSink& out, const std::vector<Run>& runs, const void* data, size_t record) {
+    for (const Run& r : runs) out.own(static_cast<const char*>(data) + r.local * record, r.count * record);
+}
+// The same for records made by format(p, begin, end) (the part's own record indices).
+template <class Format>
+void own_record_runs(MeshSink& out, const std::vector<Run>& runs, size_t max_bytes, const Format& format) {
+    for (const Run& r : runs)
+        out.own_records(r.count, max_bytes, [&format, local = r.local](char* p, size_t begin, size_t end) { return format(p, local + begin, local + end); });
+}
+
 // What the writers read of a mesh: a surface (Mesh, dim vertices a simplex) or a
 // full-dimensional one (SolidMesh, dim + 1, with its band labels); the part's own vertices and
-// simplices (nv, ns) and where they lie in the whole mesh.
+// simplices (nv, ns), where they lie in the whole mesh, and their runs.
 struct MeshView {
     int dim = 0, corners = 0;  // coordinates per vertex, vertices per simplex
     const float* positions = nullptr;
@@ -120,12 +145,15 @@ struct MeshView {
     size_t nv = 0, ns = 0;
     const int32_t* band = nullptr;  // one per simplex, or none
     MeshPart part;
+    std::vector<Run> vruns, sruns;
 
     MeshView(const Mesh& m, const MeshPart& p)
-        : dim(m.dim), corners(m.dim), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()), part(p) {}
+        : dim(m.dim), corners(m.dim), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()), part(p),
+          vruns(runs_of(p.vertex_runs, nv, p.first_vertex)), sruns(runs_of(p.simplex_runs, ns, p.first_simplex)) {}
     MeshView(const SolidMesh& m, const MeshPart& p)
         : dim(m.dim), corners(m.dim + 1), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()),
-          band(m.band.empty() ? nullptr : m.band.data()), part(p) {}
+          band(m.band.empty() ? nullptr : m.band.data()), part(p), vruns(runs_of(p.vertex_runs, nv, p.first_vertex)),
+          sruns(runs_of(p.simplex_runs, ns, p.first_simplex)) {}
 };
 
 void write_ply(MeshSink& out, const MeshView& m, std::span<const float> normals) {
@@ -137,9 +165,9 @@ void write_ply(MeshSink& out, const MeshView& m, std::span<const float> normals)
     out.common(header.str());
     const float* positions = m.positions;
     if (normals.empty()) {
-        out.own(positions, m.nv * 3 * sizeof(float));
+        own_runs(out, m.vruns, positions, 3 * sizeof(float));
     } else {
-        out.own_records(m.nv, 24, [&](char* p, size_t begin, size_t end) {
+        own_record_runs(out, m.vruns, 24, [&](char* p, size_t begin, size_t end) {
             for (size_t v = begin; v < end; ++v, p += 24) {
                 std::memcpy(p, &positions[v * 3], 12);
                 std::memcpy(p + 12, &normals[v * 3], 12);
@@ -148,7 +176,7 @@ void write_ply(MeshSink& out, const MeshView& m, std::span<const float> normals)
         });
     }
     const uint64_t* simplices = m.simplices;
-    out.own_records(m.ns, 13, [simplices](char* p, size_t begin, size_t end) {
+    own_record_runs(out, m.sruns, 13, [simplices](char* p, size_t begin, size_t end) {
         for (size_t s = begin; s < end; ++s, p += 13) {
             p[0] = 3;
             for (int j = 0; j < 3; ++j) {
@@ -164,7 +192,7 @@ void write_obj(MeshSink& out, const MeshView& m, std::span<const float> normals)
     out.common("# isohull\n");
     const float* positions = m.positions;
     const int dim = m.dim;
-    out.own_records(m.nv, 3 + point_chars(3), each([positions, dim](char* p, size_t v) {
+    own_record_runs(out, m.vruns, 3 + point_chars(3), each([positions, dim](char* p, size_t v) {
                         p[0] = 'v', p[1] = ' ';
                         p = put_point(p + 2, positions + v * dim, dim, 3);
                         *p = '\n';
@@ -185,7 +213,7 @@ void write_obj(MeshSink& out, const MeshView& m, std::span<const float> normals)
     // With the normals' indices or without, chosen once: the branch a number cost more than it
     // looks, as it doubled the loop's code.
     auto faces = [&](auto normal_indices) {
-        out.own_records(m.ns, face_chars, each([kind, simplices, dim](char* p, size_t s) {
+        own_record_runs(out, m.sruns, face_chars, each([kind, simplices, dim](char* p, size_t s) {
                             *p++ = kind;
                             for (int j = 0; j < dim; ++j) {
                                 const uint64_t i = simplices[s * dim + j] + 1;
@@ -212,7 +240,7 @@ void write_off(MeshSink& out, const MeshView& m) {
     const float* positions = m.positions;
     const uint64_t* simplices = m.simplices;
     const int dim = m.dim, corners = m.corners;
-    out.own_records(m.nv, point_chars(dim), each([positions, dim](char* p, size_t v) {
+    own_record_runs(out, m.vruns, point_chars(dim), each([positions, dim](char* p, size_t v) {
                         p = put_point(p, positions + v * dim, dim, dim);
                         *p = '\n';
                         return p + 1;
@@ -223,7 +251,7 @@ void write_off(MeshSink& out, const MeshView& m) {
         size_t chars;
     } count;
     count.chars = static_cast<size_t>(put_uint(count.text, static_cast<uint64_t>(corners)) - count.text);
-    out.own_records(m.ns, 3 + index_chars(corners), each([simplices, corners, count](char* p, size_t s) {
+    own_record_runs(out, m.sruns, 3 + index_chars(corners), each([simplices, corners, count](char* p, size_t s) {
                         std::memcpy(p, count.text, io_detail::kMaxUintChars);  // a fixed size: no call (the record has room)
                         p += count.chars;
                         for (int j = 0; j < corners; ++j) *p++ = ' ', p = put_uint(p, simplices[s * corners + j]);
@@ -281,25 +309,25 @@ void write_vtu(MeshSink& out, const MeshView& m) {
     // VTK cells by vertex count: vertex, line, triangle, tetrahedron; larger simplices as
     // poly-vertex cells (VTK has no 4-simplex).
     const char cell_type = m.corners == 1 ? 1 : m.corners == 2 ? 3 : m.corners == 3 ? 5 : m.corners == 4 ? 10 : 2;
-    const size_t nv = m.nv, ns = m.ns, d = static_cast<size_t>(m.dim), c = static_cast<size_t>(m.corners);
-    const uint64_t all_nv = m.part.vertices, all_ns = m.part.simplices, first_simplex = m.part.first_simplex;
+    const size_t d = static_cast<size_t>(m.dim), c = static_cast<size_t>(m.corners);
+    const uint64_t all_nv = m.part.vertices, all_ns = m.part.simplices;
     const float* positions = m.positions;
     std::vector<VtuArray> arrays;
     for (size_t j = 3; j < d; ++j) {
-        arrays.push_back({"type=\"Float32\" Name=\"coordinate" + std::to_string(j) + "\"", all_nv * 4, [=](MeshSink& o) {
-                              o.own_records(nv, 4, [=](char* p, size_t begin, size_t end) {
+        arrays.push_back({"type=\"Float32\" Name=\"coordinate" + std::to_string(j) + "\"", all_nv * 4, [&m, positions, d, j](MeshSink& o) {
+                              own_record_runs(o, m.vruns, 4, [=](char* p, size_t begin, size_t end) {
                                   for (size_t v = begin; v < end; ++v, p += 4) std::memcpy(p, &positions[v * d + j], 4);
                                   return p;
                               });
                           }});
     }
-    if (m.band) arrays.push_back({"type=\"Int32\" Name=\"band\"", all_ns * 4, [&](MeshSink& o) { o.own(m.band, ns * 4); }});
-    arrays.push_back({"type=\"Float32\" NumberOfComponents=\"3\"", all_nv * 12, [=](MeshSink& o) {
+    if (m.band) arrays.push_back({"type=\"Int32\" Name=\"band\"", all_ns * 4, [&](MeshSink& o) { own_runs(o, m.sruns, m.band, 4); }});
+    arrays.push_back({"type=\"Float32\" NumberOfComponents=\"3\"", all_nv * 12, [&m, positions, d](MeshSink& o) {
                           if (d == 3) {
-                              o.own(positions, nv * 12);
+                              own_runs(o, m.vruns, positions, 12);
                               return;
                           }
-                          o.own_records(nv, 12, [=](char* p, size_t begin, size_t end) {
+                          own_record_runs(o, m.vruns, 12, [=](char* p, size_t begin, size_t end) {
                               for (size_t v = begin; v < end; ++v, p += 12) {
                                   const float xyz[3] = {positions[v * d], d > 1 ? positions[v * d + 1] : 0.0f, d > 2 ? positions[v * d + 2] : 0.0f};
                                   std::memcpy(p, xyz, 12);
@@ -308,18 +336,19 @@ void write_vtu(MeshSink& out, const MeshView& m) {
                           });
                       }});
     // Indices below 2^63: the same bytes as Int64.
-    arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", all_ns * c * 8, [&](MeshSink& o) { o.own(m.simplices, ns * c * 8); }});
-    arrays.push_back({"type=\"Int64\" Name=\"offsets\"", all_ns * 8, [=](MeshSink& o) {
-                          o.own_records(ns, 8, [=](char* p, size_t begin, size_t end) {
-                              for (size_t s = begin; s < end; ++s, p += 8) {
-                                  const auto offset = static_cast<int64_t>((first_simplex + s + 1) * c);
-                                  std::memcpy(p, &offset, 8);
-                              }
-                              return p;
-                          });
+    arrays.push_back({"type=\"Int64\" Name=\"connectivity\"", all_ns * c * 8, [&](MeshSink& o) { own_runs(o, m.sruns, m.simplices, c * 8); }});
+    arrays.push_back({"type=\"Int64\" Name=\"offsets\"", all_ns * 8, [&m, c](MeshSink& o) {
+                          for (const Run& r : m.sruns)  // each cell's end in the whole connectivity array
+                              o.own_records(r.count, 8, [c, first = r.first](char* p, size_t begin, size_t end) {
+                                  for (size_t s = begin; s < end; ++s, p += 8) {
+                                      const auto offset = static_cast<int64_t>((first + s + 1) * c);
+                                      std::memcpy(p, &offset, 8);
+                                  }
+                                  return p;
+                              });
                       }});
-    arrays.push_back({"type=\"UInt8\" Name=\"types\"", all_ns, [=](MeshSink& o) {
-                          o.own_records(ns, 1, [=](char* p, size_t begin, size_t end) { return static_cast<char*>(std::memset(p, cell_type, end - begin)) + (end - begin); });
+    arrays.push_back({"type=\"UInt8\" Name=\"types\"", all_ns, [&m, cell_type](MeshSink& o) {
+                          own_record_runs(o, m.sruns, 1, [=](char* p, size_t begin, size_t end) { return static_cast<char*>(std::memset(p, cell_type, end - begin)) + (end - begin); });
                       }});
     out.common(vtu_xml(m, arrays));
     for (const VtuArray& a : arrays) {
@@ -329,8 +358,9 @@ void write_vtu(MeshSink& out, const MeshView& m) {
     out.common("\n</AppendedData>\n</VTKFile>\n");
 }
 
-// An .npy array of `rows` rows of `cols` (cols 0: one-dimensional), the part's `bytes` of them.
-void write_npy(MeshSink& out, const char* descr, uint64_t rows, int cols, const void* data, size_t bytes) {
+// An .npy array of `rows` rows of `cols` (cols 0: one-dimensional), the part's runs of them
+// (`record` bytes a row) from `data`.
+void write_npy(MeshSink& out, const char* descr, uint64_t rows, int cols, const std::vector<Run>& runs, const void* data, size_t record) {
     const std::string shape = cols ? std::to_string(rows) + ", " + std::to_string(cols) : std::to_string(rows) + ",";
     std::string header = "{'descr': '" + std::string(descr) + "', 'fortran_order': False, 'shape': (" + shape + "), }";
     const size_t total = 10 + header.size() + 1;
@@ -340,7 +370,7 @@ void write_npy(MeshSink& out, const char* descr, uint64_t rows, int cols, const 
     std::string start("\x93NUMPY\x01\x00", 8);
     start.append(reinterpret_cast<const char*>(&len), 2);
     out.common(start + header);
-    out.own(data, bytes);
+    own_runs(out, runs, data, record);
 }
 
 // A thread for every 64 Ki vertices and simplices at most: a small file is written before
@@ -361,8 +391,19 @@ void write_in_order(const std::vector<MeshFile>& files, int threads) {
     write_files_atomically(streams);
 }
 
+// Runs within the whole array, `n` records in all.
+bool runs_fit(const std::vector<MeshRun>& runs, uint64_t first, size_t n, uint64_t whole) {
+    if (runs.empty()) return first + n <= whole;
+    uint64_t sum = 0;
+    for (const MeshRun& r : runs) {
+        if (r.first + r.count > whole) return false;
+        sum += r.count;
+    }
+    return sum == n;
+}
+
 void check_part(const MeshPart& part, size_t nv, size_t ns) {
-    if (part.first_vertex + nv > part.vertices || part.first_simplex + ns > part.simplices)
+    if (!runs_fit(part.vertex_runs, part.first_vertex, nv, part.vertices) || !runs_fit(part.simplex_runs, part.first_simplex, ns, part.simplices))
         throw std::invalid_argument("a mesh part past the whole mesh's " + std::to_string(part.vertices) + " vertices and " + std::to_string(part.simplices) +
                                     " simplices");
 }
@@ -430,8 +471,8 @@ std::vector<MeshFile> mesh_files(const std::string& path, const Mesh& m, const M
     }
     if (ext == ".npy") {
         const auto names = mesh_output_files(path);
-        return {{names[0], [view](MeshSink& out) { write_npy(out, "<f4", view.part.vertices, view.dim, view.positions, view.nv * view.dim * sizeof(float)); }},
-                {names[1], [view](MeshSink& out) { write_npy(out, "<u8", view.part.simplices, view.dim, view.simplices, view.ns * view.dim * sizeof(uint64_t)); }}};
+        return {{names[0], [view](MeshSink& out) { write_npy(out, "<f4", view.part.vertices, view.dim, view.vruns, view.positions, view.dim * sizeof(float)); }},
+                {names[1], [view](MeshSink& out) { write_npy(out, "<u8", view.part.simplices, view.dim, view.sruns, view.simplices, view.dim * sizeof(uint64_t)); }}};
     }
     throw std::runtime_error(path + ": unknown output format '" + ext + "' (.ply, .obj, .off, .vtu, .pvtu, .npy)");
 }
@@ -466,16 +507,16 @@ std::vector<MeshFile> solid_mesh_files(const std::string& path, const SolidMesh&
     if (ext == ".off") return {{path, [view](MeshSink& out) { write_off(out, view); }}};
     if (ext == ".vtu") return {{path, [view](MeshSink& out) { write_vtu(out, view); }}};
     const auto names = solid_mesh_output_files(path);
-    return {{names[0], [view](MeshSink& out) { write_npy(out, "<f4", view.part.vertices, view.dim, view.positions, view.nv * view.dim * sizeof(float)); }},
-            {names[1], [view](MeshSink& out) { write_npy(out, "<u8", view.part.simplices, view.corners, view.simplices, view.ns * view.corners * sizeof(uint64_t)); }},
+    return {{names[0], [view](MeshSink& out) { write_npy(out, "<f4", view.part.vertices, view.dim, view.vruns, view.positions, view.dim * sizeof(float)); }},
+            {names[1], [view](MeshSink& out) { write_npy(out, "<u8", view.part.simplices, view.corners, view.sruns, view.simplices, view.corners * sizeof(uint64_t)); }},
             // Without bands, every simplex in band 0: the three files always go together.
             {names[2], [view](MeshSink& out) {
                  if (view.band) {
-                     write_npy(out, "<i4", view.part.simplices, 0, view.band, view.ns * sizeof(int32_t));
+                     write_npy(out, "<i4", view.part.simplices, 0, view.sruns, view.band, sizeof(int32_t));
                      return;
                  }
                  const std::vector<int32_t> zeros(view.ns, 0);
-                 write_npy(out, "<i4", view.part.simplices, 0, zeros.data(), zeros.size() * sizeof(int32_t));
+                 write_npy(out, "<i4", view.part.simplices, 0, view.sruns, zeros.data(), sizeof(int32_t));
              }}};
 }
 

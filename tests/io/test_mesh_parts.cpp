@@ -80,9 +80,15 @@ protected:
             parts.push_back(part_of(m, cuts[k].first, cuts[k + 1].first, cuts[k].second, cuts[k + 1].second));
             parts_files.push_back(files_of(out, parts.back(), MeshPart{cuts[k].first, cuts[k].second, nv, ns}));
         }
+        expect_parts_join(parts_files);
+    }
+
+    // The parts' files written each to its sink and joined: each common segment once (the same
+    // on every part), each own segment of every part in part order.
+    static void expect_parts_join(const std::vector<std::vector<MeshFile>>& parts_files) {
         for (size_t f = 0; f < parts_files[0].size(); ++f) {
-            std::vector<RecordingSink> sinks(parts.size());
-            for (size_t k = 0; k < parts.size(); ++k) parts_files[k][f].write(sinks[k]);
+            std::vector<RecordingSink> sinks(parts_files.size());
+            for (size_t k = 0; k < parts_files.size(); ++k) parts_files[k][f].write(sinks[k]);
             std::string joined;
             for (size_t i = 0; i < sinks[0].segments.size(); ++i) {
                 for (const RecordingSink& s : sinks) ASSERT_EQ(s.segments.size(), sinks[0].segments.size());
@@ -126,6 +132,50 @@ TEST_F(MeshParts, SolidMeshesTooWithTheirBands) {
     for (const std::string ext : {".vtu", ".npy"})
         expect_joined("s" + ext, m, [](const std::string& p, const SolidMesh& part, const MeshPart& at) { return solid_mesh_files(p, part, at); },
                       [&](const std::string& p) { write_solid_mesh(p, m); });
+}
+
+// Parts of several runs each (an interval volume's part across ranks: a run a level, a run a
+// band): the arrays cut into blocks, each block into one piece a part (some empty), a part's
+// runs its pieces in block order.
+TEST_F(MeshParts, PartsOfSeveralRunsJoinToo) {
+    SolidMesh m;
+    m.dim = 3;
+    for (int i = 0; i < 50; ++i) m.positions.insert(m.positions.end(), {0.1f * i, 0.2f * (i % 7), -0.3f * (i % 5)});
+    for (uint64_t s = 0; s < 37; ++s) {
+        m.simplices.insert(m.simplices.end(), {s, s + 1, s + 5, s + 13});
+        m.band.push_back(static_cast<int32_t>(s / 13));
+    }
+    // Block boundaries, then each block's cuts between 3 parts: [block start, cut1, cut2, block end).
+    const std::vector<std::vector<size_t>> vcuts = {{0, 4, 4, 11}, {11, 20, 31, 31}, {31, 33, 44, 50}};
+    const std::vector<std::vector<size_t>> scuts = {{0, 0, 6, 13}, {13, 14, 20, 26}, {26, 30, 30, 37}};
+    for (const std::string ext : {".vtu", ".npy"}) {
+        const std::string out = path("runs" + ext);
+        write_solid_mesh(out, m);
+        std::vector<SolidMesh> parts(3);
+        std::vector<MeshPart> at(3, MeshPart{.vertices = m.num_vertices(), .simplices = m.num_simplices()});
+        for (size_t k = 0; k < 3; ++k) {
+            parts[k].dim = 3;
+            for (const auto& c : vcuts) {
+                parts[k].positions.insert(parts[k].positions.end(), m.positions.begin() + static_cast<ptrdiff_t>(c[k] * 3),
+                                          m.positions.begin() + static_cast<ptrdiff_t>(c[k + 1] * 3));
+                at[k].vertex_runs.push_back({c[k], c[k + 1] - c[k]});
+            }
+            for (const auto& c : scuts) {
+                parts[k].simplices.insert(parts[k].simplices.end(), m.simplices.begin() + static_cast<ptrdiff_t>(c[k] * 4),
+                                          m.simplices.begin() + static_cast<ptrdiff_t>(c[k + 1] * 4));
+                parts[k].band.insert(parts[k].band.end(), m.band.begin() + static_cast<ptrdiff_t>(c[k]), m.band.begin() + static_cast<ptrdiff_t>(c[k + 1]));
+                at[k].simplex_runs.push_back({c[k], c[k + 1] - c[k]});
+            }
+        }
+        std::vector<std::vector<MeshFile>> files;
+        for (size_t k = 0; k < 3; ++k) files.push_back(solid_mesh_files(out, parts[k], at[k]));
+        SCOPED_TRACE(ext);
+        expect_parts_join(files);
+    }
+    // Runs that do not add up to the part, or pass the whole, are refused.
+    SolidMesh one = m;
+    EXPECT_THROW(solid_mesh_files(path("x.vtu"), one, {.vertices = 50, .simplices = 37, .vertex_runs = {{0, 49}}}), std::invalid_argument);
+    EXPECT_THROW(solid_mesh_files(path("x.vtu"), one, {.vertices = 50, .simplices = 37, .simplex_runs = {{1, 37}}}), std::invalid_argument);
 }
 
 TEST_F(MeshParts, APvtuIsAnIndexOfVtuPieces) {

@@ -21,11 +21,19 @@
 
 namespace isohull {
 
+// A run of a whole mesh's array: its first index and its length.
+struct MeshRun {
+    uint64_t first = 0, count = 0;
+};
 // Where a part lies in the whole mesh: its first vertex and first simplex, and the whole
-// mesh's counts.
+// mesh's counts. A part may instead be several runs of each array (an interval volume's part
+// across ranks: a run a level and a band), its vertices and simplices those runs one after the
+// other; every part then has as many runs, and run k of every part comes before run k + 1 of
+// any (a sink writes each run as its own array: MeshSink::own).
 struct MeshPart {
     uint64_t first_vertex = 0, first_simplex = 0;
     uint64_t vertices = 0, simplices = 0;
+    std::vector<MeshRun> vertex_runs, simplex_runs;  // empty: one run from first_vertex / first_simplex
 };
 // The part that is the whole mesh.
 template <class M>
