@@ -64,7 +64,7 @@ if(ISOHULL_BUILD_MPI)
   endif()
 endif()
 
-isohull_library(interval interval/interval_volume.cpp interval/solid_slice.cpp)
+isohull_library(interval interval/interval_volume.cpp interval/interval_slab.cpp interval/solid_slice.cpp)
 target_link_libraries(isohull_interval PUBLIC isohull_extractor)
 
 find_package(ZLIB GLOBAL)

@@ -73,7 +73,8 @@ void place(const ScalarField& f, const AxisFloats& axes, float iso, Mesh& mesh, 
 // edge (ExtractOptions::layer_levels). The row along axis 0 is decoded once for its run of vertices
 // (they come in edge order), so that a vertex costs one division.
 template <class T>
-void place_on_layers(const ScalarField& f, const AxisFloats& axes, std::span<const double> levels, Mesh& mesh, int64_t begin, int64_t end) {
+void place_on_layers(const ScalarField& f, const AxisFloats& axes, std::span<const double> levels, const std::array<int64_t, kMaxGridDim>& offset, Mesh& mesh,
+                     int64_t begin, int64_t end) {
     const int d = f.shape.dim, last = d - 1;
     const auto D = static_cast<uint64_t>(d), n0 = static_cast<uint64_t>(f.shape.size[0]);
     std::array<const std::vector<float>*, kMaxGridDim> coords{};
@@ -123,18 +124,19 @@ void place_on_layers(const ScalarField& f, const AxisFloats& axes, std::span<con
                 const float lo = (*c)[static_cast<size_t>(index[a])];
                 pos[a] = a == axis ? lo + ((*c)[static_cast<size_t>(index[a] + 1)] - lo) * t : lo;
             } else {
-                pos[a] = origin[a] + spacing[a] * (static_cast<float>(index[a]) + on);
+                pos[a] = origin[a] + spacing[a] * (static_cast<float>(index[a] + offset[a]) + on);
             }
         }
     }
 }
 
-void place_layered(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, PiecePool& pool) {
+void place_layered(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, PiecePool& pool,
+                   const std::array<int64_t, kMaxGridDim>& offset = {}) {
     const AxisFloats axes(field.shape);
     mesh.positions.resize(mesh.edge_of_vertex.size() * static_cast<size_t>(field.shape.dim));
     visit_scalar_type(field.type, [&]<class T>() {
         pool.run(static_cast<int64_t>(mesh.edge_of_vertex.size()),
-                 [&](int64_t begin, int64_t end, bool) { place_on_layers<T>(field, axes, layer_levels, mesh, begin, end); });
+                 [&](int64_t begin, int64_t end, bool) { place_on_layers<T>(field, axes, layer_levels, offset, mesh, begin, end); });
     });
 }
 
@@ -143,6 +145,15 @@ void place_layered(const ScalarField& field, std::span<const double> layer_level
 void place_layered_vertices(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, int threads) {
     PiecePool pool(threads);
     place_layered(field, layer_levels, mesh, pool);
+}
+
+void place_layered_vertices(const ScalarField& field, std::span<const double> layer_levels, const std::array<int64_t, kMaxGridDim>& index_offset,
+                            Mesh& mesh, int threads) {
+    for (int a = 0; a < field.shape.dim; ++a)
+        if (index_offset[a] != 0 && !field.shape.coordinates[a].empty())
+            throw std::invalid_argument("place_layered_vertices: an index offset on axis " + std::to_string(a) + ", which has coordinates of its own");
+    PiecePool pool(threads);
+    place_layered(field, layer_levels, mesh, pool, index_offset);
 }
 
 void check_layer_levels(const GridShape& shape, const ExtractOptions& options) {

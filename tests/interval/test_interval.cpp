@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <isohull/cpu/extract.hpp>
@@ -408,6 +410,82 @@ TEST(IntervalVolume, VulkanBackendSameBytes) {
     EXPECT_EQ(got.edge_of_vertex, want.edge_of_vertex);
     ASSERT_EQ(got.positions.size(), want.positions.size());
     EXPECT_EQ(std::memcmp(got.positions.data(), want.positions.data(), want.positions.size() * sizeof(float)), 0);
+}
+
+// Slabs of f's last axis (an MPI rank's part), each from a copy of its reach alone, on the CPU
+// and on Vulkan, numbered in the whole mesh and joined level by level and band by band:
+// interval_volume's mesh, byte for byte, with its stats; in 2D to 4D, with missing data, three
+// levels, both hull sides, more slabs than layers.
+TEST(IntervalVolume, SlabsJoinToTheWholeVolume) {
+    std::vector<Extractor> backends;
+    backends.emplace_back(ExtractorOptions{.backend = Backend::cpu});
+    try {
+        if (vulkan_backend_built()) backends.emplace_back(ExtractorOptions{.backend = Backend::vulkan});
+    } catch (const std::runtime_error&) {
+    }
+    const std::vector<double> levels{-0.3, 0.05, 0.4};
+    for (const GridShape& s : {shape_of({17, 13}), shape_of({9, 8, 11}, Placement::skewed), shape_of({5, 6, 4, 7})}) {
+        auto v = random_values<float>(s, 40 + s.dim);
+        punch_nan(v, 2, 31);
+        const ScalarField f = ScalarField::dense(s, ScalarType::f32, v.data());
+        const int d = s.dim;
+        int64_t layer = 1;
+        for (int a = 0; a + 1 < d; ++a) layer *= s.size[a];
+        for (const bool below : {false, true}) {
+            ExtractStats want_stats;
+            Extractor cpu({.backend = Backend::cpu});
+            const SolidMesh want = interval_volume(cpu, f, levels, {.hull_below = below}, &want_stats);
+            ASSERT_GT(want.num_simplices(), 0u);
+            for (Extractor& x : backends)
+                for (const int parts : {1, 2, 3, int(s.size[d - 1]) + 1}) {
+                    SCOPED_TRACE(std::to_string(d) + "D, " + std::to_string(parts) + " slabs on " + std::string(backend_name(x.backend())) + (below ? ", below" : ""));
+                    const std::vector<int64_t> b = split_layers(s, parts);
+                    std::vector<IntervalSlab> slabs(static_cast<size_t>(parts));
+                    std::vector<std::vector<uint64_t>> level_counts, band_counts;
+                    ExtractStats sum;
+                    for (int k = 0; k < parts; ++k) {
+                        const SlabReach r = slab_reach(s, b[size_t(k)], b[size_t(k) + 1]);
+                        std::vector<float> held(v.begin() + r.first * layer, v.begin() + (r.last + 1) * layer);
+                        GridShape held_shape = s;
+                        held_shape.size[d - 1] = r.last - r.first + 1;
+                        ExtractStats stats;
+                        interval_slab(x, s, {ScalarField::dense(held_shape, ScalarType::f32, held.data()), r.first}, levels, {.hull_below = below}, b[size_t(k)],
+                                      b[size_t(k) + 1], slabs[size_t(k)], &stats);
+                        level_counts.push_back(slabs[size_t(k)].level_vertices);
+                        band_counts.push_back(slabs[size_t(k)].band_simplices);
+                        sum.cells += stats.cells, sum.active_cells += stats.active_cells;
+                    }
+                    EXPECT_EQ(sum.cells, want_stats.cells);
+                    EXPECT_EQ(sum.active_cells, want_stats.active_cells);
+                    const auto vfirst = interval_run_starts(level_counts), sfirst = interval_run_starts(band_counts);
+                    SolidMesh got;
+                    got.dim = d;
+                    got.positions.resize(want.positions.size());
+                    got.edge_of_vertex.resize(want.edge_of_vertex.size());
+                    got.simplices.resize(want.simplices.size());
+                    got.band.resize(want.band.size());
+                    for (int k = 0; k < parts; ++k) {
+                        IntervalSlab& slab = slabs[size_t(k)];
+                        number_interval_slab(slab, vfirst[size_t(k)], k + 1 < parts ? vfirst[size_t(k) + 1] : std::vector<uint64_t>{});
+                        for (size_t l = 0, from = 0; l < levels.size(); from += slab.level_vertices[l], ++l) {
+                            ASSERT_LE(vfirst[size_t(k)][l] + slab.level_vertices[l], want.num_vertices());
+                            std::copy_n(slab.mesh.positions.begin() + int64_t(from) * d, slab.level_vertices[l] * d, got.positions.begin() + int64_t(vfirst[size_t(k)][l]) * d);
+                            std::copy_n(slab.mesh.edge_of_vertex.begin() + int64_t(from), slab.level_vertices[l], got.edge_of_vertex.begin() + int64_t(vfirst[size_t(k)][l]));
+                        }
+                        for (size_t l = 0, from = 0; l + 1 < levels.size(); from += slab.band_simplices[l], ++l) {
+                            ASSERT_LE(sfirst[size_t(k)][l] + slab.band_simplices[l], want.num_simplices());
+                            std::copy_n(slab.mesh.simplices.begin() + int64_t(from) * (d + 1), slab.band_simplices[l] * (d + 1),
+                                        got.simplices.begin() + int64_t(sfirst[size_t(k)][l]) * (d + 1));
+                            std::copy_n(slab.mesh.band.begin() + int64_t(from), slab.band_simplices[l], got.band.begin() + int64_t(sfirst[size_t(k)][l]));
+                        }
+                    }
+                    EXPECT_EQ(got.simplices, want.simplices);
+                    EXPECT_EQ(got.band, want.band);
+                    EXPECT_EQ(got.edge_of_vertex, want.edge_of_vertex);
+                    EXPECT_EQ(std::memcmp(got.positions.data(), want.positions.data(), want.positions.size() * sizeof(float)), 0);
+                }
+        }
+    }
 }
 
 }  // namespace

@@ -17,6 +17,8 @@
 // ExtractOptions' t, as above on rectilinear axes; the CPU extractor leaves them to this pass.
 #pragma once
 
+#include <array>
+
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
 
@@ -36,6 +38,10 @@ void finish_in_world(const ScalarField& field, const ExtractOptions& options, Me
 // finish_in_world's placement with layer levels alone (no change of orientation): for a
 // backend that extracted a layered field's signs with one isovalue.
 void place_layered_vertices(const ScalarField& field, std::span<const double> layer_levels, Mesh& mesh, int threads = 1);
+// The same for a field that is a box of a larger grid whose index is index_offset more on each
+// axis (uniform axes there): the positions the larger grid's placement gives, bit for bit.
+void place_layered_vertices(const ScalarField& field, std::span<const double> layer_levels, const std::array<int64_t, kMaxGridDim>& index_offset,
+                            Mesh& mesh, int threads = 1);
 
 // With ExtractOptions::layer_levels: std::invalid_argument unless there is one finite level per
 // layer of the last axis of a grid of two axes or more.

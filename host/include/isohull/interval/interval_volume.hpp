@@ -53,6 +53,7 @@
 
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
+#include <isohull/core/slabs.hpp>
 #include <isohull/extractor.hpp>
 
 namespace isohull {
@@ -86,5 +87,39 @@ struct IntervalOptions {
 // and what the extractor throws.
 SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::span<const double> levels, const IntervalOptions& options = {},
                           ExtractStats* stats = nullptr);
+
+// A slab of an interval volume (core/slabs.hpp's slabs of f's last axis; an MPI rank's part):
+// what cell layers [first_cell, end_cell) of f's grid give of interval_volume's mesh. The whole
+// mesh numbers vertices level by level (the lifted grid's last axis is the slowest), so a
+// slab's own vertices are a run of each level's vertices and its simplices a run of each
+// band's.
+struct IntervalSlab {
+    // The own vertices, level by level (positions bit for bit the whole mesh's, edge_of_vertex
+    // the whole lifted grid's), the simplices band by band. A simplex's vertex id v: below
+    // owned(), the own vertex v; from owned() on, one of the next slab's first vertices, the
+    // j-th on level k for v = owned() + next_first(k) + j (the next slab's j-th own vertex there).
+    SolidMesh mesh;
+    std::vector<uint64_t> level_vertices;       // own vertices a level
+    std::vector<uint64_t> band_simplices;       // simplices a band
+    std::vector<uint64_t> next_level_vertices;  // the next slab's first layer's vertices a level
+    uint64_t owned() const;
+    uint64_t next_first(size_t level) const;
+};
+
+// The slab of `whole`'s interval volume from the held layers of f (slab_reach's at least), on
+// the extractor's backend. Uniform increasing axes (std::invalid_argument else); levels and
+// options as interval_volume's. `stats`: the slab's lifted cells and active cells (summed over
+// the slabs: interval_volume's).
+void interval_slab(Extractor& extractor, const GridShape& whole, const HeldLayers& held, std::span<const double> levels, const IntervalOptions& options,
+                   int64_t first_cell, int64_t end_cell, IntervalSlab& out, ExtractStats* stats = nullptr);
+
+// The slab's simplices renumbered by the whole mesh's vertex ids, given where its own vertices
+// of each level begin in the whole mesh (level_first) and where the next slab's do
+// (next_level_first; unused by the last slab).
+void number_interval_slab(IntervalSlab& slab, std::span<const uint64_t> level_first, std::span<const uint64_t> next_level_first);
+
+// Where the slabs' runs lie in the whole mesh, from every slab's own vertices a level (or
+// simplices a band), in slab order: first[p][k] for slab p's run k, level (band) by level.
+std::vector<std::vector<uint64_t>> interval_run_starts(const std::vector<std::vector<uint64_t>>& counts);
 
 }  // namespace isohull
