@@ -27,6 +27,7 @@
 #include <isohull/validate/intersections.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 #include "frames.hpp"
+#include "ranks.hpp"
 #include "input.hpp"
 #include "parse.hpp"
 #include "progress.hpp"
@@ -88,25 +89,9 @@ struct RunSummary {
 };
 
 #ifdef ISOHULL_HAVE_MPI
-// An MPI job of more than one rank (mpirun -n P), or null.
-mpi::Job* job_of_ranks() {
-    mpi::Job* job = mpi::Job::current();
-    return job && job->size() > 1 ? job : nullptr;
-}
-#endif
-
-#ifdef ISOHULL_HAVE_MPI
-// A rank's part of the volume (its slab's reach, of `slabs` or the even ones:
-// Volume::held_field), but rank 0's whole where --validate or --normals read it all.
+// A rank's part of the volume, but rank 0's whole where --validate or --normals read it all.
 Volume load_rank_part(const ExtractArgs& a, const mpi::Job& job, const std::vector<int64_t>& slabs) {
-    const int rank = job.rank(), size = job.size();
-    std::function<std::pair<int64_t, int64_t>(const GridShape&)> part;
-    if (rank != 0 || !(a.validate || a.normals))
-        part = [=](const GridShape& grid) {
-            const SlabReach reach = mpi::reach_of_rank(grid, slabs, rank, size);
-            return std::pair(reach.first, reach.last);
-        };
-    return load_volume(a.in, a.threads, a.quiet, part);
+    return load_rank_part(a.in, a.threads, a.quiet, job, slabs, job.rank() == 0 && (a.validate || a.normals));
 }
 #endif
 
@@ -114,28 +99,9 @@ Volume load_rank_part(const ExtractArgs& a, const mpi::Job& job, const std::vect
 // cannot read stops them all.
 Volume load_for_ranks(const ExtractArgs& a) {
 #ifdef ISOHULL_HAVE_MPI
-    if (mpi::Job* job = job_of_ranks()) {
-        std::optional<Volume> volume;
-        std::exception_ptr failure;
-        try {
-            volume.emplace(load_rank_part(a, *job, {}));
-        } catch (...) {
-            failure = std::current_exception();
-        }
-        mpi::agree(job->comm(), failure);
-        return std::move(*volume);
-    }
+    if (mpi::Job* job = job_of_ranks()) return load_even_parts(a.in, a.threads, a.quiet, *job, a.validate || a.normals);
 #endif
     return load_volume(a.in, a.threads, a.quiet);
-}
-
-std::string json_list(const std::vector<double>& v) {
-    std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i) {
-        if (i) s += ',';
-        s += std::to_string(v[i]);
-    }
-    return s + "]";
 }
 
 void print_stats(const ExtractArgs& a, const RunSummary& r) {
@@ -159,14 +125,9 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
     std::printf(",\"backend\":\"%s\"", r.backend.c_str());
     if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
     if (r.ranks) {
-        std::printf(",\"ranks\":%d,\"written_by\":\"%s\",\"rank_seconds\":{", r.ranks, r.gathered ? "rank 0" : "ranks");
-        const char* names[5] = {"read", "balance", "extract", "scan", r.gathered ? "gather" : "write"};
-        for (size_t k = 0; k < 5; ++k) {
-            std::vector<double> column;
-            for (const auto& rank : r.rank_seconds) column.push_back(rank[k]);
-            std::printf("%s\"%s\":%s", k ? "," : "", names[k], json_list(column).c_str());
-        }
-        std::printf("},\"rank_layers\":[");
+        std::printf(",\"ranks\":%d,\"written_by\":\"%s\",\"rank_seconds\":%s", r.ranks, r.gathered ? "rank 0" : "ranks",
+                    rank_seconds_json(r.rank_seconds, r.gathered).c_str());
+        std::printf(",\"rank_layers\":[");
         for (size_t k = 0; k < r.slabs.size(); ++k) std::printf("%s%lld", k ? "," : "", static_cast<long long>(r.slabs[k]));
         std::printf("]");
     }

@@ -1,8 +1,10 @@
 #include "interval_command.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -13,10 +15,15 @@
 #include <isohull/interval/solid_slice.hpp>
 #include <isohull/io/mesh_writers.hpp>
 #include <isohull/validate/mesh_checks.hpp>
+#ifdef ISOHULL_HAVE_MPI
+#include <isohull/mpi/extract_mpi.hpp>
+#endif
 #include "frames.hpp"
 #include "input.hpp"
 #include "parse.hpp"
 #include "progress.hpp"
+#include "ranks.hpp"
+#include "step.hpp"
 #include "timing.hpp"
 
 namespace isohull::cli {
@@ -53,9 +60,16 @@ struct Summary {
     std::optional<double> t;
     size_t mesh_vertices = 0, mesh_simplices = 0;
     double slice_seconds = 0;
+    // The mesh written (of all ranks), and an MPI job's ranks and their seconds.
+    int dim = 0;
+    size_t vertices = 0, simplices = 0;
+    int ranks = 0;
+    bool gathered = false;
+    std::vector<std::array<double, 5>> rank_seconds;
 };
 
 void measure(const SolidMesh& m, Summary& r) {
+    r.volume = 0;
     r.band_simplices.assign(r.levels.size() - 1, 0);
     r.band_volume.assign(r.levels.size() - 1, 0);
     for (size_t s = 0; s < m.num_simplices(); ++s) {
@@ -66,9 +80,9 @@ void measure(const SolidMesh& m, Summary& r) {
     }
 }
 
-void print_stats(const IntervalArgs& a, const SolidMesh& m, const Summary& r) {
-    std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld,\"vertices\":%zu,\"simplices\":%zu,\"volume\":%.17g,\"levels\":[", m.dim,
-                static_cast<long long>(r.extract.cells), static_cast<long long>(r.extract.active_cells), m.num_vertices(), m.num_simplices(), r.volume);
+void print_stats(const IntervalArgs& a, const Summary& r) {
+    std::printf("{\"dim\":%d,\"cells\":%lld,\"active_cells\":%lld,\"vertices\":%zu,\"simplices\":%zu,\"volume\":%.17g,\"levels\":[", r.dim,
+                static_cast<long long>(r.extract.cells), static_cast<long long>(r.extract.active_cells), r.vertices, r.simplices, r.volume);
     for (size_t k = 0; k < r.levels.size(); ++k) std::printf("%s%.17g", k ? "," : "", r.levels[k]);
     std::printf("],\"bands\":[");
     for (size_t k = 0; k < r.band_simplices.size(); ++k)
@@ -77,8 +91,10 @@ void print_stats(const IntervalArgs& a, const SolidMesh& m, const Summary& r) {
                 r.read_seconds, r.write_seconds, seconds_since(g_process_start), r.backend.c_str());
     if (!r.device.empty()) std::printf(",\"device\":\"%s\"", json_escape(r.device).c_str());
     if (r.t)
-        std::printf(",\"t\":%.17g,\"mesh_dim\":%d,\"mesh_vertices\":%zu,\"mesh_simplices\":%zu,\"slice_seconds\":%.6f", *r.t, m.dim + 1, r.mesh_vertices, r.mesh_simplices,
+        std::printf(",\"t\":%.17g,\"mesh_dim\":%d,\"mesh_vertices\":%zu,\"mesh_simplices\":%zu,\"slice_seconds\":%.6f", *r.t, r.dim + 1, r.mesh_vertices, r.mesh_simplices,
                     r.slice_seconds);
+    if (r.ranks)
+        std::printf(",\"ranks\":%d,\"written_by\":\"%s\",\"rank_seconds\":%s", r.ranks, r.gathered ? "rank 0" : "ranks", rank_seconds_json(r.rank_seconds, r.gathered).c_str());
     if (const SolidMeshReport* v = r.report ? &*r.report : nullptr) {
         const MeshReport& l = v->lifted;
         std::printf(",\"validate_seconds\":%.6f,\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
@@ -91,6 +107,99 @@ void print_stats(const IntervalArgs& a, const SolidMesh& m, const Summary& r) {
     std::printf("}\n");
 }
 
+// --stats or the summary line, and a failed validation's error.
+void report(const IntervalArgs& a, const Summary& r) {
+    if (a.stats) print_stats(a, r);
+    if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + r.report->problem);
+    if (!a.quiet && r.simplices == 0)
+        std::fprintf(stderr, "isohull: note: no cell meets the levels %.9g to %.9g: the interval volume is empty\n", r.levels.front(), r.levels.back());
+    else if (!a.quiet && !a.stats)
+        std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD, %zu bands), volume %.9g, in %.3f s%s%s\n", r.vertices, r.simplices, r.dim,
+                     r.levels.size() - 1, r.volume, r.seconds, a.out.empty() ? "" : " -> ", a.out.c_str());
+}
+
+#ifdef ISOHULL_HAVE_MPI
+// Each rank extracts its slab of `grid` (even slabs of f's last axis) on its backend. Where
+// --validate or --at-t need the whole mesh, rank 0 gathers it into `mesh` and goes on as one
+// process would (true on rank 0); else the ranks write --out together (MPI-IO), the same bytes,
+// and rank 0 reports (false: every rank is done).
+bool interval_on_ranks(mpi::Job& job, const IntervalArgs& a, const ExtractorOptions& options, const Volume& volume, const GridShape& grid, Summary& r,
+                       SolidMesh& mesh) {
+    mpi::RankTimes times{.read = r.read_seconds};
+    const auto started = std::chrono::steady_clock::now();
+    const bool gather = a.validate || !a.at_t.empty();
+    mpi::RankSolidMesh part;
+    std::optional<Extractor> extractor;  // each rank's backend, made where its failure stops them all
+    {
+        const Step step("extracting the interval volume across " + std::to_string(job.size()) + " ranks");
+        const HeldLayers held{volume.held_field(), volume.first_layer};
+        const IntervalOptions o{.pure_hull = a.pure_hull, .hull_below = a.hull_below, .threads = a.threads};
+        const mpi::IntervalSlabExtraction on_backend = [&](int64_t first_cell, int64_t end_cell, IntervalSlab& slab, ExtractStats& stats) {
+            extractor.emplace(options);
+            interval_slab(*extractor, grid, held, r.levels, o, first_cell, end_cell, slab, &stats);
+            // The volumes, for the summary line or --stats, from the slab's ids (the next slab's
+            // vertices after its own).
+            if ((a.stats || !a.quiet) && !gather) {
+                SolidMesh local;
+                local.dim = slab.mesh.dim;
+                local.positions.assign(slab.mesh.positions.begin(), slab.mesh.positions.end());
+                local.positions.insert(local.positions.end(), slab.next_positions.begin(), slab.next_positions.end());
+                local.simplices.assign(slab.mesh.simplices.begin(), slab.mesh.simplices.end());
+                local.band = slab.mesh.band;
+                measure(local, r);
+            }
+        };
+        mpi::interval(job.comm(), grid, {}, r.levels.size(), on_backend, part, &r.extract, &times);
+    }
+    r.seconds = seconds_since(started);
+    r.backend = backend_name(extractor->backend());
+    r.device = extractor->device_name();
+    r.ranks = job.size();
+    const auto t_write = std::chrono::steady_clock::now();
+    auto keep_times = [&] {
+        for (const mpi::RankTimes& t : mpi::gather_times(job.comm(), times)) r.rank_seconds.push_back({t.read, t.balance, t.extract, t.scan, t.write});
+    };
+    if (gather) {
+        mpi::gather(job.comm(), part, mesh);
+        r.gathered = true;
+        times.write = seconds_since(t_write);
+        keep_times();
+        return job.rank() == 0;
+    }
+    if (!a.out.empty()) {
+        const Step step("writing " + a.out + " from " + std::to_string(job.size()) + " ranks");
+        std::exception_ptr failure;
+        std::vector<MeshFile> files;
+        try {
+            // A mapped input that shrank during the run read as zeros past its new end.
+            if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no output written");
+            files = solid_mesh_files(a.out, part.mesh, part.part);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+        mpi::agree(job.comm(), failure);
+        mpi::write_files(job.comm(), files, a.threads);
+    }
+    r.write_seconds = times.write = seconds_since(t_write);
+    keep_times();
+    // The volumes: each rank's summed, then the ranks' (the same sums as one process's in
+    // another order: the last bits may differ).
+    if (a.stats || !a.quiet) {
+        const size_t bands = r.band_simplices.size();
+        std::vector<double> mine(r.band_volume), all(bands);
+        std::vector<int64_t> counts(bands);
+        MPI_Reduce(mine.data(), all.data(), static_cast<int>(bands), MPI_DOUBLE, MPI_SUM, 0, job.comm());
+        MPI_Reduce(r.band_simplices.data(), counts.data(), static_cast<int>(bands), MPI_INT64_T, MPI_SUM, 0, job.comm());
+        double volume_sum = 0;
+        MPI_Reduce(&r.volume, &volume_sum, 1, MPI_DOUBLE, MPI_SUM, 0, job.comm());
+        r.band_volume = all, r.band_simplices = counts, r.volume = volume_sum;
+    }
+    r.dim = grid.dim, r.vertices = part.part.vertices, r.simplices = part.part.simplices;
+    if (job.rank() == 0) report(a, r);
+    return false;
+}
+#endif
+
 void run_interval(const IntervalArgs& a) {
     check_one_input(a.in);
     Summary r;
@@ -99,7 +208,13 @@ void run_interval(const IntervalArgs& a) {
     if (!a.out.empty()) check_solid_mesh_output(a.out, 2);  // the format, before any work; its dimension below
 
     const auto t_read = std::chrono::steady_clock::now();
+#ifdef ISOHULL_HAVE_MPI
+    mpi::Job* job = job_of_ranks();
+    // Each rank its even slab's layers; rank 0 all of them where --validate reads them.
+    const Volume volume = job ? load_even_parts(a.in, a.threads, a.quiet, *job, a.validate) : load_volume(a.in, a.threads, a.quiet);
+#else
     const Volume volume = load_volume(a.in, a.threads, a.quiet);
+#endif
     r.read_seconds = seconds_since(t_read);
     const int d = volume.shape.dim;
     const auto n = static_cast<int64_t>(r.levels.size());
@@ -111,28 +226,38 @@ void run_interval(const IntervalArgs& a) {
 
     Progress progress("extract", a.quiet);
     options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
-    Extractor extractor(options);
     // --at-t: in index time, as extract --at-t (float positions finest near the time), sliced at
     // the time's index by slice_solid_mesh; at a stored step that step's own interval volume.
-    ScalarField field = volume.field();
-    if (at_t) field.shape = slicing_grid(volume.shape, std::vector<double>{*at_t});
-    const auto t_extract = std::chrono::steady_clock::now();
-    SolidMesh mesh = interval_volume(extractor, field, r.levels, {.pure_hull = a.pure_hull, .hull_below = a.hull_below, .threads = a.threads}, &r.extract);
-    r.seconds = seconds_since(t_extract);
-    r.backend = backend_name(extractor.backend());
-    r.device = extractor.device_name();
+    GridShape grid = volume.shape;
+    if (at_t) grid = slicing_grid(volume.shape, std::vector<double>{*at_t});
+    SolidMesh mesh;
+#ifdef ISOHULL_HAVE_MPI
+    if (job) {
+        if (!interval_on_ranks(*job, a, options, volume, grid, r, mesh)) return;
+    } else
+#endif
+    {
+        Extractor extractor(options);
+        ScalarField field = volume.field();
+        field.shape = grid;
+        const auto t_extract = std::chrono::steady_clock::now();
+        mesh = interval_volume(extractor, field, r.levels, {.pure_hull = a.pure_hull, .hull_below = a.hull_below, .threads = a.threads}, &r.extract);
+        r.seconds = seconds_since(t_extract);
+        r.backend = backend_name(extractor.backend());
+        r.device = extractor.device_name();
+    }
     std::vector<uint8_t> missing = a.validate ? missing_vertices(volume.field()) : std::vector<uint8_t>{};
-    GridShape lifted = interval_grid(field.shape, n);
+    GridShape lifted = interval_grid(grid, n);
     if (at_t) {
         const auto t_slice = std::chrono::steady_clock::now();
         const double index = index_time(volume.shape, *at_t);
         r.mesh_vertices = mesh.num_vertices();
         r.mesh_simplices = mesh.num_simplices();
-        mesh = slice_solid_mesh(mesh, Hyperplane::axis(d, d - 1, field.shape.origin[d - 1] + index), {.lifted_grid = lifted});
+        mesh = slice_solid_mesh(mesh, Hyperplane::axis(d, d - 1, grid.origin[d - 1] + index), {.lifted_grid = lifted});
         r.slice_seconds = seconds_since(t_slice);
         r.t = *at_t;
         missing = slice_missing(missing, volume.shape, index);
-        lifted = interval_grid(sliced_grid(field.shape, d - 1), n);
+        lifted = interval_grid(sliced_grid(grid, d - 1), n);
     }
     if (a.stats || !a.quiet) measure(mesh, r);  // the volumes, for the summary line or --stats
     if (a.validate) {
@@ -147,13 +272,8 @@ void run_interval(const IntervalArgs& a) {
     if (!a.out.empty()) write_solid_mesh(a.out, mesh, {.threads = a.threads});
     r.write_seconds = seconds_since(t_write);
 
-    if (a.stats) print_stats(a, mesh, r);
-    if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + r.report->problem);
-    if (!a.quiet && mesh.num_simplices() == 0)
-        std::fprintf(stderr, "isohull: note: no cell meets the levels %.9g to %.9g: the interval volume is empty\n", r.levels.front(), r.levels.back());
-    else if (!a.quiet && !a.stats)
-        std::fprintf(stderr, "isohull: %zu vertices, %zu simplices (%dD, %zu bands), volume %.9g, in %.3f s%s%s\n", mesh.num_vertices(), mesh.num_simplices(),
-                     mesh.dim, r.levels.size() - 1, r.volume, r.seconds, a.out.empty() ? "" : " -> ", a.out.c_str());
+    r.dim = mesh.dim, r.vertices = mesh.num_vertices(), r.simplices = mesh.num_simplices();
+    report(a, r);
 }
 
 }  // namespace
@@ -194,6 +314,8 @@ void add_interval_command(CLI::App& app) {
         "(the lifted surface's manifold checks, positive volumes) and exits 1 if it fails.\n"
         "--at-t T writes the slice at time T (the last axis) instead: the (d-1)-dimensional interval\n"
         "volume at T, between stored steps too; at a stored step exactly that step's own.\n"
+        "Under mpirun each rank extracts an even slab of the last axis and the ranks write the file\n"
+        "together, the same bytes (--stats adds ranks and rank_seconds).\n"
         "Examples:\n"
         "  isohull interval --expr '(x-.5)^2+(y-.5)^2+(z-.5)^2' --dims 14,14,14 --bounds 0:1,0:1,0:1 --range .35:.37 --hull-below --stats\n"
         "  isohull interval ct_head.nhdr --levels 500,900,1200 --out bands.vtu --validate\n"

@@ -42,13 +42,13 @@ void check_command(const CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
 #ifdef ISOHULL_HAVE_MPI
-    // Under mpirun: an MPI job, in which `extract` splits the grid over the ranks and rank 0
+    // Under mpirun: an MPI job, in which `extract` and `interval` split the grid over the ranks and rank 0
     // speaks for all (the others' errors reach it: isohull::mpi::agree).
     std::optional<isohull::mpi::Job> job;
     if (isohull::mpi::launched()) job.emplace(argc, argv);
     if (job && job->rank() != 0 && !std::freopen("/dev/null", "w", stderr)) return 1;
-    if (job && job->size() > 1 && (argc < 2 || std::string(argv[1]) != "extract")) {
-        std::fprintf(stderr, "isohull: error: across the ranks of an MPI job isohull runs `extract` only, not '%s'\n", argc < 2 ? "" : argv[1]);
+    if (job && job->size() > 1 && (argc < 2 || (std::string(argv[1]) != "extract" && std::string(argv[1]) != "interval"))) {
+        std::fprintf(stderr, "isohull: error: across the ranks of an MPI job isohull runs `extract` and `interval` only, not '%s'\n", argc < 2 ? "" : argv[1]);
         return 2;
     }
 #endif

@@ -6,6 +6,7 @@
 
 #include <isohull/extractor.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -25,6 +26,29 @@ inline std::string json_escape(const std::string& s) {
         if (static_cast<unsigned char>(c) >= 0x20) out += c;
     }
     return out;
+}
+
+// A JSON list of numbers.
+inline std::string json_list(const std::vector<double>& v) {
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) {
+        if (i) s += ',';
+        s += std::to_string(v[i]);
+    }
+    return s + "]";
+}
+
+// An MPI job's ranks' seconds a step (read, balance, extract, scan, then write or gather), as
+// --stats prints them: {"read":[...],...}, a value a rank.
+inline std::string rank_seconds_json(const std::vector<std::array<double, 5>>& ranks, bool gathered) {
+    const char* names[5] = {"read", "balance", "extract", "scan", gathered ? "gather" : "write"};
+    std::string json = "{";
+    for (size_t k = 0; k < 5; ++k) {
+        std::vector<double> column;
+        for (const auto& rank : ranks) column.push_back(rank[k]);
+        json += (k ? ",\"" : "\"") + std::string(names[k]) + "\":" + json_list(column);
+    }
+    return json + "}";
 }
 
 // For file options: an empty name is refused (it would write nothing, or a file named "").

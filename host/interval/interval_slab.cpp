@@ -59,6 +59,7 @@ void interval_slab(Extractor& extractor, const GridShape& whole, const HeldLayer
     out.level_vertices.assign(n, 0);
     out.band_simplices.assign(n - 1, 0);
     out.next_level_vertices.assign(n, 0);
+    out.next_positions.clear();
     if (stats) *stats = {};
     if (first_cell == end_cell) return;
 
@@ -87,25 +88,24 @@ void interval_slab(Extractor& extractor, const GridShape& whole, const HeldLayer
     const uint64_t owned = out.owned();
     std::vector<uint64_t> id(nv, kGhost), own_at(n), next_at(n);
     for (size_t k = 0; k < n; ++k) own_at[k] = k ? own_at[k - 1] + out.level_vertices[k - 1] : 0, next_at[k] = owned + out.next_first(k);
-    Mesh own;  // the own vertices, placed as the whole grid places them
-    own.dim = d + 1;
-    own.edge_of_vertex.resize(owned);
+    const uint64_t next_total = out.next_first(n);
+    Mesh kept;  // the own vertices, then the next slab's first ones, placed as the whole grid places them
+    kept.dim = d + 1;
+    kept.edge_of_vertex.resize(owned + next_total);
     for (size_t v = 0; v < nv; ++v) {
         const LiftedEdge& e = where[v];
-        if (owns(e.layer)) {
-            id[v] = own_at[e.level]++;
-            own.edge_of_vertex[id[v]] = m.edge_of_vertex[v];
-        } else if (e.layer == end_cell) {
-            id[v] = next_at[e.level]++;
-        }
+        if (owns(e.layer)) id[v] = own_at[e.level]++;
+        else if (e.layer == end_cell) id[v] = next_at[e.level]++;
+        if (id[v] != kGhost) kept.edge_of_vertex[id[v]] = m.edge_of_vertex[v];
     }
     std::array<int64_t, kMaxGridDim> offset{};
     offset[d - 1] = reach.first;
-    place_layered_vertices(view, levels, offset, own, options.threads);
+    place_layered_vertices(view, levels, offset, kept, options.threads);
     // Projected by dropping the last coordinate (interval_volume's).
     out.mesh.positions.resize(owned * static_cast<size_t>(d));
-    for (size_t v = 0; v < owned; ++v)
-        for (int a = 0; a < d; ++a) out.mesh.positions[v * d + a] = own.positions[v * (d + 1) + a];
+    out.next_positions.resize(next_total * static_cast<size_t>(d));
+    for (size_t v = 0; v < owned + next_total; ++v)
+        for (int a = 0; a < d; ++a) (v < owned ? out.mesh.positions[v * d + a] : out.next_positions[(v - owned) * d + a]) = kept.positions[v * (d + 1) + a];
     out.mesh.edge_of_vertex.resize(owned);
     for (size_t v = 0, o = 0; v < nv; ++v)
         if (owns(where[v].layer)) out.mesh.edge_of_vertex[o++] = where[v].whole_edge;

@@ -10,26 +10,19 @@
 #include <isohull/cpu/slabs.hpp>
 #include <isohull/support/clock.hpp>
 
+#include "ranks.hpp"
+
 namespace isohull::mpi {
+
+using detail::receive_bytes;
+using detail::send_bytes;
+using detail::slabs_or_even;
 
 namespace {
 
 Job* g_job = nullptr;
 
 using Clock = std::chrono::steady_clock;
-
-// MPI counts are ints: large arrays go in pieces of 1 GiB.
-constexpr size_t kPiece = size_t(1) << 30;
-
-void send_bytes(MPI_Comm comm, const void* data, size_t bytes, int to) {
-    for (size_t at = 0; at < bytes; at += kPiece)
-        MPI_Send(static_cast<const char*>(data) + at, static_cast<int>(std::min(kPiece, bytes - at)), MPI_BYTE, to, 0, comm);
-}
-
-void receive_bytes(MPI_Comm comm, void* data, size_t bytes, int from) {
-    for (size_t at = 0; at < bytes; at += kPiece)
-        MPI_Recv(static_cast<char*>(data) + at, static_cast<int>(std::min(kPiece, bytes - at)), MPI_BYTE, from, 0, comm, MPI_STATUS_IGNORE);
-}
 
 }  // namespace
 
@@ -78,15 +71,6 @@ void agree(MPI_Comm comm, std::exception_ptr failure) {
     throw std::runtime_error(size > 1 ? message + " (rank " + std::to_string(first) + ")" : message);
 }
 
-namespace {
-
-std::vector<int64_t> slabs_or_even(const GridShape& whole, const std::vector<int64_t>& slabs, int ranks) {
-    if (slabs.empty()) return split_layers(whole, ranks);
-    if (slabs.size() != static_cast<size_t>(ranks) + 1) throw std::invalid_argument("slabs: " + std::to_string(slabs.size()) + " boundaries for " + std::to_string(ranks) + " ranks");
-    return slabs;
-}
-
-}  // namespace
 
 SlabReach reach_of_rank(const GridShape& whole, const std::vector<int64_t>& slabs, int rank, int ranks) {
     const std::vector<int64_t> b = slabs_or_even(whole, slabs, ranks);

@@ -14,12 +14,13 @@
 #include <isohull/support/atomic_write.hpp>
 #include <isohull/support/piece_pool.hpp>
 
+#include "ranks.hpp"
+
 namespace isohull::mpi {
 
 namespace {
 
-// MPI counts are ints: large writes go in pieces of 1 GiB.
-constexpr size_t kPiece = size_t(1) << 30;
+using detail::kPiece;  // MPI counts are ints: large writes go in pieces
 
 std::string mpi_error(int code) {
     char text[MPI_MAX_ERROR_STRING];

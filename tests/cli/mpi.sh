@@ -4,7 +4,7 @@
 # whole mesh) writes the single process's bytes for P = 1 to 4 (more ranks
 # than cores: --oversubscribe): 3D and 4D, slabs of uneven sizes, missing values, every output
 # format, a 4D mesh sliced at a time, each rank on the CPU or on its Vulkan device; --stats has
-# one summary with the ranks' times. A rank that
+# one summary with the ranks' times; `interval` too. A rank that
 # fails stops the job with one error naming it and no file; other commands are refused. Each
 # rank reads its layers alone where the format allows (raw, C-order .npy, raw NRRD, NetCDF,
 # --expr, time series), the others reading all: the same bytes from each format.
@@ -142,6 +142,40 @@ if "$isohull" extract "${flat[@]}" --backend vulkan --quiet --out probe.off 2>/d
   vulkan=", on the CPU and on Vulkan"
 fi
 
+# Interval volumes: each rank's slab's vertices are a run of each level's and its simplices a
+# run of each band's; the ranks write them at their places (.vtu, .npy), or rank 0 gathers for
+# --validate and --at-t: the single process's bytes, 3D with missing values and three levels,
+# 2D, a 4D volume sliced at a time, on Vulkan too.
+shell=(--expr "(x*y>0.5) ? 0/0 : (x-.5)^2+(y-.4)^2+(z-.5)^2" --dims 23,21,29 --bounds 0:1,0:1,0:1 --levels 0.04,0.09,0.2)
+ring=(--expr "(x-.5)^2+(y-.5)^2" --dims 41,37 --bounds 0:1,0:1 --range 0.05:0.12)
+moving_band=(--expr "(x-.5)^2+(y-.5)^2+(z-.5)^2+(t-.5)^2" --dims 11,10,9,12 --bounds 0:1,0:1,0:1,0:1 --range 0.1:0.2)
+"$isohull" interval "${shell[@]}" --out i1.vtu --stats --quiet >i1.json
+"$isohull" interval "${shell[@]}" --out i1.npy --quiet
+"$isohull" interval "${ring[@]}" --out i1.off --quiet
+"$isohull" interval "${moving_band[@]}" --at-t 0.4 --out i1t.vtu --quiet
+for p in 2 3 4; do
+  run "$p" "$isohull" interval "${shell[@]}" --out "i$p.vtu" --stats --quiet >"i$p.json" && cmp i1.vtu "i$p.vtu"
+  run "$p" "$isohull" interval "${shell[@]}" --out "i$p.npy" --quiet
+  for a in vertices simplices band; do cmp "i1.$a.npy" "i$p.$a.npy"; done
+  run "$p" "$isohull" interval "${ring[@]}" --out "i$p.off" --quiet && cmp i1.off "i$p.off"
+done
+run 3 "$isohull" interval "${shell[@]}" --validate --out i3v.vtu --stats --quiet >i3v.json && cmp i1.vtu i3v.vtu
+run 3 "$isohull" interval "${moving_band[@]}" --at-t 0.4 --out i3t.vtu --quiet && cmp i1t.vtu i3t.vtu
+if [ -n "${vulkan:-}" ]; then run 3 "$isohull" interval "${shell[@]}" --backend vulkan --out i3g.vtu --quiet && cmp i1.vtu i3g.vtu; fi
+/usr/bin/python3 - <<'PY'
+import json
+one = json.load(open("i1.json"))
+for p in (2, 3, 4):
+    s = json.load(open("i%d.json" % p))
+    assert s["ranks"] == p and s["written_by"] == "ranks", s
+    for k in ("cells", "active_cells", "vertices", "simplices"):
+        assert s[k] == one[k], (k, s[k], one[k])
+    assert [b["simplices"] for b in s["bands"]] == [b["simplices"] for b in one["bands"]], s
+    assert abs(s["volume"] - one["volume"]) < 1e-12 * abs(one["volume"]), (s["volume"], one["volume"])
+s = json.load(open("i3v.json"))
+assert s["written_by"] == "rank 0" and s["manifold"] and s["volume"] == one["volume"], s
+PY
+
 # Failures: one line from rank 0, exit 1, no file. Ranks 1 and 2 are given a file that is not
 # there (mpirun's ':' gives ranks their own command lines); a rectilinear grid is refused.
 rc=0
@@ -159,6 +193,6 @@ rc=0
 run 2 "$isohull" extract f.npy --coords 2=z.txt --iso 20.5 --out bad.ply 2>err || rc=$?
 [ "$rc" != 0 ] && grep -q "^isohull: error: .*uniform increasing axes" err && [ ! -e bad.ply ] || { echo "mpi: rectilinear: exit $rc, $(cat err)" >&2; exit 1; }
 rc=0
-run 2 "$isohull" interval --expr x --dims 5,5,5 --range 0:1 2>err || rc=$?
-[ "$rc" != 0 ] && grep -q "isohull runs .extract. only, not 'interval'" err || { echo "mpi: interval: exit $rc, $(cat err)" >&2; exit 1; }
-echo "mpi: P = 1 to 4 ranks write the single process's bytes together (3D, 4D with missing values, 2D, a time slice, .ply .obj .off .vtu .npy .ihmesh; .pvtu pieces), balanced or even slabs${vulkan:-}; failures stop the job"
+run 2 "$isohull" table cube 3 2>err || rc=$?
+[ "$rc" != 0 ] && grep -q "isohull runs .extract. and .interval. only, not 'table'" err || { echo "mpi: table: exit $rc, $(cat err)" >&2; exit 1; }
+echo "mpi: P = 1 to 4 ranks write the single process's bytes together (3D, 4D with missing values, 2D, a time slice, .ply .obj .off .vtu .npy .ihmesh; .pvtu pieces), balanced or even slabs${vulkan:-}; interval volumes (.vtu .npy .off, --validate, --at-t); failures stop the job"

@@ -102,6 +102,7 @@ struct IntervalSlab {
     std::vector<uint64_t> level_vertices;       // own vertices a level
     std::vector<uint64_t> band_simplices;       // simplices a band
     std::vector<uint64_t> next_level_vertices;  // the next slab's first layer's vertices a level
+    std::vector<float> next_positions;          // theirs, level by level: ids from owned() on index them
     uint64_t owned() const;
     uint64_t next_first(size_t level) const;
 };

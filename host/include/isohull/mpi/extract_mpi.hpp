@@ -16,6 +16,7 @@
 #include <isohull/core/grid.hpp>
 #include <isohull/core/slabs.hpp>
 #include <isohull/cpu/extract.hpp>
+#include <isohull/interval/interval_volume.hpp>
 #include <isohull/io/mesh_parts.hpp>
 
 namespace isohull::mpi {
@@ -90,6 +91,27 @@ void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& 
 // Collective: rank 0 receives the whole mesh (the others an empty one), after making room for
 // it or saying why not, to every rank.
 void gather(MPI_Comm comm, const RankMesh& part, Mesh& out);
+
+// A rank's part of an interval volume: its slab's own vertices and simplices (by the whole
+// mesh's vertex ids, with their bands and edges) and where their runs lie (MeshPart's runs: a
+// level's vertices, a band's simplices).
+struct RankSolidMesh {
+    SolidMesh mesh;
+    MeshPart part;
+};
+// How a rank makes its slab of an interval volume: interval_slab on its backend.
+using IntervalSlabExtraction = std::function<void(int64_t first_cell, int64_t end_cell, IntervalSlab& out, ExtractStats& stats)>;
+
+// Collective: the interval volume of `levels` levels across the ranks, each rank its slab of
+// `slabs` (as extract's) made by `slab`, numbered in the whole mesh (interval_volume's, byte for
+// byte, written by solid_mesh_files(path, out.mesh, out.part) and write_files). `stats`,
+// `times` and errors as extract's.
+void interval(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, size_t levels, const IntervalSlabExtraction& slab,
+              RankSolidMesh& out, ExtractStats* stats = nullptr, RankTimes* times = nullptr);
+
+// Collective: rank 0 receives the whole interval volume (the others an empty one), after making
+// room for it or saying why not, to every rank.
+void gather(MPI_Comm comm, const RankSolidMesh& part, SolidMesh& out);
 
 // Collective: the ranks write `files` together (each rank's MeshFile for its part, made by
 // mesh_files or solid_mesh_files), by MPI-IO, each its bytes at their offsets and rank 0 the
