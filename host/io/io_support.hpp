@@ -62,6 +62,13 @@ uint64_t file_size(const std::string& path);
 // options.threads threads, each swapping the byte order of its own piece.
 VolumeData read_samples(const std::string& path, uint64_t offset, uint64_t n, size_t width, bool swap, const ReadOptions& options);
 
+// The bytes [skip, skip + keep) of each of `rows` rows of `row_bytes` at `offset`, one after
+// the other in a buffer of their own (a Fortran-order array's layers of its first axis: a
+// piece of every row), swapped as read_samples swaps. Reads whole runs of rows where the
+// pieces are a small part of them, row by row where they are large.
+VolumeData read_row_pieces(const std::string& path, uint64_t offset, uint64_t rows, uint64_t row_bytes, uint64_t skip, uint64_t keep, size_t width,
+                           bool swap, const ReadOptions& options);
+
 // Byte-swaps the samples of a buffer of its own in place, on options.threads threads.
 void swap_samples(VolumeData& data, size_t width, const ReadOptions& options);
 

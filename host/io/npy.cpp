@@ -96,16 +96,30 @@ Volume read_npy(const std::string& path, const ReadOptions& options) {
     if (have > want) fail(path, "file has " + std::to_string(have - want) + " bytes after the array");
     const bool swap = h.order == (std::endian::native == std::endian::little ? '>' : '<');
     uint64_t offset = h.data_offset, bytes = want;
-    const auto layers = h.fortran ? std::nullopt : wanted_layers(path, v, options);  // Fortran order: a layer is not contiguous
-    if (layers) read_layers_only(v, *layers, offset, bytes);
-    v.data = read_samples(path, offset, bytes, scalar_type_size(v.type), swap, options);
+    const auto layers = wanted_layers(path, v, options);
+    const size_t width = scalar_type_size(v.type);
     if (!h.fortran) {
+        if (layers) read_layers_only(v, *layers, offset, bytes);
+        v.data = read_samples(path, offset, bytes, width, swap, options);
         dense_strides(v);
     } else {
-        int64_t st = 1;  // NumPy axis i (grid axis d-1-i) has stride prod shape[0..i)
+        // Fortran order: the grid's last axis (NumPy's first) is the fastest, so the layers
+        // asked for are a piece of every row along it, gathered into a buffer of their own.
+        const auto n0 = static_cast<uint64_t>(h.shape[0]);
+        int64_t kept = static_cast<int64_t>(n0);
+        if (layers) {
+            kept = layers->second - layers->first + 1;
+            const uint64_t rows = want / width / n0;
+            v.data = read_row_pieces(path, offset, rows, n0 * width, static_cast<uint64_t>(layers->first) * width, static_cast<uint64_t>(kept) * width, width,
+                                     swap, options);
+            hold_read_layers(v, *layers);
+        } else {
+            v.data = read_samples(path, offset, bytes, width, swap, options);
+        }
+        int64_t st = 1;  // NumPy axis i (grid axis d-1-i) has stride prod shape[0..i), axis 0 as held
         for (size_t i = 0; i < h.shape.size(); ++i) {
             v.stride[h.shape.size() - 1 - i] = st;
-            st *= h.shape[i];
+            st *= i == 0 ? kept : h.shape[i];
         }
     }
     hold_layers(path, v, options);

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <vector>
 
 #include <isohull/support/piece_pool.hpp>
 
@@ -88,6 +89,39 @@ VolumeData read_samples(const std::string& path, uint64_t offset, uint64_t n, si
         pread_exact(path, file.fd, out + at, bytes, offset + at);
         if (swap) swap_piece(out + at, bytes, width);
     });
+    return data;
+}
+
+VolumeData read_row_pieces(const std::string& path, uint64_t offset, uint64_t rows, uint64_t row_bytes, uint64_t skip, uint64_t keep, size_t width,
+                           bool swap, const ReadOptions& options) {
+    if (skip + keep > row_bytes) fail(path, "a piece past its row");
+    VolumeData data = VolumeData::allocate(rows * keep, path + ": its samples");
+    const FileDescriptor file(path);
+    std::byte* out = data.writable();
+    // A piece of at least kPieceBytes / 8 is read alone; smaller ones with their rows, a run
+    // of rows of about kPieceBytes at a time (the skipped bytes would be read ahead anyway).
+    const bool alone = keep * 8 >= kPieceBytes;
+    const uint64_t run = alone ? 1 : std::max<uint64_t>(1, kPieceBytes / row_bytes);
+    const uint64_t runs = (rows + run - 1) / run;
+    std::atomic<uint64_t> done{0};
+    PiecePool pool(static_cast<int>(std::min<uint64_t>(static_cast<uint64_t>(std::max(options.threads, 1)), runs)));
+    pool.run(static_cast<int64_t>(runs), [&](int64_t begin, int64_t end, bool calling_thread) {
+        std::vector<std::byte> rows_read(alone ? 0 : run * row_bytes);
+        for (auto k = static_cast<uint64_t>(begin); k < static_cast<uint64_t>(end); ++k) {
+            const uint64_t first = k * run, count = std::min(run, rows - first);
+            if (alone) {
+                pread_exact(path, file.fd, out + first * keep, keep, offset + first * row_bytes + skip);
+            } else {
+                const uint64_t span = (count - 1) * row_bytes + skip + keep;  // to the last piece's end
+                pread_exact(path, file.fd, rows_read.data(), span, offset + first * row_bytes);
+                for (uint64_t r = 0; r < count; ++r) std::memcpy(out + (first + r) * keep, rows_read.data() + r * row_bytes + skip, keep);
+            }
+            if (swap && width > 1) swap_piece(out + first * keep, count * keep, width);
+            const uint64_t now = done.fetch_add(count) + count;
+            if (calling_thread && options.progress) options.progress(static_cast<int64_t>(now), static_cast<int64_t>(rows));
+        }
+    });
+    if (options.progress) options.progress(static_cast<int64_t>(rows), static_cast<int64_t>(rows));
     return data;
 }
 

@@ -6,7 +6,7 @@
 # format, a 4D mesh sliced at a time, each rank on the CPU or on its Vulkan device; --stats has
 # one summary with the ranks' times; `interval` too. A rank that
 # fails stops the job with one error naming it and no file; other commands are refused. Each
-# rank reads its layers alone where the format allows (raw, C-order .npy, raw NRRD, NetCDF,
+# rank reads its layers alone where the format allows (raw, .npy, raw and gzip NRRD, NetCDF,
 # --expr, time series), the others reading all: the same bytes from each format.
 set -eu
 isohull=$1 dir=$2 make_netcdf=${3:-}

@@ -224,7 +224,28 @@ TEST_F(IoFiles, LayersAreTheWholeReadsLayers) {
     same_layers(read_volume(files[0], {6, 5, 7}, "f32"), read_volume(two, {}, "", layers));
     const std::string cut = write("lcut.nrrd", nrrd + "gzip\n\n" + gzip_of(raw).substr(0, gzip_of(raw).size() / 2));
     EXPECT_NE(error_of([&] { read_volume(cut, {}, "", layers); }).find("gzip data"), std::string::npos);
-    EXPECT_EQ(read_volume(files[2], {}, "", layers).data.size(), 7u * 30 * 4);  // Fortran order: all of it
+    // Fortran order: the layers are a piece of every row of its first axis, gathered (with a
+    // byte swap, and row by row where the pieces are large).
+    EXPECT_EQ(read_volume(files[2], {}, "", layers).data.size(), 4u * 30 * 4);
+    std::vector<float> swapped(fortran);
+    for (float& x : swapped) {
+        uint32_t w;
+        std::memcpy(&w, &x, 4);
+        w = __builtin_bswap32(w);
+        std::memcpy(&x, &w, 4);
+    }
+    same_layers(read_volume(files[0], {6, 5, 7}, "f32"),
+                read_volume(write("lfb.npy", test::npy_bytes(">f4", "7, 5, 6", true, bytes_of(swapped.data(), raw.size()))), {}, "", layers));
+    std::vector<float> long_rows(2 * 2 * 140000);
+    for (size_t i = 0; i < long_rows.size(); ++i) long_rows[i] = static_cast<float>(i % 9973);
+    const std::string lr = write("lr.npy", test::npy_bytes("<f4", "140000, 2, 2", true, bytes_of(long_rows.data(), long_rows.size() * 4)));
+    const ReadOptions most{.layers = [](const GridShape&) { return std::pair<int64_t, int64_t>(2, 131074); }};
+    const Volume all = read_volume(lr, {}, ""), part = read_volume(lr, {}, "", most);
+    ASSERT_EQ(part.data.size(), 131073u * 4 * 4);
+    const ScalarField w = all.field(), h = part.held_field();
+    for (const int64_t z : {int64_t(0), int64_t(1), int64_t(777), int64_t(131072)})
+        for (int64_t y = 0; y < 2; ++y)
+            for (int64_t x = 0; x < 2; ++x) EXPECT_EQ(w.value({x, y, z + 2}), h.value({x, y, z})) << x << " " << y << " " << z;
     same_layers(expression_volume("sin(3*x)*cos(2*y)+z*z*z", {6, 5, 7}, {{0, 1}, {-1, 2}, {-0.3, 1.7}}),
                 expression_volume("sin(3*x)*cos(2*y)+z*z*z", {6, 5, 7}, {{0, 1}, {-1, 2}, {-0.3, 1.7}}, layers));
     const ReadOptions too_many{.layers = [](const GridShape&) { return std::pair<int64_t, int64_t>(3, 9); }};
