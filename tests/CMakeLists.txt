@@ -104,6 +104,7 @@ gtest_discover_tests(test_netcdf DISCOVERY_TIMEOUT 60)
 if(TARGET isohull_vulkan)
   add_executable(test_vulkan_extract vulkan/test_vulkan_extract.cpp)
   target_link_libraries(test_vulkan_extract PRIVATE isohull_test_support isohull_vulkan isohull_extractor isohull_cpu GTest::gtest_main)
+  target_include_directories(test_vulkan_extract PRIVATE ${PROJECT_SOURCE_DIR})  # host/vulkan/context.hpp: the device choice
   gtest_discover_tests(test_vulkan_extract DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT")
   add_executable(test_vulkan_slice vulkan/test_vulkan_slice.cpp)

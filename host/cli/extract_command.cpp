@@ -219,12 +219,14 @@ void extract_on_ranks(mpi::Job& job, const ExtractArgs& a, const ExtractorOption
     const auto started = std::chrono::steady_clock::now();
     mpi::RankMesh part;
     std::optional<Extractor> extractor;  // each rank's backend, made where its failure stops them all
+    ExtractorOptions on_node = options;  // with no --device, the node's ranks take a GPU each
+    on_node.vulkan.rank_on_node = job.rank_on_node();
     {
         const Step step("extracting the isosurface across " + std::to_string(job.size()) + " ranks");
         const HeldLayers held{volume.held_field(), volume.first_layer};
         const ExtractOptions extract{.isovalue = r.iso, .pure_hull = a.pure_hull};
         const mpi::SlabExtraction on_backend = [&](int64_t first_cell, int64_t end_cell, SlabMesh& slab, ExtractStats& stats) {
-            extractor.emplace(options);
+            extractor.emplace(on_node);
             extractor->extract_slab(grid, held, extract, first_cell, end_cell, slab, &stats);
         };
         mpi::extract(job.comm(), grid, r.slabs, on_backend, part, &r.extract, &times);

@@ -130,12 +130,14 @@ bool interval_on_ranks(mpi::Job& job, const IntervalArgs& a, const ExtractorOpti
     const bool gather = a.validate || !a.at_t.empty();
     mpi::RankSolidMesh part;
     std::optional<Extractor> extractor;  // each rank's backend, made where its failure stops them all
+    ExtractorOptions on_node = options;  // with no --device, the node's ranks take a GPU each
+    on_node.vulkan.rank_on_node = job.rank_on_node();
     {
         const Step step("extracting the interval volume across " + std::to_string(job.size()) + " ranks");
         const HeldLayers held{volume.held_field(), volume.first_layer};
         const IntervalOptions o{.pure_hull = a.pure_hull, .hull_below = a.hull_below, .threads = a.threads};
         const mpi::IntervalSlabExtraction on_backend = [&](int64_t first_cell, int64_t end_cell, IntervalSlab& slab, ExtractStats& stats) {
-            extractor.emplace(options);
+            extractor.emplace(on_node);
             interval_slab(*extractor, grid, held, r.levels, o, first_cell, end_cell, slab, &stats);
             // The volumes, for the summary line or --stats, from the slab's ids (the next slab's
             // vertices after its own).

@@ -54,14 +54,11 @@ size_t named_device(const std::vector<vk::raii::PhysicalDevice>& devices, const 
     throw std::runtime_error("no Vulkan device matches '" + wanted + "' (devices: " + names + ")");
 }
 
-// The first device of the best type (discrete, integrated, virtual, CPU) with the features.
-size_t best_device(const std::vector<vk::raii::PhysicalDevice>& devices) {
-    int chosen = -1;
-    for (size_t i = 0; i < devices.size(); ++i) {
-        if (!has_required_features(devices[i])) continue;
-        if (chosen < 0 || type_rank(devices[i].getProperties().deviceType) < type_rank(devices[chosen].getProperties().deviceType))
-            chosen = static_cast<int>(i);
-    }
+// A device of the best type (discrete, integrated, virtual, CPU) with the features: pick_device's.
+size_t best_device(const std::vector<vk::raii::PhysicalDevice>& devices, int rank_on_node) {
+    std::vector<int> ranks;
+    for (const auto& d : devices) ranks.push_back(has_required_features(d) ? type_rank(d.getProperties().deviceType) : -1);
+    const int chosen = pick_device(ranks, rank_on_node);
     if (chosen < 0) throw std::runtime_error("no Vulkan device with 64-bit integers, doubles and 8/16-bit storage");
     return static_cast<size_t>(chosen);
 }
@@ -116,6 +113,17 @@ InjectedFaults InjectedFaults::from_environment() {
     return f;
 }
 
+int pick_device(const std::vector<int>& type_ranks, int rank_on_node) {
+    int best = -1;
+    for (const int r : type_ranks)
+        if (r >= 0 && (best < 0 || r < best)) best = r;
+    std::vector<int> candidates;
+    for (size_t i = 0; i < type_ranks.size(); ++i)
+        if (best >= 0 && type_ranks[i] == best) candidates.push_back(static_cast<int>(i));
+    if (candidates.empty()) return -1;
+    return candidates[static_cast<size_t>(std::max(rank_on_node, 0)) % candidates.size()];
+}
+
 Context::Context(const ContextOptions& options) {
     double timeout = options.timeout_seconds;
     if (const char* env = std::getenv("ISOHULL_VULKAN_TIMEOUT")) timeout = std::strtod(env, nullptr);
@@ -126,7 +134,7 @@ Context::Context(const ContextOptions& options) {
     std::string wanted = options.device;
     if (wanted.empty())
         if (const char* env = std::getenv("ISOHULL_VULKAN_DEVICE")) wanted = env;
-    physical_ = std::move(devices[wanted.empty() ? best_device(devices) : named_device(devices, wanted)]);
+    physical_ = std::move(devices[wanted.empty() ? best_device(devices, options.rank_on_node) : named_device(devices, wanted)]);
     finish_setup();
     queue_family_ = compute_queue_family(physical_, device_name_);
     create_device();

@@ -18,7 +18,13 @@ struct ContextOptions {
     std::string device;       // name substring or index; empty: ISOHULL_VULKAN_DEVICE, else the best
     bool validation = false;  // Khronos validation with synchronization validation
     double timeout_seconds = 300;  // VulkanOptions::timeout_seconds
+    int rank_on_node = 0;          // VulkanOptions::rank_on_node
 };
+
+// The device to take with none named: each device's type rank (0 discrete, 1 integrated, 2
+// virtual, 3 CPU, 4 other; -1 without the features), and of the usable ones of the best rank
+// the (rank_on_node mod their number)-th; -1 where none is usable.
+int pick_device(const std::vector<int>& type_ranks, int rank_on_node);
 
 // A buffer the device could not allocate (VK_ERROR_OUT_OF_DEVICE_MEMORY or _HOST_MEMORY): a
 // type of its own, so that the extractor can retry in smaller slabs.

@@ -31,7 +31,7 @@ void append(Vector& to, const gpu::Buffer& from, uint64_t count) {
 struct VulkanExtractor::Impl {
     gpu::Engine engine;
     explicit Impl(const VulkanOptions& o)
-        : engine(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION"), o.timeout_seconds}, o.max_binding_bytes,
+        : engine(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION"), o.timeout_seconds, o.rank_on_node}, o.max_binding_bytes,
                  o.staging) {}
 
     // Generation for the slab of `totals`, submitted; its outputs appended to the mesh.

@@ -71,7 +71,7 @@ struct VulkanSlicer::Impl {
     double last_ms = 0;
 
     explicit Impl(const VulkanOptions& o)
-        : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION"), o.timeout_seconds}),
+        : context(gpu::ContextOptions{o.device, o.validation || env_flag("ISOHULL_VULKAN_VALIDATION"), o.timeout_seconds, o.rank_on_node}),
           kernels(checked(context)),
           buffers(context),
           staged(o.staging || !context.unified_memory()) {}

@@ -15,6 +15,7 @@
 #include <isohull/extractor.hpp>
 #include <isohull/vulkan/extract_vulkan.hpp>
 
+#include "host/vulkan/context.hpp"
 #include "support/fields.hpp"
 #include "support/mesh_compare.hpp"
 
@@ -237,6 +238,19 @@ TEST(VulkanExtract, SlabsOfALargerGridEqualTheCpuSlabs) {
     EXPECT_THROW(slabbed.extract_slab(s, {ScalarField::dense(shape_of({5, 4, 3}), ScalarType::f32, v.data()), 0}, {.isovalue = 0.1}, 3, 5, out),
                  std::invalid_argument);
     EXPECT_THROW(slabbed.extract_slab(s, {ScalarField::dense(s, ScalarType::f32, v.data()), 0}, {.isovalue = 0.1}, 3, 9, out), std::invalid_argument);
+}
+
+// With no device named, the ranks of an MPI job on one node take the GPUs of the best type in
+// turn (VulkanOptions::rank_on_node); rank 0, and a single process, the first as before.
+TEST(VulkanExtract, RanksOnANodeTakeTheBestDevicesInTurn) {
+    const std::vector<int> node = {3, 0, -1, 1, 0, 0};  // lavapipe, a GPU, an unusable one, an integrated GPU, two more GPUs
+    EXPECT_EQ(gpu::pick_device(node, 0), 1);
+    EXPECT_EQ(gpu::pick_device(node, 1), 4);
+    EXPECT_EQ(gpu::pick_device(node, 2), 5);
+    EXPECT_EQ(gpu::pick_device(node, 3), 1);
+    EXPECT_EQ(gpu::pick_device({3}, 5), 0);  // one device for all
+    EXPECT_EQ(gpu::pick_device({-1, -1}, 0), -1);
+    EXPECT_EQ(gpu::pick_device({}, 0), -1);
 }
 
 // Degenerate grids: no surface, a single cell, an axis of one vertex, all missing.

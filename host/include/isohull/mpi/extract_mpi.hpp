@@ -34,11 +34,12 @@ public:
     Job& operator=(const Job&) = delete;
     int rank() const { return rank_; }
     int size() const { return size_; }
+    int rank_on_node() const { return rank_on_node_; }  // among the ranks sharing its node's memory
     MPI_Comm comm() const { return MPI_COMM_WORLD; }
     static Job* current();  // the process's job, or null
 
 private:
-    int rank_ = 0, size_ = 1;
+    int rank_ = 0, size_ = 1, rank_on_node_ = 0;
 };
 
 // Collective: after a step that may have failed on some ranks (`failure` null where it did

@@ -22,6 +22,9 @@ struct VulkanOptions {
     // wait without end (0: wait as long as it takes). A slab of the largest binding on
     // lavapipe takes seconds.
     double timeout_seconds = 300;
+    // With no device named: of the devices of the best type, the (rank_on_node mod their
+    // number)-th, so that the ranks of an MPI job on one node take a GPU each.
+    int rank_on_node = 0;
 };
 
 // GPU times of the passes, in milliseconds (device timestamps).
