@@ -153,11 +153,12 @@ moving_band=(--expr "(x-.5)^2+(y-.5)^2+(z-.5)^2+(t-.5)^2" --dims 11,10,9,12 --bo
 "$isohull" interval "${shell[@]}" --out i1.npy --quiet
 "$isohull" interval "${ring[@]}" --out i1.off --quiet
 "$isohull" interval "${moving_band[@]}" --at-t 0.4 --out i1t.vtu --quiet
-for p in 2 3 4; do
-  run "$p" "$isohull" interval "${shell[@]}" --out "i$p.vtu" --stats --quiet >"i$p.json" && cmp i1.vtu "i$p.vtu"
-  run "$p" "$isohull" interval "${shell[@]}" --out "i$p.npy" --quiet
-  for a in vertices simplices band; do cmp "i1.$a.npy" "i$p.$a.npy"; done
-  run "$p" "$isohull" interval "${ring[@]}" --out "i$p.off" --quiet && cmp i1.off "i$p.off"
+for p in 1 2 3 4; do
+  run "$p" "$isohull" interval "${shell[@]}" --out "ip$p.vtu" --stats --quiet >"ip$p.json" && cmp i1.vtu "ip$p.vtu"
+  [ "$p" = 1 ] && continue
+  run "$p" "$isohull" interval "${shell[@]}" --out "ip$p.npy" --quiet
+  for a in vertices simplices band; do cmp "i1.$a.npy" "ip$p.$a.npy"; done
+  run "$p" "$isohull" interval "${ring[@]}" --out "ip$p.off" --quiet && cmp i1.off "ip$p.off"
 done
 run 3 "$isohull" interval "${shell[@]}" --validate --out i3v.vtu --stats --quiet >i3v.json && cmp i1.vtu i3v.vtu
 run 3 "$isohull" interval "${moving_band[@]}" --at-t 0.4 --out i3t.vtu --quiet && cmp i1t.vtu i3t.vtu
@@ -166,7 +167,7 @@ if [ -n "${vulkan:-}" ]; then run 3 "$isohull" interval "${shell[@]}" --backend 
 import json
 one = json.load(open("i1.json"))
 for p in (2, 3, 4):
-    s = json.load(open("i%d.json" % p))
+    s = json.load(open("ip%d.json" % p))
     assert s["ranks"] == p and s["written_by"] == "ranks", s
     for k in ("cells", "active_cells", "vertices", "simplices"):
         assert s[k] == one[k], (k, s[k], one[k])
@@ -182,6 +183,10 @@ rc=0
 run 1 "$isohull" extract "${gyroid[@]}" --out bad.ply : -n 2 "$isohull" extract missing.nrrd --iso 0.1 --out bad.ply 2>err || rc=$?
 [ "$rc" != 0 ] && grep -q "^isohull: error: missing.nrrd: .*(rank 1)$" err && [ "$(grep -c '^isohull: error' err)" = 1 ] && [ ! -e bad.ply ] ||
   { echo "mpi: a failing rank: exit $rc, $(cat err)" >&2; exit 1; }
+rc=0
+run 1 "$isohull" interval "${shell[@]}" --out badi.vtu : -n 2 "$isohull" interval missing.nrrd --range 0:1 --out badi.vtu 2>err || rc=$?
+[ "$rc" != 0 ] && grep -q "^isohull: error: missing.nrrd: .*(rank 1)$" err && [ "$(grep -c '^isohull: error' err)" = 1 ] && [ ! -e badi.vtu ] ||
+  { echo "mpi: a failing rank of interval: exit $rc, $(cat err)" >&2; exit 1; }
 # The ranks cannot create the file together: one line, exit 1, nothing left.
 rc=0
 run 3 "$isohull" extract "${gyroid[@]}" --out nodir/bad.ply 2>err || rc=$?
