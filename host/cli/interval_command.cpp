@@ -119,6 +119,19 @@ void report(const IntervalArgs& a, const Summary& r) {
 }
 
 #ifdef ISOHULL_HAVE_MPI
+// The volumes and counts each rank measured of its slab, summed on rank 0 (the same sums as
+// one process's in another order: the last bits of the volumes may differ).
+void sum_over_ranks(const mpi::Job& job, Summary& r) {
+    const size_t bands = r.band_simplices.size();
+    std::vector<double> volumes(bands);
+    std::vector<int64_t> counts(bands);
+    double volume = 0;
+    MPI_Reduce(r.band_volume.data(), volumes.data(), static_cast<int>(bands), MPI_DOUBLE, MPI_SUM, 0, job.comm());
+    MPI_Reduce(r.band_simplices.data(), counts.data(), static_cast<int>(bands), MPI_INT64_T, MPI_SUM, 0, job.comm());
+    MPI_Reduce(&r.volume, &volume, 1, MPI_DOUBLE, MPI_SUM, 0, job.comm());
+    r.band_volume = volumes, r.band_simplices = counts, r.volume = volume;
+}
+
 // Each rank extracts its slab of `grid` (even slabs of f's last axis) on its backend. Where
 // --validate or --at-t need the whole mesh, rank 0 gathers it into `mesh` and goes on as one
 // process would (true on rank 0); else the ranks write --out together (MPI-IO), the same bytes,
@@ -184,23 +197,44 @@ bool interval_on_ranks(mpi::Job& job, const IntervalArgs& a, const ExtractorOpti
     }
     r.write_seconds = times.write = seconds_since(t_write);
     keep_times();
-    // The volumes: each rank's summed, then the ranks' (the same sums as one process's in
-    // another order: the last bits may differ).
-    if (a.stats || !a.quiet) {
-        const size_t bands = r.band_simplices.size();
-        std::vector<double> mine(r.band_volume), all(bands);
-        std::vector<int64_t> counts(bands);
-        MPI_Reduce(mine.data(), all.data(), static_cast<int>(bands), MPI_DOUBLE, MPI_SUM, 0, job.comm());
-        MPI_Reduce(r.band_simplices.data(), counts.data(), static_cast<int>(bands), MPI_INT64_T, MPI_SUM, 0, job.comm());
-        double volume_sum = 0;
-        MPI_Reduce(&r.volume, &volume_sum, 1, MPI_DOUBLE, MPI_SUM, 0, job.comm());
-        r.band_volume = all, r.band_simplices = counts, r.volume = volume_sum;
-    }
+    if (a.stats || !a.quiet) sum_over_ranks(job, r);
     r.dim = grid.dim, r.vertices = part.part.vertices, r.simplices = part.part.simplices;
     if (job.rank() == 0) report(a, r);
     return false;
 }
 #endif
+
+// In one process (or rank 0, the whole mesh gathered): the slice at --at-t, the volumes,
+// --validate and the output file.
+void finish(const IntervalArgs& a, const Volume& volume, const GridShape& grid, std::optional<double> at_t, SolidMesh& mesh, Summary& r) {
+    const int d = volume.shape.dim;
+    const auto n = static_cast<int64_t>(r.levels.size());
+    std::vector<uint8_t> missing = a.validate ? missing_vertices(volume.field()) : std::vector<uint8_t>{};
+    GridShape lifted = interval_grid(grid, n);
+    if (at_t) {
+        const auto t_slice = std::chrono::steady_clock::now();
+        const double index = index_time(volume.shape, *at_t);
+        r.mesh_vertices = mesh.num_vertices();
+        r.mesh_simplices = mesh.num_simplices();
+        mesh = slice_solid_mesh(mesh, Hyperplane::axis(d, d - 1, grid.origin[d - 1] + index), {.lifted_grid = lifted});
+        r.slice_seconds = seconds_since(t_slice);
+        r.t = *at_t;
+        missing = slice_missing(missing, volume.shape, index);
+        lifted = interval_grid(sliced_grid(grid, d - 1), n);
+    }
+    if (a.stats || !a.quiet) measure(mesh, r);  // the volumes, for the summary line or --stats
+    if (a.validate) {
+        const auto t_validate = std::chrono::steady_clock::now();
+        r.report = validate_solid_mesh(mesh, lifted, missing);
+        r.validate_seconds = seconds_since(t_validate);
+    }
+    // A mapped input that shrank during the run read as zeros past its new end: nothing of
+    // this run can be trusted, so nothing is written.
+    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no output written");
+    const auto t_write = std::chrono::steady_clock::now();
+    if (!a.out.empty()) write_solid_mesh(a.out, mesh, {.threads = a.threads});
+    r.write_seconds = seconds_since(t_write);
+}
 
 void run_interval(const IntervalArgs& a) {
     check_one_input(a.in);
@@ -219,7 +253,6 @@ void run_interval(const IntervalArgs& a) {
 #endif
     r.read_seconds = seconds_since(t_read);
     const int d = volume.shape.dim;
-    const auto n = static_cast<int64_t>(r.levels.size());
     std::optional<double> at_t;
     if (!a.at_t.empty()) {
         at_t = time_on_axis(volume.shape, a.at_t, "--at-t");
@@ -248,32 +281,7 @@ void run_interval(const IntervalArgs& a) {
         r.backend = backend_name(extractor.backend());
         r.device = extractor.device_name();
     }
-    std::vector<uint8_t> missing = a.validate ? missing_vertices(volume.field()) : std::vector<uint8_t>{};
-    GridShape lifted = interval_grid(grid, n);
-    if (at_t) {
-        const auto t_slice = std::chrono::steady_clock::now();
-        const double index = index_time(volume.shape, *at_t);
-        r.mesh_vertices = mesh.num_vertices();
-        r.mesh_simplices = mesh.num_simplices();
-        mesh = slice_solid_mesh(mesh, Hyperplane::axis(d, d - 1, grid.origin[d - 1] + index), {.lifted_grid = lifted});
-        r.slice_seconds = seconds_since(t_slice);
-        r.t = *at_t;
-        missing = slice_missing(missing, volume.shape, index);
-        lifted = interval_grid(sliced_grid(grid, d - 1), n);
-    }
-    if (a.stats || !a.quiet) measure(mesh, r);  // the volumes, for the summary line or --stats
-    if (a.validate) {
-        const auto t_validate = std::chrono::steady_clock::now();
-        r.report = validate_solid_mesh(mesh, lifted, missing);
-        r.validate_seconds = seconds_since(t_validate);
-    }
-    // A mapped input that shrank during the run read as zeros past its new end: nothing of
-    // this run can be trusted, so nothing is written.
-    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no output written");
-    const auto t_write = std::chrono::steady_clock::now();
-    if (!a.out.empty()) write_solid_mesh(a.out, mesh, {.threads = a.threads});
-    r.write_seconds = seconds_since(t_write);
-
+    finish(a, volume, grid, at_t, mesh, r);
     r.dim = mesh.dim, r.vertices = mesh.num_vertices(), r.simplices = mesh.num_simplices();
     report(a, r);
 }

@@ -31,6 +31,8 @@ struct LiftedEdge {
     uint64_t whole_edge;
 };
 
+// The reach's lifted grid in the whole lifted grid: its lifted dimension, vertices a level, a
+// layer's vertices, the whole grid's vertices a level, and the reach's first layer.
 struct ReachGrid {
     uint64_t lifted_dim, frame, layer_vertices, whole_frame;
     int64_t first_layer;  // the reach's first layer in the whole grid
@@ -41,6 +43,95 @@ struct ReachGrid {
         const int64_t layer = static_cast<int64_t>(in_frame / layer_vertices) + first_layer;
         const uint64_t whole_lower = in_frame % layer_vertices + static_cast<uint64_t>(layer) * layer_vertices + level * whole_frame;
         return {level, layer, whole_lower * lifted_dim + axis};
+    }
+};
+
+// The reach's lifted mesh cut to the slab [first_cell, end_cell): which of its vertices are
+// the slab's own or the next slab's (on layer end_cell), their ids, and the slab's simplices.
+struct SlabCut {
+    const ScalarField& view;  // the reach's lifted field
+    std::span<const double> levels;
+    const IntervalOptions& options;
+    int64_t first_cell, end_cell, first_layer;
+    bool top_slab;
+    std::vector<LiftedEdge> where;
+    std::vector<uint64_t> id;  // each vertex's id in the slab (own, then the next slab's), or kGhost
+    static constexpr uint64_t kGhost = UINT64_MAX;
+
+    bool owns(int64_t layer) const { return layer >= first_cell && (layer < end_cell || top_slab); }
+
+    // The own and the next slab's vertices, counted, numbered level by level, placed with the
+    // whole grid's index and projected by dropping the last coordinate (interval_volume's).
+    void vertices(const Mesh& m, const ReachGrid& at, IntervalSlab& out) {
+        const int d = view.shape.dim - 1;
+        const size_t nv = m.num_vertices(), n = levels.size();
+        where.resize(nv);
+        for (size_t v = 0; v < nv; ++v) {
+            where[v] = at(m.edge_of_vertex[v]);
+            if (owns(where[v].layer)) ++out.level_vertices[where[v].level];
+            else if (where[v].layer == end_cell) ++out.next_level_vertices[where[v].level];
+        }
+        const uint64_t owned = out.owned(), next_total = out.next_first(n);
+        std::vector<uint64_t> own_at(n), next_at(n);
+        for (size_t k = 0; k < n; ++k) own_at[k] = k ? own_at[k - 1] + out.level_vertices[k - 1] : 0, next_at[k] = owned + out.next_first(k);
+        Mesh kept;  // the own vertices, then the next slab's first ones
+        kept.dim = d + 1;
+        kept.edge_of_vertex.resize(owned + next_total);
+        id.assign(nv, kGhost);
+        out.mesh.edge_of_vertex.resize(owned);
+        for (size_t v = 0; v < nv; ++v) {
+            const LiftedEdge& e = where[v];
+            if (owns(e.layer)) id[v] = own_at[e.level]++, out.mesh.edge_of_vertex[id[v]] = e.whole_edge;
+            else if (e.layer == end_cell) id[v] = next_at[e.level]++;
+            if (id[v] != kGhost) kept.edge_of_vertex[id[v]] = m.edge_of_vertex[v];
+        }
+        std::array<int64_t, kMaxGridDim> offset{};
+        offset[d - 1] = first_layer;
+        place_layered_vertices(view, levels, offset, kept, options.threads);
+        out.mesh.positions.resize(owned * static_cast<size_t>(d));
+        out.next_positions.resize(next_total * static_cast<size_t>(d));
+        for (size_t v = 0; v < owned + next_total; ++v)
+            for (int a = 0; a < d; ++a) (v < owned ? out.mesh.positions[v * d + a] : out.next_positions[(v - owned) * d + a]) = kept.positions[v * (d + 1) + a];
+    }
+
+    // The slab's simplices: those of its cells (a simplex's cell layer is the lowest layer of
+    // its vertices' edges, its band the lowest level), in the extraction's order, so band by
+    // band. A cell is active exactly when it has a simplex; its corner is the lowest lifted
+    // index of its simplices' edges on each axis (no simplex lies in a facet of its cube).
+    // Returns the active cells.
+    int64_t simplices(const Mesh& m, IntervalSlab& out) const {
+        const int d = view.shape.dim - 1;
+        const size_t corners = static_cast<size_t>(d + 1), ns = m.num_simplices();
+        std::array<int64_t, kMaxGridDim> cell{}, last_cell{};
+        last_cell.fill(-1);
+        int64_t active = 0;
+        for (size_t s = 0; s < ns; ++s) {
+            const uint64_t* v = m.simplices.data() + s * corners;
+            int64_t layer = INT64_MAX;
+            uint64_t band = UINT64_MAX;
+            for (size_t j = 0; j < corners; ++j) layer = std::min(layer, where[v[j]].layer), band = std::min(band, where[v[j]].level);
+            if (layer < first_cell || layer >= end_cell) continue;
+            cell.fill(INT64_MAX);
+            for (size_t j = 0; j < corners; ++j) {
+                uint64_t rest = m.edge_of_vertex[v[j]] / corners;
+                for (int a = 0; a <= d; ++a) {
+                    cell[a] = std::min(cell[a], static_cast<int64_t>(rest % static_cast<uint64_t>(view.shape.size[a])));
+                    rest /= static_cast<uint64_t>(view.shape.size[a]);
+                }
+            }
+            active += cell != last_cell;
+            last_cell = cell;
+            const size_t at = out.mesh.simplices.size();
+            for (size_t j = 0; j < corners; ++j) {
+                if (id[v[j]] == kGhost) throw std::logic_error("interval slab: a simplex of the slab names a vertex outside it");
+                out.mesh.simplices.push_back(id[v[j]]);
+            }
+            // The hull below: interval_volume's swap, to keep the projection positive.
+            if (options.hull_below) std::swap(out.mesh.simplices[at], out.mesh.simplices[at + 1]);
+            out.mesh.band.push_back(static_cast<int32_t>(band));
+            ++out.band_simplices[band];
+        }
+        return active;
     }
 };
 
@@ -74,76 +165,9 @@ void interval_slab(Extractor& extractor, const GridShape& whole, const HeldLayer
     const uint64_t layer_vertices = static_cast<uint64_t>(f.shape.num_vertices() / f.shape.size[d - 1]);
     const ReachGrid at{static_cast<uint64_t>(d + 1), static_cast<uint64_t>(f.shape.num_vertices()), layer_vertices, static_cast<uint64_t>(whole.num_vertices()),
                        reach.first};
-    const bool top_slab = end_cell == whole.size[d - 1] - 1;
-    auto owns = [&](int64_t layer) { return layer >= first_cell && (layer < end_cell || top_slab); };
-    // The vertices: own, the next slab's (on layer end_cell), or ghosts (dropped).
-    const size_t nv = m.num_vertices();
-    std::vector<LiftedEdge> where(nv);
-    for (size_t v = 0; v < nv; ++v) {
-        where[v] = at(m.edge_of_vertex[v]);
-        if (owns(where[v].layer)) ++out.level_vertices[where[v].level];
-        else if (where[v].layer == end_cell) ++out.next_level_vertices[where[v].level];
-    }
-    constexpr uint64_t kGhost = UINT64_MAX;
-    const uint64_t owned = out.owned();
-    std::vector<uint64_t> id(nv, kGhost), own_at(n), next_at(n);
-    for (size_t k = 0; k < n; ++k) own_at[k] = k ? own_at[k - 1] + out.level_vertices[k - 1] : 0, next_at[k] = owned + out.next_first(k);
-    const uint64_t next_total = out.next_first(n);
-    Mesh kept;  // the own vertices, then the next slab's first ones, placed as the whole grid places them
-    kept.dim = d + 1;
-    kept.edge_of_vertex.resize(owned + next_total);
-    for (size_t v = 0; v < nv; ++v) {
-        const LiftedEdge& e = where[v];
-        if (owns(e.layer)) id[v] = own_at[e.level]++;
-        else if (e.layer == end_cell) id[v] = next_at[e.level]++;
-        if (id[v] != kGhost) kept.edge_of_vertex[id[v]] = m.edge_of_vertex[v];
-    }
-    std::array<int64_t, kMaxGridDim> offset{};
-    offset[d - 1] = reach.first;
-    place_layered_vertices(view, levels, offset, kept, options.threads);
-    // Projected by dropping the last coordinate (interval_volume's).
-    out.mesh.positions.resize(owned * static_cast<size_t>(d));
-    out.next_positions.resize(next_total * static_cast<size_t>(d));
-    for (size_t v = 0; v < owned + next_total; ++v)
-        for (int a = 0; a < d; ++a) (v < owned ? out.mesh.positions[v * d + a] : out.next_positions[(v - owned) * d + a]) = kept.positions[v * (d + 1) + a];
-    out.mesh.edge_of_vertex.resize(owned);
-    for (size_t v = 0, o = 0; v < nv; ++v)
-        if (owns(where[v].layer)) out.mesh.edge_of_vertex[o++] = where[v].whole_edge;
-
-    // The slab's simplices: those of its cells (a simplex's cell layer is the lowest layer of
-    // its vertices' edges, its band the lowest level), in the extraction's order, so band by
-    // band. A cell is active exactly when it has a simplex; its corner is the lowest lifted
-    // index of its simplices' edges on each axis (no simplex lies in a facet of its cube).
-    const size_t corners = static_cast<size_t>(d + 1), ns = m.num_simplices();
-    std::array<int64_t, kMaxGridDim> cell{}, last_cell{};
-    last_cell.fill(-1);
-    int64_t active = 0;
-    for (size_t s = 0; s < ns; ++s) {
-        const uint64_t* v = m.simplices.data() + s * corners;
-        int64_t layer = INT64_MAX;
-        uint64_t band = UINT64_MAX;
-        for (size_t j = 0; j < corners; ++j) layer = std::min(layer, where[v[j]].layer), band = std::min(band, where[v[j]].level);
-        if (layer < first_cell || layer >= end_cell) continue;
-        cell.fill(INT64_MAX);
-        for (size_t j = 0; j < corners; ++j) {
-            uint64_t rest = m.edge_of_vertex[v[j]] / corners;
-            for (int a = 0; a <= d; ++a) {
-                cell[a] = std::min(cell[a], static_cast<int64_t>(rest % static_cast<uint64_t>(view.shape.size[a])));
-                rest /= static_cast<uint64_t>(view.shape.size[a]);
-            }
-        }
-        active += cell != last_cell;
-        last_cell = cell;
-        const size_t at_s = out.mesh.simplices.size();
-        for (size_t j = 0; j < corners; ++j) {
-            if (id[v[j]] == kGhost) throw std::logic_error("interval slab: a simplex of the slab names a vertex outside it");
-            out.mesh.simplices.push_back(id[v[j]]);
-        }
-        // The hull below: interval_volume's swap, to keep the projection positive.
-        if (options.hull_below) std::swap(out.mesh.simplices[at_s], out.mesh.simplices[at_s + 1]);
-        out.mesh.band.push_back(static_cast<int32_t>(band));
-        ++out.band_simplices[band];
-    }
+    SlabCut cut{view, levels, options, first_cell, end_cell, reach.first, end_cell == whole.size[d - 1] - 1, {}, {}};
+    cut.vertices(m, at, out);
+    const int64_t active = cut.simplices(m, out);
     if (stats) {
         const int64_t layer_cells = lifted_whole.num_cells() / (whole.size[d - 1] - 1) / static_cast<int64_t>(n - 1);
         *stats = {.cells = (end_cell - first_cell) * layer_cells * static_cast<int64_t>(n - 1), .active_cells = active};

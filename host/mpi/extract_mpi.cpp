@@ -22,8 +22,6 @@ namespace {
 
 Job* g_job = nullptr;
 
-using Clock = std::chrono::steady_clock;
-
 }  // namespace
 
 bool launched() {
@@ -178,21 +176,10 @@ void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& 
     int rank = 0, size = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
-    const auto started = Clock::now();
     SlabMesh slab;
     ExtractStats mine;
-    std::exception_ptr failure;
-    try {
-        const std::vector<int64_t> b = slabs_or_even(whole, slabs, size);
-        extract_slab(b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1], slab, mine);
-    } catch (...) {
-        failure = std::current_exception();
-    }
-    // The slab's own time: the wait for the slowest rank is the scan's, which shows the
-    // imbalance of the slabs.
-    if (times) times->extract = seconds_since(started);
-    const auto scan_started = Clock::now();
-    agree(comm, failure);
+    const auto scan_started =
+        detail::extract_own_slab(comm, whole, slabs, times, [&](int64_t first_cell, int64_t end_cell) { extract_slab(first_cell, end_cell, slab, mine); });
 
     // Each slab's ids count from its first vertex: the vertices before it, by an exclusive scan
     // (an all-gather of the counts, which gives the totals too).

@@ -18,8 +18,6 @@ namespace isohull::mpi {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // Every rank's counts (n values each), in rank order.
 std::vector<std::vector<uint64_t>> all_gather_counts(MPI_Comm comm, const std::vector<uint64_t>& mine, int ranks) {
     std::vector<uint64_t> flat(mine.size() * static_cast<size_t>(ranks));
@@ -57,21 +55,13 @@ void interval(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>&
     int rank = 0, size = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
-    const auto started = Clock::now();
     IntervalSlab slab;
     ExtractStats mine;
-    std::exception_ptr failure;
-    try {
-        const std::vector<int64_t> b = detail::slabs_or_even(whole, slabs, size);
-        extract_slab(b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1], slab, mine);
+    const auto scan_started = detail::extract_own_slab(comm, whole, slabs, times, [&](int64_t first_cell, int64_t end_cell) {
+        extract_slab(first_cell, end_cell, slab, mine);
         if (slab.level_vertices.size() != levels || slab.band_simplices.size() + 1 != levels)
             throw std::logic_error("interval across ranks: a slab of " + std::to_string(slab.level_vertices.size()) + " levels, not " + std::to_string(levels));
-    } catch (...) {
-        failure = std::current_exception();
-    }
-    if (times) times->extract = seconds_since(started);
-    const auto scan_started = Clock::now();
-    agree(comm, failure);
+    });
 
     // Where each rank's run of each level and band begins: all runs k before runs k + 1.
     const auto level_counts = all_gather_counts(comm, slab.level_vertices, size);

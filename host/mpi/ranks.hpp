@@ -3,7 +3,9 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
+#include <exception>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,6 +13,8 @@
 #include <mpi.h>
 
 #include <isohull/core/slabs.hpp>
+#include <isohull/mpi/extract_mpi.hpp>
+#include <isohull/support/clock.hpp>
 
 namespace isohull::mpi::detail {
 
@@ -33,6 +37,29 @@ inline std::vector<int64_t> slabs_or_even(const GridShape& whole, const std::vec
     if (slabs.size() != static_cast<size_t>(ranks) + 1)
         throw std::invalid_argument("slabs: " + std::to_string(slabs.size()) + " boundaries for " + std::to_string(ranks) + " ranks");
     return slabs;
+}
+
+// Each rank runs extract(first_cell, end_cell) on its slab of `slabs` (or the even ones), its
+// own time in times->extract (the wait for the slowest rank is the scan's, which shows the
+// slabs' imbalance), and the ranks agree on the failures; the scan's clock starts on return.
+template <class Extract>
+std::chrono::steady_clock::time_point extract_own_slab(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& slabs, RankTimes* times,
+                                                      const Extract& extract) {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    const auto started = std::chrono::steady_clock::now();
+    std::exception_ptr failure;
+    try {
+        const std::vector<int64_t> b = slabs_or_even(whole, slabs, size);
+        extract(b[static_cast<size_t>(rank)], b[static_cast<size_t>(rank) + 1]);
+    } catch (...) {
+        failure = std::current_exception();
+    }
+    if (times) times->extract = seconds_since(started);
+    const auto scan_started = std::chrono::steady_clock::now();
+    agree(comm, failure);
+    return scan_started;
 }
 
 }  // namespace isohull::mpi::detail
