@@ -42,42 +42,76 @@ bool inflate_members(const std::string& path, const std::byte* in, size_t in_siz
     return true;
 }
 
-// One more byte coming out after `expected` means the stream is longer than claimed.
-void refuse_extra_output(const std::string& path, z_stream& z, uint64_t expected) {
-    unsigned char probe;
-    z.next_out = &probe;
-    z.avail_out = 1;
-    inflate(&z, Z_NO_FLUSH);
-    if (z.avail_out == 0) {
-        inflateEnd(&z);
-        fail(path, more_than(expected));
+// zlib's streaming decoder over a whole buffer of gzip (or zlib) data: the input fed in pieces
+// of at most 4 GiB (avail_in is 32 bits), concatenated gzip members taken one after the other
+// as libdeflate's path takes them.
+class Inflater {
+public:
+    Inflater(const std::string& path, const std::byte* in, size_t in_size) : path_(path), in_(in), in_left_(in_size) {
+        if (inflateInit2(&z_, 32 + MAX_WBITS) != Z_OK) fail(path, "cannot start gzip decoding");
     }
-}
+    ~Inflater() { inflateEnd(&z_); }
+    Inflater(const Inflater&) = delete;
+    Inflater& operator=(const Inflater&) = delete;
+
+    // Up to `room` decoded bytes at `to` (room within 32 bits), added to `produced`; zlib's code.
+    int step(std::byte* to, uint64_t room, uint64_t& produced) {
+        if (z_.avail_in == 0 && in_left_ > 0) {
+            const auto piece = static_cast<uInt>(std::min<size_t>(in_left_, UINT32_MAX));
+            z_.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(in_));
+            z_.avail_in = piece;
+            in_ += piece, in_left_ -= piece;
+        }
+        z_.next_out = reinterpret_cast<Bytef*>(to);
+        z_.avail_out = static_cast<uInt>(room);
+        const int rc = inflate(&z_, Z_NO_FLUSH);
+        produced += room - z_.avail_out;
+        return rc;
+    }
+
+    // At a member's end: whether another gzip member follows (then decoding goes on into it).
+    bool next_member() {
+        const auto* next = reinterpret_cast<const std::byte*>(z_.next_in);
+        if (z_.avail_in > 0 ? !is_gzip_member(next, z_.avail_in + in_left_) : !is_gzip_member(in_, in_left_)) return false;
+        inflateReset(&z_);
+        return true;
+    }
+
+    bool input_spent() const { return z_.avail_in == 0 && in_left_ == 0; }
+    std::string message() const { return z_.msg ? z_.msg : "corrupt stream"; }
+
+    // One more byte coming out after `expected` means the stream is longer than claimed.
+    void refuse_extra_output(uint64_t expected) {
+        std::byte probe;
+        uint64_t more = 0;
+        step(&probe, 1, more);
+        if (more) fail(path_, more_than(expected));
+    }
+
+private:
+    const std::string& path_;
+    z_stream z_{};
+    const std::byte* in_;
+    size_t in_left_;
+};
 
 void inflate_with_zlib(const std::string& path, const std::byte* in, size_t in_size, std::byte* out, uint64_t expected,
                        const ReadProgress& progress) {
-    z_stream z{};
-    if (inflateInit2(&z, 32 + MAX_WBITS) != Z_OK) fail(path, "cannot start gzip decoding");
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(in));
-    z.avail_in = static_cast<uInt>(std::min<size_t>(in_size, UINT32_MAX));
+    Inflater z(path, in, in_size);
     uint64_t produced = 0;
     int rc = Z_OK;
     while (rc == Z_OK) {
         const uint64_t room = std::min<uint64_t>(expected - produced, kProgressChunk);
         if (room == 0) {
-            refuse_extra_output(path, z, expected);
+            z.refuse_extra_output(expected);
             break;
         }
-        z.next_out = reinterpret_cast<Bytef*>(out + produced);
-        z.avail_out = static_cast<uInt>(room);
-        rc = inflate(&z, Z_NO_FLUSH);
-        produced += room - z.avail_out;
+        rc = z.step(out + produced, room, produced);
         if (progress) progress(static_cast<int64_t>(produced), static_cast<int64_t>(expected));
+        if (rc == Z_STREAM_END && produced < expected && z.next_member()) rc = Z_OK;
     }
-    const std::string message = z.msg ? z.msg : "corrupt stream";
-    inflateEnd(&z);
     if (rc == Z_BUF_ERROR) fail(path, "truncated gzip data: " + std::to_string(produced) + " bytes decoded, expected " + std::to_string(expected));
-    if (rc != Z_STREAM_END && rc != Z_OK) fail(path, "bad gzip data (" + message + ")");
+    if (rc != Z_STREAM_END && rc != Z_OK) fail(path, "bad gzip data (" + z.message() + ")");
     if (produced != expected) fail(path, "gzip data holds " + std::to_string(produced) + " bytes, expected " + std::to_string(expected));
 }
 
@@ -87,41 +121,22 @@ VolumeData gunzip_range(const std::string& path, const std::byte* packed, size_t
                         const ReadProgress& progress) {
     VolumeData data = VolumeData::allocate(count, path + ": the decoded layers");
     std::byte* out = data.writable();
-    z_stream z{};
-    if (inflateInit2(&z, 32 + MAX_WBITS) != Z_OK) fail(path, "cannot start gzip decoding");
-    std::unique_ptr<z_stream, decltype(&inflateEnd)> ending(&z, &inflateEnd);
+    Inflater z(path, packed, packed_size);
     std::vector<std::byte> scratch(std::min<uint64_t>(from, kProgressChunk));
-    const std::byte* in = packed;
-    size_t in_left = packed_size;
     uint64_t produced = 0;  // decoded bytes, those dropped before `from` included
     const uint64_t end = from + count;
     while (produced < end) {
-        if (z.avail_in == 0 && in_left > 0) {  // avail_in is 32 bits: the input in pieces
-            const auto piece = static_cast<uInt>(std::min<size_t>(in_left, UINT32_MAX));
-            z.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(in));
-            z.avail_in = piece;
-            in += piece, in_left -= piece;
-        }
         // Before `from`, into the scratch that is dropped; then into the layers' place.
         std::byte* to = produced < from ? scratch.data() : out + (produced - from);
         const uint64_t room = std::min<uint64_t>(produced < from ? std::min<uint64_t>(from - produced, scratch.size()) : end - produced, kProgressChunk);
-        z.next_out = reinterpret_cast<Bytef*>(to);
-        z.avail_out = static_cast<uInt>(room);
-        const int rc = inflate(&z, Z_NO_FLUSH);
-        produced += room - z.avail_out;
+        const int rc = z.step(to, room, produced);
         if (progress) progress(static_cast<int64_t>(std::min(produced, end)), static_cast<int64_t>(end));
         if (rc == Z_STREAM_END) {
-            // Another gzip member may follow (concatenated files), as libdeflate's path takes.
-            const std::byte* next = reinterpret_cast<const std::byte*>(z.next_in);
-            const size_t left = z.avail_in + in_left;
-            if (produced < end && left >= 2 && next[0] == std::byte{0x1f} && next[1] == std::byte{0x8b}) {
-                inflateReset(&z);
-                continue;
-            }
+            if (produced < end && z.next_member()) continue;
             break;
         }
-        if (rc == Z_BUF_ERROR && z.avail_in == 0 && in_left == 0) break;
-        if (rc != Z_OK) fail(path, "bad gzip data (" + std::string(z.msg ? z.msg : "corrupt stream") + ")");
+        if (rc == Z_BUF_ERROR && z.input_spent()) break;
+        if (rc != Z_OK) fail(path, "bad gzip data (" + z.message() + ")");
     }
     if (produced < end) fail(path, "truncated gzip data: " + std::to_string(produced) + " bytes decoded, layers up to byte " + std::to_string(end) + " asked for");
     return data;

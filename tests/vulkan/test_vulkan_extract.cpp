@@ -224,8 +224,9 @@ TEST(VulkanExtract, SlabsOfALargerGridEqualTheCpuSlabs) {
                     ASSERT_TRUE(same_mesh(got.mesh, want.mesh)) << what;
                     EXPECT_EQ(got.owned_vertices, want.owned_vertices) << what;
                     ASSERT_EQ(got.shared_positions.size(), want.shared_positions.size()) << what;
-                    if (!want.shared_positions.empty())  // (memcmp takes no null pointers, even for no bytes)
+                    if (!want.shared_positions.empty()) {  // (memcmp takes no null pointers, even for no bytes)
                         EXPECT_EQ(std::memcmp(got.shared_positions.data(), want.shared_positions.data(), want.shared_positions.size() * 4), 0) << what;
+                    }
                     EXPECT_EQ(stats.cells, want_stats.cells) << what;
                     EXPECT_EQ(stats.active_cells, want_stats.active_cells) << what;
                 }
