@@ -231,7 +231,7 @@ void extract_on_ranks(mpi::Job& job, const ExtractArgs& a, const ExtractorOption
         };
         mpi::extract(job.comm(), grid, r.slabs, on_backend, part, &r.extract, &times);
     }
-    if (r.slabs.empty()) r.slabs = split_layers(grid, job.size());
+    r.slabs = part.slabs;
     r.seconds = seconds_since(started);
     r.backend = backend_name(extractor->backend());
     r.device = extractor->device_name();

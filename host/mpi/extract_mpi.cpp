@@ -200,6 +200,7 @@ void extract(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>& 
     out.mesh = std::move(slab.mesh);
     out.shared_positions = std::move(slab.shared_positions);
     out.part = part;
+    out.slabs = slabs_or_even(whole, slabs, size);
     if (times) times->scan = seconds_since(scan_started);
 }
 

@@ -60,6 +60,7 @@ struct RankMesh {
     Mesh mesh;
     MeshPart part;
     std::vector<float> shared_positions;  // SlabMesh's: the next rank's vertices it names
+    std::vector<int64_t> slabs;           // the ranks' slabs it was cut from (the even ones where none were given)
 };
 
 // The vertex layers rank `rank` reads (slab_reach) for its slab of `slabs` (the ranks'
