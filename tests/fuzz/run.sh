@@ -7,7 +7,9 @@
 # Environment: FUZZ_WORK (the work folder: corpora, logs, crash files; default a new temporary
 # folder), FUZZ_JOBS (targets at a time, default 2), FUZZ_FLAGS (more libFuzzer flags),
 # FUZZ_RUNS (N: a fixed seed and N inputs a target after its corpus instead of SECONDS, so that
-# a run is the same run on any machine: what CI does).
+# a run is the same run on any machine: what CI does), FUZZ_WORKERS (K processes a target, seeds
+# 1 to K, over one corpus folder that each reloads to take up the others' finds; FUZZ_RUNS is
+# then split among them: how a long run uses more cores than one; default 1).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 [ $# -ge 2 ] || { echo "usage: $0 BUILD_DIR SECONDS [TARGET...]" >&2; exit 2; }
@@ -24,18 +26,29 @@ run_one() {
   mkdir -p "$dir/corpus" "$dir/artifacts"
   local dict=()
   [ -f "$here/$t.dict" ] && dict=(-dict="$here/$t.dict")
-  # -timeout: one input may take 10 s (an ASan build); -rss_limit_mb: also the malloc limit, so
-  # a reader allocating what a tiny input claims fails here.
-  local budget=(-max_total_time="$seconds")
-  [ -n "${FUZZ_RUNS:-}" ] && budget=(-seed=1 -runs="$FUZZ_RUNS")
-  if "$bin" "$dir/corpus" "$here/corpus/$t" "${dict[@]}" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 \
-       -max_len=8192 -print_final_stats=1 -artifact_prefix="$dir/artifacts/" ${FUZZ_FLAGS:-} >"$dir/log" 2>&1; then
-    echo "fuzz $t: $(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "$dir/log" | tail -1), $(ls "$dir/corpus" | wc -l) inputs in the corpus"
-  else
-    echo "fuzz $t: FAILED (log $dir/log, reproducer in $dir/artifacts/):" >&2
-    grep -E 'ERROR|SUMMARY|==[0-9]+==|runtime error|Test unit written' "$dir/log" | head -20 >&2 || tail -30 "$dir/log" >&2
-    return 1
-  fi
+  local workers="${FUZZ_WORKERS:-1}" k pids=() failed=0 logs=()
+  for ((k = 1; k <= workers; ++k)); do
+    # -timeout: one input may take 10 s (an ASan build); -rss_limit_mb: also the malloc limit, so
+    # a reader allocating what a tiny input claims fails here.
+    local budget=(-max_total_time="$seconds")
+    [ -n "${FUZZ_RUNS:-}" ] && budget=(-seed="$k" -runs="$(( (FUZZ_RUNS + workers - k) / workers ))")
+    local log="$dir/log"
+    [ "$workers" -gt 1 ] && log="$dir/log.$k"
+    logs+=("$log")
+    "$bin" "$dir/corpus" "$here/corpus/$t" "${dict[@]}" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 \
+      -max_len=8192 -print_final_stats=1 -artifact_prefix="$dir/artifacts/" ${FUZZ_FLAGS:-} >"$log" 2>&1 &
+    pids+=($!)
+  done
+  for k in "${!pids[@]}"; do
+    wait "${pids[$k]}" && continue
+    failed=1
+    echo "fuzz $t: FAILED (log ${logs[$k]}, reproducer in $dir/artifacts/):" >&2
+    grep -E 'ERROR|SUMMARY|==[0-9]+==|runtime error|Test unit written' "${logs[$k]}" | head -20 >&2 || tail -30 "${logs[$k]}" >&2
+  done
+  [ $failed = 0 ] || return 1
+  local done_lines
+  done_lines="$(for log in "${logs[@]}"; do grep -o 'Done [0-9]* runs in [0-9]* second(s)' "$log" | tail -1; done | paste -sd ';' | sed 's/;/; /g')"
+  echo "fuzz $t: $done_lines, $(ls "$dir/corpus" | wc -l) inputs in the corpus"
 }
 
 status=0
