@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -68,16 +69,26 @@ struct Summary {
     std::vector<std::array<double, 5>> rank_seconds;
 };
 
-void measure(const SolidMesh& m, Summary& r) {
+// The volumes a band, for the summary line or --stats, of simplices whose corner ids
+// `corner(id)` turns into positions.
+template <class Corner>
+void measure(int d, std::span<const uint64_t> simplices, std::span<const int32_t> band, const Corner& corner, Summary& r) {
+    const size_t c = static_cast<size_t>(d + 1);
     r.volume = 0;
     r.band_simplices.assign(r.levels.size() - 1, 0);
     r.band_volume.assign(r.levels.size() - 1, 0);
-    for (size_t s = 0; s < m.num_simplices(); ++s) {
-        const double v = simplex_volume(m, s);
-        ++r.band_simplices[static_cast<size_t>(m.band[s])];
-        r.band_volume[static_cast<size_t>(m.band[s])] += v;
+    std::array<const float*, kMaxGridDim + 1> corners{};
+    for (size_t s = 0; s < band.size(); ++s) {
+        for (size_t i = 0; i < c; ++i) corners[i] = corner(simplices[s * c + i]);
+        const double v = simplex_volume(d, corners.data());
+        ++r.band_simplices[static_cast<size_t>(band[s])];
+        r.band_volume[static_cast<size_t>(band[s])] += v;
         r.volume += v;
     }
+}
+
+void measure(const SolidMesh& m, Summary& r) {
+    measure(m.dim, m.simplices, m.band, [&](uint64_t v) { return m.positions.data() + v * m.dim; }, r);
 }
 
 void print_stats(const IntervalArgs& a, const Summary& r) {
@@ -155,13 +166,11 @@ bool interval_on_ranks(mpi::Job& job, const IntervalArgs& a, const ExtractorOpti
             // The volumes, for the summary line or --stats, from the slab's ids (the next slab's
             // vertices after its own).
             if ((a.stats || !a.quiet) && !gather) {
-                SolidMesh local;
-                local.dim = slab.mesh.dim;
-                local.positions.assign(slab.mesh.positions.begin(), slab.mesh.positions.end());
-                local.positions.insert(local.positions.end(), slab.next_positions.begin(), slab.next_positions.end());
-                local.simplices.assign(slab.mesh.simplices.begin(), slab.mesh.simplices.end());
-                local.band = slab.mesh.band;
-                measure(local, r);
+                const SolidMesh& m = slab.mesh;
+                const uint64_t owned = slab.owned();
+                measure(m.dim, m.simplices, m.band, [&](uint64_t v) {
+                    return v < owned ? m.positions.data() + v * m.dim : slab.next_positions.data() + (v - owned) * m.dim;
+                }, r);
             }
         };
         mpi::interval(job.comm(), grid, {}, r.levels.size(), on_backend, part, &r.extract, &times);

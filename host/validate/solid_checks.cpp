@@ -72,10 +72,16 @@ void count_boundary(const SolidMesh& m, const GridShape& lifted, SolidMeshReport
 double simplex_volume(const SolidMesh& m, size_t s) {
     const int d = m.dim;
     const size_t c = static_cast<size_t>(d + 1);
+    std::array<const float*, kMaxGridDim + 1> corners{};
+    for (size_t i = 0; i < c; ++i) corners[i] = m.positions.data() + m.simplices[s * c + i] * d;
+    return simplex_volume(d, corners.data());
+}
+
+double simplex_volume(int d, const float* const* corners) {
     std::array<std::array<double, kMaxGridDim>, kMaxGridDim> a{};
-    const float* p0 = m.positions.data() + m.simplices[s * c] * d;
+    const float* p0 = corners[0];
     for (int i = 0; i < d; ++i) {
-        const float* p = m.positions.data() + m.simplices[s * c + i + 1] * d;
+        const float* p = corners[i + 1];
         for (int k = 0; k < d; ++k) a[k][i] = double(p[k]) - double(p0[k]);
     }
     // Gaussian elimination with partial pivoting; a zero column (two vertices at one point)

@@ -80,6 +80,8 @@ SolidMeshReport validate_solid_mesh(const SolidMesh& mesh, const GridShape& lift
 // The signed d-dimensional volume of simplex s: det[v1 - v0, ..., vd - v0] / d!, in double
 // from the float positions (exactly 0 where two vertices coincide).
 double simplex_volume(const SolidMesh& mesh, size_t s);
+// The same of the simplex whose d + 1 corners (d floats each) are `corners`.
+double simplex_volume(int dim, const float* const* corners);
 
 // Combinatorial test of a pure k-dimensional complex (simplices of k+1 sorted vertices):
 // connected through its (k-1)-faces, each of those in at most two simplices, every vertex link
