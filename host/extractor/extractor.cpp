@@ -107,6 +107,21 @@ void Extractor::extract_slab(const GridShape& whole, const HeldLayers& held, con
     isohull::extract_slab(whole, held, options, impl_->cpu, first_cell, end_cell, out, impl_->workspace, stats);
 }
 
+void Extractor::extract_batch(const ScalarField& field, std::span<const double> isovalues, const ExtractOptions& options, std::vector<Mesh>& out,
+                              std::vector<ExtractStats>* stats) {
+    if (!options.layer_levels.empty()) throw std::invalid_argument("extract_batch: one isovalue a mesh, not layer levels");
+#ifdef ISOHULL_HAVE_VULKAN
+    if (impl_->gpu) return impl_->gpu->extract_batch(field, isovalues, options, out, stats, &impl_->times);
+#endif
+    out.resize(isovalues.size());
+    if (stats) stats->assign(isovalues.size(), ExtractStats{});
+    ExtractOptions o = options;
+    for (size_t k = 0; k < isovalues.size(); ++k) {
+        o.isovalue = isovalues[k];
+        extract_cpu(field, o, impl_->cpu, out[k], impl_->workspace, stats ? &(*stats)[k] : nullptr);
+    }
+}
+
 Mesh Extractor::extract(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats) {
     Mesh mesh;
     extract(field, options, mesh, stats);

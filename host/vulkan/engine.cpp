@@ -50,24 +50,25 @@ void Engine::throw_validation_messages() {
 
 const Buffer& Engine::field_for_passes() { return buffers_.at(staged_ ? BufferName::field_device : BufferName::field); }
 
-// What the host writes for a slab: the uniform block, the field, the tables.
+// What the host writes for a slab: the uniform block, the field (unless it is resident), the tables.
 const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
-                                  int64_t data_first_layer) {
+                                  int64_t data_first_layer, bool field_resident) {
     const int d = f.shape.dim;
     const GridParams p = grid_params(f.shape, plan, slab, o.isovalue, vertex_base);
     Buffer& grid = buffers_.get(BufferName::uniforms, sizeof p);
     std::memcpy(grid.data(), &p, sizeof p);
-    copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type)).data(), data_first_layer);
+    if (!field_resident)
+        copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type)).data(), data_first_layer);
     if (d <= CellTable::kMaxFullDim) tables_.upload_full(d, o.pure_hull);
     tables_.upload_cube_edges(d, o.pure_hull, p);
     return grid;
 }
 
 SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
-                            VulkanPassTimes& times, int64_t data_first_layer) {
+                            VulkanPassTimes& times, int64_t data_first_layer, bool field_resident) {
     const bool lazy = f.shape.dim > CellTable::kMaxFullDim;
-    const Buffer& grid = upload_slab(f, o, plan, slab, vertex_base, data_first_layer);
-    const std::optional<uint64_t> busy_rows = classify_vertices(grid, f.type, slab, times);
+    const Buffer& grid = upload_slab(f, o, plan, slab, vertex_base, data_first_layer, field_resident);
+    const std::optional<uint64_t> busy_rows = classify_vertices(grid, f.type, slab, field_resident, times);
     std::optional<Recorder> rec(std::in_place, context_, 64, 8);
     rec->timestamp();
     count_edges_and_simplices({*rec, kernels_, grid, buffers_}, slab, busy_rows, lazy);
@@ -83,12 +84,13 @@ SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const
 
 // classify_vertices and, where rows are short enough, busy_rows (submitted: the host reads the
 // number of busy rows). Returns that number, or nothing when every row is to be classified.
-std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, VulkanPassTimes& times) {
+std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, bool field_resident, VulkanPassTimes& times) {
     const uint64_t vertices = slab.grid_vertices(), bytes = vertices * scalar_type_size(type);
     const uint64_t rows = slab.rows();
     const bool trim = slab.shape.size[0] <= BusyRows::kMaxRowLength;
     Recorder rec(context_, 64, 8);
-    if (staged_) rec.copy(buffers_.at(BufferName::field), 0, buffers_.get(BufferName::field_device, bytes), 0, bytes);
+    if (!field_resident) ++times.uploads;
+    if (staged_ && !field_resident) rec.copy(buffers_.at(BufferName::field), 0, buffers_.get(BufferName::field_device, bytes), 0, bytes);
     rec.timestamp();
     const PassTarget t{rec, kernels_, grid, buffers_};
     const Buffer& signs = buffers_.get(BufferName::signs, vertices);

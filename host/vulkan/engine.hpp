@@ -53,9 +53,11 @@ public:
     bool shrink_slabs(const ScalarField& field);
     uint64_t slab_binding_bytes() const { return binding_limit(); }
     // classify_vertices to scan_simplices for one slab, submitted and waited for. field.data
-    // holds the layers from data_first_layer on (copy_slab_values).
+    // holds the layers from data_first_layer on (copy_slab_values). With field_resident the
+    // slab's values are those the last call uploaded (another isovalue of the same slab): they
+    // are not copied again.
     SlabTotals classify(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
-                        VulkanPassTimes& times, int64_t data_first_layer = 0);
+                        VulkanPassTimes& times, int64_t data_first_layer = 0, bool field_resident = false);
     // compact_cells, place_vertices, write_simplices into `rec`, for the slab classify() last
     // returned `totals` of: they read the buffers it left in the pool.
     void record_generation(Recorder& rec, const SlabTotals& totals, const Outputs& out);
@@ -68,8 +70,8 @@ private:
     uint64_t binding_limit() const;
     const Buffer& field_for_passes();
     const Buffer& upload_slab(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab,
-                              uint64_t vertex_base, int64_t data_first_layer);
-    std::optional<uint64_t> classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, VulkanPassTimes& times);
+                              uint64_t vertex_base, int64_t data_first_layer, bool field_resident);
+    std::optional<uint64_t> classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, bool field_resident, VulkanPassTimes& times);
     void count_edges_and_simplices(const PassTarget& t, const Slab& slab, std::optional<uint64_t> busy_rows, bool lazy);
     void lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& options, VulkanPassTimes& times);
     const Buffer& scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab);

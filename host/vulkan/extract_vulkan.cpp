@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -65,9 +66,15 @@ struct VulkanExtractor::Impl {
     }
 
     void extract(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
+        Mesh* const meshes[1] = {&mesh};
+        extract_batch(f, std::span(&options.isovalue, 1), options, meshes, stats ? std::span(stats, 1) : std::span<ExtractStats>{}, times);
+    }
+
+    void extract_batch(const ScalarField& f, std::span<const double> isovalues, const ExtractOptions& options, std::span<Mesh* const> meshes,
+                       std::span<ExtractStats> stats, VulkanPassTimes* times) {
         // The shaders label against one isovalue; Extractor gives them a layered field's signs.
         if (!options.layer_levels.empty()) throw std::invalid_argument("VulkanExtractor takes one isovalue, not layer levels: use Extractor");
-        retrying_smaller_slabs(f, [&] { extract_in_slabs(f, options, mesh, stats, times); });
+        retrying_smaller_slabs(f, [&] { extract_in_slabs(f, isovalues, options, meshes, stats, times); });
     }
 
     void extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
@@ -121,25 +128,37 @@ struct VulkanExtractor::Impl {
                              .active_cells = static_cast<int64_t>(active)};
     }
 
-    void extract_in_slabs(const ScalarField& f, const ExtractOptions& options, Mesh& mesh, ExtractStats* stats, VulkanPassTimes* times) {
+    // Slab by slab, each slab's field uploaded once for all the isovalues: mesh k, of
+    // isovalues[k], grows by its part of every slab in turn.
+    void extract_in_slabs(const ScalarField& f, std::span<const double> isovalues, const ExtractOptions& options, std::span<Mesh* const> meshes,
+                          std::span<ExtractStats> stats, VulkanPassTimes* times) {
         const gpu::SlabPlan plan = engine.plan(f);
-        mesh.dim = f.shape.dim;
-        mesh.positions.clear();
-        mesh.edge_of_vertex.clear();
-        mesh.simplices.clear();
-        uint64_t vertex_base = 0, active = 0;
+        const size_t n = isovalues.size();
+        for (Mesh* mesh : meshes) {
+            mesh->dim = f.shape.dim;
+            mesh->positions.clear();
+            mesh->edge_of_vertex.clear();
+            mesh->simplices.clear();
+        }
+        std::vector<uint64_t> vertex_base(n), active(n);
         VulkanPassTimes sum;
+        ExtractOptions o = options;
         for (int64_t z0 = 0; z0 < plan.layers; z0 += plan.owned_per_slab) {
-            const gpu::SlabTotals totals = engine.classify(f, options, plan, plan.slab(f.shape, z0), vertex_base, sum);
-            generate(totals, mesh, sum);
-            vertex_base += totals.vertices;
-            active += totals.active;
+            const gpu::Slab slab = plan.slab(f.shape, z0);
+            for (size_t k = 0; k < n; ++k) {
+                o.isovalue = isovalues[k];
+                const gpu::SlabTotals totals = engine.classify(f, o, plan, slab, vertex_base[k], sum, 0, k > 0);
+                generate(totals, *meshes[k], sum);
+                vertex_base[k] += totals.vertices;
+                active[k] += totals.active;
+            }
             ++sum.slabs;
         }
-        finish_in_world(f, options, mesh, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-        if (stats) {
-            stats->cells = f.shape.num_cells();
-            stats->active_cells = static_cast<int64_t>(active);
+        const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        for (size_t k = 0; k < n; ++k) {
+            o.isovalue = isovalues[k];
+            finish_in_world(f, o, *meshes[k], threads);
+            if (k < stats.size()) stats[k] = {.cells = f.shape.num_cells(), .active_cells = static_cast<int64_t>(active[k])};
         }
         if (times) *times = sum;
     }
@@ -178,6 +197,15 @@ bool VulkanExtractor::software_device() const { return impl_->engine.context().s
 
 void VulkanExtractor::extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats, VulkanPassTimes* times) {
     impl_->extract(field, options, out, stats, times);
+}
+
+void VulkanExtractor::extract_batch(const ScalarField& field, std::span<const double> isovalues, const ExtractOptions& options, std::vector<Mesh>& out,
+                                    std::vector<ExtractStats>* stats, VulkanPassTimes* times) {
+    out.resize(isovalues.size());
+    std::vector<Mesh*> meshes;
+    for (Mesh& m : out) meshes.push_back(&m);
+    if (stats) stats->assign(isovalues.size(), ExtractStats{});
+    impl_->extract_batch(field, isovalues, options, meshes, stats ? std::span(*stats) : std::span<ExtractStats>{}, times);
 }
 
 void VulkanExtractor::extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,

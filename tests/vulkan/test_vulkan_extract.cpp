@@ -190,6 +190,69 @@ TEST(VulkanExtract, SlabsGiveTheSameOutput) {
     }
 }
 
+// A batch of isovalues: each mesh the separate extraction's bytes, through the Vulkan
+// extractor (one upload a slab: a whole binding, and 4 KiB staged bindings, where the
+// isovalues take turns within each slab) and through Extractor on both backends; a rectilinear
+// grid (whose vertices are placed again on the host) and NaN too.
+TEST(VulkanExtract, BatchesOfIsovaluesEqualSeparateExtractions) {
+    static VulkanExtractor slabbed(VulkanOptions{"", true, 4096, true});
+    Extractor cpu(ExtractorOptions{.backend = Backend::cpu, .cpu = {.threads = 2}});
+    Extractor gpu(ExtractorOptions{.backend = Backend::vulkan, .vulkan = {.validation = true}});
+    const std::vector<double> isovalues = {0.1, -0.3, 0.1, 5.0, 0.0};  // a repeat, and one above every value: an empty mesh
+    auto same = [&](const ScalarField& field, bool pure, const std::string& what) {
+        const ExtractOptions options{.isovalue = 99, .pure_hull = pure};  // the batch's isovalues replace it
+        for (VulkanExtractor* x : {&extractor(), &slabbed}) {
+            std::vector<Mesh> meshes;
+            std::vector<ExtractStats> stats;
+            VulkanPassTimes times;
+            ASSERT_NO_THROW(x->extract_batch(field, isovalues, options, meshes, &stats, &times)) << what;
+            ASSERT_EQ(meshes.size(), isovalues.size());
+            ASSERT_EQ(stats.size(), isovalues.size());
+            EXPECT_EQ(times.uploads, times.slabs) << what;  // not one an isovalue
+            if (x == &slabbed && field.shape.dim > 1) EXPECT_GE(times.slabs, 3) << what;
+            for (size_t k = 0; k < isovalues.size(); ++k) {
+                ExtractOptions one = options;
+                one.isovalue = isovalues[k];
+                ExtractStats cpu_stats;
+                const Mesh want = extract_cpu(field, one, {}, &cpu_stats);
+                ASSERT_TRUE(same_mesh(meshes[k], want)) << what << ", isovalue " << isovalues[k];
+                EXPECT_EQ(stats[k].active_cells, cpu_stats.active_cells) << what;
+                EXPECT_EQ(stats[k].cells, cpu_stats.cells) << what;
+            }
+            EXPECT_EQ(meshes[3].num_simplices(), 0u);
+        }
+        for (Extractor* x : {&cpu, &gpu}) {
+            std::vector<Mesh> meshes(7);  // resized to the batch
+            ASSERT_NO_THROW(x->extract_batch(field, isovalues, options, meshes)) << what;
+            ASSERT_EQ(meshes.size(), isovalues.size());
+            for (size_t k = 0; k < isovalues.size(); ++k) {
+                ExtractOptions one = options;
+                one.isovalue = isovalues[k];
+                ASSERT_TRUE(same_mesh(meshes[k], extract_cpu(field, one))) << what << ", backend " << backend_name(x->backend()) << ", isovalue " << isovalues[k];
+                EXPECT_TRUE(valid_mesh(meshes[k], field.shape, missing_vertices(field))) << what;
+            }
+        }
+    };
+    for (const GridShape& s : {shape_of({40}), shape_of({67, 40}), shape_of({13, 11, 17}), shape_of({7, 6, 5, 12}), shape_of({4, 3, 4, 3, 9})}) {
+        auto v = test::random_values<float>(s, 31 + s.dim);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), false, std::to_string(s.dim) + "D");
+        test::punch_nan(v, 5, 41);
+        same(ScalarField::dense(s, ScalarType::f32, v.data()), s.dim == 3, std::to_string(s.dim) + "D with NaN");
+    }
+    GridShape rect = shape_of({9, 8, 12});
+    rect.coordinates[1] = {0, 0.5, 0.75, 2, 2.5, 4, 4.25, 7};
+    rect.spacing[2] = -rect.spacing[2];  // mirrored: the winding flipped on the host
+    const auto r = test::random_values<double>(rect, 3);
+    same(ScalarField::dense(rect, ScalarType::f64, r.data()), false, "rectilinear");
+    // An empty batch gives no meshes; layer levels are refused.
+    std::vector<Mesh> none(2);
+    gpu.extract_batch(ScalarField::dense(rect, ScalarType::f64, r.data()), {}, {}, none);
+    EXPECT_TRUE(none.empty());
+    const double levels[2] = {0, 1};
+    EXPECT_THROW(cpu.extract_batch(ScalarField::dense(rect, ScalarType::f64, r.data()), isovalues, {.layer_levels = levels}, none), std::invalid_argument);
+    EXPECT_THROW(gpu.extract_batch(ScalarField::dense(rect, ScalarType::f64, r.data()), isovalues, {.layer_levels = levels}, none), std::invalid_argument);
+}
+
 // Slabs of a larger grid (an MPI rank's part, core/slabs.hpp): each slab given a copy of its
 // reach's layers alone, extracted in the engine's own slabs (a few layers a binding, staged),
 // gives the CPU's SlabMesh byte for byte: its owned vertices, its simplices by ids counting

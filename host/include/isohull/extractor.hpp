@@ -5,8 +5,10 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
@@ -51,6 +53,14 @@ public:
     // buffers and lazy table entries) are kept for the next call; `out` is reused.
     void extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats = nullptr);
     Mesh extract(const ScalarField& field, const ExtractOptions& options, ExtractStats* stats = nullptr);
+
+    // The meshes of several isovalues of one field: out[k] (resized to their number) is the
+    // mesh extract() gives with options.isovalue = isovalues[k], byte for byte, and (*stats)[k]
+    // its counts. On Vulkan the field goes to the device once, not once an isovalue (its
+    // slabs: once each); on the CPU the isovalues share the scratch buffers. One isovalue a
+    // mesh: options.layer_levels must be empty (std::invalid_argument).
+    void extract_batch(const ScalarField& field, std::span<const double> isovalues, const ExtractOptions& options, std::vector<Mesh>& out,
+                       std::vector<ExtractStats>* stats = nullptr);
 
     // Cell layers [first_cell, end_cell) of the grid `whole`, from the held layers, as
     // extract_slab (cpu/slabs.hpp) gives them, on the backend in use: an MPI rank's part of the

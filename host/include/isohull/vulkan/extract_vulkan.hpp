@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,11 @@ public:
     // validation layer reported anything.
     void extract(const ScalarField& field, const ExtractOptions& options, Mesh& out, ExtractStats* stats = nullptr,
                  VulkanPassTimes* times = nullptr);
+    // extract() at each isovalue (options.isovalue is not read): out[k] is the mesh of
+    // isovalues[k], the same bytes as extract() gives it. Each slab of the field is uploaded
+    // once for all of them (times->uploads), and its passes run once an isovalue.
+    void extract_batch(const ScalarField& field, std::span<const double> isovalues, const ExtractOptions& options, std::vector<Mesh>& out,
+                       std::vector<ExtractStats>* stats = nullptr, VulkanPassTimes* times = nullptr);
 
     // extract_slab (cpu/slabs.hpp) on this device, the same SlabMesh byte for byte: cell layers
     // [first_cell, end_cell) of the grid `whole` from the held layers (slab_reach's at least),

@@ -31,6 +31,7 @@ struct VulkanOptions {
 struct VulkanPassTimes {
     double classify = 0, scan = 0, compact = 0, generate = 0;  // summed over slabs
     int slabs = 0;
+    int uploads = 0;  // of a slab's field to the device: one a slab, which a batch's isovalues share
 };
 
 }  // namespace isohull
