@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -86,6 +87,9 @@ struct RunSummary {
     std::vector<int64_t> slabs;                        // the ranks' first cell layers, and the end
     bool gathered = false;
     bool follower = false;          // a rank other than 0: rank 0 reports
+    // --iso with several values: this mesh's place in the batch and the file it went to.
+    int batch_index = -1, batch_size = 0;
+    std::string file;
 };
 
 #ifdef ISOHULL_HAVE_MPI
@@ -147,6 +151,8 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
     if (const auto& x = r.intersections)
         std::printf(",\"intersection_seconds\":%.6f,\"intersecting_pairs\":%lld,\"degenerate_simplices\":%lld", r.intersection_seconds,
                     static_cast<long long>(x->intersecting_pairs), static_cast<long long>(x->degenerate_simplices));
+    if (r.batch_index >= 0)
+        std::printf(",\"batch_index\":%d,\"batch_size\":%d,\"file\":\"%s\"", r.batch_index, r.batch_size, json_escape(r.file).c_str());
     std::printf("}\n");
 }
 
@@ -390,13 +396,123 @@ void report_intersections(const IntersectionReport& x, bool quiet) {
                                  std::to_string(x.degenerate[0]) + ")");
 }
 
+// --iso with several values: the meshes of one read of the volume (Extractor::extract_batch; on
+// Vulkan one upload), each checked and written to the k-th file of the --out pattern, all or
+// nothing (write_numbered_files). Every mesh is held until they are written.
+std::vector<RunSummary> extract_batch_and_write(const ExtractArgs& a, const ExtractorOptions& backend, const std::vector<double>& isovalues) {
+    const auto t_read = std::chrono::steady_clock::now();
+    Volume volume = load_volume(a.in, a.threads, a.quiet);
+    const double read_seconds = seconds_since(t_read);
+    Progress progress("extract", a.quiet);
+    ExtractorOptions options = backend;
+    options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
+    const auto t_extract = std::chrono::steady_clock::now();
+    Extractor extractor(options);
+    std::vector<Mesh> meshes;
+    std::vector<ExtractStats> stats;
+    {
+        const Step step("extracting " + std::to_string(isovalues.size()) + " isosurfaces");
+        extractor.extract_batch(volume.field(), isovalues, {.pure_hull = a.pure_hull}, meshes, &stats);
+    }
+    const double seconds = seconds_since(t_extract);
+    const int n = static_cast<int>(isovalues.size());
+    std::vector<RunSummary> runs(isovalues.size());
+    for (int k = 0; k < n; ++k) {
+        RunSummary& r = runs[k];
+        r.iso = isovalues[k], r.read_seconds = read_seconds, r.seconds = seconds;
+        r.backend = backend_name(extractor.backend()), r.device = extractor.device_name(), r.gpu = extractor.last_pass_times();
+        r.extract = stats[k];
+        r.dim = meshes[k].dim, r.vertices = meshes[k].num_vertices(), r.simplices = meshes[k].num_simplices();
+        r.batch_index = k, r.batch_size = n;
+        check_mesh(a, volume, meshes[k], false, r);
+    }
+    if (a.normals && volume.shape.dim != 3) throw std::invalid_argument("--normals needs a 3D volume");
+    if (!volume.data.intact()) throw std::runtime_error(a.in.input + ": the file shrank while it was read; no output written");
+    if (a.out.empty()) return runs;
+    const FramePattern pattern(a.out);
+    const Step step("writing " + std::to_string(n) + " meshes to " + a.out);
+    write_numbered_files(pattern, n, [&](int64_t k, const std::string& path) {
+        const auto t_write = std::chrono::steady_clock::now();
+        if (is_sliceable(path)) {
+            if (a.normals) throw std::runtime_error(pattern.file(k) + ": normals are written to .ply and .obj only");
+            write_sliceable_mesh(path, meshes[k], volume.shape);
+        } else {
+            const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), meshes[k], isovalues[k], a.threads) : std::vector<float>{};
+            write_mesh(path, meshes[k], normals, {.threads = a.threads});
+        }
+        runs[k].write_seconds = seconds_since(t_write);
+        runs[k].file = pattern.file(k);
+    });
+    return runs;
+}
+
+// --iso with several values, before any work: the options that take one isovalue, and an --out
+// pattern whose files can be written.
+void check_batch(const ExtractArgs& a, size_t n) {
+    const std::string what = "--iso with " + std::to_string(n) + " values (a mesh each)";
+    if (!a.at_t.empty() || a.frames) throw std::invalid_argument(what + ": --at-t and --frames take one isovalue");
+    if (a.direct) throw std::invalid_argument(what + ": --direct takes one isovalue");
+#ifdef ISOHULL_HAVE_MPI
+    if (job_of_ranks()) throw std::invalid_argument(what + " runs in one process, not across the ranks of an MPI job");
+#endif
+    if (a.out.empty()) return;
+    if (a.out.find('%') == std::string::npos)
+        throw std::invalid_argument("--out " + a.out + ": " + what + " needs a pattern with one %d (or %0Nd), the isovalue's place in the list, such as iso_%d.ply");
+    const FramePattern pattern(a.out);
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const std::string folder = pattern.folder().empty() ? "." : pattern.folder();
+    if (!fs::is_directory(folder, ec)) throw std::invalid_argument("--out " + a.out + ": no folder " + folder);
+    for (size_t k = 0; k < n; ++k)
+        for (const std::string& f : mesh_output_files(pattern.file(static_cast<int64_t>(k))))
+            if (fs::is_directory(f, ec)) throw std::invalid_argument(f + ": is a folder; a mesh cannot replace it");
+}
+
+// The isovalues of --iso: one number, or several separated by commas.
+std::vector<double> parse_isovalues(const std::string& text) {
+    std::vector<double> out;
+    for (size_t at = 0;;) {
+        const size_t comma = text.find(',', at);
+        out.push_back(parse_number(text.substr(at, comma == std::string::npos ? std::string::npos : comma - at), "isovalue"));
+        if (comma == std::string::npos) return out;
+        at = comma + 1;
+    }
+}
+
+// --iso with several values: each mesh's --stats line, then the checks' failures (the first
+// names its isovalue and file) and the summary line.
+void report_batch(const ExtractArgs& a, const std::vector<RunSummary>& runs) {
+    if (a.stats)
+        for (const RunSummary& r : runs) print_stats(a, r);
+    char iso[32];
+    for (const RunSummary& r : runs) {
+        std::snprintf(iso, sizeof iso, "%.9g", r.iso);
+        const std::string which = "isovalue " + std::string(iso) + (r.file.empty() ? "" : " (" + r.file + ")");
+        if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + which + ": " + r.report->problem);
+        if (r.intersections) {
+            if (!a.quiet && !a.stats) std::fprintf(stderr, "isohull: %s:\n", which.c_str());
+            report_intersections(*r.intersections, a.quiet || a.stats);
+        }
+    }
+    if (a.quiet || a.stats) return;
+    std::string counts;
+    for (size_t k = 0; k < runs.size(); ++k) counts += (k ? ", " : "") + std::to_string(runs[k].simplices);
+    std::fprintf(stderr, "isohull: %zu isosurfaces (%dD) of %s simplices in %.3f s%s%s\n", runs.size(), runs[0].dim, counts.c_str(), runs[0].seconds,
+                 a.out.empty() ? "" : " -> ", a.out.c_str());
+}
+
 void run_extract(const ExtractArgs& a) {
     if (a.iso.empty()) throw std::invalid_argument("--iso is required");
     RunSummary r;
-    r.iso = parse_number(a.iso, "isovalue");
+    const std::vector<double> isovalues = parse_isovalues(a.iso);
+    r.iso = isovalues[0];
     check_one_input(a.in);
     const ExtractorOptions backend = backend_options(a.backend, a.device);
     if (a.direct && backend.backend == Backend::vulkan) throw std::invalid_argument("--direct runs on the CPU only; give --backend cpu or auto");
+    if (isovalues.size() > 1) {
+        check_batch(a, isovalues.size());
+        return report_batch(a, extract_batch_and_write(a, backend, isovalues));
+    }
     if (a.direct && (!a.at_t.empty() || a.frames)) throw std::invalid_argument("--direct is for the extracted mesh, not --at-t or --frames slices");
     check_slicing(a);
 #ifdef ISOHULL_HAVE_MPI
@@ -451,15 +567,22 @@ void add_extract_command(CLI::App& app) {
         "without trailing '_' or '-' (frame_%04d.vtu -> frame.pvd): ParaView's .pvd reader opens XML\n"
         "VTK only, so other formats get the numbered frames alone. --validate and --stats then check\n"
         "and count the slices.\n"
+        "--iso A,B,C extracts a mesh for each isovalue from one read of the volume (on Vulkan one upload\n"
+        "of it) and writes the k-th (from 0, in the order given) to the --out pattern's file k\n"
+        "(iso_%d.ply -> iso_0.ply, iso_1.ply, ...), all or nothing; each mesh is the one --iso alone\n"
+        "gives, byte for byte. --validate, --normals and --check-intersections apply to each; --stats\n"
+        "prints a line each (JSON lines: seconds is the whole batch's extraction; batch_index, file).\n"
         "Examples:\n"
         "  isohull extract --expr 'x^2+y^2+z^2' --dims 64,64,64 --iso 0.5 --out sphere.ply --stats\n"
         "  isohull extract ct_head.nhdr --iso 226 --out bone.ply --validate --stats\n"
+        "  isohull extract ct_head.nhdr --iso 40,80,226 --out head_%d.ply\n"
         "  isohull extract --expr 'x^2+y^2+z^2+t^2' --dims 24,24,24,24 --iso 0.5 --out s3.off\n"
         "  isohull extract --expr '(x-0.5*t)^2+y^2+z^2' --dims 32,32,32,16 --bounds -1:1,-1:1,-1:1,0:1 --iso 0.2 --at-t 0.37 --out at.ply\n"
         "  isohull extract --time-series 'frames/*.nrrd' --iso 100 --frames 60 --out frame_%04d.vtu");
     add_input_options(*cmd, args->in);
-    cmd->add_option("--iso", args->iso, "isovalue")->required();
-    cmd->add_option("--out", args->out, "output mesh; the format follows the extension; with --frames a pattern such as frame_%04d.ply")->check(file_name_given());
+    cmd->add_option("--iso", args->iso, "isovalue, or several separated by commas: a mesh each, to the --out pattern's files")->required();
+    cmd->add_option("--out", args->out, "output mesh; the format follows the extension; with --frames or several isovalues a pattern such as frame_%04d.ply")
+        ->check(file_name_given());
     cmd->add_option("--at-t", args->at_t, "write the time slice at T (the last axis's coordinate) instead: a (d-1)-D mesh");
     cmd->add_option("--frames", args->frames, "write N time slices evenly spaced over the last axis, first to last, to the --out pattern (and a .pvd collection for .vtu)");
     cmd->add_flag("--stats", args->stats, "print a JSON summary on stdout: counts, and seconds for reading (read_seconds), extraction (seconds), normals and writing (write_seconds) and the whole process (wall_seconds)");

@@ -96,7 +96,7 @@ public:
             }
             const std::string why = std::strerror(errno);
             for (const std::string& m : moved) std::remove(m.c_str());
-            throw std::runtime_error(target + ": cannot move into place: " + why + "; no frames written");
+            throw std::runtime_error(target + ": cannot move into place: " + why + "; none of the files written");
         }
     }
 
@@ -274,6 +274,16 @@ std::vector<TimeSlice> write_frames(const Mesh& mesh, const GridShape& grid, int
     }
     staged.commit(targets);
     return slices;
+}
+
+void write_numbered_files(const FramePattern& pattern, int64_t n, const std::function<void(int64_t k, const std::string& path)>& write) {
+    StagedFiles staged(pattern.folder());
+    std::vector<std::string> targets;
+    for (int64_t k = 0; k < n; ++k)
+        for (const std::string& f : mesh_output_files(pattern.file(k))) targets.push_back(f);
+    for (const std::string& t : targets) staged.hold(t);
+    for (int64_t k = 0; k < n; ++k) staged.named([&] { write(k, staged.path(pattern.file(k))); });
+    staged.commit(targets);
 }
 
 void check_slice_output(const std::string& path) {

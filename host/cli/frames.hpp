@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -99,6 +100,12 @@ std::string slice_json(const TimeSlice& s);
 // the file.
 std::vector<TimeSlice> write_frames(const Mesh& mesh, const GridShape& grid, int64_t n, const FramePattern& pattern,
                                     const TimeSliceOptions& options);
+
+// Files of a pattern written all or nothing, as write_frames writes its frames: write(k, path)
+// writes the k-th, pattern.file(k), to `path` (in a temporary folder beside them; every file
+// its format makes, .npy's two, goes with it); once all n are written they are moved into place.
+// On a failure none is left, and the error names the file.
+void write_numbered_files(const FramePattern& pattern, int64_t n, const std::function<void(int64_t k, const std::string& path)>& write);
 
 // Refuses an output a slice cannot be written to (.ihmesh: a slice has no grid edges).
 void check_slice_output(const std::string& path);

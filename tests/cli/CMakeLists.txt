@@ -158,6 +158,12 @@ cli_test(extract_at_t_range 1 "--at-t 2 is outside the time range, 0 to 1" --one
 cli_test(extract_frames_zero 1 "--frames 0: give 1 or more" --one-line -- ${cli} extract --expr "x+t" --dims 5,3 --iso 0 --frames 0 --out ${work}/f%d.off)
 add_test(NAME cli.extract_at_t_frame COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/at_t.sh ${cli} ${work}/at_t)
 add_test(NAME cli.extract_frames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/frames.sh ${cli} ${work}/frames)
+# extract --iso A,B,C: a mesh an isovalue from one read (on Vulkan one upload), each --iso alone's bytes.
+if(TARGET isohull_vulkan)
+  add_test(NAME cli.extract_batch COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch.sh ${cli} ${work}/batch vulkan)
+else()
+  add_test(NAME cli.extract_batch COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch.sh ${cli} ${work}/batch)
+endif()
 cli_test(morph_help 0 "--expr-b" -- ${cli} morph --help)
 add_test(NAME cli.morph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/morph.sh ${cli} ${work}/morph)
 
