@@ -18,8 +18,10 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <isohull/cpu/extract.hpp>
+#include <isohull/extractor.hpp>
 #include <isohull/io/volume.hpp>
 #ifdef ISOHULL_HAVE_VULKAN
 #include <isohull/vulkan/extract_vulkan.hpp>
@@ -175,11 +177,40 @@ void extract_vulkan(benchmark::State& state, const std::string& name, double iso
     state.counters["generate_ms"] = sum.generate / n;
     state.SetLabel(gpu.device_name());
 }
+
+// 16 isovalues of one volume (the CT head: 40 to 240 in steps of 13.3), as one batch
+// (Extractor::extract_batch: on Vulkan one upload) or one extraction after the other, on the
+// CPU (1 thread) or Vulkan: what a batch saves is the uploads.
+void extract_batch(benchmark::State& state, const std::string& name, Backend backend) {
+    const Volume& v = volume(name);
+    if (v.data.empty()) {
+        state.SkipWithError("volume not available (run tests/data/fetch.sh)");
+        return;
+    }
+    const bool batch = state.range(0) != 0;
+    std::vector<double> isovalues;
+    for (int k = 0; k < 16; ++k) isovalues.push_back(40 + 200.0 * k / 15);
+    Extractor x(ExtractorOptions{.backend = backend, .cpu = {.threads = 1}});
+    std::vector<Mesh> meshes(isovalues.size());
+    for (auto _ : state) {
+        if (batch) {
+            x.extract_batch(v.field(), isovalues, {}, meshes);
+        } else {
+            for (size_t k = 0; k < isovalues.size(); ++k) x.extract(v.field(), {.isovalue = isovalues[k]}, meshes[k]);
+        }
+    }
+    size_t simplices = 0;
+    for (const Mesh& m : meshes) simplices += m.num_simplices();
+    state.counters["simplices"] = static_cast<double>(simplices);
+    state.SetLabel(std::string(backend_name(x.backend())) + (x.device_name().empty() ? "" : ", " + x.device_name()));
+}
 #endif
 
 }  // namespace
 
 #ifdef ISOHULL_HAVE_VULKAN
+BENCHMARK_CAPTURE(extract_batch, ct_head_16_cpu, std::string("ct_head"), Backend::cpu)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract_batch, ct_head_16_vulkan, std::string("ct_head"), Backend::vulkan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract_vulkan, sphere, std::string("sphere"), 0.5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract_vulkan, gyroid, std::string("gyroid"), 0.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract_vulkan, marschner_lobb, std::string("marschner_lobb"), 0.5)->Unit(benchmark::kMillisecond);
