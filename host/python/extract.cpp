@@ -71,21 +71,21 @@ ScalarField field_with(const py::array& volume, const Coordinates& spacing, cons
     return field;
 }
 
-py::tuple extract(const py::array& volume, double level, const Coordinates& spacing, const Coordinates& origin, const std::string& backend,
-                  const std::optional<int>& threads, bool pure_hull, bool return_edges, const AxisCoordinates& coordinates) {
+// A mesh a level, one batch (Extractor::extract_batch: on Vulkan one upload of the volume).
+py::list extract(const py::array& volume, const std::vector<double>& levels, const Coordinates& spacing, const Coordinates& origin,
+                 const std::string& backend, const std::optional<int>& threads, bool pure_hull, bool return_edges, const AxisCoordinates& coordinates) {
     const ScalarField field = field_with(volume, spacing, origin, coordinates);
     PooledExtractor extractor(backend_of(backend), threads_of(threads));
-    ExtractOptions options;
-    options.isovalue = level;
-    options.pure_hull = pure_hull;
-    Mesh mesh;
+    std::vector<Mesh> meshes;
     const MappedInputCheck check;
     {
         py::gil_scoped_release unlocked;
-        extractor->extract(field, options, mesh);
+        extractor->extract_batch(field, levels, {.pure_hull = pure_hull}, meshes);
     }
     check.verify();
-    return mesh_arrays(std::move(mesh), return_edges);
+    py::list out;
+    for (Mesh& m : meshes) out.append(mesh_arrays(std::move(m), return_edges));
+    return out;
 }
 
 // Throws std::invalid_argument for a time outside grid's time axis (beyond float rounding).
@@ -176,7 +176,7 @@ py::dict validate(const py::array_t<float, py::array::c_style | py::array::force
 }  // namespace
 
 void bind_extract(py::module_& m) {
-    m.def("_extract", &extract, py::arg("volume"), py::arg("level"), py::arg("spacing"), py::arg("origin"), py::arg("backend"), py::arg("threads"),
+    m.def("_extract", &extract, py::arg("volume"), py::arg("levels"), py::arg("spacing"), py::arg("origin"), py::arg("backend"), py::arg("threads"),
           py::arg("pure_hull"), py::arg("return_edges"), py::arg("coordinates"));
     m.def("_slice_time", &slice_time, py::arg("volume"), py::arg("level"), py::arg("times"), py::arg("spacing"), py::arg("origin"), py::arg("backend"),
           py::arg("threads"), py::arg("pure_hull"), py::arg("return_edges"), py::arg("coordinates"));

@@ -176,6 +176,24 @@ def test_vulkan_backend_gives_the_cpu_bytes_or_a_runtime_error():
     np.testing.assert_array_equal(simplices, ref_simplices)
 
 
+def test_a_sequence_of_levels_gives_each_levels_own_mesh():
+    volume = sphere((20, 21, 22)).astype(np.float32)
+    volume[3:6, 4:9, 5:7] = np.nan
+    levels = [0.3, 0.5, 0.3, 9.0]  # a repeat, and a level above every value
+    backends = ["cpu"] + (["vulkan"] if isohull.vulkan_built() else [])
+    for backend in backends:
+        meshes = isohull.extract(volume, np.array(levels), backend=backend, return_edges=True)
+        assert isinstance(meshes, list) and len(meshes) == len(levels)
+        for level, (vertices, simplices, edges) in zip(levels, meshes):
+            ref_vertices, ref_simplices, _ = checked_extract(volume, level, backend="cpu")
+            np.testing.assert_array_equal(vertices, ref_vertices)
+            np.testing.assert_array_equal(simplices, ref_simplices)
+        assert len(meshes[3][1]) == 0 and len(meshes[1][1]) > len(meshes[0][1]) > 0
+    assert isohull.extract(volume, []) == []
+    with pytest.raises(ValueError):
+        isohull.extract(volume, [0.5, "x"])
+
+
 def test_nan_cells_produce_nothing():
     volume = sphere((15, 16, 17))
     vertices, simplices, _ = checked_extract(volume, 0.5)

@@ -59,7 +59,9 @@ def extract(volume, level, spacing=None, origin=None, backend="auto", threads=No
         ValueError (pass np.array(volume) or volume.astype(...)). Lists and other array-likes go
         through np.asarray.
     level: the isovalue; a grid vertex is inside (positive) when float64(value) >= level, NaN
-        values are missing (no cell with a NaN corner produces anything).
+        values are missing (no cell with a NaN corner produces anything). A sequence of
+        isovalues gives a list of meshes, one each and each that level's alone (on Vulkan the
+        volume is uploaded once for all of them).
     spacing, origin: per axis in numpy axis order (as volume.shape); default 1 and 0. A vertex at
         numpy index (i_0, ..., i_{d-1}) lies at origin[k] + spacing[k] * i_k on numpy axis k.
     coordinates: a rectilinear grid: per numpy axis None or that axis's vertex coordinates
@@ -84,8 +86,11 @@ def extract(volume, level, spacing=None, origin=None, backend="auto", threads=No
     """
     volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
     coordinates = _coordinates_of(coordinates, volume.ndim)
-    return _isohull._extract(volume, float(level), _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
-                             backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
+    one = _np.ndim(level) == 0
+    levels = [float(level)] if one else [float(x) for x in level]
+    meshes = _isohull._extract(volume, levels, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
+                               backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
+    return meshes[0] if one else meshes
 
 
 def slice_time(volume, level, t, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False, coordinates=None):
