@@ -434,7 +434,6 @@ std::vector<RunSummary> extract_batch_and_write(const ExtractArgs& a, const Extr
     write_numbered_files(pattern, n, [&](int64_t k, const std::string& path) {
         const auto t_write = std::chrono::steady_clock::now();
         if (is_sliceable(path)) {
-            if (a.normals) throw std::runtime_error(pattern.file(k) + ": normals are written to .ply and .obj only");
             write_sliceable_mesh(path, meshes[k], volume.shape);
         } else {
             const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), meshes[k], isovalues[k], a.threads) : std::vector<float>{};
@@ -459,6 +458,7 @@ void check_batch(const ExtractArgs& a, size_t n) {
     if (a.out.find('%') == std::string::npos)
         throw std::invalid_argument("--out " + a.out + ": " + what + " needs a pattern with one %d (or %0Nd), the isovalue's place in the list, such as iso_%d.ply");
     const FramePattern pattern(a.out);
+    if (a.normals && is_sliceable(a.out)) throw std::invalid_argument("--out " + a.out + ": normals are written to .ply and .obj only");
     namespace fs = std::filesystem;
     std::error_code ec;
     const std::string folder = pattern.folder().empty() ? "." : pattern.folder();

@@ -61,6 +61,7 @@ bad "--at-t and --frames take one isovalue" --iso 0.3,0.5 --at-t 0 --out "$dir/b
 bad "--at-t and --frames take one isovalue" --iso 0.3,0.5 --frames 2 --out "$dir/bad/a_%d.ply"
 bad "--direct takes one isovalue" --iso 0.3,0.5 --direct --out "$dir/bad/a_%d.ply"
 bad "no folder" --iso 0.3,0.5 --out "$dir/bad/nodir/a_%d.ply"
+bad "normals are written to .ply and .obj only" --iso 0.3,0.5 --normals --out "$dir/bad/a_%d.ihmesh"
 mkdir "$dir/bad/a_1.ply"
 bad "bad/a_1.ply: is a folder" --iso 0.3,0.5 --out "$dir/bad/a_%d.ply"
 rmdir "$dir/bad/a_1.ply"
