@@ -106,7 +106,7 @@ Sources::Change Sources::update(const Controls& c) {
         }
         prepared_ = false;
         if (embedded_) {
-            const VulkanMeshSizes sizes = embedded_->prepare(field_, {.isovalue = c.iso});
+            const VulkanMeshSizes sizes = embedded_->prepare({.isovalue = c.iso});  // the field stays on the device
             fit(sizes.vertices, sizes.simplices, false);
             change.generate = true;
         } else {

@@ -1,6 +1,7 @@
 // Embedding: a caller's device, command buffer and buffers get exactly the CPU reference's mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -63,12 +64,14 @@ struct CallerDevice {
 };
 
 // Prepares and records `field`'s mesh into buffers of the caller's, runs it and compares
-// them with extract_cpu's.
-void expect_cpu_mesh(CallerDevice& caller, VulkanEmbeddedExtractor& extractor, const ScalarField& field) {
+// them with extract_cpu's. With resident_values, prepare(options) on the field already on the
+// device instead, `field` (with those values) the CPU's.
+void expect_cpu_mesh(CallerDevice& caller, VulkanEmbeddedExtractor& extractor, const ScalarField& field, const ExtractOptions& options = {.isovalue = 0.1},
+                     bool resident = false) {
     const GridShape& s = field.shape;
-    const Mesh cpu = extract_cpu(field, {.isovalue = 0.1});
+    const Mesh cpu = extract_cpu(field, options);
     ASSERT_TRUE(test::valid_mesh(cpu, s)) << s.dim << "D";
-    const VulkanMeshSizes sizes = extractor.prepare(field, {.isovalue = 0.1});
+    const VulkanMeshSizes sizes = resident ? extractor.prepare(options) : extractor.prepare(field, options);
     ASSERT_EQ(sizes.vertices, cpu.num_vertices());
     ASSERT_EQ(sizes.simplices, cpu.num_simplices());
     auto vb = caller.mapped(sizes.position_bytes(), vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eVertexBuffer);
@@ -105,6 +108,30 @@ TEST(VulkanEmbed, CallersBuffersGetTheCpuMesh) {
     const std::vector<float> v(36, 0.0f);
     for (const GridShape& s : {rectilinear, mirrored})
         EXPECT_THROW(extractor.prepare(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}), std::invalid_argument);
+}
+
+// Another isovalue of the field on the device (a renderer's isovalue drag): nothing uploaded,
+// the caller's values changed meanwhile, and the CPU's mesh of the values that were uploaded.
+TEST(VulkanEmbed, OtherIsovaluesOfTheFieldOnTheDevice) {
+    CallerDevice caller;
+    VulkanEmbeddedExtractor extractor({*caller.instance, *caller.physical, *caller.device, caller.family, *caller.queue});
+    EXPECT_THROW(extractor.prepare({.isovalue = 0.1}), std::logic_error);  // no field yet
+    for (const GridShape& s : {test::shape_of({29, 23, 17}), test::shape_of({9, 8, 7, 6}), test::shape_of({3, 3, 4, 3, 3})}) {
+        const auto v = test::random_values<float>(s, 19 + s.dim);
+        auto changing = v;
+        const ScalarField uploaded = ScalarField::dense(s, ScalarType::f32, changing.data());
+        const ScalarField kept = ScalarField::dense(s, ScalarType::f32, v.data());
+        expect_cpu_mesh(caller, extractor, uploaded);
+        std::fill(changing.begin(), changing.end(), 7.0f);  // gone from the host: the device's copy is used
+        for (const ExtractOptions& o : {ExtractOptions{.isovalue = -0.2}, ExtractOptions{.isovalue = 0.3, .pure_hull = true}, ExtractOptions{.isovalue = 0.1}})
+            expect_cpu_mesh(caller, extractor, kept, o, true);
+    }
+    // A refused field replaces the one on the device with none.
+    GridShape mirrored = test::shape_of({4, 3, 3});
+    mirrored.spacing[2] = -1;
+    const std::vector<float> v(36, 0.0f);
+    EXPECT_THROW(extractor.prepare(ScalarField::dense(mirrored, ScalarType::f32, v.data()), {.isovalue = 0.1}), std::invalid_argument);
+    EXPECT_THROW(extractor.prepare({.isovalue = 0.1}), std::logic_error);
 }
 
 // Out of device memory (injected, ISOHULL_VULKAN_FAULT: no buffer over 2 MiB) for a grid's one

@@ -49,6 +49,11 @@ public:
     // device's memory is too small, the extractor staying usable for other grids) and have
     // neither axis coordinates of its own nor decreasing axes (std::invalid_argument).
     VulkanMeshSizes prepare(const ScalarField& field, const ExtractOptions& options);
+    // prepare() again at other options (another isovalue, the pure hull) on the field the last
+    // successful prepare(field, ...) uploaded, which stays on the device: nothing is uploaded,
+    // and the caller's field memory may have changed or gone since. What a renderer dragging an
+    // isovalue calls. std::logic_error when no field has been prepared.
+    VulkanMeshSizes prepare(const ExtractOptions& options);
 
     // Records compaction and generation into `cmd` (begun, outside a render pass), writing the
     // positions at vertex_buffer + vertex_offset and the indices at index_buffer + index_offset
