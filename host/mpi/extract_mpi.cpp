@@ -124,19 +124,13 @@ void gather(MPI_Comm comm, const RankMesh& part, Mesh& out) {
     const uint64_t counts[2] = {mine.num_vertices(), mine.num_simplices()};
     std::vector<uint64_t> all(rank == 0 ? 2 * static_cast<size_t>(size) : 0);
     MPI_Gather(counts, 2, MPI_UINT64_T, all.data(), 2, MPI_UINT64_T, 0, comm);
-    std::exception_ptr failure;
-    if (rank == 0) {
-        try {
-            const uint64_t dd = static_cast<uint64_t>(d), vertices = part.part.vertices, simplices = part.part.simplices;
-            check_memory((vertices * dd * 4 + vertices * 8 + simplices * dd * 8), "the gathered isosurface's " + std::to_string(vertices) + " vertices");
-            out.positions.resize(vertices * dd);
-            out.edge_of_vertex.resize(vertices);
-            out.simplices.resize(simplices * dd);
-        } catch (...) {
-            failure = std::current_exception();
-        }
-    }
-    agree(comm, failure);
+    detail::make_room_on_rank_zero(comm, rank, [&] {
+        const uint64_t dd = static_cast<uint64_t>(d), vertices = part.part.vertices, simplices = part.part.simplices;
+        check_memory((vertices * dd * 4 + vertices * 8 + simplices * dd * 8), "the gathered isosurface's " + std::to_string(vertices) + " vertices");
+        out.positions.resize(vertices * dd);
+        out.edge_of_vertex.resize(vertices);
+        out.simplices.resize(simplices * dd);
+    });
     if (rank != 0) {
         send_bytes(comm, mine.positions.data(), mine.positions.size() * sizeof(float), 0);
         send_bytes(comm, mine.edge_of_vertex.data(), mine.edge_of_vertex.size() * sizeof(uint64_t), 0);

@@ -98,20 +98,14 @@ void gather(MPI_Comm comm, const RankSolidMesh& part, SolidMesh& out) {
     for (const MeshRun& x : part.part.simplex_runs) my_runs.insert(my_runs.end(), {x.first, x.count});
     std::vector<uint64_t> all(rank == 0 ? my_runs.size() * static_cast<size_t>(size) : 0);
     MPI_Gather(my_runs.data(), static_cast<int>(my_runs.size()), MPI_UINT64_T, all.data(), static_cast<int>(my_runs.size()), MPI_UINT64_T, 0, comm);
-    std::exception_ptr failure;
-    if (rank == 0) {
-        try {
-            const uint64_t nv = part.part.vertices, ns = part.part.simplices;
-            check_memory(nv * (d * 4 + 8) + ns * (corners * 8 + 4), "the gathered interval volume's " + std::to_string(nv) + " vertices");
-            out.positions.resize(nv * d);
-            out.edge_of_vertex.resize(nv);
-            out.simplices.resize(ns * corners);
-            out.band.resize(ns);
-        } catch (...) {
-            failure = std::current_exception();
-        }
-    }
-    agree(comm, failure);
+    detail::make_room_on_rank_zero(comm, rank, [&] {
+        const uint64_t nv = part.part.vertices, ns = part.part.simplices;
+        check_memory(nv * (d * 4 + 8) + ns * (corners * 8 + 4), "the gathered interval volume's " + std::to_string(nv) + " vertices");
+        out.positions.resize(nv * d);
+        out.edge_of_vertex.resize(nv);
+        out.simplices.resize(ns * corners);
+        out.band.resize(ns);
+    });
     if (rank != 0) {
         detail::send_bytes(comm, mine.positions.data(), mine.positions.size() * sizeof(float), 0);
         detail::send_bytes(comm, mine.edge_of_vertex.data(), mine.edge_of_vertex.size() * sizeof(uint64_t), 0);

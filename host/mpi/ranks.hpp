@@ -31,6 +31,21 @@ inline void receive_bytes(MPI_Comm comm, void* data, size_t bytes, int from) {
         MPI_Recv(static_cast<char*>(data) + at, static_cast<int>(std::min(kPiece, bytes - at)), MPI_BYTE, from, 0, comm, MPI_STATUS_IGNORE);
 }
 
+// Runs make_room on rank 0 alone (the gathers' allocation of the whole mesh, after the memory
+// budget's check); its failure, agreed on, stops every rank before any transfer.
+template <class MakeRoom>
+void make_room_on_rank_zero(MPI_Comm comm, int rank, const MakeRoom& make_room) {
+    std::exception_ptr failure;
+    if (rank == 0) {
+        try {
+            make_room();
+        } catch (...) {
+            failure = std::current_exception();
+        }
+    }
+    agree(comm, failure);
+}
+
 // The ranks' slabs: the boundaries given, or split_layers' even ones where none are.
 inline std::vector<int64_t> slabs_or_even(const GridShape& whole, const std::vector<int64_t>& slabs, int ranks) {
     if (slabs.empty()) return split_layers(whole, ranks);
