@@ -1,12 +1,15 @@
 #include "engine.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <isohull/support/clock.hpp>
 
 namespace isohull::gpu {
 
@@ -52,13 +55,16 @@ const Buffer& Engine::field_for_passes() { return buffers_.at(staged_ ? BufferNa
 
 // What the host writes for a slab: the uniform block, the field (unless it is resident), the tables.
 const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
-                                  int64_t data_first_layer, bool field_resident) {
+                                  int64_t data_first_layer, bool field_resident, VulkanPassTimes& times) {
     const int d = f.shape.dim;
     const GridParams p = grid_params(f.shape, plan, slab, o.isovalue, vertex_base);
     Buffer& grid = buffers_.get(BufferName::uniforms, sizeof p);
     std::memcpy(grid.data(), &p, sizeof p);
-    if (!field_resident)
+    if (!field_resident) {
+        const auto started = std::chrono::steady_clock::now();
         copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type)).data(), data_first_layer);
+        times.upload += 1e3 * seconds_since(started);
+    }
     if (d <= CellTable::kMaxFullDim) tables_.upload_full(d, o.pure_hull);
     tables_.upload_cube_edges(d, o.pure_hull, p);
     return grid;
@@ -67,7 +73,7 @@ const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o,
 SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
                             VulkanPassTimes& times, int64_t data_first_layer, bool field_resident) {
     const bool lazy = f.shape.dim > CellTable::kMaxFullDim;
-    const Buffer& grid = upload_slab(f, o, plan, slab, vertex_base, data_first_layer, field_resident);
+    const Buffer& grid = upload_slab(f, o, plan, slab, vertex_base, data_first_layer, field_resident, times);
     const std::optional<uint64_t> busy_rows = classify_vertices(grid, f.type, slab, field_resident, times);
     std::optional<Recorder> rec(std::in_place, context_, 64, 8);
     rec->timestamp();
@@ -90,7 +96,11 @@ std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType
     const bool trim = slab.shape.size[0] <= BusyRows::kMaxRowLength;
     Recorder rec(context_, 64, 8);
     if (!field_resident) ++times.uploads;
-    if (staged_ && !field_resident) rec.copy(buffers_.at(BufferName::field), 0, buffers_.get(BufferName::field_device, bytes), 0, bytes);
+    const bool copy = staged_ && !field_resident;
+    if (copy) {
+        rec.timestamp();
+        rec.copy(buffers_.at(BufferName::field), 0, buffers_.get(BufferName::field_device, bytes), 0, bytes);
+    }
     rec.timestamp();
     const PassTarget t{rec, kernels_, grid, buffers_};
     const Buffer& signs = buffers_.get(BufferName::signs, vertices);
@@ -99,7 +109,9 @@ std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType
     const Buffer& count = buffers_.get(BufferName::busy_count, 16);
     if (trim) BusyRows{.signs = signs, .rows = rows, .list = buffers_.get(BufferName::busy_rows, rows * 4), .count = count}.record(t);
     rec.timestamp();
-    times.classify += total(rec.submit());
+    std::vector<double> ms = rec.submit();  // [the copy,] classification
+    if (copy && !ms.empty()) times.upload += ms.front(), ms.erase(ms.begin());
+    times.classify += total(ms);
     if (!trim) return std::nullopt;
     return count.as<uint64_t>()[0];
 }

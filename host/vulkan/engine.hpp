@@ -70,7 +70,7 @@ private:
     uint64_t binding_limit() const;
     const Buffer& field_for_passes();
     const Buffer& upload_slab(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab,
-                              uint64_t vertex_base, int64_t data_first_layer, bool field_resident);
+                              uint64_t vertex_base, int64_t data_first_layer, bool field_resident, VulkanPassTimes& times);
     std::optional<uint64_t> classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, bool field_resident, VulkanPassTimes& times);
     void count_edges_and_simplices(const PassTarget& t, const Slab& slab, std::optional<uint64_t> busy_rows, bool lazy);
     void lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& options, VulkanPassTimes& times);

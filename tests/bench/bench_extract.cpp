@@ -73,6 +73,13 @@ const Volume& volume(const std::string& name) {
             const double r = std::sqrt(x[0] * x[0] + x[1] * x[1]), alpha = 0.25, fm = 6;
             return (1 - std::sin(pi * x[2] / 2) + alpha * (1 + std::cos(2 * pi * fm * std::cos(pi * r / 2)))) / (2 * (1 + alpha));
         });
+    } else if (name == "sphere512") {  // the GPU benchmark's (tests/bench/gpu_bench.sh): 512 MB of floats
+        v = sampled({512, 512, 512}, [](const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2]; });
+    } else if (name == "gyroid512") {
+        const double k = 8 * pi;
+        v = sampled({512, 512, 512}, [k](const double* x) {
+            return std::sin(k * x[0]) * std::cos(k * x[1]) + std::sin(k * x[1]) * std::cos(k * x[2]) + std::sin(k * x[2]) * std::cos(k * x[0]);
+        });
     } else if (name == "ct_head") {
         const char* env = std::getenv("ISOHULL_DATA");
         const std::string dir = env ? env : std::string(std::getenv("HOME") ? std::getenv("HOME") : "") + "/.cache/isohull-data";
@@ -164,6 +171,7 @@ void extract_vulkan(benchmark::State& state, const std::string& name, double iso
     for (auto _ : state) {
         VulkanPassTimes t;
         gpu.extract(v.field(), {.isovalue = iso}, kept, nullptr, &t);
+        sum.upload += t.upload;
         sum.classify += t.classify;
         sum.scan += t.scan;
         sum.compact += t.compact;
@@ -171,10 +179,13 @@ void extract_vulkan(benchmark::State& state, const std::string& name, double iso
     }
     const double n = static_cast<double>(state.iterations());
     state.counters["simplices"] = static_cast<double>(kept.num_simplices());
+    state.counters["upload_ms"] = sum.upload / n;  // the wall time less this: the field resident
     state.counters["classify_ms"] = sum.classify / n;
     state.counters["scan_ms"] = sum.scan / n;
     state.counters["compact_ms"] = sum.compact / n;
     state.counters["generate_ms"] = sum.generate / n;
+    // Grid vertices classified and scanned a second (device time): the Gvox/s.
+    state.counters["gvox_s"] = static_cast<double>(v.field().shape.num_vertices()) / ((sum.classify + sum.scan) / n * 1e-3) * 1e-9;
     state.SetLabel(gpu.device_name());
 }
 
@@ -209,15 +220,20 @@ void extract_batch(benchmark::State& state, const std::string& name, Backend bac
 }  // namespace
 
 #ifdef ISOHULL_HAVE_VULKAN
-BENCHMARK_CAPTURE(extract_batch, ct_head_16_cpu, std::string("ct_head"), Backend::cpu)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract_batch, ct_head_16_vulkan, std::string("ct_head"), Backend::vulkan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract_vulkan, sphere, std::string("sphere"), 0.5)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract_vulkan, gyroid, std::string("gyroid"), 0.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract_vulkan, marschner_lobb, std::string("marschner_lobb"), 0.5)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract_vulkan, ct_head_bone, std::string("ct_head"), 226.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract_vulkan, sphere4_64, std::string("sphere4"), 0.5)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extract_vulkan, moving_sphere4, std::string("moving4"), 0.25)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extract_batch, ct_head_16_cpu, std::string("ct_head"), Backend::cpu)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_batch, ct_head_16_vulkan, std::string("ct_head"), Backend::vulkan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Wall time (UseRealTime): the device works while the host thread waits.
+BENCHMARK_CAPTURE(extract_vulkan, sphere, std::string("sphere"), 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_vulkan, gyroid, std::string("gyroid"), 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_vulkan, marschner_lobb, std::string("marschner_lobb"), 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_vulkan, ct_head_bone, std::string("ct_head"), 226.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_vulkan, sphere4_64, std::string("sphere4"), 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_vulkan, moving_sphere4, std::string("moving4"), 0.25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_vulkan, sphere512, std::string("sphere512"), 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_vulkan, gyroid512, std::string("gyroid512"), 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
 #endif
+BENCHMARK_CAPTURE(extract, sphere512, std::string("sphere512"), 0.5)->ArgsProduct({{1, 16}, {1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract, gyroid512, std::string("gyroid512"), 0.0)->ArgsProduct({{1, 16}, {1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(extract, sphere, std::string("sphere"), 0.5)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract, gyroid, std::string("gyroid"), 0.0)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(extract, marschner_lobb, std::string("marschner_lobb"), 0.5)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);

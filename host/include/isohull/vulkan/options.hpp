@@ -30,6 +30,9 @@ struct VulkanOptions {
 // GPU times of the passes, in milliseconds (device timestamps).
 struct VulkanPassTimes {
     double classify = 0, scan = 0, compact = 0, generate = 0;  // summed over slabs
+    // The field's upload: its copy into the device's buffer by the host (host clock) and, where
+    // it is staged, from there to device memory (device timestamps). Not in the four above.
+    double upload = 0;
     int slabs = 0;
     int uploads = 0;  // of a slab's field to the device: one a slab, which a batch's isovalues share
 };
