@@ -17,6 +17,11 @@ build="$(cd "$1" && pwd)"; seconds="$2"; shift 2
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(nrrd npy table expression netcdf polytope)
 work="${FUZZ_WORK:-$(mktemp -d "${TMPDIR:-/tmp}/isohull-fuzz.XXXXXX")}"
+# ASan keeps every distinct allocation stack it records (30 frames by default) for the life of
+# the process; the expression front end's recursion makes new ones without end, about 0.4 KB an
+# input, so a long run would reach -rss_limit_mb below on ASan's bookkeeping alone (none of it
+# is isohull's: with malloc_context_size=0 the process stays at 61 MB). Eight frames bound it.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-malloc_context_size=8}"
 jobs="${FUZZ_JOBS:-2}"
 mkdir -p "$work"
 
