@@ -92,12 +92,6 @@ struct RunSummary {
     std::string file;
 };
 
-#ifdef ISOHULL_HAVE_MPI
-// A rank's part of the volume, but rank 0's whole where --validate or --normals read it all.
-Volume load_rank_part(const ExtractArgs& a, const mpi::Job& job, const std::vector<int64_t>& slabs) {
-    return load_rank_part(a.in, a.threads, a.quiet, job, slabs, job.rank() == 0 && (a.validate || a.normals));
-}
-#endif
 
 // The volume; in an MPI job, each rank's part (load_rank_part, for the even slabs). A rank that
 // cannot read stops them all.
@@ -189,32 +183,6 @@ bool needs_whole_mesh(const ExtractArgs& a) {
 
 void keep_rank_times(mpi::Job& job, const mpi::RankTimes& mine, RunSummary& r) {
     for (const mpi::RankTimes& t : mpi::gather_times(job.comm(), mine)) r.rank_seconds.push_back({t.read, t.balance, t.extract, t.scan, t.write});
-}
-
-// Balanced slabs (--slabs balanced) for the grid as read, and the volume reread where a rank's
-// new slab reaches past the layers it holds; `volume` as read for the even slabs.
-void balance_slabs(mpi::Job& job, const ExtractArgs& a, Volume& volume, RunSummary& r, mpi::RankTimes& times) {
-    const auto started = std::chrono::steady_clock::now();
-    {
-        const Step step("balancing the ranks' slabs");
-        r.slabs = mpi::balanced_slabs(job.comm(), volume.shape, {volume.held_field(), volume.first_layer}, r.iso, a.threads);
-    }
-    const SlabReach reach = mpi::reach_of_rank(volume.shape, r.slabs, job.rank(), job.size());
-    const int64_t held = volume.held_field().shape.size[volume.shape.dim - 1];
-    times.balance = seconds_since(started);
-    // Only the ranks whose slab grew read again; then all agree on how that went.
-    std::exception_ptr failure;
-    if (reach.first < volume.first_layer || reach.last >= volume.first_layer + held) {
-        const auto t_read = std::chrono::steady_clock::now();
-        try {
-            volume = Volume();  // the even slab's layers go before the balanced slab's come
-            volume = load_rank_part(a, job, r.slabs);
-        } catch (...) {
-            failure = std::current_exception();
-        }
-        times.read += seconds_since(t_read);
-    }
-    mpi::agree(job.comm(), failure);
 }
 
 // Every rank extracts its slab of `grid`. Where a step needs the whole mesh, rank 0 gathers it
@@ -316,7 +284,8 @@ void extract_and_write(const ExtractArgs& a, const ExtractorOptions& backend, Ru
 #ifdef ISOHULL_HAVE_MPI
     mpi::RankTimes rank_times{.read = r.read_seconds};
     // A slicing grid's layers are not the volume's: its slabs stay even.
-    if (mpi::Job* job = job_of_ranks(); job && a.slabs == "balanced" && !slicing) balance_slabs(*job, a, volume, r, rank_times);
+    if (mpi::Job* job = job_of_ranks(); job && a.slabs == "balanced" && !slicing)
+        r.slabs = balance_rank_slabs(*job, a.in, a.threads, a.quiet, a.validate || a.normals, r.iso, r.iso, volume, rank_times);
 #endif
 
     Progress progress("extract", a.quiet);

@@ -44,10 +44,9 @@ struct IntervalArgs {
     bool hull_below = false;
     std::string backend = "auto";
     std::string device;
+    std::string slabs = "balanced";  // in an MPI job: the ranks' slabs balanced by active cells, or even in layers
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
-
-// --range A:B or --levels L1,...,Ln (one of them), strictly increasing.
 
 struct Summary {
     std::vector<double> levels;
@@ -67,6 +66,7 @@ struct Summary {
     int ranks = 0;
     bool gathered = false;
     std::vector<std::array<double, 5>> rank_seconds;
+    std::vector<int64_t> slabs;  // the ranks' first cell layers, and the end
 };
 
 // The volumes a band, for the summary line or --stats, of simplices whose corner ids
@@ -104,8 +104,12 @@ void print_stats(const IntervalArgs& a, const Summary& r) {
     if (r.t)
         std::printf(",\"t\":%.17g,\"mesh_dim\":%d,\"mesh_vertices\":%zu,\"mesh_simplices\":%zu,\"slice_seconds\":%.6f", *r.t, r.dim + 1, r.mesh_vertices, r.mesh_simplices,
                     r.slice_seconds);
-    if (r.ranks)
-        std::printf(",\"ranks\":%d,\"written_by\":\"%s\",\"rank_seconds\":%s", r.ranks, r.gathered ? "rank 0" : "ranks", rank_seconds_json(r.rank_seconds, r.gathered).c_str());
+    if (r.ranks) {
+        std::printf(",\"ranks\":%d,\"written_by\":\"%s\",\"rank_seconds\":%s,\"rank_layers\":[", r.ranks, r.gathered ? "rank 0" : "ranks",
+                    rank_seconds_json(r.rank_seconds, r.gathered).c_str());
+        for (size_t k = 0; k < r.slabs.size(); ++k) std::printf("%s%lld", k ? "," : "", static_cast<long long>(r.slabs[k]));
+        std::printf("]");
+    }
     if (const SolidMeshReport* v = r.report ? &*r.report : nullptr) {
         const MeshReport& l = v->lifted;
         std::printf(",\"validate_seconds\":%.6f,\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
@@ -143,13 +147,12 @@ void sum_over_ranks(const mpi::Job& job, Summary& r) {
     r.band_volume = volumes, r.band_simplices = counts, r.volume = volume;
 }
 
-// Each rank extracts its slab of `grid` (even slabs of f's last axis) on its backend. Where
-// --validate or --at-t need the whole mesh, rank 0 gathers it into `mesh` and goes on as one
-// process would (true on rank 0); else the ranks write --out together (MPI-IO), the same bytes,
-// and rank 0 reports (false: every rank is done).
+// Each rank extracts its slab of `grid` (r.slabs of f's last axis, or even ones where empty) on
+// its backend. Where --validate or --at-t need the whole mesh, rank 0 gathers it into `mesh`
+// and goes on as one process would (true on rank 0); else the ranks write --out together
+// (MPI-IO), the same bytes, and rank 0 reports (false: every rank is done).
 bool interval_on_ranks(mpi::Job& job, const IntervalArgs& a, const ExtractorOptions& options, const Volume& volume, const GridShape& grid, Summary& r,
-                       SolidMesh& mesh) {
-    mpi::RankTimes times{.read = r.read_seconds};
+                       SolidMesh& mesh, mpi::RankTimes times) {
     const auto started = std::chrono::steady_clock::now();
     const bool gather = a.validate || !a.at_t.empty();
     mpi::RankSolidMesh part;
@@ -173,8 +176,9 @@ bool interval_on_ranks(mpi::Job& job, const IntervalArgs& a, const ExtractorOpti
                 }, r);
             }
         };
-        mpi::interval(job.comm(), grid, {}, r.levels.size(), on_backend, part, &r.extract, &times);
+        mpi::interval(job.comm(), grid, r.slabs, r.levels.size(), on_backend, part, &r.extract, &times);
     }
+    r.slabs = part.slabs;
     r.seconds = seconds_since(started);
     r.backend = backend_name(extractor->backend());
     r.device = extractor->device_name();
@@ -256,9 +260,9 @@ void run_interval(const IntervalArgs& a) {
 #ifdef ISOHULL_HAVE_MPI
     mpi::Job* job = job_of_ranks();
     // Each rank its even slab's layers; rank 0 all of them where --validate reads them.
-    const Volume volume = job ? load_even_parts(a.in, a.threads, a.quiet, *job, a.validate) : load_volume(a.in, a.threads, a.quiet);
+    Volume volume = job ? load_even_parts(a.in, a.threads, a.quiet, *job, a.validate) : load_volume(a.in, a.threads, a.quiet);
 #else
-    const Volume volume = load_volume(a.in, a.threads, a.quiet);
+    Volume volume = load_volume(a.in, a.threads, a.quiet);
 #endif
     r.read_seconds = seconds_since(t_read);
     const int d = volume.shape.dim;
@@ -266,6 +270,12 @@ void run_interval(const IntervalArgs& a) {
     if (!a.at_t.empty()) {
         at_t = time_on_axis(volume.shape, a.at_t, "--at-t");
     }
+#ifdef ISOHULL_HAVE_MPI
+    mpi::RankTimes rank_times{.read = r.read_seconds};
+    // A slicing grid's layers are not the volume's: its slabs stay even.
+    if (job && a.slabs == "balanced" && !at_t)
+        r.slabs = balance_rank_slabs(*job, a.in, a.threads, a.quiet, a.validate, r.levels.front(), r.levels.back(), volume, rank_times);
+#endif
     if (!a.out.empty()) check_solid_mesh_output(a.out, at_t ? d - 1 : d);
 
     Progress progress("extract", a.quiet);
@@ -277,7 +287,7 @@ void run_interval(const IntervalArgs& a) {
     SolidMesh mesh;
 #ifdef ISOHULL_HAVE_MPI
     if (job) {
-        if (!interval_on_ranks(*job, a, options, volume, grid, r, mesh)) return;
+        if (!interval_on_ranks(*job, a, options, volume, grid, r, mesh, rank_times)) return;
     } else
 #endif
     {
@@ -353,6 +363,11 @@ void add_interval_command(CLI::App& app) {
     cmd->add_flag("--quiet", args->quiet, "no progress or summary line on stderr");
     cmd->add_option("--backend", args->backend, "cpu, vulkan or auto")->capture_default_str();
     cmd->add_option("--device", args->device, "Vulkan device: index or a part of its name");
+    cmd->add_option("--slabs", args->slabs,
+                    "under mpirun: each rank's slab of the last axis, balanced (by a first pass counting each layer's cells between the levels) or "
+                    "even (in layers); the output is the same")
+        ->check(CLI::IsMember({"balanced", "even"}))
+        ->capture_default_str();
     cmd->callback([args] { run_interval(*args); });
 }
 

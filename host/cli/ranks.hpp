@@ -25,6 +25,13 @@ Volume load_rank_part(const InputArgs& in, int threads, bool quiet, const mpi::J
 // load_rank_part for the even slabs on every rank, a rank that cannot read stopping them all.
 Volume load_even_parts(const InputArgs& in, int threads, bool quiet, const mpi::Job& job, bool whole_on_rank0);
 
+// --slabs balanced: the ranks' slabs balanced by the active cells of the band of levels lo to hi
+// (lo == hi: an isosurface; mpi::balanced_slabs) in `volume` as load_even_parts read it, and
+// `volume` read again on the ranks whose new slab reaches past the layers they hold (rank 0
+// keeps the whole where whole_on_rank0); `times` gets the balance's seconds and the reread's.
+std::vector<int64_t> balance_rank_slabs(mpi::Job& job, const InputArgs& in, int threads, bool quiet, bool whole_on_rank0, double lo, double hi,
+                                        Volume& volume, mpi::RankTimes& times);
+
 }  // namespace isohull::cli
 
 #endif

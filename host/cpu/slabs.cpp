@@ -24,8 +24,10 @@ struct LayerWords {
     std::vector<uint8_t> scratch;  // classify_row's bytes
 };
 
+// `negative` is below `hi` where it is given (a band's top level), else below t.
 template <class T>
-void classify_layer(const ScalarField& f, int64_t layer, const Threshold<T>& t, int64_t rows, int64_t words, LayerWords& out) {
+void classify_layer(const ScalarField& f, int64_t layer, const Threshold<T>& t, int64_t rows, int64_t words, LayerWords& out,
+                    const Threshold<T>* hi = nullptr) {
     const int d = f.shape.dim;
     const int64_t n0 = f.shape.size[0];
     const auto size = static_cast<size_t>(rows * words);
@@ -39,7 +41,13 @@ void classify_layer(const ScalarField& f, int64_t layer, const Threshold<T>& t, 
         uint64_t* positive = out.positive.data() + row * words;
         uint64_t* missing = out.missing.data() + row * words;
         classify_row(base + offset, n0, f.stride[0], t, out.scratch.data(), positive, missing);
-        for (int64_t w = 0; w < words; ++w) out.negative[static_cast<size_t>(row * words + w)] = ~positive[w] & ~missing[w] & bits_below(n0, w);
+        uint64_t* negative = out.negative.data() + row * words;
+        if (hi) {
+            classify_row(base + offset, n0, f.stride[0], *hi, out.scratch.data(), negative, missing);  // the same missing values
+            for (int64_t w = 0; w < words; ++w) negative[w] = ~negative[w] & ~missing[w] & bits_below(n0, w);
+        } else {
+            for (int64_t w = 0; w < words; ++w) negative[w] = ~positive[w] & ~missing[w] & bits_below(n0, w);
+        }
         for (int a = 1; a + 1 < d && ++at[a] == f.shape.size[a]; ++a) at[a] = 0;
     }
 }
@@ -91,14 +99,21 @@ int64_t count_active(const GridShape& g, int64_t rows, int64_t words, LayerWords
 
 std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLayers& held, double isovalue, int64_t first_cell, int64_t end_cell,
                                             int threads) {
+    return active_band_cells_per_layer(whole, held, isovalue, isovalue, first_cell, end_cell, threads);
+}
+
+std::vector<int64_t> active_band_cells_per_layer(const GridShape& whole, const HeldLayers& held, double lo, double hi, int64_t first_cell,
+                                                 int64_t end_cell, int threads) {
     const int d = whole.dim;
+    if (!(lo <= hi)) throw std::invalid_argument("active cells of a band: levels " + std::to_string(lo) + " and " + std::to_string(hi) + " not increasing");
     if (!(0 <= first_cell && first_cell <= end_cell && end_cell < whole.size[d - 1]))
         throw std::invalid_argument("slabs: cell layers [" + std::to_string(first_cell) + ", " + std::to_string(end_cell) + ") of " + std::to_string(whole.size[d - 1] - 1));
     std::vector<int64_t> active(static_cast<size_t>(end_cell - first_cell), 0);
     if (first_cell == end_cell) return active;
     const ScalarField f = layer_field(whole, held, first_cell, end_cell);
     visit_scalar_type(f.type, [&]<class T>() {
-        const Threshold<T> t(isovalue);
+        const Threshold<T> t(lo), top(hi);
+        const Threshold<T>* band = lo == hi ? nullptr : &top;
         // The layers are independent: each run of them makes its own first layer's bits, which
         // few runs (four a thread) keep a small part of the work.
         const int64_t layers = end_cell - first_cell, runs = threads <= 1 ? 1 : std::min<int64_t>(layers, 4 * threads);
@@ -110,10 +125,10 @@ std::vector<int64_t> active_cells_per_layer(const GridShape& whole, const HeldLa
             LayerWords lower, upper;
             for (int64_t run = rb; run < re; ++run) {
                 const int64_t b = layers * run / runs, e = layers * (run + 1) / runs;
-                classify_layer(f, b, t, rows, words, upper);
+                classify_layer(f, b, t, rows, words, upper, band);
                 for (int64_t layer = b; layer < e; ++layer) {
                     std::swap(lower, upper);
-                    classify_layer(f, layer + 1, t, rows, words, upper);
+                    classify_layer(f, layer + 1, t, rows, words, upper, band);
                     active[static_cast<size_t>(layer)] = count_active(f.shape, rows, words, lower, upper);
                 }
             }

@@ -143,7 +143,10 @@ struct MeshView {
     const float* positions = nullptr;
     const uint64_t* simplices = nullptr;
     size_t nv = 0, ns = 0;
-    const int32_t* band = nullptr;  // one per simplex, or none
+    // A band per simplex (SolidMesh's band as long as its simplices, also where a part has none:
+    // every rank of an MPI write must write the same arrays), or none.
+    bool has_band = false;
+    const int32_t* band = nullptr;
     MeshPart part;
     std::vector<Run> vruns, sruns;
 
@@ -152,7 +155,7 @@ struct MeshView {
           vruns(runs_of(p.vertex_runs, nv, p.first_vertex)), sruns(runs_of(p.simplex_runs, ns, p.first_simplex)) {}
     MeshView(const SolidMesh& m, const MeshPart& p)
         : dim(m.dim), corners(m.dim + 1), positions(m.positions.data()), simplices(m.simplices.data()), nv(m.num_vertices()), ns(m.num_simplices()),
-          band(m.band.empty() ? nullptr : m.band.data()), part(p), vruns(runs_of(p.vertex_runs, nv, p.first_vertex)),
+          has_band(m.band.size() == m.num_simplices()), band(m.band.data()), part(p), vruns(runs_of(p.vertex_runs, nv, p.first_vertex)),
           sruns(runs_of(p.simplex_runs, ns, p.first_simplex)) {}
 };
 
@@ -288,7 +291,7 @@ std::string vtu_xml(const MeshView& m, const std::vector<VtuArray>& arrays) {
         elements(static_cast<size_t>(m.dim - 3));
         out << "</PointData>\n";
     }
-    if (m.band) {
+    if (m.has_band) {
         out << "<CellData Scalars=\"band\">\n";
         elements(1);
         out << "</CellData>\n";
@@ -321,7 +324,7 @@ void write_vtu(MeshSink& out, const MeshView& m) {
                               });
                           }});
     }
-    if (m.band) arrays.push_back({"type=\"Int32\" Name=\"band\"", all_ns * 4, [&](MeshSink& o) { own_runs(o, m.sruns, m.band, 4); }});
+    if (m.has_band) arrays.push_back({"type=\"Int32\" Name=\"band\"", all_ns * 4, [&](MeshSink& o) { own_runs(o, m.sruns, m.band, 4); }});
     arrays.push_back({"type=\"Float32\" NumberOfComponents=\"3\"", all_nv * 12, [&m, positions, d](MeshSink& o) {
                           if (d == 3) {
                               own_runs(o, m.vruns, positions, 12);
@@ -511,7 +514,7 @@ std::vector<MeshFile> solid_mesh_files(const std::string& path, const SolidMesh&
             {names[1], [view](MeshSink& out) { write_npy(out, "<u8", view.part.simplices, view.corners, view.sruns, view.simplices, view.corners * sizeof(uint64_t)); }},
             // Without bands, every simplex in band 0: the three files always go together.
             {names[2], [view](MeshSink& out) {
-                 if (view.band) {
+                 if (view.has_band) {
                      write_npy(out, "<i4", view.part.simplices, 0, view.sruns, view.band, sizeof(int32_t));
                      return;
                  }

@@ -80,6 +80,10 @@ SlabReach reach_of_rank(const GridShape& whole, const std::vector<int64_t>& slab
 }
 
 std::vector<int64_t> balanced_slabs(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, double isovalue, int threads) {
+    return balanced_band_slabs(comm, whole, held, isovalue, isovalue, threads);
+}
+
+std::vector<int64_t> balanced_band_slabs(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, double lo, double hi, int threads) {
     int rank = 0, size = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
@@ -89,7 +93,7 @@ std::vector<int64_t> balanced_slabs(MPI_Comm comm, const GridShape& whole, const
     try {
         const std::vector<int64_t> b = split_layers(whole, size);
         const int64_t first = b[static_cast<size_t>(rank)], end = b[static_cast<size_t>(rank) + 1];
-        const std::vector<int64_t> counted = active_cells_per_layer(whole, held, isovalue, first, end, threads);
+        const std::vector<int64_t> counted = active_band_cells_per_layer(whole, held, lo, hi, first, end, threads);
         std::copy(counted.begin(), counted.end(), mine.begin() + first);
     } catch (...) {
         failure = std::current_exception();

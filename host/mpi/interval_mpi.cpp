@@ -80,6 +80,7 @@ void interval(MPI_Comm comm, const GridShape& whole, const std::vector<int64_t>&
         *stats = {.cells = sums[0], .active_cells = sums[1]};
     }
     out.mesh = std::move(slab.mesh);
+    out.slabs = detail::slabs_or_even(whole, slabs, size);
     if (times) times->scan = seconds_since(scan_started);
 }
 

@@ -161,6 +161,20 @@ for p in 1 2 3 4; do
   run "$p" "$isohull" interval "${ring[@]}" --out "ip$p.off" --quiet && cmp i1.off "ip$p.off"
 done
 run 3 "$isohull" interval "${shell[@]}" --validate --out i3v.vtu --stats --quiet >i3v.json && cmp i1.vtu i3v.vtu
+# Balanced by the cells between the levels (the default), a shell low in z: the first ranks share
+# its layers; even slabs (where the upper ranks' slabs hold nothing: they still write the band
+# array's empty part, or the job would hang) and one process write the same bytes.
+low_shell=(--expr "x^2+y^2+(z+0.8)^2" --dims 33,33,48 --range 0.04:0.09)
+"$isohull" interval "${low_shell[@]}" --out il1.vtu --quiet
+run 3 "$isohull" interval "${low_shell[@]}" --out il3.vtu --stats --quiet >il3.json && cmp il1.vtu il3.vtu
+run 3 "$isohull" interval "${low_shell[@]}" --slabs even --out il3e.vtu --stats --quiet >il3e.json && cmp il1.vtu il3e.vtu
+/usr/bin/python3 - <<'PY'
+import json
+b, e = json.load(open("il3.json")), json.load(open("il3e.json"))
+assert e["rank_layers"] == [0, 15, 31, 47], e["rank_layers"]
+assert b["rank_layers"][0] == 0 and b["rank_layers"][3] == 47 and b["rank_layers"][1] < 10 and b["rank_layers"][2] < 20, b["rank_layers"]
+assert len(b["rank_seconds"]["balance"]) == 3 and b["simplices"] == e["simplices"] > 0, b
+PY
 run 3 "$isohull" interval "${moving_band[@]}" --at-t 0.4 --out i3t.vtu --quiet && cmp i1t.vtu i3t.vtu
 if [ -n "${vulkan:-}" ]; then run 3 "$isohull" interval "${shell[@]}" --backend vulkan --out i3g.vtu --quiet && cmp i1.vtu i3g.vtu; fi
 /usr/bin/python3 - <<'PY'

@@ -4,7 +4,9 @@
 // validated.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -76,6 +78,51 @@ TEST(Slabs, JoinToTheWholeMeshIn2DTo5D) {
     for (const auto& s : {shape_of({23, 17}, test::Placement::skewed), shape_of({9, 8, 13}, test::Placement::skewed), shape_of({6, 5, 7, 9}), shape_of({4, 4, 5, 6})}) {
         SCOPED_TRACE(std::to_string(s.dim) + "D");
         expect_slabs_join(s, random_values<float>(s, 7 + s.dim), 0.05, {1, 2, 3, 4, 7, int(s.size[s.dim - 1]) - 1, int(s.size[s.dim - 1]) + 3});
+    }
+}
+
+// The cells of an interval volume's band, counted by brute force over each cell's corners: a
+// corner at or above lo, one below hi, none missing (NaN or infinite).
+std::vector<int64_t> band_cells_per_layer(const GridShape& s, const std::vector<float>& v, double lo, double hi) {
+    const int d = s.dim;
+    std::vector<int64_t> per_layer(static_cast<size_t>(s.size[d - 1] - 1), 0);
+    std::array<int64_t, kMaxGridDim> c{};
+    for (int64_t cell = 0; cell < s.num_cells(); ++cell) {
+        int64_t rest = cell, base = 0, stride = 1;
+        for (int a = 0; a < d; ++a) {
+            c[a] = rest % (s.size[a] - 1), rest /= s.size[a] - 1;
+            base += c[a] * stride, stride *= s.size[a];
+        }
+        bool above = false, below = false, missing = false;
+        for (int u = 0; u < (1 << d); ++u) {
+            int64_t at = base, st = 1;
+            for (int a = 0; a < d; ++a) at += ((u >> a) & 1) * st, st *= s.size[a];
+            const float x = v[static_cast<size_t>(at)];
+            missing |= !std::isfinite(x);
+            above |= double(x) >= lo;
+            below |= double(x) < hi;
+        }
+        if (above && below && !missing) ++per_layer[static_cast<size_t>(c[d - 1])];
+    }
+    return per_layer;
+}
+
+TEST(Slabs, ActiveCellsOfABandAreTheCellsBetweenItsLevels) {
+    for (const auto& s : {shape_of({70, 9}), shape_of({9, 8, 13}), shape_of({6, 5, 7, 9}), shape_of({4, 4, 5, 6, 5})}) {
+        SCOPED_TRACE(std::to_string(s.dim) + "D");
+        std::vector<float> v = random_values<float>(s, 3 + s.dim);
+        test::punch_nan(v, 2, 37);
+        v[v.size() / 3] = INFINITY;
+        const ScalarField f = ScalarField::dense(s, ScalarType::f32, v.data());
+        const int64_t layers = s.size[s.dim - 1] - 1;
+        for (const auto& [lo, hi] : {std::pair(-0.2, 0.3), std::pair(0.05, 0.05), std::pair(-5.0, 5.0), std::pair(0.1, 0.1000001)}) {
+            const std::vector<int64_t> want = band_cells_per_layer(s, v, lo, hi);
+            EXPECT_EQ(active_band_cells_per_layer(s, {f, 0}, lo, hi, 0, layers, 3), want) << lo << ":" << hi;
+            EXPECT_EQ(active_band_cells_per_layer(s, {f, 0}, lo, hi, 2, layers), std::vector<int64_t>(want.begin() + 2, want.end())) << lo << ":" << hi;
+        }
+        // One isovalue is a band of one level.
+        EXPECT_EQ(active_cells_per_layer(s, {f, 0}, 0.05, 0, layers), active_band_cells_per_layer(s, {f, 0}, 0.05, 0.05, 0, layers));
+        EXPECT_THROW(active_band_cells_per_layer(s, {f, 0}, 0.3, 0.2, 0, layers), std::invalid_argument);
     }
 }
 

@@ -209,7 +209,9 @@ TEST(VulkanExtract, BatchesOfIsovaluesEqualSeparateExtractions) {
             ASSERT_EQ(meshes.size(), isovalues.size());
             ASSERT_EQ(stats.size(), isovalues.size());
             EXPECT_EQ(times.uploads, times.slabs) << what;  // not one an isovalue
-            if (x == &slabbed && field.shape.dim > 1) EXPECT_GE(times.slabs, 3) << what;
+            if (x == &slabbed && field.shape.dim > 1) {
+                EXPECT_GE(times.slabs, 3) << what;
+            }
             for (size_t k = 0; k < isovalues.size(); ++k) {
                 ExtractOptions one = options;
                 one.isovalue = isovalues[k];

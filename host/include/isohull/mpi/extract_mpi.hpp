@@ -72,6 +72,8 @@ SlabReach reach_of_rank(const GridShape& whole, const std::vector<int64_t>& slab
 // each layer of its even slab (split_layers') from the layers it holds, on `threads` threads,
 // and the counts are summed over the ranks. The same boundaries on every rank.
 std::vector<int64_t> balanced_slabs(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, double isovalue, int threads = 1);
+// The same for an interval volume's levels from lo to hi (active_band_cells_per_layer).
+std::vector<int64_t> balanced_band_slabs(MPI_Comm comm, const GridShape& whole, const HeldLayers& held, double lo, double hi, int threads = 1);
 
 // How a rank extracts cell layers [first_cell, end_cell) of the grid into `out` with their
 // stats, as cpu/slabs.hpp's extract_slab does: on the CPU, or on the rank's device
@@ -100,6 +102,7 @@ void gather(MPI_Comm comm, const RankMesh& part, Mesh& out);
 struct RankSolidMesh {
     SolidMesh mesh;
     MeshPart part;
+    std::vector<int64_t> slabs;  // the ranks' slabs it was cut from (the even ones where none were given)
 };
 // How a rank makes its slab of an interval volume: interval_slab on its backend.
 using IntervalSlabExtraction = std::function<void(int64_t first_cell, int64_t end_cell, IntervalSlab& out, ExtractStats& stats)>;
