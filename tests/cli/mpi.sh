@@ -214,4 +214,4 @@ run 2 "$isohull" extract f.npy --coords 2=z.txt --iso 20.5 --out bad.ply 2>err |
 rc=0
 run 2 "$isohull" table cube 3 2>err || rc=$?
 [ "$rc" != 0 ] && grep -q "isohull runs .extract. and .interval. only, not 'table'" err || { echo "mpi: table: exit $rc, $(cat err)" >&2; exit 1; }
-echo "mpi: P = 1 to 4 ranks write the single process's bytes together (3D, 4D with missing values, 2D, a time slice, .ply .obj .off .vtu .npy .ihmesh; .pvtu pieces), balanced or even slabs${vulkan:-}; interval volumes (.vtu .npy .off, --validate, --at-t); failures stop the job"
+echo "mpi: P = 1 to 4 ranks write the single process's bytes together (3D, 4D with missing values, 2D, a time slice, .ply .obj .off .vtu .npy .ihmesh; .pvtu pieces), balanced or even slabs${vulkan:-}; interval volumes (.vtu .npy .off, --validate, --at-t, balanced or even, empty parts); failures stop the job"
