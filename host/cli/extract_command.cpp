@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -428,13 +427,7 @@ void check_batch(const ExtractArgs& a, size_t n) {
         throw std::invalid_argument("--out " + a.out + ": " + what + " needs a pattern with one %d (or %0Nd), the isovalue's place in the list, such as iso_%d.ply");
     const FramePattern pattern(a.out);
     if (a.normals && is_sliceable(a.out)) throw std::invalid_argument("--out " + a.out + ": normals are written to .ply and .obj only");
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const std::string folder = pattern.folder().empty() ? "." : pattern.folder();
-    if (!fs::is_directory(folder, ec)) throw std::invalid_argument("--out " + a.out + ": no folder " + folder);
-    for (size_t k = 0; k < n; ++k)
-        for (const std::string& f : mesh_output_files(pattern.file(static_cast<int64_t>(k))))
-            if (fs::is_directory(f, ec)) throw std::invalid_argument(f + ": is a folder; a mesh cannot replace it");
+    check_numbered_outputs(pattern, static_cast<int64_t>(n), false, "a mesh");
 }
 
 // The isovalues of --iso: one number, or several separated by commas.

@@ -292,7 +292,7 @@ void check_slice_output(const std::string& path) {
     if (ext == ".ihmesh") throw std::invalid_argument("--out " + path + ": a time slice is written as a mesh (.ply, .off, .obj, .vtu, .npy), not .ihmesh");
 }
 
-void check_frame_outputs(const FramePattern& pattern, int64_t n) {
+void check_numbered_outputs(const FramePattern& pattern, int64_t n, bool with_collection, const std::string& what) {
     namespace fs = std::filesystem;
     std::error_code ec;
     const std::string folder = pattern.folder().empty() ? "." : pattern.folder();
@@ -300,10 +300,12 @@ void check_frame_outputs(const FramePattern& pattern, int64_t n) {
     std::vector<std::string> files;
     for (int64_t k = 0; k < n; ++k)
         for (const std::string& f : mesh_output_files(pattern.file(k))) files.push_back(f);
-    if (has_collection(pattern)) files.push_back(pattern.collection());
+    if (with_collection) files.push_back(pattern.collection());
     for (const std::string& f : files)
-        if (fs::is_directory(f, ec)) throw std::invalid_argument(f + ": is a folder; a frame cannot replace it");
+        if (fs::is_directory(f, ec)) throw std::invalid_argument(f + ": is a folder; " + what + " cannot replace it");
 }
+
+void check_frame_outputs(const FramePattern& pattern, int64_t n) { check_numbered_outputs(pattern, n, has_collection(pattern), "a frame"); }
 
 std::string frames_summary(const FramePattern& pattern, const std::string& out) { return has_collection(pattern) ? pattern.collection() : out; }
 

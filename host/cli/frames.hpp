@@ -113,6 +113,9 @@ void check_slice_output(const std::string& path);
 // Before any work: refuses frames whose folder is missing or whose files (or collection) would
 // replace a folder, so that the common failures cost no extraction.
 void check_frame_outputs(const FramePattern& pattern, int64_t n);
+// The same for any n files of a pattern (and its collection, with_collection), a refused one
+// named as `what` ("a mesh").
+void check_numbered_outputs(const FramePattern& pattern, int64_t n, bool with_collection, const std::string& what);
 
 // What --frames wrote, for the summary line: the collection, or the pattern without one.
 std::string frames_summary(const FramePattern& pattern, const std::string& out);
