@@ -3,28 +3,19 @@
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_8bit_storage : require
 
-#ifdef ROW_KERNEL
-// Row kernels: 256 invocations as rows_per_group rows of 256 / rows_per_group, chosen by the
-// host (specialization constants 0 and 1) so that short rows do not leave most lanes idle.
-layout(local_size_x = 256, local_size_y = 1, local_size_x_id = 0, local_size_y_id = 1) in;
-#else
 #ifndef WORKGROUP_SIZE
 #define WORKGROUP_SIZE 256  // the scans use fewer (see scan.glsl)
 #endif
 layout(local_size_x = WORKGROUP_SIZE) in;
-#endif
 
 // The number of elements this dispatch covers and the first of them.
 layout(push_constant) uniform Dispatch {
     uint64_t count;
     uint64_t first;
-    uint64_t axis1;  // row dispatches: the rows' extent on axis 1 when y spans it, else 0
 } dispatch;
 
 uint64_t workgroup_index() { return uint64_t(gl_WorkGroupID.y) * gl_NumWorkGroups.x + gl_WorkGroupID.x; }
-#ifndef ROW_KERNEL
 uint64_t invocation_index() { return workgroup_index() * WORKGROUP_SIZE + gl_LocalInvocationID.x; }
-#endif
 
 #ifndef NO_GRID  // the slicing passes bind their own block (slice.glsl)
 // The grid, as the host fills it (host/vulkan/slabs.hpp, struct GridParams).
@@ -63,15 +54,6 @@ uint cstride(uint a) { return a < 4 ? grid.cstride_lo[a] : grid.cstride_hi[a - 4
 float axis_origin(uint a) { return a < 4 ? grid.origin_lo[a] : grid.origin_hi[a - 4]; }
 float axis_spacing(uint a) { return a < 4 ? grid.spacing_lo[a] : grid.spacing_hi[a - 4]; }
 
-// A cell's scanned value packs its simplex count (low 16 bits) and whether it is active (bit
-// 16): one scan numbers both its simplices and its place among the active cells. Within a
-// block of 1024 cells neither field can carry (at most 26 * 1024 simplices, 1024 cells); the
-// first level's block sums unpack them into the low and high 32 bits of a 64-bit value
-// (scan_local32 with PACKED), whose upper levels then scan both at once.
-uint pack_cell(uint simplices) { return simplices | (simplices > 0 ? 1u << 16 : 0u); }
-uint64_t cell_first_simplex(uint local, uint64_t block) { return uint64_t(local & 0xffffu) + (block & 0xffffffffu); }
-uint64_t cell_active_slot(uint local, uint64_t block) { return uint64_t(local >> 16) + (block >> 32); }
-
 // Vertex signs, as on the CPU (core/threshold.hpp): negative, positive, missing (NaN).
 const uint kNegative = 0u, kPositive = 1u, kMissing = 2u;
 // Row states (summarize_rows): all negative, all positive (kNegative, kPositive), or neither:
@@ -84,27 +66,8 @@ const uint kMixedRow = 2u;
 // (64-bit division is emulated, and slow, on many devices). Mesh ids are 64-bit.
 uint vertex_coord(uint v, uint a) { return (v / vstride(a)) % axis_size(a); }
 
-// Row dispatches (Recorder::dispatch_rows): workgroups along axis 0 in x, one row of the grid
-// (the other axes' coordinates) per (y, z). The invocation's axis-0 coordinate comes from its
-// id and the row's coordinates are the same for the whole workgroup, so the divisions that
-// turn a linear index into coordinates happen once per workgroup, not per invocation.
-// dispatch.count is the row length, dispatch.first the number of rows.
-#ifdef ROW_KERNEL
-uint row_x() { return gl_WorkGroupID.x * gl_WorkGroupSize.x + gl_LocalInvocationID.x; }
-uint row_y() { return gl_WorkGroupID.y * gl_WorkGroupSize.y + gl_LocalInvocationID.y; }
-uint row_index() { return gl_WorkGroupID.z * gl_NumWorkGroups.y * gl_WorkGroupSize.y + row_y(); }
-bool outside_rows() {
-    if (uint64_t(row_x()) >= dispatch.count) return true;
-    return dispatch.axis1 != 0 ? uint64_t(row_y()) >= dispatch.axis1 : uint64_t(row_index()) >= dispatch.first;
-}
-
-// Coordinates on axes 1.. of this invocation's row of vertices, and the row's first vertex as
-// a linear index. When the dispatch's y spans axis 1 (Recorder::dispatch_rows does so where
-// the limits allow), y is the axis-1 coordinate and z the index over the axes above, so 2D
-// and 3D rows need no division: integer division has no vector instruction on CPUs, and
-// lavapipe pays it lane by lane.
-// Coordinates on axes first_axis.. of a row whose index over those axes is r (coord[] zeroed
-// before), added to base as a linear vertex index: the division path.
+// The coordinates on axes first_axis.. of the row whose index over those axes is r (coord[]
+// zeroed before), added to base as a linear vertex index.
 uint row_coords(uint r, uint first_axis, uint base, inout uint coord[6]) {
     for (uint a = first_axis; a < grid.dim; ++a) {
         coord[a] = r % axis_size(a);
@@ -114,28 +77,10 @@ uint row_coords(uint r, uint first_axis, uint base, inout uint coord[6]) {
     return base;
 }
 
-// The same for row r given (trimming: busy rows from a list), always by division.
+// The coordinates of row r of vertices (along axis 0; coord[0] = 0) and its first vertex.
 uint row_start_of(uint r, out uint coord[6]) {
     for (uint a = 0; a < 6; ++a) coord[a] = 0;
     return row_coords(r, 1, 0, coord);
 }
 
-uint row_start(out uint coord[6]) {
-    for (uint a = 0; a < 6; ++a) coord[a] = 0;
-    if (dispatch.axis1 == 0) return row_coords(row_index(), 1, 0, coord);
-    coord[1] = row_y();
-    if (grid.dim == 3) {
-        coord[2] = gl_WorkGroupID.z;
-        return coord[1] * vstride(1) + coord[2] * vstride(2);
-    }
-    return row_coords(gl_WorkGroupID.z, 2, coord[1] * vstride(1), coord);
-}
-#endif
-
-// The lowest vertex of cell c.
-uint cell_base(uint c) {
-    uint base = 0;
-    for (uint a = 0; a < grid.dim; ++a) base += ((c / cstride(a)) % (axis_size(a) - 1)) * vstride(a);
-    return base;
-}
 #endif  // NO_GRID

@@ -25,9 +25,5 @@ void main() {
         if (first + k < dispatch.count) values[first + k] = running;
         running += v[k];
     }
-#ifdef PACKED
-    if (gl_LocalInvocationID.x == 0) sums[uint(block)] = (total & 0xfffful) | ((total >> 16) << 32);  // see pack_cell
-#else
     if (gl_LocalInvocationID.x == 0) sums[uint(block)] = total;
-#endif
 }

@@ -21,7 +21,6 @@ endforeach()
 isohull_shader(count_edges_and_simplices_lazy count_edges_and_simplices.comp -DLAZY)
 isohull_shader(count_edges_and_simplices_busy count_edges_and_simplices.comp -DBUSY_ROWS)
 isohull_shader(count_edges_and_simplices_lazy_busy count_edges_and_simplices.comp -DLAZY -DBUSY_ROWS)
-isohull_shader(scan_local32_packed scan_local32.comp -DPACKED)
 foreach(t 0 1 2 3 4 5 6 7)  # isohull::ScalarType
   isohull_shader(classify_vertices_${t} classify_vertices.comp -DTYPE=${t})
   isohull_shader(place_vertices_${t} place_vertices.comp -DTYPE=${t})

@@ -49,14 +49,17 @@ enum class BufferName {
     busy_local,
     busy_rows,
     busy_scan,      // levels of the busy flags' scan (index: level)
-    edge_masks,
-    vertex_counts,  // each vertex's mesh-vertex count, then its scan within blocks
-    vertex_scan,    // levels of the vertex counts' scan
+    edge_masks,     // each vertex's, a byte
+    edge_before,    // each vertex's count of the mesh vertices of its sign word before it, a byte
+    word_vertices,  // each sign word's mesh vertices, then their scan within blocks
+    vertex_scan,    // levels of that scan
     cell_codes,     // each cell's table entry
     cell_codes64,   // 5D and 6D: each cell's 64-bit case
-    cell_counts,    // each cell's packed simplex count and active flag, then its scan
-    cell_scan,      // levels of the cell counts' scan
-    active_cells,
+    word_simplices, // each sign word's simplices (those of the cells above its vertices), then their scan
+    simplex_scan,
+    word_active,    // each sign word's active cells, then their scan
+    active_scan,
+    active_cells,   // (cell, first simplex) of each active cell
     // The slicer's scratch arrays, and its staging copies of the mesh and the slice.
     mesh_positions_device,
     mesh_simplices_device,

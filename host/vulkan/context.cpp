@@ -257,21 +257,16 @@ Buffer::Buffer(const Context& context, vk::DeviceSize bytes, Memory memory)
     if (memory == Memory::host || context.unified_memory()) mapped_ = memory_.mapMemory(0, VK_WHOLE_SIZE);
 }
 
-Kernel::Kernel(const Context& context, std::span<const uint32_t> spirv, uint32_t storage_bindings, uint32_t rows_per_group)
-    : storage_bindings_(storage_bindings), rows_per_group_(rows_per_group) {
+Kernel::Kernel(const Context& context, std::span<const uint32_t> spirv, uint32_t storage_bindings) : storage_bindings_(storage_bindings) {
     std::vector<vk::DescriptorSetLayoutBinding> bindings;
     bindings.emplace_back(0, vk::DescriptorType::eUniformBuffer, 1, vk::ShaderStageFlagBits::eCompute);
     for (uint32_t b = 1; b <= storage_bindings; ++b) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eCompute);
     set_layout_ = vk::raii::DescriptorSetLayout(context.device(), vk::DescriptorSetLayoutCreateInfo({}, bindings));
-    const vk::PushConstantRange push(vk::ShaderStageFlagBits::eCompute, 0, 24);
+    const vk::PushConstantRange push(vk::ShaderStageFlagBits::eCompute, 0, 16);
     const vk::DescriptorSetLayout set_layout = *set_layout_;
     layout_ = vk::raii::PipelineLayout(context.device(), vk::PipelineLayoutCreateInfo({}, set_layout, push));
     module_ = vk::raii::ShaderModule(context.device(), vk::ShaderModuleCreateInfo({}, spirv.size_bytes(), spirv.data()));
-    const uint32_t shape[2] = {rows_per_group ? 256 / rows_per_group : 256, rows_per_group ? rows_per_group : 1};
-    const std::array<vk::SpecializationMapEntry, 2> entries = {vk::SpecializationMapEntry(0, 0, 4), vk::SpecializationMapEntry(1, 4, 4)};
-    const vk::SpecializationInfo specialization(entries, vk::ArrayProxyNoTemporaries<const uint32_t>(shape));
-    const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module_, "main",
-                                                  rows_per_group ? &specialization : nullptr);
+    const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module_, "main");
     pipeline_ = vk::raii::Pipeline(context.device(), nullptr, vk::ComputePipelineCreateInfo({}, stage, *layout_));
 }
 
@@ -312,8 +307,7 @@ void Recorder::finish_for_drawing() {
     cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eVertexInput, {}, barrier, nullptr, nullptr, dispatcher());
 }
 
-void Recorder::bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first,
-                    uint64_t axis1) {
+void Recorder::bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first) {
     if (storage.size() != kernel.storage_bindings()) throw std::logic_error("vulkan: wrong number of buffers for a kernel");
     const vk::DescriptorSetLayout layout = *kernel.set_layout();
     auto sets = vk::raii::DescriptorSets(context_.device(), vk::DescriptorSetAllocateInfo(*descriptors_, layout));
@@ -330,7 +324,7 @@ void Recorder::bind(const Kernel& kernel, const Buffer& uniforms, std::span<cons
     const vk::CommandBuffer cmd = cmd_;
     cmd.bindPipeline(vk::PipelineBindPoint::eCompute, *kernel.pipeline(), dispatcher());
     cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *kernel.layout(), 0, set, nullptr, dispatcher());
-    const uint64_t push[3] = {count, first, axis1};
+    const uint64_t push[2] = {count, first};
     cmd.pushConstants(*kernel.layout(), vk::ShaderStageFlagBits::eCompute, 0, sizeof push, push, dispatcher());
 }
 
@@ -351,21 +345,6 @@ void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<
     const uint64_t groups = (count + per_group - 1) / per_group;
     const uint64_t gx = std::min<uint64_t>(groups, context_.properties().limits.maxComputeWorkGroupCount[0]);
     launch(gx, (groups + gx - 1) / gx, 1);
-}
-
-void Recorder::dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t row_length,
-                             uint64_t rows, uint64_t axis1) {
-    if (row_length == 0 || rows == 0) return;
-    if (kernel.rows_per_group() == 0) throw std::logic_error("vulkan: a row dispatch of a kernel that is not a row kernel");
-    const auto& limit = context_.properties().limits.maxComputeWorkGroupCount;
-    const uint64_t per = kernel.rows_per_group(), width = 256 / per, gx = (row_length + width - 1) / width;
-    if (axis1 > 0 && rows % axis1 == 0 && (axis1 + per - 1) / per <= limit[1] && rows / axis1 <= limit[2]) {
-        bind(kernel, uniforms, storage, row_length, rows, axis1);
-        return launch(gx, (axis1 + per - 1) / per, rows / axis1);
-    }
-    bind(kernel, uniforms, storage, row_length, rows, 0);
-    const uint64_t groups = (rows + per - 1) / per, gy = std::min<uint64_t>(groups, limit[1]);
-    launch(gx, gy, (groups + gy - 1) / gy);
 }
 
 void Recorder::fill(const Buffer& buffer, vk::DeviceSize offset, vk::DeviceSize size, uint32_t value) {

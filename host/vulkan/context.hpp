@@ -147,12 +147,10 @@ struct BufferRef {
 };
 
 // One compute pipeline: binding 0 a uniform buffer, bindings 1..storage storage buffers, and
-// the push constant block of shaders/common.glsl. Row kernels (ROW_KERNEL in the shader) take
-// their workgroup shape as rows_per_group rows of 256 / rows_per_group invocations.
+// the push constant block of shaders/common.glsl.
 class Kernel {
 public:
-    Kernel(const Context& context, std::span<const uint32_t> spirv, uint32_t storage_bindings, uint32_t rows_per_group = 0);
-    uint32_t rows_per_group() const { return rows_per_group_; }  // 0: not a row kernel
+    Kernel(const Context& context, std::span<const uint32_t> spirv, uint32_t storage_bindings);
     const vk::raii::Pipeline& pipeline() const { return pipeline_; }
     const vk::raii::PipelineLayout& layout() const { return layout_; }
     const vk::raii::DescriptorSetLayout& set_layout() const { return set_layout_; }
@@ -160,7 +158,6 @@ public:
 
 private:
     uint32_t storage_bindings_;
-    uint32_t rows_per_group_;
     vk::raii::DescriptorSetLayout set_layout_{nullptr};
     vk::raii::PipelineLayout layout_{nullptr};
     vk::raii::ShaderModule module_{nullptr};
@@ -180,11 +177,6 @@ public:
     // with push constants {count, first}.
     void dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count,
                   uint64_t per_group = 256, uint64_t first = 0);
-    // A row dispatch (shaders/common.glsl) of a row kernel: row_length invocations along axis 0
-    // for each of `rows` rows, push constants {row_length, rows, axis1 or 0}; y spans `axis1`
-    // (the grid's vertices on axis 1, 0 for a 1D grid) where the limits allow.
-    void dispatch_rows(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t row_length,
-                       uint64_t rows, uint64_t axis1);
     // Transfers, each ordered after the dispatches before it and before those after it.
     void fill(const Buffer& buffer, vk::DeviceSize offset, vk::DeviceSize size, uint32_t value);
     void copy(const Buffer& from, vk::DeviceSize from_offset, const Buffer& to, vk::DeviceSize to_offset, vk::DeviceSize size);
@@ -194,8 +186,7 @@ public:
     std::vector<double> submit();
 
 private:
-    void bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first,
-              uint64_t axis1 = 0);
+    void bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first);
     void launch(uint64_t gx, uint64_t gy, uint64_t gz);
     // Commands on cmd_ go through the device's function pointers, as the raii handles' do.
     const vk::raii::DeviceDispatcher& dispatcher() const { return *context_.device().getDispatcher(); }

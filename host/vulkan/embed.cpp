@@ -42,7 +42,7 @@ VulkanMeshSizes VulkanEmbeddedExtractor::Impl::classify(const ScalarField& field
         const gpu::SlabTotals s = engine.classify(field, options, plan, plan.slab(field.shape, 0), 0, times, 0, field_resident);
         // The scratch buffers record() binds besides the caller's, made now: recording allocates nothing.
         engine.buffers().get(gpu::BufferName::edge_of_vertex, s.vertices * 8);
-        engine.buffers().get(gpu::BufferName::active_cells, s.active * 4);
+        engine.buffers().get(gpu::BufferName::active_cells, s.active * 8);
         prepared = s;
     } catch (const gpu::OutOfDeviceMemory& oom) {
         // One pass, into the caller's buffers: no smaller slabs to retry in.

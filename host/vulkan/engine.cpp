@@ -1,6 +1,7 @@
 #include "engine.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <limits>
@@ -103,8 +104,9 @@ std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType
     }
     rec.timestamp();
     const PassTarget t{rec, kernels_, grid, buffers_};
-    const Buffer& signs = buffers_.get(BufferName::signs, vertices);
-    ClassifyVertices{.type = type, .field = field_for_passes(), .signs = signs, .flags = buffers_.get(BufferName::flags, 16), .vertices = vertices}
+    const uint64_t words = ClassifyVertices::words_of(slab.shape);
+    const Buffer& signs = buffers_.get(BufferName::signs, words * ClassifyVertices::kWordBytes);
+    ClassifyVertices{.type = type, .field = field_for_passes(), .signs = signs, .flags = buffers_.get(BufferName::flags, 16), .words = words}
         .record(t);
     const Buffer& count = buffers_.get(BufferName::busy_count, 16);
     if (trim) BusyRows{.signs = signs, .rows = rows, .list = buffers_.get(BufferName::busy_rows, rows * 4), .count = count}.record(t);
@@ -117,15 +119,17 @@ std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType
 }
 
 void Engine::count_edges_and_simplices(const PassTarget& t, const Slab& slab, std::optional<uint64_t> busy_rows, bool lazy) {
-    const uint64_t vertices = slab.grid_vertices(), cells = slab.cells();
+    const uint64_t words = ClassifyVertices::words_of(slab.shape), cells = slab.cells(), vertices = slab.grid_vertices();
     CountEdgesAndSimplices{
         .shape = slab.shape,
         .signs = buffers_.at(BufferName::signs),
         .flags = buffers_.at(BufferName::flags),
-        .edge_masks = buffers_.get(BufferName::edge_masks, (vertices + 3) / 4 * 4),  // whole words: trimming zero-fills it
-        .vertex_counts = buffers_.get(BufferName::vertex_counts, vertices * 4),
+        .edge_masks = buffers_.get(BufferName::edge_masks, (vertices + 3) / 4 * 4),  // whole uints: the host reads one (scan())
+        .edge_before = buffers_.get(BufferName::edge_before, vertices),
+        .word_vertices = buffers_.get(BufferName::word_vertices, words * 4),
         .cell_codes = buffers_.get(BufferName::cell_codes, cells * 4),
-        .cell_counts = buffers_.get(BufferName::cell_counts, cells * 4),
+        .word_simplices = buffers_.get(BufferName::word_simplices, words * 4),
+        .word_active = buffers_.get(BufferName::word_active, words * 4),
         .table_offsets = lazy ? nullptr : &buffers_.at(BufferName::table_offsets),
         .cell_codes64 = lazy ? &buffers_.get(BufferName::cell_codes64, cells * 8) : nullptr,
         .busy_rows = busy_rows ? &buffers_.at(BufferName::busy_rows) : nullptr,
@@ -149,26 +153,39 @@ void Engine::lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, cons
                 .table_cases = buffers_.at(BufferName::table_cases),
                 .table_offsets = buffers_.at(BufferName::table_offsets),
                 .cell_codes = buffers_.at(BufferName::cell_codes),
-                .cell_counts = buffers_.at(BufferName::cell_counts),
-                .cells = cells,
+                .word_simplices = buffers_.at(BufferName::word_simplices),
+                .word_active = buffers_.at(BufferName::word_active),
+                .words = ClassifyVertices::words_of(slab.shape),
                 .cases = cases}
         .record({*rec, kernels_, grid, buffers_});
 }
 
-// scan_vertices and scan_simplices, and the copies of what the host needs into `totals`: both
-// totals and where the slab's own vertices end (layer owned_end is numbered, for the ids the
-// top cells use, but owned by the next slab).
+// scan_vertices, scan_simplices and the active cells' scan, over the sign words, and the copies
+// of what the host needs into `totals`: the three totals and where the slab's own vertices end
+// (layer owned_end is numbered, for the ids the top cells use, but owned by the next slab).
 const Buffer& Engine::scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab) {
-    const uint64_t vertices = slab.grid_vertices(), cells = slab.cells(), owned_end = plan.owned_vertices_end(slab);
-    const Buffer& vertex_counts = buffers_.at(BufferName::vertex_counts);
-    const Buffer& vertex_sums = scan_vertices(vertex_counts, vertices).record(t);
-    const Buffer& cell_sums = scan_simplices(buffers_.at(BufferName::cell_counts), cells).record(t);
-    const Buffer& totals = buffers_.get(BufferName::totals, 32);
-    t.recorder.copy(vertex_sums, (vertices + 1023) / 1024 * 8, totals, 0, 8);
-    t.recorder.copy(cell_sums, (cells + 1023) / 1024 * 8, totals, 8, 8);
-    if (owned_end < vertices) {
-        t.recorder.copy(vertex_counts, owned_end * 4, totals, 16, 4);
-        t.recorder.copy(vertex_sums, owned_end / 1024 * 8, totals, 24, 8);
+    const uint64_t words = ClassifyVertices::words_of(slab.shape), owned_end = plan.owned_vertices_end(slab);
+    const uint64_t total_at = (words + 1023) / 1024 * 8;
+    const Buffer& word_vertices = buffers_.at(BufferName::word_vertices);
+    const Buffer& vertex_sums = scan_vertices(word_vertices, words).record(t);
+    const Buffer& simplex_sums = scan_simplices(buffers_.at(BufferName::word_simplices), words).record(t);
+    const Buffer& active_sums = scan_active(buffers_.at(BufferName::word_active), words).record(t);
+    const Buffer& totals = buffers_.get(BufferName::totals, 40);
+    t.recorder.copy(vertex_sums, total_at, totals, 0, 8);
+    t.recorder.copy(simplex_sums, total_at, totals, 8, 8);
+    t.recorder.copy(active_sums, total_at, totals, 16, 8);
+    if (owned_end < slab.grid_vertices()) {
+        const uint64_t n0 = static_cast<uint64_t>(slab.shape.size[0]);
+        if (slab.shape.dim == 1) {
+            // Layer owned_end is one vertex, the last numbered: its mask (in the uint that holds its
+            // byte) says how many it has.
+            t.recorder.copy(buffers_.at(BufferName::edge_masks), owned_end / 4 * 4, totals, 24, 4);
+        } else {
+            // Layer owned_end begins a row, so a word: its first id.
+            const uint64_t word = owned_end / n0 * ((n0 + 31) / 32);
+            t.recorder.copy(word_vertices, word * 4, totals, 24, 4);
+            t.recorder.copy(vertex_sums, word / 1024 * 8, totals, 32, 8);
+        }
     }
     return totals;
 }
@@ -176,12 +193,15 @@ const Buffer& Engine::scan(const PassTarget& t, const SlabPlan& plan, const Slab
 SlabTotals Engine::read_totals(const Buffer& totals, const ScalarField& f, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base) const {
     const uint64_t* t = totals.as<uint64_t>();
     const bool shared_top = plan.owned_vertices_end(slab) < slab.grid_vertices();
-    SlabTotals s{.dim = f.shape.dim, .type = f.type, .cells = slab.cells()};
+    SlabTotals s{.dim = f.shape.dim, .type = f.type, .cells = slab.cells(), .words = ClassifyVertices::words_of(slab.shape)};
     // Without cells (an axis of one vertex; then every slab has none) no edge is a mesh vertex.
-    s.vertices = slab.cells() == 0 ? 0 : shared_top ? (t[2] & 0xffffffffu) + t[3] : t[0];  // t[2]: a 32-bit count
+    const uint64_t top = t[3] & 0xffffffffu;  // a 32-bit value: see scan()
+    const uint64_t owned = f.shape.dim == 1 ? t[0] - static_cast<uint64_t>(std::popcount((top >> (plan.owned_vertices_end(slab) % 4 * 8)) & 0xffu))
+                                            : top + t[4];
+    s.vertices = slab.cells() == 0 ? 0 : shared_top ? owned : t[0];
     s.counted = slab.cells() == 0 ? 0 : t[0];
-    s.simplices = t[1] & 0xffffffffu;  // packed: see pack_cell
-    s.active = t[1] >> 32;
+    s.simplices = t[1];
+    s.active = t[2];
     if (vertex_base + s.counted > std::numeric_limits<uint32_t>::max())
         throw std::runtime_error("mesh too large for 32-bit indices on the Vulkan backend");
     return s;
@@ -189,24 +209,27 @@ SlabTotals Engine::read_totals(const Buffer& totals, const ScalarField& f, const
 
 void Engine::record_generation(Recorder& rec, const SlabTotals& s, const Outputs& out) {
     const PassTarget t{rec, kernels_, buffers_.at(BufferName::uniforms), buffers_};
-    const Buffer& active_cells = buffers_.get(BufferName::active_cells, s.active * 4);
-    const Buffer &cell_codes = buffers_.at(BufferName::cell_codes), &cell_counts = buffers_.at(BufferName::cell_counts);
-    const Buffer &cell_sums = buffers_.at(BufferName::cell_scan), &table_offsets = buffers_.at(BufferName::table_offsets);
-    const Buffer &edge_masks = buffers_.at(BufferName::edge_masks), &vertex_counts = buffers_.at(BufferName::vertex_counts);
+    const Buffer& active_cells = buffers_.get(BufferName::active_cells, s.active * 8);
+    const Buffer &cell_codes = buffers_.at(BufferName::cell_codes), &table_offsets = buffers_.at(BufferName::table_offsets);
+    const Buffer &edge_masks = buffers_.at(BufferName::edge_masks), &edge_before = buffers_.at(BufferName::edge_before);
+    const Buffer& word_vertices = buffers_.at(BufferName::word_vertices);
     const Buffer& vertex_sums = buffers_.at(BufferName::vertex_scan);
     rec.timestamp();
     CompactCells{.cell_codes = cell_codes,
                  .table_offsets = table_offsets,
-                 .cell_counts = cell_counts,
-                 .cell_sums = cell_sums,
+                 .word_active = buffers_.at(BufferName::word_active),
+                 .active_sums = buffers_.at(BufferName::active_scan),
+                 .word_simplices = buffers_.at(BufferName::word_simplices),
+                 .simplex_sums = buffers_.at(BufferName::simplex_scan),
                  .active_cells = active_cells,
-                 .cells = s.cells}
+                 .words = s.words}
         .record(t);
     rec.timestamp();
     PlaceVertices{.type = s.type,
                   .field = field_for_passes(),
                   .edge_masks = edge_masks,
-                  .vertex_counts = vertex_counts,
+                  .edge_before = edge_before,
+                  .word_vertices = word_vertices,
                   .vertex_sums = vertex_sums,
                   .positions = out.positions,
                   .edge_of_vertex = out.edge_of_vertex,
@@ -214,13 +237,12 @@ void Engine::record_generation(Recorder& rec, const SlabTotals& s, const Outputs
         .record(t);
     WriteSimplices{.active_cells = active_cells,
                    .cell_codes = cell_codes,
-                   .cell_counts = cell_counts,
-                   .cell_sums = cell_sums,
                    .table_offsets = table_offsets,
                    .table_edges = buffers_.at(BufferName::table_edges),
                    .cube_edges = buffers_.at(BufferName::cube_edges),
                    .edge_masks = edge_masks,
-                   .vertex_counts = vertex_counts,
+                   .edge_before = edge_before,
+                   .word_vertices = word_vertices,
                    .vertex_sums = vertex_sums,
                    .simplices = out.simplices,
                    .active = s.active}

@@ -24,6 +24,7 @@ struct SlabTotals {
     int dim = 0;
     ScalarType type = ScalarType::f32;
     uint64_t cells = 0;  // grid cells held
+    uint64_t words = 0;  // sign words (shaders/sign_words.glsl)
     uint64_t vertices = 0, simplices = 0, active = 0;  // the slab's own mesh vertices, its simplices and active cells
     uint64_t counted = 0;  // its vertices and those of layer owned_end, which its top cells name (the next slab's first ones)
 };

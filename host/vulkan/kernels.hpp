@@ -15,7 +15,7 @@ namespace isohull::gpu {
 // The scan's kernels (scan_*.comp), shared by the extraction's passes and the slicer's.
 struct ScanKernels {
     explicit ScanKernels(const Context& context);
-    const Kernel local32, local32_packed, local64, add64;
+    const Kernel local32, local64, add64;
 };
 
 class Kernels {
@@ -24,9 +24,9 @@ public:
 
     const Kernel& classify_vertices(ScalarType type) const { return classify_vertices_[static_cast<size_t>(type)]; }
     const Kernel& place_vertices(ScalarType type) const { return place_vertices_[static_cast<size_t>(type)]; }
-    // The variant for rows of `row_length` vertices: a full table or (lazy, 5D and 6D) the
-    // 64-bit cases only; every row or the busy rows listed.
-    const Kernel& count_edges_and_simplices(bool lazy, bool listed_rows, int64_t row_length) const;
+    // The variant for a full table or (lazy, 5D and 6D) the 64-bit cases only, over every row
+    // or the busy rows listed.
+    const Kernel& count_edges_and_simplices(bool lazy, bool listed_rows) const { return count_edges_and_simplices_[(lazy ? 2 : 0) + (listed_rows ? 1 : 0)]; }
 
     const Kernel summarize_rows, busy_rows, compact_rows;
     const Kernel lookup_cells, compact_cells, write_simplices;
@@ -34,8 +34,7 @@ public:
 
 private:
     std::vector<Kernel> classify_vertices_, place_vertices_;  // by ScalarType
-    // By variant (lazy * 2 + listed_rows), then by rows per workgroup (1, 2, 4, 8).
-    std::array<std::vector<Kernel>, 4> count_edges_and_simplices_;
+    std::vector<Kernel> count_edges_and_simplices_;  // by variant: lazy * 2 + listed_rows
 };
 
 }  // namespace isohull::gpu

@@ -7,7 +7,7 @@ namespace isohull::gpu {
 void ClassifyVertices::record(const PassTarget& t) const {
     t.recorder.fill(flags, 0, 4, 0);
     const BufferRef b[] = {field, signs, flags};
-    t.recorder.dispatch(t.kernels.classify_vertices(type), t.grid, b, vertices);
+    t.recorder.dispatch(t.kernels.classify_vertices(type), t.grid, b, words);
 }
 
 void BusyRows::record(const PassTarget& t) const {
@@ -22,33 +22,34 @@ void BusyRows::record(const PassTarget& t) const {
         const BufferRef b[] = {states, busy, busy_local};
         t.recorder.dispatch(t.kernels.busy_rows, t.grid, b, rows);
     }
-    const Buffer& sums = Scan{busy_local, rows, BufferName::busy_scan, false}.record(t);
+    const Buffer& sums = Scan{busy_local, rows, BufferName::busy_scan}.record(t);
     const BufferRef b[] = {busy, busy_local, sums, list};
     t.recorder.dispatch(t.kernels.compact_rows, t.grid, b, rows);
     t.recorder.copy(sums, (rows + 1023) / 1024 * 8, count, 0, 8);
 }
 
 void CountEdgesAndSimplices::record(const PassTarget& t) const {
+    // The rows not listed have no mesh vertex and no active cell: their words count none, and
+    // (lazy) their cells have case 0, which the host reads. Their masks and entries are not read.
     if (busy_rows) {
-        for (const Buffer* b : {&edge_masks, &vertex_counts, &cell_codes, &cell_counts, cell_codes64})
+        for (const Buffer* b : {&word_vertices, &word_simplices, &word_active, cell_codes64})
             if (b) t.recorder.fill(*b, 0, VK_WHOLE_SIZE, 0);
     }
-    std::vector<BufferRef> b = {signs, flags, edge_masks, vertex_counts};
+    std::vector<BufferRef> b = {signs, flags, edge_masks, edge_before, word_vertices};
     if (cell_codes64) {
         b.push_back(*cell_codes64);
     } else {
-        b.insert(b.end(), {*table_offsets, cell_codes, cell_counts});
+        b.insert(b.end(), {*table_offsets, cell_codes, word_simplices, word_active});
     }
     if (busy_rows) b.push_back(*busy_rows);
-    // Listed rows are found by division; every row by the dispatch's y and z (common.glsl).
-    const uint64_t axis1 = busy_rows || shape.dim < 2 ? 0 : static_cast<uint64_t>(shape.size[1]);
-    const Kernel& kernel = t.kernels.count_edges_and_simplices(cell_codes64 != nullptr, busy_rows != nullptr, shape.size[0]);
-    t.recorder.dispatch_rows(kernel, t.grid, b, static_cast<uint64_t>(shape.size[0]), rows, axis1);
+    // One invocation per sign word of each row classified.
+    const uint64_t words = rows * static_cast<uint64_t>((shape.size[0] + 31) / 32);
+    t.recorder.dispatch(t.kernels.count_edges_and_simplices(cell_codes64 != nullptr, busy_rows != nullptr), t.grid, b, words);
 }
 
 void LookupCells::record(const PassTarget& t) const {
-    const BufferRef b[] = {cell_codes64, table_cases, table_offsets, cell_codes, cell_counts};
-    t.recorder.dispatch(t.kernels.lookup_cells, t.grid, b, cells, 256, cases);
+    const BufferRef b[] = {cell_codes64, table_cases, table_offsets, cell_codes, word_simplices, word_active};
+    t.recorder.dispatch(t.kernels.lookup_cells, t.grid, b, words, 256, cases);
 }
 
 const Buffer& Scan::record(Recorder& recorder, const ScanKernels& kernels, const Buffer& uniforms, BufferPool& buffers) const {
@@ -64,7 +65,7 @@ const Buffer& Scan::record(Recorder& recorder, const ScanKernels& kernels, const
         if (counts[k] > 1) recorder.fill(*level.back(), (counts[k] - 1) * 8, 8, 0);  // the extra element's count
     }
     const BufferRef up[] = {values, *level[0]};
-    recorder.dispatch(packed ? kernels.local32_packed : kernels.local32, uniforms, up, count, 1024);
+    recorder.dispatch(kernels.local32, uniforms, up, count, 1024);
     for (size_t k = 0; k + 1 < counts.size(); ++k) {
         const BufferRef b[] = {*level[k], *level[k + 1]};
         recorder.dispatch(kernels.local64, uniforms, b, counts[k], 1024);
@@ -77,18 +78,18 @@ const Buffer& Scan::record(Recorder& recorder, const ScanKernels& kernels, const
 }
 
 void CompactCells::record(const PassTarget& t) const {
-    const BufferRef b[] = {cell_codes, table_offsets, cell_counts, cell_sums, active_cells};
-    t.recorder.dispatch(t.kernels.compact_cells, t.grid, b, cells);
+    const BufferRef b[] = {cell_codes, table_offsets, word_active, active_sums, word_simplices, simplex_sums, active_cells};
+    t.recorder.dispatch(t.kernels.compact_cells, t.grid, b, words);
 }
 
 void PlaceVertices::record(const PassTarget& t) const {
-    const BufferRef b[] = {field, edge_masks, vertex_counts, vertex_sums, positions, edge_of_vertex};
+    const BufferRef b[] = {field, edge_masks, edge_before, word_vertices, vertex_sums, positions, edge_of_vertex};
     t.recorder.dispatch(t.kernels.place_vertices(type), t.grid, b, vertices);
 }
 
 void WriteSimplices::record(const PassTarget& t) const {
-    const BufferRef b[] = {active_cells, cell_codes, cell_counts, cell_sums, table_offsets, table_edges, cube_edges, edge_masks,
-                           vertex_counts, vertex_sums, simplices};
+    const BufferRef b[] = {active_cells, cell_codes, table_offsets, table_edges, cube_edges, edge_masks, edge_before, word_vertices,
+                           vertex_sums, simplices};
     t.recorder.dispatch(t.kernels.write_simplices, t.grid, b, active);
 }
 

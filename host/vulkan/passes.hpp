@@ -21,13 +21,18 @@ struct PassTarget {
     BufferPool& buffers;
 };
 
-// Each vertex's sign; flags[0] bit 0 when any value is missing.
+// Each row's sign words (shaders/sign_words.glsl); flags[0] bit 0 when any value is missing.
 struct ClassifyVertices {
+    // The words of a slab: ceil(row length / 32) a row, two 32-bit halves each (positive, missing).
+    static uint64_t words_of(const GridShape& shape) {
+        return static_cast<uint64_t>(shape.num_vertices() / shape.size[0]) * static_cast<uint64_t>((shape.size[0] + 31) / 32);
+    }
+    static constexpr uint64_t kWordBytes = 8;
     ScalarType type;
     BufferRef field;
     BufferRef signs;
     const Buffer& flags;
-    uint64_t vertices;
+    uint64_t words;
     void record(const PassTarget& t) const;
 };
 
@@ -43,28 +48,30 @@ struct BusyRows {
     void record(const PassTarget& t) const;
 };
 
-// One read of each cell's corners for count_edges and count_simplices: each vertex's mask of
-// +axis edges carrying a mesh vertex and their count; each cell's case and, with a full table,
-// its packed simplex count and active flag (see pack_cell in shaders/common.glsl).
+// One read of each cell's corners for count_edges and count_simplices, a sign word at a time:
+// each vertex's mask of +axis edges carrying a mesh vertex and the word's number of them; each
+// cell's case and, with a full table, the word's simplices and active cells.
 struct CountEdgesAndSimplices {
     const GridShape& shape;  // the slab's
     BufferRef signs, flags;
     const Buffer& edge_masks;
-    const Buffer& vertex_counts;
+    const Buffer& edge_before;
+    const Buffer& word_vertices;
     const Buffer& cell_codes;
-    const Buffer& cell_counts;
-    const Buffer* table_offsets;  // a full table (up to 4D): cases into cell_codes, counts into cell_counts
+    const Buffer& word_simplices;
+    const Buffer& word_active;
+    const Buffer* table_offsets;  // a full table (up to 4D): cases into cell_codes, the words' counts
     const Buffer* cell_codes64;   // else (5D, 6D): only the 64-bit cases, here, for LookupCells
-    const Buffer* busy_rows;      // trimming: only these rows (the others' outputs zero-filled); null: every row
+    const Buffer* busy_rows;      // trimming: only these rows (the others' counts zero-filled); null: every row
     uint64_t rows;                // the rows to classify
     void record(const PassTarget& t) const;
 };
 
-// 5D and 6D, part of count_simplices: each cell's entry in the compact table (cell_codes) and
-// its packed simplex count (cell_counts).
+// 5D and 6D, part of count_simplices: each cell's entry in the compact table (cell_codes), and
+// each sign word's simplices and active cells.
 struct LookupCells {
-    BufferRef cell_codes64, table_cases, table_offsets, cell_codes, cell_counts;
-    uint64_t cells, cases;
+    BufferRef cell_codes64, table_cases, table_offsets, cell_codes, word_simplices, word_active;
+    uint64_t words, cases;
     void record(const PassTarget& t) const;
 };
 
@@ -75,35 +82,35 @@ struct Scan {
     const Buffer& values;
     uint64_t count;
     BufferName levels;
-    bool packed;  // the cells' packed counts: block sums unpacked into two 32-bit halves
     // `uniforms`: any uniform buffer as large as GridParams (the scans read none of it).
     const Buffer& record(Recorder& recorder, const ScanKernels& kernels, const Buffer& uniforms, BufferPool& buffers) const;
     const Buffer& record(const PassTarget& t) const { return record(t.recorder, t.kernels.scan, t.grid, t.buffers); }
 };
-// scan_vertices: each vertex's first mesh vertex. scan_simplices: each cell's first simplex
-// and its place among the active cells.
-inline Scan scan_vertices(const Buffer& vertex_counts, uint64_t vertices) { return {vertex_counts, vertices, BufferName::vertex_scan, false}; }
-inline Scan scan_simplices(const Buffer& cell_counts, uint64_t cells) { return {cell_counts, cells, BufferName::cell_scan, true}; }
+// Over the sign words: scan_vertices (each word's first mesh vertex), scan_simplices (its first
+// simplex) and the scan of its active cells (its first place among them).
+inline Scan scan_vertices(const Buffer& word_vertices, uint64_t words) { return {word_vertices, words, BufferName::vertex_scan}; }
+inline Scan scan_simplices(const Buffer& word_simplices, uint64_t words) { return {word_simplices, words, BufferName::simplex_scan}; }
+inline Scan scan_active(const Buffer& word_active, uint64_t words) { return {word_active, words, BufferName::active_scan}; }
 
-// The active cells' indices, in cell order.
+// The active cells in cell order, each with its first simplex, a sign word at a time.
 struct CompactCells {
-    BufferRef cell_codes, table_offsets, cell_counts, cell_sums, active_cells;
-    uint64_t cells;
+    BufferRef cell_codes, table_offsets, word_active, active_sums, word_simplices, simplex_sums, active_cells;
+    uint64_t words;
     void record(const PassTarget& t) const;
 };
 
 // Each mesh vertex's position and edge, one invocation per mesh vertex.
 struct PlaceVertices {
     ScalarType type;
-    BufferRef field, edge_masks, vertex_counts, vertex_sums, positions, edge_of_vertex;
+    BufferRef field, edge_masks, edge_before, word_vertices, vertex_sums, positions, edge_of_vertex;
     uint64_t vertices;
     void record(const PassTarget& t) const;
 };
 
 // Each active cell's simplices, each table edge mapped to its mesh vertex.
 struct WriteSimplices {
-    BufferRef active_cells, cell_codes, cell_counts, cell_sums, table_offsets, table_edges, cube_edges, edge_masks, vertex_counts,
-        vertex_sums, simplices;
+    BufferRef active_cells, cell_codes, table_offsets, table_edges, cube_edges, edge_masks, edge_before, word_vertices, vertex_sums,
+        simplices;
     uint64_t active;
     void record(const PassTarget& t) const;
 };

@@ -21,9 +21,14 @@ SlabPlan SlabPlan::of(const GridShape& shape, size_t scalar_bytes, uint64_t bind
         layer_cells *= std::max<int64_t>(shape.size[a] - 1, 0);
     }
     const uint64_t per_layer = static_cast<uint64_t>(plan.layer_vertices) * std::max<uint64_t>(scalar_bytes, 4);
+    // The sign words, the largest array kept a word (8 bytes per 32 vertices of a row, rounded
+    // up: more than 4 a vertex only for rows of one vertex). In 1D the row is the slab itself, a
+    // word per 32 of its layers.
+    const uint64_t per_word_layer =
+        d == 1 ? 1 : static_cast<uint64_t>(plan.layer_vertices / shape.size[0]) * static_cast<uint64_t>((shape.size[0] + 31) / 32) * 8;
     // Cells of full tables carry 32-bit entries; lazy ones (5D, 6D) their 64-bit cases.
     const uint64_t per_cell_layer = static_cast<uint64_t>(layer_cells) * (d <= CellTable::kMaxFullDim ? 4 : 8);
-    const int64_t fit = static_cast<int64_t>(binding_limit / std::max<uint64_t>({per_layer, per_cell_layer, 1}));
+    const int64_t fit = static_cast<int64_t>(binding_limit / std::max<uint64_t>({per_layer, per_word_layer, per_cell_layer, 1}));
     if (fit < 4 && plan.layers > fit)
         throw std::runtime_error("grid too large for " + device_name + ": one layer along axis " + std::to_string(plan.top) +
                                  " does not fit in a binding (" + std::to_string(binding_limit) + " bytes)");

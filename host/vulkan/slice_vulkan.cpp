@@ -217,8 +217,8 @@ VulkanSlicer::Impl::RunTotals VulkanSlicer::Impl::classify(const gpu::SliceParam
                            .flags = flags,
                            .simplices = n}
         .record(t);
-    const gpu::Buffer& crossing_sums = gpu::Scan{crossings, n, BufferName::crossing_scan, false}.record(rec, kernels.scan, params, buffers);
-    const gpu::Buffer& piece_sums = gpu::Scan{pieces, n, BufferName::piece_scan, false}.record(rec, kernels.scan, params, buffers);
+    const gpu::Buffer& crossing_sums = gpu::Scan{crossings, n, BufferName::crossing_scan}.record(rec, kernels.scan, params, buffers);
+    const gpu::Buffer& piece_sums = gpu::Scan{pieces, n, BufferName::piece_scan}.record(rec, kernels.scan, params, buffers);
     rec.timestamp();
     const gpu::Buffer& totals = buffers.get(BufferName::slice_totals, 32);
     rec.copy(crossing_sums, total_offset(n), totals, 0, 8);
@@ -264,7 +264,7 @@ const gpu::Buffer& VulkanSlicer::Impl::record_weld(const gpu::SliceTarget& t, co
     t.recorder.fill(first, 0, slots * 4, 0xffffffffu);
     gpu::WeldCrossings{mesh_b, buffers.at(BufferName::crossing_counts), buffers.at(BufferName::crossing_scan), keys, first, slot_of, n}.record(t);
     gpu::MarkVertices{first, slot_of, fresh, c}.record(t);
-    return gpu::Scan{fresh, c, BufferName::new_vertex_scan, false}.record(t.recorder, kernels.scan, t.params, buffers);
+    return gpu::Scan{fresh, c, BufferName::new_vertex_scan}.record(t.recorder, kernels.scan, t.params, buffers);
 }
 
 // The outputs' names: host buffers where the device writes them itself, device ones to stage.

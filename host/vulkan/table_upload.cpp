@@ -57,7 +57,7 @@ void TableUploader::upload_cube_edges(int dim, bool pure, const GridParams& grid
     auto* out = buffers_.get(BufferName::cube_edges, cube.edges.size() * sizeof(CubeEdge)).as<CubeEdge>();
     for (size_t e = 0; e < cube.edges.size(); ++e) {
         const auto [u, w] = cube.edges[e];
-        out[e] = CubeEdge{grid.corner_offset[u], (1u << std::countr_zero(u ^ w)) - 1, 0};
+        out[e] = CubeEdge{grid.corner_offset[u], (1u << std::countr_zero(u ^ w)) - 1, static_cast<uint32_t>(u)};
     }
 }
 

@@ -20,7 +20,7 @@ namespace isohull::gpu {
 struct CubeEdge {
     int64_t offset;  // the edge's lower corner, from the cell's lowest vertex
     uint32_t below;  // the mask of the axes below the edge's own
-    uint32_t pad;
+    uint32_t corner;  // the lower corner (bit a: +1 on axis a)
 };
 
 class TableUploader {

@@ -3,6 +3,7 @@
 // validation) on; any validation message fails the extraction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -124,6 +125,32 @@ TEST(VulkanExtract, NanCellsAndStridedFieldsEqualTheCpuReference) {
     ScalarField f = ScalarField::dense(s, ScalarType::f32, fortran.data());
     f.stride = {56, 7, 1};
     expect_same(f, {.isovalue = 0.0}, "strided");
+}
+
+// The shaders read signs from words of 32 vertices of a row (shaders/sign_words.glsl): rows
+// just short of, at and past a word's end, over several words, and of one vertex; with NaN
+// holes on both sides of a word's end and without, and a trimmed grid (uniform rows around).
+TEST(VulkanExtract, RowsAcrossSignWordBoundariesEqualTheCpuReference) {
+    for (const int64_t n0 : {1, 2, 31, 32, 33, 63, 64, 65, 97})
+        for (const GridShape& s : {shape_of({n0, 5}), shape_of({n0, 4, 3}), shape_of({n0, 3, 2, 3})}) {
+            const std::string what = std::to_string(s.dim) + "D rows of " + std::to_string(n0);
+            auto v = test::random_values<float>(s, static_cast<uint64_t>(n0 * 7 + s.dim));
+            expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.05}, what);
+            for (size_t i = 0; i < v.size(); ++i)
+                if (i % static_cast<size_t>(n0) == 31 || i % static_cast<size_t>(n0) == 32 || i % 23 == 0) v[i] = NAN;
+            expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.05}, what + ", NaN");
+            // A sphere in the grid's middle: the rows around it are uniform and trimmed.
+            std::vector<float> ball(static_cast<size_t>(s.num_vertices()));
+            for (size_t i = 0; i < ball.size(); ++i) {
+                double r2 = 0;
+                for (int a = 0, rest = static_cast<int>(i); a < s.dim; rest /= static_cast<int>(s.size[a]), ++a) {
+                    const double c = (rest % s.size[a]) - 0.5 * static_cast<double>(s.size[a] - 1);
+                    r2 += c * c / std::max(1.0, 0.25 * static_cast<double>(s.size[a] * s.size[a]));
+                }
+                ball[i] = static_cast<float>(r2);
+            }
+            expect_same(ScalarField::dense(s, ScalarType::f32, ball.data()), {.isovalue = 0.3}, what + ", ball");
+        }
 }
 
 // Axis coordinates and a mirrored axis are finished on the host, the same way for both backends.
@@ -353,11 +380,15 @@ TEST(VulkanExtract, FiveAndSixDimensionsEqualTheCpuReference) {
                 expect_same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.05 * static_cast<double>(seed), .pure_hull = pure},
                             std::to_string(s.dim) + "D seed " + std::to_string(seed) + (pure ? " pure" : ""));
         }
-    // NaN holes in 5D.
-    const GridShape s = shape_of({5, 4, 4, 3, 4});
-    auto v = test::random_values<double>(s, 11);
-    test::punch_nan(v, 0, 29);
-    expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, "5D NaN holes");
+    // NaN holes in 5D and 6D, and 6D rows of two sign words (31 and 33 vertices: a 6D cell has
+    // up to 64 corners and many simplices, which the passes walk without long loops; lavapipe
+    // ends an invocation's loops after 65,535 iterations in all).
+    for (const GridShape& s : {shape_of({5, 4, 4, 3, 4}), shape_of({31, 3, 3, 3, 3, 3}), shape_of({33, 3, 3, 2, 3, 3})}) {
+        auto v = test::random_values<double>(s, 11);
+        expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, std::to_string(s.dim) + "D, rows of " + std::to_string(s.size[0]));
+        test::punch_nan(v, 0, 29);
+        expect_same(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = 0.0}, std::to_string(s.dim) + "D NaN holes");
+    }
 }
 
 // Device faults, injected (ISOHULL_VULKAN_FAULT, read when a device is made): out of device
