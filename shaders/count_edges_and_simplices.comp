@@ -122,23 +122,16 @@ void main() {
         }
     }
 
-    // Each cell's case from the corners' rows: corner u's bits are the row of u's bits 1.. shifted
-    // by u's bit 0.
-    CASE code[32];
+    // The corners' words: bit b of corner[u] is corner u of the cell above vertex x0 + b (the row
+    // of u's bits 1.., shifted by u's bit 0). A cell with a missing corner is incomplete.
+    uint corner[64];
     uint incomplete = 0u;
-    for (uint b = 0; b < 32u; ++b) code[b] = CASE(0);
-    if (cells != 0u) {
-        for (uint u = 0; u < (1u << d); u += 2u) {
-            read_span(corner_row(row, u), k, per_row);
-            for (uint up = 0; up < 2u; ++up) {
-                const uvec2 w = span_shifted(up);
-                incomplete |= w.y;
-                for (uint rest = w.x & cells; rest != 0u; rest &= rest - 1u) {
-                    const uint b = uint(findLSB(rest));
-                    code[b] |= CASE(1) << (u + up);
-                }
-            }
-        }
+    for (uint u = 0; cells != 0u && u < (1u << d); u += 2u) {
+        read_span(corner_row(row, u), k, per_row);
+        const uvec2 next_vertex = span_shifted(1u);
+        corner[u] = span_lo.x;
+        corner[u + 1u] = next_vertex.x;
+        incomplete |= span_lo.y | next_vertex.y;
     }
 
     // In 1D the vertices are the layers; above that the word lies in one layer.
@@ -155,7 +148,10 @@ void main() {
         if (((cells >> b) & 1u) == 0u) continue;
         // Cells outside the slab's own layers get case 0, which has no simplices.
         const bool owned = layer >= grid.owned_begin && layer < grid.owned_end;
-        const CASE c = ((incomplete >> b) & 1u) != 0u || !owned ? CASE(0) : code[b];
+        // The cell's case, bit u from corner u's word (a fixed loop: lavapipe runs it on all lanes at once).
+        CASE code = CASE(0);
+        for (uint u = 0; u < (1u << d); ++u) code |= CASE((corner[u] >> b) & 1u) << u;
+        const CASE c = ((incomplete >> b) & 1u) != 0u || !owned ? CASE(0) : code;
 #ifdef LAZY
         cell_code64[cell_first + b] = c;
 #else

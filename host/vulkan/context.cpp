@@ -19,14 +19,19 @@ bool has_required_features(const vk::raii::PhysicalDevice& pd) {
     const auto& f = chain.get<vk::PhysicalDeviceFeatures2>().features;
     const auto& f11 = chain.get<vk::PhysicalDeviceVulkan11Features>();
     const auto& f12 = chain.get<vk::PhysicalDeviceVulkan12Features>();
+    // classify_vertices turns signs into bits with subgroup ballots.
+    const auto props = pd.getProperties2<vk::PhysicalDeviceProperties2, vk::PhysicalDeviceVulkan11Properties>();
+    const auto& p11 = props.get<vk::PhysicalDeviceVulkan11Properties>();
+    const bool ballots = (p11.subgroupSupportedStages & vk::ShaderStageFlagBits::eCompute) &&
+                         (p11.subgroupSupportedOperations & vk::SubgroupFeatureFlagBits::eBallot);
     return f.shaderInt64 && f.shaderFloat64 && f.shaderInt16 && f11.storageBuffer16BitAccess && f12.storageBuffer8BitAccess &&
-           f12.shaderInt8;
+           f12.shaderInt8 && ballots;
 }
 
 void require_features(const vk::raii::PhysicalDevice& pd) {
     if (!has_required_features(pd))
         throw std::runtime_error(std::string("Vulkan device ") + pd.getProperties().deviceName.data() +
-                                 " lacks 64-bit integers, doubles or 8/16-bit storage");
+                                 " lacks 64-bit integers, doubles, 8/16-bit storage or subgroup ballots in compute shaders");
 }
 
 int type_rank(vk::PhysicalDeviceType t) {
@@ -59,7 +64,7 @@ size_t best_device(const std::vector<vk::raii::PhysicalDevice>& devices, int ran
     std::vector<int> ranks;
     for (const auto& d : devices) ranks.push_back(has_required_features(d) ? type_rank(d.getProperties().deviceType) : -1);
     const int chosen = pick_device(ranks, rank_on_node);
-    if (chosen < 0) throw std::runtime_error("no Vulkan device with 64-bit integers, doubles and 8/16-bit storage");
+    if (chosen < 0) throw std::runtime_error("no Vulkan device with 64-bit integers, doubles, 8/16-bit storage and subgroup ballots in compute shaders");
     return static_cast<size_t>(chosen);
 }
 
@@ -211,6 +216,9 @@ Context::~Context() {
 void Context::finish_setup() {
     properties_ = physical_.getProperties();
     device_name_ = properties_.deviceName.data();
+    subgroup_size_ = physical_.getProperties2<vk::PhysicalDeviceProperties2, vk::PhysicalDeviceVulkan11Properties>()
+                         .get<vk::PhysicalDeviceVulkan11Properties>()
+                         .subgroupSize;
     // Device memory: the device-local type on the largest heap. Host memory: host-visible and
     // coherent, on that same type when it is host-visible too (unified memory, resizable BAR),
     // else the first such type (system memory the device reaches over the bus; a small

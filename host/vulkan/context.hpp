@@ -72,6 +72,7 @@ public:
     uint32_t queue_family() const { return queue_family_; }
     const vk::PhysicalDeviceProperties& properties() const { return properties_; }
     const std::string& device_name() const { return device_name_; }
+    uint32_t subgroup_size() const { return subgroup_size_; }
     bool software() const { return properties_.deviceType == vk::PhysicalDeviceType::eCpu; }
     uint32_t host_memory_type() const { return host_memory_type_; }
     uint32_t device_memory_type() const { return device_memory_type_; }
@@ -105,6 +106,7 @@ private:
     uint32_t host_memory_type_ = 0, device_memory_type_ = 0;
     vk::PhysicalDeviceProperties properties_;
     std::string device_name_;
+    uint32_t subgroup_size_ = 0;
     bool borrowed_ = false;
     bool int64_atomics_ = false;
     InjectedFaults faults_ = InjectedFaults::from_environment();

@@ -86,7 +86,9 @@ SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const
     const std::vector<double> ms = rec->submit();  // ..., the scans
     times.classify += total(ms) - ms.back();
     times.scan += ms.back();
-    return read_totals(totals, f, plan, slab, vertex_base);
+    SlabTotals s = read_totals(totals, f, plan, slab, vertex_base);
+    s.busy_rows = busy_rows;
+    return s;
 }
 
 // classify_vertices and, where rows are short enough, busy_rows (submitted: the host reads the
@@ -193,7 +195,7 @@ const Buffer& Engine::scan(const PassTarget& t, const SlabPlan& plan, const Slab
 SlabTotals Engine::read_totals(const Buffer& totals, const ScalarField& f, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base) const {
     const uint64_t* t = totals.as<uint64_t>();
     const bool shared_top = plan.owned_vertices_end(slab) < slab.grid_vertices();
-    SlabTotals s{.dim = f.shape.dim, .type = f.type, .cells = slab.cells(), .words = ClassifyVertices::words_of(slab.shape)};
+    SlabTotals s{.dim = f.shape.dim, .type = f.type, .cells = slab.cells(), .words = ClassifyVertices::words_of(slab.shape), .row_length = slab.shape.size[0]};
     // Without cells (an axis of one vertex; then every slab has none) no edge is a mesh vertex.
     const uint64_t top = t[3] & 0xffffffffu;  // a 32-bit value: see scan()
     const uint64_t owned = f.shape.dim == 1 ? t[0] - static_cast<uint64_t>(std::popcount((top >> (plan.owned_vertices_end(slab) % 4 * 8)) & 0xffu))
@@ -222,7 +224,10 @@ void Engine::record_generation(Recorder& rec, const SlabTotals& s, const Outputs
                  .word_simplices = buffers_.at(BufferName::word_simplices),
                  .simplex_sums = buffers_.at(BufferName::simplex_scan),
                  .active_cells = active_cells,
-                 .words = s.words}
+                 .words = s.words,
+                 .busy_rows = s.busy_rows ? &buffers_.at(BufferName::busy_rows) : nullptr,
+                 .rows = s.busy_rows.value_or(0),
+                 .words_per_row = (static_cast<uint64_t>(s.row_length) + 31) / 32}
         .record(t);
     rec.timestamp();
     PlaceVertices{.type = s.type,

@@ -25,6 +25,8 @@ struct SlabTotals {
     ScalarType type = ScalarType::f32;
     uint64_t cells = 0;  // grid cells held
     uint64_t words = 0;  // sign words (shaders/sign_words.glsl)
+    int64_t row_length = 0;
+    std::optional<uint64_t> busy_rows;  // trimmed: the busy rows listed in the pool's busy_rows
     uint64_t vertices = 0, simplices = 0, active = 0;  // the slab's own mesh vertices, its simplices and active cells
     uint64_t counted = 0;  // its vertices and those of layer owned_end, which its top cells name (the next slab's first ones)
 };

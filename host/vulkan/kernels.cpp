@@ -10,7 +10,16 @@
 #include "spirv/classify_vertices_5.h"
 #include "spirv/classify_vertices_6.h"
 #include "spirv/classify_vertices_7.h"
+#include "spirv/classify_vertices_ballot_0.h"
+#include "spirv/classify_vertices_ballot_1.h"
+#include "spirv/classify_vertices_ballot_2.h"
+#include "spirv/classify_vertices_ballot_3.h"
+#include "spirv/classify_vertices_ballot_4.h"
+#include "spirv/classify_vertices_ballot_5.h"
+#include "spirv/classify_vertices_ballot_6.h"
+#include "spirv/classify_vertices_ballot_7.h"
 #include "spirv/compact_cells.h"
+#include "spirv/compact_cells_busy.h"
 #include "spirv/compact_rows.h"
 #include "spirv/count_edges_and_simplices.h"
 #include "spirv/count_edges_and_simplices_busy.h"
@@ -31,6 +40,9 @@
 #include "spirv/summarize_rows.h"
 #include "spirv/write_simplices.h"
 
+#include <cstdlib>
+#include <string_view>
+
 namespace isohull::gpu {
 
 ScanKernels::ScanKernels(const Context& context)
@@ -44,11 +56,17 @@ Kernels::Kernels(const Context& context)
       compact_rows(context, spirv_compact_rows, 4),
       lookup_cells(context, spirv_lookup_cells, 6),
       compact_cells(context, spirv_compact_cells, 7),
+      compact_cells_busy(context, spirv_compact_cells_busy, 8),
       write_simplices(context, spirv_write_simplices, 10),
-      scan(context) {
-    const std::span<const uint32_t> classify[] = {spirv_classify_vertices_0, spirv_classify_vertices_1, spirv_classify_vertices_2,
-                                                  spirv_classify_vertices_3, spirv_classify_vertices_4, spirv_classify_vertices_5,
-                                                  spirv_classify_vertices_6, spirv_classify_vertices_7};
+      scan(context),
+      ballots_(context.subgroup_size() >= 32 || std::string_view(std::getenv("ISOHULL_VULKAN_BALLOTS") ? std::getenv("ISOHULL_VULKAN_BALLOTS") : "") == "1") {
+    const std::span<const uint32_t> by_word[] = {spirv_classify_vertices_0, spirv_classify_vertices_1, spirv_classify_vertices_2,
+                                                 spirv_classify_vertices_3, spirv_classify_vertices_4, spirv_classify_vertices_5,
+                                                 spirv_classify_vertices_6, spirv_classify_vertices_7};
+    const std::span<const uint32_t> by_ballot[] = {spirv_classify_vertices_ballot_0, spirv_classify_vertices_ballot_1, spirv_classify_vertices_ballot_2,
+                                                   spirv_classify_vertices_ballot_3, spirv_classify_vertices_ballot_4, spirv_classify_vertices_ballot_5,
+                                                   spirv_classify_vertices_ballot_6, spirv_classify_vertices_ballot_7};
+    const auto& classify = ballots_ ? by_ballot : by_word;
     const std::span<const uint32_t> place[] = {spirv_place_vertices_0, spirv_place_vertices_1, spirv_place_vertices_2,
                                                spirv_place_vertices_3, spirv_place_vertices_4, spirv_place_vertices_5,
                                                spirv_place_vertices_6, spirv_place_vertices_7};

@@ -78,8 +78,10 @@ const Buffer& Scan::record(Recorder& recorder, const ScanKernels& kernels, const
 }
 
 void CompactCells::record(const PassTarget& t) const {
-    const BufferRef b[] = {cell_codes, table_offsets, word_active, active_sums, word_simplices, simplex_sums, active_cells};
-    t.recorder.dispatch(t.kernels.compact_cells, t.grid, b, words);
+    std::vector<BufferRef> b = {cell_codes, table_offsets, word_active, active_sums, word_simplices, simplex_sums, active_cells};
+    if (busy_rows) b.push_back(*busy_rows);
+    t.recorder.dispatch(busy_rows ? t.kernels.compact_cells_busy : t.kernels.compact_cells, t.grid, b, busy_rows ? rows * words_per_row : words, 256,
+                        words);
 }
 
 void PlaceVertices::record(const PassTarget& t) const {

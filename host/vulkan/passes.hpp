@@ -95,7 +95,10 @@ inline Scan scan_active(const Buffer& word_active, uint64_t words) { return {wor
 // The active cells in cell order, each with its first simplex, a sign word at a time.
 struct CompactCells {
     BufferRef cell_codes, table_offsets, word_active, active_sums, word_simplices, simplex_sums, active_cells;
-    uint64_t words;
+    uint64_t words;              // the slab's
+    const Buffer* busy_rows;     // trimming: only these rows' words (the others have no active cell); null: every word
+    uint64_t rows;               // listed
+    uint64_t words_per_row;
     void record(const PassTarget& t) const;
 };
 

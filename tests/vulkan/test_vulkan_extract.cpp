@@ -153,6 +153,35 @@ TEST(VulkanExtract, RowsAcrossSignWordBoundariesEqualTheCpuReference) {
         }
 }
 
+// classify_vertices by subgroup ballots (what GPUs with 32 lanes or more run), asked for on
+// lavapipe's subgroups of 8: the same meshes, every scalar type's module included.
+TEST(VulkanExtract, BallotClassificationEqualsTheCpuReference) {
+    setenv("ISOHULL_VULKAN_BALLOTS", "1", 1);
+    VulkanExtractor ballots(VulkanOptions{"", true});
+    unsetenv("ISOHULL_VULKAN_BALLOTS");
+    for (const GridShape& s : {shape_of({97}), shape_of({33, 31}), shape_of({1, 7, 5}), shape_of({64, 9, 7}), shape_of({7, 6, 5, 4}),
+                               shape_of({5, 4, 4, 3, 4}), shape_of({33, 3, 3, 2, 3, 3})}) {
+        auto v = test::random_values<double>(s, static_cast<uint64_t>(s.size[0] + s.dim));
+        for (const bool nan : {false, true}) {
+            if (nan) test::punch_nan(v, 0, 23);
+            const ScalarField field = ScalarField::dense(s, ScalarType::f64, v.data());
+            Mesh gpu;
+            ASSERT_NO_THROW(ballots.extract(field, {.isovalue = 0.05}, gpu)) << s.dim << "D";
+            ASSERT_TRUE(same_mesh(gpu, extract_cpu(field, {.isovalue = 0.05}))) << s.dim << "D, rows of " << s.size[0] << (nan ? ", NaN" : "");
+        }
+    }
+    for (const ScalarType type : {ScalarType::u8, ScalarType::i8, ScalarType::u16, ScalarType::i16, ScalarType::u32, ScalarType::i32, ScalarType::f32}) {
+        const GridShape s = shape_of({37, 6, 5});
+        std::vector<uint32_t> raw(static_cast<size_t>(s.num_vertices()));
+        for (size_t i = 0; i < raw.size(); ++i) raw[i] = static_cast<uint32_t>((i * 2654435761u) >> 8);
+        const ScalarField field = ScalarField::dense(s, type, raw.data());  // bytes of any type: every type reads its own
+        const double iso = type == ScalarType::f32 ? 0.0 : 20.5;
+        Mesh gpu;
+        ASSERT_NO_THROW(ballots.extract(field, {.isovalue = iso}, gpu));
+        ASSERT_TRUE(same_mesh(gpu, extract_cpu(field, {.isovalue = iso}))) << static_cast<int>(type);
+    }
+}
+
 // Axis coordinates and a mirrored axis are finished on the host, the same way for both backends.
 TEST(VulkanExtract, RectilinearAndMirroredGridsEqualTheCpuReference) {
     GridShape s = shape_of({13, 9, 7});
