@@ -9,61 +9,55 @@
 #include "read_scalar.glsl"
 
 layout(std430, set = 0, binding = 2) readonly buffer Masks { uint8_t edge_mask[]; };
-layout(std430, set = 0, binding = 3) readonly buffer Before { uint8_t edge_before[]; };  // the word's mesh vertices before each vertex
-layout(std430, set = 0, binding = 4) readonly buffer Local { uint vertex_local[]; };  // the words' counts, scanned
-layout(std430, set = 0, binding = 5) readonly buffer Sums { uint64_t vertex_sums[]; };
-layout(std430, set = 0, binding = 6) writeonly buffer Positions { float positions[]; };
-layout(std430, set = 0, binding = 7) writeonly buffer EdgeOf { uint64_t edge_of_vertex[]; };
+layout(std430, set = 0, binding = 3) readonly buffer Local { uint vertex_local[]; };  // the words' counts, scanned
+layout(std430, set = 0, binding = 4) readonly buffer Sums { uint64_t vertex_sums[]; };
+layout(std430, set = 0, binding = 5) writeonly buffer Positions { float positions[]; };
+layout(std430, set = 0, binding = 6) writeonly buffer EdgeOf { uint64_t edge_of_vertex[]; };
 
 #define SIGN_WORDS_WRITER  // reads none
 #include "sign_words.glsl"
 
-// One invocation per mesh vertex of the slab (its vertices are numbered from 0): its sign word
-// is the last one whose first id is at most the vertex's id (a binary search over the scanned
-// counts, which grow with the word), its grid vertex the last of that word's vertices with at
-// most that many mesh vertices before it in the word, its axis the right set bit of that
-// vertex's mask. So the pass costs the mesh's size, not the grid's.
-uint64_t first_id(uint w) { return vertex_sums[w / 1024] + vertex_local[w]; }
+#ifdef BUSY_ROWS
+layout(std430, set = 0, binding = 7) readonly buffer Rows { uint busy_rows[]; };
+#endif
 
+// One invocation per sign word (of the busy rows listed, with BUSY_ROWS: the others have no
+// mesh vertex): the mesh vertices on its vertices' marked edges, numbered from the word's first
+// id in the order of (grid vertex, axis). Ids from dispatch.first on are not placed (a slab's
+// top layer, counted for the ids its cells name, is the next slab's to place).
 void main() {
     const uint64_t i = invocation_index();
     if (i >= dispatch.count) return;
-    const uint64_t id = i;
-    const uint d = grid.dim, per_row = words_per_row();
-    // Words of vertices the slab does not number count none (their masks are 0).
-    uint lo = 0, hi = (grid.counted_end * vstride(d - 1) / axis_size(0)) * per_row;
-    if (d == 1) hi = per_row;
-    while (hi - lo > 1) {  // at most 32 steps; invariant: first_id(lo) <= id < first_id(hi)
-        const uint mid = lo + (hi - lo) / 2;
-        if (first_id(mid) <= id) lo = mid;
-        else hi = mid;
-    }
-    const uint word = lo, row = word / per_row;
-    const uint left = uint(id - first_id(word));  // mesh vertices of the word before this one
-    const uint first = row * axis_size(0) + 32u * (word - row * per_row);
-    uint b = 0, last = min(32u, axis_size(0) - 32u * (word - row * per_row));
-    while (last - b > 1u) {  // the last b with edge_before <= left (they grow with b)
-        const uint mid = (b + last) / 2u;
-        if (uint(edge_before[first + mid]) <= left) b = mid;
-        else last = mid;
-    }
-    const uint v = first + b;
-    uint mask = uint(edge_mask[v]);
-    for (uint k = left - uint(edge_before[v]); k > 0u; --k) mask &= mask - 1;  // drop the lower edges
-    const uint a = findLSB(mask);
+    const uint d = grid.dim, n0 = axis_size(0), per_row = words_per_row();
+#ifdef BUSY_ROWS
+    const uint listed = uint(i) / per_row, row = busy_rows[listed], k = uint(i) - listed * per_row;
+#else
+    const uint row = uint(i) / per_row, k = uint(i) - row * per_row;
+#endif
+    const uint word = row * per_row + k;
+    uint id = uint(vertex_sums[word / 1024] + vertex_local[word]);
     uint coord[6];
-    for (uint ax = 0; ax < d; ++ax) coord[ax] = vertex_coord(v, ax);
-    coord[d - 1] += grid.z_offset;  // coordinates in the whole grid
-    precise const float a_val = value_as_float(v);
-    precise const float b_val = value_as_float(v + vstride(a));
-    precise const float num = grid.iso - a_val;
-    precise const float den = b_val - a_val;
-    precise const float t = float(double(num) / double(den));
-    for (uint k = 0; k < d; ++k) {
-        precise float index = float(coord[k]);
-        if (k == a) index = index + t;
-        precise const float p = axis_origin(k) + axis_spacing(k) * index;
-        positions[uint(id) * d + k] = p;
+    const uint first = row_start_of(row, coord) + 32u * k;
+    coord[d - 1] += grid.z_offset;  // coordinates in the whole grid (in 1D, axis 0 below)
+    for (uint b = 0; b < min(32u, n0 - 32u * k) && id < uint(dispatch.first); ++b) {
+        uint mask = uint(edge_mask[first + b]);
+        if (mask == 0u) continue;
+        const uint v = first + b;
+        coord[0] = 32u * k + b + (d == 1 ? grid.z_offset : 0u);
+        precise const float a_val = value_as_float(v);
+        for (; mask != 0u && id < uint(dispatch.first); mask &= mask - 1u, ++id) {
+            const uint a = findLSB(mask);
+            precise const float b_val = value_as_float(v + vstride(a));
+            precise const float num = grid.iso - a_val;
+            precise const float den = b_val - a_val;
+            precise const float t = float(double(num) / double(den));
+            for (uint q = 0; q < d; ++q) {
+                precise float index = float(coord[q]);
+                if (q == a) index = index + t;
+                precise const float p = axis_origin(q) + axis_spacing(q) * index;
+                positions[id * d + q] = p;
+            }
+            edge_of_vertex[id] = (grid.linear_base + v) * d + a;
+        }
     }
-    edge_of_vertex[uint(id)] = (grid.linear_base + v) * d + a;
 }

@@ -26,6 +26,7 @@ foreach(t 0 1 2 3 4 5 6 7)  # isohull::ScalarType
   isohull_shader(classify_vertices_${t} classify_vertices.comp -DTYPE=${t})
   isohull_shader(classify_vertices_ballot_${t} classify_vertices.comp -DTYPE=${t} -DBALLOT)
   isohull_shader(place_vertices_${t} place_vertices.comp -DTYPE=${t})
+  isohull_shader(place_vertices_busy_${t} place_vertices.comp -DTYPE=${t} -DBUSY_ROWS)
 endforeach()
 add_custom_target(isohull_spirv DEPENDS ${spirv_headers})
 

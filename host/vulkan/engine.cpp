@@ -216,6 +216,8 @@ void Engine::record_generation(Recorder& rec, const SlabTotals& s, const Outputs
     const Buffer &edge_masks = buffers_.at(BufferName::edge_masks), &edge_before = buffers_.at(BufferName::edge_before);
     const Buffer& word_vertices = buffers_.at(BufferName::word_vertices);
     const Buffer& vertex_sums = buffers_.at(BufferName::vertex_scan);
+    const Buffer* busy_rows = s.busy_rows ? &buffers_.at(BufferName::busy_rows) : nullptr;
+    const uint64_t words_per_row = (static_cast<uint64_t>(s.row_length) + 31) / 32;
     rec.timestamp();
     CompactCells{.cell_codes = cell_codes,
                  .table_offsets = table_offsets,
@@ -225,20 +227,23 @@ void Engine::record_generation(Recorder& rec, const SlabTotals& s, const Outputs
                  .simplex_sums = buffers_.at(BufferName::simplex_scan),
                  .active_cells = active_cells,
                  .words = s.words,
-                 .busy_rows = s.busy_rows ? &buffers_.at(BufferName::busy_rows) : nullptr,
+                 .busy_rows = busy_rows,
                  .rows = s.busy_rows.value_or(0),
-                 .words_per_row = (static_cast<uint64_t>(s.row_length) + 31) / 32}
+                 .words_per_row = words_per_row}
         .record(t);
     rec.timestamp();
     PlaceVertices{.type = s.type,
                   .field = field_for_passes(),
                   .edge_masks = edge_masks,
-                  .edge_before = edge_before,
                   .word_vertices = word_vertices,
                   .vertex_sums = vertex_sums,
                   .positions = out.positions,
                   .edge_of_vertex = out.edge_of_vertex,
-                  .vertices = s.vertices}
+                  .vertices = s.vertices,
+                  .words = s.words,
+                  .busy_rows = busy_rows,
+                  .rows = s.busy_rows.value_or(0),
+                  .words_per_row = words_per_row}
         .record(t);
     WriteSimplices{.active_cells = active_cells,
                    .cell_codes = cell_codes,

@@ -34,6 +34,14 @@
 #include "spirv/place_vertices_5.h"
 #include "spirv/place_vertices_6.h"
 #include "spirv/place_vertices_7.h"
+#include "spirv/place_vertices_busy_0.h"
+#include "spirv/place_vertices_busy_1.h"
+#include "spirv/place_vertices_busy_2.h"
+#include "spirv/place_vertices_busy_3.h"
+#include "spirv/place_vertices_busy_4.h"
+#include "spirv/place_vertices_busy_5.h"
+#include "spirv/place_vertices_busy_6.h"
+#include "spirv/place_vertices_busy_7.h"
 #include "spirv/scan_add64.h"
 #include "spirv/scan_local32.h"
 #include "spirv/scan_local64.h"
@@ -71,7 +79,11 @@ Kernels::Kernels(const Context& context)
                                                spirv_place_vertices_3, spirv_place_vertices_4, spirv_place_vertices_5,
                                                spirv_place_vertices_6, spirv_place_vertices_7};
     for (const auto& c : classify) classify_vertices_.emplace_back(context, c, 3);
-    for (const auto& c : place) place_vertices_.emplace_back(context, c, 7);
+    const std::span<const uint32_t> place_busy[] = {spirv_place_vertices_busy_0, spirv_place_vertices_busy_1, spirv_place_vertices_busy_2,
+                                                    spirv_place_vertices_busy_3, spirv_place_vertices_busy_4, spirv_place_vertices_busy_5,
+                                                    spirv_place_vertices_busy_6, spirv_place_vertices_busy_7};
+    for (const auto& c : place) place_vertices_.emplace_back(context, c, 6);
+    for (const auto& c : place_busy) place_vertices_busy_.emplace_back(context, c, 7);
     // Index lazy * 2 + listed_rows; the lazy variants bind no table, the busy ones the row list.
     const std::span<const uint32_t> counts[] = {spirv_count_edges_and_simplices, spirv_count_edges_and_simplices_busy,
                                                 spirv_count_edges_and_simplices_lazy, spirv_count_edges_and_simplices_lazy_busy};

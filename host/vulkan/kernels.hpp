@@ -26,7 +26,10 @@ public:
     // for it (the tests, on lavapipe's 8 lanes); else one invocation a word.
     const Kernel& classify_vertices(ScalarType type) const { return classify_vertices_[static_cast<size_t>(type)]; }
     bool ballots() const { return ballots_; }
-    const Kernel& place_vertices(ScalarType type) const { return place_vertices_[static_cast<size_t>(type)]; }
+    // Over every sign word, or (listed_rows) those of the busy rows listed.
+    const Kernel& place_vertices(ScalarType type, bool listed_rows) const {
+        return (listed_rows ? place_vertices_busy_ : place_vertices_)[static_cast<size_t>(type)];
+    }
     // The variant for a full table or (lazy, 5D and 6D) the 64-bit cases only, over every row
     // or the busy rows listed.
     const Kernel& count_edges_and_simplices(bool lazy, bool listed_rows) const { return count_edges_and_simplices_[(lazy ? 2 : 0) + (listed_rows ? 1 : 0)]; }
@@ -37,7 +40,7 @@ public:
 
 private:
     bool ballots_;
-    std::vector<Kernel> classify_vertices_, place_vertices_;  // by ScalarType
+    std::vector<Kernel> classify_vertices_, place_vertices_, place_vertices_busy_;  // by ScalarType
     std::vector<Kernel> count_edges_and_simplices_;  // by variant: lazy * 2 + listed_rows
 };
 

@@ -85,8 +85,10 @@ void CompactCells::record(const PassTarget& t) const {
 }
 
 void PlaceVertices::record(const PassTarget& t) const {
-    const BufferRef b[] = {field, edge_masks, edge_before, word_vertices, vertex_sums, positions, edge_of_vertex};
-    t.recorder.dispatch(t.kernels.place_vertices(type), t.grid, b, vertices);
+    if (vertices == 0) return;
+    std::vector<BufferRef> b = {field, edge_masks, word_vertices, vertex_sums, positions, edge_of_vertex};
+    if (busy_rows) b.push_back(*busy_rows);
+    t.recorder.dispatch(t.kernels.place_vertices(type, busy_rows != nullptr), t.grid, b, busy_rows ? rows * words_per_row : words, 256, vertices);
 }
 
 void WriteSimplices::record(const PassTarget& t) const {

@@ -102,11 +102,15 @@ struct CompactCells {
     void record(const PassTarget& t) const;
 };
 
-// Each mesh vertex's position and edge, one invocation per mesh vertex.
+// Each mesh vertex's position and edge, a sign word's at a time.
 struct PlaceVertices {
     ScalarType type;
-    BufferRef field, edge_masks, edge_before, word_vertices, vertex_sums, positions, edge_of_vertex;
-    uint64_t vertices;
+    BufferRef field, edge_masks, word_vertices, vertex_sums, positions, edge_of_vertex;
+    uint64_t vertices;        // those placed: ids from 0 (a slab's top layer's are the next slab's)
+    uint64_t words;           // the slab's
+    const Buffer* busy_rows;  // trimming: only these rows' words (the others have no mesh vertex); null: every word
+    uint64_t rows;            // listed
+    uint64_t words_per_row;
     void record(const PassTarget& t) const;
 };
 
