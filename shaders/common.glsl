@@ -44,9 +44,7 @@ layout(std140, set = 0, binding = 0) uniform Grid {
     uint counted_end;         // vertices of layers [owned_begin, counted_end) are numbered
 } grid;
 
-uint layer_of(uint coord[6]) { return coord[grid.dim - 1]; }
 
-uint corner_offset(uint u) { return grid.corner_offset[u / 4][u % 4]; }
 
 uint axis_size(uint a) { return a < 4 ? grid.size_lo[a] : grid.size_hi[a - 4]; }
 uint vstride(uint a) { return a < 4 ? grid.vstride_lo[a] : grid.vstride_hi[a - 4]; }
@@ -60,11 +58,9 @@ const uint kNegative = 0u, kPositive = 1u, kMissing = 2u;
 // mixed, or with a missing vertex.
 const uint kMixedRow = 2u;
 
-// Coordinates of vertex v along axis a.
 // Buffer indices are 32-bit (GLSL's rule): a grid vertex or cell is a uint within its binding,
 // and a binding stays within maxStorageBufferRange (at most 4 GiB); so are the grid's strides
 // (64-bit division is emulated, and slow, on many devices). Mesh ids are 64-bit.
-uint vertex_coord(uint v, uint a) { return (v / vstride(a)) % axis_size(a); }
 
 // The coordinates on axes first_axis.. of the row whose index over those axes is r (coord[]
 // zeroed before), added to base as a linear vertex index.

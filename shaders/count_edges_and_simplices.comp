@@ -97,6 +97,18 @@ void main() {
         const uvec2 other = sign_word[(row + row_stride(a)) * per_row + k];
         bipolar[a] = (own.x ^ other.x) & ~(own.y | other.y) & valid;
     }
+    // The corners' words: bit b of corner[u] is corner u of the cell above vertex x0 + b (the row
+    // of u's bits 1.., shifted by u's bit 0). A cell with a missing corner is incomplete.
+    uint corner[64];
+    uint incomplete = 0u;
+    for (uint u = 0; cells != 0u && u < (1u << d); u += 2u) {
+        read_span(corner_row(row, u), k, per_row);
+        const uvec2 next_vertex = span_shifted(1u);
+        corner[u] = span_lo.x;
+        corner[u + 1u] = next_vertex.x;
+        incomplete |= span_lo.y | next_vertex.y;
+    }
+
     // With missing values an edge carries a mesh vertex only if one of the cells around it has
     // no missing corner: those whose lowest vertex is the edge's less a set s of the other axes,
     // that is the complete cells of the row less s's axes above 0, shifted up by one vertex
@@ -108,7 +120,7 @@ void main() {
             bool exists = true;
             for (uint a = 1; a < d; ++a) exists = exists && (((s >> (a - 1)) & 1u) == 0u || coord[a] > 0u);
             if (!exists) continue;
-            complete[s] = complete_cells(row - corner_rows[s], k, per_row);
+            complete[s] = s == 0u ? cells & ~incomplete : complete_cells(row - corner_rows[s], k, per_row);
             if (k > 0u) complete_before[s] = complete_cells(row - corner_rows[s], k - 1u, per_row);
         }
         for (uint a = 0; a < d; ++a) {
@@ -120,18 +132,6 @@ void main() {
             }
             bipolar[a] &= used;
         }
-    }
-
-    // The corners' words: bit b of corner[u] is corner u of the cell above vertex x0 + b (the row
-    // of u's bits 1.., shifted by u's bit 0). A cell with a missing corner is incomplete.
-    uint corner[64];
-    uint incomplete = 0u;
-    for (uint u = 0; cells != 0u && u < (1u << d); u += 2u) {
-        read_span(corner_row(row, u), k, per_row);
-        const uvec2 next_vertex = span_shifted(1u);
-        corner[u] = span_lo.x;
-        corner[u + 1u] = next_vertex.x;
-        incomplete |= span_lo.y | next_vertex.y;
     }
 
     // In 1D the vertices are the layers; above that the word lies in one layer.

@@ -184,7 +184,7 @@ const Buffer& Engine::scan(const PassTarget& t, const SlabPlan& plan, const Slab
             t.recorder.copy(buffers_.at(BufferName::edge_masks), owned_end / 4 * 4, totals, 24, 4);
         } else {
             // Layer owned_end begins a row, so a word: its first id.
-            const uint64_t word = owned_end / n0 * ((n0 + 31) / 32);
+            const uint64_t word = owned_end / n0 * ClassifyVertices::words_per_row(slab.shape.size[0]);
             t.recorder.copy(word_vertices, word * 4, totals, 24, 4);
             t.recorder.copy(vertex_sums, word / 1024 * 8, totals, 32, 8);
         }
@@ -217,7 +217,7 @@ void Engine::record_generation(Recorder& rec, const SlabTotals& s, const Outputs
     const Buffer& word_vertices = buffers_.at(BufferName::word_vertices);
     const Buffer& vertex_sums = buffers_.at(BufferName::vertex_scan);
     const Buffer* busy_rows = s.busy_rows ? &buffers_.at(BufferName::busy_rows) : nullptr;
-    const uint64_t words_per_row = (static_cast<uint64_t>(s.row_length) + 31) / 32;
+    const uint64_t words_per_row = ClassifyVertices::words_per_row(s.row_length);
     rec.timestamp();
     CompactCells{.cell_codes = cell_codes,
                  .table_offsets = table_offsets,

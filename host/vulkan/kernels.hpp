@@ -25,7 +25,6 @@ public:
     // The ballot variant where subgroups are 32 lanes or more, or ISOHULL_VULKAN_BALLOTS=1 asks
     // for it (the tests, on lavapipe's 8 lanes); else one invocation a word.
     const Kernel& classify_vertices(ScalarType type) const { return classify_vertices_[static_cast<size_t>(type)]; }
-    bool ballots() const { return ballots_; }
     // Over every sign word, or (listed_rows) those of the busy rows listed.
     const Kernel& place_vertices(ScalarType type, bool listed_rows) const {
         return (listed_rows ? place_vertices_busy_ : place_vertices_)[static_cast<size_t>(type)];

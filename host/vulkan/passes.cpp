@@ -43,7 +43,7 @@ void CountEdgesAndSimplices::record(const PassTarget& t) const {
     }
     if (busy_rows) b.push_back(*busy_rows);
     // One invocation per sign word of each row classified.
-    const uint64_t words = rows * static_cast<uint64_t>((shape.size[0] + 31) / 32);
+    const uint64_t words = rows * ClassifyVertices::words_per_row(shape.size[0]);
     t.recorder.dispatch(t.kernels.count_edges_and_simplices(cell_codes64 != nullptr, busy_rows != nullptr), t.grid, b, words);
 }
 

@@ -24,9 +24,8 @@ struct PassTarget {
 // Each row's sign words (shaders/sign_words.glsl); flags[0] bit 0 when any value is missing.
 struct ClassifyVertices {
     // The words of a slab: ceil(row length / 32) a row, two 32-bit halves each (positive, missing).
-    static uint64_t words_of(const GridShape& shape) {
-        return static_cast<uint64_t>(shape.num_vertices() / shape.size[0]) * static_cast<uint64_t>((shape.size[0] + 31) / 32);
-    }
+    static uint64_t words_per_row(int64_t row_length) { return static_cast<uint64_t>((row_length + 31) / 32); }
+    static uint64_t words_of(const GridShape& shape) { return static_cast<uint64_t>(shape.num_vertices() / shape.size[0]) * words_per_row(shape.size[0]); }
     static constexpr uint64_t kWordBytes = 8;
     ScalarType type;
     BufferRef field;
