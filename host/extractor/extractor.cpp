@@ -128,6 +128,14 @@ Mesh Extractor::extract(const ScalarField& field, const ExtractOptions& options,
     return mesh;
 }
 
+bool Extractor::prefetch(const ScalarField& next) {
+#ifdef ISOHULL_HAVE_VULKAN
+    if (impl_->gpu) return impl_->gpu->prefetch(next);
+#endif
+    (void)next;
+    return false;
+}
+
 std::optional<VulkanPassTimes> Extractor::last_pass_times() const {
 #ifdef ISOHULL_HAVE_VULKAN
     if (impl_->gpu) return impl_->times;

@@ -171,20 +171,46 @@ void Context::create_instance(bool validation) {
     if (validation) messenger_ = vk::raii::DebugUtilsMessengerEXT(instance_, messenger_info);
 }
 
+// A queue family of transfers alone (no compute, no graphics): a copy engine that can run
+// beside the compute units. Else the compute family.
+uint32_t upload_queue_family(const vk::raii::PhysicalDevice& pd, uint32_t compute_family) {
+    const auto families = pd.getQueueFamilyProperties();
+    for (uint32_t q = 0; q < families.size(); ++q) {
+        const auto flags = families[q].queueFlags;
+        if ((flags & vk::QueueFlagBits::eTransfer) && !(flags & (vk::QueueFlagBits::eCompute | vk::QueueFlagBits::eGraphics)) && families[q].queueCount > 0)
+            return q;
+    }
+    return compute_family;
+}
+
 void Context::create_device() {
     const float priority = 1.0f;
-    vk::DeviceQueueCreateInfo queue_info({}, queue_family_, 1, &priority);
+    upload_family_ = upload_queue_family(physical_, queue_family_);
+    std::vector<vk::DeviceQueueCreateInfo> queue_infos{vk::DeviceQueueCreateInfo({}, queue_family_, 1, &priority)};
+    if (upload_family_ != queue_family_) {
+        queue_infos.emplace_back(vk::DeviceQueueCreateFlags{}, upload_family_, 1, &priority);
+        sharing_families_ = {queue_family_, upload_family_};
+    }
     vk::StructureChain<vk::DeviceCreateInfo, vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features>
         chain;
-    chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(queue_info);
+    chain.get<vk::DeviceCreateInfo>().setQueueCreateInfos(queue_infos);
     enable_vulkan_features(chain.get<vk::PhysicalDeviceFeatures2>(), chain.get<vk::PhysicalDeviceVulkan11Features>(),
                            chain.get<vk::PhysicalDeviceVulkan12Features>());
-    // The slicer's crossing table (shaders/slice_weld.comp), where the device has them.
+    // The slicer's crossing table (shaders/slice_weld.comp), where the device has them; the
+    // uploads ahead, where it has timeline semaphores.
     const auto supported = physical_.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan12Features>();
-    int64_atomics_ = supported.get<vk::PhysicalDeviceVulkan12Features>().shaderBufferInt64Atomics;
-    chain.get<vk::PhysicalDeviceVulkan12Features>().shaderBufferInt64Atomics = int64_atomics_;
+    const auto& f12 = supported.get<vk::PhysicalDeviceVulkan12Features>();
+    int64_atomics_ = f12.shaderBufferInt64Atomics;
+    auto& enabled12 = chain.get<vk::PhysicalDeviceVulkan12Features>();
+    enabled12.shaderBufferInt64Atomics = int64_atomics_;
+    enabled12.timelineSemaphore = f12.timelineSemaphore;
     device_ = vk::raii::Device(physical_, chain.get<vk::DeviceCreateInfo>());
     queue_ = device_.getQueue(queue_family_, 0);
+    if (upload_family_ != queue_family_) upload_queue_ = device_.getQueue(upload_family_, 0);
+    if (f12.timelineSemaphore) {
+        vk::SemaphoreTypeCreateInfo timeline(vk::SemaphoreType::eTimeline, 0);
+        upload_timeline_ = vk::raii::Semaphore(device_, vk::SemaphoreCreateInfo({}, &timeline));
+    }
 }
 
 Context::Context(const Borrowed& h) : borrowed_(true) {
@@ -192,7 +218,7 @@ Context::Context(const Borrowed& h) : borrowed_(true) {
     physical_ = vk::raii::PhysicalDevice(instance_, h.physical_device);
     device_ = vk::raii::Device(physical_, h.device);
     queue_ = vk::raii::Queue(device_, h.queue);
-    queue_family_ = h.queue_family;
+    queue_family_ = upload_family_ = h.queue_family;
     require_features(physical_);
     finish_setup();
 }
@@ -200,7 +226,9 @@ Context::Context(const Borrowed& h) : borrowed_(true) {
 Context::~Context() {
     if (!borrowed_) {
         // The validation layer may report while the device and the instance go: they go while
-        // the messages it writes to (members declared after them) are still here.
+        // the messages it writes to (members declared after them) are still here. The semaphore
+        // goes before its device.
+        upload_timeline_.clear();
         device_.clear();
         messenger_.clear();
         instance_.clear();
@@ -247,8 +275,11 @@ std::vector<std::string> Context::take_validation_messages() {
 
 Buffer::Buffer(const Context& context, vk::DeviceSize bytes, Memory memory)
     : size_(std::max<vk::DeviceSize>(bytes, 16)),
-      buffer_(context.device(), vk::BufferCreateInfo({}, size_, vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eUniformBuffer |
-                                                                    vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst)) {
+      buffer_(context.device(), vk::BufferCreateInfo({}, size_,
+                                                     vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eUniformBuffer |
+                                                         vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst,
+                                                     context.sharing_families().empty() ? vk::SharingMode::eExclusive : vk::SharingMode::eConcurrent,
+                                                     context.sharing_families())) {
     const auto req = buffer_.getMemoryRequirements();
     const uint32_t type = memory == Memory::host ? context.host_memory_type() : context.device_memory_type();
     if (!(req.memoryTypeBits & (1u << type))) throw std::runtime_error("Vulkan device " + context.device_name() + ": no memory type for a buffer");
@@ -378,7 +409,7 @@ void Recorder::timestamp() {
     commands_[0].writeTimestamp(vk::PipelineStageFlagBits::eComputeShader, *queries_, timestamps_++);
 }
 
-std::vector<double> Recorder::submit() {
+std::vector<double> Recorder::submit(uint64_t wait_upload) {
     auto& cmd = commands_[0];
     const vk::MemoryBarrier to_host(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
     cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {},
@@ -391,7 +422,16 @@ std::vector<double> Recorder::submit() {
     vk::Result waited = vk::Result::eSuccess;
     try {
         if (context_.faults().device_lost) throw vk::DeviceLostError("injected");
-        if (!context_.faults().hang) context_.queue().submit(vk::SubmitInfo({}, {}, handle), *fence);  // hang: the fence never signals
+        vk::SubmitInfo info({}, {}, handle);
+        const vk::Semaphore timeline = wait_upload ? *context_.upload_timeline() : vk::Semaphore{};
+        const vk::PipelineStageFlags stage = vk::PipelineStageFlagBits::eAllCommands;
+        vk::TimelineSemaphoreSubmitInfo values;
+        values.setWaitSemaphoreValues(wait_upload);
+        if (wait_upload) info.setWaitSemaphores(timeline).setWaitDstStageMask(stage).setPNext(&values);
+        if (!context_.faults().hang) {  // hang: the fence never signals
+            const auto lock = context_.lock_queues();
+            context_.queue().submit(info, *fence);
+        }
         waited = context_.device().waitForFences(*fence, VK_TRUE, context_.timeout_ns());
     } catch (const vk::DeviceLostError&) {
         throw std::runtime_error(device + " was lost (VK_ERROR_DEVICE_LOST); --backend cpu gives the same output");

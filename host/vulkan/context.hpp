@@ -83,6 +83,19 @@ public:
     // 64-bit atomics on storage buffers enabled (devices made here, where the device has them).
     bool int64_atomics() const { return int64_atomics_; }
 
+    // Uploads ahead of the passes (Engine::prefetch): a timeline semaphore their copies signal
+    // and the passes wait for, on devices made here that have timeline semaphores (Vulkan 1.2
+    // requires them; null on a caller's device), and the queue the copies go to: a queue family
+    // of transfers alone where the device has one (a copy engine beside the compute units),
+    // else the compute queue. Buffers are then shared by both families (concurrent sharing).
+    const vk::raii::Semaphore& upload_timeline() const { return upload_timeline_; }
+    const vk::raii::Queue& upload_queue() const { return upload_family_ == queue_family_ ? queue_ : upload_queue_; }
+    uint32_t upload_family() const { return upload_family_; }
+    const std::vector<uint32_t>& sharing_families() const { return sharing_families_; }
+    // Held around every vkQueueSubmit: the copies ahead are submitted from a thread of their own,
+    // and a queue is externally synchronized.
+    std::unique_lock<std::mutex> lock_queues() const { return std::unique_lock(queue_mutex_); }
+
     // Validation messages (warnings and errors) since the last call.
     std::vector<std::string> take_validation_messages();
     const InjectedFaults& faults() const { return faults_; }
@@ -103,6 +116,11 @@ private:
     vk::raii::Device device_{nullptr};
     vk::raii::Queue queue_{nullptr};
     uint32_t queue_family_ = 0;
+    vk::raii::Queue upload_queue_{nullptr};  // only with a family of its own
+    uint32_t upload_family_ = 0;
+    std::vector<uint32_t> sharing_families_;  // both families where they differ, else empty
+    vk::raii::Semaphore upload_timeline_{nullptr};
+    mutable std::mutex queue_mutex_;
     uint32_t host_memory_type_ = 0, device_memory_type_ = 0;
     vk::PhysicalDeviceProperties properties_;
     std::string device_name_;
@@ -184,8 +202,9 @@ public:
     void copy(const Buffer& from, vk::DeviceSize from_offset, const Buffer& to, vk::DeviceSize to_offset, vk::DeviceSize size);
     void timestamp();
     // Ends with a barrier that makes the shaders' writes visible to the host, submits, waits.
-    // Returns the intervals between timestamps in milliseconds.
-    std::vector<double> submit();
+    // With wait_upload, the commands first wait for Context::upload_timeline to reach it (a
+    // copy ahead, Engine::prefetch). Returns the intervals between timestamps in milliseconds.
+    std::vector<double> submit(uint64_t wait_upload = 0);
 
 private:
     void bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first);

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <isohull/support/clock.hpp>
@@ -52,7 +53,126 @@ void Engine::throw_validation_messages() {
                                  (messages.size() > 1 ? " (and " + std::to_string(messages.size() - 1) + " more)" : ""));
 }
 
-const Buffer& Engine::field_for_passes() { return buffers_.at(staged_ ? BufferName::field_device : BufferName::field); }
+const Buffer& Engine::field_for_passes() { return buffers_.at(staged_ ? BufferName::field_device : BufferName::field, field_slot_); }
+
+Engine::~Engine() {
+    try {
+        for (uint32_t slot = 0; slot < 2; ++slot) drop_prefetch(slot);
+        wait_for_copy(taken_.get());
+    } catch (...) {  // a lost device: nothing is left to wait for
+    }
+}
+
+namespace {
+
+bool same_values(const ScalarField& a, const ScalarField& b) {
+    if (a.data != b.data || a.type != b.type || a.stride != b.stride || a.shape.dim != b.shape.dim) return false;
+    for (int k = 0; k < a.shape.dim; ++k)
+        if (a.shape.size[k] != b.shape.size[k]) return false;
+    return true;
+}
+
+}  // namespace
+
+void Engine::wait_for_copy(const Ahead* a) const {
+    if (a && a->submitted) (void)context_.device().waitSemaphores(vk::SemaphoreWaitInfo({}, *context_.upload_timeline(), a->value), context_.timeout_ns());
+}
+
+// Waits for the prefetch in `slot`, if any (its thread and its copy), and forgets it.
+void Engine::drop_prefetch(uint32_t slot) {
+    std::unique_ptr<Ahead>& a = ahead_[slot];
+    if (!a) return;
+    a->thread.join();
+    wait_for_copy(a.get());
+    a.reset();
+}
+
+// A field buffer no prefetch is filling or has filled: one that is free, else the older
+// prefetch's, dropped.
+uint32_t Engine::free_field_slot(uint32_t preferred) {
+    if (!ahead_[preferred]) return preferred;
+    const uint32_t other = preferred ^ 1u;
+    if (ahead_[other] && ahead_[other]->order > ahead_[preferred]->order) {
+        drop_prefetch(preferred);
+        return preferred;
+    }
+    drop_prefetch(other);
+    return other;
+}
+
+bool Engine::prefetch(const ScalarField& next) {
+    if (!*context_.upload_timeline()) return false;
+    SlabPlan p;
+    try {
+        p = plan(next);
+    } catch (const std::runtime_error&) {  // the extraction says why
+        return false;
+    }
+    if (p.slabs != 1) return false;
+    for (const auto& pending : ahead_)
+        if (pending && same_values(pending->field, next)) return true;
+    auto a = std::make_unique<Ahead>();
+    a->field = next;
+    a->slot = free_field_slot(field_slot_ ^ 1u);
+    a->order = ++prefetches_;
+    const Slab slab = p.slab(next.shape, 0);
+    const uint64_t bytes = slab.grid_vertices() * scalar_type_size(next.type);
+    // The buffers are made here: the pool is this thread's alone.
+    Buffer& host = buffers_.get(BufferName::field, bytes, a->slot);
+    const Buffer* device = staged_ ? &buffers_.get(BufferName::field_device, bytes, a->slot) : nullptr;
+    if (device) {
+        a->value = ++upload_value_;
+        a->pool = vk::raii::CommandPool(context_.device(), vk::CommandPoolCreateInfo(vk::CommandPoolCreateFlagBits::eTransient, context_.upload_family()));
+        a->commands = vk::raii::CommandBuffers(context_.device(), vk::CommandBufferAllocateInfo(*a->pool, vk::CommandBufferLevel::ePrimary, 1));
+    }
+    Ahead* ahead = a.get();
+    a->thread = std::thread([this, ahead, p, slab, &host, device, bytes] {
+        try {
+            const auto started = std::chrono::steady_clock::now();
+            copy_slab_values(ahead->field, p, slab, host.data());
+            ahead->host_ms = 1e3 * seconds_since(started);
+            if (!device) return;
+            const vk::raii::CommandBuffer& cmd = ahead->commands[0];
+            cmd.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+            cmd.copyBuffer(host.handle(), device->handle(), vk::BufferCopy(0, 0, bytes));
+            cmd.end();
+            // The semaphore's signal makes the copy's writes available to the passes that wait.
+            const vk::Semaphore timeline = *context_.upload_timeline();
+            const vk::CommandBuffer handle = *cmd;
+            vk::TimelineSemaphoreSubmitInfo values;
+            values.setSignalSemaphoreValues(ahead->value);
+            const vk::SubmitInfo info(vk::SubmitInfo({}, {}, handle, timeline).setPNext(&values));
+            if (context_.faults().device_lost) throw vk::DeviceLostError("injected");
+            if (context_.faults().hang) return;
+            const auto lock = context_.lock_queues();
+            context_.upload_queue().submit(info);
+            ahead->submitted = true;
+        } catch (const vk::DeviceLostError&) {
+            ahead->failure = std::make_exception_ptr(
+                std::runtime_error("Vulkan device " + context_.device_name() + " was lost (VK_ERROR_DEVICE_LOST); --backend cpu gives the same output"));
+        } catch (...) {
+            ahead->failure = std::current_exception();
+        }
+    });
+    ahead_[a->slot] = std::move(a);
+    return true;
+}
+
+bool Engine::take_prefetch(const ScalarField& field, VulkanPassTimes& times) {
+    for (std::unique_ptr<Ahead>& pending : ahead_) {
+        if (!pending || !same_values(pending->field, field)) continue;
+        pending->thread.join();
+        std::unique_ptr<Ahead> a = std::move(pending);
+        if (a->failure) std::rethrow_exception(a->failure);
+        field_slot_ = a->slot;
+        wait_upload_ = a->submitted ? a->value : 0;
+        times.upload += a->host_ms;
+        ++times.uploads, ++times.uploads_ahead;
+        taken_ = std::move(a);
+        return true;
+    }
+    return false;
+}
 
 // What the host writes for a slab: the uniform block, the field (unless it is resident), the tables.
 const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
@@ -62,8 +182,10 @@ const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o,
     Buffer& grid = buffers_.get(BufferName::uniforms, sizeof p);
     std::memcpy(grid.data(), &p, sizeof p);
     if (!field_resident) {
+        field_slot_ = free_field_slot(field_slot_);  // not one a prefetch holds
         const auto started = std::chrono::steady_clock::now();
-        copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type)).data(), data_first_layer);
+        copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type), field_slot_).data(),
+                         data_first_layer);
         times.upload += 1e3 * seconds_since(started);
     }
     if (d <= CellTable::kMaxFullDim) tables_.upload_full(d, o.pure_hull);
@@ -102,7 +224,7 @@ std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType
     const bool copy = staged_ && !field_resident;
     if (copy) {
         rec.timestamp();
-        rec.copy(buffers_.at(BufferName::field), 0, buffers_.get(BufferName::field_device, bytes), 0, bytes);
+        rec.copy(buffers_.at(BufferName::field, field_slot_), 0, buffers_.get(BufferName::field_device, bytes, field_slot_), 0, bytes);
     }
     rec.timestamp();
     const PassTarget t{rec, kernels_, grid, buffers_};
@@ -113,7 +235,8 @@ std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType
     const Buffer& count = buffers_.get(BufferName::busy_count, 16);
     if (trim) BusyRows{.signs = signs, .rows = rows, .list = buffers_.get(BufferName::busy_rows, rows * 4), .count = count}.record(t);
     rec.timestamp();
-    std::vector<double> ms = rec.submit();  // [the copy,] classification
+    std::vector<double> ms = rec.submit(std::exchange(wait_upload_, 0));  // [the copy,] classification
+    taken_.reset();  // a prefetch's copy: it has run
     if (copy && !ms.empty()) times.upload += ms.front(), ms.erase(ms.begin());
     times.classify += total(ms);
     if (!trim) return std::nullopt;

@@ -3,8 +3,12 @@
 // a caller's command buffer). Internal to host/vulkan.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <exception>
+#include <memory>
 #include <optional>
+#include <thread>
 
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
@@ -43,6 +47,7 @@ public:
     explicit Engine(const ContextArgument& c, uint64_t max_binding_bytes = 0, bool staging = false)
         : context_(c), kernels_(context_), buffers_(context_), tables_(buffers_), max_binding_bytes_(max_binding_bytes),
           staged_(staging || !context_.unified_memory()) {}
+    ~Engine();
 
     const Context& context() const { return context_; }
     BufferPool& buffers() { return buffers_; }
@@ -69,8 +74,41 @@ public:
     // Throws std::runtime_error with the validation layer's messages, if it left any.
     void throw_validation_messages();
 
+    // The upload of a field ahead of its extraction, so that it overlaps the passes over the
+    // fields before it: on a thread of its own, `next`'s values go to one of two field buffers
+    // that no extraction is reading and, staged, from there to device memory on the upload
+    // queue, signalling the upload timeline (Context::upload_timeline), which the first
+    // submission of its extraction waits for. Two can be pending (the field being extracted
+    // next, and the one after it); a third, or an extraction of a field not pending when two
+    // are, waits for the older and takes its buffer. Only a field of one slab, on a device with
+    // timeline semaphores; false (and nothing started) otherwise. next.data must stay as it is
+    // until the prefetch is taken or dropped.
+    bool prefetch(const ScalarField& next);
+    // At the start of an extraction of `field`, one slab: true when it is a field prefetched
+    // (the same data, type, strides and sizes); its values are then those the passes read, and
+    // the time of its host copy is added to `times`. False otherwise; the prefetches of other
+    // fields stay pending.
+    bool take_prefetch(const ScalarField& field, VulkanPassTimes& times);
+
 private:
+    // A prefetch: its field, the buffer slot it fills, the thread filling it and the copy to
+    // device memory it submitted (kept until that copy has run).
+    struct Ahead {
+        ScalarField field;
+        uint32_t slot = 0;
+        uint64_t value = 0;  // the upload timeline's value its copy signals; 0 unstaged
+        uint64_t order = 0;  // prefetches count from 1: the older of two is dropped first
+        double host_ms = 0;
+        bool submitted = false;  // the copy (a faked hang submits nothing)
+        std::exception_ptr failure;
+        vk::raii::CommandPool pool{nullptr};
+        vk::raii::CommandBuffers commands{nullptr};
+        std::thread thread;
+    };
     uint64_t binding_limit() const;
+    void drop_prefetch(uint32_t slot);
+    void wait_for_copy(const Ahead* a) const;
+    uint32_t free_field_slot(uint32_t preferred);
     const Buffer& field_for_passes();
     const Buffer& upload_slab(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab,
                               uint64_t vertex_base, int64_t data_first_layer, bool field_resident, VulkanPassTimes& times);
@@ -88,6 +126,12 @@ private:
     // Staged: the field is copied into device memory before the passes and the outputs out of
     // it after them (without unified memory, or when asked for: VulkanOptions::staging).
     bool staged_;
+    // Which of the two field buffers (BufferPool index) the passes read; a prefetch writes the
+    // other. The value of the upload timeline the next submission waits for (0: none).
+    uint32_t field_slot_ = 0;
+    uint64_t wait_upload_ = 0, upload_value_ = 0, prefetches_ = 0;
+    std::array<std::unique_ptr<Ahead>, 2> ahead_;  // pending, by slot
+    std::unique_ptr<Ahead> taken_;  // taken: its copy kept until the passes have waited for it
 };
 
 }  // namespace isohull::gpu

@@ -133,6 +133,8 @@ struct VulkanExtractor::Impl {
     void extract_in_slabs(const ScalarField& f, std::span<const double> isovalues, const ExtractOptions& options, std::span<Mesh* const> meshes,
                           std::span<ExtractStats> stats, VulkanPassTimes* times) {
         const gpu::SlabPlan plan = engine.plan(f);
+        VulkanPassTimes sum;
+        const bool prefetched = plan.slabs == 1 && engine.take_prefetch(f, sum);
         const size_t n = isovalues.size();
         for (Mesh* mesh : meshes) {
             mesh->dim = f.shape.dim;
@@ -141,13 +143,12 @@ struct VulkanExtractor::Impl {
             mesh->simplices.clear();
         }
         std::vector<uint64_t> vertex_base(n), active(n);
-        VulkanPassTimes sum;
         ExtractOptions o = options;
         for (int64_t z0 = 0; z0 < plan.layers; z0 += plan.owned_per_slab) {
             const gpu::Slab slab = plan.slab(f.shape, z0);
             for (size_t k = 0; k < n; ++k) {
                 o.isovalue = isovalues[k];
-                const gpu::SlabTotals totals = engine.classify(f, o, plan, slab, vertex_base[k], sum, 0, k > 0);
+                const gpu::SlabTotals totals = engine.classify(f, o, plan, slab, vertex_base[k], sum, 0, prefetched || k > 0);
                 generate(totals, *meshes[k], sum);
                 vertex_base[k] += totals.vertices;
                 active[k] += totals.active;
@@ -207,6 +208,8 @@ void VulkanExtractor::extract_batch(const ScalarField& field, std::span<const do
     if (stats) stats->assign(isovalues.size(), ExtractStats{});
     impl_->extract_batch(field, isovalues, options, meshes, stats ? std::span(*stats) : std::span<ExtractStats>{}, times);
 }
+
+bool VulkanExtractor::prefetch(const ScalarField& next) { return impl_->engine.prefetch(next); }
 
 void VulkanExtractor::extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
                                    SlabMesh& out, ExtractStats* stats) {

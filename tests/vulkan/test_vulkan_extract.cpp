@@ -311,6 +311,86 @@ TEST(VulkanExtract, BatchesOfIsovaluesEqualSeparateExtractions) {
     EXPECT_THROW(gpu.extract_batch(ScalarField::dense(rect, ScalarType::f64, r.data()), isovalues, {.layer_levels = levels}, none), std::invalid_argument);
 }
 
+// A list of fields pipelined (prefetch): each next field uploaded on a thread of its own
+// (staged: its copy to device memory signalling the upload timeline that the passes wait for)
+// while the one before is extracted. Every mesh is the CPU's, whatever the order of prefetches
+// and extractions, and the extraction of a prefetched field uploads nothing more.
+TEST(VulkanExtract, PrefetchedFieldsEqualTheCpuReference) {
+    // Sizes that grow and shrink, so that the two field buffers alternate and are remade.
+    const std::vector<GridShape> shapes = {shape_of({31, 29, 23}), shape_of({13, 11, 17}), shape_of({45, 41, 39}), shape_of({7, 6, 5, 12}),
+                                           shape_of({40, 33}), shape_of({33, 31, 35})};
+    std::vector<std::vector<float>> values;
+    std::vector<ScalarField> fields;
+    for (size_t k = 0; k < shapes.size(); ++k) {
+        values.push_back(test::random_values<float>(shapes[k], 50 + k));
+        if (k % 2) test::punch_nan(values.back(), 7, 60 + k);
+    }
+    for (size_t k = 0; k < shapes.size(); ++k) fields.push_back(ScalarField::dense(shapes[k], ScalarType::f32, values[k].data()));
+    const ExtractOptions options{.isovalue = 0.1};
+    std::vector<Mesh> cpu;
+    for (const ScalarField& f : fields) cpu.push_back(extract_cpu(f, options));
+    VulkanExtractor unified(VulkanOptions{"", true});
+    VulkanExtractor staged(VulkanOptions{"", true, 0, true});
+    for (VulkanExtractor* x : {&unified, &staged}) {
+        const std::string way = x == &staged ? "staged" : "unified";
+        auto expect = [&](size_t k, int ahead, const std::string& what) {
+            Mesh gpu;
+            VulkanPassTimes times;
+            ASSERT_NO_THROW(x->extract(fields[k], options, gpu, nullptr, &times)) << way << ", " << what;
+            ASSERT_TRUE(same_mesh(gpu, cpu[k])) << way << ", " << what << ", field " << k;
+            EXPECT_EQ(times.uploads, 1) << way << ", " << what;
+            EXPECT_EQ(times.uploads_ahead, ahead) << way << ", " << what << ", field " << k;
+        };
+        // The pipeline: field k + 1 prefetched before field k is extracted.
+        ASSERT_TRUE(x->prefetch(fields[0]));
+        for (size_t k = 0; k < fields.size(); ++k) {
+            if (k + 1 < fields.size()) EXPECT_TRUE(x->prefetch(fields[k + 1]));
+            expect(k, 1, "in a pipeline");
+        }
+        // A field between a prefetch and its extraction uses the other buffer.
+        ASSERT_TRUE(x->prefetch(fields[2]));
+        expect(1, 0, "between");
+        expect(4, 0, "between");
+        expect(2, 1, "after two between");
+        // Two can be pending; a third drops the older (uploaded then as any field), and so does
+        // an extraction of a field not pending while two are.
+        ASSERT_TRUE(x->prefetch(fields[3]));
+        ASSERT_TRUE(x->prefetch(fields[5]));
+        ASSERT_TRUE(x->prefetch(fields[1]));
+        expect(3, 0, "dropped by a third");
+        expect(5, 0, "dropped by an extraction");
+        expect(1, 1, "the newest");
+        // Other isovalues of a prefetched field.
+        ASSERT_TRUE(x->prefetch(fields[0]));
+        const std::vector<double> isovalues = {0.1, -0.2, 0.35};
+        std::vector<Mesh> meshes;
+        VulkanPassTimes times;
+        ASSERT_NO_THROW(x->extract_batch(fields[0], isovalues, options, meshes, nullptr, &times)) << way;
+        EXPECT_EQ(times.uploads, 1);
+        EXPECT_EQ(times.uploads_ahead, 1);
+        for (size_t k = 0; k < isovalues.size(); ++k)
+            EXPECT_TRUE(same_mesh(meshes[k], extract_cpu(fields[0], {.isovalue = isovalues[k]}))) << way << ", batch isovalue " << isovalues[k];
+        // One left pending: the extractor waits for it as it goes.
+        ASSERT_TRUE(x->prefetch(fields[1]));
+    }
+    // A field of several slabs is uploaded slab by slab as its extraction reaches it.
+    VulkanExtractor slabbed(VulkanOptions{"", true, 4096, true});
+    EXPECT_FALSE(slabbed.prefetch(fields[1]));
+    Mesh gpu;
+    VulkanPassTimes times;
+    ASSERT_NO_THROW(slabbed.extract(fields[1], options, gpu, nullptr, &times));
+    EXPECT_GT(times.slabs, 1);
+    EXPECT_EQ(times.uploads_ahead, 0);
+    EXPECT_TRUE(same_mesh(gpu, cpu[1]));
+    // Through Extractor; the CPU reads the field where it is.
+    Extractor on_gpu(ExtractorOptions{.backend = Backend::vulkan, .vulkan = {.validation = true}});
+    Extractor on_cpu(ExtractorOptions{.backend = Backend::cpu});
+    EXPECT_TRUE(on_gpu.prefetch(fields[4]));
+    EXPECT_FALSE(on_cpu.prefetch(fields[4]));
+    EXPECT_TRUE(same_mesh(on_gpu.extract(fields[4], options), cpu[4]));
+    EXPECT_EQ(on_gpu.last_pass_times()->uploads_ahead, 1);
+}
+
 // Slabs of a larger grid (an MPI rank's part, core/slabs.hpp): each slab given a copy of its
 // reach's layers alone, extracted in the engine's own slabs (a few layers a binding, staged),
 // gives the CPU's SlabMesh byte for byte: its owned vertices, its simplices by ids counting

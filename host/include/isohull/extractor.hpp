@@ -62,6 +62,14 @@ public:
     void extract_batch(const ScalarField& field, std::span<const double> isovalues, const ExtractOptions& options, std::vector<Mesh>& out,
                        std::vector<ExtractStats>* stats = nullptr);
 
+    // A list of fields pipelined: prefetch(f0), then for each k prefetch(f[k+1]) and
+    // extract(f[k]), so that the upload of f[k+1] overlaps the passes over f[k]
+    // (VulkanExtractor::prefetch). Each extraction is the same, byte for byte; a field's data
+    // must stay valid and unchanged from its prefetch to its extraction. False where nothing is
+    // started: on the CPU (which reads the field where it is) and where VulkanExtractor::prefetch
+    // says.
+    bool prefetch(const ScalarField& next);
+
     // Cell layers [first_cell, end_cell) of the grid `whole`, from the held layers, as
     // extract_slab (cpu/slabs.hpp) gives them, on the backend in use: an MPI rank's part of the
     // mesh (host/mpi/). Uniform increasing axes, one isovalue, table lookup.

@@ -44,6 +44,17 @@ public:
     void extract_batch(const ScalarField& field, std::span<const double> isovalues, const ExtractOptions& options, std::vector<Mesh>& out,
                        std::vector<ExtractStats>* stats = nullptr, VulkanPassTimes* times = nullptr);
 
+    // Starts the upload of `next` to the device on a thread of its own (its copy to device memory
+    // on a transfer queue where the device has one), so that it overlaps the extractions the
+    // caller runs before that of `next`: the next extract() or extract_batch() of that field
+    // (the same data, type, strides and sizes) finds it on the device. A list of fields is
+    // pipelined as prefetch(f0), then for each k prefetch(f[k+1]) and extract(f[k]): two field
+    // buffers, so two fields can be ahead. A third prefetch, or the extraction of a field not
+    // prefetched while two are, waits for the older and takes its buffer. next.data must stay
+    // valid and unchanged until its extraction (or its prefetch is dropped). Returns false,
+    // starting nothing, for a field of several slabs (each slab is uploaded as its extraction
+    // reaches it) or a device without timeline semaphores. The output is the same.
+    bool prefetch(const ScalarField& next);
     // extract_slab (cpu/slabs.hpp) on this device, the same SlabMesh byte for byte: cell layers
     // [first_cell, end_cell) of the grid `whole` from the held layers (slab_reach's at least),
     // in as many of the engine's slabs as its bindings take, retried smaller when the device

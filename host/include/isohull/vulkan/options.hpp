@@ -35,6 +35,7 @@ struct VulkanPassTimes {
     double upload = 0;
     int slabs = 0;
     int uploads = 0;  // of a slab's field to the device: one a slab, which a batch's isovalues share
+    int uploads_ahead = 0;  // of those, made ahead of the extraction (VulkanExtractor::prefetch)
 };
 
 }  // namespace isohull
