@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -86,9 +88,10 @@ struct RunSummary {
     std::vector<int64_t> slabs;                        // the ranks' first cell layers, and the end
     bool gathered = false;
     bool follower = false;          // a rank other than 0: rank 0 reports
-    // --iso with several values: this mesh's place in the batch and the file it went to.
+    // --iso with several values, or several INPUT files: this mesh's place in the batch, the
+    // file it went to and (several INPUT files) the one it came from.
     int batch_index = -1, batch_size = 0;
-    std::string file;
+    std::string file, input;
 };
 
 
@@ -129,8 +132,8 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
         std::printf("]");
     }
     if (r.gpu)
-        std::printf(",\"slabs\":%d,\"gpu_ms\":{\"upload\":%.3f,\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", r.gpu->slabs,
-                    r.gpu->upload, r.gpu->classify, r.gpu->scan, r.gpu->compact, r.gpu->generate);
+        std::printf(",\"slabs\":%d,\"uploads_ahead\":%d,\"gpu_ms\":{\"upload\":%.3f,\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", r.gpu->slabs,
+                    r.gpu->uploads_ahead, r.gpu->upload, r.gpu->classify, r.gpu->scan, r.gpu->compact, r.gpu->generate);
     if (report)
         std::printf(",\"validate_seconds\":%.6f,\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
                     "\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",
@@ -146,6 +149,7 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
                     static_cast<long long>(x->intersecting_pairs), static_cast<long long>(x->degenerate_simplices));
     if (r.batch_index >= 0)
         std::printf(",\"batch_index\":%d,\"batch_size\":%d,\"file\":\"%s\"", r.batch_index, r.batch_size, json_escape(r.file).c_str());
+    if (!r.input.empty()) std::printf(",\"input\":\"%s\"", json_escape(r.input).c_str());
     std::printf("}\n");
 }
 
@@ -430,6 +434,106 @@ void check_batch(const ExtractArgs& a, size_t n) {
     check_numbered_outputs(pattern, static_cast<int64_t>(n), false, "a mesh");
 }
 
+// Several INPUT files: a mesh each, checked and written to the k-th file of the --out pattern,
+// all or nothing (write_numbered_files). A pipeline: input k + 2 is read on a thread of its own
+// and input k + 1 goes to the backend ahead (Extractor::prefetch; on Vulkan its upload) while
+// input k is extracted, so that at most three volumes and one mesh are held at a time.
+std::vector<RunSummary> extract_inputs_and_write(const ExtractArgs& a, const ExtractorOptions& backend, double iso) {
+    const auto n = static_cast<int64_t>(a.in.inputs.size());
+    struct Loaded {
+        Volume volume;
+        double read_seconds = 0;
+    };
+    const auto read = [&a](int64_t k) {
+        InputArgs in = a.in;
+        in.input = a.in.inputs[static_cast<size_t>(k)];
+        const auto started = std::chrono::steady_clock::now();
+        try {
+            Loaded l{load_volume(in, a.threads, true)};
+            l.read_seconds = seconds_since(started);
+            return l;
+        } catch (const std::bad_alloc&) {  // this thread's step is not main's to name
+            throw std::runtime_error(in.input + ": out of memory while reading it");
+        }
+    };
+    const auto read_ahead = [&](int64_t k) { return std::async(std::launch::async, read, k); };
+    Progress progress("extract", a.quiet);
+    ExtractorOptions options = backend;
+    options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
+    // Declared before the extractor, so that they outlive the prefetch it may still be making.
+    std::future<Loaded> reading = read_ahead(0);
+    std::optional<Loaded> next;  // read, and prefetched
+    Extractor extractor(options);
+    std::vector<RunSummary> runs(static_cast<size_t>(n));
+    const auto extract_one = [&](int64_t k, const std::string& path) {
+        Loaded current = next ? std::move(*next) : reading.get();
+        next.reset();
+        if (k == 0 && n > 1) reading = read_ahead(1);
+        if (k + 1 < n) {
+            next.emplace(reading.get());
+            extractor.prefetch(next->volume.field());
+            if (k + 2 < n) reading = read_ahead(k + 2);
+        }
+        const std::string& input = a.in.inputs[static_cast<size_t>(k)];
+        RunSummary& r = runs[static_cast<size_t>(k)];
+        r.iso = iso, r.read_seconds = current.read_seconds, r.batch_index = static_cast<int>(k), r.batch_size = static_cast<int>(n), r.input = input;
+        const Volume& volume = current.volume;
+        if (a.normals && volume.shape.dim != 3) throw std::invalid_argument(input + ": --normals needs a 3D volume");
+        Mesh mesh;
+        const auto t_extract = std::chrono::steady_clock::now();
+        {
+            const Step step("extracting the isosurface of " + input);
+            extractor.extract(volume.field(), {.isovalue = iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
+        }
+        r.seconds = seconds_since(t_extract);
+        r.backend = backend_name(extractor.backend()), r.device = extractor.device_name(), r.gpu = extractor.last_pass_times();
+        r.dim = mesh.dim, r.vertices = mesh.num_vertices(), r.simplices = mesh.num_simplices();
+        check_mesh(a, volume, mesh, false, r);
+        if (!volume.data.intact()) throw std::runtime_error(input + ": the file shrank while it was read; no output written");
+        if (path.empty()) return;
+        const auto t_write = std::chrono::steady_clock::now();
+        if (is_sliceable(path)) {
+            write_sliceable_mesh(path, mesh, volume.shape);
+        } else {
+            const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), mesh, iso, a.threads) : std::vector<float>{};
+            write_mesh(path, mesh, normals, {.threads = a.threads});
+        }
+        r.write_seconds = seconds_since(t_write);
+        r.file = FramePattern(a.out).file(k);
+    };
+    if (a.out.empty()) {
+        for (int64_t k = 0; k < n; ++k) extract_one(k, "");
+    } else {
+        const FramePattern pattern(a.out);
+        const Step step("extracting " + std::to_string(n) + " inputs to " + a.out);
+        write_numbered_files(pattern, n, extract_one);
+    }
+    return runs;
+}
+
+// Several INPUT files, before any work: the options that take one volume, and an --out pattern
+// whose files can be written.
+void check_inputs(const ExtractArgs& a, size_t isovalues) {
+    const std::string what = std::to_string(a.in.inputs.size()) + " INPUT files (a mesh each)";
+    if (isovalues > 1) throw std::invalid_argument(what + ": give one isovalue (several isovalues are a batch of one INPUT)");
+    if (!a.at_t.empty() || a.frames) throw std::invalid_argument(what + ": --at-t and --frames slice one INPUT");
+    if (a.direct) throw std::invalid_argument(what + ": --direct takes one INPUT");
+    // A missing file is refused before the others are read and extracted.
+    for (const std::string& file : a.in.inputs) {
+        std::error_code ec;
+        if (!std::filesystem::exists(file, ec)) throw std::invalid_argument(file + ": cannot open file: No such file or directory");
+    }
+#ifdef ISOHULL_HAVE_MPI
+    if (job_of_ranks()) throw std::invalid_argument(what + " run in one process, not across the ranks of an MPI job");
+#endif
+    if (a.out.empty()) return;
+    if (a.out.find('%') == std::string::npos)
+        throw std::invalid_argument("--out " + a.out + ": " + what + " need a pattern with one %d (or %0Nd), the INPUT's place in the list, such as mesh_%03d.ply");
+    const FramePattern pattern(a.out);
+    if (a.normals && is_sliceable(a.out)) throw std::invalid_argument("--out " + a.out + ": normals are written to .ply and .obj only");
+    check_numbered_outputs(pattern, static_cast<int64_t>(a.in.inputs.size()), false, "a mesh");
+}
+
 // The isovalues of --iso: one number, or several separated by commas.
 std::vector<double> parse_isovalues(const std::string& text) {
     std::vector<double> out;
@@ -449,7 +553,7 @@ void report_batch(const ExtractArgs& a, const std::vector<RunSummary>& runs) {
     char iso[32];
     for (const RunSummary& r : runs) {
         std::snprintf(iso, sizeof iso, "%.9g", r.iso);
-        const std::string which = "isovalue " + std::string(iso) + (r.file.empty() ? "" : " (" + r.file + ")");
+        const std::string which = (r.input.empty() ? "isovalue " + std::string(iso) : r.input) + (r.file.empty() ? "" : " (" + r.file + ")");
         if (r.report && !r.report->ok()) throw std::runtime_error("validation failed: " + which + ": " + r.report->problem);
         if (r.intersections) {
             if (!a.quiet && !a.stats) std::fprintf(stderr, "isohull: %s:\n", which.c_str());
@@ -459,7 +563,11 @@ void report_batch(const ExtractArgs& a, const std::vector<RunSummary>& runs) {
     if (a.quiet || a.stats) return;
     std::string counts;
     for (size_t k = 0; k < runs.size(); ++k) counts += (k ? ", " : "") + std::to_string(runs[k].simplices);
-    std::fprintf(stderr, "isohull: %zu isosurfaces (%dD) of %s simplices in %.3f s%s%s\n", runs.size(), runs[0].dim, counts.c_str(), runs[0].seconds,
+    // A batch's seconds are its one extraction's; several inputs' are their extractions' sum.
+    double seconds = runs[0].seconds;
+    if (!runs[0].input.empty())
+        for (size_t k = 1; k < runs.size(); ++k) seconds += runs[k].seconds;
+    std::fprintf(stderr, "isohull: %zu isosurfaces (%dD) of %s simplices in %.3f s%s%s\n", runs.size(), runs[0].dim, counts.c_str(), seconds,
                  a.out.empty() ? "" : " -> ", a.out.c_str());
 }
 
@@ -471,6 +579,10 @@ void run_extract(const ExtractArgs& a) {
     check_one_input(a.in);
     const ExtractorOptions backend = backend_options(a.backend, a.device);
     if (a.direct && backend.backend == Backend::vulkan) throw std::invalid_argument("--direct runs on the CPU only; give --backend cpu or auto");
+    if (a.in.inputs.size() > 1) {
+        check_inputs(a, isovalues.size());
+        return report_batch(a, extract_inputs_and_write(a, backend, isovalues[0]));
+    }
     if (isovalues.size() > 1) {
         check_batch(a, isovalues.size());
         return report_batch(a, extract_batch_and_write(a, backend, isovalues));
@@ -534,14 +646,18 @@ void add_extract_command(CLI::App& app) {
         "(iso_%d.ply -> iso_0.ply, iso_1.ply, ...), all or nothing; each mesh is the one --iso alone\n"
         "gives, byte for byte. --validate, --normals and --check-intersections apply to each; --stats\n"
         "prints a line each (JSON lines: seconds is the whole batch's extraction; batch_index, file).\n"
+        "Several INPUT files (one isovalue) give a mesh each, to the --out pattern's file k for the k-th\n"
+        "file, all or nothing, each what the file alone gives; the next file is read, and on Vulkan\n"
+        "uploaded, while the one before is extracted (--stats: a line each, with input and uploads_ahead).\n"
         "Examples:\n"
         "  isohull extract --expr 'x^2+y^2+z^2' --dims 64,64,64 --iso 0.5 --out sphere.ply --stats\n"
         "  isohull extract ct_head.nhdr --iso 226 --out bone.ply --validate --stats\n"
         "  isohull extract ct_head.nhdr --iso 40,80,226 --out head_%d.ply\n"
+        "  isohull extract scans/*.nrrd --iso 226 --out bone_%03d.ply\n"
         "  isohull extract --expr 'x^2+y^2+z^2+t^2' --dims 24,24,24,24 --iso 0.5 --out s3.off\n"
         "  isohull extract --expr '(x-0.5*t)^2+y^2+z^2' --dims 32,32,32,16 --bounds -1:1,-1:1,-1:1,0:1 --iso 0.2 --at-t 0.37 --out at.ply\n"
         "  isohull extract --time-series 'frames/*.nrrd' --iso 100 --frames 60 --out frame_%04d.vtu");
-    add_input_options(*cmd, args->in);
+    add_input_options(*cmd, args->in, true);
     cmd->add_option("--iso", args->iso, "isovalue, or several separated by commas: a mesh each, to the --out pattern's files")->required();
     cmd->add_option("--out", args->out, "output mesh; the format follows the extension; with --frames or several isovalues a pattern such as frame_%04d.ply")
         ->check(file_name_given());

@@ -62,8 +62,17 @@ void check_one_input(const InputArgs& in) {
         throw std::invalid_argument("give an INPUT file, --time-series or --expr (one of them)");
 }
 
-void add_input_options(CLI::App& cmd, InputArgs& in) {
-    cmd.add_option("INPUT", in.input, "volume file (.nrrd, .nhdr, .npy, .nc, or raw with --dims and --type)");
+void add_input_options(CLI::App& cmd, InputArgs& in, bool several_inputs) {
+    if (several_inputs)
+        cmd.add_option_function<std::vector<std::string>>(
+            "INPUT",
+            [&in](const std::vector<std::string>& files) {
+                in.inputs = files;
+                in.input = files.empty() ? "" : files.front();
+            },
+            "volume file (.nrrd, .nhdr, .npy, .nc, or raw with --dims and --type); several: a mesh each, to the --out pattern's files");
+    else
+        cmd.add_option("INPUT", in.input, "volume file (.nrrd, .nhdr, .npy, .nc, or raw with --dims and --type)");
     cmd.add_option("--expr", in.expr, "analytic field instead of a file, e.g. 'x^2+y^2+z^2'");
     cmd.add_option("--dims", in.dims, "grid sizes, axis 0 first (for --expr and raw input), e.g. 64,64,64");
     cmd.add_option("--bounds", in.bounds, "for --expr: LO:HI per axis (default -1:1), e.g. -2:2,-2:2,0:1");

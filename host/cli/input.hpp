@@ -16,6 +16,7 @@ namespace isohull::cli {
 
 struct InputArgs {
     std::string input;
+    std::vector<std::string> inputs;  // with several_inputs (extract): every INPUT given
     std::string expr;
     std::string dims;
     std::string bounds;
@@ -26,8 +27,9 @@ struct InputArgs {
     std::string var;
 };
 
-// INPUT, --expr, --dims, --bounds, --time-series, --times, --coords, --type, --var.
-void add_input_options(CLI::App& cmd, InputArgs& in);
+// INPUT, --expr, --dims, --bounds, --time-series, --times, --coords, --type, --var. With
+// several_inputs, INPUT takes one file or more, into `inputs`, and `input` is the first.
+void add_input_options(CLI::App& cmd, InputArgs& in, bool several_inputs = false);
 
 // Throws std::invalid_argument unless exactly one of INPUT, --expr and --time-series is given.
 void check_one_input(const InputArgs& in);

@@ -18,9 +18,10 @@ public:
     Step(const Step&) = delete;
     Step& operator=(const Step&) = delete;
 
-    // The innermost step now; empty outside every step.
+    // The innermost step of this thread now; empty outside every step. Per thread: `extract`
+    // reads the next INPUT on a thread of its own while it extracts the one before.
     static std::string& current() {
-        static std::string step;
+        thread_local std::string step;
         return step;
     }
 

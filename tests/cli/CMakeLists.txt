@@ -164,6 +164,12 @@ if(TARGET isohull_vulkan)
 else()
   add_test(NAME cli.extract_batch COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch.sh ${cli} ${work}/batch)
 endif()
+# extract A B C: a mesh a file, read and (on Vulkan) uploaded ahead, each the file alone's bytes.
+if(TARGET isohull_vulkan)
+  add_test(NAME cli.extract_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/inputs.sh ${cli} ${work}/inputs vulkan)
+else()
+  add_test(NAME cli.extract_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/inputs.sh ${cli} ${work}/inputs)
+endif()
 cli_test(morph_help 0 "--expr-b" -- ${cli} morph --help)
 add_test(NAME cli.morph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/morph.sh ${cli} ${work}/morph)
 
