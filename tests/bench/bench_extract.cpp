@@ -215,6 +215,39 @@ void extract_batch(benchmark::State& state, const std::string& name, Backend bac
     state.counters["simplices"] = static_cast<double>(simplices);
     state.SetLabel(std::string(backend_name(x.backend())) + (x.device_name().empty() ? "" : ", " + x.device_name()));
 }
+
+// A list of 6 fields (copies of one volume, each at its own address) extracted one after the
+// other on Vulkan, plainly (range 0) or pipelined (range 1: prefetch(f[k+1]) before extract(f[k]),
+// the upload of each next field beside the passes over the one before); range 1 of the second
+// argument stages the fields (VulkanOptions::staging: a device copy, as on a discrete GPU).
+void extract_sequence(benchmark::State& state, const std::string& name, double iso) {
+    const Volume& v = volume(name);
+    if (v.data.empty()) {
+        state.SkipWithError("volume not available (run tests/data/fetch.sh)");
+        return;
+    }
+    const bool pipelined = state.range(0) != 0, staged = state.range(1) != 0;
+    const ScalarField one = v.field();
+    const size_t bytes = static_cast<size_t>(one.shape.num_vertices()) * scalar_type_size(one.type);
+    std::vector<std::vector<uint8_t>> copies(6, std::vector<uint8_t>(static_cast<const uint8_t*>(one.data), static_cast<const uint8_t*>(one.data) + bytes));
+    std::vector<ScalarField> fields;
+    for (const auto& c : copies) fields.push_back(ScalarField::dense(one.shape, one.type, c.data()));
+    VulkanExtractor gpu(VulkanOptions{.staging = staged});
+    Mesh kept;
+    int ahead = 0;
+    for (auto _ : state) {
+        if (pipelined) gpu.prefetch(fields[0]);
+        for (size_t k = 0; k < fields.size(); ++k) {
+            if (pipelined && k + 1 < fields.size()) gpu.prefetch(fields[k + 1]);
+            VulkanPassTimes t;
+            gpu.extract(fields[k], {.isovalue = iso}, kept, nullptr, &t);
+            ahead += t.uploads_ahead;
+        }
+    }
+    state.counters["simplices"] = static_cast<double>(kept.num_simplices());
+    state.counters["uploads_ahead"] = static_cast<double>(ahead) / static_cast<double>(state.iterations());
+    state.SetLabel(gpu.device_name());
+}
 #endif
 
 }  // namespace
@@ -222,6 +255,8 @@ void extract_batch(benchmark::State& state, const std::string& name, Backend bac
 #ifdef ISOHULL_HAVE_VULKAN
 BENCHMARK_CAPTURE(extract_batch, ct_head_16_cpu, std::string("ct_head"), Backend::cpu)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(extract_batch, ct_head_16_vulkan, std::string("ct_head"), Backend::vulkan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_sequence, sphere_6, std::string("sphere"), 0.5)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_sequence, ct_head_6, std::string("ct_head"), 226.0)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 // Wall time (UseRealTime): the device works while the host thread waits.
 BENCHMARK_CAPTURE(extract_vulkan, sphere, std::string("sphere"), 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(extract_vulkan, gyroid, std::string("gyroid"), 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();

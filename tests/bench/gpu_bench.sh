@@ -3,7 +3,8 @@
 # extractor, ready for a machine with a real GPU. Builds BUILD_DIR (default build: .ci/setup's
 # Release tree) if isohull-bench-extract is missing, fetches the CT head when it is not cached
 # (tests/data/fetch.sh), runs the benchmark's Vulkan cases (512^3 float sphere and gyroid, the
-# 256^3 fields, the 64^4 sphere, the CT head, a batch of 16 isovalues of it) and the CPU's on the
+# 256^3 fields, the 64^4 sphere, the CT head, a batch of 16 isovalues of it, 6 fields one after
+# the other, plainly and pipelined, staged and not) and the CPU's on the
 # same fields, and prints a table: each pass's device time (upload, classify, scan, compact,
 # generate; device timestamps, the upload's host copy by the host clock), the wall time with the
 # upload and with the field resident (wall less upload), Gvox/s (grid vertices classified and
@@ -13,7 +14,7 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${1:-$root/build}"
-filter="${2:-^extract_vulkan/|^extract_batch/|^extract/(sphere|gyroid|marschner_lobb|ct_head_bone|sphere4_64|moving_sphere4|sphere512|gyroid512)/}"
+filter="${2:-^extract_vulkan/|^extract_batch/|^extract_sequence/|^extract/(sphere|gyroid|marschner_lobb|ct_head_bone|sphere4_64|moving_sphere4|sphere512|gyroid512)/}"
 if [ ! -x "$build/isohull-bench-extract" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$build" --target isohull-bench-extract -j"$(nproc)"
@@ -42,10 +43,10 @@ for b in rows:
         print("%-28s %10.2f %8.2f %9.2f %8.2f %8.2f %9.2f %10.2f %10d %8.2f" % (name, wall, b["upload_ms"], b["classify_ms"], b["scan_ms"],
               b["compact_ms"], b["generate_ms"], wall - b["upload_ms"], b["simplices"], b["gvox_s"]))
 print()
-print("%-44s %10s %12s" % ("CPU and batches (medians of 3)", "wall ms", "simplices"))
+print("%-44s %10s %12s" % ("CPU, batches, sequences (medians of 3)", "wall ms", "simplices"))
 for b in rows:
     name = b["run_name"]
-    if name.startswith("extract/") or name.startswith("extract_batch/"):
+    if name.startswith(("extract/", "extract_batch/", "extract_sequence/")):
         print("%-44s %10.2f %12d   %s" % (name, ms(b), b["simplices"], b.get("label", "")))
 PY
 echo "(the raw report: $out)"
