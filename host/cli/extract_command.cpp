@@ -460,14 +460,17 @@ std::vector<RunSummary> extract_inputs_and_write(const ExtractArgs& a, const Ext
     Progress progress("extract", a.quiet);
     ExtractorOptions options = backend;
     options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
-    // Declared before the extractor, so that they outlive the prefetch it may still be making.
+    // Declared before the extractor, so that the volumes outlive a prefetch it may still be
+    // making from them when an error ends the run.
     std::future<Loaded> reading = read_ahead(0);
-    std::optional<Loaded> next;  // read, and prefetched
+    std::optional<Loaded> held, next;  // the volume extracted; the next one, read and prefetched
     Extractor extractor(options);
     std::vector<RunSummary> runs(static_cast<size_t>(n));
     const auto extract_one = [&](int64_t k, const std::string& path) {
-        Loaded current = next ? std::move(*next) : reading.get();
+        held.reset();
+        held.emplace(next ? std::move(*next) : reading.get());
         next.reset();
+        const Loaded& current = *held;
         if (k == 0 && n > 1) reading = read_ahead(1);
         if (k + 1 < n) {
             next.emplace(reading.get());

@@ -171,21 +171,23 @@ void Context::create_instance(bool validation) {
     if (validation) messenger_ = vk::raii::DebugUtilsMessengerEXT(instance_, messenger_info);
 }
 
-// A queue family of transfers alone (no compute, no graphics): a copy engine that can run
-// beside the compute units. Else the compute family.
+// A queue family of transfers alone (sparse binding aside; not compute, graphics or video): a
+// copy engine that can run beside the compute units. Else the compute family.
 uint32_t upload_queue_family(const vk::raii::PhysicalDevice& pd, uint32_t compute_family) {
     const auto families = pd.getQueueFamilyProperties();
+    const vk::QueueFlags transfer_only = vk::QueueFlagBits::eTransfer | vk::QueueFlagBits::eSparseBinding;
     for (uint32_t q = 0; q < families.size(); ++q) {
-        const auto flags = families[q].queueFlags;
-        if ((flags & vk::QueueFlagBits::eTransfer) && !(flags & (vk::QueueFlagBits::eCompute | vk::QueueFlagBits::eGraphics)) && families[q].queueCount > 0)
-            return q;
+        const vk::QueueFlags flags = families[q].queueFlags;
+        if ((flags & vk::QueueFlagBits::eTransfer) && !(flags & ~transfer_only)) return q;
     }
     return compute_family;
 }
 
 void Context::create_device() {
     const float priority = 1.0f;
-    upload_family_ = upload_queue_family(physical_, queue_family_);
+    // With unified memory nothing is copied ahead to the device (but under VulkanOptions::staging,
+    // a test's path, which the compute queue serves).
+    upload_family_ = unified_memory() ? queue_family_ : upload_queue_family(physical_, queue_family_);
     std::vector<vk::DeviceQueueCreateInfo> queue_infos{vk::DeviceQueueCreateInfo({}, queue_family_, 1, &priority)};
     if (upload_family_ != queue_family_) {
         queue_infos.emplace_back(vk::DeviceQueueCreateFlags{}, upload_family_, 1, &priority);

@@ -86,8 +86,9 @@ public:
     // Uploads ahead of the passes (Engine::prefetch): a timeline semaphore their copies signal
     // and the passes wait for, on devices made here that have timeline semaphores (Vulkan 1.2
     // requires them; null on a caller's device), and the queue the copies go to: a queue family
-    // of transfers alone where the device has one (a copy engine beside the compute units),
-    // else the compute queue. Buffers are then shared by both families (concurrent sharing).
+    // of transfers alone where the device has one and its memory is not unified (a copy engine
+    // beside the compute units), else the compute queue. Buffers are then shared by both
+    // families (concurrent sharing).
     const vk::raii::Semaphore& upload_timeline() const { return upload_timeline_; }
     const vk::raii::Queue& upload_queue() const { return upload_family_ == queue_family_ ? queue_ : upload_queue_; }
     uint32_t upload_family() const { return upload_family_; }

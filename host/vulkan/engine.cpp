@@ -56,11 +56,16 @@ void Engine::throw_validation_messages() {
 const Buffer& Engine::field_for_passes() { return buffers_.at(staged_ ? BufferName::field_device : BufferName::field, field_slot_); }
 
 Engine::~Engine() {
-    try {
-        for (uint32_t slot = 0; slot < 2; ++slot) drop_prefetch(slot);
-        wait_for_copy(taken_.get());
-    } catch (...) {  // a lost device: nothing is left to wait for
+    // Every thread first: a joinable std::thread must not be destroyed.
+    for (auto& a : ahead_)
+        if (a && a->thread.joinable()) a->thread.join();
+    for (uint32_t slot = 0; slot < 2; ++slot) {
+        try {
+            drop_prefetch(slot);
+        } catch (...) {  // a lost device: nothing is left to wait for
+        }
     }
+    release_taken();
 }
 
 namespace {
@@ -74,17 +79,34 @@ bool same_values(const ScalarField& a, const ScalarField& b) {
 
 }  // namespace
 
-void Engine::wait_for_copy(const Ahead* a) const {
-    if (a && a->submitted) (void)context_.device().waitSemaphores(vk::SemaphoreWaitInfo({}, *context_.upload_timeline(), a->value), context_.timeout_ns());
+// Whether a prefetch's copy to device memory, if it submitted one, has run: false when the
+// device did not finish it in time (or was lost).
+bool Engine::copy_done(const Ahead& a) const {
+    if (!a.submitted) return true;
+    try {
+        return context_.device().waitSemaphores(vk::SemaphoreWaitInfo({}, *context_.upload_timeline(), a.value), context_.timeout_ns()) ==
+               vk::Result::eSuccess;
+    } catch (const vk::SystemError&) {
+        return false;
+    }
 }
 
-// Waits for the prefetch in `slot`, if any (its thread and its copy), and forgets it.
-void Engine::drop_prefetch(uint32_t slot) {
-    std::unique_ptr<Ahead>& a = ahead_[slot];
+// Forgets a prefetch, its thread joined, once its copy has run. One the device never finished is
+// left as it is (its command pool may still be in use), not freed.
+void Engine::forget(std::unique_ptr<Ahead>& a) {
     if (!a) return;
-    a->thread.join();
-    wait_for_copy(a.get());
+    if (a->thread.joinable()) a->thread.join();
+    if (!copy_done(*a)) (void)a.release();
     a.reset();
+}
+
+void Engine::drop_prefetch(uint32_t slot) { forget(ahead_[slot]); }
+
+// The prefetch last taken: its copy has run once the submission that waited for it has, or is
+// waited for here, before its buffer is written again (a retry in smaller slabs).
+void Engine::release_taken() {
+    forget(taken_);
+    wait_upload_ = 0;
 }
 
 // A field buffer no prefetch is filling or has filled: one that is free, else the older
@@ -117,34 +139,44 @@ bool Engine::prefetch(const ScalarField& next) {
     a->order = ++prefetches_;
     const Slab slab = p.slab(next.shape, 0);
     const uint64_t bytes = slab.grid_vertices() * scalar_type_size(next.type);
-    // The buffers are made here: the pool is this thread's alone.
-    Buffer& host = buffers_.get(BufferName::field, bytes, a->slot);
-    const Buffer* device = staged_ ? &buffers_.get(BufferName::field_device, bytes, a->slot) : nullptr;
-    if (device) {
-        a->value = ++upload_value_;
-        a->pool = vk::raii::CommandPool(context_.device(), vk::CommandPoolCreateInfo(vk::CommandPoolCreateFlagBits::eTransient, context_.upload_family()));
-        a->commands = vk::raii::CommandBuffers(context_.device(), vk::CommandBufferAllocateInfo(*a->pool, vk::CommandBufferLevel::ePrimary, 1));
+    // The buffers are made here: the pool is this thread's alone. Without them (out of memory),
+    // the field is uploaded as its extraction reaches it.
+    Buffer* host = nullptr;
+    const Buffer* device = nullptr;
+    try {
+        host = &buffers_.get(BufferName::field, bytes, a->slot);
+        if (staged_) device = &buffers_.get(BufferName::field_device, bytes, a->slot);
+        if (device) {
+            a->pool = vk::raii::CommandPool(context_.device(), vk::CommandPoolCreateInfo(vk::CommandPoolCreateFlagBits::eTransient, context_.upload_family()));
+            a->commands = vk::raii::CommandBuffers(context_.device(), vk::CommandBufferAllocateInfo(*a->pool, vk::CommandBufferLevel::ePrimary, 1));
+        }
+    } catch (const std::runtime_error&) {
+        return false;
     }
     Ahead* ahead = a.get();
-    a->thread = std::thread([this, ahead, p, slab, &host, device, bytes] {
+    a->thread = std::thread([this, ahead, p, slab, host, device, bytes] {
         try {
             const auto started = std::chrono::steady_clock::now();
-            copy_slab_values(ahead->field, p, slab, host.data());
+            copy_slab_values(ahead->field, p, slab, host->data());
             ahead->host_ms = 1e3 * seconds_since(started);
             if (!device) return;
             const vk::raii::CommandBuffer& cmd = ahead->commands[0];
             cmd.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
-            cmd.copyBuffer(host.handle(), device->handle(), vk::BufferCopy(0, 0, bytes));
+            cmd.copyBuffer(host->handle(), device->handle(), vk::BufferCopy(0, 0, bytes));
             cmd.end();
             // The semaphore's signal makes the copy's writes available to the passes that wait.
             const vk::Semaphore timeline = *context_.upload_timeline();
             const vk::CommandBuffer handle = *cmd;
+            if (context_.faults().device_lost) throw vk::DeviceLostError("injected");
+            if (context_.faults().hang) return;
+            // Two prefetches' threads may race here: the values go up in submission order, as a
+            // timeline's signals must, and a wait for one is a wait for every copy before it
+            // (a signal's first scope holds every command submitted before it on its queue).
+            const auto lock = context_.lock_queues();
+            ahead->value = ++upload_value_;
             vk::TimelineSemaphoreSubmitInfo values;
             values.setSignalSemaphoreValues(ahead->value);
             const vk::SubmitInfo info(vk::SubmitInfo({}, {}, handle, timeline).setPNext(&values));
-            if (context_.faults().device_lost) throw vk::DeviceLostError("injected");
-            if (context_.faults().hang) return;
-            const auto lock = context_.lock_queues();
             context_.upload_queue().submit(info);
             ahead->submitted = true;
         } catch (const vk::DeviceLostError&) {
@@ -164,6 +196,7 @@ bool Engine::take_prefetch(const ScalarField& field, VulkanPassTimes& times) {
         pending->thread.join();
         std::unique_ptr<Ahead> a = std::move(pending);
         if (a->failure) std::rethrow_exception(a->failure);
+        release_taken();
         field_slot_ = a->slot;
         wait_upload_ = a->submitted ? a->value : 0;
         times.upload += a->host_ms;
@@ -182,6 +215,7 @@ const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o,
     Buffer& grid = buffers_.get(BufferName::uniforms, sizeof p);
     std::memcpy(grid.data(), &p, sizeof p);
     if (!field_resident) {
+        release_taken();
         field_slot_ = free_field_slot(field_slot_);  // not one a prefetch holds
         const auto started = std::chrono::steady_clock::now();
         copy_slab_values(f, plan, slab, buffers_.get(BufferName::field, slab.grid_vertices() * scalar_type_size(f.type), field_slot_).data(),
@@ -235,8 +269,8 @@ std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType
     const Buffer& count = buffers_.get(BufferName::busy_count, 16);
     if (trim) BusyRows{.signs = signs, .rows = rows, .list = buffers_.get(BufferName::busy_rows, rows * 4), .count = count}.record(t);
     rec.timestamp();
-    std::vector<double> ms = rec.submit(std::exchange(wait_upload_, 0));  // [the copy,] classification
-    taken_.reset();  // a prefetch's copy: it has run
+    std::vector<double> ms = rec.submit(wait_upload_);  // [the copy,] classification
+    release_taken();  // a prefetch's copy: it has run
     if (copy && !ms.empty()) times.upload += ms.front(), ms.erase(ms.begin());
     times.classify += total(ms);
     if (!trim) return std::nullopt;

@@ -106,8 +106,10 @@ private:
         std::thread thread;
     };
     uint64_t binding_limit() const;
+    bool copy_done(const Ahead& a) const;
+    void forget(std::unique_ptr<Ahead>& a);
     void drop_prefetch(uint32_t slot);
-    void wait_for_copy(const Ahead* a) const;
+    void release_taken();
     uint32_t free_field_slot(uint32_t preferred);
     const Buffer& field_for_passes();
     const Buffer& upload_slab(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab,
@@ -129,7 +131,8 @@ private:
     // Which of the two field buffers (BufferPool index) the passes read; a prefetch writes the
     // other. The value of the upload timeline the next submission waits for (0: none).
     uint32_t field_slot_ = 0;
-    uint64_t wait_upload_ = 0, upload_value_ = 0, prefetches_ = 0;
+    uint64_t wait_upload_ = 0, prefetches_ = 0;
+    uint64_t upload_value_ = 0;  // the timeline's last value, under Context::lock_queues
     std::array<std::unique_ptr<Ahead>, 2> ahead_;  // pending, by slot
     std::unique_ptr<Ahead> taken_;  // taken: its copy kept until the passes have waited for it
 };

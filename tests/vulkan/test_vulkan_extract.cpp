@@ -556,10 +556,29 @@ TEST(VulkanExtract, LostAndHungDevicesAreErrors) {
         const std::string e = error_of(f, out);
         EXPECT_NE(e.find("was lost (VK_ERROR_DEVICE_LOST)"), std::string::npos) << e;
     }
+    // A field uploaded ahead, staged: the copy's submission fails on its own thread, and the
+    // extraction that takes it says so.
+    auto ahead_error = [&] {
+        try {
+            VulkanExtractor x(VulkanOptions{"", true, 0, true});
+            EXPECT_TRUE(x.prefetch(f));
+            x.extract(f, {.isovalue = 0.1}, out);
+        } catch (const std::runtime_error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    {
+        const InjectedFault fault("device-lost");
+        const std::string e = ahead_error();
+        EXPECT_NE(e.find("was lost (VK_ERROR_DEVICE_LOST)"), std::string::npos) << e;
+    }
     const InjectedFault fault("hang", "0.25");
     const auto start = std::chrono::steady_clock::now();
     const std::string e = error_of(f, out);
     EXPECT_NE(e.find("did not finish its work in 0.25 s, taken as hung"), std::string::npos) << e;
+    const std::string ahead = ahead_error();
+    EXPECT_NE(ahead.find("did not finish its work in 0.25 s, taken as hung"), std::string::npos) << ahead;
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));  // not a wait without end
 }
 
