@@ -417,6 +417,16 @@ std::vector<RunSummary> extract_batch_and_write(const ExtractArgs& a, const Extr
     return runs;
 }
 
+// The --out pattern of a run writing n meshes, if given: `without` is the error for a name with
+// no %d, after "--out NAME: ".
+void check_mesh_pattern(const ExtractArgs& a, int64_t n, const std::string& without) {
+    if (a.out.empty()) return;
+    if (a.out.find('%') == std::string::npos) throw std::invalid_argument("--out " + a.out + ": " + without);
+    const FramePattern pattern(a.out);
+    if (a.normals && is_sliceable(a.out)) throw std::invalid_argument("--out " + a.out + ": normals are written to .ply and .obj only");
+    check_numbered_outputs(pattern, n, false, "a mesh");
+}
+
 // --iso with several values, before any work: the options that take one isovalue, and an --out
 // pattern whose files can be written.
 void check_batch(const ExtractArgs& a, size_t n) {
@@ -426,12 +436,7 @@ void check_batch(const ExtractArgs& a, size_t n) {
 #ifdef ISOHULL_HAVE_MPI
     if (job_of_ranks()) throw std::invalid_argument(what + " runs in one process, not across the ranks of an MPI job");
 #endif
-    if (a.out.empty()) return;
-    if (a.out.find('%') == std::string::npos)
-        throw std::invalid_argument("--out " + a.out + ": " + what + " needs a pattern with one %d (or %0Nd), the isovalue's place in the list, such as iso_%d.ply");
-    const FramePattern pattern(a.out);
-    if (a.normals && is_sliceable(a.out)) throw std::invalid_argument("--out " + a.out + ": normals are written to .ply and .obj only");
-    check_numbered_outputs(pattern, static_cast<int64_t>(n), false, "a mesh");
+    check_mesh_pattern(a, static_cast<int64_t>(n), what + " needs a pattern with one %d (or %0Nd), the isovalue's place in the list, such as iso_%d.ply");
 }
 
 // Several INPUT files: a mesh each, checked and written to the k-th file of the --out pattern,
@@ -529,12 +534,8 @@ void check_inputs(const ExtractArgs& a, size_t isovalues) {
 #ifdef ISOHULL_HAVE_MPI
     if (job_of_ranks()) throw std::invalid_argument(what + " run in one process, not across the ranks of an MPI job");
 #endif
-    if (a.out.empty()) return;
-    if (a.out.find('%') == std::string::npos)
-        throw std::invalid_argument("--out " + a.out + ": " + what + " need a pattern with one %d (or %0Nd), the INPUT's place in the list, such as mesh_%03d.ply");
-    const FramePattern pattern(a.out);
-    if (a.normals && is_sliceable(a.out)) throw std::invalid_argument("--out " + a.out + ": normals are written to .ply and .obj only");
-    check_numbered_outputs(pattern, static_cast<int64_t>(a.in.inputs.size()), false, "a mesh");
+    check_mesh_pattern(a, static_cast<int64_t>(a.in.inputs.size()),
+                       what + " need a pattern with one %d (or %0Nd), the INPUT's place in the list, such as mesh_%03d.ply");
 }
 
 // The isovalues of --iso: one number, or several separated by commas.
