@@ -133,6 +133,7 @@ bool Engine::prefetch(const ScalarField& next) {
     if (p.slabs != 1) return false;
     for (const auto& pending : ahead_)
         if (pending && same_values(pending->field, next)) return true;
+    release_taken();  // its buffer may be the one this prefetch fills
     auto a = std::make_unique<Ahead>();
     a->field = next;
     a->slot = free_field_slot(field_slot_ ^ 1u);
