@@ -368,6 +368,21 @@ void report_intersections(const IntersectionReport& x, bool quiet) {
                                  std::to_string(x.degenerate[0]) + ")");
 }
 
+// One mesh of a batch (of isovalues or of INPUT files) to `path`, the temporary name of the
+// pattern's `file` (write_numbered_files): in the sliceable format with its grid, else with
+// --normals if asked for; its write time and file kept in r.
+void write_numbered_mesh(const ExtractArgs& a, const std::string& path, const std::string& file, const Mesh& mesh, const Volume& volume, RunSummary& r) {
+    const auto t_write = std::chrono::steady_clock::now();
+    if (is_sliceable(path)) {
+        write_sliceable_mesh(path, mesh, volume.shape);
+    } else {
+        const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), mesh, r.iso, a.threads) : std::vector<float>{};
+        write_mesh(path, mesh, normals, {.threads = a.threads});
+    }
+    r.write_seconds = seconds_since(t_write);
+    r.file = file;
+}
+
 // --iso with several values: the meshes of one read of the volume (Extractor::extract_batch; on
 // Vulkan one upload), each checked and written to the k-th file of the --out pattern, all or
 // nothing (write_numbered_files). Every mesh is held until they are written.
@@ -404,15 +419,7 @@ std::vector<RunSummary> extract_batch_and_write(const ExtractArgs& a, const Extr
     const FramePattern pattern(a.out);
     const Step step("writing " + std::to_string(n) + " meshes to " + a.out);
     write_numbered_files(pattern, n, [&](int64_t k, const std::string& path) {
-        const auto t_write = std::chrono::steady_clock::now();
-        if (is_sliceable(path)) {
-            write_sliceable_mesh(path, meshes[k], volume.shape);
-        } else {
-            const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), meshes[k], isovalues[k], a.threads) : std::vector<float>{};
-            write_mesh(path, meshes[k], normals, {.threads = a.threads});
-        }
-        runs[k].write_seconds = seconds_since(t_write);
-        runs[k].file = pattern.file(k);
+        write_numbered_mesh(a, path, pattern.file(k), meshes[k], volume, runs[k]);
     });
     return runs;
 }
@@ -498,16 +505,7 @@ std::vector<RunSummary> extract_inputs_and_write(const ExtractArgs& a, const Ext
         r.dim = mesh.dim, r.vertices = mesh.num_vertices(), r.simplices = mesh.num_simplices();
         check_mesh(a, volume, mesh, false, r);
         if (!volume.data.intact()) throw std::runtime_error(input + ": the file shrank while it was read; no output written");
-        if (path.empty()) return;
-        const auto t_write = std::chrono::steady_clock::now();
-        if (is_sliceable(path)) {
-            write_sliceable_mesh(path, mesh, volume.shape);
-        } else {
-            const std::vector<float> normals = a.normals ? vertex_normals(volume.field(), mesh, iso, a.threads) : std::vector<float>{};
-            write_mesh(path, mesh, normals, {.threads = a.threads});
-        }
-        r.write_seconds = seconds_since(t_write);
-        r.file = FramePattern(a.out).file(k);
+        if (!path.empty()) write_numbered_mesh(a, path, FramePattern(a.out).file(k), mesh, volume, r);
     };
     if (a.out.empty()) {
         for (int64_t k = 0; k < n; ++k) extract_one(k, "");
