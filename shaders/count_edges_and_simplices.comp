@@ -30,12 +30,15 @@ layout(std430, set = 0, binding = 8) writeonly buffer Simplices { uint word_simp
 layout(std430, set = 0, binding = 9) writeonly buffer Active { uint word_active[]; };
 #endif
 #ifdef BUSY_ROWS
-// Trimming (busy_rows.comp): only the busy rows, listed. The others' word counts (and, lazy,
-// cases) are zero-filled; their masks and cases are never read.
+// Trimming (busy_rows.comp): only the busy rows, listed, and their number, which sized this
+// dispatch on the device (dispatch_args.comp). The others' word counts (and, lazy, cases) are
+// zero-filled; their masks and cases are never read.
 #ifdef LAZY
 layout(std430, set = 0, binding = 7) readonly buffer Rows { uint busy_rows[]; };
+layout(std430, set = 0, binding = 8) readonly buffer RowCount { uint64_t busy_count; };
 #else
 layout(std430, set = 0, binding = 10) readonly buffer Rows { uint busy_rows[]; };
+layout(std430, set = 0, binding = 11) readonly buffer RowCount { uint64_t busy_count; };
 #endif
 #endif
 
@@ -76,6 +79,7 @@ void main() {
     const uint d = grid.dim, n0 = axis_size(0), per_row = words_per_row();
     const uint slot = uint(i), listed = slot / per_row, k = slot - listed * per_row;
 #ifdef BUSY_ROWS
+    if (listed >= uint(busy_count)) return;  // the last workgroup's rest
     const uint row = busy_rows[listed];
 #else
     const uint row = listed;

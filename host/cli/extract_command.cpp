@@ -132,8 +132,8 @@ void print_stats(const ExtractArgs& a, const RunSummary& r) {
         std::printf("]");
     }
     if (r.gpu)
-        std::printf(",\"slabs\":%d,\"uploads_ahead\":%d,\"gpu_ms\":{\"upload\":%.3f,\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}", r.gpu->slabs,
-                    r.gpu->uploads_ahead, r.gpu->upload, r.gpu->classify, r.gpu->scan, r.gpu->compact, r.gpu->generate);
+        std::printf(",\"slabs\":%d,\"uploads_ahead\":%d,\"submissions\":%d,\"gpu_ms\":{\"upload\":%.3f,\"classify\":%.3f,\"scan\":%.3f,\"compact\":%.3f,\"generate\":%.3f}",
+                    r.gpu->slabs, r.gpu->uploads_ahead, r.gpu->submissions, r.gpu->upload, r.gpu->classify, r.gpu->scan, r.gpu->compact, r.gpu->generate);
     if (report)
         std::printf(",\"validate_seconds\":%.6f,\"simplicial_complex\":%s,\"manifold\":%s,\"oriented\":%s,\"boundary_on_grid_boundary\":%s,"
                     "\"boundary_ridges\":%lld,\"euler_characteristic\":%lld",

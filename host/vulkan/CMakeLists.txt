@@ -14,7 +14,7 @@ function(isohull_shader name source)
     COMMENT "Compiling ${source} (${name}) to SPIR-V")
   set(spirv_headers ${spirv_headers} ${out} PARENT_SCOPE)
 endfunction()
-foreach(s busy_rows compact_cells compact_rows count_edges_and_simplices lookup_cells scan_add64 scan_local32 scan_local64
+foreach(s busy_rows compact_cells compact_rows count_edges_and_simplices dispatch_args lookup_cells scan_add64 scan_local32 scan_local64
           summarize_rows write_simplices slice_count slice_weld slice_mark slice_write slice_place)
   isohull_shader(${s} ${s}.comp)
 endforeach()

@@ -49,6 +49,7 @@ enum class BufferName {
     busy_local,
     busy_rows,
     busy_scan,      // levels of the busy flags' scan (index: level)
+    dispatch_groups,  // an indirect dispatch's workgroups (shaders/dispatch_args.comp)
     edge_masks,     // each vertex's, a byte
     edge_before,    // each vertex's count of the mesh vertices of its sign word before it, a byte
     word_vertices,  // each sign word's mesh vertices, then their scan within blocks

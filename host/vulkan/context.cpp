@@ -279,7 +279,8 @@ Buffer::Buffer(const Context& context, vk::DeviceSize bytes, Memory memory)
     : size_(std::max<vk::DeviceSize>(bytes, 16)),
       buffer_(context.device(), vk::BufferCreateInfo({}, size_,
                                                      vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eUniformBuffer |
-                                                         vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst,
+                                                         vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst |
+                                                         vk::BufferUsageFlagBits::eIndirectBuffer,
                                                      context.sharing_families().empty() ? vk::SharingMode::eExclusive : vk::SharingMode::eConcurrent,
                                                      context.sharing_families())) {
     const auto req = buffer_.getMemoryRequirements();
@@ -349,6 +350,7 @@ void Recorder::finish_for_drawing() {
 }
 
 void Recorder::bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first) {
+    just_stamped_ = false;
     if (storage.size() != kernel.storage_bindings()) throw std::logic_error("vulkan: wrong number of buffers for a kernel");
     const vk::DescriptorSetLayout layout = *kernel.set_layout();
     auto sets = vk::raii::DescriptorSets(context_.device(), vk::DescriptorSetAllocateInfo(*descriptors_, layout));
@@ -374,9 +376,13 @@ void Recorder::launch(uint64_t gx, uint64_t gy, uint64_t gz) {
     if (gx > limit[0] || gy > limit[1] || gz > limit[2]) throw std::runtime_error("vulkan: dispatch beyond maxComputeWorkGroupCount");
     const vk::CommandBuffer cmd = cmd_;
     cmd.dispatch(static_cast<uint32_t>(gx), static_cast<uint32_t>(gy), static_cast<uint32_t>(gz), dispatcher());
+    after_pass();
+}
+
+void Recorder::after_pass() {
     // Every pass reads what the one before wrote.
     const vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eComputeShader, {}, barrier, nullptr, nullptr, dispatcher());
+    cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eComputeShader, {}, barrier, nullptr, nullptr, dispatcher());
 }
 
 void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count,
@@ -388,7 +394,18 @@ void Recorder::dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<
     launch(gx, (groups + gx - 1) / gx, 1);
 }
 
+void Recorder::dispatch_indirect(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, const Buffer& groups,
+                                 uint64_t count, uint64_t first) {
+    bind(kernel, uniforms, storage, count, first);
+    const vk::CommandBuffer cmd = cmd_;
+    const vk::MemoryBarrier args(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eIndirectCommandRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eDrawIndirect, {}, args, nullptr, nullptr, dispatcher());
+    cmd.dispatchIndirect(groups.handle(), 0, dispatcher());
+    after_pass();
+}
+
 void Recorder::fill(const Buffer& buffer, vk::DeviceSize offset, vk::DeviceSize size, uint32_t value) {
+    just_stamped_ = false;
     const vk::MemoryBarrier before(vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eTransferWrite);
     cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, before, nullptr, nullptr, dispatcher());
     cmd_.fillBuffer(buffer.handle(), offset, size, value, dispatcher());
@@ -397,6 +414,7 @@ void Recorder::fill(const Buffer& buffer, vk::DeviceSize offset, vk::DeviceSize 
 }
 
 void Recorder::copy(const Buffer& from, vk::DeviceSize from_offset, const Buffer& to, vk::DeviceSize to_offset, vk::DeviceSize size) {
+    just_stamped_ = false;
     const vk::MemoryBarrier before(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eShaderRead,
                                    vk::AccessFlagBits::eTransferRead | vk::AccessFlagBits::eTransferWrite);
     cmd_.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, before, nullptr, nullptr, dispatcher());
@@ -409,6 +427,12 @@ void Recorder::timestamp() {
     if (!*queries_) return;  // an external recording has none
     if (timestamps_ >= max_timestamps_) throw std::logic_error("vulkan: too many timestamps");
     commands_[0].writeTimestamp(vk::PipelineStageFlagBits::eComputeShader, *queries_, timestamps_++);
+    just_stamped_ = true;
+}
+
+uint32_t Recorder::mark() {
+    if (!just_stamped_) timestamp();
+    return timestamps_ == 0 ? 0 : timestamps_ - 1;
 }
 
 std::vector<double> Recorder::submit(uint64_t wait_upload) {
@@ -434,6 +458,7 @@ std::vector<double> Recorder::submit(uint64_t wait_upload) {
             const auto lock = context_.lock_queues();
             context_.queue().submit(info, *fence);
         }
+        context_.count_submission();
         waited = context_.device().waitForFences(*fence, VK_TRUE, context_.timeout_ns());
     } catch (const vk::DeviceLostError&) {
         throw std::runtime_error(device + " was lost (VK_ERROR_DEVICE_LOST); --backend cpu gives the same output");

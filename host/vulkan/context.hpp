@@ -3,6 +3,7 @@
 // a Vulkan object itself. Internal to host/vulkan.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <mutex>
 #include <span>
@@ -96,6 +97,9 @@ public:
     // Held around every vkQueueSubmit: the copies ahead are submitted from a thread of their own,
     // and a queue is externally synchronized.
     std::unique_lock<std::mutex> lock_queues() const { return std::unique_lock(queue_mutex_); }
+    // Recorder::submit's submissions so far, each a wait of the host for the device.
+    uint64_t submissions() const { return submissions_.load(); }
+    void count_submission() const { ++submissions_; }
 
     // Validation messages (warnings and errors) since the last call.
     std::vector<std::string> take_validation_messages();
@@ -122,6 +126,7 @@ private:
     std::vector<uint32_t> sharing_families_;  // both families where they differ, else empty
     vk::raii::Semaphore upload_timeline_{nullptr};
     mutable std::mutex queue_mutex_;
+    mutable std::atomic<uint64_t> submissions_{0};
     uint32_t host_memory_type_ = 0, device_memory_type_ = 0;
     vk::PhysicalDeviceProperties properties_;
     std::string device_name_;
@@ -198,10 +203,17 @@ public:
     // with push constants {count, first}.
     void dispatch(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count,
                   uint64_t per_group = 256, uint64_t first = 0);
+    // The same with the workgroups in `groups` (three uint32s, DispatchArgs wrote them), and
+    // {count, first} pushed as given: `count` bounds what the passes before found.
+    void dispatch_indirect(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, const Buffer& groups, uint64_t count,
+                           uint64_t first = 0);
     // Transfers, each ordered after the dispatches before it and before those after it.
     void fill(const Buffer& buffer, vk::DeviceSize offset, vk::DeviceSize size, uint32_t value);
     void copy(const Buffer& from, vk::DeviceSize from_offset, const Buffer& to, vk::DeviceSize to_offset, vk::DeviceSize size);
     void timestamp();
+    // A timestamp, unless the last command recorded was one: an interval's start that is also
+    // the end of the one before. Returns its index (submit()'s interval k begins at timestamp k).
+    uint32_t mark();
     // Ends with a barrier that makes the shaders' writes visible to the host, submits, waits.
     // With wait_upload, the commands first wait for Context::upload_timeline to reach it (a
     // copy ahead, Engine::prefetch). Returns the intervals between timestamps in milliseconds.
@@ -210,6 +222,7 @@ public:
 private:
     void bind(const Kernel& kernel, const Buffer& uniforms, std::span<const BufferRef> storage, uint64_t count, uint64_t first);
     void launch(uint64_t gx, uint64_t gy, uint64_t gz);
+    void after_pass();
     // Commands on cmd_ go through the device's function pointers, as the raii handles' do.
     const vk::raii::DeviceDispatcher& dispatcher() const { return *context_.device().getDispatcher(); }
 
@@ -221,6 +234,7 @@ private:
     vk::raii::QueryPool queries_{nullptr};
     std::vector<vk::raii::DescriptorSet> sets_;
     uint32_t timestamps_ = 0, max_timestamps_ = 0;
+    bool just_stamped_ = false;
 };
 
 }  // namespace isohull::gpu

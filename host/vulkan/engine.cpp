@@ -213,7 +213,9 @@ const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o,
                                   int64_t data_first_layer, bool field_resident, VulkanPassTimes& times) {
     const int d = f.shape.dim;
     const GridParams p = grid_params(f.shape, plan, slab, o.isovalue, vertex_base);
-    Buffer& grid = buffers_.get(BufferName::uniforms, sizeof p);
+    // The other block than the last: a generation recorded with this classification reads that one.
+    uniforms_slot_ ^= 1u;
+    Buffer& grid = buffers_.get(BufferName::uniforms, sizeof p, uniforms_slot_);
     std::memcpy(grid.data(), &p, sizeof p);
     if (!field_resident) {
         release_taken();
@@ -229,56 +231,71 @@ const Buffer& Engine::upload_slab(const ScalarField& f, const ExtractOptions& o,
 }
 
 SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
-                            VulkanPassTimes& times, int64_t data_first_layer, bool field_resident) {
+                            VulkanPassTimes& times, int64_t data_first_layer, bool field_resident, const SlabTotals* generate_first) {
     const bool lazy = f.shape.dim > CellTable::kMaxFullDim;
     const Buffer& grid = upload_slab(f, o, plan, slab, vertex_base, data_first_layer, field_resident, times);
-    const std::optional<uint64_t> busy_rows = classify_vertices(grid, f.type, slab, field_resident, times);
-    std::optional<Recorder> rec(std::in_place, context_, 64, 8);
-    rec->timestamp();
-    count_edges_and_simplices({*rec, kernels_, grid, buffers_}, slab, busy_rows, lazy);
-    if (lazy) lookup_cells(rec, grid, slab, o, times);
+    // One submission from the copy to device memory to the scans (5D and 6D: two, around the
+    // host's lookup of the cases found); the host reads only the totals, after it.
+    std::optional<Recorder> rec(std::in_place, context_, 80, 12);
+    if (generate_first) {
+        if (!field_resident || lazy) throw std::logic_error("vulkan: a generation recorded before a classification that is not of its slab, or lazy");
+        record_generation_for_host(*rec, *generate_first);
+    }
+    if (!field_resident) ++times.uploads;
+    bool copying = staged_ && !field_resident;
+    if (copying) {
+        const uint64_t bytes = slab.grid_vertices() * scalar_type_size(f.type);
+        rec->timestamp();
+        rec->copy(buffers_.at(BufferName::field, field_slot_), 0, buffers_.get(BufferName::field_device, bytes, field_slot_), 0, bytes);
+    }
+    const uint32_t first = rec->mark();
+    const PassTarget t{*rec, kernels_, grid, buffers_};
+    const bool trimmed = classify_vertices(t, f.type, slab);
+    count_edges_and_simplices(t, slab, trimmed, lazy);
+    if (lazy) lookup_cells(rec, grid, slab, o, copying, times);
     rec->timestamp();
     const Buffer& totals = scan({*rec, kernels_, grid, buffers_}, plan, slab);
     rec->timestamp();
-    const std::vector<double> ms = rec->submit();  // ..., the scans
+    std::vector<double> ms = submit_slab(*rec, copying, times);  // [generation,] ..., the scans
+    if (generate_first) {
+        times.compact += ms[0], times.generate += ms[1];  // (its copy to the host, staged, is not timed)
+        ms.erase(ms.begin(), ms.begin() + first);
+    }
     times.classify += total(ms) - ms.back();
     times.scan += ms.back();
     SlabTotals s = read_totals(totals, f, plan, slab, vertex_base);
-    s.busy_rows = busy_rows;
+    s.uniforms = uniforms_slot_;
+    if (trimmed) s.busy_rows = buffers_.at(BufferName::busy_count).as<uint64_t>()[0];
     return s;
 }
 
-// classify_vertices and, where rows are short enough, busy_rows (submitted: the host reads the
-// number of busy rows). Returns that number, or nothing when every row is to be classified.
-std::optional<uint64_t> Engine::classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, bool field_resident, VulkanPassTimes& times) {
-    const uint64_t vertices = slab.grid_vertices(), bytes = vertices * scalar_type_size(type);
+// Submits the slab's commands and waits. The first submission waits for a prefetched field's
+// copy to device memory and, with `copying`, begins with the slab's own copy, whose interval
+// goes to the upload time (and `copying` is cleared): the other intervals are returned.
+std::vector<double> Engine::submit_slab(Recorder& rec, bool& copying, VulkanPassTimes& times) {
+    std::vector<double> ms = rec.submit(wait_upload_);
+    release_taken();  // a prefetch's copy: it has run
+    if (copying && !ms.empty()) times.upload += ms.front(), ms.erase(ms.begin());
+    copying = false;
+    return ms;
+}
+
+// classify_vertices and, where rows are short enough, busy_rows (their list and number stay on
+// the device for the count pass). Returns whether the rows were trimmed.
+bool Engine::classify_vertices(const PassTarget& t, ScalarType type, const Slab& slab) {
     const uint64_t rows = slab.rows();
     const bool trim = slab.shape.size[0] <= BusyRows::kMaxRowLength;
-    Recorder rec(context_, 64, 8);
-    if (!field_resident) ++times.uploads;
-    const bool copy = staged_ && !field_resident;
-    if (copy) {
-        rec.timestamp();
-        rec.copy(buffers_.at(BufferName::field, field_slot_), 0, buffers_.get(BufferName::field_device, bytes, field_slot_), 0, bytes);
-    }
-    rec.timestamp();
-    const PassTarget t{rec, kernels_, grid, buffers_};
     const uint64_t words = ClassifyVertices::words_of(slab.shape);
     const Buffer& signs = buffers_.get(BufferName::signs, words * ClassifyVertices::kWordBytes);
     ClassifyVertices{.type = type, .field = field_for_passes(), .signs = signs, .flags = buffers_.get(BufferName::flags, 16), .words = words}
         .record(t);
-    const Buffer& count = buffers_.get(BufferName::busy_count, 16);
-    if (trim) BusyRows{.signs = signs, .rows = rows, .list = buffers_.get(BufferName::busy_rows, rows * 4), .count = count}.record(t);
-    rec.timestamp();
-    std::vector<double> ms = rec.submit(wait_upload_);  // [the copy,] classification
-    release_taken();  // a prefetch's copy: it has run
-    if (copy && !ms.empty()) times.upload += ms.front(), ms.erase(ms.begin());
-    times.classify += total(ms);
-    if (!trim) return std::nullopt;
-    return count.as<uint64_t>()[0];
+    if (trim)
+        BusyRows{.signs = signs, .rows = rows, .list = buffers_.get(BufferName::busy_rows, rows * 4), .count = buffers_.get(BufferName::busy_count, 16)}
+            .record(t);
+    return trim;
 }
 
-void Engine::count_edges_and_simplices(const PassTarget& t, const Slab& slab, std::optional<uint64_t> busy_rows, bool lazy) {
+void Engine::count_edges_and_simplices(const PassTarget& t, const Slab& slab, bool trimmed, bool lazy) {
     const uint64_t words = ClassifyVertices::words_of(slab.shape), cells = slab.cells(), vertices = slab.grid_vertices();
     CountEdgesAndSimplices{
         .shape = slab.shape,
@@ -292,20 +309,22 @@ void Engine::count_edges_and_simplices(const PassTarget& t, const Slab& slab, st
         .word_active = buffers_.get(BufferName::word_active, words * 4),
         .table_offsets = lazy ? nullptr : &buffers_.at(BufferName::table_offsets),
         .cell_codes64 = lazy ? &buffers_.get(BufferName::cell_codes64, cells * 8) : nullptr,
-        .busy_rows = busy_rows ? &buffers_.at(BufferName::busy_rows) : nullptr,
-        .rows = busy_rows ? *busy_rows : slab.rows(),
+        .busy_rows = trimmed ? &buffers_.at(BufferName::busy_rows) : nullptr,
+        .busy_count = trimmed ? &buffers_.at(BufferName::busy_count) : nullptr,
+        .rows = slab.rows(),
     }.record(t);
 }
 
 // 5D and 6D: the cases `rec` computed are read back (it is submitted), their lazy entries
 // uploaded as a compact table, and lookup_cells recorded into a new `rec`.
-void Engine::lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& o, VulkanPassTimes& times) {
+void Engine::lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& o, bool& copying,
+                          VulkanPassTimes& times) {
     const uint64_t cells = slab.cells();
     const Buffer& codes64 = buffers_.at(BufferName::cell_codes64);
     const Buffer& host_codes = buffers_.get(BufferName::cell_codes64_host, cells * 8);
     rec->copy(codes64, 0, host_codes, 0, cells * 8);
     rec->timestamp();
-    times.classify += total(rec->submit());
+    times.classify += total(submit_slab(*rec, copying, times));
     const uint64_t cases = tables_.upload_compact(slab.shape.dim, o.pure_hull, {host_codes.as<uint64_t>(), cells});
     rec.emplace(context_, 64, 8);
     rec->timestamp();
@@ -368,7 +387,7 @@ SlabTotals Engine::read_totals(const Buffer& totals, const ScalarField& f, const
 }
 
 void Engine::record_generation(Recorder& rec, const SlabTotals& s, const Outputs& out) {
-    const PassTarget t{rec, kernels_, buffers_.at(BufferName::uniforms), buffers_};
+    const PassTarget t{rec, kernels_, buffers_.at(BufferName::uniforms, s.uniforms), buffers_};
     const Buffer& active_cells = buffers_.get(BufferName::active_cells, s.active * 8);
     const Buffer &cell_codes = buffers_.at(BufferName::cell_codes), &table_offsets = buffers_.at(BufferName::table_offsets);
     const Buffer &edge_masks = buffers_.at(BufferName::edge_masks), &edge_before = buffers_.at(BufferName::edge_before);

@@ -33,6 +33,7 @@ struct SlabTotals {
     std::optional<uint64_t> busy_rows;  // trimmed: the busy rows listed in the pool's busy_rows
     uint64_t vertices = 0, simplices = 0, active = 0;  // the slab's own mesh vertices, its simplices and active cells
     uint64_t counted = 0;  // its vertices and those of layer owned_end, which its top cells name (the next slab's first ones)
+    uint32_t uniforms = 0;  // the pool's uniform block (index) of its classification, which its generation binds
 };
 
 // Where generation writes: the pool's buffers, or a caller's.
@@ -60,12 +61,16 @@ public:
     // once a slab would be too thin for plan() (four layers).
     bool shrink_slabs(const ScalarField& field);
     uint64_t slab_binding_bytes() const { return binding_limit(); }
-    // classify_vertices to scan_simplices for one slab, submitted and waited for. field.data
+    // classify_vertices to scan_simplices for one slab, in one submission, waited for. field.data
     // holds the layers from data_first_layer on (copy_slab_values). With field_resident the
     // slab's values are those the last call uploaded (another isovalue of the same slab): they
-    // are not copied again.
+    // are not copied again. With generate_first (then field_resident, up to 4D), the totals the
+    // last call returned: that isovalue's generation into the pool's host buffers goes first in
+    // the same submission, reading the scratch buffers before this classification rewrites
+    // them (a batch of n isovalues in n + 1 submissions a slab).
     SlabTotals classify(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base,
-                        VulkanPassTimes& times, int64_t data_first_layer = 0, bool field_resident = false);
+                        VulkanPassTimes& times, int64_t data_first_layer = 0, bool field_resident = false,
+                        const SlabTotals* generate_first = nullptr);
     // compact_cells, place_vertices, write_simplices into `rec`, for the slab classify() last
     // returned `totals` of: they read the buffers it left in the pool.
     void record_generation(Recorder& rec, const SlabTotals& totals, const Outputs& out);
@@ -114,9 +119,11 @@ private:
     const Buffer& field_for_passes();
     const Buffer& upload_slab(const ScalarField& field, const ExtractOptions& options, const SlabPlan& plan, const Slab& slab,
                               uint64_t vertex_base, int64_t data_first_layer, bool field_resident, VulkanPassTimes& times);
-    std::optional<uint64_t> classify_vertices(const Buffer& grid, ScalarType type, const Slab& slab, bool field_resident, VulkanPassTimes& times);
-    void count_edges_and_simplices(const PassTarget& t, const Slab& slab, std::optional<uint64_t> busy_rows, bool lazy);
-    void lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& options, VulkanPassTimes& times);
+    std::vector<double> submit_slab(Recorder& rec, bool& copying, VulkanPassTimes& times);
+    bool classify_vertices(const PassTarget& t, ScalarType type, const Slab& slab);
+    void count_edges_and_simplices(const PassTarget& t, const Slab& slab, bool trimmed, bool lazy);
+    void lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& options, bool& copying,
+                      VulkanPassTimes& times);
     const Buffer& scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab);
     SlabTotals read_totals(const Buffer& totals, const ScalarField& field, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base) const;
 
@@ -131,6 +138,7 @@ private:
     // Which of the two field buffers (BufferPool index) the passes read; a prefetch writes the
     // other. The value of the upload timeline the next submission waits for (0: none).
     uint32_t field_slot_ = 0;
+    uint32_t uniforms_slot_ = 0;  // the uniform block upload_slab wrote last (of two)
     uint64_t wait_upload_ = 0, prefetches_ = 0;
     uint64_t upload_value_ = 0;  // the timeline's last value, under Context::lock_queues
     std::array<std::unique_ptr<Ahead>, 2> ahead_;  // pending, by slot

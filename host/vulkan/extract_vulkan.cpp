@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -40,14 +41,19 @@ struct VulkanExtractor::Impl {
         gpu::Recorder rec(engine.context(), 8, 4);
         engine.record_generation_for_host(rec, totals);
         const std::vector<double> ms = rec.submit();  // compact, generate
+        times.compact += ms.size() > 0 ? ms[0] : 0;
+        times.generate += ms.size() > 1 ? ms[1] : 0;
+        append_generated(totals, mesh);
+    }
+
+    // The pool's host buffers, as a generation for `totals` left them, appended to the mesh.
+    void append_generated(const gpu::SlabTotals& totals, Mesh& mesh) {
         engine.throw_validation_messages();
         gpu::BufferPool& b = engine.buffers();
         const uint64_t d = static_cast<uint64_t>(totals.dim);
         append<float>(mesh.positions, b.at(gpu::BufferName::positions), totals.vertices * d);
         append<uint64_t>(mesh.edge_of_vertex, b.at(gpu::BufferName::edge_of_vertex), totals.vertices);
         append<uint32_t>(mesh.simplices, b.at(gpu::BufferName::simplices), totals.simplices * d);
-        times.compact += ms.size() > 0 ? ms[0] : 0;
-        times.generate += ms.size() > 1 ? ms[1] : 0;
     }
 
     // Out of device memory: `run` again in slabs half as large, down to the thinnest slab, then
@@ -134,6 +140,7 @@ struct VulkanExtractor::Impl {
                           std::span<ExtractStats> stats, VulkanPassTimes* times) {
         const gpu::SlabPlan plan = engine.plan(f);
         VulkanPassTimes sum;
+        const uint64_t submitted = engine.context().submissions();
         const bool prefetched = plan.slabs == 1 && engine.take_prefetch(f, sum);
         const size_t n = isovalues.size();
         for (Mesh* mesh : meshes) {
@@ -146,13 +153,21 @@ struct VulkanExtractor::Impl {
         ExtractOptions o = options;
         for (int64_t z0 = 0; z0 < plan.layers; z0 += plan.owned_per_slab) {
             const gpu::Slab slab = plan.slab(f.shape, z0);
+            // Up to 4D each isovalue's generation shares a submission with the next one's
+            // classification; 5D and 6D classify in two, around the host's table lookup.
+            const bool share = f.shape.dim <= CellTable::kMaxFullDim;
+            std::optional<gpu::SlabTotals> last;  // classified, not yet generated: isovalue k - 1's
             for (size_t k = 0; k < n; ++k) {
                 o.isovalue = isovalues[k];
-                const gpu::SlabTotals totals = engine.classify(f, o, plan, slab, vertex_base[k], sum, 0, prefetched || k > 0);
-                generate(totals, *meshes[k], sum);
+                const bool resident = prefetched || k > 0;
+                if (last && !share) generate(*last, *meshes[k - 1], sum), last.reset();
+                const gpu::SlabTotals totals = engine.classify(f, o, plan, slab, vertex_base[k], sum, 0, resident, last ? &*last : nullptr);
+                if (last) append_generated(*last, *meshes[k - 1]);
+                last = totals;
                 vertex_base[k] += totals.vertices;
                 active[k] += totals.active;
             }
+            if (last) generate(*last, *meshes[n - 1], sum);
             ++sum.slabs;
         }
         const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -161,6 +176,7 @@ struct VulkanExtractor::Impl {
             finish_in_world(f, o, *meshes[k], threads);
             if (k < stats.size()) stats[k] = {.cells = f.shape.num_cells(), .active_cells = static_cast<int64_t>(active[k])};
         }
+        sum.submissions = static_cast<int>(engine.context().submissions() - submitted);
         if (times) *times = sum;
     }
 };

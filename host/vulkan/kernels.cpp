@@ -25,6 +25,7 @@
 #include "spirv/count_edges_and_simplices_busy.h"
 #include "spirv/count_edges_and_simplices_lazy.h"
 #include "spirv/count_edges_and_simplices_lazy_busy.h"
+#include "spirv/dispatch_args.h"
 #include "spirv/lookup_cells.h"
 #include "spirv/place_vertices_0.h"
 #include "spirv/place_vertices_1.h"
@@ -62,6 +63,7 @@ Kernels::Kernels(const Context& context)
     : summarize_rows(context, spirv_summarize_rows, 2),
       busy_rows(context, spirv_busy_rows, 3),
       compact_rows(context, spirv_compact_rows, 4),
+      dispatch_args(context, spirv_dispatch_args, 2),
       lookup_cells(context, spirv_lookup_cells, 6),
       compact_cells(context, spirv_compact_cells, 7),
       compact_cells_busy(context, spirv_compact_cells_busy, 8),
@@ -87,7 +89,7 @@ Kernels::Kernels(const Context& context)
     // Index lazy * 2 + listed_rows; the lazy variants bind no table, the busy ones the row list.
     const std::span<const uint32_t> counts[] = {spirv_count_edges_and_simplices, spirv_count_edges_and_simplices_busy,
                                                 spirv_count_edges_and_simplices_lazy, spirv_count_edges_and_simplices_lazy_busy};
-    const uint32_t bindings[] = {9, 10, 6, 7};
+    const uint32_t bindings[] = {9, 11, 6, 8};
     for (size_t v = 0; v < 4; ++v) count_edges_and_simplices_.emplace_back(context, counts[v], bindings[v]);
 }
 

@@ -33,7 +33,7 @@ public:
     // or the busy rows listed.
     const Kernel& count_edges_and_simplices(bool lazy, bool listed_rows) const { return count_edges_and_simplices_[(lazy ? 2 : 0) + (listed_rows ? 1 : 0)]; }
 
-    const Kernel summarize_rows, busy_rows, compact_rows;
+    const Kernel summarize_rows, busy_rows, compact_rows, dispatch_args;
     const Kernel lookup_cells, compact_cells, compact_cells_busy, write_simplices;
     const ScanKernels scan;
 

@@ -41,10 +41,16 @@ void CountEdgesAndSimplices::record(const PassTarget& t) const {
     } else {
         b.insert(b.end(), {*table_offsets, cell_codes, word_simplices, word_active});
     }
-    if (busy_rows) b.push_back(*busy_rows);
     // One invocation per sign word of each row classified.
-    const uint64_t words = rows * ClassifyVertices::words_per_row(shape.size[0]);
-    t.recorder.dispatch(t.kernels.count_edges_and_simplices(cell_codes64 != nullptr, busy_rows != nullptr), t.grid, b, words);
+    const uint64_t per_row = ClassifyVertices::words_per_row(shape.size[0]);
+    const Kernel& kernel = t.kernels.count_edges_and_simplices(cell_codes64 != nullptr, busy_rows != nullptr);
+    if (!busy_rows) return t.recorder.dispatch(kernel, t.grid, b, rows * per_row);
+    // The busy rows' words, as many as the device found: no read back to the host between.
+    const Buffer& groups = t.buffers.get(BufferName::dispatch_groups, 12);
+    const BufferRef args[] = {*busy_count, groups};
+    t.recorder.dispatch(t.kernels.dispatch_args, t.grid, args, 1, 1, per_row);
+    b.insert(b.end(), {*busy_rows, *busy_count});
+    t.recorder.dispatch_indirect(kernel, t.grid, b, groups, rows * per_row);
 }
 
 void LookupCells::record(const PassTarget& t) const {

@@ -62,7 +62,8 @@ struct CountEdgesAndSimplices {
     const Buffer* table_offsets;  // a full table (up to 4D): cases into cell_codes, the words' counts
     const Buffer* cell_codes64;   // else (5D, 6D): only the 64-bit cases, here, for LookupCells
     const Buffer* busy_rows;      // trimming: only these rows (the others' counts zero-filled); null: every row
-    uint64_t rows;                // the rows to classify
+    const Buffer* busy_count;     // with busy_rows, their number (BusyRows::count): it sizes the dispatch on the device
+    uint64_t rows;                // the slab's rows
     void record(const PassTarget& t) const;
 };
 

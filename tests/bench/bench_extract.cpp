@@ -85,6 +85,8 @@ const Volume& volume(const std::string& name) {
         const std::string dir = env ? env : std::string(std::getenv("HOME") ? std::getenv("HOME") : "") + "/.cache/isohull-data";
         const std::string path = dir + "/ct-head/ct_head.nhdr";
         if (std::filesystem::exists(path)) v = read_volume(path);
+    } else if (name == "sphere32") {
+        v = sampled({32, 32, 32}, [](const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2]; });
     } else if (name == "sphere128") {
         v = sampled({128, 128, 128}, [](const double* x) { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2]; });
     } else if (name == "gyroid128") {
@@ -190,9 +192,10 @@ void extract_vulkan(benchmark::State& state, const std::string& name, double iso
 }
 
 // 16 isovalues of one volume (the CT head: 40 to 240 in steps of 13.3), as one batch
-// (Extractor::extract_batch: on Vulkan one upload) or one extraction after the other, on the
-// CPU (1 thread) or Vulkan: what a batch saves is the uploads.
-void extract_batch(benchmark::State& state, const std::string& name, Backend backend) {
+// (Extractor::extract_batch: on Vulkan one upload, and each generation in the submission of the
+// next classification) or one extraction after the other, on the CPU (1 thread) or Vulkan. On a
+// 32^3 sphere the passes are short, and the host's waits for the device are what a batch saves.
+void extract_batch(benchmark::State& state, const std::string& name, Backend backend, double lo, double hi) {
     const Volume& v = volume(name);
     if (v.data.empty()) {
         state.SkipWithError("volume not available (run tests/data/fetch.sh)");
@@ -200,16 +203,21 @@ void extract_batch(benchmark::State& state, const std::string& name, Backend bac
     }
     const bool batch = state.range(0) != 0;
     std::vector<double> isovalues;
-    for (int k = 0; k < 16; ++k) isovalues.push_back(40 + 200.0 * k / 15);
+    for (int k = 0; k < 16; ++k) isovalues.push_back(lo + (hi - lo) * k / 15);
     Extractor x(ExtractorOptions{.backend = backend, .cpu = {.threads = 1}});
     std::vector<Mesh> meshes(isovalues.size());
+    int submissions = 0;  // of the last iteration
+    auto submitted = [&] { return x.last_pass_times() ? x.last_pass_times()->submissions : 0; };
     for (auto _ : state) {
         if (batch) {
             x.extract_batch(v.field(), isovalues, {}, meshes);
+            submissions = submitted();
         } else {
-            for (size_t k = 0; k < isovalues.size(); ++k) x.extract(v.field(), {.isovalue = isovalues[k]}, meshes[k]);
+            submissions = 0;
+            for (size_t k = 0; k < isovalues.size(); ++k) x.extract(v.field(), {.isovalue = isovalues[k]}, meshes[k]), submissions += submitted();
         }
     }
+    if (backend == Backend::vulkan) state.counters["submissions"] = submissions;
     size_t simplices = 0;
     for (const Mesh& m : meshes) simplices += m.num_simplices();
     state.counters["simplices"] = static_cast<double>(simplices);
@@ -253,8 +261,9 @@ void extract_sequence(benchmark::State& state, const std::string& name, double i
 }  // namespace
 
 #ifdef ISOHULL_HAVE_VULKAN
-BENCHMARK_CAPTURE(extract_batch, ct_head_16_cpu, std::string("ct_head"), Backend::cpu)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(extract_batch, ct_head_16_vulkan, std::string("ct_head"), Backend::vulkan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_batch, ct_head_16_cpu, std::string("ct_head"), Backend::cpu, 40.0, 240.0)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_batch, ct_head_16_vulkan, std::string("ct_head"), Backend::vulkan, 40.0, 240.0)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(extract_batch, sphere32_16_vulkan, std::string("sphere32"), Backend::vulkan, 0.05, 0.95)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(extract_sequence, sphere_6, std::string("sphere"), 0.5)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(extract_sequence, ct_head_6, std::string("ct_head"), 226.0)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 // Wall time (UseRealTime): the device works while the host thread waits.

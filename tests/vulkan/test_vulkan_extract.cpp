@@ -265,6 +265,9 @@ TEST(VulkanExtract, BatchesOfIsovaluesEqualSeparateExtractions) {
             ASSERT_EQ(meshes.size(), isovalues.size());
             ASSERT_EQ(stats.size(), isovalues.size());
             EXPECT_EQ(times.uploads, times.slabs) << what;  // not one an isovalue
+            // Each generation shares a submission with the next classification, up to 4D.
+            const int n = static_cast<int>(isovalues.size());
+            EXPECT_EQ(times.submissions, times.slabs * (field.shape.dim <= 4 ? n + 1 : 3 * n)) << what;
             if (x == &slabbed && field.shape.dim > 1) {
                 EXPECT_GE(times.slabs, 3) << what;
             }

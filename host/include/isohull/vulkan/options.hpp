@@ -36,6 +36,9 @@ struct VulkanPassTimes {
     int slabs = 0;
     int uploads = 0;  // of a slab's field to the device: one a slab, which a batch's isovalues share
     int uploads_ahead = 0;  // of those, made ahead of the extraction (VulkanExtractor::prefetch)
+    // Submissions the host waited for: up to 4D, a slab's batch of n isovalues takes n + 1 (5D
+    // and 6D: 3 n, the host looking up each isovalue's cases between two).
+    int submissions = 0;
 };
 
 }  // namespace isohull
