@@ -32,7 +32,7 @@ layout(std430, set = 0, binding = 9) writeonly buffer Active { uint word_active[
 #ifdef BUSY_ROWS
 // Trimming (busy_rows.comp): only the busy rows, listed, and their number, which sized this
 // dispatch on the device (dispatch_args.comp). The others' word counts (and, lazy, cases) are
-// zero-filled; their masks and cases are never read.
+// zero-filled; their masks and cases are left as they were.
 #ifdef LAZY
 layout(std430, set = 0, binding = 7) readonly buffer Rows { uint busy_rows[]; };
 layout(std430, set = 0, binding = 8) readonly buffer RowCount { uint64_t busy_count; };

@@ -375,8 +375,10 @@ SlabTotals Engine::read_totals(const Buffer& totals, const ScalarField& f, const
     SlabTotals s{.dim = f.shape.dim, .type = f.type, .cells = slab.cells(), .words = ClassifyVertices::words_of(slab.shape), .row_length = slab.shape.size[0]};
     // Without cells (an axis of one vertex; then every slab has none) no edge is a mesh vertex.
     const uint64_t top = t[3] & 0xffffffffu;  // a 32-bit value: see scan()
-    const uint64_t owned = f.shape.dim == 1 ? t[0] - static_cast<uint64_t>(std::popcount((top >> (plan.owned_vertices_end(slab) % 4 * 8)) & 0xffu))
-                                            : top + t[4];
+    // 1D: the last vertex's mask, but a row that is not busy (then nothing is counted) has its
+    // masks left from an earlier slab or isovalue (CountEdgesAndSimplices zero-fills counts only).
+    const uint64_t top_marks = t[0] == 0 ? 0 : static_cast<uint64_t>(std::popcount((top >> (plan.owned_vertices_end(slab) % 4 * 8)) & 0xffu));
+    const uint64_t owned = f.shape.dim == 1 ? t[0] - top_marks : top + t[4];
     s.vertices = slab.cells() == 0 ? 0 : shared_top ? owned : t[0];
     s.counted = slab.cells() == 0 ? 0 : t[0];
     s.simplices = t[1];

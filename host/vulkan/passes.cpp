@@ -30,7 +30,8 @@ void BusyRows::record(const PassTarget& t) const {
 
 void CountEdgesAndSimplices::record(const PassTarget& t) const {
     // The rows not listed have no mesh vertex and no active cell: their words count none, and
-    // (lazy) their cells have case 0, which the host reads. Their masks and entries are not read.
+    // (lazy) their cells have case 0, which the host reads. Their masks and entries are left as
+    // they were (see read_totals, 1D).
     if (busy_rows) {
         for (const Buffer* b : {&word_vertices, &word_simplices, &word_active, cell_codes64})
             if (b) t.recorder.fill(*b, 0, VK_WHOLE_SIZE, 0);

@@ -219,6 +219,7 @@ TEST(VulkanExtract, SlabsGiveTheSameOutput) {
         VulkanPassTimes times;
         ASSERT_NO_THROW(slabbed.extract(field, options, gpu, nullptr, &times)) << what;
         EXPECT_GE(times.slabs, min_slabs) << what;
+        EXPECT_EQ(times.submissions, times.slabs * (field.shape.dim <= 4 ? 2 : 3)) << what;  // 5D: the host's lookup between
         ASSERT_TRUE(same_mesh(gpu, cpu)) << what;
         EXPECT_TRUE(valid_mesh(gpu, field.shape, missing_vertices(field))) << what;
     };
@@ -228,6 +229,14 @@ TEST(VulkanExtract, SlabsGiveTheSameOutput) {
         test::punch_nan(v, 5, 41);
         same(ScalarField::dense(s, ScalarType::f32, v.data()), {.isovalue = 0.1}, std::to_string(s.dim) + "D with NaN", 3);
     }
+    // 1D, where a slab's shared top layer is its vertex's mask: a slab without a crossing (its
+    // row not busy, its masks not rewritten) after extractions that marked every vertex.
+    const GridShape line = shape_of({5000});
+    std::vector<float> alternating(5000);
+    for (size_t x = 0; x < alternating.size(); ++x) alternating[x] = x % 2 ? 1.0f : -1.0f;
+    const ScalarField crossed = ScalarField::dense(line, ScalarType::f32, alternating.data());
+    same(crossed, {.isovalue = 0}, "1D, every edge crossed", 3);
+    same(crossed, {.isovalue = 5}, "1D, no edge crossed", 3);
     // A strided view: axis 0 slowest in memory.
     const GridShape s = shape_of({9, 8, 40});
     const auto c = test::random_values<int16_t>(s, 23);
