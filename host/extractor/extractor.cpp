@@ -136,6 +136,12 @@ bool Extractor::prefetch(const ScalarField& next) {
     return false;
 }
 
+void Extractor::drop_prefetches() {
+#ifdef ISOHULL_HAVE_VULKAN
+    if (impl_->gpu) impl_->gpu->drop_prefetches();
+#endif
+}
+
 std::optional<VulkanPassTimes> Extractor::last_pass_times() const {
 #ifdef ISOHULL_HAVE_VULKAN
     if (impl_->gpu) return impl_->times;

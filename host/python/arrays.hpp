@@ -57,6 +57,9 @@ GridShape grid_of(const std::vector<int64_t>& numpy_shape);
 // read_volume mapped shrank meanwhile (its lost pages read as zeros: the result is wrong).
 class MappedInputCheck {
 public:
+    MappedInputCheck() = default;
+    // From an earlier count: a read that began then (a prefetch of the volume).
+    explicit MappedInputCheck(uint64_t faults_before) : faults_before_(faults_before) {}
     void verify() const;
 
 private:

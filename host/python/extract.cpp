@@ -88,6 +88,75 @@ py::list extract(const py::array& volume, const std::vector<double>& levels, con
     return out;
 }
 
+// A list of volumes pipelined (isohull.extract_each): the upload of volume k + 1 overlaps the
+// extraction of volume k (Extractor::prefetch). One extractor, out of the pool, for the whole
+// list; the volumes prefetched are referenced here until their extraction, and close() (or
+// destruction) waits for any prefetch still reading one before letting them go.
+class Pipeline {
+public:
+    Pipeline(const std::string& backend, const std::optional<int>& threads, bool pure_hull, bool return_edges)
+        : extractor_(backend_of(backend), threads_of(threads)), pure_hull_(pure_hull), return_edges_(return_edges) {}
+    ~Pipeline() { close(); }
+    Pipeline(const Pipeline&) = delete;
+    Pipeline& operator=(const Pipeline&) = delete;
+
+    // Starts the upload of `volume`, its extraction coming after those of the volumes before
+    // it; false where nothing was started (the CPU, or a volume of several slabs).
+    bool prefetch(const py::array& volume, const Coordinates& spacing, const Coordinates& origin, const AxisCoordinates& coordinates) {
+        const ScalarField field = field_with(volume, spacing, origin, coordinates);
+        const uint64_t faults = mapped_input_faults();
+        bool started = false;
+        {
+            py::gil_scoped_release unlocked;
+            started = extractor_->prefetch(field);
+        }
+        if (started) pending_.push_back({volume, faults});
+        return started;
+    }
+
+    // The meshes of `levels`, as isohull.extract gives them (one extract_batch).
+    py::list extract(const py::array& volume, const std::vector<double>& levels, const Coordinates& spacing, const Coordinates& origin,
+                     const AxisCoordinates& coordinates) {
+        const ScalarField field = field_with(volume, spacing, origin, coordinates);
+        std::optional<uint64_t> since;  // the fault count when this volume's prefetch began
+        for (auto p = pending_.begin(); p != pending_.end(); ++p)
+            if (p->volume.is(volume)) {
+                since = p->faults;
+                pending_.erase(p);
+                break;
+            }
+        const MappedInputCheck check = since ? MappedInputCheck(*since) : MappedInputCheck();
+        std::vector<Mesh> meshes;
+        {
+            py::gil_scoped_release unlocked;
+            extractor_->extract_batch(field, levels, {.pure_hull = pure_hull_}, meshes);
+        }
+        check.verify();
+        py::list out;
+        for (Mesh& m : meshes) out.append(mesh_arrays(std::move(m), return_edges_));
+        return out;
+    }
+
+    // No prefetch reads a volume after this; the volumes are let go.
+    void close() {
+        if (pending_.empty()) return;
+        {
+            py::gil_scoped_release unlocked;
+            extractor_->drop_prefetches();
+        }
+        pending_.clear();
+    }
+
+private:
+    struct Pending {
+        py::array volume;
+        uint64_t faults;
+    };
+    PooledExtractor extractor_;
+    bool pure_hull_, return_edges_;
+    std::vector<Pending> pending_;
+};
+
 // Throws std::invalid_argument for a time outside grid's time axis (beyond float rounding).
 void check_time(const GridShape& grid, double t) {
     const int a = grid.dim - 1;
@@ -181,6 +250,12 @@ void bind_extract(py::module_& m) {
     m.def("_slice_time", &slice_time, py::arg("volume"), py::arg("level"), py::arg("times"), py::arg("spacing"), py::arg("origin"), py::arg("backend"),
           py::arg("threads"), py::arg("pure_hull"), py::arg("return_edges"), py::arg("coordinates"));
     m.def("_validate", &validate, py::arg("vertices"), py::arg("simplices"), py::arg("edges"), py::arg("shape"), py::arg("missing"));
+    py::class_<Pipeline>(m, "_Pipeline")
+        .def(py::init<const std::string&, const std::optional<int>&, bool, bool>(), py::arg("backend"), py::arg("threads"), py::arg("pure_hull"),
+             py::arg("return_edges"))
+        .def("prefetch", &Pipeline::prefetch, py::arg("volume"), py::arg("spacing"), py::arg("origin"), py::arg("coordinates"))
+        .def("extract", &Pipeline::extract, py::arg("volume"), py::arg("levels"), py::arg("spacing"), py::arg("origin"), py::arg("coordinates"))
+        .def("close", &Pipeline::close);
     m.def("_vulkan_built", &vulkan_backend_built);
     m.def("_clear_pool", [] { pool().clear(); });
     m.def("_backend_in_use", [](const std::string& backend, const std::optional<int>& threads) {

@@ -102,6 +102,10 @@ void Engine::forget(std::unique_ptr<Ahead>& a) {
 
 void Engine::drop_prefetch(uint32_t slot) { forget(ahead_[slot]); }
 
+void Engine::drop_prefetches() {
+    for (uint32_t slot = 0; slot < 2; ++slot) drop_prefetch(slot);
+}
+
 // The prefetch last taken: its copy has run once the submission that waited for it has, or is
 // waited for here, before its buffer is written again (a retry in smaller slabs).
 void Engine::release_taken() {

@@ -94,6 +94,8 @@ public:
     // the time of its host copy is added to `times`. False otherwise; the prefetches of other
     // fields stay pending.
     bool take_prefetch(const ScalarField& field, VulkanPassTimes& times);
+    // Both pending prefetches, their threads joined and their copies run, forgotten.
+    void drop_prefetches();
 
 private:
     // A prefetch: its field, the buffer slot it fills, the thread filling it and the copy to

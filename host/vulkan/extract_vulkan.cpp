@@ -227,6 +227,8 @@ void VulkanExtractor::extract_batch(const ScalarField& field, std::span<const do
 
 bool VulkanExtractor::prefetch(const ScalarField& next) { return impl_->engine.prefetch(next); }
 
+void VulkanExtractor::drop_prefetches() { impl_->engine.drop_prefetches(); }
+
 void VulkanExtractor::extract_slab(const GridShape& whole, const HeldLayers& held, const ExtractOptions& options, int64_t first_cell, int64_t end_cell,
                                    SlabMesh& out, ExtractStats* stats) {
     impl_->extract_slab(whole, held, options, first_cell, end_cell, out, stats);

@@ -194,6 +194,89 @@ def test_a_sequence_of_levels_gives_each_levels_own_mesh():
         isohull.extract(volume, [0.5, "x"])
 
 
+BACKENDS = ["cpu"] + (["vulkan"] if isohull.vulkan_built() else [])
+
+
+def a_list_of_volumes():
+    """Volumes of different shapes, dtypes and layouts, one repeated, as a simulation's steps might come."""
+    steps = [(sphere((18, 19, 20)) + 0.05 * k * grid((18, 19, 20))[0]).astype(np.float32) for k in range(3)]
+    four = sphere((7, 8, 9, 6))
+    ints = np.round(sphere((12, 13, 14)) - 0.5).astype(np.int16)  # -1, 0, 1 and 2: a surface at 0.5
+    return [steps[0], steps[1], steps[1][::-1, :, ::-1], four, ints, steps[2], steps[0]]
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_extract_each_yields_each_volumes_extract(backend):
+    volumes = a_list_of_volumes()
+    got = list(isohull.extract_each(volumes, 0.5, backend=backend, return_edges=True))
+    assert len(got) == len(volumes)
+    for volume, (vertices, simplices, edges) in zip(volumes, got):
+        ref_vertices, ref_simplices, _ = checked_extract(volume, 0.5, backend="cpu")
+        assert len(simplices) > 0
+        np.testing.assert_array_equal(vertices, ref_vertices)
+        np.testing.assert_array_equal(simplices, ref_simplices)
+        np.testing.assert_array_equal(edges, isohull.extract(volume, 0.5, backend="cpu", return_edges=True)[2])
+    # A sequence of levels gives extract's list for each volume.
+    for volume, meshes in zip(volumes, isohull.extract_each(iter(volumes), [0.3, 50.0], backend=backend)):
+        assert isinstance(meshes, list) and len(meshes) == 2
+        for level, (vertices, simplices) in zip([0.3, 50.0], meshes):
+            ref_vertices, ref_simplices = isohull.extract(volume, level, backend="cpu")
+            np.testing.assert_array_equal(vertices, ref_vertices)
+            np.testing.assert_array_equal(simplices, ref_simplices)
+    assert list(isohull.extract_each([], 0.5, backend=backend)) == []
+
+
+@pytest.mark.skipif(not isohull.vulkan_built(), reason="no Vulkan backend in this build")
+def test_extract_each_uploads_ahead_and_lets_the_volumes_go():
+    volume = sphere((20, 21, 22)).astype(np.float32)
+    pipeline = isohull._isohull._Pipeline("vulkan", None, False, False)
+    before = sys.getrefcount(volume)
+    assert pipeline.prefetch(volume, None, None, None)  # one slab: its upload starts now
+    assert sys.getrefcount(volume) == before + 1  # held until its extraction
+    (vertices, simplices), = pipeline.extract(volume, [0.5], None, None, None)
+    assert sys.getrefcount(volume) == before
+    np.testing.assert_array_equal(simplices, isohull.extract(volume, 0.5, backend="cpu")[1])
+    assert pipeline.prefetch(volume, None, None, None)
+    pipeline.close()  # an upload never extracted: waited for, then the volume let go
+    assert sys.getrefcount(volume) == before
+    # A generator left after its first mesh closes its pipeline the same way.
+    following = sphere((20, 21, 22)).astype(np.float32) * 2
+    held = sys.getrefcount(following)
+    meshes = isohull.extract_each([volume, following], 0.5, backend="vulkan")
+    next(meshes)
+    meshes.close()
+    assert sys.getrefcount(following) == held
+
+
+def test_extract_each_raises_in_the_bad_volumes_turn():
+    good = sphere((10, 11, 12))
+
+    def volumes():
+        yield good
+        yield good.astype(np.complex64)
+        yield good
+
+    meshes = isohull.extract_each(volumes(), 0.5)
+    np.testing.assert_array_equal(next(meshes)[1], isohull.extract(good, 0.5)[1])
+    with pytest.raises(ValueError):
+        next(meshes)
+    with pytest.raises(StopIteration):
+        next(meshes)
+
+    def failing():
+        yield good
+        raise OSError("step 2 is missing")
+
+    meshes = isohull.extract_each(failing(), 0.5)
+    assert len(next(meshes)[1]) > 0
+    with pytest.raises(OSError, match="step 2 is missing"):
+        next(meshes)
+    with pytest.raises(ValueError, match="spacing has 2 values"):
+        list(isohull.extract_each([good], 0.5, spacing=(1, 2)))
+    with pytest.raises(ValueError, match="backend must be"):
+        next(isohull.extract_each([good], 0.5, backend="gpu"))
+
+
 def test_nan_cells_produce_nothing():
     volume = sphere((15, 16, 17))
     vertices, simplices, _ = checked_extract(volume, 0.5)

@@ -382,6 +382,21 @@ TEST(VulkanExtract, PrefetchedFieldsEqualTheCpuReference) {
         EXPECT_EQ(times.uploads_ahead, 1);
         for (size_t k = 0; k < isovalues.size(); ++k)
             EXPECT_TRUE(same_mesh(meshes[k], extract_cpu(fields[0], {.isovalue = isovalues[k]}))) << way << ", batch isovalue " << isovalues[k];
+        // Dropped prefetches: the field's data may change after them, and its extraction
+        // uploads it again (a prefetch still taken would give the mesh of the old values).
+        ASSERT_TRUE(x->prefetch(fields[2]));
+        ASSERT_TRUE(x->prefetch(fields[3]));
+        x->drop_prefetches();
+        std::vector<float> before = values[2];
+        for (float& v : values[2]) v = -v;
+        {
+            Mesh gpu;
+            VulkanPassTimes t;
+            ASSERT_NO_THROW(x->extract(fields[2], options, gpu, nullptr, &t)) << way;
+            EXPECT_TRUE(same_mesh(gpu, extract_cpu(fields[2], options))) << way << ", after drop_prefetches";
+            EXPECT_EQ(t.uploads_ahead, 0) << way;
+        }
+        values[2] = before;
         // One left pending: the extractor waits for it as it goes.
         ASSERT_TRUE(x->prefetch(fields[1]));
     }

@@ -69,6 +69,9 @@ public:
     // started: on the CPU (which reads the field where it is) and where VulkanExtractor::prefetch
     // says.
     bool prefetch(const ScalarField& next);
+    // VulkanExtractor::drop_prefetches: after it no prefetch reads a field's data any more
+    // (for a list abandoned before its last extraction). Nothing to do on the CPU.
+    void drop_prefetches();
 
     // Cell layers [first_cell, end_cell) of the grid `whole`, from the held layers, as
     // extract_slab (cpu/slabs.hpp) gives them, on the backend in use: an MPI rank's part of the

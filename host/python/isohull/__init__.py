@@ -20,7 +20,7 @@ import numpy as _np
 
 from . import _isohull
 
-__all__ = ["extract", "slice_time", "marching_cubes", "table", "validate", "read_volume", "backend_in_use", "vulkan_built", "Table"]
+__all__ = ["extract", "extract_each", "slice_time", "marching_cubes", "table", "validate", "read_volume", "backend_in_use", "vulkan_built", "Table"]
 
 Table = _isohull.Table
 
@@ -91,6 +91,56 @@ def extract(volume, level, spacing=None, origin=None, backend="auto", threads=No
     meshes = _isohull._extract(volume, levels, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
                                backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
     return meshes[0] if one else meshes
+
+
+def extract_each(volumes, level, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False, coordinates=None):
+    """The isosurfaces of a sequence of volumes (the steps of a simulation, a list of scans),
+    one after the other, as a generator: for each volume what extract(volume, level, ...) returns
+    for it, the same bytes. On Vulkan the volumes are pipelined: the upload of volume k + 1
+    runs on a thread of its own while volume k is extracted (the volume is read from the
+    iterable one ahead of the mesh it yields). Every argument but volumes is extract's, the same
+    for every volume; the volumes may differ in shape and dtype.
+
+    A volume must not be changed until its mesh is yielded. Closing the generator early (break,
+    or dropping it) waits for an upload still reading the next volume. Errors come as extract's,
+    when the volume's turn comes: the meshes before it have been yielded.
+    """
+    one = _np.ndim(level) == 0
+    levels = [float(level)] if one else [float(x) for x in level]
+    spacing = None if spacing is None else list(spacing)
+    origin = None if origin is None else list(origin)
+
+    def arguments(volume):
+        volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
+        return (volume, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
+                _coordinates_of(coordinates, volume.ndim))
+
+    pipeline = _isohull._Pipeline(backend, _threads(threads), bool(pure_hull), bool(return_edges))
+    items = iter(volumes)
+    end = object()
+
+    def look_ahead():  # the next volume's arguments, its upload started; or what went wrong, raised in its turn
+        try:
+            item = next(items, end)
+            if item is end:
+                return end
+            following = arguments(item)
+            pipeline.prefetch(*following)
+            return following
+        except Exception as error:
+            return error
+
+    try:
+        following = look_ahead()
+        while following is not end:
+            current = following
+            if isinstance(current, Exception):
+                raise current
+            following = look_ahead()
+            meshes = pipeline.extract(current[0], levels, *current[1:])
+            yield meshes[0] if one else meshes
+    finally:
+        pipeline.close()
 
 
 def slice_time(volume, level, t, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False, coordinates=None):

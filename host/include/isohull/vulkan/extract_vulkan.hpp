@@ -55,6 +55,10 @@ public:
     // starting nothing, for a field of several slabs (each slab is uploaded as its extraction
     // reaches it) or a device without timeline semaphores. The output is the same.
     bool prefetch(const ScalarField& next);
+    // Waits for the prefetches still pending (not taken by an extraction) and forgets them:
+    // their fields' data may then be freed or changed. A later extraction of such a field
+    // uploads it again.
+    void drop_prefetches();
     // extract_slab (cpu/slabs.hpp) on this device, the same SlabMesh byte for byte: cell layers
     // [first_cell, end_cell) of the grid `whole` from the held layers (slab_reach's at least),
     // in as many of the engine's slabs as its bindings take, retried smaller when the device
