@@ -20,7 +20,6 @@ enum class BufferName {
     table_cases,    // 5D and 6D: the compact table's sorted cases
     cube_edges,     // write_simplices' CubeEdge per cube edge
     // Read by the host.
-    busy_count,     // the number of busy rows
     totals,         // the scans' totals
     cell_codes64_host,
     positions,
@@ -49,6 +48,7 @@ enum class BufferName {
     busy_local,
     busy_rows,
     busy_scan,      // levels of the busy flags' scan (index: level)
+    busy_count,     // the number of busy rows, which the count pass reads (the host reads its copy in totals)
     dispatch_groups,  // an indirect dispatch's workgroups (shaders/dispatch_args.comp)
     edge_masks,     // each vertex's, a byte
     edge_before,    // each vertex's count of the mesh vertices of its sign word before it, a byte

@@ -258,7 +258,7 @@ SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const
     count_edges_and_simplices(t, slab, trimmed, lazy);
     if (lazy) lookup_cells(rec, grid, slab, o, copying, times);
     rec->timestamp();
-    const Buffer& totals = scan({*rec, kernels_, grid, buffers_}, plan, slab);
+    const Buffer& totals = scan({*rec, kernels_, grid, buffers_}, plan, slab, trimmed);
     rec->timestamp();
     std::vector<double> ms = submit_slab(*rec, copying, times);  // [generation,] ..., the scans
     if (generate_first) {
@@ -269,7 +269,7 @@ SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const
     times.scan += ms.back();
     SlabTotals s = read_totals(totals, f, plan, slab, vertex_base);
     s.uniforms = uniforms_slot_;
-    if (trimmed) s.busy_rows = buffers_.at(BufferName::busy_count).as<uint64_t>()[0];
+    if (trimmed) s.busy_rows = totals.as<uint64_t>()[5];
     return s;
 }
 
@@ -344,16 +344,20 @@ void Engine::lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, cons
 }
 
 // scan_vertices, scan_simplices and the active cells' scan, over the sign words, and the copies
-// of what the host needs into `totals`: the three totals and where the slab's own vertices end
-// (layer owned_end is numbered, for the ids the top cells use, but owned by the next slab).
-const Buffer& Engine::scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab) {
+// of what the host needs into `totals`: the three totals, where the slab's own vertices end
+// (layer owned_end is numbered, for the ids the top cells use, but owned by the next slab) and,
+// trimmed, the number of busy rows.
+const Buffer& Engine::scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab, bool trimmed) {
     const uint64_t words = ClassifyVertices::words_of(slab.shape), owned_end = plan.owned_vertices_end(slab);
     const uint64_t total_at = (words + 1023) / 1024 * 8;
     const Buffer& word_vertices = buffers_.at(BufferName::word_vertices);
     const Buffer& vertex_sums = scan_vertices(word_vertices, words).record(t);
     const Buffer& simplex_sums = scan_simplices(buffers_.at(BufferName::word_simplices), words).record(t);
     const Buffer& active_sums = scan_active(buffers_.at(BufferName::word_active), words).record(t);
-    const Buffer& totals = buffers_.get(BufferName::totals, 40);
+    const Buffer& totals = buffers_.get(BufferName::totals, 48);
+    // The busy rows' number stays in device memory, which every invocation of the count pass
+    // reads; the host reads this copy.
+    if (trimmed) t.recorder.copy(buffers_.at(BufferName::busy_count), 0, totals, 40, 8);
     t.recorder.copy(vertex_sums, total_at, totals, 0, 8);
     t.recorder.copy(simplex_sums, total_at, totals, 8, 8);
     t.recorder.copy(active_sums, total_at, totals, 16, 8);

@@ -126,7 +126,7 @@ private:
     void count_edges_and_simplices(const PassTarget& t, const Slab& slab, bool trimmed, bool lazy);
     void lookup_cells(std::optional<Recorder>& rec, const Buffer& grid, const Slab& slab, const ExtractOptions& options, bool& copying,
                       VulkanPassTimes& times);
-    const Buffer& scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab);
+    const Buffer& scan(const PassTarget& t, const SlabPlan& plan, const Slab& slab, bool trimmed);
     SlabTotals read_totals(const Buffer& totals, const ScalarField& field, const SlabPlan& plan, const Slab& slab, uint64_t vertex_base) const;
 
     Context context_;
