@@ -10,9 +10,9 @@ endif()
 set(ISOHULL_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "where the build tree's isohull package lives")
 set(package_dir ${ISOHULL_PYTHON_DIR}/isohull)
 
-pybind11_add_module(isohull_python MODULE module.cpp arrays.cpp extract.cpp marching_cubes.cpp tables.cpp)
+pybind11_add_module(isohull_python MODULE module.cpp arrays.cpp extract.cpp interval.cpp marching_cubes.cpp tables.cpp)
 set_target_properties(isohull_python PROPERTIES OUTPUT_NAME _isohull LIBRARY_OUTPUT_DIRECTORY ${package_dir})
-target_link_libraries(isohull_python PRIVATE isohull_extractor isohull_cpu isohull_io isohull_validate isohull_tables)
+target_link_libraries(isohull_python PRIVATE isohull_extractor isohull_interval isohull_cpu isohull_io isohull_validate isohull_tables)
 
 # A build step of its own, so that editing __init__.py needs no relink.
 add_custom_command(OUTPUT ${package_dir}/__init__.py

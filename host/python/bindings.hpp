@@ -10,6 +10,7 @@ namespace isohull::python {
 namespace py = pybind11;
 
 void bind_extract(py::module_& m);
+void bind_interval(py::module_& m);
 void bind_marching_cubes(py::module_& m);
 void bind_tables(py::module_& m);
 void bind_io(py::module_& m);

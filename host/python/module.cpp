@@ -75,6 +75,7 @@ PYBIND11_MODULE(_isohull, m) {
     using namespace isohull::python;
     m.doc() = "isohull's compiled extension; use the isohull package";
     bind_extract(m);
+    bind_interval(m);
     bind_marching_cubes(m);
     bind_tables(m);
     bind_io(m);

@@ -20,7 +20,7 @@ import numpy as _np
 
 from . import _isohull
 
-__all__ = ["extract", "extract_each", "slice_time", "marching_cubes", "table", "validate", "read_volume", "backend_in_use", "vulkan_built", "Table"]
+__all__ = ["extract", "extract_each", "interval_volume", "slice_time", "marching_cubes", "table", "validate", "read_volume", "backend_in_use", "vulkan_built", "Table"]
 
 Table = _isohull.Table
 
@@ -141,6 +141,40 @@ def extract_each(volumes, level, spacing=None, origin=None, backend="auto", thre
             yield meshes[0] if one else meshes
     finally:
         pipeline.close()
+
+
+def interval_volume(volume, levels, spacing=None, origin=None, backend="auto", threads=None, *, hull_below=False, validate=False, coordinates=None):
+    """The interval volume {levels[0] <= volume <= levels[-1]} of a 1- to 5-dimensional array,
+    cut into the bands between consecutive levels, as one conforming mesh of full-dimensional
+    simplices (triangles for a 2D array, tetrahedra for 3D, 4-simplices for 4D): the paper's
+    Section 5.2, `isohull interval`. It is the isosurface of a (d+1)-dimensional field that runs
+    from volume - levels[k] at layer k, projected back by dropping the added axis, so the mesh
+    on its first and last levels is exactly extract's surface at those levels (pure_hull).
+
+    volume, spacing, origin, coordinates, backend, threads: as for extract.
+    levels: two or more finite, strictly increasing levels (ValueError otherwise); n levels give
+        n - 1 bands. A level outside the data's range is not an error: the mesh is then the
+        part of the region the data reaches (empty when it reaches none).
+    hull_below: label the other side, as the paper's implementation does (its counts for the
+        Section 5.2 example come from this side); the same vertices, another triangulation.
+    validate: also return the library's checks of the mesh as a dict: ok, problem (the first
+        failure in words), volume (the sum of the simplices' volumes), negative_volume (a
+        failure: a fold of the projection, which rough fields can give), zero_volume (grid
+        values equal to a level), first_level_ridges, last_level_ridges, other_boundary_ridges
+        (boundary on the grid's boundary or the missing data's), simplicial_complex,
+        pseudo_manifold, vertex_links (checked up to 4D arrays), oriented, euler_characteristic.
+
+    Returns (vertices, simplices, band[, report]):
+      vertices: (V, d) float32, columns in ISOHULL AXIS ORDER as extract's.
+      simplices: (S, d + 1) uint64 vertex indices, positively oriented in these coordinates
+        (det[v1 - v0, ..., vd - v0] > 0; zero only where a grid value equals a level).
+      band: (S,) int32, simplex s lies between levels[band[s]] and levels[band[s] + 1].
+    The GIL is released while extracting and validating.
+    """
+    volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
+    levels = [float(x) for x in levels]
+    return _isohull._interval_volume(volume, levels, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
+                                     backend, _threads(threads), bool(hull_below), bool(validate), _coordinates_of(coordinates, volume.ndim))
 
 
 def slice_time(volume, level, t, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False, coordinates=None):
