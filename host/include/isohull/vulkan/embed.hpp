@@ -60,8 +60,9 @@ public:
     // (the mesh of extract_cpu, the same values), then a barrier to vertex input and index
     // reads. Both buffers need VK_BUFFER_USAGE_STORAGE_BUFFER_BIT (and VERTEX_BUFFER / INDEX_BUFFER
     // to draw), room for prepare()'s sizes, and offsets that are multiples of
-    // minStorageBufferOffsetAlignment. This extractor's own buffers are read when `cmd` runs:
-    // call it again only after that command buffer has completed.
+    // minStorageBufferOffsetAlignment. This extractor's own buffers (the classification's
+    // results, the tables, the uniform block) are read when `cmd` runs, and prepare() rewrites
+    // them: call prepare() or record() again only after that command buffer has completed.
     void record(VkCommandBuffer cmd, VkBuffer vertex_buffer, VkDeviceSize vertex_offset, VkBuffer index_buffer, VkDeviceSize index_offset);
 
 private:
