@@ -19,6 +19,7 @@ Buffer& BufferPool::get(BufferName name, uint64_t bytes, uint32_t index) {
                                  " bytes exceeds the binding limit (" + std::to_string(limit) + ") even in slabs");
     auto& slot = buffers_[{name, index}];
     if (!slot || slot->size() < bytes) {
+        if (slot) ++replaced_;
         slot.reset();  // freed before the larger one is made
         slot.emplace(context_, bytes, memory_of(name));
     }

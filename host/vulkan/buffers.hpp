@@ -88,9 +88,13 @@ public:
     Buffer& get(BufferName name, uint64_t bytes, uint32_t index = 0);
     // One made before by get() (std::logic_error if none was).
     Buffer& at(BufferName name, uint32_t index = 0);
+    // How many buffers get() has replaced by larger ones. A replaced buffer is freed at once, so
+    // commands recorded before the replacement and not yet submitted would use freed memory.
+    uint64_t replaced() const { return replaced_; }
 
 private:
     const Context& context_;
+    uint64_t replaced_ = 0;
     std::map<std::pair<BufferName, uint32_t>, std::optional<Buffer>> buffers_;
 };
 

@@ -241,9 +241,11 @@ SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const
     // One submission from the copy to device memory to the scans (5D and 6D: two, around the
     // host's lookup of the cases found); the host reads only the totals, after it.
     std::optional<Recorder> rec(std::in_place, context_, 80, 12);
+    uint64_t replaced = 0;
     if (generate_first) {
         if (!field_resident || lazy) throw std::logic_error("vulkan: a generation recorded before a classification that is not of its slab, or lazy");
         record_generation_for_host(*rec, *generate_first);
+        replaced = buffers_.replaced();
     }
     if (!field_resident) ++times.uploads;
     bool copying = staged_ && !field_resident;
@@ -260,6 +262,10 @@ SlabTotals Engine::classify(const ScalarField& f, const ExtractOptions& o, const
     rec->timestamp();
     const Buffer& totals = scan({*rec, kernels_, grid, buffers_}, plan, slab, trimmed);
     rec->timestamp();
+    // The classification of the same slab asks for the sizes the last one did, so the buffers the
+    // generation recorded above reads are the ones it recorded.
+    if (generate_first && buffers_.replaced() != replaced)
+        throw std::logic_error("vulkan: a buffer that a recorded generation reads was replaced before its submission");
     std::vector<double> ms = submit_slab(*rec, copying, times);  // [generation,] ..., the scans
     if (generate_first) {
         times.compact += ms[0], times.generate += ms[1];  // (its copy to the host, staged, is not timed)
