@@ -1,5 +1,7 @@
 #include "arrays.hpp"
 
+#include <isohull/io/volume.hpp>
+
 #include <stdexcept>
 #include <string>
 
@@ -82,6 +84,13 @@ GridShape grid_of(const std::vector<int64_t>& numpy_shape) {
     for (int a = 0; a < g.dim; ++a) g.size[a] = numpy_shape[g.dim - 1 - a];
     check_grid_shape(g);
     return g;
+}
+
+const VolumeData* read_volume_data(const py::array& array) {
+    py::handle base = array.base();
+    while (base && py::isinstance<py::array>(base)) base = py::reinterpret_borrow<py::array>(base).base();
+    if (!base || !PyCapsule_CheckExact(base.ptr()) || !PyCapsule_IsValid(base.ptr(), kVolumeCapsule)) return nullptr;
+    return &static_cast<const Volume*>(PyCapsule_GetPointer(base.ptr(), kVolumeCapsule))->data;
 }
 
 void MappedInputCheck::verify() const {

@@ -53,6 +53,12 @@ py::tuple mesh_arrays(Mesh&& mesh, bool with_edges);
 // The grid of a numpy shape (reversed into isohull axis order).
 GridShape grid_of(const std::vector<int64_t>& numpy_shape);
 
+// The name of the capsules that own read_volume's Volumes (the base of the arrays it returns).
+inline constexpr const char* kVolumeCapsule = "isohull.volume";
+// The samples of the read_volume array that `array` is, or is a view of (through its chain of
+// bases); nullptr for any other memory.
+const VolumeData* read_volume_data(const py::array& array);
+
 // Made before a call that reads a volume; verify() raises OSError when a file that
 // read_volume mapped shrank meanwhile (its lost pages read as zeros: the result is wrong).
 class MappedInputCheck {

@@ -100,17 +100,21 @@ public:
     Pipeline(const Pipeline&) = delete;
     Pipeline& operator=(const Pipeline&) = delete;
 
+    // Whether prefetch() can start anything: on the CPU, which reads each volume where it is,
+    // reading the list ahead would gain nothing.
+    bool uploads_ahead() { return extractor_->backend() == Backend::vulkan; }
+
     // Starts the upload of `volume`, its extraction coming after those of the volumes before
     // it; false where nothing was started (the CPU, or a volume of several slabs).
     bool prefetch(const py::array& volume, const Coordinates& spacing, const Coordinates& origin, const AxisCoordinates& coordinates) {
         const ScalarField field = field_with(volume, spacing, origin, coordinates);
-        const uint64_t faults = mapped_input_faults();
+        pending_.reserve(pending_.size() + 1);  // no allocation can fail once a copy runs
         bool started = false;
         {
             py::gil_scoped_release unlocked;
             started = extractor_->prefetch(field);
         }
-        if (started) pending_.push_back({volume, faults});
+        if (started) pending_.push_back(volume);
         return started;
     }
 
@@ -118,20 +122,27 @@ public:
     py::list extract(const py::array& volume, const std::vector<double>& levels, const Coordinates& spacing, const Coordinates& origin,
                      const AxisCoordinates& coordinates) {
         const ScalarField field = field_with(volume, spacing, origin, coordinates);
-        std::optional<uint64_t> since;  // the fault count when this volume's prefetch began
-        for (auto p = pending_.begin(); p != pending_.end(); ++p)
-            if (p->volume.is(volume)) {
-                since = p->faults;
-                pending_.erase(p);
-                break;
-            }
-        const MappedInputCheck check = since ? MappedInputCheck(*since) : MappedInputCheck();
+        // A shrunk file is told by its own mapping's damage: the process-wide count of faults
+        // (MappedInputCheck) would also count those of the next volume's upload, running now.
+        const VolumeData* mapped = read_volume_data(volume);
         std::vector<Mesh> meshes;
         {
             py::gil_scoped_release unlocked;
             extractor_->extract_batch(field, levels, {.pure_hull = pure_hull_}, meshes);
         }
-        check.verify();
+        // Its prefetch has been taken: it reads the volume no more. One not taken (the slabs
+        // planned again, smaller, after the device ran out of memory) may still be reading it,
+        // and is dropped with the others.
+        for (auto p = pending_.begin(); p != pending_.end(); ++p)
+            if (p->is(volume)) {
+                pending_.erase(p);
+                if (const auto times = extractor_->last_pass_times(); times && times->uploads_ahead == 0) close();
+                break;
+            }
+        if (mapped && !mapped->intact()) {
+            PyErr_SetString(PyExc_OSError, "a file mapped by isohull.read_volume shrank while it was read; the result is discarded");
+            throw py::error_already_set();
+        }
         py::list out;
         for (Mesh& m : meshes) out.append(mesh_arrays(std::move(m), return_edges_));
         return out;
@@ -139,7 +150,6 @@ public:
 
     // No prefetch reads a volume after this; the volumes are let go.
     void close() {
-        if (pending_.empty()) return;
         {
             py::gil_scoped_release unlocked;
             extractor_->drop_prefetches();
@@ -148,13 +158,9 @@ public:
     }
 
 private:
-    struct Pending {
-        py::array volume;
-        uint64_t faults;
-    };
     PooledExtractor extractor_;
     bool pure_hull_, return_edges_;
-    std::vector<Pending> pending_;
+    std::vector<py::array> pending_;
 };
 
 // Throws std::invalid_argument for a time outside grid's time axis (beyond float rounding).
@@ -255,6 +261,7 @@ void bind_extract(py::module_& m) {
              py::arg("return_edges"))
         .def("prefetch", &Pipeline::prefetch, py::arg("volume"), py::arg("spacing"), py::arg("origin"), py::arg("coordinates"))
         .def("extract", &Pipeline::extract, py::arg("volume"), py::arg("levels"), py::arg("spacing"), py::arg("origin"), py::arg("coordinates"))
+        .def_property_readonly("uploads_ahead", &Pipeline::uploads_ahead)
         .def("close", &Pipeline::close);
     m.def("_vulkan_built", &vulkan_backend_built);
     m.def("_clear_pool", [] { pool().clear(); });

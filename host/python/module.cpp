@@ -56,6 +56,7 @@ py::tuple read_volume(const std::string& path, const std::optional<std::vector<i
     }
     const bool mapped = v.data.mapped();
     py::capsule base = owner(std::move(volume));
+    PyCapsule_SetName(base.ptr(), kVolumeCapsule);  // read_volume_data finds it by this name
     py::array array(dtype_of(v.type), sizes, strides, v.data.data(), base);
     // A mapping is read-only memory: numpy must refuse writes rather than fault on them.
     if (mapped) py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;

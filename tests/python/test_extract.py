@@ -248,7 +248,37 @@ def test_extract_each_uploads_ahead_and_lets_the_volumes_go():
     assert sys.getrefcount(following) == held
 
 
-def test_extract_each_raises_in_the_bad_volumes_turn():
+def test_extract_each_on_the_cpu_reads_no_volume_ahead():
+    shape = (20, 21, 22)
+    buffer = np.empty(shape, np.float32)
+
+    def refilled():  # one buffer, overwritten for each step: a reader's usual loop
+        for k in range(4):
+            buffer[...] = sphere(shape) * (1 + 0.2 * k)
+            yield buffer
+
+    counts = [len(s) for _, s in isohull.extract_each(refilled(), 0.5, backend="cpu")]
+    expected = [len(isohull.extract((sphere(shape) * (1 + 0.2 * k)).astype(np.float32), 0.5)[1]) for k in range(4)]
+    assert counts == expected and len(set(counts)) == 4
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_extract_each_tells_a_shrunk_file_in_its_own_turn(backend, tmp_path):
+    volume = sphere((40, 41, 42)).astype(np.float32)
+    for name in ("a.npy", "b.npy"):
+        np.save(tmp_path / name, volume)
+    a = isohull.read_volume(str(tmp_path / "a.npy"))[0]
+    b = isohull.read_volume(str(tmp_path / "b.npy"))[0]
+    with open(tmp_path / "b.npy", "r+b") as f:
+        f.truncate(4096)  # b's upload, under way while a is extracted, finds its pages gone
+    meshes = isohull.extract_each([a, b], 0.5, backend=backend)
+    np.testing.assert_array_equal(next(meshes)[1], isohull.extract(volume, 0.5)[1])
+    with pytest.raises(OSError, match="shrank while it was read"):
+        next(meshes)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_extract_each_raises_in_the_bad_volumes_turn(backend):
     good = sphere((10, 11, 12))
 
     def volumes():
@@ -256,7 +286,7 @@ def test_extract_each_raises_in_the_bad_volumes_turn():
         yield good.astype(np.complex64)
         yield good
 
-    meshes = isohull.extract_each(volumes(), 0.5)
+    meshes = isohull.extract_each(volumes(), 0.5, backend=backend)
     np.testing.assert_array_equal(next(meshes)[1], isohull.extract(good, 0.5)[1])
     with pytest.raises(ValueError):
         next(meshes)
@@ -267,12 +297,14 @@ def test_extract_each_raises_in_the_bad_volumes_turn():
         yield good
         raise OSError("step 2 is missing")
 
-    meshes = isohull.extract_each(failing(), 0.5)
+    meshes = isohull.extract_each(failing(), 0.5, backend=backend)
     assert len(next(meshes)[1]) > 0
     with pytest.raises(OSError, match="step 2 is missing"):
         next(meshes)
-    with pytest.raises(ValueError, match="spacing has 2 values"):
-        list(isohull.extract_each([good], 0.5, spacing=(1, 2)))
+    meshes = isohull.extract_each([good, good[0]], 0.5, spacing=(1, 2, 3), backend=backend)  # the second has 2 axes
+    assert len(next(meshes)[1]) > 0
+    with pytest.raises(ValueError, match="spacing has 3 values"):
+        next(meshes)
     with pytest.raises(ValueError, match="backend must be"):
         next(isohull.extract_each([good], 0.5, backend="gpu"))
 

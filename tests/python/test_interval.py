@@ -72,10 +72,14 @@ def test_backends_give_the_same_bytes_and_the_volume_converges():
         assert abs(report["volume"] - exact) / exact < (0.02 if n == 32 else 0.006)
 
 
-@pytest.mark.parametrize("shape", [(40,), (17, 19), (10, 10, 10, 10)])
+@pytest.mark.parametrize("shape", [(40,), (17, 19), (10, 10, 10, 10), (6, 7, 6, 5, 6)])
 def test_other_dimensions_give_valid_solids(shape):
     f = sphere(shape)
     vertices, simplices, band, report = isohull.interval_volume(f, [0.3, 0.6, 0.9], validate=True)
+    if len(shape) == 5:  # a 6D extraction with lazy table entries, on every backend
+        for backend in BACKENDS[1:]:
+            for a, b in zip((vertices, simplices, band), isohull.interval_volume(f, [0.3, 0.6, 0.9], backend=backend)):
+                np.testing.assert_array_equal(a, b)
     assert all(report[k] for k in ("simplicial_complex", "pseudo_manifold", "vertex_links", "oriented")), report["problem"]
     assert vertices.shape[1] == len(shape) and simplices.shape[1] == len(shape) + 1
     assert len(simplices) > 0 and set(band.tolist()) == {0, 1}
@@ -85,9 +89,9 @@ def test_other_dimensions_give_valid_solids(shape):
         assert report["ok"], report["problem"]
         assert (volumes > 0).all()
     else:
-        # In 4D the interpolated vertices fold a few slivers over even on this smooth field
+        # In 4D and 5D the interpolated vertices fold a few slivers over even on this smooth field
         # (interval_volume.hpp, "Folds"): reported as a failure, and rare.
-        assert report["negative_volume"] < 1e-3 * len(simplices)
+        assert report["negative_volume"] < 5e-3 * len(simplices)
         assert report["problem"] == (f"{report['negative_volume']} simplices of negative volume" if report["negative_volume"] else "")
 
 

@@ -96,14 +96,17 @@ def extract(volume, level, spacing=None, origin=None, backend="auto", threads=No
 def extract_each(volumes, level, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False, coordinates=None):
     """The isosurfaces of a sequence of volumes (the steps of a simulation, a list of scans),
     one after the other, as a generator: for each volume what extract(volume, level, ...) returns
-    for it, the same bytes. On Vulkan the volumes are pipelined: the upload of volume k + 1
-    runs on a thread of its own while volume k is extracted (the volume is read from the
-    iterable one ahead of the mesh it yields). Every argument but volumes is extract's, the same
-    for every volume; the volumes may differ in shape and dtype.
+    for it, the same bytes. Every argument but volumes is extract's, the same for every volume;
+    the volumes may differ in shape and dtype.
 
-    A volume must not be changed until its mesh is yielded. Closing the generator early (break,
-    or dropping it) waits for an upload still reading the next volume. Errors come as extract's,
-    when the volume's turn comes: the meshes before it have been yielded.
+    On Vulkan the volumes are pipelined: the upload of volume k + 1 runs on a thread of its own
+    while volume k is extracted, so the iterable is read one volume ahead of the mesh yielded.
+    Each volume must then be an array of its own that stays unchanged until its mesh is
+    yielded (an iterable that refills one buffer would overwrite volume k with volume k + 1
+    before volume k is extracted: give it a copy, or use the CPU backend, which reads no volume
+    ahead). Closing the generator early (break, or dropping it) waits for an upload still
+    reading the next volume. Errors come as extract's, in the volume's turn: the meshes before
+    it have been yielded.
     """
     one = _np.ndim(level) == 0
     levels = [float(level)] if one else [float(x) for x in level]
@@ -116,6 +119,7 @@ def extract_each(volumes, level, spacing=None, origin=None, backend="auto", thre
                 _coordinates_of(coordinates, volume.ndim))
 
     pipeline = _isohull._Pipeline(backend, _threads(threads), bool(pure_hull), bool(return_edges))
+    ahead = pipeline.uploads_ahead
     items = iter(volumes)
     end = object()
 
@@ -125,7 +129,8 @@ def extract_each(volumes, level, spacing=None, origin=None, backend="auto", thre
             if item is end:
                 return end
             following = arguments(item)
-            pipeline.prefetch(*following)
+            if ahead:
+                pipeline.prefetch(*following)
             return following
         except Exception as error:
             return error
@@ -136,9 +141,11 @@ def extract_each(volumes, level, spacing=None, origin=None, backend="auto", thre
             current = following
             if isinstance(current, Exception):
                 raise current
-            following = look_ahead()
+            following = look_ahead() if ahead else None
             meshes = pipeline.extract(current[0], levels, *current[1:])
             yield meshes[0] if one else meshes
+            if not ahead:
+                following = look_ahead()
     finally:
         pipeline.close()
 
