@@ -1,6 +1,7 @@
 #include "arrays.hpp"
 
 #include <isohull/io/volume.hpp>
+#include <isohull/validate/mesh_checks.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -91,6 +92,21 @@ const VolumeData* read_volume_data(const py::array& array) {
     while (base && py::isinstance<py::array>(base)) base = py::reinterpret_borrow<py::array>(base).base();
     if (!base || !PyCapsule_CheckExact(base.ptr()) || !PyCapsule_IsValid(base.ptr(), kVolumeCapsule)) return nullptr;
     return &static_cast<const Volume*>(PyCapsule_GetPointer(base.ptr(), kVolumeCapsule))->data;
+}
+
+py::dict report_dict(const MeshReport& r) {
+    py::dict out;
+    out["ok"] = r.ok();
+    out["simplicial_complex"] = r.simplicial_complex;
+    out["pseudo_manifold"] = r.pseudo_manifold;
+    out["vertex_links"] = r.vertex_links;
+    out["boundary_on_grid_boundary"] = r.boundary_on_grid_boundary;
+    out["oriented"] = r.oriented;
+    out["in_complete_cells"] = r.in_complete_cells;
+    out["boundary_ridges"] = r.boundary_ridges;
+    out["euler_characteristic"] = r.euler_characteristic;
+    out["problem"] = r.problem;
+    return out;
 }
 
 void MappedInputCheck::verify() const {

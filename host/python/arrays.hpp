@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <isohull/core/grid.hpp>
+#include <isohull/validate/mesh_checks.hpp>
 #include <isohull/io/volume_data.hpp>
 
 namespace isohull::python {
@@ -58,6 +59,9 @@ inline constexpr const char* kVolumeCapsule = "isohull.volume";
 // The samples of the read_volume array that `array` is, or is a view of (through its chain of
 // bases); nullptr for any other memory.
 const VolumeData* read_volume_data(const py::array& array);
+
+// validate_mesh's report as the dict isohull.validate returns.
+py::dict report_dict(const MeshReport& report);
 
 // Made before a call that reads a volume; verify() raises OSError when a file that
 // read_volume mapped shrank meanwhile (its lost pages read as zeros: the result is wrong).

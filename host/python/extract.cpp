@@ -234,18 +234,7 @@ py::dict validate(const py::array_t<float, py::array::c_style | py::array::force
         py::gil_scoped_release unlocked;
         r = validate_mesh(mesh, grid, flags);
     }
-    py::dict out;
-    out["ok"] = r.ok();
-    out["simplicial_complex"] = r.simplicial_complex;
-    out["pseudo_manifold"] = r.pseudo_manifold;
-    out["vertex_links"] = r.vertex_links;
-    out["boundary_on_grid_boundary"] = r.boundary_on_grid_boundary;
-    out["oriented"] = r.oriented;
-    out["in_complete_cells"] = r.in_complete_cells;
-    out["boundary_ridges"] = r.boundary_ridges;
-    out["euler_characteristic"] = r.euler_characteristic;
-    out["problem"] = r.problem;
-    return out;
+    return report_dict(r);
 }
 
 }  // namespace

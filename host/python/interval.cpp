@@ -17,8 +17,10 @@ namespace isohull::python {
 
 namespace {
 
+// The lifted surface's report (isohull.validate's keys) with the solid's own checks, whose
+// verdict (ok, problem) it takes.
 py::dict report_of(const SolidMeshReport& r) {
-    py::dict out;
+    py::dict out = report_dict(r.lifted);
     out["ok"] = r.ok();
     out["problem"] = r.problem;
     out["volume"] = r.volume;
@@ -27,11 +29,6 @@ py::dict report_of(const SolidMeshReport& r) {
     out["first_level_ridges"] = r.first_layer_ridges;
     out["last_level_ridges"] = r.last_layer_ridges;
     out["other_boundary_ridges"] = r.other_boundary_ridges;
-    out["simplicial_complex"] = r.lifted.simplicial_complex;
-    out["pseudo_manifold"] = r.lifted.pseudo_manifold;
-    out["vertex_links"] = r.lifted.vertex_links;
-    out["oriented"] = r.lifted.oriented;
-    out["euler_characteristic"] = r.lifted.euler_characteristic;
     return out;
 }
 

@@ -164,12 +164,13 @@ def interval_volume(volume, levels, spacing=None, origin=None, backend="auto", t
         part of the region the data reaches (empty when it reaches none).
     hull_below: label the other side, as the paper's implementation does (its counts for the
         Section 5.2 example come from this side); the same vertices, another triangulation.
-    validate: also return the library's checks of the mesh as a dict: ok, problem (the first
-        failure in words), volume (the sum of the simplices' volumes), negative_volume (a
+    validate: also return the library's checks of the mesh as a dict: validate's keys for the
+        lifted surface (simplicial_complex, pseudo_manifold, vertex_links, checked up to 4D
+        arrays, oriented, euler_characteristic, ...), with ok and problem (the first failure in
+        words) the solid's, and volume (the sum of the simplices' volumes), negative_volume (a
         failure: a fold of the projection, which rough fields can give), zero_volume (grid
         values equal to a level), first_level_ridges, last_level_ridges, other_boundary_ridges
-        (boundary on the grid's boundary or the missing data's), simplicial_complex,
-        pseudo_manifold, vertex_links (checked up to 4D arrays), oriented, euler_characteristic.
+        (boundary on the grid's boundary or the missing data's).
 
     Returns (vertices, simplices, band[, report]):
       vertices: (V, d) float32, columns in ISOHULL AXIS ORDER as extract's.
