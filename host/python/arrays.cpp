@@ -78,6 +78,17 @@ py::tuple mesh_arrays(Mesh&& mesh, bool with_edges) {
     return py::make_tuple(vertices, simplices, edges);
 }
 
+ScalarField field_with(const py::array& volume, const Coordinates& spacing, const Coordinates& origin, const AxisCoordinates& coordinates) {
+    ScalarField field = field_of(volume, spacing, origin);
+    if (coordinates) {
+        const int d = field.shape.dim;
+        for (int k = 0; k < d; ++k)
+            if ((*coordinates)[k]) field.shape.coordinates[d - 1 - k] = *(*coordinates)[k];
+        check_grid_shape(field.shape);
+    }
+    return field;
+}
+
 GridShape grid_of(const std::vector<int64_t>& numpy_shape) {
     GridShape g;
     g.dim = static_cast<int>(numpy_shape.size());
@@ -109,10 +120,13 @@ py::dict report_dict(const MeshReport& r) {
     return out;
 }
 
-void MappedInputCheck::verify() const {
-    if (mapped_input_faults() == faults_before_) return;
+void raise_shrunk_input() {
     PyErr_SetString(PyExc_OSError, "a file mapped by isohull.read_volume shrank while it was read; the result is discarded");
     throw py::error_already_set();
+}
+
+void MappedInputCheck::verify() const {
+    if (mapped_input_faults() != faults_before_) raise_shrunk_input();
 }
 
 }  // namespace isohull::python

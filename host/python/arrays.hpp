@@ -29,6 +29,9 @@ using AxisCoordinates = std::optional<std::vector<std::optional<std::vector<doub
 // order, alignment, dimension or a stride that is not a multiple of the item size.
 ScalarField field_of(const py::array& volume, const Coordinates& spacing = {}, const Coordinates& origin = {}, const char* what = "volume");
 
+// field_of with a rectilinear grid's axes (numpy order, None for uniform ones) applied.
+ScalarField field_with(const py::array& volume, const Coordinates& spacing, const Coordinates& origin, const AxisCoordinates& coordinates);
+
 ScalarType scalar_type_of(const py::dtype& dtype, const char* what);
 py::dtype dtype_of(ScalarType type);
 
@@ -63,13 +66,13 @@ const VolumeData* read_volume_data(const py::array& array);
 // validate_mesh's report as the dict isohull.validate returns.
 py::dict report_dict(const MeshReport& report);
 
+// Raises OSError: a file that read_volume mapped shrank while it was read.
+[[noreturn]] void raise_shrunk_input();
+
 // Made before a call that reads a volume; verify() raises OSError when a file that
 // read_volume mapped shrank meanwhile (its lost pages read as zeros: the result is wrong).
 class MappedInputCheck {
 public:
-    MappedInputCheck() = default;
-    // From an earlier count: a read that began then (a prefetch of the volume).
-    explicit MappedInputCheck(uint64_t faults_before) : faults_before_(faults_before) {}
     void verify() const;
 
 private:

@@ -59,18 +59,6 @@ PooledExtractor::~PooledExtractor() {
 
 namespace {
 
-// The volume as a field, its rectilinear axes (numpy order, None for uniform ones) applied.
-ScalarField field_with(const py::array& volume, const Coordinates& spacing, const Coordinates& origin, const AxisCoordinates& coordinates) {
-    ScalarField field = field_of(volume, spacing, origin);
-    if (coordinates) {
-        const int d = field.shape.dim;
-        for (int k = 0; k < d; ++k)
-            if ((*coordinates)[k]) field.shape.coordinates[d - 1 - k] = *(*coordinates)[k];
-        check_grid_shape(field.shape);
-    }
-    return field;
-}
-
 // A mesh a level, one batch (Extractor::extract_batch: on Vulkan one upload of the volume).
 py::list extract(const py::array& volume, const std::vector<double>& levels, const Coordinates& spacing, const Coordinates& origin,
                  const std::string& backend, const std::optional<int>& threads, bool pure_hull, bool return_edges, const AxisCoordinates& coordinates) {
@@ -139,10 +127,7 @@ public:
                 if (const auto times = extractor_->last_pass_times(); times && times->uploads_ahead == 0) close();
                 break;
             }
-        if (mapped && !mapped->intact()) {
-            PyErr_SetString(PyExc_OSError, "a file mapped by isohull.read_volume shrank while it was read; the result is discarded");
-            throw py::error_already_set();
-        }
+        if (mapped && !mapped->intact()) raise_shrunk_input();
         py::list out;
         for (Mesh& m : meshes) out.append(mesh_arrays(std::move(m), return_edges_));
         return out;

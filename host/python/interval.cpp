@@ -37,16 +37,11 @@ py::dict report_of(const SolidMeshReport& r) {
 py::tuple interval_volume(const py::array& volume, const std::vector<double>& levels, const Coordinates& spacing, const Coordinates& origin,
                           const std::string& backend, const std::optional<int>& threads, bool hull_below, bool validate,
                           const AxisCoordinates& coordinates) {
-    ScalarField field = field_of(volume, spacing, origin);
+    const ScalarField field = field_with(volume, spacing, origin, coordinates);
     const int d = field.shape.dim;
-    if (coordinates) {
-        for (int k = 0; k < d; ++k)
-            if ((*coordinates)[k]) field.shape.coordinates[d - 1 - k] = *(*coordinates)[k];
-        check_grid_shape(field.shape);
-    }
     check_levels(levels);
-    PooledExtractor extractor(backend_of(backend), threads_of(threads));
     const int workers = threads_of(threads);
+    PooledExtractor extractor(backend_of(backend), workers);
     auto mesh = std::make_unique<SolidMesh>();
     std::optional<SolidMeshReport> report;
     const MappedInputCheck check;

@@ -45,6 +45,14 @@ def _coordinates_of(coordinates, ndim):
     return [None if c is None else [float(x) for x in _np.asarray(c, dtype=_np.float64).ravel()] for c in coordinates]
 
 
+def _volume_arguments(volume, spacing, origin, coordinates):
+    """The volume as an array and its axes' arguments checked against its dimensions, as the
+    compiled functions take them: (volume, spacing, origin, coordinates)."""
+    volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
+    return (volume, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
+            _coordinates_of(coordinates, volume.ndim))
+
+
 def _threads(threads):
     return None if threads is None else _operator.index(threads)
 
@@ -84,12 +92,10 @@ def extract(volume, level, spacing=None, origin=None, backend="auto", threads=No
     The arrays own the library's output buffers (no copy): their .base is one capsule. The
     GIL is released while extracting.
     """
-    volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
-    coordinates = _coordinates_of(coordinates, volume.ndim)
+    volume, spacing, origin, coordinates = _volume_arguments(volume, spacing, origin, coordinates)
     one = _np.ndim(level) == 0
     levels = [float(level)] if one else [float(x) for x in level]
-    meshes = _isohull._extract(volume, levels, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
-                               backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
+    meshes = _isohull._extract(volume, levels, spacing, origin, backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
     return meshes[0] if one else meshes
 
 
@@ -113,11 +119,6 @@ def extract_each(volumes, level, spacing=None, origin=None, backend="auto", thre
     spacing = None if spacing is None else list(spacing)
     origin = None if origin is None else list(origin)
 
-    def arguments(volume):
-        volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
-        return (volume, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
-                _coordinates_of(coordinates, volume.ndim))
-
     pipeline = _isohull._Pipeline(backend, _threads(threads), bool(pure_hull), bool(return_edges))
     ahead = pipeline.uploads_ahead
     items = iter(volumes)
@@ -128,7 +129,7 @@ def extract_each(volumes, level, spacing=None, origin=None, backend="auto", thre
             item = next(items, end)
             if item is end:
                 return end
-            following = arguments(item)
+            following = _volume_arguments(item, spacing, origin, coordinates)
             if ahead:
                 pipeline.prefetch(*following)
             return following
@@ -179,10 +180,9 @@ def interval_volume(volume, levels, spacing=None, origin=None, backend="auto", t
       band: (S,) int32, simplex s lies between levels[band[s]] and levels[band[s] + 1].
     The GIL is released while extracting and validating.
     """
-    volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
+    volume, spacing, origin, coordinates = _volume_arguments(volume, spacing, origin, coordinates)
     levels = [float(x) for x in levels]
-    return _isohull._interval_volume(volume, levels, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
-                                     backend, _threads(threads), bool(hull_below), bool(validate), _coordinates_of(coordinates, volume.ndim))
+    return _isohull._interval_volume(volume, levels, spacing, origin, backend, _threads(threads), bool(hull_below), bool(validate), coordinates)
 
 
 def slice_time(volume, level, t, spacing=None, origin=None, backend="auto", threads=None, *, pure_hull=False, return_edges=False, coordinates=None):
@@ -200,11 +200,10 @@ def slice_time(volume, level, t, spacing=None, origin=None, backend="auto", thre
     shape volume.shape[1:]). For a sequence of times, a list of those. ValueError for a time
     outside the volume's or fewer than 2 axes. The GIL is released while extracting and slicing.
     """
-    volume = volume if isinstance(volume, _np.ndarray) else _np.asarray(volume)
-    coordinates = _coordinates_of(coordinates, volume.ndim)
+    volume, spacing, origin, coordinates = _volume_arguments(volume, spacing, origin, coordinates)
     one = _np.ndim(t) == 0
     times = [float(t)] if one else [float(x) for x in t]
-    slices = _isohull._slice_time(volume, float(level), times, _axis_values(spacing, volume.ndim, "spacing"), _axis_values(origin, volume.ndim, "origin"),
+    slices = _isohull._slice_time(volume, float(level), times, spacing, origin,
                                   backend, _threads(threads), bool(pure_hull), bool(return_edges), coordinates)
     return slices[0] if one else slices
 
