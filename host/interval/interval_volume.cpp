@@ -19,7 +19,7 @@ constexpr uint64_t kMaxLiftedBytes = uint64_t(64) << 30;
 // Band k is lifted layer k, and the simplices come in lifted cell order, so the bands are
 // runs: each boundary found by bisection on a simplex's layer (the lowest layer of its
 // vertices' edges), not by a pass over the mesh.
-std::vector<int32_t> bands(const Mesh& lifted, const GridShape& grid, size_t layers) {
+OutputVector<int32_t> bands(const Mesh& lifted, const GridShape& grid, size_t layers) {
     const int c = lifted.dim;
     const size_t ns = lifted.num_simplices();
     const auto frame = static_cast<uint64_t>(grid.num_vertices());
@@ -28,7 +28,7 @@ std::vector<int32_t> bands(const Mesh& lifted, const GridShape& grid, size_t lay
         for (int j = 0; j < c; ++j) k = std::min(k, lifted.edge_of_vertex[lifted.simplices[s * c + j]] / static_cast<uint64_t>(c) / frame);
         return k;
     };
-    std::vector<int32_t> band(ns, 0);
+    OutputVector<int32_t> band(ns, 0);
     size_t begin = 0;
     for (size_t k = 1; k + 1 < layers && begin < ns; ++k) {
         size_t lo = begin, hi = ns;  // the first simplex of layer k or above

@@ -102,7 +102,7 @@ struct SolidMesh {
     OutputVector<float> positions;
     OutputVector<uint64_t> simplices;
     OutputVector<uint64_t> edge_of_vertex;
-    std::vector<int32_t> band;
+    OutputVector<int32_t> band;
 
     size_t num_vertices() const { return dim ? positions.size() / dim : 0; }
     size_t num_simplices() const { return dim ? simplices.size() / (dim + 1) : 0; }

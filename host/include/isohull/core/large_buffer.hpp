@@ -1,7 +1,9 @@
 // Uninitialized scratch arrays for the extraction passes. On this kind of machine a first
-// touch of fresh memory costs a page fault per 4 KiB, which dominates one-shot runs: large
-// buffers are 2 MiB aligned and advised for transparent huge pages (THP "madvise" mode), and
-// they are not zero-filled, since every pass writes each element before reading it.
+// touch of fresh memory costs a page fault per 4 KiB (4 to 10 us), which dominates one-shot
+// runs: large buffers are 2 MiB aligned and advised for transparent huge pages (THP "madvise"
+// mode), and they are not zero-filled, since every pass writes each element before reading it.
+// One huge-page fault (the kernel clearing 2 MiB) costs about what 40 small ones do, so blocks
+// from 512 KiB up are rounded up to whole huge pages: at most 1.5 MiB unused for 128 faults.
 #pragma once
 
 #include <sys/mman.h>
@@ -16,12 +18,12 @@
 
 namespace isohull {
 
-// Uninitialized memory for `bytes` bytes, released with std::free: blocks of 2 MiB and more
-// are 2 MiB aligned and advised for huge pages.
+// Uninitialized memory for `bytes` bytes, released with std::free: blocks of 512 KiB and more
+// are whole 2 MiB pages, aligned and advised for huge pages.
 inline void* allocate_large(size_t bytes) {
-    constexpr size_t kHuge = size_t(2) << 20;
+    constexpr size_t kHuge = size_t(2) << 20, kHugeFrom = size_t(512) << 10;
     void* p = nullptr;
-    if (bytes >= kHuge) {
+    if (bytes >= kHugeFrom) {
         const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
         p = std::aligned_alloc(kHuge, rounded);
         if (p) ::madvise(p, rounded, MADV_HUGEPAGE);
