@@ -110,13 +110,7 @@ void place_on_layers(const ScalarField& f, const AxisFloats& axes, std::span<con
         const int64_t at = row_data + index[0] * f.stride[0];
         const auto a_val = static_cast<float>(data[at]);
         const auto b_val = static_cast<float>(data[at + f.stride[axis]]);
-        float t;
-        if (axis < last) {
-            t = (iso - a_val) / (b_val - a_val);
-        } else {  // where F = value - level, linear along the edge, is 0
-            const float A = a_val - iso, B = b_val - next_iso;
-            t = A != B ? A / (A - B) : 0.0f;
-        }
+        const float t = layered_edge_t(a_val, b_val, axis == last, iso, next_iso);
         float* pos = mesh.positions.data() + v * d;
         for (int a = 0; a < d; ++a) {
             const float on = a == axis ? t : 0.0f;

@@ -278,11 +278,12 @@ std::pair<uint64_t, uint64_t> scan_vertices(const RowGrid& g, const Planes& p) {
     return {sum, slots};
 }
 
-// Where a mesh vertex goes: t = (iso - a) / (b - a) in float, position = origin + spacing *
-// (index + t) on the edge's axis.
-// With layer levels, positions are finish_in_world's (core/axis_coordinates.hpp): only the edges.
+// Where a mesh vertex goes: t = (iso - a) / (b - a) in float (with layer levels,
+// layered_edge_t at its layer's levels), position = origin + spacing * (index + t) on the edge's
+// axis. Layered vertices on rectilinear axes get only their edges: finish_in_world places them.
 struct VertexPlacement {
     float iso;
+    std::vector<float> levels;  // the layer levels as floats; empty for one isovalue
     std::array<float, kMaxGridDim> origin{}, spacing{};
     bool positions = true;
     int64_t first_layer = 0, first_vertex = 0;  // CpuOptions::first_layer, and its linear index in the larger grid
@@ -323,6 +324,12 @@ void place_vertices(const RowGrid& g, const Planes& p, const T* data, const Vert
         if (id == p.row_first[r + 1]) continue;
         const int64_t lin = row.linear, off = row.data;
         Index coord = row.coord;
+        float level = at.iso, next_level = at.iso;
+        if (!at.levels.empty()) {
+            const auto k = static_cast<size_t>(coord[d - 1]);
+            level = at.levels[k];
+            next_level = at.levels[std::min(k + 1, at.levels.size() - 1)];
+        }
         for (int64_t w = 0; w < W; ++w) {
             uint64_t* word = p.vertex_words + (p.row_slot[r] * W + w) * S;
             word[0] = id;
@@ -342,7 +349,7 @@ void place_vertices(const RowGrid& g, const Planes& p, const T* data, const Vert
                         continue;
                     }
                     const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
-                    const float tt = (at.iso - a_val) / (b_val - a_val);
+                    const float tt = at.levels.empty() ? (at.iso - a_val) / (b_val - a_val) : layered_edge_t(a_val, b_val, a == d - 1, level, next_level);
                     float* pos = mesh.positions.data() + id * d;
                     for (int k = 0; k < d; ++k) {
                         const float index = static_cast<float>(coord[k] + (k == d - 1 ? at.first_layer : 0)) + (k == a ? tt : 0.0f);
@@ -543,7 +550,8 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
                  "the isosurface's " + std::to_string(total_vertices) + " vertices");
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
-    VertexPlacement at{.iso = static_cast<float>(options.isovalue), .positions = !labels.layered, .first_layer = cpu.first_layer};
+    VertexPlacement at{.iso = static_cast<float>(options.isovalue), .positions = !(labels.layered && field.shape.rectilinear()), .first_layer = cpu.first_layer};
+    for (double level : options.layer_levels) at.levels.push_back(static_cast<float>(level));
     at.first_vertex = cpu.first_layer;
     for (int a = 0; a + 1 < d; ++a) at.first_vertex *= field.shape.size[a];
     for (int a = 0; a < d; ++a) {
@@ -593,7 +601,10 @@ void extract_cpu(const ScalarField& field, const ExtractOptions& options, const 
     }
     visit_scalar_type(field.type, [&]<class T>() { extract_typed<T>(field, options, cpu, out, ws, stats); });
     if (cpu.direct) apply_direct_patches(field, options, cpu, out, cpu.direct_stats);
-    finish_in_world(field, options, out, cpu.threads);
+    // Layered vertices on uniform axes are placed (VertexPlacement): what is left is orientation.
+    ExtractOptions rest = options;
+    if (!field.shape.rectilinear()) rest.layer_levels = {};
+    finish_in_world(field, rest, out, cpu.threads);
 }
 
 Mesh extract_cpu(const ScalarField& field, const ExtractOptions& options, const CpuOptions& cpu, ExtractStats* stats) {

@@ -12,9 +12,11 @@
 // the grid; an odd number of them would turn every normal around, so then the first two
 // vertices of each simplex are swapped.
 //
-// Layers (ExtractOptions::layer_levels). Every vertex is placed here, on every backend, from
-// its edge alone: each layer's crossings at that layer's level, the last axis's at
-// ExtractOptions' t, as above on rectilinear axes; the CPU extractor leaves them to this pass.
+// Layers (ExtractOptions::layer_levels). Each layer's crossings are at that layer's level, the
+// last axis's where value - level is 0 (layered_edge_t), as above on rectilinear axes. A GPU
+// backend's vertices are placed here from their edges alone; the CPU extractor places them
+// where it reads the edge's values, with the same float arithmetic, on uniform axes, and leaves
+// rectilinear ones to this pass.
 #pragma once
 
 #include <array>
@@ -23,6 +25,15 @@
 #include <isohull/core/grid.hpp>
 
 namespace isohull {
+
+// A layered vertex's parameter along its edge: a and b are the edge's end values, `level` the
+// lower end's layer's level and `next_level` the next layer's (used on the last axis only,
+// where F = value - level runs from a - level to b - next_level).
+inline float layered_edge_t(float a, float b, bool on_last_axis, float level, float next_level) {
+    if (!on_last_axis) return (level - a) / (b - a);
+    const float A = a - level, B = b - next_level;
+    return A != B ? A / (A - B) : 0.0f;
+}
 
 // Whether the grid's index-to-world map reverses orientation (an odd number of decreasing axes).
 bool mirrors_orientation(const GridShape& shape);
