@@ -118,7 +118,7 @@ void place_on_layers(const ScalarField& f, const AxisFloats& axes, std::span<con
                 const float lo = (*c)[static_cast<size_t>(index[a])];
                 pos[a] = a == axis ? lo + ((*c)[static_cast<size_t>(index[a] + 1)] - lo) * t : lo;
             } else {
-                pos[a] = origin[a] + spacing[a] * (static_cast<float>(index[a] + offset[a]) + on);
+                pos[a] = uniform_coordinate(origin[a], spacing[a], index[a] + offset[a], on);
             }
         }
     }

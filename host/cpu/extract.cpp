@@ -351,10 +351,8 @@ void place_vertices(const RowGrid& g, const Planes& p, const T* data, const Vert
                     const float b_val = static_cast<float>(data[dv + g.dstride[a]]);
                     const float tt = at.levels.empty() ? (at.iso - a_val) / (b_val - a_val) : layered_edge_t(a_val, b_val, a == d - 1, level, next_level);
                     float* pos = mesh.positions.data() + id * d;
-                    for (int k = 0; k < d; ++k) {
-                        const float index = static_cast<float>(coord[k] + (k == d - 1 ? at.first_layer : 0)) + (k == a ? tt : 0.0f);
-                        pos[k] = at.origin[k] + at.spacing[k] * index;
-                    }
+                    for (int k = 0; k < d; ++k)
+                        pos[k] = uniform_coordinate(at.origin[k], at.spacing[k], coord[k] + (k == d - 1 ? at.first_layer : 0), k == a ? tt : 0.0f);
                     mesh.edge_of_vertex[id] = static_cast<uint64_t>(lin + x + at.first_vertex) * d + a;
                     ++id;
                 }

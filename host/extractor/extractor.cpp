@@ -87,7 +87,7 @@ void Extractor::extract(const ScalarField& field, const ExtractOptions& options,
     if (impl_->gpu && options.layer_levels.empty()) return impl_->gpu->extract(field, options, out, stats, &impl_->times);
     if (impl_->gpu) {
         // The shaders label against one isovalue: they get the layered signs, at 0, and the
-        // host places the vertices as the CPU extractor's last pass does.
+        // host places the vertices from their edges, with the CPU extractor's formula.
         check_grid_shape(field.shape);
         check_layer_levels(field.shape, options);
         const int threads = std::max(1, impl_->cpu.threads);

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include <isohull/core/extract_options.hpp>
 #include <isohull/core/grid.hpp>
@@ -33,6 +34,13 @@ inline float layered_edge_t(float a, float b, bool on_last_axis, float level, fl
     if (!on_last_axis) return (level - a) / (b - a);
     const float A = a - level, B = b - next_level;
     return A != B ? A / (A - B) : 0.0f;
+}
+
+// A vertex's coordinate on a uniform axis: origin + spacing * (index + t), t being its edge
+// parameter on its edge's axis and 0 elsewhere. One expression for every pass that places
+// vertices, so that a compiler contracting a * b + c into one rounding does so alike in each.
+inline float uniform_coordinate(float origin, float spacing, int64_t index, float t) {
+    return origin + spacing * (static_cast<float>(index) + t);
 }
 
 // Whether the grid's index-to-world map reverses orientation (an odd number of decreasing axes).

@@ -1,9 +1,10 @@
 // Uninitialized scratch arrays for the extraction passes. On this kind of machine a first
-// touch of fresh memory costs a page fault per 4 KiB (4 to 10 us), which dominates one-shot
-// runs: large buffers are 2 MiB aligned and advised for transparent huge pages (THP "madvise"
-// mode), and they are not zero-filled, since every pass writes each element before reading it.
-// One huge-page fault (the kernel clearing 2 MiB) costs about what 40 small ones do, so blocks
+// touch of fresh memory costs a page fault per 4 KiB (4 us), which dominates one-shot runs:
+// large buffers are 2 MiB aligned and advised for transparent huge pages (THP "madvise" mode),
+// and they are not zero-filled, since every pass writes each element before reading it. One
+// huge-page fault (the kernel clearing 2 MiB, 270 us) costs what 67 small ones do, so blocks
 // from 512 KiB up are rounded up to whole huge pages: at most 1.5 MiB unused for 128 faults.
+// (The memory checks count the elements asked for, not the rounding.)
 #pragma once
 
 #include <sys/mman.h>

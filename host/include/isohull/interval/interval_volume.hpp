@@ -20,8 +20,8 @@
 //   exception: the boundary on the first and last layers is f's pure-hull isosurface.)
 // - Positions are then those of f's own extraction, bit for bit: a vertex on a spatial edge of
 //   layer k is placed as the extractor places f's vertex at isovalue l_k (float
-//   interpolation, rectilinear axes included; core/axis_coordinates.hpp places every layered
-//   vertex, on every backend); a vertex on a last-axis edge (x, k)-(x, k + 1) (where
+//   interpolation, rectilinear axes included; one formula for every backend, layered_edge_t in
+//   core/axis_coordinates.hpp); a vertex on a last-axis edge (x, k)-(x, k + 1) (where
 //   l_k <= f(x) < l_(k+1)) projects to the grid vertex x itself. So the boundary on
 //   layer 0 and on layer n-1 is exactly f's pure-hull isosurface at l_0 and at l_(n-1) (the
 //   paper's Lemma 2: the lifted surface restricted to a facet of the lifted grid is that
