@@ -278,9 +278,13 @@ std::pair<uint64_t, uint64_t> scan_vertices(const RowGrid& g, const Planes& p) {
     return {sum, slots};
 }
 
+// Whether place_vertices places a layered field's vertices itself: on uniform axes. On
+// rectilinear ones they get only their edges, and finish_in_world places them.
+bool places_layered_vertices(const GridShape& shape) { return !shape.rectilinear(); }
+
 // Where a mesh vertex goes: t = (iso - a) / (b - a) in float (with layer levels,
 // layered_edge_t at its layer's levels), position = origin + spacing * (index + t) on the edge's
-// axis. Layered vertices on rectilinear axes get only their edges: finish_in_world places them.
+// axis.
 struct VertexPlacement {
     float iso;
     std::vector<float> levels;  // the layer levels as floats; empty for one isovalue
@@ -548,7 +552,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
                  "the isosurface's " + std::to_string(total_vertices) + " vertices");
     mesh.positions.resize(total_vertices * d);
     mesh.edge_of_vertex.resize(total_vertices);
-    VertexPlacement at{.iso = static_cast<float>(options.isovalue), .positions = !(labels.layered && field.shape.rectilinear()), .first_layer = cpu.first_layer};
+    VertexPlacement at{.iso = static_cast<float>(options.isovalue), .positions = !labels.layered || places_layered_vertices(field.shape), .first_layer = cpu.first_layer};
     for (double level : options.layer_levels) at.levels.push_back(static_cast<float>(level));
     at.first_vertex = cpu.first_layer;
     for (int a = 0; a + 1 < d; ++a) at.first_vertex *= field.shape.size[a];
@@ -599,9 +603,9 @@ void extract_cpu(const ScalarField& field, const ExtractOptions& options, const 
     }
     visit_scalar_type(field.type, [&]<class T>() { extract_typed<T>(field, options, cpu, out, ws, stats); });
     if (cpu.direct) apply_direct_patches(field, options, cpu, out, cpu.direct_stats);
-    // Layered vertices on uniform axes are placed (VertexPlacement): what is left is orientation.
+    // Layered vertices placed by place_vertices leave finish_in_world only the orientation.
     ExtractOptions rest = options;
-    if (!field.shape.rectilinear()) rest.layer_levels = {};
+    if (places_layered_vertices(field.shape)) rest.layer_levels = {};
     finish_in_world(field, rest, out, cpu.threads);
 }
 
