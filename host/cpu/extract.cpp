@@ -410,7 +410,10 @@ struct CellRows {
                 const int x = std::countr_zero(cells);
                 cells &= cells - 1;
                 uint64_t code = 0;
-                for (uint32_t k = 0; k < kRows; ++k) code |= ((lo[k] >> x) & 1) << (2 * k) | ((hi[k] >> x) & 1) << (2 * k + 1);
+                if (x < 63)  // corner x + 1 is the next bit of the same word
+                    for (uint32_t k = 0; k < kRows; ++k) code |= ((lo[k] >> x) & 3) << (2 * k);
+                else
+                    for (uint32_t k = 0; k < kRows; ++k) code |= ((lo[k] >> x) & 1) << (2 * k) | ((hi[k] >> x) & 1) << (2 * k + 1);
                 f(64 * w + x, code);
             }
         }
