@@ -76,7 +76,6 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     const auto vertices = static_cast<uint64_t>(field.shape.num_vertices());
     if (vertices > kMaxLiftedBytes / sizeof(float) / levels.size())
         throw std::invalid_argument(std::to_string(levels.size()) + " levels over " + std::to_string(vertices) + " grid vertices: the lifted field would exceed 64 GiB");
-    PiecePool pool(options.threads);
     // The paper's lifted field F(x, k) = f(x) - l_k, read straight from f: its last axis has
     // stride 0 and a level per layer (ExtractOptions::layer_levels).
     ScalarField view = field;
@@ -97,7 +96,7 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     out.band = bands(mesh, field.shape, levels.size());
     // The hull below: F increases along the last axis, the lifted normals point down.
     if (options.hull_below)
-        pool.run(static_cast<int64_t>(ns), [&](int64_t begin, int64_t end, bool) {
+        PiecePool(options.threads).run(static_cast<int64_t>(ns), [&](int64_t begin, int64_t end, bool) {
             for (auto s = static_cast<size_t>(begin); s < static_cast<size_t>(end); ++s) std::swap(mesh.simplices[s * (d + 1)], mesh.simplices[s * (d + 1) + 1]);
         });
     out.simplices = std::move(mesh.simplices);
