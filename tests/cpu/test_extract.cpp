@@ -6,6 +6,7 @@
 #include <random>
 #include <thread>
 
+#include <isohull/core/cell_table.hpp>
 #include <isohull/cpu/extract.hpp>
 #include <isohull/cpu/normals.hpp>
 #include <isohull/validate/mesh_checks.hpp>
@@ -51,6 +52,42 @@ TEST(CpuExtract, RandomFieldsInEveryDimension) {
             EXPECT_EQ(m.num_vertices(), bipolar_edges(v, s, iso)) << what;
             EXPECT_EQ(stats.cells, s.num_cells());
             EXPECT_GT(m.num_simplices(), 0u) << what;
+        }
+}
+
+// Rows longer than a sign word: cells at x = 63 and 127 take their far corners from the next
+// word. Each cell's code made from the values, its simplices counted from the table, must
+// match what the extractor made of the sign words, and the mesh must be valid.
+TEST(CpuExtract, CellsAcrossSignWordsMatchTheirCodes) {
+    const std::vector<GridShape> shapes = {shape_of({130, 5}), shape_of({130, 4, 3}), shape_of({129, 3, 3, 2})};
+    for (const auto& s : shapes)
+        for (uint64_t seed = 1; seed <= 3; ++seed) {
+            const auto v = test::random_values<double>(s, seed * 17 + s.dim);
+            const double iso = 0.1 * static_cast<double>(seed % 3);
+            const CellTable table(s.dim, false);
+            std::array<int64_t, kMaxGridDim> stride{}, cell{};
+            for (int a = 0, st = 1; a < s.dim; st *= static_cast<int>(s.size[a]), ++a) stride[a] = st;
+            uint64_t simplices = 0;
+            int64_t active = 0;
+            for (int64_t c = 0; c < s.num_cells(); ++c) {
+                int64_t rest = c, base = 0;
+                for (int a = 0; a < s.dim; ++a) cell[a] = rest % (s.size[a] - 1), rest /= s.size[a] - 1, base += cell[a] * stride[a];
+                uint64_t code = 0;
+                for (uint32_t u = 0; u < (1u << s.dim); ++u) {
+                    int64_t corner = base;
+                    for (int a = 0; a < s.dim; ++a) corner += ((u >> a) & 1) * stride[a];
+                    code |= static_cast<uint64_t>(v[static_cast<size_t>(corner)] >= iso) << u;
+                }
+                simplices += table.count(code);
+                active += table.count(code) != 0;
+            }
+            ExtractStats stats;
+            const Mesh m = extract_cpu(ScalarField::dense(s, ScalarType::f64, v.data()), {.isovalue = iso}, {}, &stats);
+            const std::string what = std::to_string(s.dim) + "D seed " + std::to_string(seed);
+            EXPECT_TRUE(valid_mesh(m, s)) << what;
+            EXPECT_EQ(m.num_simplices(), simplices) << what;
+            EXPECT_EQ(stats.active_cells, active) << what;
+            EXPECT_EQ(m.num_vertices(), bipolar_edges(v, s, iso)) << what;
         }
 }
 
