@@ -96,7 +96,8 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     out.band = bands(mesh, field.shape, levels.size());
     // The hull below: F increases along the last axis, the lifted normals point down.
     if (options.hull_below)
-        PiecePool(options.threads).run(static_cast<int64_t>(ns), [&](int64_t begin, int64_t end, bool) {
+        PiecePool(static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, static_cast<int64_t>(ns) / 65536))))
+            .run(static_cast<int64_t>(ns), [&](int64_t begin, int64_t end, bool) {
             for (auto s = static_cast<size_t>(begin); s < static_cast<size_t>(end); ++s) std::swap(mesh.simplices[s * (d + 1)], mesh.simplices[s * (d + 1) + 1]);
         });
     out.simplices = std::move(mesh.simplices);

@@ -59,14 +59,16 @@ TEST(CpuExtract, RandomFieldsInEveryDimension) {
 // word. Each cell's code made from the values, its simplices counted from the table, must
 // match what the extractor made of the sign words, and the mesh must be valid.
 TEST(CpuExtract, CellsAcrossSignWordsMatchTheirCodes) {
-    const std::vector<GridShape> shapes = {shape_of({130, 5}), shape_of({130, 4, 3}), shape_of({129, 3, 3, 2})};
+    const std::vector<GridShape> shapes = {shape_of({130, 5}), shape_of({130, 4, 3}), shape_of({129, 3, 3, 2}), shape_of({130, 2, 2, 2, 2}),
+                                           shape_of({66, 2, 2, 2, 2, 2})};
     for (const auto& s : shapes)
         for (uint64_t seed = 1; seed <= 3; ++seed) {
             const auto v = test::random_values<double>(s, seed * 17 + s.dim);
             const double iso = 0.1 * static_cast<double>(seed % 3);
             const CellTable table(s.dim, false);
             std::array<int64_t, kMaxGridDim> stride{}, cell{};
-            for (int a = 0, st = 1; a < s.dim; st *= static_cast<int>(s.size[a]), ++a) stride[a] = st;
+            int64_t st = 1;
+            for (int a = 0; a < s.dim; ++a) stride[a] = st, st *= s.size[a];
             uint64_t simplices = 0;
             int64_t active = 0;
             for (int64_t c = 0; c < s.num_cells(); ++c) {
