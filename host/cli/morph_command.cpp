@@ -14,6 +14,7 @@
 #include <isohull/extractor.hpp>
 #include <isohull/io/volume.hpp>
 #include <isohull/slice/slice.hpp>
+#include <isohull/support/piece_pool.hpp>
 #include "frames.hpp"
 #include "parse.hpp"
 #include "progress.hpp"
@@ -79,17 +80,6 @@ std::pair<Volume, Volume> load_fields(const MorphArgs& m) {
     return v;
 }
 
-// fn(begin, end) over [0, n) in `threads` contiguous pieces at once. Each element is computed
-// alone, so the result does not depend on the split.
-template <class Fn>
-void for_pieces(int64_t n, int threads, const Fn& fn) {
-    const int64_t pieces = std::clamp<int64_t>(threads, 1, std::max<int64_t>(1, n / 65536));
-    std::vector<std::thread> workers;
-    for (int64_t p = 1; p < pieces; ++p) workers.emplace_back([&, p] { fn(n * p / pieces, n * (p + 1) / pieces); });
-    fn(0, n / pieces);
-    for (std::thread& w : workers) w.join();
-}
-
 // F(x, t) = (1 - t)(f0(x) - a0) + t(f1(x) - a1) at `steps` times t = k / (steps - 1), in float,
 // dense, t the last (slowest) axis: its isosurface at 0 sweeps from f0's at a0 to f1's at a1.
 Volume morph_volume(const ScalarField& f0, const ScalarField& f1, double a0, double a1, int64_t steps, int threads) {
@@ -97,7 +87,9 @@ Volume morph_volume(const ScalarField& f0, const ScalarField& f1, double a0, dou
     const int d = shape.dim;
     const int64_t n = shape.num_vertices();
     std::vector<float> g0(n), g1(n);  // the fields less their isovalues, read once
-    for_pieces(n, threads, [&](int64_t begin, int64_t end) {
+    // Each value is computed alone, so the result does not depend on the pieces.
+    PiecePool pool(PiecePool::threads_for(threads, n, 65536));
+    pool.run(n, [&](int64_t begin, int64_t end, bool) {
         std::array<int64_t, kMaxGridDim> index{};
         int64_t rest = begin;
         for (int a = 0; a < d; ++a) {
@@ -123,7 +115,7 @@ Volume morph_volume(const ScalarField& f0, const ScalarField& f1, double a0, dou
     float* out = reinterpret_cast<float*>(v.data.writable());
     for (int64_t k = 0; k < steps; ++k) {
         const float t = static_cast<float>(double(k) / double(steps - 1));
-        for_pieces(n, threads, [&](int64_t begin, int64_t end) {
+        pool.run(n, [&](int64_t begin, int64_t end, bool) {
             for (int64_t i = begin; i < end; ++i) out[k * n + i] = (1 - t) * g0[i] + t * g1[i];
         });
     }

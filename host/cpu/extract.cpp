@@ -118,14 +118,14 @@ T* ensure(LargeBuffer<T>& b, size_t n) {
     return b.data();
 }
 
-// scan_simplices: the cell rows' simplex counts[0, n) into their exclusive prefix sums (each row's first
-// simplex), the total into counts[n].
 // The bytes a resize of `v` to n elements allocates.
 template <class V>
 uint64_t growth(const V& v, uint64_t n) {
     return n > v.capacity() ? (n - v.capacity()) * sizeof(typename V::value_type) : 0;
 }
 
+// scan_simplices: the cell rows' simplex counts[0, n) into their exclusive prefix sums (each row's first
+// simplex), the total into counts[n].
 uint64_t scan_simplices(uint64_t* counts, int64_t n) {
     uint64_t sum = 0;
     for (int64_t i = 0; i < n; ++i) sum += std::exchange(counts[i], sum);
@@ -518,7 +518,7 @@ void extract_typed(const ScalarField& field, const ExtractOptions& options, cons
     const RowGrid g(field);
     const int d = g.d;
     const size_t row_words = static_cast<size_t>(g.vrows * g.words);
-    PiecePool pool(static_cast<int>(std::clamp<int64_t>(cpu.threads, 1, std::max<int64_t>(1, g.vrows))));
+    PiecePool pool(PiecePool::threads_for(cpu.threads, g.vrows));
     const CellTable table(d, options.pure_hull);
     const T* data = static_cast<const T*>(field.data);
 

@@ -115,7 +115,7 @@ void attributes_of(const ScalarField& f, const Mesh& mesh, double iso, const Ver
 void vertex_attributes(const ScalarField& field, const Mesh& mesh, double isovalue, const VertexAttributeOptions& options) {
     if (field.shape.dim != 3 || mesh.dim != 3) throw std::invalid_argument("normals need a 3D grid");
     const size_t nv = mesh.num_vertices();
-    PiecePool pool(static_cast<int>(std::clamp<size_t>(static_cast<size_t>(std::max(options.threads, 1)), 1, std::max<size_t>(1, nv / 16384))));
+    PiecePool pool(PiecePool::threads_for(options.threads, static_cast<int64_t>(nv), 16384));
     pool.run(static_cast<int64_t>(nv), [&](int64_t begin, int64_t end, bool) {
         const auto b = static_cast<size_t>(begin), e = static_cast<size_t>(end);
         visit_scalar_type(field.type, [&]<class T>() { attributes_of<T>(field, mesh, isovalue, options, b, e); });

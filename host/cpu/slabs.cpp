@@ -117,7 +117,7 @@ std::vector<int64_t> active_band_cells_per_layer(const GridShape& whole, const H
         // The layers are independent: each run of them makes its own first layer's bits, which
         // few runs (four a thread) keep a small part of the work.
         const int64_t layers = end_cell - first_cell, runs = threads <= 1 ? 1 : std::min<int64_t>(layers, 4 * threads);
-        PiecePool pool(static_cast<int>(std::min<int64_t>(threads, runs)));
+        PiecePool pool(PiecePool::threads_for(threads, runs));
         int64_t rows = 1;
         for (int a = 1; a + 1 < d; ++a) rows *= whole.size[a];
         const int64_t words = (whole.size[0] + 63) / 64;

@@ -379,8 +379,7 @@ void write_npy(MeshSink& out, const char* descr, uint64_t rows, int cols, const 
 // A thread for every 64 Ki vertices and simplices at most: a small file is written before
 // more threads would have started.
 int writer_threads(size_t vertices, size_t simplices, int threads) {
-    const auto work = static_cast<int64_t>((vertices + simplices) >> 16);
-    return static_cast<int>(std::clamp<int64_t>(threads, 1, std::max<int64_t>(work, 1)));
+    return PiecePool::threads_for(threads, static_cast<int64_t>(vertices + simplices), 65536);
 }
 
 // The files, each to its temporary name, then renamed together.

@@ -47,7 +47,7 @@ template <class Piece>
 void for_each_piece(uint64_t n, const ReadOptions& options, const Piece& piece) {
     const auto pieces = static_cast<int64_t>((n + kPieceBytes - 1) / kPieceBytes);
     std::atomic<uint64_t> done{0};
-    PiecePool pool(static_cast<int>(std::min<int64_t>(options.threads, pieces)));
+    PiecePool pool(PiecePool::threads_for(options.threads, pieces));
     pool.run(pieces, [&](int64_t begin, int64_t end, bool calling_thread) {
         for (int64_t p = begin; p < end; ++p) {
             const uint64_t at = static_cast<uint64_t>(p) * kPieceBytes, bytes = std::min(kPieceBytes, n - at);
@@ -104,7 +104,7 @@ VolumeData read_row_pieces(const std::string& path, uint64_t offset, uint64_t ro
     const uint64_t run = alone ? 1 : std::max<uint64_t>(1, kPieceBytes / row_bytes);
     const uint64_t runs = (rows + run - 1) / run;
     std::atomic<uint64_t> done{0};
-    PiecePool pool(static_cast<int>(std::min<uint64_t>(static_cast<uint64_t>(std::max(options.threads, 1)), runs)));
+    PiecePool pool(PiecePool::threads_for(options.threads, static_cast<int64_t>(runs)));
     pool.run(static_cast<int64_t>(runs), [&](int64_t begin, int64_t end, bool calling_thread) {
         std::vector<std::byte> rows_read(alone ? 0 : run * row_bytes);
         for (auto k = static_cast<uint64_t>(begin); k < static_cast<uint64_t>(end); ++k) {

@@ -105,7 +105,7 @@ Volume read_time_series(const std::vector<std::string>& files, const std::vector
     if (held.first == 0) copy_dense(first, out);
     // Frames go to the threads whole: each one reads (or maps) its file and copies it in place.
     std::atomic<int64_t> done{1};
-    PiecePool pool(std::min<int>(std::max(options.threads, 1), static_cast<int>(files.size())));
+    PiecePool pool(PiecePool::threads_for(options.threads, static_cast<int64_t>(files.size())));
     pool.run(n - 1, [&](int64_t begin, int64_t end, bool calling_thread) {
         for (int64_t k = begin + 1; k < end + 1; ++k) {
             if (k < held.first || k > held.second) continue;

@@ -85,7 +85,7 @@ Table build_table(const PatchGenerator& generator, int threads, const std::funct
     const Units units(generator, entries);
     Collected collected{std::vector<uint32_t>(entries), std::vector<uint64_t>(entries), std::vector<std::vector<std::byte>>(units.count)};
     std::atomic<uint64_t> done{0};
-    PiecePool pool(static_cast<int>(std::min<uint64_t>(static_cast<uint64_t>(std::max(threads, 1)), units.count)));
+    PiecePool pool(PiecePool::threads_for(threads, static_cast<int64_t>(units.count)));
     pool.run(static_cast<int64_t>(units.count), [&](int64_t begin, int64_t end, bool calling_thread) {
         std::vector<uint64_t> labelings;
         for (auto unit = static_cast<uint64_t>(begin); unit < static_cast<uint64_t>(end); ++unit) {

@@ -1,9 +1,14 @@
 // The extractor's thread pool: every index of a pass exactly once, for any thread count, pass
-// after pass; the first exception of a piece reaches the caller and the pool stays usable.
+// after pass; the first exception of a piece reaches the caller and the pool stays usable; a
+// thread that cannot be started is an exception, not a terminated process.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <stdexcept>
+#include <system_error>
 #include <vector>
 
 #include <isohull/support/piece_pool.hpp>
@@ -38,6 +43,38 @@ TEST(PiecePool, ExceptionsReachTheCaller) {
     std::atomic<int64_t> sum{0};
     pool.run(100, [&](int64_t b, int64_t e, bool) { sum += e - b; });
     EXPECT_EQ(sum.load(), 100);
+}
+
+// Run in a child process: caps the address space a little above what the process holds, so
+// that a pool's threads (8 MiB of stack each) stop starting partway. Exits 0 when the
+// constructor throws std::system_error, 2 when every thread started. A constructor that left
+// its started threads running hung here, its condition variables destroyed under them (or,
+// past that, std::terminate on their joinable std::threads): the alarm ends that.
+[[noreturn]] void start_threads_past_the_cap() {
+    alarm(30);
+    long pages = 0;
+    if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+        std::fclose(f);
+    }
+    const rlim_t cap = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t(64) << 20);
+    const rlimit limit{cap, cap};
+    if (pages == 0 || setrlimit(RLIMIT_AS, &limit) != 0) _exit(3);
+    try {
+        PiecePool pool(4096);
+    } catch (const std::system_error&) {
+        _exit(0);
+    }
+    _exit(2);
+}
+
+TEST(PiecePool, AThreadThatCannotStartIsAnException) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "the sanitizers reserve more address space than the cap leaves";
+#else
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    EXPECT_EXIT(start_threads_past_the_cap(), testing::ExitedWithCode(0), "");
+#endif
 }
 
 }  // namespace

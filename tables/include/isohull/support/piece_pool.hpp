@@ -21,18 +21,22 @@ namespace isohull {
 
 class PiecePool {
 public:
+    // Throws std::system_error when a thread cannot be started, after stopping those that were.
     explicit PiecePool(int threads) : threads_(std::max(threads, 1)) {
-        for (int t = 1; t < threads_; ++t) workers_.emplace_back([this] { work(); });
-    }
-    ~PiecePool() {
-        {
-            std::lock_guard lock(m_);
-            stop_ = true;
+        try {
+            for (int t = 1; t < threads_; ++t) workers_.emplace_back([this] { work(); });
+        } catch (...) {
+            stop();
+            throw;
         }
-        wake_.notify_all();
-        for (auto& w : workers_) w.join();
     }
+    ~PiecePool() { stop(); }
     PiecePool(const PiecePool&) = delete;
+    // A thread for every `per_thread` units of work, at most `requested`, at least one: a small
+    // job is done before more threads would have started.
+    static int threads_for(int64_t requested, int64_t work, int64_t per_thread = 1) {
+        return static_cast<int>(std::clamp<int64_t>(requested, 1, std::max<int64_t>(1, work / per_thread)));
+    }
     PiecePool& operator=(const PiecePool&) = delete;
 
     // Runs body(begin, end, calling_thread) over [0, n) in pieces (32 per thread) and returns
@@ -73,6 +77,15 @@ public:
     }
 
 private:
+    void stop() {
+        {
+            std::lock_guard lock(m_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        for (auto& w : workers_) w.join();
+    }
+
     // Waiting threads spin a little before they sleep: passes follow each other closely, and a
     // sleeping thread takes long to wake on a virtual machine.
     template <class Pred>
