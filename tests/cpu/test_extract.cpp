@@ -21,15 +21,18 @@ using test::same_mesh;
 using test::shape_of;
 using test::valid_mesh;
 
+// The strides of a dense grid, axis 0 fastest.
+std::array<int64_t, kMaxGridDim> strides_of(const GridShape& s) {
+    std::array<int64_t, kMaxGridDim> stride{};
+    int64_t st = 1;
+    for (int a = 0; a < s.dim; ++a) stride[a] = st, st *= s.size[a];
+    return stride;
+}
+
 // Bipolar grid edges counted directly from the values.
 uint64_t bipolar_edges(const std::vector<double>& v, const GridShape& s, double iso) {
     uint64_t n = 0;
-    std::array<int64_t, kMaxGridDim> stride{};
-    int64_t st = 1;
-    for (int a = 0; a < s.dim; ++a) {
-        stride[a] = st;
-        st *= s.size[a];
-    }
+    const auto stride = strides_of(s);
     for (int64_t i = 0; i < s.num_vertices(); ++i)
         for (int a = 0; a < s.dim; ++a) {
             if ((i / stride[a]) % s.size[a] + 1 >= s.size[a]) continue;
@@ -66,9 +69,8 @@ TEST(CpuExtract, CellsAcrossSignWordsMatchTheirCodes) {
             const auto v = test::random_values<double>(s, seed * 17 + s.dim);
             const double iso = 0.1 * static_cast<double>(seed % 3);
             const CellTable table(s.dim, false);
-            std::array<int64_t, kMaxGridDim> stride{}, cell{};
-            int64_t st = 1;
-            for (int a = 0; a < s.dim; ++a) stride[a] = st, st *= s.size[a];
+            const auto stride = strides_of(s);
+            std::array<int64_t, kMaxGridDim> cell{};
             uint64_t simplices = 0;
             int64_t active = 0;
             for (int64_t c = 0; c < s.num_cells(); ++c) {
