@@ -89,15 +89,25 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     const size_t nv = mesh.num_vertices(), ns = mesh.num_simplices();
     // Projected by dropping the last coordinate, in place (vertex v's d coordinates go where
     // its d + 1 began, at or before any that a later vertex reads).
-    for (size_t v = 0; v < nv; ++v)
-        for (int a = 0; a < d; ++a) mesh.positions[v * static_cast<size_t>(d) + static_cast<size_t>(a)] = mesh.positions[v * static_cast<size_t>(d + 1) + static_cast<size_t>(a)];
-    mesh.positions.resize(nv * static_cast<size_t>(d));
+    auto project = [&] {
+        for (size_t v = 0; v < nv; ++v)
+            for (int a = 0; a < d; ++a) mesh.positions[v * static_cast<size_t>(d) + static_cast<size_t>(a)] = mesh.positions[v * static_cast<size_t>(d + 1) + static_cast<size_t>(a)];
+        mesh.positions.resize(nv * static_cast<size_t>(d));
+    };
+    // The projection and the bands touch different arrays, both long out of cache after the
+    // simplex pass: with a second thread they run side by side. Starting it costs about what it
+    // saves at half a million vertices and simplices (measured, one-shot runs of `interval`,
+    // median: the 128^3 sphere band's 0.59 M, 0.50 ms alone and 0.67 ms side by side; the
+    // gyroid's 1.57 M, 1.5 and 0.8 ms), so it starts from a million.
+    PiecePool pool(PiecePool::threads_for(options.threads, static_cast<int64_t>(nv + ns), int64_t(1) << 19));
+    pool.run(2, [&](int64_t task, int64_t, bool) {
+        if (task == 0) project();
+        else out.band = bands(mesh, field.shape, levels.size());
+    });
     out.positions = std::move(mesh.positions);
-    out.band = bands(mesh, field.shape, levels.size());
     // The hull below: F increases along the last axis, the lifted normals point down.
     if (options.hull_below)
-        PiecePool(static_cast<int>(std::clamp<int64_t>(options.threads, 1, std::max<int64_t>(1, static_cast<int64_t>(ns) / 65536))))
-            .run(static_cast<int64_t>(ns), [&](int64_t begin, int64_t end, bool) {
+        pool.run(static_cast<int64_t>(ns), [&](int64_t begin, int64_t end, bool) {
             for (auto s = static_cast<size_t>(begin); s < static_cast<size_t>(end); ++s) std::swap(mesh.simplices[s * (d + 1)], mesh.simplices[s * (d + 1) + 1]);
         });
     out.simplices = std::move(mesh.simplices);

@@ -77,7 +77,7 @@ struct IntervalOptions {
     // last layers is then the isosurface of -f at -l (the same positions; the triangulation
     // of the other side's hull).
     bool hull_below = false;
-    int threads = 1;         // for the orientation of the hull below (the extractor has its own)
+    int threads = 1;         // for the projection, the bands and the hull below (the extractor has its own)
 };
 
 // The interval volume of `field` (1 to 5 dimensions) between the levels, band k between
