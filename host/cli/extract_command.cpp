@@ -247,10 +247,10 @@ void extract_on_ranks(mpi::Job& job, const ExtractArgs& a, const ExtractorOption
 
 // The isosurface of `volume` on `grid` (its own, or the slicing grid), by the Extractor.
 void extract_mesh(const ExtractArgs& a, const ExtractorOptions& options, const Volume& volume, const GridShape& grid, Mesh& mesh, RunSummary& r) {
-    const auto t_extract = std::chrono::steady_clock::now();
     ScalarField field = volume.field();
     field.shape = grid;
     Extractor extractor(options);
+    const auto t_extract = std::chrono::steady_clock::now();  // the extraction alone, as interval's: not the backend's start
     {
         const Step step("extracting the isosurface");
         extractor.extract(field, {.isovalue = r.iso, .pure_hull = a.pure_hull}, mesh, &r.extract);
@@ -393,8 +393,8 @@ std::vector<RunSummary> extract_batch_and_write(const ExtractArgs& a, const Extr
     Progress progress("extract", a.quiet);
     ExtractorOptions options = backend;
     options.cpu = {.threads = a.threads, .progress = [&](int64_t done, int64_t total) { progress(done, total); }};
-    const auto t_extract = std::chrono::steady_clock::now();
     Extractor extractor(options);
+    const auto t_extract = std::chrono::steady_clock::now();
     std::vector<Mesh> meshes;
     std::vector<ExtractStats> stats;
     {
