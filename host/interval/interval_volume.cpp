@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -41,6 +42,21 @@ OutputVector<int32_t> bands(const Mesh& lifted, const GridShape& grid, size_t la
         begin = lo;
     }
     return band;
+}
+
+// Vertex v's first D of its D + 1 coordinates moved to v * D, in place: they go where its D + 1
+// began, at or before any that a later vertex reads. With D known to the compiler a vertex is
+// one load and one store, where a loop over a run-time d did D of each and its index arithmetic
+// (one-shot runs, medians: the 128^3 sphere band's 0.10 M vertices 0.24 -> 0.18 ms, the gyroid
+// band's 0.29 M 0.77 -> 0.55 ms).
+template <int D>
+void drop_last_coordinate(float* p, size_t vertices) {
+    static_assert(D + 1 <= kMaxGridDim);
+    for (size_t v = 0; v < vertices; ++v) {
+        float c[D];
+        std::memcpy(c, p + v * (D + 1), sizeof c);
+        std::memcpy(p + v * D, c, sizeof c);
+    }
 }
 
 }  // namespace
@@ -87,11 +103,15 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     SolidMesh out;
     out.dim = d;
     const size_t nv = mesh.num_vertices(), ns = mesh.num_simplices();
-    // Projected by dropping the last coordinate, in place (vertex v's d coordinates go where
-    // its d + 1 began, at or before any that a later vertex reads).
+    // Projected by dropping the last coordinate.
     auto project = [&] {
-        for (size_t v = 0; v < nv; ++v)
-            for (int a = 0; a < d; ++a) mesh.positions[v * static_cast<size_t>(d) + static_cast<size_t>(a)] = mesh.positions[v * static_cast<size_t>(d + 1) + static_cast<size_t>(a)];
+        switch (d) {
+            case 1: drop_last_coordinate<1>(mesh.positions.data(), nv); break;
+            case 2: drop_last_coordinate<2>(mesh.positions.data(), nv); break;
+            case 3: drop_last_coordinate<3>(mesh.positions.data(), nv); break;
+            case 4: drop_last_coordinate<4>(mesh.positions.data(), nv); break;
+            default: drop_last_coordinate<5>(mesh.positions.data(), nv); break;
+        }
         mesh.positions.resize(nv * static_cast<size_t>(d));
     };
     // The projection and the bands touch different arrays, both long out of cache after the
