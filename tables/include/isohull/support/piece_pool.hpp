@@ -32,12 +32,13 @@ public:
     }
     ~PiecePool() { stop(); }
     PiecePool(const PiecePool&) = delete;
+    PiecePool& operator=(const PiecePool&) = delete;
+
     // A thread for every `per_thread` units of work, at most `requested`, at least one: a small
     // job is done before more threads would have started.
     static int threads_for(int64_t requested, int64_t work, int64_t per_thread = 1) {
         return static_cast<int>(std::clamp<int64_t>(requested, 1, std::max<int64_t>(1, work / per_thread)));
     }
-    PiecePool& operator=(const PiecePool&) = delete;
 
     // Runs body(begin, end, calling_thread) over [0, n) in pieces (32 per thread) and returns
     // when all are done; rethrows the first exception a piece threw.
