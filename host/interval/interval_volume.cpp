@@ -46,7 +46,8 @@ OutputVector<int32_t> bands(const Mesh& lifted, const GridShape& grid, size_t la
 
 // Vertex v's first D of its D + 1 coordinates moved to v * D, in place: they go where its D + 1
 // began, at or before any that a later vertex reads. With D known to the compiler a vertex is
-// one load and one store, where a loop over a run-time d did D of each and its index arithmetic
+// a fixed-size copy (a move or two), where a loop over a run-time d did D loads and stores and
+// their index arithmetic
 // (one-shot runs, medians: the 128^3 sphere band's 0.10 M vertices 0.24 -> 0.18 ms, the gyroid
 // band's 0.29 M 0.77 -> 0.55 ms).
 template <int D>
@@ -118,8 +119,10 @@ SolidMesh interval_volume(Extractor& extractor, const ScalarField& field, std::s
     // simplex pass: with a second thread they run side by side. Starting it costs about what it
     // saves at half a million vertices and simplices (measured, one-shot runs of `interval`,
     // median: the 128^3 sphere band's 0.59 M, 0.50 ms alone and 0.67 ms side by side; the
-    // gyroid's 1.57 M, 1.5 and 0.8 ms), so it starts from a million.
-    PiecePool pool(PiecePool::threads_for(options.threads, static_cast<int64_t>(nv + ns), int64_t(1) << 19));
+    // gyroid's 1.57 M, 1.5 and 0.8 ms), so it starts from a million. The hull below's swap
+    // takes a thread per 64 Ki simplices.
+    const int side_by_side = std::min(2, PiecePool::threads_for(options.threads, static_cast<int64_t>(nv + ns), int64_t(1) << 19));
+    PiecePool pool(std::max(side_by_side, options.hull_below ? PiecePool::threads_for(options.threads, static_cast<int64_t>(ns), 65536) : 1));
     pool.run(2, [&](int64_t task, int64_t, bool) {
         if (task == 0) project();
         else out.band = bands(mesh, field.shape, levels.size());

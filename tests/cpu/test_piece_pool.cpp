@@ -5,8 +5,10 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <new>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -45,11 +47,12 @@ TEST(PiecePool, ExceptionsReachTheCaller) {
     EXPECT_EQ(sum.load(), 100);
 }
 
-// Run in a child process: caps the address space a little above what the process holds, so
-// that a pool's threads (8 MiB of stack each) stop starting partway. Exits 0 when the
-// constructor throws std::system_error, 2 when every thread started. A constructor that left
-// its started threads running hung here, its condition variables destroyed under them (or,
-// past that, std::terminate on their joinable std::threads): the alarm ends that.
+// Run in a child process: caps the address space a few thread stacks above what the process
+// holds, so that a pool of 4,096 threads stops starting after a few. Exits 0 when the
+// constructor throws std::system_error, 2 when every thread started, 3 when the cap cannot be
+// set, 4 on std::bad_alloc. A constructor that left its started threads running hung here, its
+// condition variables destroyed under them (or, past that, std::terminate on their joinable
+// std::threads): the alarm ends that.
 [[noreturn]] void start_threads_past_the_cap() {
     alarm(30);
     long pages = 0;
@@ -57,19 +60,35 @@ TEST(PiecePool, ExceptionsReachTheCaller) {
         if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
         std::fclose(f);
     }
-    const rlim_t cap = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t(64) << 20);
-    const rlimit limit{cap, cap};
-    if (pages == 0 || setrlimit(RLIMIT_AS, &limit) != 0) _exit(3);
+    rlimit stack{}, space{};
+    if (pages <= 0 || getrlimit(RLIMIT_STACK, &stack) != 0 || getrlimit(RLIMIT_AS, &space) != 0) _exit(3);
+    const auto page = static_cast<rlim_t>(sysconf(_SC_PAGESIZE));
+    // glibc gives a thread RLIMIT_STACK's soft limit of stack, 2 MiB where that is unlimited.
+    const rlim_t per_thread = (stack.rlim_cur == RLIM_INFINITY ? rlim_t(2) << 20 : stack.rlim_cur) + page;
+    const rlim_t cap = std::min(static_cast<rlim_t>(pages) * page + 3 * per_thread + (rlim_t(16) << 20), space.rlim_max);
+    const rlimit limit{cap, space.rlim_max};
+    if (setrlimit(RLIMIT_AS, &limit) != 0) _exit(3);
     try {
         PiecePool pool(4096);
     } catch (const std::system_error&) {
         _exit(0);
+    } catch (const std::bad_alloc&) {
+        _exit(4);
     }
     _exit(2);
 }
 
-TEST(PiecePool, AThreadThatCannotStartIsAnException) {
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define ISOHULL_TEST_SANITIZED 1
+#endif
+#endif
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define ISOHULL_TEST_SANITIZED 1
+#endif
+
+TEST(PiecePool, AThreadThatCannotStartIsAnException) {
+#ifdef ISOHULL_TEST_SANITIZED
     GTEST_SKIP() << "the sanitizers reserve more address space than the cap leaves";
 #else
     GTEST_FLAG_SET(death_test_style, "threadsafe");

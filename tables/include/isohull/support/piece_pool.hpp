@@ -21,7 +21,8 @@ namespace isohull {
 
 class PiecePool {
 public:
-    // Throws std::system_error when a thread cannot be started, after stopping those that were.
+    // Throws what starting a thread throws (std::system_error when the system refuses one), after
+    // stopping the threads already started.
     explicit PiecePool(int threads) : threads_(std::max(threads, 1)) {
         try {
             for (int t = 1; t < threads_; ++t) workers_.emplace_back([this] { work(); });
