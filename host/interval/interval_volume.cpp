@@ -47,9 +47,8 @@ OutputVector<int32_t> bands(const Mesh& lifted, const GridShape& grid, size_t la
 // Vertex v's first D of its D + 1 coordinates moved to v * D, in place: they go where its D + 1
 // began, at or before any that a later vertex reads. With D known to the compiler a vertex is
 // a fixed-size copy (a move or two), where a loop over a run-time d did D loads and stores and
-// their index arithmetic
-// (one-shot runs, medians: the 128^3 sphere band's 0.10 M vertices 0.24 -> 0.18 ms, the gyroid
-// band's 0.29 M 0.77 -> 0.55 ms).
+// their index arithmetic (one-shot runs, medians: the 128^3 sphere band's 0.10 M vertices
+// 0.24 -> 0.18 ms, the gyroid band's 0.29 M 0.77 -> 0.55 ms).
 template <int D>
 void drop_last_coordinate(float* p, size_t vertices) {
     static_assert(D + 1 <= kMaxGridDim);
