@@ -1,5 +1,6 @@
 #include <isohull/core/memory_budget.hpp>
 
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -8,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -17,54 +19,75 @@ namespace {
 
 std::atomic<uint64_t> g_budget{0};
 
+// Up to size - 1 bytes of the file, NUL-terminated, with one open, read and close. A check
+// runs before every large allocation, twice an extraction: on the VM of tests/bench, where a
+// file read costs 6 to 20 us, reading through std::ifstream (and /proc/self/cgroup twice) made
+// a check 110 us. False when the file cannot be read.
+bool read_file(const char* path, char* buf, size_t size) {
+    const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    const ssize_t n = ::read(fd, buf, size - 1);
+    ::close(fd);
+    if (n < 0) return false;
+    buf[n] = '\0';
+    return true;
+}
+
 // The first number in the file, or UINT64_MAX when it is absent, "max" or unreadable.
-uint64_t read_number(const char* path) {
-    std::ifstream in(path);
-    std::string word;
-    if (!(in >> word)) return UINT64_MAX;
+uint64_t read_number(const std::string& path) {
+    char buf[64];
+    if (path.empty() || !read_file(path.c_str(), buf, sizeof buf)) return UINT64_MAX;
     char* end = nullptr;
-    const unsigned long long v = std::strtoull(word.c_str(), &end, 10);
-    return end != word.c_str() && *end == '\0' ? v : UINT64_MAX;
+    const unsigned long long v = std::strtoull(buf, &end, 10);
+    return end != buf && (*end == '\0' || std::isspace(static_cast<unsigned char>(*end))) ? v : UINT64_MAX;
 }
 
 uint64_t mem_available() {
-    std::ifstream in("/proc/meminfo");
-    std::string line;
-    while (std::getline(in, line)) {
-        unsigned long long kib = 0;
-        if (std::sscanf(line.c_str(), "MemAvailable: %llu kB", &kib) == 1) return kib * 1024;
-    }
-    return UINT64_MAX;
+    char buf[1024];  // MemAvailable is the third line
+    if (!read_file("/proc/meminfo", buf, sizeof buf)) return UINT64_MAX;
+    const char* line = std::strstr(buf, "MemAvailable:");
+    unsigned long long kib = 0;
+    return line && std::sscanf(line, "MemAvailable: %llu kB", &kib) == 1 ? kib * 1024 : UINT64_MAX;
 }
 
-// The process's cgroup (v2: the one line "0::/path"; v1: the memory controller's line).
-std::string cgroup_dir(bool v2) {
+// The process's memory cgroup's limit and usage files: v2's memory.max and memory.current where
+// the process's v2 group has them, and v1's memory controller's otherwise (empty for none).
+// Found once: a process moved to another cgroup is measured against its first.
+struct CgroupFiles {
+    std::string v2_max, v2_current, v1_limit, v1_usage;
+};
+
+CgroupFiles find_cgroup_files() {
+    CgroupFiles f;
     std::ifstream in("/proc/self/cgroup");
     std::string line;
     while (std::getline(in, line)) {
-        if (v2 && line.rfind("0::", 0) == 0) return "/sys/fs/cgroup" + line.substr(3);
+        if (line.rfind("0::", 0) == 0) {  // v2: the one line "0::/path"
+            const std::string dir = "/sys/fs/cgroup" + line.substr(3);
+            if (::access((dir + "/memory.max").c_str(), R_OK) == 0) f.v2_max = dir + "/memory.max", f.v2_current = dir + "/memory.current";
+            continue;
+        }
         const auto colon = line.find(':'), second = line.find(':', colon + 1);
-        if (!v2 && colon != std::string::npos && second != std::string::npos) {
-            const std::string controllers = line.substr(colon + 1, second - colon - 1);
-            if (("," + controllers + ",").find(",memory,") != std::string::npos) return "/sys/fs/cgroup/memory" + line.substr(second + 1);
+        if (colon == std::string::npos || second == std::string::npos || !f.v1_limit.empty()) continue;
+        const std::string controllers = line.substr(colon + 1, second - colon - 1);
+        if (("," + controllers + ",").find(",memory,") != std::string::npos) {
+            const std::string dir = "/sys/fs/cgroup/memory" + line.substr(second + 1);
+            f.v1_limit = dir + "/memory.limit_in_bytes", f.v1_usage = dir + "/memory.usage_in_bytes";
         }
     }
-    return {};
+    return f;
 }
 
-// The cgroup's limit less its usage, or UINT64_MAX without a limit.
+// The cgroup's limit less its usage, or UINT64_MAX without a limit. The usage is read only
+// under a limit.
 uint64_t cgroup_room() {
-    uint64_t room = UINT64_MAX;
-    if (const std::string dir = cgroup_dir(true); !dir.empty()) {
-        const uint64_t max = read_number((dir + "/memory.max").c_str()), used = read_number((dir + "/memory.current").c_str());
-        if (max != UINT64_MAX && used != UINT64_MAX) room = max > used ? max - used : 0;
-    }
-    if (const std::string dir = cgroup_dir(false); !dir.empty() && room == UINT64_MAX) {
-        const uint64_t max = read_number((dir + "/memory.limit_in_bytes").c_str()), used = read_number((dir + "/memory.usage_in_bytes").c_str());
-        // v1 reports "no limit" as a huge page-rounded number.
-        if (max < (uint64_t(1) << 62) && used != UINT64_MAX) room = max > used ? max - used : 0;
-    }
-    return room;
+    static const CgroupFiles f = find_cgroup_files();
+    if (const uint64_t max = read_number(f.v2_max); max != UINT64_MAX)
+        if (const uint64_t used = read_number(f.v2_current); used != UINT64_MAX) return max > used ? max - used : 0;
+    // v1 reports "no limit" as a huge page-rounded number.
+    if (const uint64_t max = read_number(f.v1_limit); max < (uint64_t(1) << 62))
+        if (const uint64_t used = read_number(f.v1_usage); used != UINT64_MAX) return max > used ? max - used : 0;
+    return UINT64_MAX;
 }
 
 uint64_t address_space_room() {
@@ -75,15 +98,11 @@ uint64_t address_space_room() {
     return r.rlim_cur > size ? r.rlim_cur - size : 0;
 }
 
-}  // namespace
-
-namespace {
-
 // The process's resident memory.
 uint64_t resident_bytes() {
-    std::ifstream in("/proc/self/statm");
-    uint64_t size = 0, resident = 0;
-    if (!(in >> size >> resident)) return 0;
+    char buf[128];
+    unsigned long long size = 0, resident = 0;
+    if (!read_file("/proc/self/statm", buf, sizeof buf) || std::sscanf(buf, "%llu %llu", &size, &resident) != 2) return 0;
     return resident * static_cast<uint64_t>(::sysconf(_SC_PAGESIZE));
 }
 
