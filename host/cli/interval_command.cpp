@@ -1,5 +1,6 @@
 #include "interval_command.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <isohull/interval/interval_volume.hpp>
 #include <isohull/interval/solid_slice.hpp>
 #include <isohull/io/mesh_writers.hpp>
+#include <isohull/support/piece_pool.hpp>
 #include <isohull/validate/mesh_checks.hpp>
 #ifdef ISOHULL_HAVE_MPI
 #include <isohull/mpi/extract_mpi.hpp>
@@ -70,25 +72,38 @@ struct Summary {
 };
 
 // The volumes a band, for the summary line or --stats, of simplices whose corner ids
-// `corner(id)` turns into positions.
+// `corner(id)` turns into positions. The simplices' volumes are worked out on `threads` threads
+// a chunk at a time, and summed in order on one, so that the sums are the same whatever the
+// thread count (the 128^3 gyroid band's 1.27 M tetrahedra: about 25 ms on 2 threads).
 template <class Corner>
-void measure(int d, std::span<const uint64_t> simplices, std::span<const int32_t> band, const Corner& corner, Summary& r) {
-    const size_t c = static_cast<size_t>(d + 1);
+void measure(int d, std::span<const uint64_t> simplices, std::span<const int32_t> band, const Corner& corner, int threads, Summary& r) {
+    const size_t c = static_cast<size_t>(d + 1), ns = band.size();
+    constexpr size_t kChunk = size_t(1) << 20;  // 8 MiB of volumes
     r.volume = 0;
     r.band_simplices.assign(r.levels.size() - 1, 0);
     r.band_volume.assign(r.levels.size() - 1, 0);
-    std::array<const float*, kMaxGridDim + 1> corners{};
-    for (size_t s = 0; s < band.size(); ++s) {
-        for (size_t i = 0; i < c; ++i) corners[i] = corner(simplices[s * c + i]);
-        const double v = simplex_volume(d, corners.data());
-        ++r.band_simplices[static_cast<size_t>(band[s])];
-        r.band_volume[static_cast<size_t>(band[s])] += v;
-        r.volume += v;
+    std::vector<double> volume(std::min(ns, kChunk));
+    PiecePool pool(PiecePool::threads_for(threads, static_cast<int64_t>(ns), 65536));
+    for (size_t first = 0; first < ns; first += kChunk) {
+        const size_t n = std::min(kChunk, ns - first);
+        pool.run(static_cast<int64_t>(n), [&](int64_t b, int64_t e, bool) {
+            std::array<const float*, kMaxGridDim + 1> corners{};
+            for (auto s = static_cast<size_t>(b); s < static_cast<size_t>(e); ++s) {
+                for (size_t i = 0; i < c; ++i) corners[i] = corner(simplices[(first + s) * c + i]);
+                volume[s] = simplex_volume(d, corners.data());
+            }
+        });
+        for (size_t s = 0; s < n; ++s) {
+            const auto k = static_cast<size_t>(band[first + s]);
+            ++r.band_simplices[k];
+            r.band_volume[k] += volume[s];
+            r.volume += volume[s];
+        }
     }
 }
 
-void measure(const SolidMesh& m, Summary& r) {
-    measure(m.dim, m.simplices, m.band, [&](uint64_t v) { return m.positions.data() + v * m.dim; }, r);
+void measure(const SolidMesh& m, int threads, Summary& r) {
+    measure(m.dim, m.simplices, m.band, [&](uint64_t v) { return m.positions.data() + v * m.dim; }, threads, r);
 }
 
 void print_stats(const IntervalArgs& a, const Summary& r) {
@@ -173,7 +188,7 @@ bool interval_on_ranks(mpi::Job& job, const IntervalArgs& a, const ExtractorOpti
                 const uint64_t owned = slab.owned();
                 measure(m.dim, m.simplices, m.band, [&](uint64_t v) {
                     return v < owned ? m.positions.data() + v * m.dim : slab.next_positions.data() + (v - owned) * m.dim;
-                }, r);
+                }, a.threads, r);
             }
         };
         mpi::interval(job.comm(), grid, r.slabs, r.levels.size(), on_backend, part, &r.extract, &times);
@@ -235,7 +250,7 @@ void finish(const IntervalArgs& a, const Volume& volume, const GridShape& grid, 
         missing = slice_missing(missing, volume.shape, index);
         lifted = interval_grid(sliced_grid(grid, d - 1), n);
     }
-    if (a.stats || !a.quiet) measure(mesh, r);  // the volumes, for the summary line or --stats
+    if (a.stats || !a.quiet) measure(mesh, a.threads, r);  // the volumes, for the summary line or --stats
     if (a.validate) {
         const auto t_validate = std::chrono::steady_clock::now();
         r.report = validate_solid_mesh(mesh, lifted, missing);

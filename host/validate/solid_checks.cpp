@@ -77,30 +77,54 @@ double simplex_volume(const SolidMesh& m, size_t s) {
     return simplex_volume(d, corners.data());
 }
 
-double simplex_volume(int d, const float* const* corners) {
-    std::array<std::array<double, kMaxGridDim>, kMaxGridDim> a{};
+namespace {
+
+// det[c_1 - c_0, ..., c_D - c_0] / D! by Gaussian elimination with partial pivoting; a zero
+// column (two vertices at one point) stays zero, so such a simplex gets exactly 0. D is a
+// template argument so that the matrix lives in registers and the loops unroll: an interval
+// volume's summary line sums one a simplex, and with a run-time d (a 6 x 6 array cleared, and
+// loops over d) that took as long as the extraction (the 128^3 gyroid band's 1.27 M
+// tetrahedra: about 0.1 s).
+template <int D>
+double simplex_volume_of(const float* const* corners) {
+    double a[D][D];
     const float* p0 = corners[0];
-    for (int i = 0; i < d; ++i) {
+    for (int i = 0; i < D; ++i) {
         const float* p = corners[i + 1];
-        for (int k = 0; k < d; ++k) a[k][i] = double(p[k]) - double(p0[k]);
+        for (int k = 0; k < D; ++k) a[k][i] = double(p[k]) - double(p0[k]);
     }
-    // Gaussian elimination with partial pivoting; a zero column (two vertices at one point)
-    // stays zero, so such a simplex gets exactly 0.
     double det = 1, factorial = 1;
-    for (int i = 0; i < d; ++i) {
+    for (int i = 0; i < D; ++i) {
         factorial *= i + 1;
         int pivot = i;
-        for (int k = i + 1; k < d; ++k)
+        for (int k = i + 1; k < D; ++k)
             if (std::abs(a[k][i]) > std::abs(a[pivot][i])) pivot = k;
         if (a[pivot][i] == 0) return 0;
-        if (pivot != i) std::swap(a[pivot], a[i]), det = -det;
+        if (pivot != i) {
+            for (int j = 0; j < D; ++j) std::swap(a[pivot][j], a[i][j]);
+            det = -det;
+        }
         det *= a[i][i];
-        for (int k = i + 1; k < d; ++k) {
+        for (int k = i + 1; k < D; ++k) {
             const double f = a[k][i] / a[i][i];
-            for (int j = i; j < d; ++j) a[k][j] -= f * a[i][j];
+            for (int j = i; j < D; ++j) a[k][j] -= f * a[i][j];
         }
     }
     return det / factorial;
+}
+
+}  // namespace
+
+double simplex_volume(int d, const float* const* corners) {
+    switch (d) {
+        case 1: return simplex_volume_of<1>(corners);
+        case 2: return simplex_volume_of<2>(corners);
+        case 3: return simplex_volume_of<3>(corners);
+        case 4: return simplex_volume_of<4>(corners);
+        case 5: return simplex_volume_of<5>(corners);
+        case 6: return simplex_volume_of<6>(corners);
+        default: throw std::invalid_argument("simplex_volume: dimension " + std::to_string(d) + " is not 1 to " + std::to_string(kMaxGridDim));
+    }
 }
 
 // How far simplex s's determinant may be from its exact value with float positions: each
