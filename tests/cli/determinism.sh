@@ -52,6 +52,14 @@ for d in 3 4 5; do
     same "${files[@]}"
   done
 done
+# The summary's volumes, summed in chunks of a million simplices worked out on the threads: the
+# same digits for 1, 2 and 3 threads (1.27 M tetrahedra, two chunks).
+for t in 1 2 3; do
+  "$isohull" interval --expr "sin(6*x)*cos(6*y)+sin(6*y)*cos(6*z)+sin(6*z)*cos(6*x)" --dims 128,128,128 --bounds 0:1,0:1,0:1 --levels 0,0.1,0.2 \
+    --backend cpu --threads "$t" --stats --quiet | grep -o '"volume":.*"threads"' >"volumes$t.txt"
+done
+[ "$(grep -o simplices volumes1.txt | wc -l)" = 2 ] || { echo "determinism: no band volumes in $(cat volumes1.txt)" >&2; exit 1; }
+same volumes1.txt volumes2.txt volumes3.txt
 for t in 1 3; do "$isohull" morph a3.npy b3.npy --iso 0.1 --frames 3 --threads "$t" --quiet --out "morph$t.%d.off"; done
 for k in 0 1 2; do same "morph1.$k.off" "morph3.$k.off"; done
 files=()
@@ -69,4 +77,4 @@ if "$isohull" view --help >/dev/null 2>&1; then
   done
   same "${files[@]}"
 fi
-echo "determinism: extract 1D-6D, interval 1D-4D, slice 3D-5D, morph, render, view: the same bytes on ${backends[*]} with 1 and 3 threads"
+echo "determinism: extract 1D-6D, interval 1D-4D (and its volumes), slice 3D-5D, morph, render, view: the same bytes on ${backends[*]} with 1 and 3 threads"
