@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -24,9 +25,13 @@ std::atomic<uint64_t> g_budget{0};
 // file read costs 6 to 20 us, reading through std::ifstream (and /proc/self/cgroup twice) made
 // a check 110 us. False when the file cannot be read.
 bool read_file(const char* path, char* buf, size_t size) {
-    const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+    int fd = -1;
+    while ((fd = ::open(path, O_RDONLY | O_CLOEXEC)) < 0 && errno == EINTR) {
+    }
     if (fd < 0) return false;
-    const ssize_t n = ::read(fd, buf, size - 1);
+    ssize_t n = -1;
+    while ((n = ::read(fd, buf, size - 1)) < 0 && errno == EINTR) {
+    }
     ::close(fd);
     if (n < 0) return false;
     buf[n] = '\0';

@@ -83,8 +83,7 @@ namespace {
 // column (two vertices at one point) stays zero, so such a simplex gets exactly 0. D is a
 // template argument so that the matrix lives in registers and the loops unroll: an interval
 // volume's summary line sums one a simplex, and with a run-time d (a 6 x 6 array cleared, and
-// loops over d) that took as long as the extraction (the 128^3 gyroid band's 1.27 M
-// tetrahedra: about 0.1 s).
+// loops over d) that took longer than the extraction (tests/bench/README.md).
 template <int D>
 double simplex_volume_of(const float* const* corners) {
     double a[D][D];
