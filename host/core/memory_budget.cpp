@@ -55,9 +55,9 @@ uint64_t mem_available() {
     return line && std::sscanf(line, "MemAvailable: %llu kB", &kib) == 1 ? kib * 1024 : UINT64_MAX;
 }
 
-// The process's memory cgroup's limit and usage files: v2's memory.max and memory.current where
-// the process's v2 group has them, and v1's memory controller's otherwise (empty for none).
-// Found once: a process moved to another cgroup is measured against its first.
+// The process's memory cgroup's limit and usage files: v2's memory.max and memory.current, and
+// v1's memory controller's, read in that order (empty where /proc/self/cgroup names none).
+// Named once: a process moved to another cgroup is measured against its first.
 struct CgroupFiles {
     std::string v2_max, v2_current, v1_limit, v1_usage;
 };
@@ -69,7 +69,7 @@ CgroupFiles find_cgroup_files() {
     while (std::getline(in, line)) {
         if (line.rfind("0::", 0) == 0) {  // v2: the one line "0::/path"
             const std::string dir = "/sys/fs/cgroup" + line.substr(3);
-            if (::access((dir + "/memory.max").c_str(), R_OK) == 0) f.v2_max = dir + "/memory.max", f.v2_current = dir + "/memory.current";
+            f.v2_max = dir + "/memory.max", f.v2_current = dir + "/memory.current";  // may appear later
             continue;
         }
         const auto colon = line.find(':'), second = line.find(':', colon + 1);

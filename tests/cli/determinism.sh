@@ -53,13 +53,26 @@ for d in 3 4 5; do
   done
 done
 # The summary's volumes, summed in chunks of a million simplices worked out on the threads: the
-# same digits for 1, 2 and 3 threads (1.27 M tetrahedra, two chunks).
+# same digits for 1, 2 and 3 threads (1.70 M tetrahedra, two chunks), and those of the mesh
+# written (each band's count, and the volumes from NumPy's determinants).
 for t in 1 2 3; do
   "$isohull" interval --expr "sin(6*x)*cos(6*y)+sin(6*y)*cos(6*z)+sin(6*z)*cos(6*x)" --dims 128,128,128 --bounds 0:1,0:1,0:1 --levels 0,0.1,0.2 \
-    --backend cpu --threads "$t" --stats --quiet | grep -o '"volume":.*"threads"' >"volumes$t.txt"
+    --backend cpu --threads "$t" --stats --quiet --out "gyroid$t.npy" | grep -o '"volume":.*"threads"' >"volumes$t.txt"
 done
-[ "$(grep -o simplices volumes1.txt | wc -l)" = 2 ] || { echo "determinism: no band volumes in $(cat volumes1.txt)" >&2; exit 1; }
 same volumes1.txt volumes2.txt volumes3.txt
+/usr/bin/python3 - <<'PY'
+import json
+import numpy as np
+stats = json.loads("{" + open("volumes3.txt").read().strip().removesuffix(',"threads"') + "}")
+v, s, band = (np.load("gyroid3.%s.npy" % a) for a in ("vertices", "simplices", "band"))
+assert len(s) > 1 << 20, len(s)  # two chunks
+assert np.bincount(band).tolist() == [b["simplices"] for b in stats["bands"]], stats
+p = v[s].astype(np.float64)
+vol = np.linalg.det(p[:, 1:] - p[:, :1]) / 6
+for k, b in enumerate(stats["bands"]):
+    assert abs(vol[band == k].sum() - b["volume"]) < 1e-9 * b["volume"], (k, vol[band == k].sum(), b)
+assert abs(vol.sum() - stats["volume"]) < 1e-9 * stats["volume"], (vol.sum(), stats["volume"])
+PY
 for t in 1 3; do "$isohull" morph a3.npy b3.npy --iso 0.1 --frames 3 --threads "$t" --quiet --out "morph$t.%d.off"; done
 for k in 0 1 2; do same "morph1.$k.off" "morph3.$k.off"; done
 files=()
