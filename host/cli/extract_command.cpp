@@ -266,7 +266,7 @@ void extract_mesh(const ExtractArgs& a, const ExtractorOptions& options, const V
 void check_mesh(const ExtractArgs& a, const Volume& volume, const Mesh& mesh, bool slicing, RunSummary& r) {
     if (a.validate && !slicing) {
         const auto t_validate = std::chrono::steady_clock::now();
-        r.report = validate_mesh(mesh, volume.shape, missing_vertices(volume.field()));
+        r.report = validate_mesh(mesh, volume.shape, missing_vertices(volume.field()), a.threads);
         r.validate_seconds = seconds_since(t_validate);
     }
     if (a.check_intersections) {

@@ -204,7 +204,7 @@ std::vector<TimeSlice> write_time_slices(const Mesh& mesh, const GridShape& grid
         s.seconds = seconds_since(t0);
         s.vertices = slice.num_vertices();
         s.simplices = slice.num_simplices();
-        if (options.validate) s.report = validate_mesh(slice, faces, slice_missing(options.missing, grid, index_time(grid, times[k])));
+        if (options.validate) s.report = validate_mesh(slice, faces, slice_missing(options.missing, grid, index_time(grid, times[k])), options.threads);
         const auto t1 = std::chrono::steady_clock::now();
         write_mesh(files[k], slice, {}, {.threads = options.threads});
         s.write_seconds = seconds_since(t1);

@@ -60,7 +60,7 @@ struct TimeSlice {
 struct TimeSliceOptions {
     bool validate = false;
     bool quiet = false;  // no progress line
-    int threads = 1;     // for writing
+    int threads = 1;     // for writing and --validate
     ExtractorOptions backend{.backend = Backend::cpu};  // the slicer's (MeshSlicer): the same bytes on each
     // With validate: the input's missing vertices (missing_vertices), empty when none are.
     std::span<const uint8_t> missing;

@@ -253,7 +253,7 @@ void finish(const IntervalArgs& a, const Volume& volume, const GridShape& grid, 
     if (a.stats || !a.quiet) measure(mesh, a.threads, r);  // the volumes, for the summary line or --stats
     if (a.validate) {
         const auto t_validate = std::chrono::steady_clock::now();
-        r.report = validate_solid_mesh(mesh, lifted, missing);
+        r.report = validate_solid_mesh(mesh, lifted, missing, a.threads);
         r.validate_seconds = seconds_since(t_validate);
     }
     // A mapped input that shrank during the run read as zeros past its new end: nothing of

@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <climits>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <span>
 #include <stdexcept>
+
+#include <isohull/support/piece_pool.hpp>
 
 namespace isohull {
 
@@ -53,34 +57,6 @@ std::vector<Ridge> ridges_of(const Mesh& mesh) {
 }
 
 using Complex = std::vector<std::vector<uint64_t>>;
-
-// Calls visit(vertex, link, owners) for each vertex of the simplices in increasing order, until
-// visit returns false. The link is the simplices at the vertex, each without it, vertices
-// sorted; owners[i] is the simplex that link[i] came from. vertices_of(s) gives simplex s's
-// vertices.
-template <class VerticesOf, class Visit>
-void each_vertex_link(size_t count, VerticesOf vertices_of, Visit visit) {
-    std::vector<std::pair<uint64_t, size_t>> by_vertex;
-    for (size_t s = 0; s < count; ++s)
-        for (uint64_t v : vertices_of(s)) by_vertex.emplace_back(v, s);
-    std::sort(by_vertex.begin(), by_vertex.end());
-    Complex link;
-    std::vector<size_t> owners;
-    for (size_t i = 0; i < by_vertex.size();) {
-        const uint64_t v = by_vertex[i].first;
-        link.clear();
-        owners.clear();
-        for (; i < by_vertex.size() && by_vertex[i].first == v; ++i) {
-            std::vector<uint64_t> f;
-            for (uint64_t w : vertices_of(by_vertex[i].second))
-                if (w != v) f.push_back(w);
-            std::sort(f.begin(), f.end());
-            link.push_back(std::move(f));
-            owners.push_back(by_vertex[i].second);
-        }
-        if (!visit(v, link, std::span<const size_t>(owners))) return;
-    }
-}
 
 // Euler characteristic of the complex spanned by simplices of n vertices each (sorted
 // tuples): every face of every dimension counted once.
@@ -377,37 +353,11 @@ bool pinched_link_ok(const Mesh& mesh, const GridShape& grid, const EdgeStar& st
     return true;
 }
 
-// Vertex links (Theorem 2's neighbourhoods): a (d-2)-sphere inside, a ball on the boundary.
-// Either shape passes here; where the boundary lies is check_ridges' part. Where the complete
-// region is pinched, pinched_link_ok's pieces instead.
-void check_vertex_links(const Mesh& mesh, const GridShape& grid, const MissingData& missing, MeshReport& r) {
-    const int d = mesh.dim;
-    // The stars' shapes by axis and cells present, as they repeat from vertex to vertex.
-    std::map<std::pair<int, uint32_t>, bool> pinched;
-    const auto vertices_of = [&](size_t s) { return std::span<const uint64_t>(mesh.simplices.data() + s * d, static_cast<size_t>(d)); };
-    each_vertex_link(mesh.num_simplices(), vertices_of, [&](uint64_t v, const Complex& link, std::span<const size_t> owners) {
-        if (missing.any()) {
-            const EdgeStar star = edge_star(mesh, grid, missing, v);
-            auto [known, fresh] = pinched.try_emplace({star.axis, star.present}, false);
-            if (fresh) known->second = sphere_or_ball(star.orthants) == LinkShape::neither;
-            if (known->second) {
-                if (pinched_link_ok(mesh, grid, star, link, owners)) return true;
-                note(r, r.vertex_links, "the link of vertex " + std::to_string(v) + " is not a ball in each complete cell around its edge, where the data is pinched");
-                return false;
-            }
-        }
-        if (sphere_or_ball(link) != LinkShape::neither) return true;
-        note(r, r.vertex_links, "the link of vertex " + std::to_string(v) + " is neither a sphere nor a ball");
-        return false;
-    });
-}
-
-}  // namespace
-
-LinkShape sphere_or_ball(const Complex& simplices) {
+// sphere_or_ball of simplices of n vertices each, held as Faces: a vertex's link is checked this
+// way for every vertex of a mesh, and its faces as vectors of their own cost an allocation
+// each (the 128^3 gyroid band's 292 K lifted vertices: 11 s on one thread).
+LinkShape link_shape(const std::vector<Face>& simplices, int n) {
     if (simplices.empty()) return LinkShape::neither;
-    const size_t n = simplices[0].size();  // k + 1
-    if (n > static_cast<size_t>(kMaxGridDim)) throw std::invalid_argument("sphere_or_ball: simplices of more than 6 vertices");
     if (n == 1) return simplices.size() == 2 ? LinkShape::sphere : simplices.size() == 1 ? LinkShape::ball : LinkShape::neither;
     // (k-1)-faces with the simplices that have them: at most two each, those in one are the
     // boundary, and the simplices sharing one are joined (the complex must be connected).
@@ -417,44 +367,192 @@ LinkShape sphere_or_ball(const Complex& simplices) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
-    std::vector<std::pair<std::vector<uint64_t>, size_t>> owned;
+    std::vector<std::pair<Face, size_t>> owned;
+    owned.reserve(simplices.size() * static_cast<size_t>(n));
     for (size_t s = 0; s < simplices.size(); ++s)
-        for (size_t omit = 0; omit < n; ++omit) {
-            std::vector<uint64_t> f;
-            for (size_t j = 0; j < n; ++j)
-                if (j != omit) f.push_back(simplices[s][j]);
-            owned.emplace_back(std::move(f), s);
+        for (int omit = 0; omit < n; ++omit) {
+            Face f{};
+            for (int j = 0, c = 0; j < n; ++j)
+                if (j != omit) f[c++] = simplices[s][j];
+            owned.emplace_back(f, s);
         }
     std::sort(owned.begin(), owned.end());
-    Complex boundary;
+    std::vector<uint64_t> on_boundary;  // the boundary faces' vertices
+    bool has_boundary = false;
     for (size_t i = 0; i < owned.size();) {
         size_t j = i + 1;
         while (j < owned.size() && owned[j].first == owned[i].first) ++j;
         if (j - i > 2) return LinkShape::neither;
-        if (j - i == 1) boundary.push_back(owned[i].first);
-        else parent[find(owned[i].second)] = find(owned[i + 1].second);
+        if (j - i == 1) {
+            has_boundary = true;
+            on_boundary.insert(on_boundary.end(), owned[i].first.begin(), owned[i].first.begin() + (n - 1));
+        } else {
+            parent[find(owned[i].second)] = find(owned[i + 1].second);
+        }
         i = j;
     }
     for (size_t s = 1; s < simplices.size(); ++s)
         if (find(s) != find(0)) return LinkShape::neither;
-    // Vertex links, recursively: balls exactly at boundary vertices.
-    std::vector<uint64_t> on_boundary;
-    for (const auto& f : boundary) on_boundary.insert(on_boundary.end(), f.begin(), f.end());
+    // Vertex links, recursively, each vertex's in increasing order: balls exactly at boundary
+    // vertices.
     std::sort(on_boundary.begin(), on_boundary.end());
-    bool links_ok = true;
-    each_vertex_link(simplices.size(), [&](size_t s) -> const std::vector<uint64_t>& { return simplices[s]; },
-                     [&](uint64_t v, const Complex& link, std::span<const size_t>) {
-                         const bool boundary_vertex = std::binary_search(on_boundary.begin(), on_boundary.end(), v);
-                         links_ok = sphere_or_ball(link) == (boundary_vertex ? LinkShape::ball : LinkShape::sphere);
-                         return links_ok;
-                     });
-    if (!links_ok) return LinkShape::neither;
-    std::vector<Face> as_faces(simplices.size());
-    for (size_t s = 0; s < simplices.size(); ++s) std::copy(simplices[s].begin(), simplices[s].end(), as_faces[s].begin());
-    const int64_t chi = euler_characteristic(as_faces, static_cast<int>(n));
-    const int k = static_cast<int>(n) - 1;
-    if (boundary.empty()) return chi == 1 + (k % 2 ? -1 : 1) ? LinkShape::sphere : LinkShape::neither;
+    std::vector<std::pair<uint64_t, size_t>> by_vertex;
+    by_vertex.reserve(simplices.size() * static_cast<size_t>(n));
+    for (size_t s = 0; s < simplices.size(); ++s)
+        for (int j = 0; j < n; ++j) by_vertex.emplace_back(simplices[s][j], s);
+    std::sort(by_vertex.begin(), by_vertex.end());
+    std::vector<Face> link;
+    for (size_t i = 0; i < by_vertex.size();) {
+        const uint64_t v = by_vertex[i].first;
+        link.clear();
+        for (; i < by_vertex.size() && by_vertex[i].first == v; ++i) {
+            Face f{};
+            int c = 0;
+            for (int j = 0; j < n; ++j)
+                if (const uint64_t w = simplices[by_vertex[i].second][j]; w != v) f[c++] = w;
+            sort_with_parity(f.data(), c);
+            link.push_back(f);
+        }
+        const bool boundary_vertex = std::binary_search(on_boundary.begin(), on_boundary.end(), v);
+        if (link_shape(link, n - 1) != (boundary_vertex ? LinkShape::ball : LinkShape::sphere)) return LinkShape::neither;
+    }
+    const int64_t chi = euler_characteristic(simplices, n);
+    const int k = n - 1;
+    if (!has_boundary) return chi == 1 + (k % 2 ? -1 : 1) ? LinkShape::sphere : LinkShape::neither;
     return chi == 1 ? LinkShape::ball : LinkShape::neither;
+}
+
+// The simplices at each vertex in increasing order, by a counting sort (sorted_simplices has
+// checked that every id names a vertex): those at vertex v are at[first[v] .. first[v + 1]).
+struct Stars {
+    std::vector<size_t> first, at;
+};
+
+Stars stars_of(const Mesh& mesh) {
+    const auto d = static_cast<size_t>(mesh.dim);
+    const size_t ns = mesh.num_simplices(), nv = mesh.num_vertices();
+    Stars stars;
+    stars.first.assign(nv + 1, 0);
+    for (size_t i = 0; i < ns * d; ++i) ++stars.first[mesh.simplices[i] + 1];
+    for (size_t v = 0; v < nv; ++v) stars.first[v + 1] += stars.first[v];
+    stars.at.resize(ns * d);
+    std::vector<size_t> next(stars.first.begin(), stars.first.end() - 1);
+    for (size_t s = 0; s < ns; ++s)
+        for (size_t j = 0; j < d; ++j) stars.at[next[mesh.simplices[s * d + j]]++] = s;
+    return stars;
+}
+
+// Vertex links (Theorem 2's neighbourhoods): a (d-2)-sphere inside, a ball on the boundary.
+// Either shape passes here; where the boundary lies is check_ridges' part. Where the complete
+// region is pinched, pinched_link_ok's pieces instead. The vertices are checked on `threads`
+// threads, each piece in increasing order up to its first failure; the report names the lowest
+// failing vertex, as one thread going through them in order would.
+void check_vertex_links(const Mesh& mesh, const GridShape& grid, const MissingData& missing, const Stars& stars, int threads, MeshReport& r) {
+    const int d = mesh.dim;
+    const auto nv = static_cast<int64_t>(mesh.num_vertices());
+    enum Failure { none, pinched_piece, neither };
+    std::mutex found;
+    std::pair<int64_t, Failure> first_failure{nv, none};
+    std::atomic<int64_t> failing_below{nv};  // no need to look past a failure found
+    PiecePool pool(PiecePool::threads_for(threads, nv, 4096));
+    pool.run(nv, [&](int64_t b, int64_t e, bool) {
+        // The stars' shapes by axis and cells present, as they repeat from vertex to vertex.
+        std::map<std::pair<int, uint32_t>, bool> pinched;
+        std::vector<Face> link;
+        std::vector<size_t> owners;
+        for (int64_t v = b; v < e && v < failing_below.load(std::memory_order_relaxed); ++v) {
+            const auto vertex = static_cast<uint64_t>(v);
+            if (stars.first[vertex] == stars.first[vertex + 1]) continue;
+            link.clear();
+            owners.clear();
+            for (size_t i = stars.first[vertex]; i < stars.first[vertex + 1]; ++i) {
+                const size_t s = stars.at[i];
+                Face f{};
+                int c = 0;
+                for (int j = 0; j < d; ++j)
+                    if (const uint64_t w = mesh.simplices[s * d + j]; w != vertex) f[c++] = w;
+                sort_with_parity(f.data(), c);
+                link.push_back(f);
+                owners.push_back(s);
+            }
+            Failure failure = none;
+            if (missing.any()) {
+                const EdgeStar star = edge_star(mesh, grid, missing, vertex);
+                auto [known, fresh] = pinched.try_emplace({star.axis, star.present}, false);
+                if (fresh) known->second = sphere_or_ball(star.orthants) == LinkShape::neither;
+                if (known->second) {
+                    Complex pieces;
+                    for (const Face& f : link) pieces.emplace_back(f.begin(), f.begin() + (d - 1));
+                    if (pinched_link_ok(mesh, grid, star, pieces, owners)) continue;
+                    failure = pinched_piece;
+                }
+            }
+            if (failure == none && link_shape(link, d - 1) != LinkShape::neither) continue;
+            if (failure == none) failure = neither;
+            const std::lock_guard lock(found);
+            if (v < first_failure.first) first_failure = {v, failure};
+            failing_below.store(first_failure.first, std::memory_order_relaxed);
+            return;
+        }
+    });
+    const std::string v = std::to_string(first_failure.first);
+    if (first_failure.second == pinched_piece)
+        note(r, r.vertex_links, "the link of vertex " + v + " is not a ball in each complete cell around its edge, where the data is pinched");
+    else if (first_failure.second == neither)
+        note(r, r.vertex_links, "the link of vertex " + v + " is neither a sphere nor a ball");
+}
+
+// The Euler characteristic of the mesh, as euler_characteristic of its simplices: each face
+// counted at its lowest vertex, among the faces of the simplices there that have it lowest, so
+// that the distinct ones are a vertex's own few (a sort of all 2^d faces of all simplices took
+// 2.6 s for 1.27 M lifted tetrahedra), on `threads` threads. Each simplex's vertices distinct
+// (sorted_simplices).
+int64_t euler_characteristic(const Mesh& mesh, const Stars& stars, int threads) {
+    const int d = mesh.dim;
+    const auto nv = static_cast<int64_t>(mesh.num_vertices());
+    std::atomic<int64_t> chi{0};
+    PiecePool pool(PiecePool::threads_for(threads, nv, 4096));
+    pool.run(nv, [&](int64_t b, int64_t e, bool) {
+        int64_t sum = 0;
+        std::vector<std::pair<int, Face>> faces;  // (vertices, the face's vertices after the lowest)
+        for (int64_t v = b; v < e; ++v) {
+            const auto vertex = static_cast<uint64_t>(v);
+            faces.clear();
+            for (size_t i = stars.first[vertex]; i < stars.first[vertex + 1]; ++i) {
+                Face above{};  // the simplex's vertices above this one, increasing
+                int m = 0;
+                for (int j = 0; j < d; ++j)
+                    if (const uint64_t w = mesh.simplices[stars.at[i] * d + j]; w > vertex) above[m++] = w;
+                sort_with_parity(above.data(), m);
+                for (uint32_t subset = 0; subset < (1u << m); ++subset) {
+                    Face f{};
+                    int k = 0;
+                    for (int j = 0; j < m; ++j)
+                        if ((subset >> j) & 1) f[k++] = above[j];
+                    faces.emplace_back(k + 1, f);
+                }
+            }
+            std::sort(faces.begin(), faces.end());
+            for (size_t i = 0; i < faces.size(); ++i)
+                if (i == 0 || faces[i] != faces[i - 1]) sum += faces[i].first % 2 ? 1 : -1;
+        }
+        chi += sum;
+    });
+    return chi;
+}
+
+}  // namespace
+
+LinkShape sphere_or_ball(const Complex& simplices) {
+    if (simplices.empty()) return LinkShape::neither;
+    const size_t n = simplices[0].size();  // k + 1
+    if (n > static_cast<size_t>(kMaxGridDim)) throw std::invalid_argument("sphere_or_ball: simplices of more than 6 vertices");
+    std::vector<Face> flat(simplices.size());
+    for (size_t s = 0; s < simplices.size(); ++s) {
+        if (simplices[s].size() != n) return LinkShape::neither;
+        std::copy(simplices[s].begin(), simplices[s].end(), flat[s].begin());
+    }
+    return link_shape(flat, static_cast<int>(n));
 }
 
 std::vector<int64_t> simplex_adjacency(const Mesh& mesh) {
@@ -470,7 +568,7 @@ std::vector<int64_t> simplex_adjacency(const Mesh& mesh) {
     return adj;
 }
 
-MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<const uint8_t> missing_flags) {
+MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<const uint8_t> missing_flags, int threads) {
     const MissingData missing(grid, missing_flags);
     MeshReport r;
     if (mesh.dim != grid.dim) {
@@ -491,8 +589,9 @@ MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<cons
     if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) note(r, r.simplicial_complex, "a simplex appears twice");
     if (missing.any()) check_cells(mesh, grid, missing, r);
     if (mesh.dim >= 2) check_ridges(mesh, grid, missing, r);
-    if (mesh.dim >= 2 && mesh.dim <= 5 && r.pseudo_manifold) check_vertex_links(mesh, grid, missing, r);
-    r.euler_characteristic = euler_characteristic(sorted, mesh.dim);
+    const Stars stars = stars_of(mesh);
+    if (mesh.dim >= 2 && mesh.dim <= 5 && r.pseudo_manifold) check_vertex_links(mesh, grid, missing, stars, threads, r);
+    r.euler_characteristic = euler_characteristic(mesh, stars, threads);
     return r;
 }
 

@@ -169,7 +169,7 @@ double volume_tolerance(const SolidMesh& m, size_t s) {
     return 2 * std::sqrt(double(d)) * sum * scale / factorial;
 }
 
-SolidMeshReport validate_solid_mesh(const SolidMesh& m, const GridShape& lifted, std::span<const uint8_t> missing) {
+SolidMeshReport validate_solid_mesh(const SolidMesh& m, const GridShape& lifted, std::span<const uint8_t> missing, int threads) {
     SolidMeshReport r;
     if (lifted.dim != m.dim + 1) {
         r.problem = "the lifted grid is " + std::to_string(lifted.dim) + "D, not one more than the mesh's " + std::to_string(m.dim) + "D";
@@ -185,7 +185,7 @@ SolidMeshReport validate_solid_mesh(const SolidMesh& m, const GridShape& lifted,
         if (missing.size() != frame) throw std::invalid_argument("missing: " + std::to_string(missing.size()) + " flags for " + std::to_string(frame) + " grid vertices");
         for (int64_t k = 0; k < lifted.size[m.dim]; ++k) lifted_missing.insert(lifted_missing.end(), missing.begin(), missing.end());
     }
-    r.lifted = validate_mesh(lifted_mesh(m), lifted, lifted_missing);
+    r.lifted = validate_mesh(lifted_mesh(m), lifted, lifted_missing, threads);
     if (!r.lifted.simplicial_complex) {
         r.problem = r.lifted.problem;
         return r;

@@ -162,6 +162,37 @@ TEST(MeshChecks, TwoClosedSurfacesPinchedAtAVertexFailTheLinks) {
     EXPECT_FALSE(r.vertex_links) << r.problem;
 }
 
+// The vertex links are checked on several threads, each piece of vertices up to its first
+// failure; the report must still name the lowest failing vertex, as one thread would. A closed
+// sphere pinched at several vertices (each merged with a far one: every ridge still in two
+// triangles) fails there alone, and every thread count gives the same report.
+TEST(MeshChecks, TheLowestFailingLinkIsReportedForAnyThreadCount) {
+    const GridShape g = shape_of({64, 64, 64});
+    const std::vector<float> f = test::squared_distance<float>(g, {31.5, 31.5, 31.5});
+    const Mesh sphere = extract_cpu(ScalarField::dense(g, ScalarType::f32, f.data()), {.isovalue = 28.0 * 28.0});
+    const auto nv = static_cast<uint64_t>(sphere.num_vertices());
+    ASSERT_GT(nv, 3u * 4096);  // pieces on several threads
+    ASSERT_TRUE(validate_mesh(sphere, g, {}, 3).ok());
+    // Vertex k * nv / 8 with its opposite number, far across the sphere in grid order.
+    Mesh pinched = sphere;
+    std::vector<uint64_t> kept;
+    for (uint64_t k = 7; k >= 3; --k) {
+        const uint64_t keep = k * nv / 8, gone = nv - 1 - keep / 8;
+        for (auto& v : pinched.simplices) v = v == gone ? keep : v;
+        kept.push_back(keep);
+    }
+    const MeshReport one = validate_mesh(pinched, g, {}, 1);
+    EXPECT_TRUE(one.simplicial_complex && one.pseudo_manifold && one.oriented) << one.problem;
+    EXPECT_FALSE(one.vertex_links);
+    EXPECT_NE(one.problem.find("link of vertex " + std::to_string(*std::min_element(kept.begin(), kept.end())) + " "), std::string::npos) << one.problem;
+    for (int threads : {2, 3, 8}) {
+        const MeshReport r = validate_mesh(pinched, g, {}, threads);
+        EXPECT_EQ(r.problem, one.problem) << threads << " threads";
+        EXPECT_EQ(r.vertex_links, one.vertex_links) << threads << " threads";
+        EXPECT_EQ(r.euler_characteristic, one.euler_characteristic) << threads << " threads";
+    }
+}
+
 TEST(MeshChecks, BoundaryRidgesMustLieInAFacetOfTheGrid) {
     const MeshReport inside = validate_mesh(hand_mesh(3, kDisk, inner_edges(4)), kGrid3);
     EXPECT_FALSE(inside.boundary_on_grid_boundary);

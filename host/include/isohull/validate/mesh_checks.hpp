@@ -44,8 +44,10 @@ struct MeshReport {
 };
 
 // missing: one byte per grid vertex in linear order (axis 0 fastest), nonzero where the value
-// is missing; empty when none is (std::invalid_argument for any other size).
-MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<const uint8_t> missing = {});
+// is missing; empty when none is (std::invalid_argument for any other size). `threads` check
+// the vertex links, the one step that grows with the mesh's size times its links'; the report
+// is the same for any count.
+MeshReport validate_mesh(const Mesh& mesh, const GridShape& grid, std::span<const uint8_t> missing = {}, int threads = 1);
 
 // The field's missing (NaN or infinite) vertices as validate_mesh takes them; empty when there are none.
 std::vector<uint8_t> missing_vertices(const ScalarField& field);
@@ -75,12 +77,13 @@ struct SolidMeshReport {
     bool ok() const { return problem.empty(); }
 };
 
-SolidMeshReport validate_solid_mesh(const SolidMesh& mesh, const GridShape& lifted, std::span<const uint8_t> missing = {});
+SolidMeshReport validate_solid_mesh(const SolidMesh& mesh, const GridShape& lifted, std::span<const uint8_t> missing = {}, int threads = 1);
 
 // The signed d-dimensional volume of simplex s: det[v1 - v0, ..., vd - v0] / d!, in double
 // from the float positions (exactly 0 where two vertices coincide).
 double simplex_volume(const SolidMesh& mesh, size_t s);
-// The same of the simplex whose d + 1 corners (d floats each) are `corners`.
+// The same of the simplex whose d + 1 corners (d floats each) are `corners`; d is 1 to 6
+// (std::invalid_argument otherwise).
 double simplex_volume(int dim, const float* const* corners);
 
 // Combinatorial test of a pure k-dimensional complex (simplices of k+1 sorted vertices):
