@@ -48,7 +48,7 @@ py::tuple interval_volume(const py::array& volume, const std::vector<double>& le
     {
         py::gil_scoped_release unlocked;
         *mesh = isohull::interval_volume(*extractor, field, levels, {.hull_below = hull_below, .threads = workers});
-        if (validate) report = validate_solid_mesh(*mesh, interval_grid(field.shape, static_cast<int64_t>(levels.size())), missing_vertices(field));
+        if (validate) report = validate_solid_mesh(*mesh, interval_grid(field.shape, static_cast<int64_t>(levels.size())), missing_vertices(field), workers);
     }
     check.verify();
     OutputVector<uint64_t>().swap(mesh->edge_of_vertex);  // the checks' alone
